@@ -1,0 +1,26 @@
+#pragma once
+// Prediction error of a model on logged trajectories, as the trainer reports it and the tests bound it.
+//
+// Open-loop error over `steps` steps: from every start index of every trajectory, the object is propagated with the
+// ensemble mean for `steps` steps, with the logged robot states and commands (the robot is not modelled here), and
+// the predicted object pose is compared with the logged one. steps = 1 is the one-step error.
+
+#include "pushflow/pnn/ensemble.h"
+#include "pushflow/pnn/step_log.h"
+
+#include <vector>
+
+namespace pushflow::pnn {
+
+struct PredictionError {
+  long long count = 0;           // predictions compared
+  double mean_position_m = 0;    // mean planar position error
+  double median_position_m = 0;
+  double mean_yaw_rad = 0;       // mean absolute yaw error
+  // The same for the "box stays where it is" baseline, to show what the model adds.
+  double still_mean_position_m = 0;
+};
+
+PredictionError open_loop_error(const Ensemble& model, const std::vector<Trajectory>& trajectories, int steps);
+
+}  // namespace pushflow::pnn
