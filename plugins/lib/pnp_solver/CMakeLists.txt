@@ -1,0 +1,15 @@
+# RANSAC PnP (P3P hypotheses + Levenberg-Marquardt refinement) for calibrated pinhole cameras.
+add_library(pnp_solver STATIC
+  p3p.cpp
+  pose_refiner.cpp
+  inlier_scoring.cpp
+  configuration_check.cpp
+  pnp_ransac.cpp)
+target_include_directories(pnp_solver PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(pnp_solver PUBLIC Eigen3::Eigen PRIVATE pushflow_warnings)
+
+pushflow_add_test(NAME pnp_solver_test SOURCES pnp_solver_test.cpp LIBS pnp_solver)
+
+# Speed and accuracy against OpenCV's solvePnPRansac on identical data (prints a table; not a ctest test).
+add_executable(pnp_bench pnp_bench.cpp)
+target_link_libraries(pnp_bench PRIVATE pnp_solver pushflow_warnings opencv_core opencv_calib3d)

@@ -1,0 +1,189 @@
+// pnp_bench: speed and accuracy of pushflow's RANSAC PnP against OpenCV's cv::solvePnPRansac on identical synthetic
+// correspondences (a box of 0.49 x 0.33 x 0.365 m at 1-3 m, 0.5-1 px noise, 30% outliers by default).
+//
+//   pnp_bench [--trials N] [--iterations K] [--confidence C] [--outliers R] [--seed S]
+//
+// Every method gets the same points, the same iteration cap, 2 px threshold and confidence. Timing includes
+// turning OpenCV's point vectors into the solver's input, so both sides start from the same data. The "oracle" row
+// is LM started at the true pose on the true inliers: the accuracy the noise allows.
+
+#include "pnp_solver/pnp_ransac.h"
+#include "pnp_solver/pose_refiner.h"
+#include "pnp_solver/synthetic_scene.h"
+
+#include <opencv2/calib3d.hpp>
+#include <opencv2/core.hpp>
+#include <opencv2/core/eigen.hpp>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <string>
+#include <vector>
+
+using namespace pushflow::pnp;
+
+namespace {
+
+struct Sample {
+  double time_ms, rot_deg, trans_mm;
+  bool failed;
+};
+
+struct Method {
+  std::string name;
+  std::vector<Sample> samples;
+};
+
+double percentile(std::vector<double> v, double q) {
+  if (v.empty()) return 0.0;
+  std::sort(v.begin(), v.end());
+  const std::size_t k = std::min(v.size() - 1, static_cast<std::size_t>(q * (v.size() - 1) + 0.5));
+  return v[k];
+}
+
+using Clock = std::chrono::steady_clock;
+double ms_since(Clock::time_point t0) {
+  return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+}
+
+Sample evaluate(bool ok, const Eigen::Isometry3d& T, const Eigen::Isometry3d& truth, double ms) {
+  if (!ok) return {ms, 0.0, 0.0, true};
+  return {ms, rotation_error_deg(T, truth), 1000.0 * translation_error_m(T, truth), false};
+}
+
+Sample run_opencv(const std::vector<cv::Point3f>& object, const std::vector<cv::Point2f>& image, const cv::Mat& K,
+                  int iterations, double confidence, int flags, const Eigen::Isometry3d& truth) {
+  cv::Mat rvec, tvec;
+  std::vector<int> inliers;
+  const auto t0 = Clock::now();
+  const bool ok = cv::solvePnPRansac(object, image, K, cv::noArray(), rvec, tvec, false, iterations, 2.0f,
+                                     confidence, inliers, flags);
+  const double ms = ms_since(t0);
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  if (ok) {
+    cv::Mat R;
+    cv::Rodrigues(rvec, R);
+    Eigen::Matrix3d Re;
+    cv::cv2eigen(R, Re);
+    T.linear() = Re;
+    T.translation() = Eigen::Vector3d(tvec.at<double>(0), tvec.at<double>(1), tvec.at<double>(2));
+  }
+  return evaluate(ok, T, truth, ms);
+}
+
+void print_row(const Method& m, double reference_ms) {
+  std::vector<double> t, r, d;
+  int failures = 0;
+  for (const Sample& s : m.samples) {
+    t.push_back(s.time_ms);
+    if (s.failed) {
+      ++failures;
+      continue;
+    }
+    r.push_back(s.rot_deg);
+    d.push_back(s.trans_mm);
+  }
+  const double med_ms = percentile(t, 0.5);
+  std::printf("  %-26s %9.3f %8.1fx %9.3f %9.3f %9.1f %9.1f %5d\n", m.name.c_str(), med_ms,
+              reference_ms > 0 ? reference_ms / med_ms : 0.0, percentile(r, 0.5), percentile(r, 0.9),
+              percentile(d, 0.5), percentile(d, 0.9), failures);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  int trials = 50, iterations = 150;
+  double confidence = 0.99, outliers = 0.3;
+  uint64_t seed = 1;
+  for (int i = 1; i < argc; ++i) {
+    auto value = [&](const char* flag) -> const char* {
+      if (i + 1 >= argc) {
+        std::fprintf(stderr, "pnp_bench: %s needs a value\n", flag);
+        std::exit(2);
+      }
+      return argv[++i];
+    };
+    if (!std::strcmp(argv[i], "--trials")) trials = std::atoi(value("--trials"));
+    else if (!std::strcmp(argv[i], "--iterations")) iterations = std::atoi(value("--iterations"));
+    else if (!std::strcmp(argv[i], "--confidence")) confidence = std::atof(value("--confidence"));
+    else if (!std::strcmp(argv[i], "--outliers")) outliers = std::atof(value("--outliers"));
+    else if (!std::strcmp(argv[i], "--seed")) seed = std::strtoull(value("--seed"), nullptr, 10);
+    else {
+      std::fprintf(stderr,
+                   "usage: pnp_bench [--trials N] [--iterations K] [--confidence C] [--outliers R] [--seed S]\n");
+      return std::strcmp(argv[i], "--help") ? 2 : 0;
+    }
+  }
+  if (trials < 1 || iterations < 1 || !(confidence > 0 && confidence <= 1) || !(outliers >= 0 && outliers < 1)) {
+    std::fprintf(stderr, "pnp_bench: trials, iterations >= 1, confidence in (0, 1], outliers in [0, 1)\n");
+    return 2;
+  }
+
+  std::printf("pnp_bench: %d trials, %d iterations, threshold 2 px, confidence %.3g, %.0f%% outliers, noise 0.5-1 px\n",
+              trials, iterations, confidence, 100 * outliers);
+  std::printf("OpenCV %s, %d threads\n", CV_VERSION, cv::getNumThreads());
+  for (int n : {2000, 8000}) {
+    std::mt19937_64 rng(seed + n);
+    Method ours{"pushflow P3P+LM", {}}, epnp{"OpenCV SOLVEPNP_EPNP", {}}, p3p{"OpenCV SOLVEPNP_P3P", {}},
+        oracle{"oracle (LM from truth)", {}};
+    PnpRansac solver;
+    PnpResult result;
+    CorrespondenceSet input;
+    PnpOptions options;
+    options.max_iterations = iterations;
+    options.confidence = confidence;
+    for (int trial = 0; trial < trials; ++trial) {
+      SyntheticSceneSpec spec;
+      spec.num_points = n;
+      spec.outlier_ratio = outliers;
+      spec.noise_px = std::uniform_real_distribution<double>(0.5, 1.0)(rng);
+      const SyntheticScene scene = make_box_scene(spec, random_box_view(spec, rng), rng);
+      std::vector<cv::Point3f> object(n);
+      std::vector<cv::Point2f> image(n);
+      for (int i = 0; i < n; ++i) {
+        object[i] = cv::Point3f(scene.points.x_m[i], scene.points.y_m[i], scene.points.z_m[i]);
+        image[i] = cv::Point2f(scene.points.u_px[i], scene.points.v_px[i]);
+      }
+      const cv::Mat K = (cv::Mat_<double>(3, 3) << spec.camera.fx, 0, spec.camera.cx, 0, spec.camera.fy,
+                         spec.camera.cy, 0, 0, 1);
+
+      options.seed = seed + trial;
+      const auto t0 = Clock::now();
+      input.clear();
+      for (int i = 0; i < n; ++i) input.add(image[i].x, image[i].y, object[i].x, object[i].y, object[i].z);
+      solver.solve(input, spec.camera, options, nullptr, &result);
+      ours.samples.push_back(evaluate(result.ok(), result.T_C_O, scene.T_C_O, ms_since(t0)));
+
+      epnp.samples.push_back(run_opencv(object, image, K, iterations, confidence, cv::SOLVEPNP_EPNP, scene.T_C_O));
+      p3p.samples.push_back(run_opencv(object, image, K, iterations, confidence, cv::SOLVEPNP_P3P, scene.T_C_O));
+
+      CorrespondenceSet truth_inliers;
+      for (int i = 0; i < n; ++i) {
+        if (!scene.is_outlier[i]) truth_inliers.add(image[i].x, image[i].y, object[i].x, object[i].y, object[i].z);
+      }
+      Eigen::Matrix3d R = scene.T_C_O.linear();
+      Eigen::Vector3d t = scene.T_C_O.translation();
+      refine_pose_lm(spec.camera, truth_inliers.u_px.data(), truth_inliers.v_px.data(), truth_inliers.x_m.data(),
+                     truth_inliers.y_m.data(), truth_inliers.z_m.data(), static_cast<int>(truth_inliers.size()), 20,
+                     &R, &t);
+      Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+      T.linear() = R;
+      T.translation() = t;
+      oracle.samples.push_back(evaluate(true, T, scene.T_C_O, 0.0));
+    }
+    std::vector<double> epnp_times;
+    for (const Sample& s : epnp.samples) epnp_times.push_back(s.time_ms);
+    const double epnp_ms = percentile(epnp_times, 0.5);
+    std::printf("\n%d correspondences\n", n);
+    std::printf("  %-26s %9s %9s %9s %9s %9s %9s %5s\n", "method", "median ms", "vs EPnP", "rot50 deg", "rot90 deg",
+                "t50 mm", "t90 mm", "fail");
+    print_row(ours, epnp_ms);
+    print_row(epnp, epnp_ms);
+    print_row(p3p, epnp_ms);
+    print_row(oracle, 0.0);
+  }
+  return 0;
+}
