@@ -1,0 +1,32 @@
+#pragma once
+// Conversions between the geometry messages (msg::Pose, msg::CameraInfo) and Eigen, with the checks that keep bad
+// data from turning into silent garbage.
+
+#include <pushflow/messages.pb.h>
+#include <pushflow/status.h>
+
+#include <Eigen/Geometry>
+
+#include <string>
+
+namespace surface_codes {
+
+// Ideal pinhole intrinsics (no distortion), pixel-centre convention of roi_geometry.h.
+struct PinholeCamera {
+  double fx = 0, fy = 0, cx = 0, cy = 0;
+  int width = 0, height = 0;
+
+  Eigen::Vector2d project(const Eigen::Vector3d& p_C) const {
+    return {fx * p_C.x() / p_C.z() + cx, fy * p_C.y() / p_C.z() + cy};
+  }
+  // Direction (z = 1) of the ray through image point (u, v).
+  Eigen::Vector3d ray(const Eigen::Vector2d& uv) const { return {(uv.x() - cx) / fx, (uv.y() - cy) / fy, 1.0}; }
+};
+
+// `what` names the message in error texts, e.g. "prediction".
+pushflow::Status pose_from_msg(const pushflow::msg::Pose& pose, const std::string& what, Eigen::Isometry3d* T);
+pushflow::msg::Pose pose_to_msg(const Eigen::Isometry3d& T, int64_t stamp_ns, const std::string& frame_id,
+                                const std::string& child_frame_id);
+pushflow::Status camera_from_msg(const pushflow::msg::CameraInfo& info, PinholeCamera* camera);
+
+}  // namespace surface_codes
