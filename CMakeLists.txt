@@ -1,0 +1,54 @@
+cmake_minimum_required(VERSION 3.25)
+project(pushflow VERSION 0.1.0 LANGUAGES C CXX)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release)
+endif()
+
+option(PUSHFLOW_NATIVE "Tune for this CPU (-march=native); turn off for portable binaries" ON)
+option(PUSHFLOW_WERROR "Treat compiler warnings as errors" OFF)
+option(PUSHFLOW_BUILD_TESTS "Build the test suite" ON)
+# For quick partial builds: a list of plugin, library and tool folder names to build (empty = all).
+set(PUSHFLOW_ONLY "" CACHE STRING "Build only these plugin/lib/tool folders (semicolon list; empty = all)")
+
+# Everything the project builds lands in one tree so plugins are found next to the CLI.
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+set(CMAKE_LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
+set(PUSHFLOW_PLUGIN_OUTPUT_DIR ${CMAKE_BINARY_DIR}/plugins)
+
+find_package(Eigen3 REQUIRED NO_MODULE)
+find_package(TBB REQUIRED)
+find_package(Protobuf REQUIRED)
+find_package(spdlog REQUIRED)
+find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs calib3d dnn)
+find_package(Threads REQUIRED)
+
+# Warnings apply to project code only (targets opt in through pushflow_warnings).
+add_library(pushflow_warnings INTERFACE)
+target_compile_options(pushflow_warnings INTERFACE -Wall -Wextra $<$<BOOL:${PUSHFLOW_WERROR}>:-Werror>)
+if(PUSHFLOW_NATIVE AND CMAKE_BUILD_TYPE STREQUAL "Release")
+  target_compile_options(pushflow_warnings INTERFACE -march=native)
+endif()
+if(CMAKE_BUILD_TYPE STREQUAL "Release")
+  target_compile_options(pushflow_warnings INTERFACE -O3)
+endif()
+
+include(cmake/pushflow.cmake)
+
+if(PUSHFLOW_BUILD_TESTS)
+  enable_testing()
+  find_package(GTest REQUIRED)
+  include(GoogleTest)
+endif()
+
+add_subdirectory(proto)
+add_subdirectory(framework)
+add_subdirectory(plugins)
+add_subdirectory(tools)
+if(PUSHFLOW_BUILD_TESTS)
+  add_subdirectory(tests)
+endif()

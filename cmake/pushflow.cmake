@@ -1,0 +1,29 @@
+# Helpers shared by every folder.
+
+# pushflow_add_plugin(NAME name SOURCES ... [LIBS ...])
+# Builds plugins/<name>/ into build/plugins/libpushflow_<name>.so, the file the loader looks for.
+function(pushflow_add_plugin)
+  cmake_parse_arguments(P "" "NAME" "SOURCES;LIBS" ${ARGN})
+  add_library(pushflow_${P_NAME} MODULE ${P_SOURCES})
+  target_link_libraries(pushflow_${P_NAME} PRIVATE pushflow::sdk pushflow_warnings ${P_LIBS})
+  set_target_properties(pushflow_${P_NAME} PROPERTIES
+    PREFIX "lib" LIBRARY_OUTPUT_DIRECTORY ${PUSHFLOW_PLUGIN_OUTPUT_DIR})
+  add_dependencies(pushflow_plugins pushflow_${P_NAME})
+endfunction()
+
+# pushflow_add_test(NAME name SOURCES ... [LIBS ...] [LABELS ...])
+# One GoogleTest binary, registered with ctest. Tests run from the build tree and find plugins there.
+function(pushflow_add_test)
+  cmake_parse_arguments(T "" "NAME" "SOURCES;LIBS;LABELS" ${ARGN})
+  if(NOT PUSHFLOW_BUILD_TESTS)
+    return()
+  endif()
+  add_executable(${T_NAME} ${T_SOURCES})
+  target_link_libraries(${T_NAME} PRIVATE GTest::gtest GTest::gtest_main pushflow_warnings ${T_LIBS})
+  target_compile_definitions(${T_NAME} PRIVATE
+    PUSHFLOW_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    PUSHFLOW_TEST_PLUGIN_DIR="${CMAKE_BINARY_DIR}/tests/plugins")
+  add_dependencies(${T_NAME} pushflow_plugins)
+  gtest_discover_tests(${T_NAME} DISCOVERY_TIMEOUT 60
+    PROPERTIES ENVIRONMENT "PUSHFLOW_PLUGIN_PATH=${CMAKE_BINARY_DIR}/tests/plugins" LABELS "${T_LABELS}")
+endfunction()

@@ -1,0 +1,23 @@
+# pushflow::sdk — what plugins link: contracts, port types, interpolation, the image codec (libpushflow_sdk.so).
+add_library(pushflow_sdk SHARED
+  src/sdk/node.cpp
+  src/sdk/interpolate.cpp
+  src/sdk/image_codec.cpp)
+target_include_directories(pushflow_sdk PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(pushflow_sdk PUBLIC pushflow::proto spdlog::spdlog opencv_core Eigen3::Eigen PRIVATE pushflow_warnings)
+add_library(pushflow::sdk ALIAS pushflow_sdk)
+
+# pushflow::runtime — what hosts link: plugin loader, graph files and validator, executor, profiler.
+add_library(pushflow_runtime SHARED
+  src/runtime/plugin_loader.cpp
+  src/runtime/graph_file.cpp
+  src/runtime/param_parse.cpp
+  src/runtime/validator.cpp
+  src/runtime/input_aligner.cpp
+  src/runtime/executor.cpp
+  src/runtime/profiler.cpp
+  src/runtime/graph_report.cpp)
+target_link_libraries(pushflow_runtime PUBLIC pushflow::sdk TBB::tbb ${CMAKE_DL_LIBS} Threads::Threads
+  PRIVATE pushflow_warnings)
+target_compile_definitions(pushflow_runtime PRIVATE PUSHFLOW_DEFAULT_PLUGIN_DIR="${PUSHFLOW_PLUGIN_OUTPUT_DIR}")
+add_library(pushflow::runtime ALIAS pushflow_runtime)

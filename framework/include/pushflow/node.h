@@ -1,0 +1,307 @@
+#pragma once
+// The plugin SDK: everything a plugin author needs is in this header (and pushflow/pushflow.h, which adds the
+// message types).
+//
+// A node is a class derived from pushflow::Node. Its constructor only *declares*: input and output ports and
+// parameters, each declaring call returning a typed handle. The runtime constructs a node just to read that contract
+// (for `pushflow inspect` and `pushflow validate`), so the constructor must not open files or allocate much.
+//
+// Lifecycle, run by the executor:
+//   construct -> open(ctx) once -> process(ctx) many times -> close(ctx) once, and close runs only if open succeeded.
+//
+// Firing. A node whose contract is a *source* (declare_source(), e.g. a camera or the simulated world) is ticked by
+// the executor: first at time 0, then at every time it asks for with ctx.schedule_tick(t). A source that schedules
+// no further tick has ended its stream. A source reads its inputs as "latest arrived" (sample and hold).
+// Every other node fires when its inputs align under their timestamp policies (see proto/pushflow/graph.proto).
+//
+// Threading. A node is thread-compatible: the executor never runs two process() calls of one node at once unless the
+// graph raises its max_concurrency, in which case process() must be safe to call concurrently.
+//
+// Errors. open/process/close return a Status. An error from open stops the graph before it runs; an error from
+// process is logged with the node's name and counted, and the graph goes on. Exceptions must not leave a plugin;
+// the executor catches them at the node boundary all the same, and treats one as an error status.
+//
+// Timestamps. Every output packet carries the timestamp of the data it derives from (ctx.stamp_ns(), the firing
+// time, by default), or the time it is valid at for predictions. Per output port, timestamps must not decrease.
+//
+// Example:
+//   class Scale : public pushflow::Node {
+//    public:
+//     Scale() {
+//       in_ = declare_input<msg::Scalar>("in", "value to scale");
+//       out_ = declare_output<msg::Scalar>("out", "scaled value");
+//       gain_ = declare_param<double>("gain", 2.0, "multiplier", {-100, 100});
+//     }
+//     Status process(ProcessContext& ctx) override {
+//       msg::Scalar s = *ctx.input(in_);
+//       s.set_value(s.value() * ctx.param(gain_));
+//       ctx.emit(out_, std::move(s));
+//       return Status::Ok();
+//     }
+//    private:
+//     InputPort<msg::Scalar> in_; OutputPort<msg::Scalar> out_; Param<double> gain_;
+//   };
+//   PUSHFLOW_PLUGIN(Scale, "Multiplies a scalar stream by a gain")
+
+#include <pushflow/port_type.h>
+#include <pushflow/status.h>
+
+#include <cstdint>
+#include <limits>
+#include <memory>
+#include <optional>
+#include <string>
+#include <utility>
+#include <variant>
+#include <vector>
+
+namespace spdlog {
+class logger;
+}
+
+namespace pushflow {
+
+// Bumped whenever this header changes in a way that breaks compiled plugins.
+inline constexpr uint32_t kAbiVersion = 1;
+
+// ---------------------------------------------------------------------------------------------------------------
+// Contract: what a node declares.
+
+enum class ParamType { kBool, kInt, kDouble, kString, kDoubleList };
+const char* to_string(ParamType type);
+
+using ParamValue = std::variant<bool, int64_t, double, std::string, std::vector<double>>;
+
+struct ParamRange {
+  double min = -std::numeric_limits<double>::infinity();
+  double max = std::numeric_limits<double>::infinity();
+};
+
+struct ParamSpec {
+  std::string name;
+  ParamType type = ParamType::kDouble;
+  ParamValue default_value;
+  std::string doc;
+  ParamRange range;                  // numbers (and each element of a list)
+  std::vector<std::string> choices;  // strings: allowed values, empty means any
+  bool required = false;             // no default: the graph must set it
+};
+
+struct PortSpec {
+  std::string name;
+  PortType type;
+  std::string doc;
+  bool required = true;  // inputs only: must be connected
+};
+
+struct NodeContract {
+  std::vector<PortSpec> inputs;
+  std::vector<PortSpec> outputs;
+  std::vector<ParamSpec> params;
+  bool is_source = false;
+
+  const PortSpec* find_input(const std::string& name) const;
+  const PortSpec* find_output(const std::string& name) const;
+  const ParamSpec* find_param(const std::string& name) const;
+};
+
+// Typed handles returned by the declaring calls. They are indices into the contract, so nothing is looked up by
+// string while the graph runs.
+template <class T>
+class InputPort {
+ public:
+  InputPort() = default;
+  int index() const { return index_; }
+ private:
+  friend class Node;
+  explicit InputPort(int i) : index_(i) {}
+  int index_ = -1;
+};
+
+template <class T>
+class OutputPort {
+ public:
+  OutputPort() = default;
+  int index() const { return index_; }
+ private:
+  friend class Node;
+  explicit OutputPort(int i) : index_(i) {}
+  int index_ = -1;
+};
+
+template <class T>
+class Param {
+ public:
+  Param() = default;
+  int index() const { return index_; }
+ private:
+  friend class Node;
+  explicit Param(int i) : index_(i) {}
+  int index_ = -1;
+};
+
+// ---------------------------------------------------------------------------------------------------------------
+// Contexts: how a node talks to the runtime. Implemented by the executor.
+
+// A packet: an immutable payload shared between consumers, with its timestamps.
+struct Packet {
+  int64_t stamp_ns = 0;    // the data's timestamp
+  int64_t lineage_ns = 0;  // timestamp of the source data it derives from (for end-to-end latency)
+  std::shared_ptr<const void> data;
+};
+
+class Context {
+ public:
+  virtual ~Context() = default;
+  virtual const std::string& node_name() const = 0;
+  virtual spdlog::logger& log() = 0;
+  // The graph clock (virtual on the SIM clock), nanoseconds.
+  virtual int64_t now_ns() const = 0;
+  // The graph's seed mixed with the node's name: one reproducible stream per node.
+  virtual uint64_t seed() const = 0;
+  // Asks the executor to end the run (e.g. an episode is over). Queued work is drained first.
+  virtual void request_stop(const std::string& reason) = 0;
+
+  template <class T>
+  const T& param(Param<T> p) const {
+    return std::get<T>(param_value(p.index()));
+  }
+
+ protected:
+  virtual const ParamValue& param_value(int index) const = 0;
+};
+
+class ProcessContext : public Context {
+ public:
+  // The time this firing is for: the aligned timestamp, or the tick time of a source.
+  virtual int64_t stamp_ns() const = 0;
+
+  // The aligned packet on an input, or null when none (an optional input left unconnected, or a source that has not
+  // received anything yet).
+  template <class T>
+  const T* input(InputPort<T> port) const {
+    const Packet* p = input_packet(port.index());
+    return p ? static_cast<const T*>(p->data.get()) : nullptr;
+  }
+  template <class T>
+  std::optional<int64_t> input_stamp_ns(InputPort<T> port) const {
+    const Packet* p = input_packet(port.index());
+    return p ? std::optional<int64_t>(p->stamp_ns) : std::nullopt;
+  }
+
+  // Sends a packet on an output, stamped with the firing time or an explicit timestamp.
+  template <class T>
+  void emit(OutputPort<T> port, T value) {
+    emit(port, std::move(value), stamp_ns());
+  }
+  template <class T>
+  void emit(OutputPort<T> port, T value, int64_t stamp_ns) {
+    emit_packet(port.index(), stamp_ns, std::make_shared<const T>(std::move(value)));
+  }
+
+  // Sources only: tick again at graph time t_ns (> now). Without it, the source's stream ends after this tick.
+  virtual void schedule_tick(int64_t t_ns) = 0;
+
+ protected:
+  virtual const Packet* input_packet(int index) const = 0;
+  virtual void emit_packet(int index, int64_t stamp_ns, std::shared_ptr<const void> data) = 0;
+};
+
+// ---------------------------------------------------------------------------------------------------------------
+// The node base class.
+
+class Node {
+ public:
+  virtual ~Node() = default;
+  Node(const Node&) = delete;
+  Node& operator=(const Node&) = delete;
+
+  // Acquire resources (files, models, threads). Parameters are readable here.
+  virtual Status open(Context& ctx) {
+    (void)ctx;
+    return Status::Ok();
+  }
+  virtual Status process(ProcessContext& ctx) = 0;
+  virtual Status close(Context& ctx) {
+    (void)ctx;
+    return Status::Ok();
+  }
+
+  const NodeContract& contract() const { return contract_; }
+
+ protected:
+  Node() = default;
+
+  template <class T>
+  InputPort<T> declare_input(std::string name, std::string doc, bool required = true) {
+    contract_.inputs.push_back({std::move(name), port_type_of<T>(), std::move(doc), required});
+    return InputPort<T>(static_cast<int>(contract_.inputs.size()) - 1);
+  }
+  template <class T>
+  OutputPort<T> declare_output(std::string name, std::string doc) {
+    contract_.outputs.push_back({std::move(name), port_type_of<T>(), std::move(doc), false});
+    return OutputPort<T>(static_cast<int>(contract_.outputs.size()) - 1);
+  }
+
+  // Parameters: T is bool, int64_t, double, std::string or std::vector<double>. The default must satisfy the range.
+  template <class T>
+  Param<T> declare_param(std::string name, T default_value, std::string doc, ParamRange range = {}) {
+    ParamSpec s;
+    s.name = std::move(name);
+    s.type = param_type_of<T>();
+    s.default_value = std::move(default_value);
+    s.doc = std::move(doc);
+    s.range = range;
+    contract_.params.push_back(std::move(s));
+    return Param<T>(static_cast<int>(contract_.params.size()) - 1);
+  }
+  // A string parameter restricted to a set of choices.
+  Param<std::string> declare_choice(std::string name, std::string default_value, std::vector<std::string> choices,
+                                    std::string doc);
+  // A parameter the graph must set (no default).
+  template <class T>
+  Param<T> declare_required_param(std::string name, std::string doc, ParamRange range = {}) {
+    Param<T> p = declare_param<T>(std::move(name), T{}, std::move(doc), range);
+    contract_.params.back().required = true;
+    return p;
+  }
+
+  // Marks this node as a source: the executor ticks it (see the header comment).
+  void declare_source() { contract_.is_source = true; }
+
+ private:
+  template <class T>
+  static constexpr ParamType param_type_of() {
+    if constexpr (std::is_same_v<T, bool>) return ParamType::kBool;
+    else if constexpr (std::is_same_v<T, int64_t>) return ParamType::kInt;
+    else if constexpr (std::is_same_v<T, double>) return ParamType::kDouble;
+    else if constexpr (std::is_same_v<T, std::string>) return ParamType::kString;
+    else {
+      static_assert(std::is_same_v<T, std::vector<double>>, "unsupported parameter type");
+      return ParamType::kDoubleList;
+    }
+  }
+  NodeContract contract_;
+};
+
+// ---------------------------------------------------------------------------------------------------------------
+// Plugin entry point. A plugin library libpushflow_<name>.so exports one function, made by PUSHFLOW_PLUGIN.
+
+struct PluginEntry {
+  uint32_t abi_version;
+  const char* summary;
+  Node* (*create)();
+  void (*destroy)(Node*);
+};
+
+}  // namespace pushflow
+
+#define PUSHFLOW_PLUGIN_ENTRY_SYMBOL "pushflow_plugin_entry"
+
+#define PUSHFLOW_PLUGIN(NodeClass, summary_text)                                                      \
+  extern "C" __attribute__((visibility("default"))) const ::pushflow::PluginEntry* pushflow_plugin_entry() { \
+    static const ::pushflow::PluginEntry entry{                                                       \
+        ::pushflow::kAbiVersion, summary_text, []() -> ::pushflow::Node* { return new NodeClass(); }, \
+        [](::pushflow::Node* n) { delete n; }};                                                       \
+    return &entry;                                                                                    \
+  }

@@ -1,0 +1,6 @@
+#pragma once
+// The one header a plugin includes: the node SDK and the message types of proto/pushflow/messages.proto.
+// Images (cv::Mat based) are in pushflow/image.h, so plugins without images need no OpenCV.
+
+#include <pushflow/messages.pb.h>
+#include <pushflow/node.h>

@@ -1,0 +1,106 @@
+#pragma once
+// The per-node input side of the executor: one bounded queue per input port, and the timestamp policies that decide
+// when the node fires and with which packets (see Policy in proto/pushflow/graph.proto).
+//
+// Not thread-safe: the executor holds the node's lock around every call.
+
+#include <pushflow/graph.pb.h>
+#include <pushflow/node.h>
+
+#include <array>
+#include <deque>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace pushflow::runtime {
+
+enum class DropReason {
+  kOverflowDropOldest,     // queue full, oldest packet dropped
+  kOverflowDropNewest,     // queue full, new packet refused
+  kUnmatched,              // EXACT: no packet with the same timestamp on the other EXACT inputs
+  kOlderThanWaitUntil,     // a driving packet older than the WAIT_UNTIL packet it would have to pair with
+  kNoSampleBefore,         // LATEST_BEFORE: the stream starts after the firing time
+  kNoMatchWithinTolerance, // NEAREST: nothing within tolerance
+  kSuperseded,             // a newer packet made this one useless before it was used
+  kStampDecreased,         // the producer broke timestamp order on this stream
+  kLeftAtShutdown,         // still queued when the graph stopped
+  kCount
+};
+const char* to_string(DropReason reason);
+
+struct InputStats {
+  uint64_t received = 0;
+  uint64_t max_depth = 0;
+  std::array<uint64_t, static_cast<size_t>(DropReason::kCount)> drops{};
+  uint64_t total_drops() const;
+};
+
+// The packets one firing uses, by input port (data == null where an input has none).
+struct Firing {
+  int64_t stamp_ns = 0;
+  int64_t lineage_ns = 0;
+  int64_t oldest_arrival_ns = 0;       // graph clock: when the oldest consumed packet was queued
+  int64_t oldest_arrival_wall_ns = 0;  // the same on the wall clock (for traces)
+  std::vector<Packet> inputs;
+};
+
+class InputAligner {
+ public:
+  struct InputConfig {
+    std::string name;
+    bool connected = false;
+    graph::Policy policy = graph::EXACT;
+    int64_t tolerance_ns = 0;
+    bool interpolate = false;
+    uint32_t capacity = 16;
+    graph::Queue::Overflow overflow = graph::Queue::BLOCK;
+    PortType type;
+  };
+
+  explicit InputAligner(std::vector<InputConfig> inputs);
+
+  // Queues a packet (arrival_ns on the graph clock). Returns false when it was refused (and counted).
+  bool push(int input, const Packet& packet, int64_t arrival_ns, int64_t arrival_wall_ns);
+
+  // Non-source nodes: finds the next firing under the policies. Consumes what it uses; may drop packets that can
+  // never be used (counted). Returns false while it has to wait for more input.
+  bool try_take(Firing* out);
+  // Sources: every input's latest arrived packet (sample and hold).
+  void take_latest(Firing* out);
+
+  // True when a BLOCK queue is at or over capacity, so its producer must not fire.
+  bool blocked(int input) const;
+  size_t queued() const;
+  // One line per input about what the node is waiting for, for stall reports.
+  std::string describe_waiting() const;
+  // Counts everything still queued as kLeftAtShutdown and empties the queues.
+  void account_leftovers();
+
+  size_t num_inputs() const { return inputs_.size(); }
+  const InputConfig& config(int input) const { return inputs_[input].config; }
+  const InputStats& stats(int input) const { return inputs_[input].stats; }
+
+ private:
+  struct Queued {
+    Packet packet;
+    int64_t arrival_ns;
+    int64_t arrival_wall_ns;
+  };
+  struct Input {
+    InputConfig config;
+    std::deque<Queued> queue;
+    std::optional<Queued> held;  // LATEST_BEFORE / source: the latest packet consumed
+    int64_t last_stamp_ns = INT64_MIN;
+    InputStats stats;
+  };
+
+  void drop_front(Input& in, DropReason reason);
+  void drop_driver_heads(DropReason reason);
+  void count(Input& in, DropReason reason) { ++in.stats.drops[static_cast<size_t>(reason)]; }
+
+  std::vector<Input> inputs_;
+  std::vector<int> drivers_, wait_until_, latest_before_, nearest_;
+};
+
+}  // namespace pushflow::runtime

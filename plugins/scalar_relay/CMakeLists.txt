@@ -1,0 +1,1 @@
+pushflow_add_plugin(NAME scalar_relay SOURCES scalar_relay.cpp)

@@ -1,0 +1,1 @@
+# Test-only plugins (test doubles); built into build/tests/plugins.
