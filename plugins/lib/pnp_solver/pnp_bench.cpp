@@ -1,7 +1,7 @@
 // pnp_bench: speed and accuracy of pushflow's RANSAC PnP against OpenCV's cv::solvePnPRansac on identical synthetic
 // correspondences (a box of 0.49 x 0.33 x 0.365 m at 1-3 m, 0.5-1 px noise, 30% outliers by default).
 //
-//   pnp_bench [--trials N] [--iterations K] [--confidence C] [--outliers R] [--seed S]
+//   pnp_bench [--trials N] [--iterations K] [--confidence C] [--outliers R] [--seed S] [--no-refine]
 //
 // Every method gets the same points, the same iteration cap, 2 px threshold and confidence. Timing includes
 // turning OpenCV's point vectors into the solver's input, so both sides start from the same data. The "oracle" row
@@ -59,8 +59,15 @@ Sample run_opencv(const std::vector<cv::Point3f>& object, const std::vector<cv::
   cv::Mat rvec, tvec;
   std::vector<int> inliers;
   const auto t0 = Clock::now();
-  const bool ok = cv::solvePnPRansac(object, image, K, cv::noArray(), rvec, tvec, false, iterations, 2.0f,
-                                     confidence, inliers, flags);
+  // OpenCV insists on confidence < 1; 1 - 1e-12 still lets it run about 100 of 150 hypotheses at 70% inliers.
+  const double cv_confidence = std::min(confidence, 1.0 - 1e-12);
+  bool ok = false;
+  try {
+    ok = cv::solvePnPRansac(object, image, K, cv::noArray(), rvec, tvec, false, iterations, 2.0f, cv_confidence,
+                            inliers, flags);
+  } catch (const cv::Exception& e) {
+    std::fprintf(stderr, "OpenCV: %s\n", e.what());
+  }
   const double ms = ms_since(t0);
   Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
   if (ok) {
@@ -98,6 +105,7 @@ int main(int argc, char** argv) {
   int trials = 50, iterations = 150;
   double confidence = 0.99, outliers = 0.3;
   uint64_t seed = 1;
+  bool refine = true;
   for (int i = 1; i < argc; ++i) {
     auto value = [&](const char* flag) -> const char* {
       if (i + 1 >= argc) {
@@ -111,9 +119,10 @@ int main(int argc, char** argv) {
     else if (!std::strcmp(argv[i], "--confidence")) confidence = std::atof(value("--confidence"));
     else if (!std::strcmp(argv[i], "--outliers")) outliers = std::atof(value("--outliers"));
     else if (!std::strcmp(argv[i], "--seed")) seed = std::strtoull(value("--seed"), nullptr, 10);
+    else if (!std::strcmp(argv[i], "--no-refine")) refine = false;
     else {
       std::fprintf(stderr,
-                   "usage: pnp_bench [--trials N] [--iterations K] [--confidence C] [--outliers R] [--seed S]\n");
+                   "usage: pnp_bench [--trials N] [--iterations K] [--confidence C] [--outliers R] [--seed S] [--no-refine]\n");
       return std::strcmp(argv[i], "--help") ? 2 : 0;
     }
   }
@@ -135,6 +144,7 @@ int main(int argc, char** argv) {
     PnpOptions options;
     options.max_iterations = iterations;
     options.confidence = confidence;
+    options.refine = refine;
     for (int trial = 0; trial < trials; ++trial) {
       SyntheticSceneSpec spec;
       spec.num_points = n;

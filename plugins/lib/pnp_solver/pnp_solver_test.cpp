@@ -137,8 +137,25 @@ TEST(PnpRansac, RecoversThePoseFromNoisyDataWithOutliers) {
     const SyntheticScene scene = default_scene(seed);
     PnpResult result;
     ASSERT_EQ(solver.solve(scene.points, kCamera, PnpOptions(), nullptr, &result), PnpStatus::kOk) << result.message;
-    EXPECT_LT(rotation_error_deg(result.T_C_O, scene.T_C_O), 0.5) << "seed " << seed;
-    EXPECT_LT(translation_error_m(result.T_C_O, scene.T_C_O), 0.02) << "seed " << seed;
+    // The accuracy the noise allows: LM from the true pose on the true inliers.
+    CorrespondenceSet good;
+    for (std::size_t i = 0; i < scene.points.size(); ++i) {
+      if (scene.is_outlier[i]) continue;
+      good.add(scene.points.u_px[i], scene.points.v_px[i], scene.points.x_m[i], scene.points.y_m[i], scene.points.z_m[i]);
+    }
+    Eigen::Isometry3d best = scene.T_C_O;
+    Eigen::Matrix3d R = best.linear();
+    Eigen::Vector3d t = best.translation();
+    refine_pose_lm(kCamera, good.u_px.data(), good.v_px.data(), good.x_m.data(), good.y_m.data(), good.z_m.data(),
+                   static_cast<int>(good.size()), 20, &R, &t);
+    best.linear() = R;
+    best.translation() = t;
+    // Within a few tenths of a degree and millimetres of it (the 2 px gate truncates the noise and drops 14% of
+    // the good points, so it cannot match it exactly).
+    EXPECT_LT(rotation_error_deg(result.T_C_O, scene.T_C_O), rotation_error_deg(best, scene.T_C_O) + 0.35)
+        << "seed " << seed;
+    EXPECT_LT(translation_error_m(result.T_C_O, scene.T_C_O), translation_error_m(best, scene.T_C_O) + 0.005)
+        << "seed " << seed;
     EXPECT_LT(result.rms_px, 1.6);
     int true_inliers = 0, wrongly_accepted = 0;
     for (bool o : scene.is_outlier) true_inliers += !o;

@@ -3,6 +3,7 @@
 #include <Eigen/Dense>
 #include <Eigen/Geometry>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -18,30 +19,79 @@ struct Evaluation {
   Vector6d jtr;
 };
 
+// Points per block. Each block fills the columns of A = [J | r] (two rows per point, u rows then v rows) in one
+// vectorizable pass; A^T A, whose blocks are J^T J, J^T r and r^T r, is then summed column pair by column pair
+// with kLanes partial sums, a form the compiler vectorizes without reassociating floating-point sums.
+constexpr int kBlock = 128;
+constexpr int kLanes = 8;
+constexpr int kRows = 2 * kBlock;  // a multiple of kLanes
+
 // Cost and normal equations at (R, t). A point at or behind the camera makes the cost infinite.
 Evaluation evaluate(const PinholeCamera& cam, const double* u, const double* v, const double* x, const double* y,
                     const double* z, int n, const Eigen::Matrix3d& R, const Eigen::Vector3d& t) {
-  Evaluation e;
-  e.jtj.setZero();
-  e.jtr.setZero();
-  for (int i = 0; i < n; ++i) {
-    const Eigen::Vector3d p = R * Eigen::Vector3d(x[i], y[i], z[i]) + t;
-    if (!(p.z() > 1e-9)) {
-      e.cost = std::numeric_limits<double>::infinity();
-      return e;
+  alignas(64) double col[7][kRows];
+  double sums[7][7][kLanes] = {};
+  const double fx = cam.fx, fy = cam.fy, cx = cam.cx, cy = cam.cy;
+  const double r00 = R(0, 0), r01 = R(0, 1), r02 = R(0, 2), r10 = R(1, 0), r11 = R(1, 1), r12 = R(1, 2);
+  const double r20 = R(2, 0), r21 = R(2, 1), r22 = R(2, 2), t0 = t(0), t1 = t(1), t2 = t(2);
+  bool behind = false;
+  for (int begin = 0; begin < n; begin += kBlock) {
+    const int b = std::min(kBlock, n - begin);
+    const double *xs = x + begin, *ys = y + begin, *zs = z + begin, *us = u + begin, *vs = v + begin;
+    for (int i = 0; i < b; ++i) {
+      const double X = r00 * xs[i] + r01 * ys[i] + r02 * zs[i] + t0;
+      const double Y = r10 * xs[i] + r11 * ys[i] + r12 * zs[i] + t1;
+      const double Z = r20 * xs[i] + r21 * ys[i] + r22 * zs[i] + t2;
+      behind |= !(Z > 1e-9);
+      const double iz = 1.0 / Z;
+      const double xn = X * iz, yn = Y * iz;
+      // d(residual)/d(w, v) for the left increment; see the header.
+      col[0][i] = -fx * xn * yn;
+      col[1][i] = fx * (1.0 + xn * xn);
+      col[2][i] = -fx * yn;
+      col[3][i] = fx * iz;
+      col[4][i] = 0.0;
+      col[5][i] = -fx * iz * xn;
+      col[6][i] = fx * xn + cx - us[i];
+      col[0][kBlock + i] = -fy * (1.0 + yn * yn);
+      col[1][kBlock + i] = fy * xn * yn;
+      col[2][kBlock + i] = fy * xn;
+      col[3][kBlock + i] = 0.0;
+      col[4][kBlock + i] = fy * iz;
+      col[5][kBlock + i] = -fy * iz * yn;
+      col[6][kBlock + i] = fy * yn + cy - vs[i];
     }
-    const double iz = 1.0 / p.z();
-    const double xn = p.x() * iz, yn = p.y() * iz;
-    const double ru = cam.fx * xn + cam.cx - u[i];
-    const double rv = cam.fy * yn + cam.cy - v[i];
-    e.cost += ru * ru + rv * rv;
-    // d(residual)/d(w, v) for the left increment; see the header.
-    Vector6d ju, jv;
-    ju << -cam.fx * xn * yn, cam.fx * (1.0 + xn * xn), -cam.fx * yn, cam.fx * iz, 0.0, -cam.fx * iz * xn;
-    jv << -cam.fy * (1.0 + yn * yn), cam.fy * xn * yn, cam.fy * xn, 0.0, cam.fy * iz, -cam.fy * iz * yn;
-    e.jtj.noalias() += ju * ju.transpose() + jv * jv.transpose();
-    e.jtr.noalias() += ju * ru + jv * rv;
+    if (b < kBlock) {  // zero rows add nothing
+      for (int c = 0; c < 7; ++c) {
+        std::fill(col[c] + b, col[c] + kBlock, 0.0);
+        std::fill(col[c] + kBlock + b, col[c] + kRows, 0.0);
+      }
+    }
+    for (int c1 = 0; c1 < 7; ++c1) {
+      for (int c2 = c1; c2 < 7; ++c2) {
+        double* acc = sums[c1][c2];
+        for (int i = 0; i < kRows; i += kLanes) {
+          for (int k = 0; k < kLanes; ++k) acc[k] += col[c1][i + k] * col[c2][i + k];
+        }
+      }
+    }
   }
+  Evaluation e;
+  if (behind) {
+    e.cost = std::numeric_limits<double>::infinity();
+    return e;
+  }
+  Eigen::Matrix<double, 7, 7> ata;
+  for (int c1 = 0; c1 < 7; ++c1) {
+    for (int c2 = c1; c2 < 7; ++c2) {
+      double total = 0.0;
+      for (int k = 0; k < kLanes; ++k) total += sums[c1][c2][k];
+      ata(c1, c2) = ata(c2, c1) = total;
+    }
+  }
+  e.jtj = ata.topLeftCorner<6, 6>();
+  e.jtr = ata.block<6, 1>(0, 6);
+  e.cost = ata(6, 6);
   return e;
 }
 
@@ -66,6 +116,11 @@ RefineStats refine_pose_lm(const PinholeCamera& camera, const double* u, const d
     a.diagonal() *= (1.0 + damping);
     const Vector6d delta = a.ldlt().solve(-current.jtr);
     if (!delta.allFinite()) break;
+    // Radians and metres: a step of 1e-10 moves no pixel measurably.
+    if (delta.norm() < 1e-10) {
+      stats.converged = true;
+      break;
+    }
     const Eigen::Vector3d w = delta.head<3>();
     const double angle = w.norm();
     const Eigen::Matrix3d dR =
@@ -79,13 +134,13 @@ RefineStats refine_pose_lm(const PinholeCamera& camera, const double* u, const d
       t = t_new;
       current = candidate;
       damping = std::max(damping * 0.1, 1e-9);
-      if (decrease <= 1e-10 * current.cost || delta.norm() < 1e-12) {
+      if (decrease <= 1e-9 * current.cost) {
         stats.converged = true;
         break;
       }
     } else {
       damping *= 10.0;
-      if (damping > 1e6) {
+      if (damping > 1e4) {
         stats.converged = true;  // no step decreases the cost: a minimum up to numerical precision
         break;
       }
