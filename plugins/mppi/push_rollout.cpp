@@ -1,0 +1,82 @@
+#include "push_rollout.h"
+
+#include <cmath>
+
+namespace pushflow::mppi {
+
+using pnn::kObjectX;
+using pnn::kObjectY;
+using pnn::kRobotTheta;
+using pnn::kRobotV;
+using pnn::kRobotW;
+using pnn::kRobotX;
+using pnn::kRobotY;
+
+void step_unicycle(const pnn::ControlBatch& controls, float dt_s, pnn::StateBatch* states) {
+  auto theta = states->row(kRobotTheta).array();
+  const auto v = controls.row(0).array(), w = controls.row(1).array();
+  const Eigen::ArrayXXf heading = theta + 0.5f * dt_s * w;
+  states->row(kRobotX).array() += dt_s * v * heading.cos();
+  states->row(kRobotY).array() += dt_s * v * heading.sin();
+  theta += dt_s * w;
+  states->row(kRobotV) = controls.row(0);
+  states->row(kRobotW) = controls.row(1);
+}
+
+PushRolloutEvaluator::PushRolloutEvaluator(const pnn::Ensemble* model, pnn::Propagation mode, uint64_t seed)
+    : model_(model), propagator_(model, mode, seed), mean_propagator_(model, pnn::Propagation::kMean, seed) {}
+
+void PushRolloutEvaluator::evaluate(const std::vector<Eigen::Matrix2Xf>& controls, Eigen::VectorXf* costs) {
+  const int samples = static_cast<int>(controls.front().cols());
+  const int per_sample = propagator_.particles_per_sample();
+  const int particles = samples * per_sample;
+  const PushCostWeights& w = task_.weights;
+  particles_ = state_.replicate(1, particles);
+  particle_costs_.setZero(particles);
+  Eigen::VectorXf disagreement = Eigen::VectorXf::Zero(samples);
+  for (size_t t = 0; t < controls.size(); ++t) {
+    // Particle (slot k, sample s) sits in column k * samples + s, so the controls repeat slot by slot.
+    particle_controls_ = controls[t].replicate(1, per_sample);
+    propagator_.step(particles_, particle_controls_, samples, &next_objects_, &spread_);
+    step_unicycle(particle_controls_, task_.dt_s, &particles_);
+    particles_.bottomRows(pnn::kObjectDim) = next_objects_;
+
+    const auto box_x = particles_.row(kObjectX).array(), box_y = particles_.row(kObjectY).array();
+    const Eigen::ArrayXf to_goal =
+        ((box_x - task_.goal_xy_m.x()).square() + (box_y - task_.goal_xy_m.y()).square()).sqrt().transpose();
+    // Box centre in the robot frame after the step.
+    const auto theta = particles_.row(kRobotTheta).array();
+    const Eigen::ArrayXf c = theta.cos().transpose(), s = theta.sin().transpose();
+    const Eigen::ArrayXf dx = (box_x - particles_.row(kRobotX).array()).transpose();
+    const Eigen::ArrayXf dy = (box_y - particles_.row(kRobotY).array()).transpose();
+    const Eigen::ArrayXf forward = c * dx + s * dy - task_.contact_offset_m.x();
+    const Eigen::ArrayXf lateral =
+        ((-s * dx + c * dy - task_.contact_offset_m.y()).abs() - task_.lateral_tolerance_m).max(0.0f);
+    const Eigen::ArrayXf effort = particle_controls_.colwise().squaredNorm().transpose().array();
+    particle_costs_.array() += w.goal * to_goal + w.contact * (forward.square() + lateral.square()) + w.control * effort;
+    if (t + 1 == controls.size()) particle_costs_.array() += w.terminal_goal * to_goal;
+    disagreement += spread_;
+  }
+  // A sample's cost is the mean over its particles, plus the disagreement of its rollout.
+  costs->setZero(samples);
+  for (int k = 0; k < per_sample; ++k) *costs += particle_costs_.segment(k * samples, samples);
+  *costs /= static_cast<float>(per_sample);
+  *costs += w.disagreement * disagreement;
+}
+
+void PushRolloutEvaluator::rollout_mean(const Eigen::Matrix2Xf& plan, pnn::StateBatch* states) {
+  const int h = static_cast<int>(plan.cols());
+  states->resize(pnn::kStateDim, h + 1);
+  states->col(0) = state_;
+  pnn::StateBatch current = state_;
+  pnn::ControlBatch u(2, 1);
+  for (int t = 0; t < h; ++t) {
+    u = plan.col(t);
+    mean_propagator_.step(current, u, 1, &next_objects_, &spread_);
+    step_unicycle(u, task_.dt_s, &current);
+    current.bottomRows(pnn::kObjectDim) = next_objects_;
+    states->col(t + 1) = current;
+  }
+}
+
+}  // namespace pushflow::mppi

@@ -1,0 +1,71 @@
+#pragma once
+// The pushing problem as MPPI sees it: scores sampled control sequences by rolling the robot forward with unicycle
+// kinematics and the box with the learned ensemble, all samples in one batch per step.
+//
+// Costs of one rollout (summed over the horizon, then averaged over a sample's particles):
+//   goal          * |p_box - goal|                     every step, metres
+//   terminal_goal * |p_box(H) - goal|                  at the end
+//   control       * (v^2 + w^2)                        every step
+//   contact       * ((x_R - x_c)^2 + max(0, |y_R - y_c| - lateral_tolerance)^2)
+//                 where (x_R, y_R) is the box centre in the robot frame and (x_c, y_c) the contact offset: keeps
+//                 the robot behind the box, where the bumper touches it
+//   disagreement  * ensemble position variance (m^2)  every step: avoids pushes the model does not know
+
+#include <pushflow/mppi/mppi.h>
+#include <pushflow/pnn/ensemble.h>
+#include <pushflow/pnn/propagator.h>
+
+#include <Eigen/Core>
+
+namespace pushflow::mppi {
+
+struct PushCostWeights {
+  float goal = 1.0f;
+  float terminal_goal = 10.0f;
+  float control = 0.1f;
+  float contact = 20.0f;
+  float disagreement = 50.0f;
+};
+
+struct PushTask {
+  float dt_s = 0.1f;                            // one model step
+  Eigen::Vector2f goal_xy_m{5.0f, 0.0f};
+  Eigen::Vector2f contact_offset_m{0.5f, 0.0f};  // box centre in the robot frame when pushing
+  float lateral_tolerance_m = 0.1f;
+  PushCostWeights weights;
+};
+
+using PushState = Eigen::Matrix<float, pnn::kStateDim, 1>;
+
+// Robot kinematics for one step of every column: unicycle driven by controls (2 x N), the heading integrated at
+// the midpoint; the state's v, w become the command (the base is assumed to track it).
+void step_unicycle(const pnn::ControlBatch& controls, float dt_s, pnn::StateBatch* states);
+
+class PushRolloutEvaluator : public RolloutEvaluator {
+ public:
+  // `model` must outlive the evaluator.
+  PushRolloutEvaluator(const pnn::Ensemble* model, pnn::Propagation mode, uint64_t seed);
+
+  void set_task(const PushTask& task) { task_ = task; }
+  const PushTask& task() const { return task_; }
+  void set_state(const PushState& state) { state_ = state; }
+
+  void evaluate(const std::vector<Eigen::Matrix2Xf>& controls, Eigen::VectorXf* costs) override;
+
+  // The plan (2 x H) rolled out with the ensemble mean. Output: states (11 x (H + 1)), column 0 the current state.
+  void rollout_mean(const Eigen::Matrix2Xf& plan, pnn::StateBatch* states);
+
+ private:
+  const pnn::Ensemble* model_;
+  pnn::ObjectPropagator propagator_;
+  pnn::ObjectPropagator mean_propagator_;
+  PushTask task_;
+  PushState state_ = PushState::Zero();
+  // Scratch.
+  pnn::StateBatch particles_, next_particles_;
+  pnn::ControlBatch particle_controls_;
+  pnn::ObjectBatch next_objects_;
+  Eigen::VectorXf spread_, particle_costs_;
+};
+
+}  // namespace pushflow::mppi
