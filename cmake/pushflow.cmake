@@ -1,13 +1,17 @@
 # Helpers shared by every folder.
 
 # pushflow_add_plugin(NAME name SOURCES ... [LIBS ...])
-# Builds plugins/<name>/ into build/plugins/libpushflow_<name>.so, the file the loader looks for.
+# Builds plugins/<name>/ into build/plugins/libpushflow_<name>.so, the file the loader looks for
+# (OUTPUT_DIR puts it elsewhere: test plugins go to build/tests/plugins).
 function(pushflow_add_plugin)
-  cmake_parse_arguments(P "" "NAME" "SOURCES;LIBS" ${ARGN})
+  cmake_parse_arguments(P "" "NAME;OUTPUT_DIR" "SOURCES;LIBS" ${ARGN})
+  if(NOT P_OUTPUT_DIR)
+    set(P_OUTPUT_DIR ${PUSHFLOW_PLUGIN_OUTPUT_DIR})
+  endif()
   add_library(pushflow_${P_NAME} MODULE ${P_SOURCES})
   target_link_libraries(pushflow_${P_NAME} PRIVATE pushflow::sdk pushflow_warnings ${P_LIBS})
   set_target_properties(pushflow_${P_NAME} PROPERTIES
-    PREFIX "lib" LIBRARY_OUTPUT_DIRECTORY ${PUSHFLOW_PLUGIN_OUTPUT_DIR})
+    PREFIX "lib" LIBRARY_OUTPUT_DIRECTORY ${P_OUTPUT_DIR})
   add_dependencies(pushflow_plugins pushflow_${P_NAME})
 endfunction()
 

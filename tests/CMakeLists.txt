@@ -1,1 +1,10 @@
+# Framework tests. Plugin tests live beside their plugins.
 add_subdirectory(plugins)
+set(FRAMEWORK_TEST_LIBS pushflow::runtime)
+pushflow_add_test(NAME validator_test SOURCES validator_test.cpp LIBS ${FRAMEWORK_TEST_LIBS})
+pushflow_add_test(NAME executor_test SOURCES executor_test.cpp LIBS ${FRAMEWORK_TEST_LIBS})
+pushflow_add_test(NAME profiler_test SOURCES profiler_test.cpp LIBS ${FRAMEWORK_TEST_LIBS})
+pushflow_add_test(NAME loader_test SOURCES loader_test.cpp LIBS ${FRAMEWORK_TEST_LIBS})
+pushflow_add_test(NAME cli_test SOURCES cli_test.cpp LIBS ${FRAMEWORK_TEST_LIBS})
+target_compile_definitions(cli_test PRIVATE PUSHFLOW_BIN="$<TARGET_FILE:pushflow>")
+add_dependencies(cli_test pushflow)

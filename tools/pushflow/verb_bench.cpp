@@ -7,6 +7,7 @@
 
 #include <spdlog/spdlog.h>
 #include <tbb/flow_graph.h>
+#include <tbb/global_control.h>
 #include <tbb/task_arena.h>
 
 #include <algorithm>
@@ -72,6 +73,7 @@ std::string run_chain(const Args& args, const std::string& text, runtime::RunRep
 using Payload = std::shared_ptr<const msg::Scalar>;
 
 double raw_tbb_ns_per_hop(int64_t messages) {
+  tbb::global_control allow(tbb::global_control::max_allowed_parallelism, kThreads + 1);
   tbb::task_arena arena(kThreads);
   double result = 0;
   arena.execute([&] {
@@ -96,6 +98,7 @@ double raw_tbb_ns_per_hop(int64_t messages) {
 }
 
 double raw_tbb_latency_ns(int repeats) {
+  tbb::global_control allow(tbb::global_control::max_allowed_parallelism, kThreads + 1);
   tbb::task_arena arena(kThreads);
   std::vector<double> samples;
   arena.execute([&] {

@@ -2,6 +2,7 @@
 
 #include <spdlog/spdlog.h>
 #include <tbb/flow_graph.h>
+#include <tbb/global_control.h>
 #include <tbb/task_arena.h>
 
 #include <algorithm>
@@ -721,6 +722,7 @@ Status Executor::run(const RunOptions& options, RunReport* report) {
   ex.wall_start = wall0;
   // SIM: the calling thread joins the arena and works during wait_for_all. WALL: it only schedules ticks, so the
   // arena's slots are all left to workers.
+  tbb::global_control allow(tbb::global_control::max_allowed_parallelism, static_cast<size_t>(threads) + 1);
   tbb::task_arena arena(threads, ex.sim ? 1 : 0);
   arena.execute([&] {
     ex.build_tbb_nodes();

@@ -1,0 +1,94 @@
+// The pushflow CLI as a user runs it: exit codes, --help, validate messages, run output files, inspect, dot.
+#include "test_util.h"
+
+#include <sys/wait.h>
+
+namespace pushflow::testing {
+namespace {
+
+struct Result {
+  int exit_code;
+  std::string output;
+};
+
+Result pushflow(const std::string& args) {
+  const std::string out = temp_path("cli_out");
+  const std::string cmd = std::string(PUSHFLOW_BIN) + " " + args + " > " + out + " 2>&1";
+  const int status = std::system(cmd.c_str());
+  std::string text;
+  for (const auto& l : read_lines(out)) text += l + "\n";
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, text};
+}
+
+const std::string kGraphs = std::string(PUSHFLOW_SOURCE_DIR) + "/tests/graphs/invalid/";
+
+TEST(Cli, HelpExitsZeroForEveryVerb) {
+  for (const char* verb : {"", "run", "validate", "inspect", "dot", "bench"}) {
+    const Result r = pushflow(std::string(verb) + " --help");
+    EXPECT_EQ(r.exit_code, 0) << verb;
+    EXPECT_NE(r.output.find("usage: pushflow"), std::string::npos) << verb;
+  }
+}
+
+TEST(Cli, UnknownVerbAndOptionAreUsageErrors) {
+  EXPECT_EQ(pushflow("fly").exit_code, 1);
+  EXPECT_EQ(pushflow("run --frobnicate x.pbtxt").exit_code, 1);
+  EXPECT_EQ(pushflow("validate").exit_code, 1);
+  EXPECT_EQ(pushflow("run x.pbtxt --log-level loud").exit_code, 1);
+}
+
+TEST(Cli, ValidateRefusesABadGraphWithExitTwo) {
+  const Result r = pushflow("validate " + kGraphs + "unknown_input_port.pbtxt");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.output.find("unknown_input_port.pbtxt:6: node 'r': unknown input port 'nope'"), std::string::npos)
+      << r.output;
+}
+
+TEST(Cli, ValidateAcceptsTheSampleGraph) {
+  const Result r = pushflow("validate " + std::string(PUSHFLOW_SOURCE_DIR) + "/graphs/sample_chain.pbtxt");
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("ok (2 nodes, 1 edges)"), std::string::npos) << r.output;
+}
+
+TEST(Cli, RunPrintsTheTableAndWritesProfileAndTrace) {
+  const std::string profile = temp_path("cli_profile.json"), trace = temp_path("cli_trace.json");
+  const Result r = pushflow("run " + std::string(PUSHFLOW_SOURCE_DIR) + "/graphs/sample_chain.pbtxt --duration 1 --quiet"
+                            " --profile " + profile + " --trace " + trace);
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_FALSE(read_lines(profile).empty());
+  EXPECT_FALSE(read_lines(trace).empty());
+  const Result table = pushflow("run " + std::string(PUSHFLOW_SOURCE_DIR) + "/graphs/sample_chain.pbtxt --duration 1 "
+                                "--set double.gain=3");
+  EXPECT_EQ(table.exit_code, 0);
+  EXPECT_NE(table.output.find("counter.out -> double.in"), std::string::npos) << table.output;
+  EXPECT_NE(table.output.find("counter -> double: n=101"), std::string::npos) << table.output;
+}
+
+TEST(Cli, RunWithABadOverrideExitsTwo) {
+  const Result r = pushflow("run " + std::string(PUSHFLOW_SOURCE_DIR) + "/graphs/sample_chain.pbtxt --set double.gain=x");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.output.find("--set double.gain=x: node 'double': parameter 'gain' (double): expected a finite number"),
+            std::string::npos)
+      << r.output;
+}
+
+TEST(Cli, InspectListsPluginsAndShowsAContract) {
+  const Result list = pushflow("inspect");
+  EXPECT_EQ(list.exit_code, 0);
+  EXPECT_NE(list.output.find("scalar_source"), std::string::npos) << list.output;
+  const Result one = pushflow("inspect scalar_relay");
+  EXPECT_EQ(one.exit_code, 0);
+  EXPECT_NE(one.output.find("gain"), std::string::npos);
+  EXPECT_NE(one.output.find("pushflow.msg.Scalar"), std::string::npos);
+  EXPECT_EQ(pushflow("inspect no_such_plugin").exit_code, 2);
+}
+
+TEST(Cli, DotWritesGraphviz) {
+  const Result r = pushflow("dot " + std::string(PUSHFLOW_SOURCE_DIR) + "/graphs/sample_chain.pbtxt");
+  EXPECT_EQ(r.exit_code, 0);
+  EXPECT_NE(r.output.find("digraph pushflow"), std::string::npos);
+  EXPECT_NE(r.output.find("\"counter\" -> \"double\""), std::string::npos) << r.output;
+}
+
+}  // namespace
+}  // namespace pushflow::testing

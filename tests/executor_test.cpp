@@ -1,0 +1,280 @@
+// The executor on the SIM clock: each timestamp policy, each overflow policy, charged compute, stalls, errors and
+// shutdown, checked deterministically through the test_recorder double.
+#include "test_util.h"
+
+#include <cmath>
+#include <map>
+
+namespace pushflow::testing {
+namespace {
+
+struct Record {
+  int64_t stamp;
+  bool has_b = false, has_c = false;
+  int64_t a_stamp = 0, b_stamp = 0, c_stamp = 0;
+  double a = 0, b = 0, c = 0;
+};
+
+std::vector<Record> parse_records(const std::string& path) {
+  std::vector<Record> out;
+  for (const auto& line : read_lines(path)) {
+    Record r;
+    std::istringstream in(line);
+    std::string a, b, c;
+    in >> r.stamp >> a >> b >> c;
+    auto field = [](const std::string& f, int64_t* stamp, double* value) {
+      if (f.size() < 3 || f[2] == '-') return false;
+      const size_t colon = f.find(':', 2);
+      *stamp = std::stoll(f.substr(2, colon - 2));
+      *value = std::stod(f.substr(colon + 1));
+      return true;
+    };
+    field(a, &r.a_stamp, &r.a);
+    r.has_b = field(b, &r.b_stamp, &r.b);
+    r.has_c = field(c, &r.c_stamp, &r.c);
+    out.push_back(r);
+  }
+  return out;
+}
+
+std::string source(const std::string& name, double rate_hz, int64_t count = 0) {
+  return "node { name: \"" + name + "\" plugin: \"scalar_source\" param { key: \"rate_hz\" value: \"" +
+         std::to_string(rate_hz) + "\" } param { key: \"count\" value: \"" + std::to_string(count) + "\" } }\n";
+}
+
+std::string recorder(const std::string& path, const std::string& inputs) {
+  return "node { name: \"rec\" plugin: \"test_recorder\" param { key: \"path\" value: \"" + path + "\" }\n" + inputs +
+         "}\n";
+}
+
+constexpr int64_t kPeriod120 = 8333333;  // ns, as scalar_source computes 1e9 / 120
+
+TEST(Executor, ExactFiresOnlyAtCommonTimestamps) {
+  const std::string path = temp_path("exact");
+  const auto report = run_text("executor { clock: SIM duration_s: 2 }\n" + source("fast", 10) + source("slow", 5) +
+                               recorder(path, R"(input { port: "a" from: "fast.out" } input { port: "b" from: "slow.out" })"));
+  const auto records = parse_records(path);
+  ASSERT_EQ(records.size(), 11u);  // 0, 0.2, ..., 2.0 s
+  for (const auto& r : records) {
+    ASSERT_TRUE(r.has_b);
+    EXPECT_EQ(r.a_stamp, r.b_stamp);
+    EXPECT_EQ(r.stamp, r.a_stamp);
+  }
+  EXPECT_EQ(drops(edge(report, "rec.a"), runtime::DropReason::kUnmatched), 10u);  // 0.1, 0.3, ... 1.9 s
+}
+
+TEST(Executor, LatestBeforeSamplesAndHolds) {
+  const std::string path = temp_path("latest");
+  run_text("executor { clock: SIM duration_s: 1 }\n" + source("camera", 15) + source("pose", 120) +
+           recorder(path, R"(input { port: "a" from: "camera.out" } input { port: "b" from: "pose.out" policy: LATEST_BEFORE })"));
+  const auto records = parse_records(path);
+  ASSERT_EQ(records.size(), 16u);  // ticks at k * 66666666 ns, k = 0..15, all within 1 s
+  for (const auto& r : records) {
+    ASSERT_TRUE(r.has_b);
+    EXPECT_LE(r.b_stamp, r.a_stamp);
+    EXPECT_LT(r.a_stamp - r.b_stamp, kPeriod120);
+  }
+}
+
+TEST(Executor, LatestBeforeInterpolatesAtTheFrameTime) {
+  const std::string path = temp_path("interp");
+  run_text("executor { clock: SIM duration_s: 1 }\n" + source("camera", 15) + source("pose", 120) +
+           recorder(path, R"(input { port: "a" from: "camera.out" }
+                             input { port: "b" from: "pose.out" policy: LATEST_BEFORE interpolate: true })"));
+  const auto records = parse_records(path);
+  ASSERT_GE(records.size(), 14u);  // the last frame may wait for a pose after the end
+  for (const auto& r : records) {
+    ASSERT_TRUE(r.has_b);
+    EXPECT_EQ(r.b_stamp, r.a_stamp);  // read at the frame's time
+    // The pose counter advances by 1 every kPeriod120 ns, so its interpolated value is the time in periods.
+    EXPECT_NEAR(r.b, static_cast<double>(r.a_stamp) / kPeriod120, 1e-6);
+  }
+}
+
+TEST(Executor, NearestPicksTheClosestWithinTolerance) {
+  const std::string path = temp_path("nearest");
+  const auto report = run_text(
+      "executor { clock: SIM duration_s: 1 }\n" + source("camera", 15) + source("pose", 120) +
+      recorder(path, R"(input { port: "a" from: "camera.out" }
+                        input { port: "b" from: "pose.out" policy: NEAREST tolerance_ns: 5000000 })"));
+  const auto records = parse_records(path);
+  ASSERT_GE(records.size(), 14u);
+  for (const auto& r : records) {
+    ASSERT_TRUE(r.has_b);
+    EXPECT_LE(std::llabs(r.b_stamp - r.a_stamp), kPeriod120 / 2 + 1);
+  }
+  EXPECT_EQ(drops(edge(report, "rec.a"), runtime::DropReason::kNoMatchWithinTolerance), 0u);
+}
+
+TEST(Executor, NearestDropsFramesWithNothingWithinTolerance) {
+  const std::string path = temp_path("nearest_tight");
+  const auto report = run_text(
+      "executor { clock: SIM duration_s: 1 }\n" + source("camera", 15) + source("pose", 50) +
+      recorder(path, R"(input { port: "a" from: "camera.out" }
+                        input { port: "b" from: "pose.out" policy: NEAREST tolerance_ns: 1000000 })"));
+  const auto records = parse_records(path);
+  const uint64_t dropped = drops(edge(report, "rec.a"), runtime::DropReason::kNoMatchWithinTolerance);
+  EXPECT_GT(dropped, 0u);
+  for (const auto& r : records) EXPECT_LE(std::llabs(r.b_stamp - r.a_stamp), 1000000);
+  EXPECT_EQ(records.size() + edge(report, "rec.a").stats.total_drops(), edge(report, "rec.a").stats.received);
+}
+
+TEST(Executor, WaitUntilPairsEachPredictionWithTheFirstFrameAtOrAfterIt) {
+  const std::string path = temp_path("wait_until");
+  const auto report = run_text(
+      "executor { clock: SIM duration_s: 2 }\n" + source("state", 10) + source("camera", 30) +
+      R"(node { name: "predictor" plugin: "test_stamp_shift" param { key: "shift_ns" value: "50000000" }
+                input { port: "in" from: "state.out" } })" +
+      recorder(path, R"(input { port: "a" from: "camera.out" queue { capacity: 4 overflow: DROP_OLDEST } }
+                        input { port: "b" from: "predictor.out" policy: WAIT_UNTIL })"));
+  const auto records = parse_records(path);
+  ASSERT_EQ(records.size(), 20u);  // one per prediction valid at 0.05, 0.15, ..., 1.95 s
+  for (const auto& r : records) {
+    ASSERT_TRUE(r.has_b);
+    EXPECT_GE(r.a_stamp, r.b_stamp);
+    EXPECT_LT(r.a_stamp - r.b_stamp, 33333334);  // the first frame at or after it
+  }
+  EXPECT_GT(drops(edge(report, "rec.a"), runtime::DropReason::kOlderThanWaitUntil), 0u);
+}
+
+std::string slow_consumer_graph(const std::string& overflow, int capacity, double duration_s = 1) {
+  return "executor { clock: SIM duration_s: " + std::to_string(duration_s) + " }\n" + source("camera", 100) +
+         R"(node { name: "slow" plugin: "test_busy_relay" charge { mode: FIXED fixed_ms: 50 }
+                   input { port: "in" from: "camera.out" queue { capacity: )" +
+         std::to_string(capacity) + " overflow: " + overflow + " } } }\n";
+}
+
+TEST(Executor, DropOldestKeepsTheFreshestAndCountsDrops) {
+  const auto report = run_text(slow_consumer_graph("DROP_OLDEST", 2));
+  const auto& e = edge(report, "slow.in");
+  EXPECT_EQ(node(report, "slow").profile.invocations, 21u);  // busy 50 ms per call: fires at 0, 50, ..., 1000 ms
+  EXPECT_GT(drops(e, runtime::DropReason::kOverflowDropOldest), 70u);
+  EXPECT_EQ(e.stats.max_depth, 2u);
+  const uint64_t accounted = node(report, "slow").profile.invocations + e.stats.total_drops();
+  EXPECT_EQ(accounted, e.stats.received);
+}
+
+TEST(Executor, DropNewestRefusesNewPackets) {
+  const auto report = run_text(slow_consumer_graph("DROP_NEWEST", 2));
+  const auto& e = edge(report, "slow.in");
+  EXPECT_GT(drops(e, runtime::DropReason::kOverflowDropNewest), 70u);
+  EXPECT_EQ(drops(e, runtime::DropReason::kOverflowDropOldest), 0u);
+  EXPECT_EQ(node(report, "slow").profile.invocations + e.stats.total_drops(), e.stats.received);
+}
+
+TEST(Executor, BlockThrottlesTheProducerWithoutDrops) {
+  const auto report = run_text(slow_consumer_graph("BLOCK", 2));
+  const auto& e = edge(report, "slow.in");
+  EXPECT_EQ(e.stats.total_drops() - drops(e, runtime::DropReason::kLeftAtShutdown), 0u);
+  // The camera could tick 101 times in 1 s; held back by the 50 ms consumer it ticks about 20 + capacity times.
+  EXPECT_LE(node(report, "camera").profile.invocations, 24u);
+  EXPECT_GE(node(report, "slow").profile.invocations, 19u);
+}
+
+TEST(Executor, ShutdownAccountsForEveryQueuedPacket) {
+  const auto report = run_text(slow_consumer_graph("DROP_OLDEST", 8, 0.5));
+  const auto& e = edge(report, "slow.in");
+  EXPECT_EQ(report.end_reason, "duration");
+  EXPECT_GT(drops(e, runtime::DropReason::kLeftAtShutdown), 0u);
+  EXPECT_EQ(node(report, "slow").profile.invocations + e.stats.total_drops(), e.stats.received);
+}
+
+TEST(Executor, ChargedComputeDelaysOutputsInVirtualTime) {
+  const auto report = run_text(R"(
+executor { clock: SIM duration_s: 1 }
+profiler { latency { from: "camera" to: "slow" } }
+)" + source("camera", 10) + R"(
+node { name: "slow" plugin: "test_busy_relay" charge { mode: FIXED fixed_ms: 30 } input { port: "in" from: "camera.out" } }
+)");
+  ASSERT_EQ(report.latencies.size(), 1u);
+  const auto& l = report.latencies[0].latency_ns;
+  EXPECT_GE(l.count(), 9u);
+  EXPECT_EQ(l.min(), 30'000'000);
+  EXPECT_EQ(l.max(), 30'000'000);
+}
+
+TEST(Executor, EndOfStreamWhenEverySourceHasFinished) {
+  const std::string path = temp_path("eos");
+  const auto report = run_text(source("src", 100, 5) + recorder(path, R"(input { port: "a" from: "src.out" })"));
+  EXPECT_EQ(report.end_reason, "end_of_stream");
+  EXPECT_EQ(parse_records(path).size(), 5u);
+}
+
+TEST(Executor, NodeErrorsAndExceptionsAreCountedAndTheGraphGoesOn) {
+  const std::string path = temp_path("errors");
+  const auto report = run_text(source("src", 100, 10) + R"(
+node { name: "thrower" plugin: "test_busy_relay" param { key: "throw_at_value" value: "3" }
+       input { port: "in" from: "src.out" } }
+node { name: "rec" plugin: "test_recorder" param { key: "path" value: ")" + path +
+                               R"(" } param { key: "fail_at_value" value: "7" }
+       input { port: "a" from: "thrower.out" } }
+)");
+  EXPECT_EQ(node(report, "thrower").profile.errors, 1u);
+  EXPECT_EQ(node(report, "rec").profile.errors, 1u);
+  EXPECT_EQ(parse_records(path).size(), 9u);  // value 3 never got through
+  EXPECT_EQ(report.node_errors(), 2u);
+}
+
+TEST(Executor, StallIsReportedWithWhatEachNodeWaitsFor) {
+  const std::string path = temp_path("stall");
+  Status status;
+  const auto report =
+      run_text("executor { clock: SIM duration_s: 10 }\n" + source("camera", 100) + source("once", 10, 1) +
+                   recorder(path, R"(input { port: "a" from: "camera.out" queue { capacity: 2 overflow: BLOCK } }
+                                     input { port: "b" from: "once.out" policy: WAIT_UNTIL })"),
+               &status);
+  ASSERT_FALSE(status.ok());
+  EXPECT_EQ(report.end_reason, "stalled");
+  EXPECT_NE(status.message().find("node 'rec': input 'a' (EXACT): 2/2 queued"), std::string::npos) << status.message();
+  EXPECT_NE(status.message().find("(full, BLOCK)"), std::string::npos) << status.message();
+  EXPECT_NE(status.message().find("input 'b' (WAIT_UNTIL): empty"), std::string::npos) << status.message();
+}
+
+TEST(Executor, OpenFailureStopsTheGraphAndNamesTheNode) {
+  Loaded g;
+  ASSERT_TRUE(load_text(source("src", 10, 2) + recorder("/nonexistent/dir/x.txt", R"(input { port: "a" from: "src.out" })"), &g).ok());
+  runtime::Executor executor(&g.graph);
+  runtime::RunReport report;
+  const Status s = executor.run({}, &report);
+  ASSERT_FALSE(s.ok());
+  EXPECT_NE(s.message().find("node 'rec' (plugin 'test_recorder') failed to open: cannot write /nonexistent/dir/x.txt"),
+            std::string::npos)
+      << s.message();
+}
+
+std::string determinism_graph(const std::string& path, int threads) {
+  return "executor { clock: SIM duration_s: 3 threads: " + std::to_string(threads) + " }\n" + source("camera", 15) +
+         source("pose", 120) + source("state", 10) +
+         R"(node { name: "predictor" plugin: "test_stamp_shift" param { key: "shift_ns" value: "40000000" }
+                   input { port: "in" from: "state.out" } }
+            node { name: "slow" plugin: "test_busy_relay" charge { mode: FIXED fixed_ms: 45 }
+                   input { port: "in" from: "camera.out" queue { capacity: 2 overflow: DROP_OLDEST } } })" +
+         recorder(path, R"(input { port: "a" from: "slow.out" }
+                           input { port: "b" from: "predictor.out" policy: WAIT_UNTIL }
+                           input { port: "c" from: "pose.out" policy: LATEST_BEFORE interpolate: true })");
+}
+
+TEST(Executor, SimClockIsDeterministicAcrossRunsAndThreadCounts) {
+  const std::string p1 = temp_path("det1"), p2 = temp_path("det2"), p3 = temp_path("det3");
+  run_text(determinism_graph(p1, 2));
+  run_text(determinism_graph(p2, 2));
+  run_text(determinism_graph(p3, 1));
+  const auto a = read_lines(p1);
+  EXPECT_GT(a.size(), 10u);
+  EXPECT_EQ(a, read_lines(p2));
+  EXPECT_EQ(a, read_lines(p3));
+}
+
+TEST(Executor, WallClockRunsInRealTime) {
+  const std::string path = temp_path("wall");
+  const auto report = run_text("executor { clock: WALL duration_s: 0.3 }\n" + source("src", 100) +
+                               recorder(path, R"(input { port: "a" from: "src.out" })"));
+  EXPECT_EQ(report.end_reason, "duration");
+  EXPECT_GE(report.wall_time_ns, 300'000'000);
+  const size_t n = parse_records(path).size();
+  EXPECT_GE(n, 20u);
+  EXPECT_LE(n, 32u);
+}
+
+}  // namespace
+}  // namespace pushflow::testing

@@ -1,0 +1,57 @@
+// test_recorder (test double): a sink that writes one line per firing to a file, for assertions on what the
+// executor delivered: "stamp a:<stamp>:<value> b:<stamp>:<value> c:<stamp>:<value>" ("-" for an absent input).
+#include <pushflow/pushflow.h>
+
+#include <fstream>
+#include <sstream>
+
+namespace pushflow {
+
+class TestRecorder : public Node {
+ public:
+  TestRecorder() {
+    a_ = declare_input<msg::Scalar>("a", "drives the recorder");
+    b_ = declare_input<msg::Scalar>("b", "optional second input", false);
+    c_ = declare_input<msg::Scalar>("c", "optional third input", false);
+    path_ = declare_required_param<std::string>("path", "file to write");
+    fail_at_ = declare_param<int64_t>("fail_at_value", -1, "return an error when input a carries this value", {-1, 1e12});
+  }
+  Status open(Context& ctx) override {
+    out_.open(ctx.param(path_));
+    PF_CHECK(out_.good()) << "cannot write " << ctx.param(path_);
+    fail_value_ = ctx.param(fail_at_);
+    return Status::Ok();
+  }
+  Status process(ProcessContext& ctx) override {
+    std::ostringstream line;
+    line.precision(17);
+    line << ctx.stamp_ns();
+    write(line, "a", ctx.input(a_), ctx.input_stamp_ns(a_));
+    write(line, "b", ctx.input(b_), ctx.input_stamp_ns(b_));
+    write(line, "c", ctx.input(c_), ctx.input_stamp_ns(c_));
+    out_ << line.str() << "\n";
+    if (fail_value_ >= 0 && ctx.input(a_)->value() == static_cast<double>(fail_value_))
+      return Status::Error("asked to fail at this value");
+    return Status::Ok();
+  }
+  Status close(Context&) override {
+    out_.close();
+    return Status::Ok();
+  }
+
+ private:
+  static void write(std::ostream& o, const char* name, const msg::Scalar* s, std::optional<int64_t> stamp) {
+    o << " " << name << ":";
+    if (s) o << *stamp << ":" << s->value();
+    else o << "-";
+  }
+  InputPort<msg::Scalar> a_, b_, c_;
+  Param<std::string> path_;
+  Param<int64_t> fail_at_;
+  std::ofstream out_;
+  int64_t fail_value_ = -1;
+};
+
+}  // namespace pushflow
+
+PUSHFLOW_PLUGIN(pushflow::TestRecorder, "Test double: writes what it receives to a file")

@@ -1,0 +1,96 @@
+// Profiler figures against a node that takes a known time, and the histogram itself.
+#include "test_util.h"
+
+#include <pushflow/runtime/graph_report.h>
+#include <pushflow/runtime/profiler.h>
+
+namespace pushflow::testing {
+namespace {
+
+TEST(Histogram, QuantilesAreWithinBucketResolution) {
+  runtime::Histogram h;
+  for (int v = 1; v <= 1000; ++v) h.record(v * 1000);
+  EXPECT_EQ(h.count(), 1000u);
+  EXPECT_EQ(h.min(), 1000);
+  EXPECT_EQ(h.max(), 1'000'000);
+  EXPECT_NEAR(static_cast<double>(h.quantile(0.5)), 500'000, 500'000 * 0.07);
+  EXPECT_NEAR(static_cast<double>(h.quantile(0.9)), 900'000, 900'000 * 0.07);
+  EXPECT_EQ(h.quantile(1.0), 1'000'000);
+  EXPECT_NEAR(h.mean(), 500'500, 1);
+}
+
+TEST(Histogram, EmptyAndSmallValues) {
+  runtime::Histogram h;
+  EXPECT_EQ(h.quantile(0.5), 0);
+  h.record(3);
+  h.record(-5);  // clamped to 0
+  EXPECT_EQ(h.min(), 0);
+  EXPECT_EQ(h.quantile(1.0), 3);
+}
+
+TEST(Profiler, MeasuresAKnownComputeTime) {
+  const auto report = run_text(R"(
+executor { clock: SIM duration_s: 1 }
+node { name: "src" plugin: "scalar_source" param { key: "rate_hz" value: "20" } }
+node { name: "busy" plugin: "test_busy_relay" param { key: "busy_us" value: "2000" } input { port: "in" from: "src.out" } }
+)");
+  const auto& p = node(report, "busy").profile;
+  EXPECT_EQ(p.invocations, 21u);
+  // Every call spins 2 ms; the fastest call shows the profiler adds next to nothing (the slower ones may have been
+  // preempted on a loaded machine, so only the minimum has a tight upper bound).
+  EXPECT_GE(p.compute_ns.min(), 2'000'000);
+  EXPECT_LT(p.compute_ns.min(), 2'300'000);
+  EXPECT_GE(p.compute_ns.quantile(0.5), 2'000'000);
+}
+
+TEST(Profiler, QueueWaitOnTheSimClockIsTheChargedBacklog) {
+  // One packet every 10 ms into a node busy 25 ms per call (BLOCK, deep queue): packets wait longer and longer.
+  const auto report = run_text(R"(
+executor { clock: SIM duration_s: 0.5 }
+node { name: "src" plugin: "scalar_source" param { key: "rate_hz" value: "100" } }
+node { name: "slow" plugin: "test_busy_relay" charge { mode: FIXED fixed_ms: 25 }
+       input { port: "in" from: "src.out" queue { capacity: 1000 } } }
+)");
+  const auto& p = node(report, "slow").profile;
+  EXPECT_EQ(p.queue_wait_ns.min(), 0);
+  EXPECT_GT(p.queue_wait_ns.max(), 200'000'000);
+}
+
+TEST(Profiler, DisabledKeepsOnlyCounts) {
+  const auto report = run_text(R"(
+executor { clock: SIM duration_s: 0.5 }
+profiler { disabled: true }
+node { name: "src" plugin: "scalar_source" param { key: "rate_hz" value: "20" } }
+node { name: "busy" plugin: "test_busy_relay" param { key: "busy_us" value: "100" } input { port: "in" from: "src.out" } }
+)");
+  EXPECT_EQ(node(report, "busy").profile.invocations, 11u);
+  EXPECT_EQ(node(report, "busy").profile.compute_ns.count(), 0u);
+}
+
+TEST(Profiler, WritesProfileAndTraceFiles) {
+  Loaded g;
+  ASSERT_TRUE(load_text(R"(
+executor { clock: SIM duration_s: 0.2 }
+profiler { latency { from: "src" to: "busy" } }
+node { name: "src" plugin: "scalar_source" param { key: "rate_hz" value: "50" } }
+node { name: "busy" plugin: "test_busy_relay" input { port: "in" from: "src.out" } }
+)",
+                        &g)
+                  .ok());
+  runtime::Executor executor(&g.graph);
+  runtime::RunReport report;
+  runtime::RunOptions options;
+  options.keep_trace = true;
+  ASSERT_TRUE(executor.run(options, &report).ok());
+  EXPECT_GE(report.trace.size(), 22u);  // a compute span per call of both nodes, plus queue waits
+  const std::string profile = temp_path("profile.json"), trace = temp_path("trace.json");
+  ASSERT_TRUE(runtime::write_profile_json(report, profile).ok());
+  ASSERT_TRUE(runtime::write_trace_json(report, trace).ok());
+  const std::string check = "python3 -c \"import json,sys; p=json.load(open('" + profile + "')); t=json.load(open('" +
+                            trace + "')); sys.exit(0 if p['nodes'][1]['invocations']==11 and "
+                                    "any(e.get('cat')=='compute' for e in t['traceEvents']) else 1)\"";
+  EXPECT_EQ(std::system(check.c_str()), 0);
+}
+
+}  // namespace
+}  // namespace pushflow::testing

@@ -1,0 +1,135 @@
+// Every validator error, from a bad graph file in tests/graphs/invalid/: each file lists the message fragments it
+// must produce ("# expect: ..."), including file:line and node.
+#include "test_util.h"
+
+#include <pushflow/runtime/graph_file.h>
+
+namespace pushflow::testing {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::vector<std::string> invalid_graphs() {
+  std::vector<std::string> files;
+  for (const auto& e : fs::directory_iterator(fs::path(PUSHFLOW_SOURCE_DIR) / "tests/graphs/invalid"))
+    files.push_back(e.path().filename().string());
+  std::sort(files.begin(), files.end());
+  return files;
+}
+
+Status validate_file(const std::string& path, const std::vector<std::string>& sets = {}) {
+  runtime::GraphFile file;
+  PF_RETURN_IF_ERROR(runtime::load_graph_file(path, &file));
+  for (const auto& s : sets) PF_RETURN_IF_ERROR(runtime::apply_override(s, &file));
+  runtime::PluginLoader loader(test_search_path());
+  runtime::ResolvedGraph graph;
+  return runtime::validate_graph(file, loader, &graph);
+}
+
+class InvalidGraph : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(InvalidGraph, IsRefusedWithTheExpectedMessage) {
+  const std::string path = (fs::path(PUSHFLOW_SOURCE_DIR) / "tests/graphs/invalid" / GetParam()).string();
+  std::vector<std::string> expected;
+  for (const auto& line : read_lines(path))
+    if (line.rfind("# expect: ", 0) == 0) expected.push_back(line.substr(10));
+  ASSERT_FALSE(expected.empty()) << path << " lists no '# expect: ' line";
+  const Status s = validate_file(path);
+  ASSERT_FALSE(s.ok()) << path << " was accepted";
+  for (const auto& e : expected) EXPECT_NE(s.message().find(e), std::string::npos) << "missing: " << e << "\ngot:\n" << s.message();
+}
+
+INSTANTIATE_TEST_SUITE_P(Files, InvalidGraph, ::testing::ValuesIn(invalid_graphs()),
+                         [](const auto& info) { return fs::path(info.param).stem().string(); });
+
+const char* kChain = R"(
+executor { clock: SIM duration_s: 1 }
+node { name: "src" plugin: "scalar_source" param { key: "rate_hz" value: "10" } }
+node { name: "r" plugin: "scalar_relay" input { port: "in" from: "src.out" } }
+)";
+
+TEST(Validator, AcceptsAValidGraphAndResolvesDefaults) {
+  Loaded g;
+  const Status s = load_text(kChain, &g);
+  ASSERT_TRUE(s.ok()) << s.message();
+  ASSERT_EQ(g.graph.nodes.size(), 2u);
+  const auto& in = g.graph.nodes[1].inputs[0];
+  EXPECT_TRUE(in.connected);
+  EXPECT_EQ(in.spec.queue().capacity(), 16u);
+  EXPECT_EQ(in.spec.queue().overflow(), graph::Queue::BLOCK);  // EXACT input: default BLOCK
+  EXPECT_EQ(std::get<double>(g.graph.nodes[1].params[0]), 1.0);
+}
+
+TEST(Validator, OverrideSetsAParameter) {
+  Loaded g;
+  const Status s = load_text(kChain, &g, {"r.gain=3.5", "executor.threads=3"});
+  ASSERT_TRUE(s.ok()) << s.message();
+  EXPECT_EQ(std::get<double>(g.graph.nodes[1].params[0]), 3.5);
+  EXPECT_EQ(g.graph.executor.threads(), 3);
+}
+
+TEST(Validator, OverrideOutOfRangeIsRefusedNamingTheOverride) {
+  Loaded g;
+  const Status s = load_text(kChain, &g, {"src.rate_hz=-1"});
+  ASSERT_FALSE(s.ok());
+  EXPECT_NE(s.message().find("--set src.rate_hz=-1: node 'src': parameter 'rate_hz' (double): value -1 is out of range"),
+            std::string::npos)
+      << s.message();
+}
+
+TEST(Validator, OverrideOfAnUnknownNodeListsTheNodes) {
+  Loaded g;
+  const Status s = load_text(kChain, &g, {"mppi.samples=300"});
+  ASSERT_FALSE(s.ok());
+  EXPECT_NE(s.message().find("no node named 'mppi' in test.pbtxt (nodes: src, r)"), std::string::npos) << s.message();
+}
+
+TEST(Validator, OverrideCanSwapAPlugin) {
+  Loaded g;
+  const Status s = load_text(kChain, &g, {"r.plugin=test_busy_relay"});
+  ASSERT_TRUE(s.ok()) << s.message();
+  EXPECT_EQ(g.graph.nodes[1].plugin->name(), "test_busy_relay");
+  const Status bad = load_text(kChain, &g, {"r.plugin=nothing_like_it"});
+  ASSERT_FALSE(bad.ok());
+  EXPECT_NE(bad.message().find("--set r.plugin=nothing_like_it: node 'r': plugin 'nothing_like_it' not found"),
+            std::string::npos)
+      << bad.message();
+}
+
+TEST(Validator, MalformedOverrideIsRefused) {
+  Loaded g;
+  const Status s = load_text(kChain, &g, {"gain"});
+  ASSERT_FALSE(s.ok());
+  EXPECT_NE(s.message().find("expected NODE.PARAM=VALUE"), std::string::npos) << s.message();
+}
+
+TEST(Validator, BackEdgeMakesACycleLegal) {
+  Loaded g;
+  const Status s = load_text(R"(
+node { name: "src" plugin: "scalar_source" }
+node { name: "rec" plugin: "test_recorder" param { key: "path" value: "/dev/null" }
+  input { port: "a" from: "src.out" }
+  input { port: "b" from: "r.out" policy: LATEST_BEFORE back_edge: true } }
+node { name: "r" plugin: "test_stamp_shift" input { port: "in" from: "src.out" } }
+node { name: "loop" plugin: "scalar_relay" input { port: "in" from: "loop2.out" back_edge: true } }
+node { name: "loop2" plugin: "scalar_relay" input { port: "in" from: "loop.out" } }
+)",
+                             &g);
+  EXPECT_TRUE(s.ok()) << s.message();
+}
+
+TEST(Validator, ReportsEveryProblemAtOnce) {
+  Loaded g;
+  const Status s = load_text(R"(
+node { name: "src" plugin: "scalar_source" param { key: "count" value: "-3" } }
+node { name: "r" plugin: "scalar_relay" param { key: "gian" value: "2" } }
+)",
+                             &g);
+  ASSERT_FALSE(s.ok());
+  EXPECT_NE(s.message().find("test.pbtxt:2: node 'src': parameter 'count'"), std::string::npos) << s.message();
+  EXPECT_NE(s.message().find("test.pbtxt:3: node 'r': unknown parameter 'gian'"), std::string::npos) << s.message();
+  EXPECT_NE(s.message().find("test.pbtxt:3: node 'r': required input 'in'"), std::string::npos) << s.message();
+}
+
+}  // namespace
+}  // namespace pushflow::testing
