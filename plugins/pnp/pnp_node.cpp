@@ -1,0 +1,129 @@
+#include "pnp_node.h"
+
+#include "pose_conversion.h"
+
+#include <spdlog/spdlog.h>
+
+namespace pushflow::pnp {
+
+PnpNode::PnpNode() {
+  correspondences_ = declare_input<msg::Correspondences>(
+      "correspondences", "image pixels (u, v) <-> object points (x, y, z) in metres; drives the node");
+  camera_info_ = declare_input<msg::CameraInfo>("camera_info", "intrinsics (pinhole, no distortion) and T_R_C");
+  robot_pose_ = declare_input<msg::Pose>(
+      "robot_pose", "T_W_R at the frame time; without it only object_pose_camera is emitted", /*required=*/false);
+  initial_guess_ = declare_input<msg::Pose>(
+      "initial_guess", "predicted T_C_O (or T_W_O with frame_id \"W\"), scored first and refined", false);
+  object_pose_ = declare_output<msg::Pose>("object_pose", "T_W_O = T_W_R T_R_C T_C_O, stamped with the frame time");
+  object_pose_camera_ = declare_output<msg::Pose>("object_pose_camera", "T_C_O");
+  status_ = declare_output<msg::Scalar>("status", "inlier count of the emitted pose; 0 when no pose was found");
+  reprojection_rms_px_ = declare_output<msg::Scalar>("reprojection_rms_px", "reprojection RMS over the inliers, px");
+  iterations_ = declare_param<int64_t>("iterations", 150, "RANSAC hypotheses at most (the initial guess counts)",
+                                       {1, 100000});
+  threshold_px_ = declare_param<double>("threshold_px", 2.0, "inlier reprojection threshold, px", {0.1, 100.0});
+  confidence_ = declare_param<double>(
+      "confidence", 0.99, "stop once an all-inlier sample was drawn with this probability; 1 runs every iteration",
+      {0.5, 1.0});
+  min_correspondences_ = declare_param<int64_t>("min_correspondences", 6, "fewer pairs: no pose", {6, 1000000});
+  min_inliers_ = declare_param<int64_t>("min_inliers", 6, "fewer inliers at the best hypothesis: no pose",
+                                        {4, 1000000});
+  use_initial_guess_ = declare_param<bool>("use_initial_guess", true,
+                                           "score the initial_guess input first when one arrives");
+  refine_ = declare_param<bool>("refine", true, "Levenberg-Marquardt on the inliers after RANSAC");
+}
+
+Status PnpNode::open(Context& ctx) {
+  options_ = PnpOptions();
+  options_.max_iterations = static_cast<int>(ctx.param(iterations_));
+  options_.threshold_px = ctx.param(threshold_px_);
+  options_.confidence = ctx.param(confidence_);
+  options_.min_correspondences = static_cast<int>(ctx.param(min_correspondences_));
+  options_.min_inliers = static_cast<int>(ctx.param(min_inliers_));
+  options_.refine = ctx.param(refine_);
+  options_.seed = ctx.seed();
+  std::string error;
+  PF_CHECK(options_.IsValid(&error)) << "parameters: " << error;
+  return Status::Ok();
+}
+
+bool PnpNode::initial_guess_in_camera(const msg::Pose& guess, const Eigen::Isometry3d* T_W_C,
+                                      Eigen::Isometry3d* T_C_O, std::string* error) const {
+  Eigen::Isometry3d T;
+  if (!to_isometry(guess, &T, error)) return false;
+  if (guess.header().frame_id() != "W") {
+    *T_C_O = T;
+    return true;
+  }
+  if (!T_W_C) {
+    *error = "the initial guess is in the world frame but no robot_pose is available to move it to the camera";
+    return false;
+  }
+  *T_C_O = T_W_C->inverse() * T;
+  return true;
+}
+
+void PnpNode::emit_status(ProcessContext& ctx, int inliers) {
+  msg::Scalar s;
+  s.mutable_header()->set_stamp_ns(ctx.stamp_ns());
+  s.set_value(inliers);
+  ctx.emit(status_, std::move(s));
+}
+
+Status PnpNode::process(ProcessContext& ctx) {
+  const msg::Correspondences* pairs = ctx.input(correspondences_);
+  const msg::CameraInfo* camera = ctx.input(camera_info_);
+  if (!pairs) return Status::Ok();  // cannot happen for the driving input; nothing to do
+  if (!camera) {
+    emit_status(ctx, 0);
+    return StatusBuilder() << "no camera_info at t=" << ctx.stamp_ns() << " ns: connect it (LATEST_BEFORE) to a "
+                           << "source that publishes it before the first frame";
+  }
+
+  // The camera in the world at the frame time (eq. 8), when the robot pose is there.
+  std::string error;
+  Eigen::Isometry3d T_W_C;
+  bool have_world = false;
+  if (const msg::Pose* robot = ctx.input(robot_pose_)) {
+    Eigen::Isometry3d T_W_R, T_R_C;
+    if (!to_isometry(*robot, &T_W_R, &error)) {
+      ctx.log().warn("robot_pose unusable, emitting the camera-frame pose only: {}", error);
+    } else if (!to_isometry(camera->t_r_c(), &T_R_C, &error)) {
+      ctx.log().warn("camera_info.T_R_C unusable, emitting the camera-frame pose only: {}", error);
+    } else {
+      T_W_C = T_W_R * T_R_C;
+      have_world = true;
+    }
+  }
+
+  Eigen::Isometry3d guess;
+  bool have_guess = false;
+  if (ctx.param(use_initial_guess_)) {
+    if (const msg::Pose* g = ctx.input(initial_guess_)) {
+      have_guess = initial_guess_in_camera(*g, have_world ? &T_W_C : nullptr, &guess, &error);
+      if (!have_guess) ctx.log().warn("initial guess ignored: {}", error);
+    }
+  }
+
+  points_.clear();
+  points_.reserve(pairs->pair_size());
+  for (const msg::Correspondence& c : pairs->pair()) points_.add(c.u(), c.v(), c.x(), c.y(), c.z());
+  const PinholeCamera intrinsics{camera->fx(), camera->fy(), camera->cx(), camera->cy()};
+  solver_.solve(points_, intrinsics, options_, have_guess ? &guess : nullptr, &result_);
+
+  if (!result_.ok()) {
+    ctx.log().warn("no pose at t={} ns ({} correspondences): {}: {}", ctx.stamp_ns(), points_.size(),
+                   to_string(result_.status), result_.message);
+    emit_status(ctx, 0);
+    return Status::Ok();
+  }
+  ctx.emit(object_pose_camera_, to_pose_msg(result_.T_C_O, ctx.stamp_ns(), "C", "O"));
+  if (have_world) ctx.emit(object_pose_, to_pose_msg(T_W_C * result_.T_C_O, ctx.stamp_ns(), "W", "O"));
+  emit_status(ctx, result_.num_inliers());
+  msg::Scalar rms;
+  rms.mutable_header()->set_stamp_ns(ctx.stamp_ns());
+  rms.set_value(result_.rms_px);
+  ctx.emit(reprojection_rms_px_, std::move(rms));
+  return Status::Ok();
+}
+
+}  // namespace pushflow::pnp

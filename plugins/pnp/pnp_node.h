@@ -1,0 +1,75 @@
+#pragma once
+// pnp: the object pose from 2D-3D correspondences (RANSAC + P3P + Levenberg-Marquardt), in the camera and the
+// world frame (thesis eq. 8: T_W_O = T_W_R * T_R_C * T_C_O).
+//
+//   inputs                                    outputs
+//   correspondences  msg::Correspondences  ->  object_pose          msg::Pose    T_W_O (needs robot_pose)
+//   camera_info      msg::CameraInfo          object_pose_camera   msg::Pose    T_C_O
+//   robot_pose       msg::Pose (optional)     status               msg::Scalar  inlier count, 0 on failure
+//   initial_guess    msg::Pose (optional)     reprojection_rms_px  msg::Scalar  over the inliers
+//
+// Fires on every correspondences packet (EXACT); camera_info and robot_pose are read LATEST_BEFORE, robot_pose
+// interpolated at the frame time. The initial guess is T_C_O, or T_W_O when its header.frame_id is "W" (it is then
+// moved into the camera frame with the frame's robot pose).
+//
+// On failure (too few or degenerate correspondences, NaNs, no consensus) no pose is emitted, the reason is logged,
+// and status carries 0. That is data, not a node error: process() still returns ok. A missing camera_info is an
+// error, since nothing can be solved without intrinsics.
+//
+// Example config:
+//   node {
+//     name: "pnp"  plugin: "pnp"
+//     input { port: "correspondences" from: "zebrapose.correspondences" }
+//     input { port: "camera_info" from: "world.camera_info" policy: LATEST_BEFORE }
+//     input { port: "robot_pose" from: "world.robot_pose" policy: LATEST_BEFORE interpolate: true }
+//     param { key: "iterations" value: "150" }
+//   }
+
+#include "pnp_solver/correspondence_set.h"
+#include "pnp_solver/pnp_ransac.h"
+
+#include <pushflow/pushflow.h>
+
+namespace pushflow::pnp {
+
+class PnpNode : public Node {
+ public:
+  PnpNode();
+  Status open(Context& ctx) override;
+  Status process(ProcessContext& ctx) override;
+
+  // Typed handles, for tests that drive the node through a test double of the context.
+  InputPort<msg::Correspondences> correspondences_port() const { return correspondences_; }
+  InputPort<msg::CameraInfo> camera_info_port() const { return camera_info_; }
+  InputPort<msg::Pose> robot_pose_port() const { return robot_pose_; }
+  InputPort<msg::Pose> initial_guess_port() const { return initial_guess_; }
+
+ private:
+  // Moves the guess into the camera frame; false (with *error) when it cannot be used.
+  bool initial_guess_in_camera(const msg::Pose& guess, const Eigen::Isometry3d* T_W_C, Eigen::Isometry3d* T_C_O,
+                               std::string* error) const;
+  void emit_status(ProcessContext& ctx, int inliers);
+
+  InputPort<msg::Correspondences> correspondences_;
+  InputPort<msg::CameraInfo> camera_info_;
+  InputPort<msg::Pose> robot_pose_;
+  InputPort<msg::Pose> initial_guess_;
+  OutputPort<msg::Pose> object_pose_;
+  OutputPort<msg::Pose> object_pose_camera_;
+  OutputPort<msg::Scalar> status_;
+  OutputPort<msg::Scalar> reprojection_rms_px_;
+  Param<int64_t> iterations_;
+  Param<double> threshold_px_;
+  Param<double> confidence_;
+  Param<int64_t> min_correspondences_;
+  Param<int64_t> min_inliers_;
+  Param<bool> use_initial_guess_;
+  Param<bool> refine_;
+
+  PnpOptions options_;
+  PnpRansac solver_;
+  PnpResult result_;
+  CorrespondenceSet points_;  // reused frame after frame
+};
+
+}  // namespace pushflow::pnp

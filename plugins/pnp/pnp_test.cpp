@@ -1,0 +1,324 @@
+#include "pnp_node.h"
+#include "pnp_solver/synthetic_scene.h"
+#include "pose_conversion.h"
+
+#include <gtest/gtest.h>
+#include <spdlog/sinks/ostream_sink.h>
+#include <spdlog/spdlog.h>
+
+#include <limits>
+#include <optional>
+#include <random>
+#include <sstream>
+
+namespace pushflow::pnp {
+namespace {
+
+// A test double of the executor's context: parameters from the contract defaults (overridable), inputs set by the
+// test, emitted packets and log lines recorded.
+class FakeProcessContext : public ProcessContext {
+ public:
+  explicit FakeProcessContext(const Node& node)
+      : contract_(node.contract()),
+        inputs_(contract_.inputs.size()),
+        log_sink_(std::make_shared<spdlog::sinks::ostream_sink_mt>(log_text_)),
+        logger_("pnp", log_sink_) {
+    for (const ParamSpec& p : contract_.params) params_.push_back(p.default_value);
+    logger_.set_pattern("%l %v");
+  }
+
+  void set_param(const std::string& name, ParamValue value) {
+    for (size_t i = 0; i < contract_.params.size(); ++i) {
+      if (contract_.params[i].name == name) {
+        params_[i] = std::move(value);
+        return;
+      }
+    }
+    ADD_FAILURE() << "no parameter " << name;
+  }
+  template <class T>
+  void set_input(InputPort<T> port, const T& value) {
+    inputs_[port.index()] = Packet{stamp_ns_, stamp_ns_, std::make_shared<const T>(value)};
+  }
+  template <class T>
+  void clear_input(InputPort<T> port) {
+    inputs_[port.index()].reset();
+  }
+
+  // The last packet emitted on the output called `name`, or null.
+  template <class T>
+  const T* last_output(const std::string& name) const {
+    for (auto it = emitted_.rbegin(); it != emitted_.rend(); ++it) {
+      if (contract_.outputs[it->port].name == name) return static_cast<const T*>(it->data.get());
+    }
+    return nullptr;
+  }
+  void clear_outputs() { emitted_.clear(); }
+  std::string logged_text() const { return log_text_.str(); }
+
+  const std::string& node_name() const override { return name_; }
+  spdlog::logger& log() override { return logger_; }
+  int64_t now_ns() const override { return stamp_ns_; }
+  uint64_t seed() const override { return 7; }
+  void request_stop(const std::string&) override {}
+  int64_t stamp_ns() const override { return stamp_ns_; }
+  void schedule_tick(int64_t) override {}
+
+ protected:
+  const ParamValue& param_value(int index) const override { return params_.at(index); }
+  const Packet* input_packet(int index) const override {
+    return inputs_.at(index) ? &*inputs_.at(index) : nullptr;
+  }
+  void emit_packet(int index, int64_t stamp_ns, std::shared_ptr<const void> data) override {
+    emitted_.push_back({index, stamp_ns, std::move(data)});
+  }
+
+ private:
+  struct Emitted {
+    int port;
+    int64_t stamp_ns;
+    std::shared_ptr<const void> data;
+  };
+  std::string name_ = "pnp";
+  const NodeContract& contract_;
+  std::vector<ParamValue> params_;
+  std::vector<std::optional<Packet>> inputs_;
+  std::vector<Emitted> emitted_;
+  int64_t stamp_ns_ = 1'000'000'000;
+  std::ostringstream log_text_;
+  std::shared_ptr<spdlog::sinks::ostream_sink_mt> log_sink_;
+  spdlog::logger logger_;
+};
+
+// A camera 0.6 m above the robot base looking forward and 15 degrees down; the robot somewhere in the world; the
+// box 1.6 m ahead of the camera.
+struct World {
+  Eigen::Isometry3d T_W_R, T_R_C, T_W_O, T_C_O;
+  World() {
+    T_R_C = Eigen::Isometry3d::Identity();
+    Eigen::Matrix3d camera_axes_in_R;  // columns: camera x (right), y (down), z (forward) in the robot frame
+    camera_axes_in_R << 0, 0, 1, -1, 0, 0, 0, -1, 0;
+    T_R_C.linear() = Eigen::AngleAxisd(15.0 * M_PI / 180.0, Eigen::Vector3d::UnitY()).toRotationMatrix() *
+                     camera_axes_in_R;
+    T_R_C.translation() = Eigen::Vector3d(0.3, 0.0, 0.6);
+    T_W_R = Eigen::Isometry3d::Identity();
+    T_W_R.linear() = Eigen::AngleAxisd(0.7, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+    T_W_R.translation() = Eigen::Vector3d(2.0, -1.0, 0.0);
+    T_W_O = Eigen::Isometry3d::Identity();
+    T_W_O.linear() = Eigen::AngleAxisd(1.1, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+    T_W_O.translation() = T_W_R * Eigen::Vector3d(1.9, 0.1, 0.1825);
+    T_C_O = (T_W_R * T_R_C).inverse() * T_W_O;
+  }
+};
+
+msg::Correspondences to_message(const CorrespondenceSet& points) {
+  msg::Correspondences m;
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    msg::Correspondence* c = m.add_pair();
+    c->set_u(points.u_px[i]);
+    c->set_v(points.v_px[i]);
+    c->set_x(points.x_m[i]);
+    c->set_y(points.y_m[i]);
+    c->set_z(points.z_m[i]);
+  }
+  return m;
+}
+
+msg::CameraInfo camera_info(const World& world) {
+  const PinholeCamera k = SyntheticSceneSpec().camera;
+  msg::CameraInfo info;
+  info.set_width(640);
+  info.set_height(360);
+  info.set_fx(k.fx);
+  info.set_fy(k.fy);
+  info.set_cx(k.cx);
+  info.set_cy(k.cy);
+  *info.mutable_t_r_c() = to_pose_msg(world.T_R_C, 0, "R", "C");
+  return info;
+}
+
+Eigen::Isometry3d pose_of(const msg::Pose* pose) {
+  Eigen::Isometry3d T;
+  std::string error;
+  EXPECT_TRUE(to_isometry(*pose, &T, &error)) << error;
+  return T;
+}
+
+Eigen::Isometry3d perturbed(const Eigen::Isometry3d& T, double angle_rad, double offset_m) {
+  Eigen::Isometry3d out = T;
+  out.linear() = Eigen::AngleAxisd(angle_rad, Eigen::Vector3d(1, 2, 3).normalized()).toRotationMatrix() * T.linear();
+  out.translation() += offset_m * Eigen::Vector3d(1, -1, 1).normalized();
+  return out;
+}
+
+class PnpNodeTest : public ::testing::Test {
+ protected:
+  PnpNodeTest() : ctx_(node_) {
+    std::mt19937_64 rng(11);
+    scene_ = make_box_scene(SyntheticSceneSpec(), world_.T_C_O, rng);
+    ctx_.set_input(node_.correspondences_port(), to_message(scene_.points));
+    ctx_.set_input(node_.camera_info_port(), camera_info(world_));
+    ctx_.set_input(node_.robot_pose_port(), to_pose_msg(world_.T_W_R, 0, "W", "R"));
+  }
+
+  Status open_and_process() {
+    Status s = node_.open(ctx_);
+    if (!s.ok()) return s;
+    return node_.process(ctx_);
+  }
+
+  World world_;
+  SyntheticScene scene_;
+  PnpNode node_;
+  FakeProcessContext ctx_;
+};
+
+TEST_F(PnpNodeTest, ContractDeclaresThePortsAndParameters) {
+  const NodeContract& c = node_.contract();
+  ASSERT_EQ(c.inputs.size(), 4u);
+  EXPECT_EQ(c.inputs[0].name, "correspondences");
+  EXPECT_EQ(c.inputs[0].type.name, "pushflow.msg.Correspondences");
+  EXPECT_EQ(c.inputs[1].name, "camera_info");
+  EXPECT_EQ(c.inputs[2].name, "robot_pose");
+  EXPECT_FALSE(c.inputs[2].required);
+  EXPECT_EQ(c.inputs[3].name, "initial_guess");
+  EXPECT_FALSE(c.inputs[3].required);
+  for (const char* out : {"object_pose", "object_pose_camera", "status", "reprojection_rms_px"}) {
+    EXPECT_NE(c.find_output(out), nullptr) << out;
+  }
+  for (const char* p : {"iterations", "threshold_px", "confidence", "min_correspondences", "min_inliers",
+                        "use_initial_guess", "refine"}) {
+    EXPECT_NE(c.find_param(p), nullptr) << p;
+  }
+  EXPECT_EQ(std::get<int64_t>(c.find_param("iterations")->default_value), 150);
+  EXPECT_EQ(std::get<double>(c.find_param("threshold_px")->default_value), 2.0);
+}
+
+TEST_F(PnpNodeTest, RecoversTheWorldPoseThroughTheRobotAndCameraTransforms) {
+  ASSERT_TRUE(open_and_process().ok());
+  const msg::Pose* world = ctx_.last_output<msg::Pose>("object_pose");
+  const msg::Pose* camera = ctx_.last_output<msg::Pose>("object_pose_camera");
+  const msg::Scalar* status = ctx_.last_output<msg::Scalar>("status");
+  ASSERT_TRUE(world && camera && status) << ctx_.logged_text();
+  EXPECT_EQ(world->header().frame_id(), "W");
+  EXPECT_EQ(world->child_frame_id(), "O");
+  EXPECT_EQ(world->header().stamp_ns(), ctx_.stamp_ns());
+  EXPECT_LT(rotation_error_deg(pose_of(world), world_.T_W_O), 0.5);
+  EXPECT_LT(translation_error_m(pose_of(world), world_.T_W_O), 0.01);
+  EXPECT_LT(translation_error_m(pose_of(camera), world_.T_C_O), 0.01);
+  EXPECT_GT(status->value(), 0.6 * scene_.points.size());
+  EXPECT_LT(ctx_.last_output<msg::Scalar>("reprojection_rms_px")->value(), 1.6);
+}
+
+TEST_F(PnpNodeTest, WithoutARobotPoseOnlyTheCameraFramePoseIsEmitted) {
+  ctx_.clear_input(node_.robot_pose_port());
+  ASSERT_TRUE(open_and_process().ok());
+  EXPECT_EQ(ctx_.last_output<msg::Pose>("object_pose"), nullptr);
+  ASSERT_NE(ctx_.last_output<msg::Pose>("object_pose_camera"), nullptr);
+}
+
+TEST_F(PnpNodeTest, TheInitialGuessIsTheOnlyHypothesisWithOneIteration) {
+  const Eigen::Isometry3d guess = perturbed(world_.T_C_O, 0.01, 0.01);
+  ctx_.set_input(node_.initial_guess_port(), to_pose_msg(guess, 0, "C", "O"));
+  ctx_.set_param("iterations", int64_t{1});
+  ctx_.set_param("refine", false);
+  ASSERT_TRUE(open_and_process().ok());
+  const msg::Pose* camera = ctx_.last_output<msg::Pose>("object_pose_camera");
+  ASSERT_NE(camera, nullptr) << ctx_.logged_text();
+  EXPECT_LT(translation_error_m(pose_of(camera), guess), 1e-9);  // returned as it came: it was the best
+  EXPECT_LT(rotation_error_deg(pose_of(camera), guess), 1e-6);
+
+  // With refinement the same single hypothesis converges to the true pose.
+  ctx_.set_param("refine", true);
+  ASSERT_TRUE(open_and_process().ok());
+  camera = ctx_.last_output<msg::Pose>("object_pose_camera");
+  EXPECT_LT(rotation_error_deg(pose_of(camera), world_.T_C_O), 0.5);
+  EXPECT_LT(translation_error_m(pose_of(camera), world_.T_C_O), 0.01);
+  EXPECT_GT(translation_error_m(guess, world_.T_C_O), 0.009);  // so the guess really was off
+}
+
+TEST_F(PnpNodeTest, AWorldFrameGuessIsMovedIntoTheCameraFrame) {
+  const Eigen::Isometry3d guess_W = world_.T_W_O;
+  ctx_.set_input(node_.initial_guess_port(), to_pose_msg(guess_W, 0, "W", "O"));
+  ctx_.set_param("iterations", int64_t{1});
+  ctx_.set_param("refine", false);
+  ASSERT_TRUE(open_and_process().ok());
+  const msg::Pose* camera = ctx_.last_output<msg::Pose>("object_pose_camera");
+  ASSERT_NE(camera, nullptr) << ctx_.logged_text();
+  EXPECT_LT(translation_error_m(pose_of(camera), world_.T_C_O), 1e-9);
+}
+
+TEST_F(PnpNodeTest, TheGuessIsIgnoredWhenDisabled) {
+  const Eigen::Isometry3d guess = perturbed(world_.T_C_O, 0.01, 0.01);
+  ctx_.set_input(node_.initial_guess_port(), to_pose_msg(guess, 0, "C", "O"));
+  ctx_.set_param("iterations", int64_t{1});
+  ctx_.set_param("refine", false);
+  ctx_.set_param("use_initial_guess", false);
+  ASSERT_TRUE(open_and_process().ok());
+  // One random 4-point sample instead of the guess: whatever it gives, it is not the guess.
+  if (const msg::Pose* camera = ctx_.last_output<msg::Pose>("object_pose_camera")) {
+    EXPECT_GT(translation_error_m(pose_of(camera), guess), 1e-6);
+  }
+}
+
+void expect_no_pose(const FakeProcessContext& ctx, const std::string& reason) {
+  EXPECT_EQ(ctx.last_output<msg::Pose>("object_pose"), nullptr);
+  EXPECT_EQ(ctx.last_output<msg::Pose>("object_pose_camera"), nullptr);
+  const msg::Scalar* status = ctx.last_output<msg::Scalar>("status");
+  ASSERT_NE(status, nullptr);
+  EXPECT_EQ(status->value(), 0.0);
+  EXPECT_NE(ctx.logged_text().find(reason), std::string::npos) << ctx.logged_text();
+}
+
+TEST_F(PnpNodeTest, FewerThanSixCorrespondencesGiveNoPose) {
+  CorrespondenceSet five;
+  for (int i = 0; i < 5; ++i) {
+    five.add(scene_.points.u_px[i], scene_.points.v_px[i], scene_.points.x_m[i], scene_.points.y_m[i],
+             scene_.points.z_m[i]);
+  }
+  ctx_.set_input(node_.correspondences_port(), to_message(five));
+  ASSERT_TRUE(open_and_process().ok());
+  expect_no_pose(ctx_, "too few correspondences");
+}
+
+TEST_F(PnpNodeTest, NaNsGiveNoPose) {
+  msg::Correspondences pairs = to_message(scene_.points);
+  pairs.mutable_pair(42)->set_v(std::numeric_limits<double>::quiet_NaN());
+  ctx_.set_input(node_.correspondences_port(), pairs);
+  ASSERT_TRUE(open_and_process().ok());
+  expect_no_pose(ctx_, "non-finite");
+}
+
+TEST_F(PnpNodeTest, DegenerateSetsGiveNoPose) {
+  msg::Correspondences pairs;
+  for (int i = 0; i < 100; ++i) {
+    msg::Correspondence* c = pairs.add_pair();
+    c->set_u(100 + i);
+    c->set_v(50 + 2 * i);
+    c->set_x(0.1);
+    c->set_y(0.1);
+    c->set_z(0.1);
+  }
+  ctx_.set_input(node_.correspondences_port(), pairs);
+  ASSERT_TRUE(open_and_process().ok());
+  expect_no_pose(ctx_, "degenerate configuration");
+}
+
+TEST_F(PnpNodeTest, MissingCameraInfoIsAnError) {
+  ctx_.clear_input(node_.camera_info_port());
+  ASSERT_TRUE(node_.open(ctx_).ok());
+  const Status s = node_.process(ctx_);
+  EXPECT_FALSE(s.ok());
+  EXPECT_NE(s.message().find("camera_info"), std::string::npos);
+  EXPECT_EQ(ctx_.last_output<msg::Scalar>("status")->value(), 0.0);
+}
+
+TEST_F(PnpNodeTest, OutOfRangeParametersFailOpen) {
+  ctx_.set_param("threshold_px", -1.0);  // the host checks ranges too; the node does not rely on it
+  const Status s = node_.open(ctx_);
+  EXPECT_FALSE(s.ok());
+  EXPECT_NE(s.message().find("threshold_px"), std::string::npos) << s.message();
+}
+
+}  // namespace
+}  // namespace pushflow::pnp
