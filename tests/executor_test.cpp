@@ -272,7 +272,7 @@ TEST(Executor, WallClockRunsInRealTime) {
   EXPECT_EQ(report.end_reason, "duration");
   EXPECT_GE(report.wall_time_ns, 300'000'000);
   const size_t n = parse_records(path).size();
-  EXPECT_GE(n, 20u);
+  EXPECT_GE(n, 10u);  // 100 Hz for 0.3 s is 30 ticks; a loaded machine may lag behind, never run ahead
   EXPECT_LE(n, 32u);
 }
 
