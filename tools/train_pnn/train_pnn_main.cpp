@@ -1,0 +1,220 @@
+// pushflow-train-pnn: trains the box dynamics ensemble on step logs and reports its one-step and open-loop
+// prediction errors on held-out episodes.
+
+#include <pushflow/pnn/evaluation.h>
+#include <pushflow/pnn/model_file.h>
+#include <pushflow/pnn/step_log.h>
+#include <pushflow/pnn/trainer.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <iostream>
+#include <random>
+#include <sstream>
+#include <string>
+#include <vector>
+
+namespace {
+
+constexpr const char* kUsage = R"(usage: pushflow-train-pnn --out MODEL.pnn [options] LOG.csv [LOG.csv ...]
+       pushflow-train-pnn --evaluate MODEL.pnn [--eval-steps N] LOG.csv [LOG.csv ...]
+
+Trains a probabilistic ensemble (Gaussian NLL, Adam, one bootstrap resample per member) on step logs
+(episode,t_s,rx,ry,rtheta,rv,rw,ox,oy,otheta,ovx,ovy,oomega,u_v,u_w). Whole episodes are held out for
+validation; the model with the best validation loss is kept. At the end it prints the one-step and open-loop
+prediction errors on the held-out episodes. With --evaluate it only prints the errors of MODEL on the logs.
+
+options:
+  --out FILE            model file to write
+  --evaluate FILE       evaluate this model instead of training
+  --val-fraction F      fraction of episodes held out (default 0.15)
+  --epochs N            training epochs at most (default 60)
+  --patience N          stop after N epochs without a better validation loss (default 12)
+  --members N           ensemble size (default 3)
+  --hidden W,W,...      hidden layer widths (default 64,64,64)
+  --activation A        relu, tanh or silu (default silu)
+  --batch N             minibatch size (default 256)
+  --lr X                Adam learning rate (default 0.001)
+  --weight-decay X      L2 on weights (default 1e-5)
+  --no-bootstrap        every member trains on all training data
+  --dt S                control step of the logs in seconds (default 0.1)
+  --eval-steps N        open-loop horizon of the final report (default 20)
+  --seed S              seed of the split, the initialization and the batches (default 1)
+  -h, --help            this text
+)";
+
+struct Options {
+  std::string out, evaluate;
+  std::vector<std::string> logs;
+  double val_fraction = 0.15;
+  int epochs = 60, patience = 12, eval_steps = 20;
+  double dt_s = 0.1;
+  pushflow::pnn::TrainOptions train;
+  std::string command_line;
+};
+
+bool parse_widths(const std::string& text, std::vector<int>* widths) {
+  widths->clear();
+  std::stringstream stream(text);
+  std::string item;
+  while (std::getline(stream, item, ',')) {
+    char* end = nullptr;
+    const long w = std::strtol(item.c_str(), &end, 10);
+    if (end == item.c_str() || *end != '\0' || w < 1 || w > 4096) return false;
+    widths->push_back(static_cast<int>(w));
+  }
+  return !widths->empty();
+}
+
+bool parse_args(int argc, char** argv, Options* o, std::string* error) {
+  for (int i = 0; i < argc; ++i) o->command_line += (i ? " " : "") + std::string(argv[i]);
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    const bool has_value = i + 1 < argc;
+    auto next = [&]() { return std::string(argv[++i]); };
+    if (a == "-h" || a == "--help") {
+      std::cout << kUsage;
+      std::exit(0);
+    } else if (a == "--no-bootstrap") {
+      o->train.bootstrap = false;
+    } else if (a.rfind("--", 0) == 0 && !has_value) {
+      *error = a + " needs a value";
+      return false;
+    } else if (a == "--out") {
+      o->out = next();
+    } else if (a == "--evaluate") {
+      o->evaluate = next();
+    } else if (a == "--val-fraction") {
+      o->val_fraction = std::atof(next().c_str());
+    } else if (a == "--epochs") {
+      o->epochs = std::atoi(next().c_str());
+    } else if (a == "--patience") {
+      o->patience = std::atoi(next().c_str());
+    } else if (a == "--members") {
+      o->train.num_members = std::atoi(next().c_str());
+    } else if (a == "--hidden") {
+      if (!parse_widths(next(), &o->train.hidden)) {
+        *error = "--hidden needs comma-separated widths in 1..4096, e.g. 64,64,64";
+        return false;
+      }
+    } else if (a == "--activation") {
+      if (!pushflow::pnn::parse_activation(next(), &o->train.activation)) {
+        *error = "--activation must be relu, tanh or silu";
+        return false;
+      }
+    } else if (a == "--batch") {
+      o->train.batch_size = std::atoi(next().c_str());
+    } else if (a == "--lr") {
+      o->train.learning_rate = static_cast<float>(std::atof(next().c_str()));
+    } else if (a == "--weight-decay") {
+      o->train.weight_decay = static_cast<float>(std::atof(next().c_str()));
+    } else if (a == "--dt") {
+      o->dt_s = std::atof(next().c_str());
+    } else if (a == "--eval-steps") {
+      o->eval_steps = std::atoi(next().c_str());
+    } else if (a == "--seed") {
+      o->train.seed = std::strtoull(next().c_str(), nullptr, 10);
+    } else if (a.rfind("--", 0) == 0) {
+      *error = "unknown option '" + a + "'";
+      return false;
+    } else {
+      o->logs.push_back(a);
+    }
+  }
+  if (o->logs.empty()) *error = "no step logs given";
+  else if (o->out.empty() == o->evaluate.empty()) *error = "give exactly one of --out and --evaluate";
+  else if (!(o->val_fraction > 0 && o->val_fraction < 1)) *error = "--val-fraction must be in (0, 1)";
+  else if (o->epochs < 1 || o->patience < 1) *error = "--epochs and --patience must be >= 1";
+  else if (o->eval_steps < 1) *error = "--eval-steps must be >= 1";
+  else if (!(o->dt_s > 0)) *error = "--dt must be positive";
+  else *error = o->train.check();
+  return error->empty();
+}
+
+std::string describe(const pushflow::pnn::PredictionError& e, int steps) {
+  char line[256];
+  std::snprintf(line, sizeof line,
+                "%2d-step: position error mean %.4f m, median %.4f m, yaw error mean %.4f rad over %lld predictions "
+                "(box-stays-still baseline %.4f m)",
+                steps, e.mean_position_m, e.median_position_m, e.mean_yaw_rad, e.count, e.still_mean_position_m);
+  return line;
+}
+
+int fail(const std::string& message) {
+  std::cerr << "pushflow-train-pnn: " << message << "\n";
+  return 1;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  using namespace pushflow;
+  Options options;
+  std::string error;
+  if (!parse_args(argc, argv, &options, &error)) {
+    std::cerr << "pushflow-train-pnn: " << error << "\n\n" << kUsage;
+    return 2;
+  }
+  std::vector<pnn::Trajectory> trajectories;
+  Status s = pnn::read_step_logs(options.logs, options.dt_s, &trajectories);
+  if (!s.ok()) return fail(s.message());
+  if (trajectories.size() < 2) return fail("the logs hold fewer than two trajectories; nothing to hold out");
+
+  if (!options.evaluate.empty()) {
+    pnn::Ensemble model;
+    s = pnn::load_model(options.evaluate, &model);
+    if (!s.ok()) return fail(s.message());
+    std::printf("%s\n", describe(pnn::open_loop_error(model, trajectories, 1), 1).c_str());
+    std::printf("%s\n", describe(pnn::open_loop_error(model, trajectories, options.eval_steps), options.eval_steps).c_str());
+    return 0;
+  }
+
+  // Hold out whole trajectories, so validation sees pushes the model never trained on.
+  std::mt19937_64 rng(options.train.seed);
+  std::shuffle(trajectories.begin(), trajectories.end(), rng);
+  const size_t held = std::max<size_t>(1, static_cast<size_t>(options.val_fraction * trajectories.size()));
+  const std::vector<pnn::Trajectory> validation(trajectories.begin(), trajectories.begin() + held);
+  const std::vector<pnn::Trajectory> training(trajectories.begin() + held, trajectories.end());
+  const pnn::Transitions train = pnn::transitions_of(training), val = pnn::transitions_of(validation);
+  std::printf("data: %zu trajectories, %ld training transitions, %ld held-out transitions in %zu trajectories\n",
+              trajectories.size(), static_cast<long>(train.size()), static_cast<long>(val.size()), validation.size());
+  if (train.size() < options.train.batch_size) return fail("fewer training transitions than one batch");
+
+  pnn::Trainer trainer(options.train, train);
+  pnn::Ensemble best = trainer.model();
+  float best_val = trainer.nll(val);
+  int best_epoch = 0;
+  std::printf("epoch   0  validation NLL %.4f\n", best_val);
+  const auto start = std::chrono::steady_clock::now();
+  for (int epoch = 1; epoch <= options.epochs; ++epoch) {
+    const float train_loss = trainer.train_epoch();
+    const float val_loss = trainer.nll(val);
+    const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    const bool better = val_loss < best_val;
+    if (better) {
+      best_val = val_loss;
+      best = trainer.model();
+      best_epoch = epoch;
+    }
+    std::printf("epoch %3d  training NLL %.4f  validation NLL %.4f%s  (%.1f s)\n", epoch, train_loss, val_loss,
+                better ? " *" : "", elapsed);
+    std::fflush(stdout);
+    if (epoch - best_epoch >= options.patience) {
+      std::printf("no better validation loss for %d epochs: stopping\n", options.patience);
+      break;
+    }
+  }
+  const pnn::PredictionError one = pnn::open_loop_error(best, validation, 1);
+  const pnn::PredictionError open = pnn::open_loop_error(best, validation, options.eval_steps);
+  std::printf("held-out, model of epoch %d:\n  %s\n  %s\n", best_epoch, describe(one, 1).c_str(),
+              describe(open, options.eval_steps).c_str());
+  best.note = "trained by: " + options.command_line + "\nbest epoch " + std::to_string(best_epoch) +
+              ", validation NLL " + std::to_string(best_val) + "\nheld-out " + describe(one, 1) + "\nheld-out " +
+              describe(open, options.eval_steps) + "\n";
+  s = pnn::save_model(best, options.out);
+  if (!s.ok()) return fail(s.message());
+  std::printf("wrote %s\n", options.out.c_str());
+  return 0;
+}
