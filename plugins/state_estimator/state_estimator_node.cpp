@@ -1,0 +1,185 @@
+#include "state_estimator_node.h"
+
+#include "filters/angles.h"
+#include "robot_state_at.h"
+
+#include <spdlog/spdlog.h>
+
+#include <cmath>
+#include <limits>
+#include <optional>
+
+namespace pushflow::estimator {
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+// The planar measurement (x, y, yaw) of a pose; NaN where the pose has non-finite numbers or no rotation, which
+// the tracker rejects as malformed.
+Eigen::Vector3d planar_measurement(const msg::Pose& pose) {
+  const auto& q = pose.orientation();
+  const std::optional<double> yaw = filters::yaw_from_quaternion(q.w(), q.x(), q.y(), q.z());
+  return Eigen::Vector3d(pose.position().x(), pose.position().y(), yaw.value_or(NAN));
+}
+
+}  // namespace
+
+StateEstimatorNode::StateEstimatorNode() {
+  object_pose_ = declare_input<msg::Pose>("object_pose", "T_W_O pose measurements; each one fires the node");
+  robot_state_ = declare_input<msg::RobotState>(
+      "robot_state", "robot state in W; wire with policy LATEST_BEFORE (the sample at or before the measurement)");
+  state_ = declare_output<msg::PushState>(
+      "state", "11-D pushing state in W at the measurement's time; object velocities are 0 while ready is false");
+
+  filter_ = declare_choice("filter", "kf", {"kf", "ukf"},
+                           "kf: linear constant-velocity Kalman filter in W (the thesis); ukf: unscented Kalman "
+                           "filter, constant velocity in the object's frame (follows turns)");
+  accel_std_mps2_ = declare_param<double>(
+      "accel_std_mps2", 0.3, "process noise: white linear acceleration; velocity std grows by this * sqrt(dt_s)",
+      {0.0, 100.0});
+  angular_accel_std_radps2_ = declare_param<double>(
+      "angular_accel_std_radps2", 0.6, "process noise: white angular acceleration (rad/s^2, same form)", {0.0, 100.0});
+  position_std_m_ = declare_param<double>("position_std_m", 0.01, "measurement noise of x and y (m)", {1e-6, 10.0});
+  yaw_std_rad_ = declare_param<double>("yaw_std_rad", 0.03, "measurement noise of the yaw (rad)", {1e-6, 3.2});
+  initial_velocity_std_mps_ = declare_param<double>(
+      "initial_velocity_std_mps", 0.5, "prior std of vx, vy when a track starts (mean 0)", {1e-6, 100.0});
+  initial_omega_std_radps_ = declare_param<double>(
+      "initial_omega_std_radps", 1.0, "prior std of omega when a track starts (mean 0)", {1e-6, 100.0});
+  gate_chi2_ = declare_param<double>(
+      "gate_chi2", 16.27,
+      "outlier gate on the squared Mahalanobis distance of a pose (3 dof; 16.27 = p 0.001, 11.34 = p 0.01); "
+      "a huge value turns gating off",
+      {0.1, kInf});
+  max_consecutive_rejections_ = declare_param<int64_t>(
+      "max_consecutive_rejections", 5,
+      "after this many outliers in a row a ready track restarts at the latest pose (before ready, one outlier "
+      "restarts it)",
+      {1, 1000});
+  warmup_count_ = declare_param<int64_t>(
+      "warmup_count", 6, "consistent estimates in a row needed before ready (0: ready at once)", {0, 1000});
+  settle_tolerance_ = declare_param<double>(
+      "settle_tolerance", 0.1,
+      "a consistent estimate's velocity std shrank by at most this fraction at its update (it has converged)",
+      {1e-3, 1.0});
+  settled_velocity_std_mps_ = declare_param<double>(
+      "settled_velocity_std_mps", 0.3, "a consistent estimate has vx, vy std at most this (m/s)", {1e-6, 100.0});
+  settled_omega_std_radps_ = declare_param<double>(
+      "settled_omega_std_radps", 0.6, "a consistent estimate has omega std at most this (rad/s)", {1e-6, 100.0});
+  max_speed_mps_ = declare_param<double>(
+      "max_speed_mps", 2.0, "an estimate faster than this is implausible: the track restarts (m/s)", {1e-3, 1000.0});
+  max_omega_radps_ = declare_param<double>(
+      "max_omega_radps", 4.0, "an estimate turning faster than this is implausible: the track restarts (rad/s)",
+      {1e-3, 1000.0});
+  min_dt_s_ = declare_param<double>(
+      "min_dt_s", 1e-4, "measurements closer than this to the previous one are skipped (s)", {0.0, 1.0});
+  max_gap_s_ = declare_param<double>(
+      "max_gap_s", 1.0, "after a gap longer than this between measurements the track restarts (s)", {1e-3, 1e6});
+  max_robot_age_s_ = declare_param<double>(
+      "max_robot_age_s", 0.05,
+      "the robot state may be at most this much older than the measurement; it is extrapolated over the gap, and an "
+      "older one makes the output not ready (s)",
+      {0.0, 10.0});
+}
+
+Status StateEstimatorNode::open(Context& ctx) {
+  PoseTrackerOptions options;
+  options.filter = ctx.param(filter_) == "ukf" ? filters::FilterKind::kBodyVelocityUkf
+                                               : filters::FilterKind::kConstantVelocityKf;
+  options.noise.accel_std_mps2 = ctx.param(accel_std_mps2_);
+  options.noise.angular_accel_std_radps2 = ctx.param(angular_accel_std_radps2_);
+  options.noise.position_std_m = ctx.param(position_std_m_);
+  options.noise.yaw_std_rad = ctx.param(yaw_std_rad_);
+  options.noise.initial_velocity_std_mps = ctx.param(initial_velocity_std_mps_);
+  options.noise.initial_omega_std_radps = ctx.param(initial_omega_std_radps_);
+  options.gate_chi2 = ctx.param(gate_chi2_);
+  options.max_consecutive_rejections = ctx.param(max_consecutive_rejections_);
+  options.warmup_count = ctx.param(warmup_count_);
+  options.settle_tolerance = ctx.param(settle_tolerance_);
+  options.settled_velocity_std_mps = ctx.param(settled_velocity_std_mps_);
+  options.settled_omega_std_radps = ctx.param(settled_omega_std_radps_);
+  options.max_speed_mps = ctx.param(max_speed_mps_);
+  options.max_omega_radps = ctx.param(max_omega_radps_);
+  options.min_dt_s = ctx.param(min_dt_s_);
+  options.max_gap_s = ctx.param(max_gap_s_);
+  PF_CHECK(options.max_gap_s > options.min_dt_s)
+      << "parameter max_gap_s (" << options.max_gap_s << ") must exceed min_dt_s (" << options.min_dt_s << ")";
+  tracker_ = std::make_unique<PoseTracker>(options);
+  robot_unavailable_ = 0;
+  return Status::Ok();
+}
+
+Status StateEstimatorNode::process(ProcessContext& ctx) {
+  const msg::Pose* pose = ctx.input(object_pose_);
+  PF_CHECK(pose != nullptr) << "fired without an object_pose packet";
+  PF_CHECK(tracker_ != nullptr) << "process() before open()";
+
+  const MeasurementOutcome outcome = tracker_->add_measurement(ctx.stamp_ns(), planar_measurement(*pose));
+  switch (outcome) {
+    case MeasurementOutcome::kStarted:
+    case MeasurementOutcome::kAccepted:
+      break;
+    case MeasurementOutcome::kRestartedAfterRejections:
+    case MeasurementOutcome::kRestartedAfterGap:
+    case MeasurementOutcome::kRestartedImplausible:
+      ctx.log().info("object_pose at {} ns: track {}", ctx.stamp_ns(), to_string(outcome));
+      break;
+    case MeasurementOutcome::kRejectedMalformed:
+      ctx.log().warn("object_pose at {} ns is malformed (non-finite position or a quaternion that is no rotation); "
+                     "ignored",
+                     ctx.stamp_ns());
+      break;
+    default:
+      ctx.log().debug("object_pose at {} ns {} (gate distance {:.2f}; {} outliers so far)", ctx.stamp_ns(),
+                      to_string(outcome), tracker_->last_gate_distance(), tracker_->counters().rejected_outliers);
+      break;
+  }
+  if (has_estimate_at_measurement(outcome)) ctx.emit(state_, make_state(ctx, *pose));
+  return Status::Ok();
+}
+
+msg::PushState StateEstimatorNode::make_state(ProcessContext& ctx, const msg::Pose& measurement) {
+  const filters::PlanarMotion m = tracker_->estimate();
+  msg::PushState out;
+  out.mutable_header()->set_stamp_ns(ctx.stamp_ns());
+  out.mutable_header()->set_frame_id(measurement.header().frame_id());
+
+  msg::ObjectState* object = out.mutable_object();
+  *object->mutable_header() = out.header();
+  object->set_x(m.pose(0));
+  object->set_y(m.pose(1));
+  object->set_theta(m.pose(2));
+  if (tracker_->ready()) {
+    object->set_vx(m.velocity(0));
+    object->set_vy(m.velocity(1));
+    object->set_omega(m.velocity(2));
+  }  // else the velocities stay 0: start-up velocities never leave the node
+
+  bool robot_ok = false;
+  if (const msg::RobotState* robot = ctx.input(robot_state_)) {
+    const double age_s = 1e-9 * static_cast<double>(ctx.stamp_ns() - robot->header().stamp_ns());
+    if (!is_finite(*robot)) {
+      ctx.log().warn("robot_state at {} ns has non-finite values; state marked not ready", robot->header().stamp_ns());
+    } else if (age_s > ctx.param(max_robot_age_s_)) {
+      ctx.log().debug("robot_state is {:.3f} s older than the object measurement; state marked not ready", age_s);
+    } else {
+      *out.mutable_robot() = robot_state_at(*robot, ctx.stamp_ns(), ctx.param(max_robot_age_s_));
+      robot_ok = true;
+    }
+    if (!robot_ok) *out.mutable_robot() = *robot;
+  }
+  if (!robot_ok) ++robot_unavailable_;
+  out.set_ready(tracker_->ready() && robot_ok);
+  return out;
+}
+
+Status StateEstimatorNode::close(Context& ctx) {
+  if (tracker_) {
+    const TrackerCounters& c = tracker_->counters();
+    ctx.log().info("{} measurements accepted, {} outliers rejected, {} restarts, {} skipped, {} malformed, {} states "
+                   "without a usable robot state",
+                   c.accepted, c.rejected_outliers, c.restarts, c.skipped, c.malformed, robot_unavailable_);
+  }
+  return Status::Ok();
+}
+
+}  // namespace pushflow::estimator

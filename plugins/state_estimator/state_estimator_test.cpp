@@ -1,0 +1,543 @@
+// Tests of the state estimator: the tracker's policy (warm-up, gating, restarts, time steps, angle wrap) on both
+// filters, then the node itself driven through the SDK with a test-double context.
+
+#include "pose_tracker.h"
+#include "state_estimator_node.h"
+
+#include "filters/angles.h"
+
+#include <gtest/gtest.h>
+#include <spdlog/sinks/ostream_sink.h>
+#include <spdlog/spdlog.h>
+
+#include <cmath>
+#include <map>
+#include <random>
+#include <sstream>
+
+namespace pushflow::estimator {
+namespace {
+
+using filters::FilterKind;
+using filters::wrap_angle;
+using Eigen::Vector3d;
+
+constexpr int64_t kNsPerS = 1'000'000'000;
+int64_t ns(double t_s) { return static_cast<int64_t>(std::llround(t_s * 1e9)); }
+
+// A box sliding at constant world velocity while spinning; theta unwrapped.
+struct ConstantMotion {
+  Vector3d pose0 = Vector3d(1.0, -0.5, 0.2);
+  Vector3d velocity = Vector3d(0.2, 0.1, 0.4);  // vx, vy, omega
+  Vector3d pose_at(double t_s) const { return pose0 + velocity * t_s; }
+};
+
+// Noisy planar measurements of a motion, theta wrapped like a real pose estimator's.
+class Measurements {
+ public:
+  Measurements(double position_std_m, double yaw_std_rad, uint32_t seed)
+      : position_std_m_(position_std_m), yaw_std_rad_(yaw_std_rad), rng_(seed) {}
+  Vector3d of(const Vector3d& truth) {
+    return Vector3d(truth(0) + position_std_m_ * unit_(rng_), truth(1) + position_std_m_ * unit_(rng_),
+                    wrap_angle(truth(2) + yaw_std_rad_ * unit_(rng_)));
+  }
+
+ private:
+  double position_std_m_, yaw_std_rad_;
+  std::mt19937 rng_;
+  std::normal_distribution<double> unit_{0.0, 1.0};
+};
+
+PoseTrackerOptions options_for(FilterKind kind) {
+  PoseTrackerOptions o;
+  o.filter = kind;
+  o.noise.position_std_m = 0.005;
+  o.noise.yaw_std_rad = 0.01;
+  o.noise.accel_std_mps2 = 0.05;
+  o.noise.angular_accel_std_radps2 = 0.05;
+  return o;
+}
+
+class EachFilter : public ::testing::TestWithParam<FilterKind> {};
+
+TEST_P(EachFilter, RecoversConstantLinearAndAngularVelocity) {
+  PoseTracker tracker(options_for(GetParam()));
+  const ConstantMotion motion;
+  Measurements measure(0.005, 0.01, 11);
+  const double dt = 1.0 / 15.0;
+  for (int k = 0; k <= 150; ++k) tracker.add_measurement(ns(k * dt), measure.of(motion.pose_at(k * dt)));
+  ASSERT_TRUE(tracker.ready());
+  const filters::PlanarMotion m = tracker.estimate();
+  EXPECT_NEAR(m.velocity(0), 0.2, 0.03);
+  EXPECT_NEAR(m.velocity(1), 0.1, 0.03);
+  EXPECT_NEAR(m.velocity(2), 0.4, 0.05);
+  EXPECT_EQ(tracker.counters().restarts, 0);
+}
+
+TEST_P(EachFilter, WarmupHoldsBackTheFirstEstimates) {
+  // The default noise model (1 cm, 0.03 rad) at a vision rate of 8 Hz.
+  PoseTrackerOptions options;
+  options.filter = GetParam();
+  ASSERT_EQ(options.warmup_count, 6);
+  PoseTracker tracker(options);
+  const ConstantMotion motion;
+  Measurements measure(0.01, 0.03, 12);
+  int first_ready = -1;
+  for (int k = 0; k < 40 && first_ready < 0; ++k) {
+    tracker.add_measurement(ns(k / 8.0), measure.of(motion.pose_at(k / 8.0)));
+    if (tracker.ready()) first_ready = k;
+  }
+  // Measurement 0 starts the track and gives no velocity; 6 consistent updates need at least measurements 1..6.
+  ASSERT_GE(first_ready, 0) << "never became ready";
+  EXPECT_GE(first_ready, 6);
+  EXPECT_LE(first_ready, 12) << "warm-up much longer than the velocity needs to settle";
+}
+
+// Runs a box at rest through a tracker at rate_hz; returns the index of the first ready measurement (-1: never)
+// and the linear velocity std then and at the end.
+struct WarmupRun {
+  int first_ready = -1;
+  double velocity_std_at_ready = 0.0;
+  double velocity_std_at_end = 0.0;
+};
+WarmupRun warm_up(const PoseTrackerOptions& options, double rate_hz, int count) {
+  PoseTracker tracker(options);
+  Measurements measure(options.noise.position_std_m, options.noise.yaw_std_rad, 13);
+  WarmupRun run;
+  for (int k = 0; k < count; ++k) {
+    tracker.add_measurement(ns(k / rate_hz), measure.of(Vector3d(0, 0, 0)));
+    const double velocity_std = std::sqrt(tracker.estimate().velocity_covariance(0, 0));
+    if (tracker.ready() && run.first_ready < 0) {
+      run.first_ready = k;
+      run.velocity_std_at_ready = velocity_std;
+    }
+    run.velocity_std_at_end = velocity_std;
+  }
+  return run;
+}
+
+TEST_P(EachFilter, WarmupWaitsForTheVelocityToSettle) {
+  // At 120 Hz, six updates span 50 ms: far too short for 1 cm noise to pin down a velocity, so the settling
+  // criterion, not the count, decides.
+  PoseTrackerOptions options = options_for(GetParam());
+  options.noise.position_std_m = 0.01;
+  const WarmupRun run = warm_up(options, 120.0, 600);
+  ASSERT_GE(run.first_ready, 0) << "never became ready";
+  EXPECT_GT(run.first_ready, 12);
+  EXPECT_LT(run.velocity_std_at_ready, 2.0 * run.velocity_std_at_end) << "ready before the velocity settled";
+}
+
+TEST_P(EachFilter, WarmupEndsWhateverTheNoiseModel) {
+  // The settling criterion is relative, so a noisy model (whose steady velocity std is large) still gets ready,
+  // at vision rates and at MoCap rates.
+  for (double accel_std : {0.05, 0.5, 2.0}) {
+    for (double rate_hz : {5.0, 120.0}) {
+      PoseTrackerOptions options = options_for(GetParam());
+      options.noise.accel_std_mps2 = accel_std;
+      options.noise.angular_accel_std_radps2 = accel_std;
+      options.settled_velocity_std_mps = 10.0;
+      options.settled_omega_std_radps = 10.0;
+      const WarmupRun run = warm_up(options, rate_hz, 200);
+      EXPECT_GE(run.first_ready, 0) << "accel " << accel_std << " at " << rate_hz << " Hz never became ready";
+    }
+  }
+}
+
+TEST_P(EachFilter, NoWarmupMeansReadyAtOnce) {
+  PoseTrackerOptions options = options_for(GetParam());
+  options.warmup_count = 0;
+  PoseTracker tracker(options);
+  EXPECT_EQ(tracker.add_measurement(0, Vector3d(0, 0, 0)), MeasurementOutcome::kStarted);
+  EXPECT_TRUE(tracker.ready());
+}
+
+// A tracker that has settled on a box at rest at the origin.
+PoseTracker settled_tracker(FilterKind kind, int64_t* t_ns) {
+  PoseTracker tracker(options_for(kind));
+  Measurements measure(0.005, 0.01, 14);
+  for (int k = 0; k < 60; ++k) tracker.add_measurement(*t_ns = ns(k / 15.0), measure.of(Vector3d(0, 0, 0)));
+  return tracker;
+}
+
+TEST_P(EachFilter, RejectsAnOutlierAndKeepsThePrediction) {
+  int64_t t = 0;
+  PoseTracker tracker = settled_tracker(GetParam(), &t);
+  ASSERT_TRUE(tracker.ready());
+  const double dt_ns = kNsPerS / 15;
+  EXPECT_EQ(tracker.add_measurement(t += dt_ns, Vector3d(0.3, 0.0, 0.0)), MeasurementOutcome::kRejectedOutlier);
+  EXPECT_GT(tracker.last_gate_distance(), tracker.options().gate_chi2);
+  EXPECT_EQ(tracker.counters().rejected_outliers, 1);
+  EXPECT_NEAR(tracker.estimate().pose(0), 0.0, 0.01) << "the outlier leaked into the estimate";
+  EXPECT_LT(tracker.estimate().velocity.norm(), 0.05);
+  EXPECT_TRUE(tracker.ready()) << "a lone outlier must not drop a settled track";
+  // A yaw flip (a pose estimator's symmetric ambiguity) is an outlier too.
+  EXPECT_EQ(tracker.add_measurement(t += dt_ns, Vector3d(0.0, 0.0, M_PI)), MeasurementOutcome::kRejectedOutlier);
+  EXPECT_EQ(tracker.add_measurement(t += dt_ns, Vector3d(0.001, 0.0, 0.0)), MeasurementOutcome::kAccepted);
+}
+
+TEST_P(EachFilter, RestartsAfterTooManyConsecutiveOutliers) {
+  int64_t t = 0;
+  PoseTracker tracker = settled_tracker(GetParam(), &t);
+  const int64_t limit = tracker.options().max_consecutive_rejections;
+  // The box really is elsewhere now (e.g. the track was wrong): after `limit` rejections the track restarts there.
+  for (int64_t k = 1; k < limit; ++k) {
+    EXPECT_EQ(tracker.add_measurement(t += kNsPerS / 15, Vector3d(1.0, 1.0, 0.0)),
+              MeasurementOutcome::kRejectedOutlier);
+  }
+  EXPECT_EQ(tracker.add_measurement(t += kNsPerS / 15, Vector3d(1.0, 1.0, 0.0)),
+            MeasurementOutcome::kRestartedAfterRejections);
+  EXPECT_FALSE(tracker.ready());
+  EXPECT_EQ(tracker.counters().restarts, 1);
+  EXPECT_NEAR(tracker.estimate().pose(0), 1.0, 1e-12);
+  EXPECT_EQ(tracker.estimate().velocity, Vector3d::Zero());
+}
+
+TEST_P(EachFilter, AnOutlierDuringWarmupRestartsTheTrackAtOnce) {
+  PoseTracker tracker(options_for(GetParam()));
+  tracker.add_measurement(0, Vector3d(0, 0, 0));
+  tracker.add_measurement(ns(1 / 15.0), Vector3d(0.001, 0, 0));
+  ASSERT_FALSE(tracker.ready());
+  EXPECT_EQ(tracker.add_measurement(ns(2 / 15.0), Vector3d(0.5, 0, 0)), MeasurementOutcome::kRestartedDuringWarmup);
+  EXPECT_EQ(tracker.counters().rejected_outliers, 1);
+  EXPECT_EQ(tracker.estimate().pose(0), 0.5);
+  EXPECT_EQ(tracker.estimate().velocity, Vector3d::Zero());
+}
+
+TEST_P(EachFilter, SkipsOutOfOrderAndDuplicateStamps) {
+  int64_t t = 0;
+  PoseTracker tracker = settled_tracker(GetParam(), &t);
+  const filters::PlanarMotion before = tracker.estimate();
+  EXPECT_EQ(tracker.add_measurement(t - kNsPerS / 30, Vector3d(0.01, 0, 0)), MeasurementOutcome::kSkippedOutOfOrder);
+  EXPECT_EQ(tracker.add_measurement(t, Vector3d(0.01, 0, 0)), MeasurementOutcome::kSkippedTooClose);
+  EXPECT_EQ(tracker.add_measurement(t + 1000, Vector3d(0.01, 0, 0)), MeasurementOutcome::kSkippedTooClose);
+  EXPECT_FALSE(has_estimate_at_measurement(MeasurementOutcome::kSkippedOutOfOrder));
+  EXPECT_EQ(tracker.counters().skipped, 3);
+  EXPECT_EQ(tracker.last_stamp_ns(), t);
+  const filters::PlanarMotion after = tracker.estimate();
+  EXPECT_EQ(after.pose, before.pose);
+  EXPECT_EQ(after.velocity, before.velocity);
+  EXPECT_TRUE(after.velocity_covariance.allFinite());
+  // The track goes on from the last good time.
+  EXPECT_EQ(tracker.add_measurement(t + kNsPerS / 15, Vector3d(0.0, 0, 0)), MeasurementOutcome::kAccepted);
+}
+
+TEST_P(EachFilter, RestartsAfterALongGap) {
+  int64_t t = 0;
+  PoseTracker tracker = settled_tracker(GetParam(), &t);
+  EXPECT_EQ(tracker.add_measurement(t + 5 * kNsPerS, Vector3d(0.5, 0, 0)), MeasurementOutcome::kRestartedAfterGap);
+  EXPECT_FALSE(tracker.ready());
+}
+
+TEST_P(EachFilter, RejectsMalformedMeasurements) {
+  int64_t t = 0;
+  PoseTracker tracker = settled_tracker(GetParam(), &t);
+  const Vector3d pose_before = tracker.estimate().pose;
+  EXPECT_EQ(tracker.add_measurement(t + kNsPerS / 15, Vector3d(NAN, 0, 0)), MeasurementOutcome::kRejectedMalformed);
+  EXPECT_EQ(tracker.add_measurement(t + kNsPerS / 15, Vector3d(0, INFINITY, 0)),
+            MeasurementOutcome::kRejectedMalformed);
+  EXPECT_EQ(tracker.counters().malformed, 2);
+  EXPECT_EQ(tracker.estimate().pose, pose_before);
+  EXPECT_TRUE(tracker.ready());
+}
+
+TEST_P(EachFilter, FollowsTheHeadingAcrossPlusMinusPi) {
+  // Spinning at 1.5 rad/s for 6 s wraps theta about 3 times; a wrong wrap anywhere would be a 2 pi innovation,
+  // i.e. an outlier, so none may be rejected.
+  PoseTracker tracker(options_for(GetParam()));
+  ConstantMotion motion;
+  motion.pose0 = Vector3d(0, 0, 3.0);
+  motion.velocity = Vector3d(0.05, 0.0, 1.5);
+  Measurements measure(0.005, 0.01, 15);
+  for (int k = 0; k <= 90; ++k) tracker.add_measurement(ns(k / 15.0), measure.of(motion.pose_at(k / 15.0)));
+  EXPECT_EQ(tracker.counters().rejected_outliers, 0);
+  EXPECT_EQ(tracker.counters().restarts, 0);
+  const filters::PlanarMotion m = tracker.estimate();
+  EXPECT_NEAR(m.velocity(2), 1.5, 0.05);
+  EXPECT_GE(m.pose(2), -M_PI);
+  EXPECT_LT(m.pose(2), M_PI);
+  EXPECT_NEAR(wrap_angle(m.pose(2) - motion.pose_at(6.0)(2)), 0.0, 0.03);
+}
+
+TEST_P(EachFilter, BadFirstEstimateNeverBecomesAReadyExtremeVelocity) {
+  // The thesis' start-up failure: the first pose estimates are off, and the velocities that follow are extreme.
+  // Here the first estimate is 10 cm off a box at rest (inside the young track's wide gate, so it is fused), and
+  // the first ones after it are noisy: no estimate that is ready may carry a large velocity.
+  auto run = [](PoseTrackerOptions options, double* max_ready_speed_mps) {
+    PoseTracker tracker(options);
+    Measurements measure(0.005, 0.01, 16);
+    tracker.add_measurement(0, Vector3d(0.1, 0.0, 0.0));
+    *max_ready_speed_mps = 0.0;
+    for (int k = 1; k < 60; ++k) {
+      tracker.add_measurement(ns(k / 15.0), measure.of(Vector3d(0, 0, 0)));
+      if (tracker.ready())
+        *max_ready_speed_mps = std::max(*max_ready_speed_mps, tracker.estimate().velocity.head<2>().norm());
+    }
+    return tracker.ready();
+  };
+  double gated_speed = 0.0, ungated_speed = 0.0;
+  EXPECT_TRUE(run(options_for(GetParam()), &gated_speed));
+  EXPECT_LT(gated_speed, 0.1);
+  // Without the warm-up gate the same data does leave the node with a start-up velocity of about 1 m/s.
+  PoseTrackerOptions ungated = options_for(GetParam());
+  ungated.warmup_count = 0;
+  run(ungated, &ungated_speed);
+  EXPECT_GT(ungated_speed, 0.5);
+}
+
+TEST_P(EachFilter, ImplausibleSpeedRestartsTheTrack) {
+  PoseTrackerOptions options = options_for(GetParam());
+  options.gate_chi2 = 1e9;  // gating off: only the plausibility check stands
+  options.max_speed_mps = 1.0;
+  PoseTracker tracker(options);
+  tracker.add_measurement(0, Vector3d(0, 0, 0));
+  EXPECT_EQ(tracker.add_measurement(ns(0.05), Vector3d(0.5, 0, 0)), MeasurementOutcome::kRestartedImplausible);
+  EXPECT_LT(tracker.estimate().velocity.norm(), 1e-12);
+}
+
+INSTANTIATE_TEST_SUITE_P(Filters, EachFilter, ::testing::Values(FilterKind::kConstantVelocityKf,
+                                                               FilterKind::kBodyVelocityUkf),
+                         [](const auto& info) {
+                           return info.param == FilterKind::kConstantVelocityKf ? std::string("Kf")
+                                                                                : std::string("Ukf");
+                         });
+
+// ---------------------------------------------------------------------------------------------------------------
+// The node through its SDK interface.
+
+// A test double of the executor's context: parameters from the contract's defaults (overridable by name), one
+// settable packet per input, emitted packets recorded, log lines captured in a string.
+class FakeProcessContext : public ProcessContext {
+ public:
+  explicit FakeProcessContext(const Node& node)
+      : contract_(node.contract()),
+        inputs_(contract_.inputs.size()),
+        log_sink_(std::make_shared<spdlog::sinks::ostream_sink_mt>(log_text_)),
+        logger_("estimator", log_sink_) {
+    for (const ParamSpec& p : contract_.params) params_.push_back(p.default_value);
+    logger_.set_level(spdlog::level::debug);
+    logger_.set_pattern("%l %v");
+  }
+
+  void set_param(const std::string& name, ParamValue value) {
+    for (size_t i = 0; i < contract_.params.size(); ++i)
+      if (contract_.params[i].name == name) params_[i] = std::move(value);
+  }
+  template <class T>
+  void set_input(InputPort<T> port, const T& value, int64_t stamp_ns) {
+    inputs_[port.index()] = Packet{stamp_ns, stamp_ns, std::make_shared<const T>(value)};
+  }
+  void clear_input(int index) { inputs_[index].reset(); }
+  void set_stamp(int64_t stamp_ns) { stamp_ns_ = stamp_ns; }
+
+  struct Emitted {
+    int port;
+    int64_t stamp_ns;
+    std::shared_ptr<const void> data;
+  };
+  std::vector<Emitted> emitted;
+  std::string logged_text() const { return log_text_.str(); }
+
+  const std::string& node_name() const override { return name_; }
+  spdlog::logger& log() override { return logger_; }
+  int64_t now_ns() const override { return stamp_ns_; }
+  uint64_t seed() const override { return 1; }
+  void request_stop(const std::string&) override {}
+  int64_t stamp_ns() const override { return stamp_ns_; }
+  void schedule_tick(int64_t) override {}
+
+ protected:
+  const ParamValue& param_value(int index) const override { return params_.at(index); }
+  const Packet* input_packet(int index) const override {
+    return inputs_.at(index) ? &*inputs_.at(index) : nullptr;
+  }
+  void emit_packet(int index, int64_t stamp_ns, std::shared_ptr<const void> data) override {
+    emitted.push_back({index, stamp_ns, std::move(data)});
+  }
+
+ private:
+  std::string name_ = "estimator";
+  const NodeContract& contract_;
+  std::vector<ParamValue> params_;
+  std::vector<std::optional<Packet>> inputs_;
+  int64_t stamp_ns_ = 0;
+  std::ostringstream log_text_;
+  std::shared_ptr<spdlog::sinks::ostream_sink_mt> log_sink_;
+  spdlog::logger logger_;
+};
+
+msg::Pose pose_msg(const Vector3d& planar, int64_t stamp_ns) {
+  msg::Pose p;
+  p.mutable_header()->set_stamp_ns(stamp_ns);
+  p.mutable_header()->set_frame_id("world");
+  p.set_child_frame_id("object");
+  p.mutable_position()->set_x(planar(0));
+  p.mutable_position()->set_y(planar(1));
+  p.mutable_position()->set_z(0.1825);
+  p.mutable_orientation()->set_w(std::cos(planar(2) / 2));
+  p.mutable_orientation()->set_z(std::sin(planar(2) / 2));
+  return p;
+}
+
+msg::RobotState robot_msg(double t_s, int64_t stamp_ns) {
+  msg::RobotState r;
+  r.mutable_header()->set_stamp_ns(stamp_ns);
+  r.set_x(0.5 * t_s);  // driving along x at 0.5 m/s
+  r.set_y(0.0);
+  r.set_theta(0.0);
+  r.set_v(0.5);
+  r.set_w(0.0);
+  return r;
+}
+
+// Fires the node on one measurement at t_s, with the robot sample of a 120 Hz stream at or before it (what the
+// LATEST_BEFORE policy hands over). Returns the emitted state, or null when there was none.
+const msg::PushState* fire(StateEstimatorNode& node, FakeProcessContext& ctx, const msg::Pose& pose, double t_s) {
+  const int64_t stamp = ns(t_s);
+  const int64_t robot_stamp = ns(std::floor(t_s * 120.0) / 120.0);
+  ctx.set_stamp(stamp);
+  ctx.set_input(node.object_pose_port(), pose, stamp);
+  ctx.set_input(node.robot_state_port(), robot_msg(1e-9 * robot_stamp, robot_stamp), robot_stamp);
+  const size_t emitted_before = ctx.emitted.size();
+  EXPECT_TRUE(node.process(ctx).ok());
+  if (ctx.emitted.size() == emitted_before) return nullptr;
+  EXPECT_EQ(ctx.emitted.back().port, node.state_port().index());
+  return static_cast<const msg::PushState*>(ctx.emitted.back().data.get());
+}
+
+class StateEstimatorNodeTest : public ::testing::Test {
+ protected:
+  const msg::PushState* fire(FakeProcessContext& ctx, const msg::Pose& pose, double t_s) {
+    return estimator::fire(node_, ctx, pose, t_s);
+  }
+  StateEstimatorNode node_;
+};
+
+TEST_F(StateEstimatorNodeTest, DeclaresItsPortsAndParameters) {
+  const NodeContract& c = node_.contract();
+  ASSERT_NE(c.find_input("object_pose"), nullptr);
+  EXPECT_EQ(c.find_input("object_pose")->type.name, "pushflow.msg.Pose");
+  ASSERT_NE(c.find_input("robot_state"), nullptr);
+  EXPECT_EQ(c.find_input("robot_state")->type.name, "pushflow.msg.RobotState");
+  ASSERT_NE(c.find_output("state"), nullptr);
+  EXPECT_EQ(c.find_output("state")->type.name, "pushflow.msg.PushState");
+  EXPECT_FALSE(c.is_source);
+  const ParamSpec* filter = c.find_param("filter");
+  ASSERT_NE(filter, nullptr);
+  EXPECT_EQ(filter->choices, (std::vector<std::string>{"kf", "ukf"}));
+  for (const char* name : {"accel_std_mps2", "position_std_m", "yaw_std_rad", "gate_chi2", "warmup_count",
+                           "max_consecutive_rejections"}) {
+    EXPECT_NE(c.find_param(name), nullptr) << name;
+  }
+  EXPECT_EQ(std::get<int64_t>(c.find_param("warmup_count")->default_value), 6);
+  // Every default satisfies its own range.
+  for (const ParamSpec& p : c.params) {
+    if (const double* d = std::get_if<double>(&p.default_value)) {
+      EXPECT_GE(*d, p.range.min) << p.name;
+      EXPECT_LE(*d, p.range.max) << p.name;
+    }
+    if (const int64_t* i = std::get_if<int64_t>(&p.default_value)) {
+      EXPECT_GE(*i, p.range.min) << p.name;
+      EXPECT_LE(*i, p.range.max) << p.name;
+    }
+  }
+}
+
+TEST_F(StateEstimatorNodeTest, EmitsZeroVelocitiesUntilReadyThenTheObjectsMotion) {
+  for (const char* filter : {"kf", "ukf"}) {
+    SCOPED_TRACE(filter);
+    StateEstimatorNode node;
+    FakeProcessContext ctx(node);
+    ctx.set_param("filter", std::string(filter));
+    ctx.set_param("position_std_m", 0.005);
+    ctx.set_param("yaw_std_rad", 0.01);
+    ctx.set_param("accel_std_mps2", 0.05);  // the motion is constant: trust the model
+    ctx.set_param("angular_accel_std_radps2", 0.05);
+    ASSERT_TRUE(node.open(ctx).ok());
+
+    const ConstantMotion motion;
+    Measurements measure(0.005, 0.01, 21);
+    int not_ready = 0;
+    const msg::PushState* last = nullptr;
+    for (int k = 0; k < 75; ++k) {
+      const double t = 0.013 + k / 15.0;  // not on the robot's 120 Hz grid, so the robot is extrapolated
+      last = estimator::fire(node, ctx, pose_msg(measure.of(motion.pose_at(t)), ns(t)), t);
+      ASSERT_NE(last, nullptr) << "measurement " << k << " produced no state";
+      EXPECT_EQ(last->header().stamp_ns(), ns(t));
+      EXPECT_EQ(ctx.emitted.back().stamp_ns, ns(t));
+      if (!last->ready()) {
+        ++not_ready;
+        EXPECT_EQ(last->object().vx(), 0.0);
+        EXPECT_EQ(last->object().vy(), 0.0);
+        EXPECT_EQ(last->object().omega(), 0.0);
+      }
+      // The robot part is the 120 Hz sample moved forward to the measurement time.
+      EXPECT_NEAR(last->robot().x(), 0.5 * t, 1e-9);
+      EXPECT_EQ(last->robot().v(), 0.5);
+    }
+    EXPECT_GE(not_ready, 7) << "the warm-up gate let estimates out early";
+    EXPECT_TRUE(last->ready());
+    EXPECT_NEAR(last->object().vx(), 0.2, 0.03);
+    EXPECT_NEAR(last->object().vy(), 0.1, 0.03);
+    EXPECT_NEAR(last->object().omega(), 0.4, 0.05);
+    EXPECT_EQ(last->header().frame_id(), "world");
+    EXPECT_TRUE(node.close(ctx).ok());
+    EXPECT_NE(ctx.logged_text().find("74 measurements accepted"), std::string::npos) << ctx.logged_text();
+  }
+}
+
+TEST_F(StateEstimatorNodeTest, MalformedPoseIsDroppedWithAWarning) {
+  FakeProcessContext ctx(node_);
+  ASSERT_TRUE(node_.open(ctx).ok());
+  ASSERT_NE(fire(ctx, pose_msg(Vector3d(0, 0, 0), 0), 0.0), nullptr);
+  msg::Pose nan_pose = pose_msg(Vector3d(NAN, 0, 0), ns(0.1));
+  EXPECT_EQ(fire(ctx, nan_pose, 0.1), nullptr);
+  msg::Pose no_rotation = pose_msg(Vector3d(0, 0, 0), ns(0.2));
+  no_rotation.mutable_orientation()->set_w(0.0);
+  no_rotation.mutable_orientation()->set_z(0.0);
+  EXPECT_EQ(fire(ctx, no_rotation, 0.2), nullptr);
+  EXPECT_NE(ctx.logged_text().find("warning object_pose at 100000000 ns is malformed"), std::string::npos) << ctx.logged_text();
+  EXPECT_NE(ctx.logged_text().find("warning object_pose at 200000000 ns is malformed"), std::string::npos) << ctx.logged_text();
+  // The track is intact.
+  EXPECT_NE(fire(ctx, pose_msg(Vector3d(0, 0, 0), ns(0.3)), 0.3), nullptr);
+}
+
+TEST_F(StateEstimatorNodeTest, OutOfOrderPoseProducesNothingAndOutliersAreLoggedAtDebug) {
+  FakeProcessContext ctx(node_);
+  ctx.set_param("warmup_count", int64_t{0});  // a ready track keeps its prediction over an outlier
+  ASSERT_TRUE(node_.open(ctx).ok());
+  ASSERT_NE(fire(ctx, pose_msg(Vector3d(0, 0, 0), ns(1.0)), 1.0), nullptr);
+  EXPECT_EQ(fire(ctx, pose_msg(Vector3d(0, 0, 0), ns(0.9)), 0.9), nullptr);
+  EXPECT_EQ(fire(ctx, pose_msg(Vector3d(0, 0, 0), ns(1.0)), 1.0), nullptr);
+  const msg::PushState* outlier = fire(ctx, pose_msg(Vector3d(3.0, 0, 0), ns(1.1)), 1.1);
+  ASSERT_NE(outlier, nullptr);
+  EXPECT_NEAR(outlier->object().x(), 0.0, 1e-9) << "the prediction, not the outlier";
+  EXPECT_NE(ctx.logged_text().find("debug object_pose at 1100000000 ns rejected as outlier"), std::string::npos)
+      << ctx.logged_text();
+}
+
+TEST_F(StateEstimatorNodeTest, MissingOrStaleRobotStateMeansNotReady) {
+  FakeProcessContext ctx(node_);
+  ctx.set_param("warmup_count", int64_t{0});
+  ASSERT_TRUE(node_.open(ctx).ok());
+  const msg::PushState* fresh = fire(ctx, pose_msg(Vector3d(0, 0, 0), 0), 0.0);
+  ASSERT_NE(fresh, nullptr);
+  EXPECT_TRUE(fresh->ready());
+
+  // Robot sample 0.2 s older than the measurement (default max_robot_age_s = 0.05).
+  ctx.set_stamp(ns(0.3));
+  ctx.set_input(node_.object_pose_port(), pose_msg(Vector3d(0, 0, 0), ns(0.3)), ns(0.3));
+  ctx.set_input(node_.robot_state_port(), robot_msg(0.1, ns(0.1)), ns(0.1));
+  ASSERT_TRUE(node_.process(ctx).ok());
+  const auto* stale = static_cast<const msg::PushState*>(ctx.emitted.back().data.get());
+  EXPECT_FALSE(stale->ready());
+  EXPECT_NEAR(stale->robot().x(), 0.05, 1e-12) << "a stale robot state is passed on unchanged";
+
+  ctx.set_stamp(ns(0.4));
+  ctx.set_input(node_.object_pose_port(), pose_msg(Vector3d(0, 0, 0), ns(0.4)), ns(0.4));
+  ctx.clear_input(node_.robot_state_port().index());
+  ASSERT_TRUE(node_.process(ctx).ok());
+  EXPECT_FALSE(static_cast<const msg::PushState*>(ctx.emitted.back().data.get())->ready());
+}
+
+}  // namespace
+}  // namespace pushflow::estimator
