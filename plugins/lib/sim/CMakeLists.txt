@@ -1,0 +1,31 @@
+# The simulated pushing world (MuJoCo physics, OSMesa rendering) behind the sim_world plugin; also usable directly,
+# e.g. by data collectors that run many pushes headless.
+# Debian's mujocoConfig.cmake names a missing include folder, so the library is found directly.
+find_library(MUJOCO_LIBRARY mujoco REQUIRED)
+find_library(OSMESA_LIBRARY OSMesa REQUIRED)
+
+add_library(pushflow_sim STATIC
+  src/world_config.cpp
+  src/box_model.cpp
+  src/box_texture.cpp
+  src/mjcf_builder.cpp
+  src/planar_geometry.cpp
+  src/initial_placement.cpp
+  src/push_world.cpp
+  src/camera_renderer.cpp
+  src/degradations.cpp)
+# Of the SDK only the header-only pushflow::Status is used, so no link to libpushflow_sdk is needed.
+target_include_directories(pushflow_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include ${CMAKE_CURRENT_SOURCE_DIR}/../../../framework/include)
+target_link_libraries(pushflow_sim
+  PUBLIC Eigen3::Eigen opencv_core opencv_imgproc
+  PRIVATE ${MUJOCO_LIBRARY} ${OSMESA_LIBRARY} pushflow_warnings)
+# The shipped box model and texture, used when a config leaves assets_dir empty.
+target_compile_definitions(pushflow_sim PRIVATE
+  PUSHFLOW_SIM_DEFAULT_ASSETS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/../../sim_world/assets")
+
+# Regenerates plugins/sim_world/assets/{box_texture.png, obj_000001.ply}.
+add_executable(make_box_assets tools/make_box_assets.cpp)
+target_link_libraries(make_box_assets PRIVATE pushflow_sim opencv_imgcodecs pushflow_warnings)
+
+pushflow_add_test(NAME sim_box_model_test SOURCES test/box_model_test.cpp LIBS pushflow_sim opencv_imgcodecs)
+pushflow_add_test(NAME sim_push_world_test SOURCES test/push_world_test.cpp LIBS pushflow_sim ${MUJOCO_LIBRARY})

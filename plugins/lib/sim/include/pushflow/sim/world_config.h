@@ -1,0 +1,92 @@
+#pragma once
+// Configuration of the simulated pushing world: robot, box, randomization ranges, camera, episode rules.
+// Every field has a default that reproduces the reference set-up (Husky A200-class robot, 0.49 x 0.33 x 0.365 m
+// 4 kg moving box, ZED-like camera at 640x360). Check a filled-in config with validate() before building a world.
+
+#include <pushflow/status.h>
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+
+#include <cmath>
+#include <string>
+
+namespace pushflow::sim {
+
+// Differential-drive base, modelled as a planar body (x, y, yaw) whose velocities are servoed to the command.
+struct RobotConfig {
+  double length_m = 0.99;  // footprint along x_R, bumper included
+  double width_m = 0.67;   // footprint along y_R; also the width of the flat front bumper
+  double mass_kg = 50.0;
+  double max_v_mps = 1.0;              // |v| limit; commands beyond it are clamped
+  double max_w_radps = 2.0;            // |w| limit
+  double max_accel_mps2 = 3.0;         // ramp of the velocity set-point (Husky controller default)
+  double max_ang_accel_radps2 = 6.0;   // ramp of the yaw-rate set-point
+  double velocity_time_constant_s = 0.02;  // how fast the base tracks its set-point (servo gain = mass / tau)
+  double bumper_friction = 0.4;        // Coulomb friction between bumper and box
+  double cmd_timeout_s = 0.5;          // no command for this long -> the set-point goes to zero
+};
+
+// The pushed object: a uniform box sliding on the floor.
+struct BoxConfig {
+  Eigen::Vector3d size_m{0.49, 0.33, 0.365};  // along x_O, y_O, z_O; must match the object model file
+  double nominal_mass_kg = 4.0;               // used when the mass range is empty (min == max == 0)
+};
+
+// Which face of the box the robot starts behind.
+enum class PushedFace {
+  kLongFace,   // the 0.49 x 0.365 face (normal -y_O): the box is pushed along +y_O
+  kShortFace,  // the 0.33 x 0.365 face (normal -x_O): the box is pushed along +x_O
+};
+
+// Per-trial randomization. Each trial draws uniformly inside these ranges; min == max fixes a value.
+struct RandomizationConfig {
+  double ground_friction_min = 0.30;  // box-floor Coulomb friction
+  double ground_friction_max = 0.50;
+  double box_mass_min_kg = 3.6;
+  double box_mass_max_kg = 4.4;
+  Eigen::Vector2d box_com_offset_max_m{0.03, 0.03};  // |COM offset| along x_O, y_O (z stays at the centre)
+  double robot_yaw_max_rad = 5.0 * EIGEN_PI / 180.0;    // initial robot heading in [-max, max]
+  double box_yaw_max_rad = 30.0 * EIGEN_PI / 180.0;     // initial box yaw relative to the pushed face, [-max, max]
+  double lateral_offset_max_ratio = 1.0;  // robot centre offset along the face, as a fraction of half the face
+};
+
+// The on-board camera: an ideal pinhole (MuJoCo renders with a centred principal point and square pixels).
+struct CameraConfig {
+  int width_px = 640;
+  int height_px = 360;
+  // Vertical field of view; the default gives fx = fy = 260.8335 px at 360 rows (the ZED's K scaled to 640x360).
+  double fovy_rad = 2.0 * std::atan(180.0 / 260.8335);
+  // Mounting in the robot frame R: optical centre position and downward pitch of the optical axis.
+  Eigen::Vector3d position_R_m{0.20, 0.0, 0.75};
+  double pitch_down_rad = 30.0 * EIGEN_PI / 180.0;
+};
+
+// When an episode ends.
+struct EpisodeConfig {
+  Eigen::Vector2d goal_xy_m{5.0, 0.0};   // default goal; reset() may override it
+  double success_radius_m = 1.0;         // SUCCESS when the box centre is this close to the goal
+  double contact_lost_after_s = 1.0;     // CONTACT_LOST when robot and box have not touched for longer than this
+  double contact_distance_m = 0.01;      // robot and box count as touching below this gap
+  double timeout_s = 30.0;               // TIMEOUT after this long
+  Eigen::Vector2d box_start_xy_m{0.0, 0.0};  // box centre at the start of every trial
+  PushedFace pushed_face = PushedFace::kLongFace;
+};
+
+struct PushWorldConfig {
+  double physics_rate_hz = 600.0;  // steps per simulated second; 600 divides 120 Hz poses and 15 Hz images
+  RobotConfig robot;
+  BoxConfig box;
+  RandomizationConfig randomization;
+  CameraConfig camera;
+  EpisodeConfig episode;
+  // Folder holding box_texture.png and obj_000001.ply; empty means the assets shipped with the project.
+  std::string assets_dir;
+
+  // Ok, or an error naming the first field that is out of range.
+  Status validate() const;
+  // assets_dir, or the project's own assets folder when it is empty.
+  std::string resolved_assets_dir() const;
+};
+
+}  // namespace pushflow::sim

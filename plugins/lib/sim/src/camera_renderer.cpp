@@ -1,0 +1,144 @@
+#include <pushflow/sim/camera_renderer.h>
+
+#include <GL/osmesa.h>
+#include <mujoco/mujoco.h>
+
+#include <opencv2/core.hpp>
+
+#include <vector>
+
+namespace pushflow::sim {
+
+struct CameraRenderer::Impl {
+  OSMesaContext gl = nullptr;
+  std::vector<unsigned char> gl_buffer;  // OSMesa's window-system buffer; MuJoCo draws into its own offscreen FBO
+  int width = 0, height = 0;
+  const mjModel* model = nullptr;
+  int box_geom = -1;
+  mjvScene scene;
+  mjvCamera camera;
+  mjvOption option;
+  mjrContext context;
+  bool scene_made = false, context_made = false;
+  cv::Mat read_rgb, read_depth;  // bottom-up, as OpenGL returns them
+  double znear_m = 0, zfar_m = 0;
+
+  ~Impl() {
+    if (gl) make_current();
+    if (context_made) mjr_freeContext(&context);
+    if (scene_made) mjv_freeScene(&scene);
+    if (gl) OSMesaDestroyContext(gl);
+  }
+  bool make_current() {
+    return OSMesaMakeCurrent(gl, gl_buffer.data(), GL_UNSIGNED_BYTE, width, height) == GL_TRUE;
+  }
+  // One render pass; segmentation pass draws every geom in its id colour.
+  void draw(mjData* data, bool segmentation) {
+    scene.flags[mjRND_SEGMENT] = segmentation;
+    scene.flags[mjRND_IDCOLOR] = segmentation;
+    mjv_updateScene(model, data, &option, nullptr, &camera, mjCAT_ALL, &scene);
+    const mjrRect viewport{0, 0, width, height};
+    mjr_render(viewport, &scene, &context);
+  }
+  void read(bool want_rgb, bool want_depth) {
+    const mjrRect viewport{0, 0, width, height};
+    mjr_readPixels(want_rgb ? read_rgb.data : nullptr, want_depth ? reinterpret_cast<float*>(read_depth.data) : nullptr,
+                   viewport, &context);
+  }
+  // The segmentation colour of the box's visual geom in the last drawn scene (-1 if it is not drawn).
+  int box_segment_colour() const {
+    for (int i = 0; i < scene.ngeom; ++i) {
+      const mjvGeom& g = scene.geoms[i];
+      if (g.objtype == mjOBJ_GEOM && g.objid == box_geom) return g.segid + 1;
+    }
+    return -1;
+  }
+};
+
+CameraRenderer::CameraRenderer(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
+CameraRenderer::~CameraRenderer() = default;
+
+Status CameraRenderer::create(const PushWorld& world, std::unique_ptr<CameraRenderer>* renderer) {
+  auto impl = std::make_unique<Impl>();
+  const CameraIntrinsics k = world.intrinsics();
+  impl->width = k.width_px;
+  impl->height = k.height_px;
+  impl->model = world.mujoco_model();
+  impl->box_geom = world.box_visual_geom_id();
+  impl->gl = OSMesaCreateContextExt(OSMESA_RGBA, 24, 0, 0, nullptr);
+  PF_CHECK(impl->gl != nullptr) << "cannot create an OSMesa (software OpenGL) context";
+  impl->gl_buffer.resize(static_cast<size_t>(impl->width) * impl->height * 4);
+  PF_CHECK(impl->make_current()) << "cannot make the OSMesa context current at " << impl->width << "x"
+                                 << impl->height;
+
+  mjv_defaultScene(&impl->scene);
+  mjv_defaultCamera(&impl->camera);
+  mjv_defaultOption(&impl->option);
+  mjr_defaultContext(&impl->context);
+  mjv_makeScene(impl->model, &impl->scene, 200);
+  impl->scene_made = true;
+  mjr_makeContext(impl->model, &impl->context, mjFONTSCALE_50);
+  impl->context_made = true;
+  mjr_setBuffer(mjFB_OFFSCREEN, &impl->context);
+  PF_CHECK(impl->context.currentBuffer == mjFB_OFFSCREEN) << "the OpenGL context has no offscreen framebuffer";
+  PF_CHECK(impl->context.offWidth >= impl->width && impl->context.offHeight >= impl->height)
+      << "offscreen framebuffer " << impl->context.offWidth << "x" << impl->context.offHeight << " is smaller than "
+      << impl->width << "x" << impl->height;
+
+  impl->camera.type = mjCAMERA_FIXED;
+  impl->camera.fixedcamid = world.camera_id();
+  for (int f : {mjRND_SHADOW, mjRND_REFLECTION, mjRND_SKYBOX, mjRND_FOG, mjRND_WIREFRAME}) impl->scene.flags[f] = 0;
+  impl->read_rgb.create(impl->height, impl->width, CV_8UC3);
+  impl->read_depth.create(impl->height, impl->width, CV_32FC1);
+  impl->znear_m = impl->model->vis.map.znear * impl->model->stat.extent;
+  impl->zfar_m = impl->model->vis.map.zfar * impl->model->stat.extent;
+  renderer->reset(new CameraRenderer(std::move(impl)));
+  return Status::Ok();
+}
+
+Status CameraRenderer::render(PushWorld& world, const RenderRequest& request, RenderedFrame* frame) {
+  Impl& r = *impl_;
+  PF_CHECK(world.mujoco_model() == r.model) << "render() was given a different world than create()";
+  PF_CHECK(r.make_current()) << "cannot make the OSMesa context current";
+  *frame = RenderedFrame();
+  bool depth_read = false;
+  if (request.rgb) {
+    r.draw(world.mujoco_data(), /*segmentation=*/false);
+    r.read(/*want_rgb=*/true, request.depth);
+    depth_read = request.depth;
+    cv::flip(r.read_rgb, frame->rgb, 0);
+  }
+  if (request.mask) {
+    r.draw(world.mujoco_data(), /*segmentation=*/true);
+    r.read(/*want_rgb=*/true, request.depth && !depth_read);
+    depth_read = depth_read || request.depth;
+    const int box_colour = r.box_segment_colour();
+    frame->mask.create(r.height, r.width, CV_8UC1);
+    for (int row = 0; row < r.height; ++row) {
+      const unsigned char* src = r.read_rgb.ptr<unsigned char>(r.height - 1 - row);
+      unsigned char* dst = frame->mask.ptr<unsigned char>(row);
+      for (int col = 0; col < r.width; ++col, src += 3)
+        dst[col] = (src[0] + 256 * src[1] + 65536 * src[2]) == box_colour ? 255 : 0;
+    }
+  }
+  if (request.depth) {
+    if (!depth_read) {
+      r.draw(world.mujoco_data(), /*segmentation=*/true);
+      r.read(/*want_rgb=*/false, /*want_depth=*/true);
+    }
+    // OpenGL depth is non-linear in [0, 1]; invert the perspective mapping to metres along z_C.
+    const double zn = r.znear_m, zf = r.zfar_m;
+    frame->depth.create(r.height, r.width, CV_32FC1);
+    for (int row = 0; row < r.height; ++row) {
+      const float* src = r.read_depth.ptr<float>(r.height - 1 - row);
+      float* dst = frame->depth.ptr<float>(row);
+      for (int col = 0; col < r.width; ++col) {
+        const double d = src[col];
+        dst[col] = d >= 1.0 ? 0.0f : static_cast<float>(zn / (1.0 - d * (1.0 - zn / zf)));
+      }
+    }
+  }
+  return Status::Ok();
+}
+
+}  // namespace pushflow::sim

@@ -1,0 +1,36 @@
+#pragma once
+// Writes the MJCF (MuJoCo XML) of the pushing world from a config. Internal to the sim library.
+
+#include <pushflow/sim/box_model.h>
+#include <pushflow/sim/world_config.h>
+
+#include <string>
+
+namespace pushflow::sim {
+
+// Names of the model elements PushWorld looks up.
+namespace mjcf_names {
+inline constexpr const char* kFloor = "floor";
+inline constexpr const char* kRobotBody = "robot";
+inline constexpr const char* kRobotX = "robot_x";
+inline constexpr const char* kRobotY = "robot_y";
+inline constexpr const char* kRobotYaw = "robot_yaw";
+inline constexpr const char* kRobotChassis = "robot_chassis";
+inline constexpr const char* kRobotBumper = "robot_bumper";
+inline constexpr const char* kDriveX = "drive_x";
+inline constexpr const char* kDriveY = "drive_y";
+inline constexpr const char* kDriveYaw = "drive_yaw";
+inline constexpr const char* kCamera = "robot_camera";
+inline constexpr const char* kBoxBody = "box";
+inline constexpr const char* kBoxJoint = "box_free";
+inline constexpr const char* kBoxCollision = "box_collision";
+inline constexpr const char* kBoxVisual = "box_visual";
+}  // namespace mjcf_names
+
+// `box_mesh` is drawn with `texture_path` (a PNG); the collision shape is a box of config.box.size_m.
+std::string build_mjcf(const PushWorldConfig& config, const BoxMesh& box_mesh, const std::string& texture_path);
+
+// The camera's orientation in the robot frame, OpenCV axes (x right, y down, z forward) as columns.
+Eigen::Matrix3d camera_rotation_R_C(const CameraConfig& camera);
+
+}  // namespace pushflow::sim

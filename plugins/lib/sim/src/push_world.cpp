@@ -1,0 +1,342 @@
+#include <pushflow/sim/push_world.h>
+
+#include <pushflow/sim/box_model.h>
+#include <pushflow/sim/seeded_random.h>
+
+#include "initial_placement.h"
+#include "mjcf_builder.h"
+#include "planar_geometry.h"
+
+#include <mujoco/mujoco.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <unistd.h>
+
+namespace pushflow::sim {
+namespace {
+
+// The robot is placed this far behind the box: closer than contact_distance_m (so it counts as touching) but
+// without overlap (so the first step sees no penetration).
+constexpr double kStartGapM = 0.0005;
+
+double wrap_angle(double a) { return std::remainder(a, 2.0 * M_PI); }
+
+Eigen::Isometry3d body_pose(const mjData* d, int body) {
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  const mjtNum* q = d->xquat + 4 * body;
+  T.linear() = Eigen::Quaterniond(q[0], q[1], q[2], q[3]).normalized().toRotationMatrix();
+  T.translation() = Eigen::Vector3d(d->xpos[3 * body], d->xpos[3 * body + 1], d->xpos[3 * body + 2]);
+  return T;
+}
+
+// mj_loadXML reads from a path, so the generated MJCF goes through a private temporary file.
+Status load_model(const std::string& xml, mjModel** model) {
+  char path[] = "/tmp/pushflow_world_XXXXXX.xml";
+  const int fd = mkstemps(path, 4);
+  PF_CHECK(fd >= 0) << "cannot create a temporary file for the world model";
+  const ssize_t written = write(fd, xml.data(), xml.size());
+  close(fd);
+  if (written != static_cast<ssize_t>(xml.size())) {
+    unlink(path);
+    return StatusBuilder() << "cannot write the world model to '" << path << "'";
+  }
+  char error[1024] = "";
+  *model = mj_loadXML(path, nullptr, error, sizeof(error));
+  unlink(path);
+  PF_CHECK(*model != nullptr) << "MuJoCo rejected the generated world model: " << error;
+  return Status::Ok();
+}
+
+}  // namespace
+
+const char* to_string(EpisodePhase phase) {
+  switch (phase) {
+    case EpisodePhase::kNotStarted: return "not started";
+    case EpisodePhase::kRunning: return "running";
+    case EpisodePhase::kSuccess: return "success";
+    case EpisodePhase::kContactLost: return "contact lost";
+    case EpisodePhase::kTimeout: return "timeout";
+  }
+  return "?";
+}
+
+Eigen::Matrix3d CameraIntrinsics::K() const {
+  Eigen::Matrix3d K;
+  K << fx, 0, cx, 0, fy, cy, 0, 0, 1;
+  return K;
+}
+
+Status PushWorld::create(const PushWorldConfig& config, std::unique_ptr<PushWorld>* world) {
+  PF_RETURN_IF_ERROR(config.validate());
+  const std::string assets = config.resolved_assets_dir();
+  const std::string texture_path = assets + "/box_texture.png";
+  const std::string model_path = assets + "/obj_000001.ply";
+  PF_CHECK(std::ifstream(texture_path).good()) << "box texture '" << texture_path << "' not found or unreadable";
+  BoxMesh mesh;
+  PF_RETURN_IF_ERROR(read_box_ply(model_path, &mesh));
+  const Eigen::Vector3d extent = mesh.extent_m();
+  PF_CHECK((extent - config.box.size_m).cwiseAbs().maxCoeff() < 1e-3)
+      << "object model '" << model_path << "' measures " << extent.transpose() << " m but the box is configured as "
+      << config.box.size_m.transpose() << " m";
+
+  std::unique_ptr<PushWorld> w(new PushWorld());
+  w->config_ = config;
+  PF_RETURN_IF_ERROR(load_model(build_mjcf(config, mesh, texture_path), &w->model_));
+  w->data_ = mj_makeData(w->model_);
+  PF_CHECK(w->data_ != nullptr) << "MuJoCo could not allocate the world's data";
+
+  const mjModel* m = w->model_;
+  auto id = [m](mjtObj type, const char* name) { return mj_name2id(m, type, name); };
+  w->robot_body_ = id(mjOBJ_BODY, mjcf_names::kRobotBody);
+  w->box_body_ = id(mjOBJ_BODY, mjcf_names::kBoxBody);
+  w->floor_geom_ = id(mjOBJ_GEOM, mjcf_names::kFloor);
+  w->box_visual_geom_ = id(mjOBJ_GEOM, mjcf_names::kBoxVisual);
+  w->camera_id_ = id(mjOBJ_CAMERA, mjcf_names::kCamera);
+  w->robot_qpos_ = m->jnt_qposadr[id(mjOBJ_JOINT, mjcf_names::kRobotX)];
+  w->robot_qvel_ = m->jnt_dofadr[id(mjOBJ_JOINT, mjcf_names::kRobotX)];
+  w->box_qpos_ = m->jnt_qposadr[id(mjOBJ_JOINT, mjcf_names::kBoxJoint)];
+  w->box_qvel_ = m->jnt_dofadr[id(mjOBJ_JOINT, mjcf_names::kBoxJoint)];
+  w->act_x_ = id(mjOBJ_ACTUATOR, mjcf_names::kDriveX);
+  w->act_y_ = id(mjOBJ_ACTUATOR, mjcf_names::kDriveY);
+  w->act_yaw_ = id(mjOBJ_ACTUATOR, mjcf_names::kDriveYaw);
+  // The generated model always has these; a miss is a bug in the MJCF builder.
+  PUSHFLOW_DEMAND(w->robot_body_ >= 0 && w->box_body_ >= 0 && w->floor_geom_ >= 0 && w->box_visual_geom_ >= 0);
+  PUSHFLOW_DEMAND(w->camera_id_ >= 0 && w->act_x_ >= 0 && w->act_y_ >= 0 && w->act_yaw_ >= 0);
+  mj_forward(w->model_, w->data_);
+  *world = std::move(w);
+  return Status::Ok();
+}
+
+PushWorld::~PushWorld() {
+  if (data_) mj_deleteData(data_);
+  if (model_) mj_deleteModel(model_);
+}
+
+void PushWorld::reset(uint64_t seed) { reset(seed, config_.episode.goal_xy_m); }
+
+void PushWorld::reset(uint64_t seed, const Eigen::Vector2d& goal_xy_m) { reset(draw_trial(seed, goal_xy_m)); }
+
+TrialParameters PushWorld::draw_trial(uint64_t seed, const Eigen::Vector2d& goal_xy_m) const {
+  const RandomizationConfig& z = config_.randomization;
+  SeededRandom random(seed);
+  TrialParameters t;
+  t.seed = seed;
+  t.goal_xy_m = goal_xy_m;
+  // Fixed draw order: changing it changes what every seed means.
+  t.ground_friction = random.uniform(z.ground_friction_min, z.ground_friction_max);
+  t.box_mass_kg = random.uniform(z.box_mass_min_kg, z.box_mass_max_kg);
+  t.box_com_offset_m.x() = random.uniform(-z.box_com_offset_max_m.x(), z.box_com_offset_max_m.x());
+  t.box_com_offset_m.y() = random.uniform(-z.box_com_offset_max_m.y(), z.box_com_offset_max_m.y());
+  t.robot_yaw_rad = random.uniform(-z.robot_yaw_max_rad, z.robot_yaw_max_rad);
+  t.box_yaw_offset_rad = random.uniform(-z.box_yaw_max_rad, z.box_yaw_max_rad);
+  const double half_face = pushed_face_width_m(config_.box, config_.episode.pushed_face) / 2;
+  t.lateral_offset_m = random.uniform(-1.0, 1.0) * z.lateral_offset_max_ratio * half_face;
+  return t;
+}
+
+void PushWorld::reset(const TrialParameters& trial) {
+  trial_ = trial;
+  apply_trial_physics();
+  place_for_trial();
+  command_v_ = command_w_ = 0;
+  setpoint_v_ = setpoint_w_ = 0;
+  command_time_ns_ = time_ns();
+  last_contact_ns_ = time_ns();
+  episode_ = EpisodeStatus();
+  episode_.phase = EpisodePhase::kRunning;
+  episode_.start_ns = time_ns();
+}
+
+void PushWorld::apply_trial_physics() {
+  mjModel* m = model_;
+  m->geom_friction[3 * floor_geom_] = trial_.ground_friction;
+  const Eigen::Vector3d s = config_.box.size_m;
+  const double mass = trial_.box_mass_kg;
+  m->body_mass[box_body_] = mass;
+  // A uniform box's inertia about its centre; the COM offset is small, so this stays a good approximation.
+  m->body_inertia[3 * box_body_ + 0] = mass * (s.y() * s.y() + s.z() * s.z()) / 12;
+  m->body_inertia[3 * box_body_ + 1] = mass * (s.x() * s.x() + s.z() * s.z()) / 12;
+  m->body_inertia[3 * box_body_ + 2] = mass * (s.x() * s.x() + s.y() * s.y()) / 12;
+  for (int k = 0; k < 3; ++k) m->body_ipos[3 * box_body_ + k] = trial_.box_com_offset_m[k];
+  mj_setConst(m, data_);
+}
+
+void PushWorld::place_for_trial() {
+  const PlanarPlacement p = place_in_contact(config_, trial_.robot_yaw_rad, trial_.box_yaw_offset_rad,
+                                             trial_.lateral_offset_m, kStartGapM);
+  mj_resetData(model_, data_);
+  RobotPlanarState robot;
+  robot.x = p.robot_xy.x();
+  robot.y = p.robot_xy.y();
+  robot.theta = p.robot_yaw;
+  ObjectPlanarState object;
+  object.x = p.box_xy.x();
+  object.y = p.box_xy.y();
+  object.theta = p.box_yaw;
+  teleport(robot, object);
+}
+
+void PushWorld::teleport(const RobotPlanarState& robot, const ObjectPlanarState& object) {
+  mjtNum* q = data_->qpos;
+  q[robot_qpos_ + 0] = robot.x;
+  q[robot_qpos_ + 1] = robot.y;
+  q[robot_qpos_ + 2] = robot.theta;
+  q[box_qpos_ + 0] = object.x;
+  q[box_qpos_ + 1] = object.y;
+  q[box_qpos_ + 2] = config_.box.size_m.z() / 2;
+  q[box_qpos_ + 3] = std::cos(object.theta / 2);
+  q[box_qpos_ + 4] = 0;
+  q[box_qpos_ + 5] = 0;
+  q[box_qpos_ + 6] = std::sin(object.theta / 2);
+  for (int i = 0; i < model_->nv; ++i) data_->qvel[i] = 0;
+  for (int i = 0; i < model_->nv; ++i) data_->qacc_warmstart[i] = 0;
+  setpoint_v_ = setpoint_w_ = 0;
+  data_->time = static_cast<double>(step_count_) / config_.physics_rate_hz;
+  mj_forward(model_, data_);
+}
+
+CommandResult PushWorld::set_command(double v_mps, double w_radps) {
+  if (!std::isfinite(v_mps) || !std::isfinite(w_radps)) return CommandResult::kRejected;
+  const RobotConfig& r = config_.robot;
+  const double v = std::clamp(v_mps, -r.max_v_mps, r.max_v_mps);
+  const double w = std::clamp(w_radps, -r.max_w_radps, r.max_w_radps);
+  command_v_ = v;
+  command_w_ = w;
+  command_time_ns_ = time_ns();
+  return (v != v_mps || w != w_radps) ? CommandResult::kClamped : CommandResult::kAccepted;
+}
+
+void PushWorld::update_setpoint(double dt_s) {
+  const RobotConfig& r = config_.robot;
+  const bool stale = static_cast<double>(time_ns() - command_time_ns_) * 1e-9 > r.cmd_timeout_s;
+  const double target_v = stale ? 0.0 : command_v_, target_w = stale ? 0.0 : command_w_;
+  const double dv = r.max_accel_mps2 * dt_s, dw = r.max_ang_accel_radps2 * dt_s;
+  setpoint_v_ += std::clamp(target_v - setpoint_v_, -dv, dv);
+  setpoint_w_ += std::clamp(target_w - setpoint_w_, -dw, dw);
+}
+
+void PushWorld::write_actuator_controls() {
+  // The slides are world-fixed: servo the world velocity of a differential drive, whose lateral speed is zero.
+  const double theta = data_->qpos[robot_qpos_ + 2];
+  // The servo is a first-order lag (tau); while the heading turns at w, the target velocity rotates, and a lagging
+  // servo would slide the base sideways by w tau rad. Leading the target by (1 + i w tau) cancels that.
+  const double lead = setpoint_w_ * config_.robot.velocity_time_constant_s;
+  data_->ctrl[act_x_] = setpoint_v_ * (std::cos(theta) - lead * std::sin(theta));
+  data_->ctrl[act_y_] = setpoint_v_ * (std::sin(theta) + lead * std::cos(theta));
+  data_->ctrl[act_yaw_] = setpoint_w_;
+}
+
+void PushWorld::step() {
+  const double dt_s = 1.0 / config_.physics_rate_hz;
+  update_setpoint(dt_s);
+  write_actuator_controls();
+  mj_step(model_, data_);
+  // mj_step leaves body and camera poses at the state before its integration; bring them to the new state so that
+  // poses, renders and planar states all describe the same instant.
+  mj_kinematics(model_, data_);
+  mj_camlight(model_, data_);
+  ++step_count_;
+  update_episode();
+}
+
+void PushWorld::advance_to(int64_t t_ns) {
+  const int64_t target_steps = std::llround(static_cast<double>(t_ns) * 1e-9 * config_.physics_rate_hz);
+  while (step_count_ < target_steps) step();
+}
+
+void PushWorld::advance_by(double dt_s) {
+  const int64_t steps = std::llround(dt_s * config_.physics_rate_hz);
+  for (int64_t i = 0; i < steps; ++i) step();
+}
+
+int64_t PushWorld::time_ns() const {
+  return std::llround(static_cast<double>(step_count_) * 1e9 / config_.physics_rate_hz);
+}
+
+void PushWorld::update_episode() {
+  if (episode_.phase != EpisodePhase::kRunning) return;
+  const int64_t now = time_ns();
+  if (in_contact()) last_contact_ns_ = now;
+  const ObjectPlanarState o = object_state();
+  const double goal_distance = (Eigen::Vector2d(o.x, o.y) - trial_.goal_xy_m).norm();
+  char detail[160];
+  if (goal_distance <= config_.episode.success_radius_m) {
+    episode_.phase = EpisodePhase::kSuccess;
+    std::snprintf(detail, sizeof(detail), "box %.3f m from the goal (radius %.3f m)", goal_distance,
+                  config_.episode.success_radius_m);
+  } else if (static_cast<double>(now - last_contact_ns_) * 1e-9 > config_.episode.contact_lost_after_s) {
+    episode_.phase = EpisodePhase::kContactLost;
+    std::snprintf(detail, sizeof(detail), "no robot-box contact for %.2f s; box %.3f m from the goal",
+                  config_.episode.contact_lost_after_s, goal_distance);
+  } else if (static_cast<double>(now - episode_.start_ns) * 1e-9 >= config_.episode.timeout_s) {
+    episode_.phase = EpisodePhase::kTimeout;
+    std::snprintf(detail, sizeof(detail), "%.1f s elapsed; box %.3f m from the goal", config_.episode.timeout_s,
+                  goal_distance);
+  } else {
+    return;
+  }
+  episode_.end_ns = now;
+  episode_.detail = detail;
+}
+
+double PushWorld::robot_box_gap_m() const {
+  const RobotPlanarState r = robot_state();
+  const ObjectPlanarState o = object_state();
+  const OrientedRectangle robot{{r.x, r.y}, r.theta, {config_.robot.length_m / 2, config_.robot.width_m / 2}};
+  const OrientedRectangle box{{o.x, o.y}, o.theta, config_.box.size_m.head<2>() / 2};
+  return rectangle_distance(robot, box);
+}
+
+RobotPlanarState PushWorld::robot_state() const {
+  RobotPlanarState s;
+  const mjtNum* q = data_->qpos + robot_qpos_;
+  const mjtNum* qd = data_->qvel + robot_qvel_;
+  s.x = q[0];
+  s.y = q[1];
+  s.theta = wrap_angle(q[2]);
+  s.v = qd[0] * std::cos(q[2]) + qd[1] * std::sin(q[2]);
+  s.w = qd[2];
+  return s;
+}
+
+ObjectPlanarState PushWorld::object_state() const {
+  // Free joint: qpos = position and orientation of the body frame (the box centre); qvel = linear velocity of that
+  // point in W, then angular velocity in O.
+  const mjtNum* q = data_->qpos + box_qpos_;
+  const mjtNum* qd = data_->qvel + box_qvel_;
+  const Eigen::Matrix3d R_W_O = Eigen::Quaterniond(q[3], q[4], q[5], q[6]).normalized().toRotationMatrix();
+  ObjectPlanarState s;
+  s.x = q[0];
+  s.y = q[1];
+  s.theta = std::atan2(R_W_O(1, 0), R_W_O(0, 0));
+  s.vx = qd[0];
+  s.vy = qd[1];
+  s.omega = (R_W_O * Eigen::Vector3d(qd[3], qd[4], qd[5])).z();
+  return s;
+}
+
+Eigen::Isometry3d PushWorld::T_W_R() const { return body_pose(data_, robot_body_); }
+Eigen::Isometry3d PushWorld::T_W_O() const { return body_pose(data_, box_body_); }
+
+Eigen::Isometry3d PushWorld::T_R_C() const {
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  T.linear() = camera_rotation_R_C(config_.camera);
+  T.translation() = config_.camera.position_R_m;
+  return T;
+}
+
+CameraIntrinsics PushWorld::intrinsics() const {
+  CameraIntrinsics k;
+  k.width_px = config_.camera.width_px;
+  k.height_px = config_.camera.height_px;
+  k.fy = 0.5 * k.height_px / std::tan(config_.camera.fovy_rad / 2);
+  k.fx = k.fy;
+  k.cx = 0.5 * k.width_px;
+  k.cy = 0.5 * k.height_px;
+  return k;
+}
+
+}  // namespace pushflow::sim

@@ -1,0 +1,71 @@
+#include <pushflow/sim/world_config.h>
+
+#include <cmath>
+
+#ifndef PUSHFLOW_SIM_DEFAULT_ASSETS_DIR
+#error "PUSHFLOW_SIM_DEFAULT_ASSETS_DIR must name the folder of the shipped box model and texture"
+#endif
+
+namespace pushflow::sim {
+namespace {
+
+bool positive(double v) { return std::isfinite(v) && v > 0; }
+bool non_negative(double v) { return std::isfinite(v) && v >= 0; }
+
+}  // namespace
+
+Status PushWorldConfig::validate() const {
+  PF_CHECK(positive(physics_rate_hz) && physics_rate_hz >= 100 && physics_rate_hz <= 10000)
+      << "physics_rate_hz must be in [100, 10000], got " << physics_rate_hz;
+  const RobotConfig& r = robot;
+  PF_CHECK(positive(r.length_m) && positive(r.width_m)) << "robot length_m and width_m must be positive";
+  PF_CHECK(r.length_m > 0.2 && r.width_m > 0.3) << "robot footprint too small for its wheels (length > 0.2 m, width > 0.3 m)";
+  PF_CHECK(positive(r.mass_kg)) << "robot mass_kg must be positive, got " << r.mass_kg;
+  PF_CHECK(positive(r.max_v_mps) && positive(r.max_w_radps)) << "robot velocity limits must be positive";
+  PF_CHECK(positive(r.max_accel_mps2) && positive(r.max_ang_accel_radps2))
+      << "robot acceleration limits must be positive";
+  PF_CHECK(r.velocity_time_constant_s >= 5.0 / physics_rate_hz && r.velocity_time_constant_s <= 1.0)
+      << "robot velocity_time_constant_s must be in [5 physics steps, 1 s] for a stable servo, got "
+      << r.velocity_time_constant_s;
+  PF_CHECK(non_negative(r.bumper_friction)) << "robot bumper_friction must be >= 0";
+  PF_CHECK(positive(r.cmd_timeout_s)) << "robot cmd_timeout_s must be positive";
+  PF_CHECK(box.size_m.allFinite() && (box.size_m.array() > 0.01).all()) << "box size_m must be > 1 cm on every axis";
+  PF_CHECK(positive(box.nominal_mass_kg)) << "box nominal_mass_kg must be positive";
+  const RandomizationConfig& z = randomization;
+  PF_CHECK(non_negative(z.ground_friction_min) && z.ground_friction_max >= z.ground_friction_min)
+      << "ground friction range must satisfy 0 <= min <= max, got [" << z.ground_friction_min << ", "
+      << z.ground_friction_max << "]";
+  PF_CHECK(std::isfinite(z.ground_friction_max)) << "ground_friction_max must be finite";
+  PF_CHECK(positive(z.box_mass_min_kg) && z.box_mass_max_kg >= z.box_mass_min_kg && std::isfinite(z.box_mass_max_kg))
+      << "box mass range must satisfy 0 < min <= max, got [" << z.box_mass_min_kg << ", " << z.box_mass_max_kg << "]";
+  PF_CHECK(z.box_com_offset_max_m.allFinite() && (z.box_com_offset_max_m.array() >= 0).all() &&
+           (z.box_com_offset_max_m.array() < box.size_m.head<2>().array() / 2).all())
+      << "box_com_offset_max_m must be >= 0 and inside the box";
+  PF_CHECK(non_negative(z.robot_yaw_max_rad) && z.robot_yaw_max_rad <= M_PI / 4)
+      << "robot_yaw_max_rad must be in [0, pi/4]";
+  PF_CHECK(non_negative(z.box_yaw_max_rad) && z.box_yaw_max_rad <= M_PI / 3) << "box_yaw_max_rad must be in [0, pi/3]";
+  PF_CHECK(non_negative(z.lateral_offset_max_ratio) && z.lateral_offset_max_ratio <= 1.0)
+      << "lateral_offset_max_ratio must be in [0, 1]";
+  const CameraConfig& c = camera;
+  PF_CHECK(c.width_px >= 16 && c.width_px <= 4096 && c.height_px >= 16 && c.height_px <= 4096)
+      << "camera size must be in [16, 4096] px, got " << c.width_px << "x" << c.height_px;
+  PF_CHECK(std::isfinite(c.fovy_rad) && c.fovy_rad > 0.1 && c.fovy_rad < 3.0) << "camera fovy_rad must be in (0.1, 3)";
+  PF_CHECK(c.position_R_m.allFinite()) << "camera position_R_m must be finite";
+  PF_CHECK(std::isfinite(c.pitch_down_rad) && std::abs(c.pitch_down_rad) < M_PI / 2)
+      << "camera pitch_down_rad must be in (-pi/2, pi/2)";
+  const EpisodeConfig& e = episode;
+  PF_CHECK(e.goal_xy_m.allFinite()) << "episode goal must be finite";
+  PF_CHECK(non_negative(e.success_radius_m)) << "episode success_radius_m must be >= 0";
+  PF_CHECK(positive(e.contact_lost_after_s)) << "episode contact_lost_after_s must be positive";
+  PF_CHECK(positive(e.contact_distance_m) && e.contact_distance_m <= 0.1)
+      << "episode contact_distance_m must be in (0, 0.1]";
+  PF_CHECK(positive(e.timeout_s)) << "episode timeout_s must be positive";
+  PF_CHECK(e.box_start_xy_m.allFinite()) << "episode box_start_xy_m must be finite";
+  return Status::Ok();
+}
+
+std::string PushWorldConfig::resolved_assets_dir() const {
+  return assets_dir.empty() ? std::string(PUSHFLOW_SIM_DEFAULT_ASSETS_DIR) : assets_dir;
+}
+
+}  // namespace pushflow::sim

@@ -1,0 +1,108 @@
+// Measures the simulated world: milliseconds per rendered camera frame (RGB alone; RGB + depth + mask) at 640x360
+// and 1280x720, and physics steps per second while pushing. Prints a table; not a test.
+//   sim_world_bench [--frames N] [--save-frame path.png]
+
+#include <pushflow/sim/camera_renderer.h>
+#include <pushflow/sim/push_world.h>
+
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <memory>
+#include <string>
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+using pushflow::sim::CameraRenderer;
+using pushflow::sim::PushWorld;
+using pushflow::sim::PushWorldConfig;
+using pushflow::sim::RenderedFrame;
+using pushflow::sim::RenderRequest;
+
+double ms_since(Clock::time_point t0) { return std::chrono::duration<double, std::milli>(Clock::now() - t0).count(); }
+
+bool make_world(int width, int height, std::unique_ptr<PushWorld>* world) {
+  PushWorldConfig config;
+  config.camera.width_px = width;
+  config.camera.height_px = height;
+  const pushflow::Status s = PushWorld::create(config, world);
+  if (!s.ok()) std::fprintf(stderr, "%s\n", s.message().c_str());
+  return s.ok();
+}
+
+// Renders `frames` frames while the robot pushes (so every frame shows a new state) and returns ms per frame.
+double time_render(PushWorld& world, CameraRenderer& renderer, const RenderRequest& request, int frames) {
+  RenderedFrame frame;
+  (void)renderer.render(world, request, &frame);  // warm-up: first frame uploads textures
+  double total_ms = 0;
+  for (int i = 0; i < frames; ++i) {
+    world.set_command(0.5, 0.2);
+    world.advance_by(1.0 / 15);
+    const auto t0 = Clock::now();
+    const pushflow::Status s = renderer.render(world, request, &frame);
+    total_ms += ms_since(t0);
+    if (!s.ok()) std::fprintf(stderr, "%s\n", s.message().c_str());
+  }
+  return total_ms / frames;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  int frames = 60;
+  std::string save_path;
+  for (int i = 1; i < argc; ++i) {
+    if (!std::strcmp(argv[i], "--frames") && i + 1 < argc) frames = std::atoi(argv[++i]);
+    else if (!std::strcmp(argv[i], "--save-frame") && i + 1 < argc) save_path = argv[++i];
+  }
+  std::printf("%-10s %14s %22s\n", "size", "RGB ms/frame", "RGB+depth+mask ms/frame");
+  for (auto [w, h] : {std::pair{640, 360}, std::pair{1280, 720}}) {
+    std::unique_ptr<PushWorld> world;
+    if (!make_world(w, h, &world)) return 1;
+    world->reset(1);
+    std::unique_ptr<CameraRenderer> renderer;
+    const pushflow::Status s = CameraRenderer::create(*world, &renderer);
+    if (!s.ok()) {
+      std::fprintf(stderr, "%s\n", s.message().c_str());
+      return 1;
+    }
+    const double rgb_ms = time_render(*world, *renderer, {true, false, false}, frames);
+    const double all_ms = time_render(*world, *renderer, {true, true, true}, frames);
+    std::printf("%4dx%-5d %14.2f %22.2f\n", w, h, rgb_ms, all_ms);
+    if (!save_path.empty() && w == 640) {
+      world->reset(1);
+      world->advance_by(0.2);
+      RenderedFrame frame;
+      (void)renderer->render(*world, {true, true, true}, &frame);
+      cv::Mat bgr;
+      cv::cvtColor(frame.rgb, bgr, cv::COLOR_RGB2BGR);
+      cv::imwrite(save_path, bgr);
+      cv::imwrite(save_path + ".mask.png", frame.mask);
+      cv::Mat depth8;
+      frame.depth.convertTo(depth8, CV_8UC1, 255.0 / 3.0);
+      cv::imwrite(save_path + ".depth.png", depth8);
+    }
+  }
+
+  // Physics alone: a trial of pushing with a gentle turn, timed over many steps.
+  std::unique_ptr<PushWorld> world;
+  if (!make_world(640, 360, &world)) return 1;
+  world->reset(7);
+  const int steps = 60000;
+  const auto t0 = Clock::now();
+  for (int i = 0; i < steps; ++i) {
+    if (i % 60 == 0) world->set_command(0.6, 0.1);
+    world->step();
+  }
+  const double seconds = ms_since(t0) / 1000.0;
+  const double sim_seconds = steps / world->physics_rate_hz();
+  std::printf("physics: %.0f steps/s at %.0f Hz (real-time factor %.1f), %d steps, box in contact: %s\n",
+              steps / seconds, world->physics_rate_hz(), sim_seconds / seconds, steps,
+              world->in_contact() ? "yes" : "no");
+  return 0;
+}
