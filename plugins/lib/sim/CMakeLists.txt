@@ -29,3 +29,4 @@ target_link_libraries(make_box_assets PRIVATE pushflow_sim opencv_imgcodecs push
 
 pushflow_add_test(NAME sim_box_model_test SOURCES test/box_model_test.cpp LIBS pushflow_sim opencv_imgcodecs)
 pushflow_add_test(NAME sim_push_world_test SOURCES test/push_world_test.cpp LIBS pushflow_sim ${MUJOCO_LIBRARY})
+pushflow_add_test(NAME sim_camera_renderer_test SOURCES test/camera_renderer_test.cpp LIBS pushflow_sim ${MUJOCO_LIBRARY})

@@ -1,0 +1,195 @@
+// CameraRenderer: the box mask agrees with the box projected through K and T_R_C, depth is metric, RGB is in RGB
+// order, renders are repeatable; and the seeded image degradations.
+
+#include <pushflow/sim/camera_renderer.h>
+#include <pushflow/sim/degradations.h>
+#include <pushflow/sim/push_world.h>
+#include <pushflow/sim/seeded_random.h>
+
+#include <gtest/gtest.h>
+#include <opencv2/core.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <memory>
+
+namespace pushflow::sim {
+namespace {
+
+class CameraRendererTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    Status s = PushWorld::create(PushWorldConfig(), &world_);
+    ASSERT_TRUE(s.ok()) << s.message();
+    world_->reset(1);
+    s = CameraRenderer::create(*world_, &renderer_);
+    ASSERT_TRUE(s.ok()) << s.message();
+  }
+
+  // Pixel coordinates of a point in W (pixel-edge convention: pixel (c, r) covers [c, c+1) x [r, r+1)).
+  Eigen::Vector3d project(const Eigen::Vector3d& p_W) const {
+    const Eigen::Isometry3d T_C_W = (world_->T_W_R() * world_->T_R_C()).inverse();
+    const Eigen::Vector3d p_C = T_C_W * p_W;
+    const Eigen::Vector3d uvw = world_->intrinsics().K() * p_C;
+    return {uvw.x() / uvw.z(), uvw.y() / uvw.z(), p_C.z()};
+  }
+
+  std::unique_ptr<PushWorld> world_;
+  std::unique_ptr<CameraRenderer> renderer_;
+};
+
+double iou(const cv::Rect2d& a, const cv::Rect2d& b) {
+  const double inter = (a & b).area();
+  return inter / (a.area() + b.area() - inter);
+}
+
+TEST_F(CameraRendererTest, BoxMaskMatchesProjectedCornersOverRandomPoses) {
+  const CameraIntrinsics k = world_->intrinsics();
+  const Eigen::Vector3d half = world_->config().box.size_m / 2;
+  // The bumper's top front edge: the box must be seen above it, i.e. not occluded.
+  const double bumper_row = project(world_->T_W_R() * Eigen::Vector3d(0.495, 0, 0.30)).y();
+  SeededRandom random(7);
+  int checked = 0;
+  double worst = 1.0;
+  for (int attempt = 0; attempt < 200 && checked < 25; ++attempt) {
+    RobotPlanarState robot;
+    robot.theta = random.uniform(-M_PI, M_PI);
+    ObjectPlanarState box;
+    const double ahead = random.uniform(1.2, 2.8), aside = random.uniform(-0.8, 0.8);
+    box.x = ahead * std::cos(robot.theta) - aside * std::sin(robot.theta);
+    box.y = ahead * std::sin(robot.theta) + aside * std::cos(robot.theta);
+    box.theta = random.uniform(-M_PI, M_PI);
+    world_->teleport(robot, box);
+    cv::Rect2d projected;
+    bool in_view = true;
+    double u0 = 1e9, v0 = 1e9, u1 = -1e9, v1 = -1e9;
+    for (int corner = 0; corner < 8; ++corner) {
+      const Eigen::Vector3d c_O((corner & 1 ? 1 : -1) * half.x(), (corner & 2 ? 1 : -1) * half.y(),
+                                (corner & 4 ? 1 : -1) * half.z());
+      const Eigen::Vector3d uvz = project(world_->T_W_O() * c_O);
+      in_view = in_view && uvz.z() > 0.1 && uvz.x() > 2 && uvz.x() < k.width_px - 2 && uvz.y() > 2 &&
+                uvz.y() < bumper_row - 2;
+      u0 = std::min(u0, uvz.x()), u1 = std::max(u1, uvz.x());
+      v0 = std::min(v0, uvz.y()), v1 = std::max(v1, uvz.y());
+    }
+    if (!in_view) continue;
+    RenderedFrame frame;
+    ASSERT_TRUE(renderer_->render(*world_, {false, false, true}, &frame).ok());
+    ASSERT_EQ(frame.mask.type(), CV_8UC1);
+    const cv::Rect mask_box = cv::boundingRect(frame.mask);
+    ASSERT_GT(mask_box.area(), 0) << "box not rendered at attempt " << attempt;
+    const double score = iou(cv::Rect2d(u0, v0, u1 - u0, v1 - v0),
+                             cv::Rect2d(mask_box.x, mask_box.y, mask_box.width, mask_box.height));
+    EXPECT_GE(score, 0.95) << "attempt " << attempt << ": projected [" << u0 << ", " << v0 << ", " << u1 << ", " << v1
+                           << "] vs mask " << mask_box;
+    // Corner-level agreement, in pixels.
+    EXPECT_NEAR(mask_box.x, u0, 1.5);
+    EXPECT_NEAR(mask_box.x + mask_box.width, u1, 1.5);
+    EXPECT_NEAR(mask_box.y, v0, 1.5);
+    EXPECT_NEAR(mask_box.y + mask_box.height, v1, 1.5);
+    worst = std::min(worst, score);
+    ++checked;
+  }
+  EXPECT_GE(checked, 20) << "too few random poses had the box fully in view";
+  RecordProperty("worst_iou", std::to_string(worst));
+}
+
+TEST_F(CameraRendererTest, DepthIsMetricAlongTheOpticalAxis) {
+  RobotPlanarState robot;
+  ObjectPlanarState far_box;
+  far_box.x = -30;  // behind the robot: the view shows only floor and bumper
+  world_->teleport(robot, far_box);
+  RenderedFrame frame;
+  ASSERT_TRUE(renderer_->render(*world_, {false, true, false}, &frame).ok());
+  ASSERT_EQ(frame.depth.type(), CV_32FC1);
+  const CameraIntrinsics k = world_->intrinsics();
+  const Eigen::Isometry3d T_W_C = world_->T_W_R() * world_->T_R_C();
+  int checked = 0;
+  for (int row = 100; row < 240; row += 20) {
+    for (int col = 20; col < k.width_px - 20; col += 60) {
+      // The floor point seen through this pixel's centre: its z_C is the expected depth.
+      const Eigen::Vector3d ray_C((col + 0.5 - k.cx) / k.fx, (row + 0.5 - k.cy) / k.fy, 1.0);
+      const Eigen::Vector3d ray_W = T_W_C.linear() * ray_C;
+      ASSERT_LT(ray_W.z(), 0);
+      const double expected = -T_W_C.translation().z() / ray_W.z();
+      EXPECT_NEAR(frame.depth.at<float>(row, col), expected, 0.005 * expected) << "pixel " << col << "," << row;
+      ++checked;
+    }
+  }
+  EXPECT_GT(checked, 50);
+  // Above the horizon nothing is hit (the floor plane ends at 40 m).
+  EXPECT_EQ(frame.depth.at<float>(0, k.width_px / 2), 0.0f);
+}
+
+TEST_F(CameraRendererTest, RgbIsInRgbOrderAndRepeatable) {
+  world_->reset(3);
+  RenderedFrame a, b;
+  ASSERT_TRUE(renderer_->render(*world_, {true, true, true}, &a).ok());
+  ASSERT_TRUE(renderer_->render(*world_, {true, false, false}, &b).ok());
+  ASSERT_EQ(a.rgb.type(), CV_8UC3);
+  ASSERT_EQ(a.rgb.size(), cv::Size(640, 360));
+  EXPECT_EQ(cv::norm(a.rgb, b.rgb, cv::NORM_INF), 0.0);
+  // The cardboard in the mask is clearly more red than blue.
+  ASSERT_GT(cv::countNonZero(a.mask), 2000);
+  const cv::Scalar mean = cv::mean(a.rgb, a.mask);
+  EXPECT_GT(mean[0], mean[2] + 30) << "mean RGB in the box mask " << mean;
+  // The box sits right in front of the robot: its depth is well under 1.5 m.
+  double min_depth, max_depth;
+  cv::minMaxLoc(a.depth, &min_depth, &max_depth, nullptr, nullptr, a.mask);
+  EXPECT_GT(min_depth, 0.2);
+  EXPECT_LT(max_depth, 1.5);
+}
+
+TEST(ImageDegrader, IsSeededAndDoesWhatItSays) {
+  cv::Mat base(60, 80, CV_8UC3, cv::Scalar(100, 120, 140));
+  cv::rectangle(base, cv::Rect(30, 10, 10, 40), cv::Scalar(250, 250, 250), cv::FILLED);
+  ImageDegradationConfig noisy;
+  noisy.noise_sigma = 5;
+  ASSERT_TRUE(noisy.validate().ok());
+  cv::Mat a = base.clone(), b = base.clone(), c = base.clone();
+  ImageDegrader(noisy, 11).apply(&a, 0, 260);
+  ImageDegrader(noisy, 11).apply(&b, 0, 260);
+  ImageDegrader(noisy, 12).apply(&c, 0, 260);
+  EXPECT_EQ(cv::norm(a, b, cv::NORM_INF), 0.0);
+  EXPECT_GT(cv::norm(a, c, cv::NORM_INF), 0.0);
+  EXPECT_NEAR(cv::norm(a, base, cv::NORM_L2) / std::sqrt(double(base.total() * 3)), 5.0, 1.0);
+
+  ImageDegradationConfig bright;
+  bright.exposure_gain_min = bright.exposure_gain_max = 1.5;
+  cv::Mat d = base.clone();
+  ImageDegrader(bright, 1).apply(&d, 0, 260);
+  EXPECT_EQ(d.at<cv::Vec3b>(0, 0), cv::Vec3b(150, 180, 210));
+
+  ImageDegradationConfig blur;
+  blur.motion_blur_exposure_s = 0.02;  // 260 px * 2 rad/s * 0.02 s = 10 px streak
+  cv::Mat e = base.clone();
+  ImageDegrader(blur, 1).apply(&e, 2.0, 260);
+  EXPECT_LT(e.at<cv::Vec3b>(30, 35)[0], 250);     // the bright bar is smeared sideways...
+  EXPECT_GT(e.at<cv::Vec3b>(30, 27)[0], 100 + 5);  // ...onto its neighbours
+  EXPECT_EQ(e.at<cv::Vec3b>(5, 35), base.at<cv::Vec3b>(5, 35));  // not vertically
+
+  ImageDegradationConfig bad;
+  bad.exposure_gain_min = 2;
+  bad.exposure_gain_max = 1;
+  EXPECT_FALSE(bad.validate().ok());
+}
+
+TEST(PoseNoise, IsSeededWithTheConfiguredSpread) {
+  PoseNoiseConfig config;
+  config.position_sigma_m = 0.01;
+  config.yaw_sigma_rad = 0.02;
+  PoseNoise a(config, 5), b(config, 5);
+  double sum_sq = 0;
+  for (int i = 0; i < 2000; ++i) {
+    ObjectPlanarState sa, sb;
+    a.apply(&sa);
+    b.apply(&sb);
+    ASSERT_EQ(sa.x, sb.x);
+    sum_sq += sa.x * sa.x;
+  }
+  EXPECT_NEAR(std::sqrt(sum_sq / 2000), 0.01, 0.001);
+}
+
+}  // namespace
+}  // namespace pushflow::sim
