@@ -9,3 +9,8 @@ target_link_libraries(pushflow_state_estimator_core PUBLIC pushflow::sdk pushflo
 pushflow_add_plugin(NAME state_estimator SOURCES plugin.cpp LIBS pushflow_state_estimator_core)
 
 pushflow_add_test(NAME state_estimator_test SOURCES state_estimator_test.cpp LIBS pushflow_state_estimator_core)
+
+# Time per measurement of each filter and the effect of the warm-up gate on start-up velocities; prints its
+# figures. Not a test.
+add_executable(state_estimator_benchmark state_estimator_benchmark.cpp)
+target_link_libraries(state_estimator_benchmark PRIVATE pushflow_state_estimator_core pushflow_warnings)
