@@ -1,0 +1,13 @@
+# Pose and detection metrics: ADD, AUC of ADD (thesis and BOP variants), mIoU, BOP results and ground-truth files.
+add_library(pose_metrics STATIC
+  ply_model.cpp
+  model_points.cpp
+  pose_accuracy.cpp
+  box_iou.cpp
+  bop_results.cpp
+  bop_ground_truth.cpp
+  pose_evaluation.cpp)
+target_include_directories(pose_metrics PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(pose_metrics PUBLIC pushflow::sdk Eigen3::Eigen protobuf::libprotobuf PRIVATE pushflow_warnings)
+
+pushflow_add_test(NAME pose_metrics_test SOURCES pose_metrics_test.cpp LIBS pose_metrics)
