@@ -1,0 +1,179 @@
+// pushflow-pose-metrics: scores pose estimates in a BOP results CSV against a BOP scene's ground truth and prints
+// ADD, the AUC of ADD as the thesis computes it, and BOP's ADD recall at 0.1 d. See --help.
+
+#include "pose_metrics/bop_ground_truth.h"
+#include "pose_metrics/bop_results.h"
+#include "pose_metrics/model_points.h"
+#include "pose_metrics/pose_evaluation.h"
+
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <map>
+#include <optional>
+#include <set>
+#include <string>
+#include <vector>
+
+namespace {
+
+using namespace pushflow;
+using namespace pushflow::metrics;
+
+constexpr const char* kUsage = R"(usage: pushflow-pose-metrics --results RESULTS.csv --scene-gt scene_gt.json --model obj.ply [options]
+
+Scores the pose estimates of a BOP results CSV (scene_id,im_id,obj_id,score,R,t,time) against the ground truth of
+one BOP scene and prints, per object:
+  ADD            mean distance of model points under the estimated and true pose (mm), mean and median over
+                 the estimated instances
+  AUC of ADD     the thesis' metric: recall averaged over thresholds 0.02 d .. 0.10 d in steps of 0.01 d
+  recall 0.1d    BOP's ADD accuracy: fraction of instances with ADD < 0.1 d
+Instances without an estimate count as misses in both recalls. d is the object diameter.
+
+required:
+  --results FILE      BOP results CSV
+  --scene-gt FILE     the scene's scene_gt.json
+  --model FILE        the object model (ASCII PLY, mm); ADD is averaged over points sampled on its surface
+options:
+  --models-info FILE  models_info.json: take the diameter from it instead of the model's vertices
+  --scene-id N        the scene the ground truth belongs to (default: the name of scene_gt.json's folder, e.g.
+                      000002 -> 2, else the single scene id in the results)
+  --obj-id N          evaluate only this object (default: every object in the ground truth)
+  --points N          surface points for ADD (default 1000)
+  --auc-min F --auc-max F   AUC threshold range as fractions of d (default 0.02 and 0.10)
+  --summary FILE      write the summary as JSON (needs a single object)
+  --help              this text
+)";
+
+int fail(const std::string& message) {
+  std::fprintf(stderr, "pushflow-pose-metrics: %s\n", message.c_str());
+  return 1;
+}
+
+bool parse_int(const std::string& text, int* value) {
+  char* end = nullptr;
+  const long v = std::strtol(text.c_str(), &end, 10);
+  if (text.empty() || *end != '\0') return false;
+  *value = static_cast<int>(v);
+  return true;
+}
+
+bool parse_double(const std::string& text, double* value) {
+  char* end = nullptr;
+  *value = std::strtod(text.c_str(), &end);
+  return !text.empty() && *end == '\0';
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::map<std::string, std::string> args;
+  const std::set<std::string> known = {"--results", "--scene-gt", "--model", "--models-info", "--scene-id",
+                                       "--obj-id", "--points", "--auc-min", "--auc-max", "--summary"};
+  for (int i = 1; i < argc; ++i) {
+    const std::string flag = argv[i];
+    if (flag == "--help" || flag == "-h") {
+      std::fputs(kUsage, stdout);
+      return 0;
+    }
+    if (!known.count(flag)) return fail("unknown argument '" + flag + "' (see --help)");
+    if (i + 1 >= argc) return fail(flag + " needs a value");
+    args[flag] = argv[++i];
+  }
+  for (const char* required : {"--results", "--scene-gt", "--model"}) {
+    if (!args.count(required)) return fail(std::string("missing ") + required + " (see --help)");
+  }
+
+  int points = 1000;
+  if (args.count("--points") && (!parse_int(args["--points"], &points) || points < 1)) {
+    return fail("--points must be a positive integer, got '" + args["--points"] + "'");
+  }
+  AucOptions auc;
+  if (args.count("--auc-min") && !parse_double(args["--auc-min"], &auc.min_fraction)) {
+    return fail("--auc-min must be a number, got '" + args["--auc-min"] + "'");
+  }
+  if (args.count("--auc-max") && !parse_double(args["--auc-max"], &auc.max_fraction)) {
+    return fail("--auc-max must be a number, got '" + args["--auc-max"] + "'");
+  }
+  if (!(auc.min_fraction > 0.0 && auc.max_fraction >= auc.min_fraction && auc.max_fraction <= 1.0)) {
+    return fail("need 0 < --auc-min <= --auc-max <= 1");
+  }
+
+  std::vector<BopResult> results;
+  Status s = read_bop_results_file(args["--results"], &results);
+  if (!s.ok()) return fail(s.message());
+  std::vector<GtPose> ground_truth;
+  s = read_scene_gt(args["--scene-gt"], &ground_truth);
+  if (!s.ok()) return fail(s.message());
+  if (ground_truth.empty()) return fail("'" + args["--scene-gt"] + "' has no annotated instances");
+
+  std::vector<Eigen::Vector3d> model_points_m;
+  double model_diameter_m = 0.0;
+  s = load_model_points_m(args["--model"], points, &model_points_m, &model_diameter_m);
+  if (!s.ok()) return fail(s.message());
+  std::map<int, double> info_diameters_mm;
+  if (args.count("--models-info")) {
+    s = read_models_info_diameters(args["--models-info"], &info_diameters_mm);
+    if (!s.ok()) return fail(s.message());
+  }
+
+  int scene_id = 0;
+  if (args.count("--scene-id")) {
+    if (!parse_int(args["--scene-id"], &scene_id)) return fail("--scene-id must be an integer");
+  } else {
+    const std::string folder = std::filesystem::path(args["--scene-gt"]).parent_path().filename().string();
+    if (!parse_int(folder, &scene_id)) {
+      std::set<int> scenes;
+      for (const BopResult& r : results) scenes.insert(r.scene_id);
+      if (scenes.size() != 1) {
+        return fail("cannot tell which scene '" + args["--scene-gt"] + "' belongs to (its folder is not a number "
+                    "and the results hold " + std::to_string(scenes.size()) + " scenes): pass --scene-id");
+      }
+      scene_id = *scenes.begin();
+    }
+  }
+
+  std::set<int> objects;
+  if (args.count("--obj-id")) {
+    int obj_id = 0;
+    if (!parse_int(args["--obj-id"], &obj_id)) return fail("--obj-id must be an integer");
+    objects.insert(obj_id);
+  } else {
+    for (const GtPose& g : ground_truth) objects.insert(g.obj_id);
+  }
+  if (args.count("--summary") && objects.size() != 1) {
+    return fail("--summary writes one object's summary: pass --obj-id (the scene has " +
+                std::to_string(objects.size()) + " objects)");
+  }
+
+  std::printf("scene %d: %zu results, %zu annotated instances; ADD over %zu surface points of '%s'\n", scene_id,
+              results.size(), ground_truth.size(), model_points_m.size(), args["--model"].c_str());
+  std::printf("%5s %8s %9s %9s %12s %14s %12s %12s %13s\n", "obj", "targets", "estimated", "d mm", "ADD mean mm",
+              "ADD median mm", "AUC ADD", "recall 0.1d", "mean time ms");
+  for (int obj_id : objects) {
+    double diameter_m = model_diameter_m;
+    if (args.count("--models-info")) {
+      auto it = info_diameters_mm.find(obj_id);
+      if (it == info_diameters_mm.end()) {
+        return fail("'" + args["--models-info"] + "' has no diameter for object " + std::to_string(obj_id));
+      }
+      diameter_m = 1e-3 * it->second;
+    }
+    const std::vector<InstanceEvaluation> instances =
+        evaluate_instances(results, ground_truth, scene_id, obj_id, model_points_m);
+    if (instances.empty()) return fail("the ground truth has no instance of object " + std::to_string(obj_id));
+    const PoseSummary summary = summarize(instances, scene_id, obj_id, diameter_m, auc);
+    std::printf("%5d %8d %9d %9.1f %12.2f %14.2f %12.4f %12.4f %13.2f\n", obj_id, summary.targets,
+                summary.estimated, 1000.0 * diameter_m, 1000.0 * summary.add_mean_m, 1000.0 * summary.add_median_m,
+                summary.auc_add, summary.recall_add_01d,
+                summary.mean_time_s >= 0.0 ? 1000.0 * summary.mean_time_s : -1.0);
+    if (args.count("--summary")) {
+      s = write_summary_json(args["--summary"], summary);
+      if (!s.ok()) return fail(s.message());
+    }
+  }
+  std::printf("AUC ADD: mean recall over %.2f d .. %.2f d (thesis); recall 0.1d: ADD < 0.1 d (BOP)\n",
+              auc.min_fraction, auc.max_fraction);
+  if (results.empty()) std::printf("note: the results file holds no estimates\n");
+  return 0;
+}
