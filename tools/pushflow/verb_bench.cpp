@@ -15,6 +15,7 @@
 #include <cstdio>
 #include <iostream>
 #include <memory>
+#include <thread>
 #include <vector>
 
 namespace pushflow::cli {
@@ -49,11 +50,6 @@ std::string chain_graph(int64_t messages, double rate_hz, int64_t burst, bool pr
   }
   return g;
 }
-
-struct ChainResult {
-  double ns_per_hop = 0;
-  double latency_p50_ns = 0;
-};
 
 // Runs the chain through the executor; returns an error text or "".
 std::string run_chain(const Args& args, const std::string& text, runtime::RunReport* report) {
@@ -97,31 +93,34 @@ double raw_tbb_ns_per_hop(int64_t messages) {
   return result;
 }
 
-double raw_tbb_latency_ns(int repeats) {
+// One message at a time (1 kHz), put in from a thread outside the arena as the executor's source scheduler does;
+// latency from the put to the last node's body.
+double raw_tbb_latency_ns(int messages) {
   tbb::global_control allow(tbb::global_control::max_allowed_parallelism, kThreads + 1);
-  tbb::task_arena arena(kThreads);
+  tbb::task_arena arena(kThreads, 0);
   std::vector<double> samples;
+  std::unique_ptr<tbb::flow::graph> g;
+  std::vector<std::unique_ptr<tbb::flow::function_node<Payload, Payload>>> chain;
   arena.execute([&] {
-    tbb::flow::graph g;
-    std::atomic<int64_t> arrived{0};
-    std::vector<std::unique_ptr<tbb::flow::function_node<Payload, Payload>>> chain;
+    g = std::make_unique<tbb::flow::graph>();
     for (int i = 0; i < kChainNodes; ++i) {
       const bool last = i == kChainNodes - 1;
-      chain.push_back(std::make_unique<tbb::flow::function_node<Payload, Payload>>(g, 1, [&arrived, last](const Payload& in) {
-        auto out = std::make_shared<const msg::Scalar>(*in);
-        if (last) arrived.store(now_ns());
-        return out;
-      }));
+      chain.push_back(std::make_unique<tbb::flow::function_node<Payload, Payload>>(
+          *g, 1, [&samples, last](const Payload& in) {
+            auto out = std::make_shared<const msg::Scalar>(*in);
+            if (last) samples.push_back(static_cast<double>(now_ns() - in->header().stamp_ns()));
+            return out;
+          }));
       if (i > 0) tbb::flow::make_edge(*chain[i - 1], *chain[i]);
     }
-    for (int r = 0; r < repeats; ++r) {
-      auto s = std::make_shared<msg::Scalar>();
-      const int64_t t0 = now_ns();
-      chain.front()->try_put(s);
-      g.wait_for_all();
-      samples.push_back(static_cast<double>(arrived.load() - t0));
-    }
   });
+  for (int m = 0; m < messages; ++m) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    auto s = std::make_shared<msg::Scalar>();
+    s->mutable_header()->set_stamp_ns(now_ns());
+    chain.front()->try_put(s);
+  }
+  arena.execute([&] { g->wait_for_all(); });
   return median(samples);
 }
 
@@ -138,42 +137,40 @@ int bench_verb(const Args& args) {
   std::printf("pushflow bench: %d-node serial chain, %lld messages, %d threads, median of %d runs\n\n", kChainNodes,
               static_cast<long long>(messages), kThreads, repeats);
 
-  std::vector<double> raw_hop;
-  for (int r = 0; r < repeats; ++r) raw_hop.push_back(raw_tbb_ns_per_hop(messages));
-  const double raw_latency = raw_tbb_latency_ns(2000);
-
-  ChainResult with[2];  // [profiling off, on]
-  for (int profiling = 0; profiling < 2; ++profiling) {
-    std::vector<double> hop;
-    for (int r = 0; r < repeats; ++r) {
+  // Interleaved repeats (raw, off, on, raw, off, on, ...), so a noisy machine hits all three alike.
+  std::vector<double> raw_hop, hop[2], ratio;
+  for (int r = 0; r < repeats; ++r) {
+    raw_hop.push_back(raw_tbb_ns_per_hop(messages));
+    for (int profiling = 0; profiling < 2; ++profiling) {
       runtime::RunReport report;
       const std::string err = run_chain(args, chain_graph(messages, 0, 256, profiling), &report);
       if (!err.empty()) {
         std::cerr << "pushflow bench: " << err << "\n";
         return kRunFailed;
       }
-      hop.push_back(static_cast<double>(report.wall_time_ns) / static_cast<double>(messages * kChainNodes));
+      hop[profiling].push_back(static_cast<double>(report.wall_time_ns) / static_cast<double>(messages * kChainNodes));
     }
-    with[profiling].ns_per_hop = median(hop);
-    // Latency: one message at a time (1 kHz), measured along lineage from the source's emission to the last node's.
-    runtime::RunReport report;
-    const std::string err = run_chain(args, chain_graph(2000, 1000, 1, true), &report);
-    if (!err.empty()) {
-      std::cerr << "pushflow bench: " << err << "\n";
-      return kRunFailed;
-    }
-    with[profiling].latency_p50_ns = static_cast<double>(report.latencies.at(0).latency_ns.quantile(0.5));
+    ratio.push_back(hop[1].back() / raw_hop.back());
   }
+  const double raw_latency = raw_tbb_latency_ns(2000);
+  // Latency: one message at a time (1 kHz), measured by the profiler along lineage from the source's emission to the
+  // last node's (so only with profiling on).
+  runtime::RunReport latency_report;
+  const std::string err = run_chain(args, chain_graph(2000, 1000, 1, true), &latency_report);
+  if (!err.empty()) {
+    std::cerr << "pushflow bench: " << err << "\n";
+    return kRunFailed;
+  }
+  const double latency_ns = static_cast<double>(latency_report.latencies.at(0).latency_ns.quantile(0.5));
+  const double off = median(hop[0]), on = median(hop[1]);
   const double raw = median(raw_hop);
-  std::printf("%-44s %14s %22s\n", "", "ns/message-hop", "1-message latency (us)");
+  std::printf("%-44s %14s %22s\n", "", "ns/message-hop", "1-message latency p50 (us)");
   std::printf("%-44s %14.0f %22.2f\n", "raw oneTBB flow graph", raw, raw_latency * 1e-3);
-  std::printf("%-44s %14.0f %22.2f\n", "pushflow executor, profiling off", with[0].ns_per_hop,
-              with[0].latency_p50_ns * 1e-3);
-  std::printf("%-44s %14.0f %22.2f\n", "pushflow executor, alignment + profiling on", with[1].ns_per_hop,
-              with[1].latency_p50_ns * 1e-3);
-  std::printf("\nprofiling cost: %+.0f ns per message-hop (%+.1f%%)\n", with[1].ns_per_hop - with[0].ns_per_hop,
-              100.0 * (with[1].ns_per_hop - with[0].ns_per_hop) / with[0].ns_per_hop);
-  std::printf("ratio to raw oneTBB: %.2f\n", with[1].ns_per_hop / raw);
+  std::printf("%-44s %14.0f %22s\n", "pushflow executor, profiling off", off, "-");
+  std::printf("%-44s %14.0f %22.2f\n", "pushflow executor, alignment + profiling on", on, latency_ns * 1e-3);
+  std::printf("(throughput: medians of interleaved runs; latency: 2000 messages at 1 kHz put in from outside)\n");
+  std::printf("\nprofiling cost: %+.0f ns per message-hop (%+.1f%%)\n", on - off, 100.0 * (on - off) / off);
+  std::printf("ratio to raw oneTBB: %.2f\n", median(ratio));
   return kOk;
 }
 

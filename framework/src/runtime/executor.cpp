@@ -71,7 +71,12 @@ struct Executor::Impl {
     std::vector<Subscriber> block_consumers;           // consumers fed through BLOCK queues
     std::unique_ptr<std::atomic<bool>[]> input_full;   // per input: BLOCK queue at capacity
     std::unique_ptr<tbb::flow::function_node<int64_t>> body;
-    std::atomic<bool> wake_pending{false};
+    std::atomic<int> run_state{0};  // serial nodes: kIdle, kActive or kRerun
+    int inline_successor = -1;      // WALL: the one consumer a serial chain runs on this thread
+    // Reused from firing to firing by serial nodes (only one of their firings runs at a time).
+    Firing firing_buffer;
+    std::vector<Packet> output_buffer;
+    std::vector<int> port_buffer;
     uint64_t firings = 0;
     int64_t busy_until_ns = 0;  // SIM: charged compute
     std::vector<int64_t> last_out_stamp;
@@ -161,6 +166,19 @@ struct Executor::Impl {
           nodes[ri.from_node]->block_consumers.push_back({i, static_cast<int>(p)});
       }
     }
+    // Serial chains: a node with one connected output feeding one serial consumer whose only connected input it is.
+    for (auto& rt : nodes) {
+      int consumer = -1, count = 0;
+      for (const auto& subs : rt->subscribers)
+        for (const Subscriber& s : subs) {
+          consumer = s.node;
+          ++count;
+        }
+      if (count != 1 || nodes[consumer]->is_source || nodes[consumer]->spec->max_concurrency != 1) continue;
+      int inputs = 0;
+      for (const auto& in : nodes[consumer]->spec->inputs) inputs += in.connected;
+      if (inputs == 1) rt->inline_successor = consumer;
+    }
     std::vector<std::pair<int, int>> pairs;
     for (const auto& l : graph->profiler.latency())
       pairs.emplace_back(graph->node_index.at(l.from()), graph->node_index.at(l.to()));
@@ -176,7 +194,8 @@ struct Executor::Impl {
       node->body = std::make_unique<tbb::flow::function_node<int64_t>>(
           *tbb_graph, concurrency, [this, node](int64_t tick_ns) {
             if (node->is_source) run_source(*node, tick_ns);
-            else run_node(*node);
+            else if (node->spec->max_concurrency == 1) run_serial(*node);
+            else drain(*node);
             if (!sim) in_flight.fetch_sub(1, std::memory_order_acq_rel);
             return tbb::flow::continue_msg();
           });
@@ -199,9 +218,49 @@ struct Executor::Impl {
     n.body->try_put(tick_ns);
   }
 
-  void wake(NodeRt& n) {
+  // Serial nodes (max_concurrency 1) run one drain at a time: a wake-up moves kIdle -> kActive and starts a run;
+  // wake-ups during a run turn it into kRerun, so the run goes round once more instead of queueing another.
+  enum RunState : int { kIdle = 0, kActive = 1, kRerun = 2 };
+  static constexpr int kMaxInlineDepth = 16;
+
+  // True when the caller must start a run.
+  static bool claim(NodeRt& n) {
+    int s = n.run_state.load(std::memory_order_acquire);
+    for (;;) {
+      if (s == kRerun) return false;
+      if (n.run_state.compare_exchange_weak(s, s == kIdle ? kActive : kRerun, std::memory_order_acq_rel))
+        return s == kIdle;
+    }
+  }
+  // Ends a run; true when work arrived during it and the run must go round again.
+  static bool release(NodeRt& n) {
+    int expected = kActive;
+    if (n.run_state.compare_exchange_strong(expected, kIdle, std::memory_order_acq_rel)) return false;
+    n.run_state.store(kActive, std::memory_order_release);
+    return true;
+  }
+
+  void run_serial(NodeRt& n) {
+    do drain(n);
+    while (release(n));
+  }
+
+  // `inline_ok`: the waker is this node's only producer in a serial chain, so the node may run right here on the
+  // waker's thread (WALL clock), as oneTBB's task bypass would, without a task per hop.
+  void wake(NodeRt& n, bool inline_ok = false) {
     if (n.is_source) return;  // sources sample their inputs at their own ticks
-    if (n.spec->max_concurrency == 1 && n.wake_pending.exchange(true, std::memory_order_acq_rel)) return;
+    if (n.spec->max_concurrency > 1) {
+      put_token(n, 0);
+      return;
+    }
+    if (!claim(n)) return;
+    thread_local int inline_depth = 0;
+    if (inline_ok && inline_depth < kMaxInlineDepth) {
+      ++inline_depth;
+      run_serial(n);
+      --inline_depth;
+      return;
+    }
     put_token(n, 0);
   }
 
@@ -218,16 +277,19 @@ struct Executor::Impl {
     }
   }
 
-  void push_to(const Subscriber& s, const Packet& p) {
+  // `wall`: the wall clock now, as the caller already read it.
+  void push_to(const Subscriber& s, const Packet& p, int64_t wall) {
     NodeRt& consumer = *nodes[s.node];
+    const int64_t graph_time = sim ? sim_now.load(std::memory_order_relaxed) : wall - wall_start;
     std::lock_guard<std::mutex> lock(consumer.mu);
-    consumer.aligner->push(s.input, p, now(), wall_ns());
+    consumer.aligner->push(s.input, p, graph_time, wall);
     if (consumer.aligner->blocked(s.input)) consumer.input_full[s.input].store(true, std::memory_order_release);
   }
 
-  void run_node(NodeRt& n) {
-    n.wake_pending.store(false, std::memory_order_release);
-    Firing f;
+  // Fires as long as the inputs align (and nothing downstream holds the node back).
+  void drain(NodeRt& n) {
+    Firing local;
+    Firing& f = n.spec->max_concurrency == 1 ? n.firing_buffer : local;
     for (;;) {
       if (blocked_downstream(n)) return;  // woken again when the consumer makes room
       uint64_t firing;
@@ -268,7 +330,7 @@ struct Executor::Impl {
   // Runs process() once; routes its outputs. Returns the next tick a source asked for.
   std::optional<int64_t> fire(NodeRt& n, const Firing& f, uint64_t firing);
 
-  void deliver(NodeRt& producer, int port, const Packet& p, int64_t at_ns, uint64_t firing, int order) {
+  void deliver(NodeRt& producer, int port, const Packet& p, int64_t at_ns, int64_t wall, uint64_t firing, int order) {
     if (p.stamp_ns < producer.last_out_stamp[port]) {
       producer.log->warn("output '{}': timestamp {} ns is older than the previous {} ns; packet dropped",
                          producer.spec->contract().outputs[port].name, p.stamp_ns, producer.last_out_stamp[port]);
@@ -282,8 +344,8 @@ struct Executor::Impl {
       return;
     }
     for (const Subscriber& s : producer.subscribers[port]) {
-      push_to(s, p);
-      wake(*nodes[s.node]);
+      push_to(s, p, wall);
+      wake(*nodes[s.node], s.node == producer.inline_successor);
     }
   }
 
@@ -325,7 +387,11 @@ struct Executor::Impl {
 
 class Executor::Impl::FiringContext : public ProcessContext {
  public:
-  FiringContext(Impl* ex, NodeRt* node, const Firing* firing) : ex_(ex), node_(node), firing_(firing) {}
+  FiringContext(Impl* ex, NodeRt* node, const Firing* firing, std::vector<Packet>* outputs, std::vector<int>* ports)
+      : ex_(ex), node_(node), firing_(firing), outputs_(outputs), ports_(ports) {
+    outputs_->clear();
+    ports_->clear();
+  }
 
   const std::string& node_name() const override { return node_->spec->name; }
   spdlog::logger& log() override { return *node_->log; }
@@ -335,11 +401,6 @@ class Executor::Impl::FiringContext : public ProcessContext {
   int64_t stamp_ns() const override { return firing_->stamp_ns; }
   void schedule_tick(int64_t t_ns) override { next_tick_ = std::max(t_ns, ex_->now() + 1); }
 
-  struct Output {
-    int port;
-    Packet packet;
-  };
-  std::vector<Output>& outputs() { return outputs_; }
   const std::optional<int64_t>& next_tick() const { return next_tick_; }
 
  protected:
@@ -351,14 +412,16 @@ class Executor::Impl::FiringContext : public ProcessContext {
   }
   void emit_packet(int index, int64_t stamp_ns, std::shared_ptr<const void> data) override {
     PUSHFLOW_DEMAND(index >= 0 && index < static_cast<int>(node_->subscribers.size()));
-    outputs_.push_back({index, Packet{stamp_ns, firing_->lineage_ns, std::move(data)}});
+    outputs_->push_back(Packet{stamp_ns, firing_->lineage_ns, std::move(data)});
+    ports_->push_back(index);
   }
 
  private:
   Impl* ex_;
   NodeRt* node_;
   const Firing* firing_;
-  std::vector<Output> outputs_;
+  std::vector<Packet>* outputs_;  // what process() emitted, in order, and on which port
+  std::vector<int>* ports_;
   std::optional<int64_t> next_tick_;
 };
 
@@ -384,9 +447,14 @@ class LifecycleContext : public Context {
 };
 
 std::optional<int64_t> Executor::Impl::fire(NodeRt& n, const Firing& f, uint64_t firing) {
-  FiringContext ctx(this, &n, &f);
-  const int64_t fired_at = now();
+  std::vector<Packet> local_outputs;
+  std::vector<int> local_ports;
+  const bool serial = n.is_source || n.spec->max_concurrency == 1;
+  std::vector<Packet>& outputs = serial ? n.output_buffer : local_outputs;
+  std::vector<int>& ports = serial ? n.port_buffer : local_ports;
+  FiringContext ctx(this, &n, &f, &outputs, &ports);
   const int64_t t0 = wall_ns();
+  const int64_t fired_at = sim ? sim_now.load(std::memory_order_relaxed) : t0 - wall_start;
   Status status;
   try {
     status = n.spec->node->process(ctx);
@@ -417,8 +485,8 @@ std::optional<int64_t> Executor::Impl::fire(NodeRt& n, const Firing& f, uint64_t
       pending.push_back({leave_at, n.index, firing, -1, -1, Packet{}});  // wake when done
     }
   }
-  int order = 0;
-  for (auto& out : ctx.outputs()) deliver(n, out.port, out.packet, leave_at, firing, order++);
+  for (size_t k = 0; k < outputs.size(); ++k) deliver(n, ports[k], outputs[k], leave_at, t1, firing, static_cast<int>(k));
+  outputs.clear();  // release payloads now, not at the thread's next firing
   return ctx.next_tick();
 }
 
@@ -479,7 +547,7 @@ void Executor::Impl::deliver_due(int64_t t_ns) {
       continue;
     }
     for (const Subscriber& s : nodes[d.producer]->subscribers[d.port]) {
-      push_to(s, d.packet);
+      push_to(s, d.packet, wall_ns());
       to_wake.push_back(s.node);
     }
   }

@@ -130,7 +130,8 @@ bool InputAligner::try_take(Firing* out) {
     if (retry) continue;
 
     // 3. LATEST_BEFORE: sample and hold, optionally interpolated against the first packet after t.
-    std::vector<Packet> sampled(inputs_.size());
+    std::vector<Packet>& sampled = out->inputs;  // reuses the caller's storage from firing to firing
+    sampled.assign(inputs_.size(), Packet{});
     for (int l : latest_before_) {
       Input& in = inputs_[l];
       while (!in.queue.empty() && in.queue.front().packet.stamp_ns <= t) {
@@ -176,7 +177,6 @@ bool InputAligner::try_take(Firing* out) {
 
     // Fire: consume the EXACT and WAIT_UNTIL packets; sampled ones stay available for later firings.
     out->stamp_ns = t;
-    out->inputs = std::move(sampled);
     out->oldest_arrival_ns = INT64_MAX;
     out->oldest_arrival_wall_ns = INT64_MAX;
     auto consume = [&](int index) {
