@@ -15,3 +15,8 @@ pushflow_add_test(NAME mppi_test SOURCES mppi_test.cpp mppi_node.cpp
 if(TARGET mppi_test)
   target_compile_definitions(mppi_test PRIVATE PUSHFLOW_MPPI_ASSETS="${PUSHFLOW_MPPI_ASSETS_DIR}")
 endif()
+
+# Benchmark of one controller iteration (not a test): prints timings and GFLOP/s, see README.md.
+add_executable(mppi_bench mppi_bench.cpp)
+target_link_libraries(mppi_bench PRIVATE pushflow_mppi_push pushflow_warnings)
+target_compile_definitions(mppi_bench PRIVATE PUSHFLOW_MPPI_ASSETS="${PUSHFLOW_MPPI_ASSETS_DIR}")

@@ -9,3 +9,10 @@ if(TARGET pushflow_sim)
   target_link_libraries(pushflow_collect_pushes PRIVATE pushflow_sim pushflow_pnn pushflow_warnings)
   set_target_properties(pushflow_collect_pushes PROPERTIES OUTPUT_NAME pushflow-collect-pushes)
 endif()
+
+# pushflow-evaluate-mppi: closed-loop pushing trials with the controller on the ground-truth state.
+if(TARGET pushflow_sim AND TARGET pushflow_mppi_push)
+  add_executable(pushflow_evaluate_mppi evaluate_mppi.cpp)
+  target_link_libraries(pushflow_evaluate_mppi PRIVATE pushflow_sim pushflow_mppi_push pushflow_warnings)
+  set_target_properties(pushflow_evaluate_mppi PROPERTIES OUTPUT_NAME pushflow-evaluate-mppi)
+endif()

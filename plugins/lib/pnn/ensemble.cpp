@@ -28,8 +28,8 @@ void Ensemble::predict_standardized(int member, const Eigen::Ref<const Eigen::Ma
   m.net.forward(standardized_features, raw_out, scratch);
   *mean = raw_out->topRows(kTargetDim);
   const auto raw = raw_out->bottomRows(kTargetDim).array();
-  // Softplus, vectorized: log1p(exp(-|x|)) + max(x, 0) never overflows.
-  auto softplus_array = [](const auto& x) { return (-x.abs()).exp().log1p() + x.max(0.0f); };
+  // Softplus, vectorized: log(1 + exp(-|x|)) + max(x, 0) never overflows (log1p would not vectorize).
+  auto softplus_array = [](const auto& x) { return ((-x.abs()).exp() + 1.0f).log() + x.max(0.0f); };
   const Eigen::ArrayXXf upper =
       (-softplus_array((m.max_logvar.array().replicate(1, raw.cols()) - raw).eval())).colwise() +
       m.max_logvar.array();
@@ -39,13 +39,21 @@ void Ensemble::predict_standardized(int member, const Eigen::Ref<const Eigen::Ma
 
 void Ensemble::predict(int member, const Eigen::MatrixXf& features, Eigen::MatrixXf* mean,
                        Eigen::MatrixXf* variance, PredictScratch* scratch) const {
-  scratch->standardized_in =
-      ((features.colwise() - input.mean).array().colwise() / input.std.array()).matrix();
-  Eigen::MatrixXf logvar;
-  predict_standardized(member, scratch->standardized_in, mean, &logvar, &scratch->mlp, &scratch->raw_out);
+  scratch->standardized_in.resize(features.rows(), features.cols());
+  scratch->standardized_in.array() = (features.array().colwise() - input.mean.array()).colwise() * input.inv_std();
+  if (variance == nullptr) {
+    // Only the mean: skip the log-variance head's bounds.
+    members[static_cast<size_t>(member)].net.forward(scratch->standardized_in, &scratch->raw_out, &scratch->mlp);
+    mean->resize(kTargetDim, features.cols());
+    mean->array() = (scratch->raw_out.topRows(kTargetDim).array().colwise() * target.std.array()).colwise() +
+                    target.mean.array();
+    return;
+  }
+  predict_standardized(member, scratch->standardized_in, mean, &scratch->logvar, &scratch->mlp, &scratch->raw_out);
   // Back to physical units: mean * std + mean_target, variance * std^2.
-  *mean = ((mean->array().colwise() * target.std.array()).colwise() + target.mean.array()).matrix();
-  *variance = (logvar.array().exp().colwise() * target.std.array().square()).matrix();
+  mean->array() = (mean->array().colwise() * target.std.array()).colwise() + target.mean.array();
+  variance->resize(kTargetDim, features.cols());
+  variance->array() = scratch->logvar.array().exp().colwise() * target.std.array().square();
 }
 
 std::string Ensemble::check_consistency() const {

@@ -61,7 +61,7 @@ void ObjectPropagator::step_mean(int num_samples, Eigen::VectorXf* position_spre
   member_positions_.resize(static_cast<size_t>(e_count));
   targets_.setZero(kTargetDim, num_samples);
   for (int e = 0; e < e_count; ++e) {
-    model_->predict(e, features_, &mean_, &variance_, &predict_scratch_);
+    model_->predict(e, features_, &mean_, nullptr, &predict_scratch_);
     targets_ += mean_;
     member_positions_[static_cast<size_t>(e)] = mean_.topRows(2);
   }

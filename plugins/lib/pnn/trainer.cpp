@@ -13,7 +13,7 @@ namespace {
 constexpr float kHalfLog2Pi = 0.918938533f;
 
 Eigen::ArrayXXf sigmoid(const Eigen::ArrayXXf& x) { return 1.0f / (1.0f + (-x).exp()); }
-Eigen::ArrayXXf softplus(const Eigen::ArrayXXf& x) { return (-x.abs()).exp().log1p() + x.max(0.0f); }
+Eigen::ArrayXXf softplus(const Eigen::ArrayXXf& x) { return ((-x.abs()).exp() + 1.0f).log() + x.max(0.0f); }
 
 // d activation / d pre-activation, evaluated at the pre-activation z.
 Eigen::ArrayXXf activation_slope(Activation a, const Eigen::MatrixXf& z) {

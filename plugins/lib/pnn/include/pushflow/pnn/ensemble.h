@@ -28,6 +28,7 @@ struct Normalizer {
   // feature passes through unscaled.
   static Normalizer fit(const Eigen::MatrixXf& data, float min_std = 1e-6f);
   static Normalizer identity(int rows);
+  Eigen::ArrayXf inv_std() const { return std.array().inverse(); }
 };
 
 struct EnsembleMember {
@@ -40,6 +41,7 @@ struct EnsembleMember {
 struct PredictScratch {
   Eigen::MatrixXf standardized_in;
   Eigen::MatrixXf raw_out;
+  Eigen::MatrixXf logvar;
   MlpScratch mlp;
 };
 
@@ -57,7 +59,8 @@ class Ensemble {
   int num_members() const { return static_cast<int>(members.size()); }
 
   // Inputs: member index, features (kFeatureDim x N, physical units).
-  // Outputs: mean and variance of the one-step change (kTargetDim x N, physical units).
+  // Outputs: mean and variance of the one-step change (kTargetDim x N, physical units); variance may be null when
+  // only the mean is needed (cheaper).
   void predict(int member, const Eigen::MatrixXf& features, Eigen::MatrixXf* mean, Eigen::MatrixXf* variance,
                PredictScratch* scratch) const;
 
@@ -72,9 +75,6 @@ class Ensemble {
   // Multiply-adds per column per member (for throughput figures).
   long long macs_per_column() const { return members.empty() ? 0 : members.front().net.macs_per_column(); }
 };
-
-// Numerically safe softplus, log(1 + exp(x)).
-inline float softplus(float x) { return x > 20.0f ? x : std::log1p(std::exp(x)); }
 
 template <class Rng>
 Ensemble Ensemble::random(int num_members, const std::vector<int>& hidden, Activation activation, Rng& rng) {

@@ -1,0 +1,148 @@
+// pushflow-evaluate-mppi: closed-loop pushing trials in the simulated world with the MPPI controller fed by the
+// ground-truth state (the "MoCap" baseline), to measure what a trained model is worth to the controller.
+// Success as in the thesis: the box ends within the world's success radius (1 m) of the goal, contact is kept,
+// within the time limit (30 s).
+
+#include <pushflow/mppi/mppi.h>
+#include <pushflow/pnn/model_file.h>
+#include <pushflow/sim/push_world.h>
+#include <push_rollout.h>
+
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <iostream>
+#include <memory>
+#include <string>
+
+namespace {
+
+constexpr const char* kUsage = R"(usage: pushflow-evaluate-mppi --model MODEL.pnn [options]
+
+Runs pushing trials in the simulated world: MPPI (thesis parameters) on the ground-truth state, 10 Hz.
+Prints one line per trial and the success rate, mean final distance and mean time.
+
+options:
+  --model FILE          dynamics model (required)
+  --trials N            trials per goal (default 10)
+  --seed S              first trial seed (default 5000)
+  --goal X,Y            a goal; may be repeated (default: 5,0 and 4,2)
+  --samples N           MPPI samples (default 150)
+  --temperature X       MPPI lambda (default 1.0)
+  --propagation P       mean, ts1 or tsinf (default mean)
+  -h, --help            this text
+)";
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  using namespace pushflow;
+  std::string model_path;
+  int trials = 10, samples = 150;
+  uint64_t seed = 5000;
+  double temperature = 1.0;
+  std::string propagation = "mean";
+  std::vector<Eigen::Vector2d> goals;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    if (a == "-h" || a == "--help") {
+      std::cout << kUsage;
+      return 0;
+    }
+    if (i + 1 >= argc) {
+      std::cerr << "pushflow-evaluate-mppi: " << a << " needs a value (or is unknown)\n\n" << kUsage;
+      return 2;
+    }
+    const std::string v = argv[++i];
+    if (a == "--model") model_path = v;
+    else if (a == "--trials") trials = std::atoi(v.c_str());
+    else if (a == "--seed") seed = std::strtoull(v.c_str(), nullptr, 10);
+    else if (a == "--samples") samples = std::atoi(v.c_str());
+    else if (a == "--temperature") temperature = std::atof(v.c_str());
+    else if (a == "--propagation") propagation = v;
+    else if (a == "--goal") {
+      double x = 0, y = 0;
+      if (std::sscanf(v.c_str(), "%lf,%lf", &x, &y) != 2) {
+        std::cerr << "pushflow-evaluate-mppi: --goal needs X,Y\n";
+        return 2;
+      }
+      goals.emplace_back(x, y);
+    } else {
+      std::cerr << "pushflow-evaluate-mppi: unknown option '" << a << "'\n\n" << kUsage;
+      return 2;
+    }
+  }
+  if (model_path.empty() || trials < 1) {
+    std::cerr << "pushflow-evaluate-mppi: --model is required and --trials must be >= 1\n\n" << kUsage;
+    return 2;
+  }
+  if (goals.empty()) goals = {{5.0, 0.0}, {4.0, 2.0}};
+  pnn::Propagation mode;
+  if (!pnn::parse_propagation(propagation, &mode)) {
+    std::cerr << "pushflow-evaluate-mppi: --propagation must be mean, ts1 or tsinf\n";
+    return 2;
+  }
+  pnn::Ensemble model;
+  Status s = pnn::load_model(model_path, &model);
+  if (!s.ok()) {
+    std::cerr << "pushflow-evaluate-mppi: " << s.message() << "\n";
+    return 1;
+  }
+  std::unique_ptr<sim::PushWorld> world;
+  s = sim::PushWorld::create(sim::PushWorldConfig(), &world);
+  if (!s.ok()) {
+    std::cerr << "pushflow-evaluate-mppi: " << s.message() << "\n";
+    return 1;
+  }
+  const double dt_s = 0.1;
+  int successes = 0, count = 0;
+  double distance_sum = 0, time_sum = 0;
+  for (const Eigen::Vector2d& goal : goals) {
+    for (int t = 0; t < trials; ++t, ++count) {
+      const uint64_t trial_seed = seed + static_cast<uint64_t>(count);
+      world->reset(trial_seed, goal);
+      mppi::MppiOptions options;
+      options.num_samples = samples;
+      options.temperature = temperature;
+      options.seed = trial_seed;
+      mppi::Mppi controller(options);
+      mppi::PushRolloutEvaluator evaluator(&model, mode, trial_seed + 1);
+      mppi::PushTask task;
+      task.goal_xy_m = goal.cast<float>();
+      bool contact_latched = false;
+      while (!world->episode().ended()) {
+        const auto r = world->robot_state();
+        const auto o = world->object_state();
+        mppi::PushState state;
+        state << r.x, r.y, r.theta, r.v, r.w, o.x, o.y, o.theta, o.vx, o.vy, o.omega;
+        if (!contact_latched) {  // as the mppi node does: the first state shows the box on the bumper
+          const float c = std::cos(state(2)), sn = std::sin(state(2));
+          const float dx = state(5) - state(0), dy = state(6) - state(1);
+          task.contact_offset_m << c * dx + sn * dy, -sn * dx + c * dy;
+          evaluator.set_task(task);
+          contact_latched = true;
+        }
+        evaluator.set_state(state);
+        controller.optimize(evaluator);
+        const Eigen::Vector2f u = controller.first_control();
+        world->set_command(u.x(), u.y());
+        controller.shift();
+        world->advance_by(dt_s);
+      }
+      const auto o = world->object_state();
+      const double distance = std::hypot(o.x - goal.x(), o.y - goal.y());
+      const double duration = static_cast<double>(world->episode().end_ns - world->episode().start_ns) * 1e-9;
+      const bool success = world->episode().phase == sim::EpisodePhase::kSuccess;
+      successes += success;
+      distance_sum += distance;
+      time_sum += duration;
+      std::printf("trial %3d seed %llu goal (%.1f, %.1f): %-12s final distance %.2f m after %.1f s\n", count,
+                  static_cast<unsigned long long>(trial_seed), goal.x(), goal.y(),
+                  sim::to_string(world->episode().phase), distance, duration);
+      std::fflush(stdout);
+    }
+  }
+  std::printf("success %d/%d (%.1f%%), mean final distance %.2f m, mean time %.1f s\n", successes, count,
+              100.0 * successes / count, distance_sum / count, time_sum / count);
+  return 0;
+}
