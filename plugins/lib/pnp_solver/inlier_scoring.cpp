@@ -44,10 +44,16 @@ int count_inliers(const ScoringPoints& points, const ScoringPose& pose, float th
 
 void collect_inliers(const ScoringPoints& points, const ScoringPose& pose, float threshold_sq,
                      std::vector<int>* inliers) {
-  inliers->clear();
+  // Branch-free compaction: every index is written, and the write position advances only for inliers (about a
+  // third of the tests would be mispredicted branches otherwise).
+  inliers->resize(points.n);
+  int* out = inliers->data();
+  int count = 0;
   for (int i = 0; i < points.n; ++i) {
-    if (is_inlier(points, pose.m, threshold_sq, i)) inliers->push_back(i);
+    out[count] = i;
+    count += is_inlier(points, pose.m, threshold_sq, i);
   }
+  inliers->resize(count);
 }
 
 }  // namespace pushflow::pnp

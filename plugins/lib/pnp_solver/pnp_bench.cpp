@@ -2,6 +2,7 @@
 // correspondences (a box of 0.49 x 0.33 x 0.365 m at 1-3 m, 0.5-1 px noise, 30% outliers by default).
 //
 //   pnp_bench [--trials N] [--iterations K] [--confidence C] [--outliers R] [--seed S] [--no-refine]
+//             [--cv-threads N]
 //
 // Every method gets the same points, the same iteration cap, 2 px threshold and confidence. Timing includes
 // turning OpenCV's point vectors into the solver's input, so both sides start from the same data. The "oracle" row
@@ -81,7 +82,8 @@ Sample run_opencv(const std::vector<cv::Point3f>& object, const std::vector<cv::
   return evaluate(ok, T, truth, ms);
 }
 
-void print_row(const Method& m, double reference_ms) {
+// Median and fastest time: on a shared machine the fastest run is the best estimate of the unloaded cost.
+void print_row(const Method& m, double reference_ms, double reference_min_ms) {
   std::vector<double> t, r, d;
   int failures = 0;
   for (const Sample& s : m.samples) {
@@ -93,10 +95,10 @@ void print_row(const Method& m, double reference_ms) {
     r.push_back(s.rot_deg);
     d.push_back(s.trans_mm);
   }
-  const double med_ms = percentile(t, 0.5);
-  std::printf("  %-26s %9.3f %8.1fx %9.3f %9.3f %9.1f %9.1f %5d\n", m.name.c_str(), med_ms,
-              reference_ms > 0 ? reference_ms / med_ms : 0.0, percentile(r, 0.5), percentile(r, 0.9),
-              percentile(d, 0.5), percentile(d, 0.9), failures);
+  const double med_ms = percentile(t, 0.5), min_ms = percentile(t, 0.0);
+  std::printf("  %-26s %9.3f %8.3f %8.1fx %8.1fx %9.3f %9.3f %8.1f %8.1f %5d\n", m.name.c_str(), med_ms, min_ms,
+              reference_ms > 0 ? reference_ms / med_ms : 0.0, reference_min_ms > 0 ? reference_min_ms / min_ms : 0.0,
+              percentile(r, 0.5), percentile(r, 0.9), percentile(d, 0.5), percentile(d, 0.9), failures);
 }
 
 }  // namespace
@@ -106,6 +108,7 @@ int main(int argc, char** argv) {
   double confidence = 0.99, outliers = 0.3;
   uint64_t seed = 1;
   bool refine = true;
+  int cv_threads = -1;  // OpenCV's default
   for (int i = 1; i < argc; ++i) {
     auto value = [&](const char* flag) -> const char* {
       if (i + 1 >= argc) {
@@ -120,9 +123,11 @@ int main(int argc, char** argv) {
     else if (!std::strcmp(argv[i], "--outliers")) outliers = std::atof(value("--outliers"));
     else if (!std::strcmp(argv[i], "--seed")) seed = std::strtoull(value("--seed"), nullptr, 10);
     else if (!std::strcmp(argv[i], "--no-refine")) refine = false;
+    else if (!std::strcmp(argv[i], "--cv-threads")) cv_threads = std::atoi(value("--cv-threads"));
     else {
       std::fprintf(stderr,
-                   "usage: pnp_bench [--trials N] [--iterations K] [--confidence C] [--outliers R] [--seed S] [--no-refine]\n");
+                   "usage: pnp_bench [--trials N] [--iterations K] [--confidence C] [--outliers R] [--seed S] [--no-refine]\n"
+                   "                 [--cv-threads N]\n");
       return std::strcmp(argv[i], "--help") ? 2 : 0;
     }
   }
@@ -133,10 +138,11 @@ int main(int argc, char** argv) {
 
   std::printf("pnp_bench: %d trials, %d iterations, threshold 2 px, confidence %.3g, %.0f%% outliers, noise 0.5-1 px\n",
               trials, iterations, confidence, 100 * outliers);
-  std::printf("OpenCV %s, %d threads\n", CV_VERSION, cv::getNumThreads());
+  if (cv_threads >= 0) cv::setNumThreads(cv_threads);
+  std::printf("OpenCV %s, %d threads; pushflow single-threaded\n", CV_VERSION, cv::getNumThreads());
   for (int n : {2000, 8000}) {
     std::mt19937_64 rng(seed + n);
-    Method ours{"pushflow P3P+LM", {}}, epnp{"OpenCV SOLVEPNP_EPNP", {}}, p3p{"OpenCV SOLVEPNP_P3P", {}},
+    Method ours{"pushflow P3P+LM", {}}, ours_all{"pushflow, all iterations", {}}, epnp{"OpenCV SOLVEPNP_EPNP", {}}, p3p{"OpenCV SOLVEPNP_P3P", {}},
         oracle{"oracle (LM from truth)", {}};
     PnpRansac solver;
     PnpResult result;
@@ -167,6 +173,15 @@ int main(int argc, char** argv) {
       solver.solve(input, spec.camera, options, nullptr, &result);
       ours.samples.push_back(evaluate(result.ok(), result.T_C_O, scene.T_C_O, ms_since(t0)));
 
+      // The same without early termination: every one of the iterations is scored.
+      PnpOptions all_iterations = options;
+      all_iterations.confidence = 1.0;
+      const auto t1 = Clock::now();
+      input.clear();
+      for (int i = 0; i < n; ++i) input.add(image[i].x, image[i].y, object[i].x, object[i].y, object[i].z);
+      solver.solve(input, spec.camera, all_iterations, nullptr, &result);
+      ours_all.samples.push_back(evaluate(result.ok(), result.T_C_O, scene.T_C_O, ms_since(t1)));
+
       epnp.samples.push_back(run_opencv(object, image, K, iterations, confidence, cv::SOLVEPNP_EPNP, scene.T_C_O));
       p3p.samples.push_back(run_opencv(object, image, K, iterations, confidence, cv::SOLVEPNP_P3P, scene.T_C_O));
 
@@ -186,14 +201,15 @@ int main(int argc, char** argv) {
     }
     std::vector<double> epnp_times;
     for (const Sample& s : epnp.samples) epnp_times.push_back(s.time_ms);
-    const double epnp_ms = percentile(epnp_times, 0.5);
-    std::printf("\n%d correspondences\n", n);
-    std::printf("  %-26s %9s %9s %9s %9s %9s %9s %5s\n", "method", "median ms", "vs EPnP", "rot50 deg", "rot90 deg",
-                "t50 mm", "t90 mm", "fail");
-    print_row(ours, epnp_ms);
-    print_row(epnp, epnp_ms);
-    print_row(p3p, epnp_ms);
-    print_row(oracle, 0.0);
+    const double epnp_ms = percentile(epnp_times, 0.5), epnp_min_ms = percentile(epnp_times, 0.0);
+    std::printf("\n%d correspondences (speed-up relative to OpenCV EPnP: of the medians, of the fastest runs)\n", n);
+    std::printf("  %-26s %9s %8s %9s %9s %9s %9s %8s %8s %5s\n", "method", "median ms", "min ms", "x median",
+                "x min", "rot50 deg", "rot90 deg", "t50 mm", "t90 mm", "fail");
+    print_row(ours, epnp_ms, epnp_min_ms);
+    print_row(ours_all, epnp_ms, epnp_min_ms);
+    print_row(epnp, epnp_ms, epnp_min_ms);
+    print_row(p3p, epnp_ms, epnp_min_ms);
+    print_row(oracle, 0.0, 0.0);
   }
   return 0;
 }

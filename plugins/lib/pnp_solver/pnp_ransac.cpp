@@ -41,11 +41,13 @@ bool is_valid_pose(const Eigen::Isometry3d& T) {
   return (R.transpose() * R - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff() < 1e-6 && R.determinant() > 0.0;
 }
 
-double reprojection_error_px(const PinholeCamera& cam, const Eigen::Matrix3d& R, const Eigen::Vector3d& t,
-                             const Eigen::Vector3d& p, double u, double v) {
+double squared_reprojection_error_px(const PinholeCamera& cam, const Eigen::Matrix3d& R, const Eigen::Vector3d& t,
+                                     const Eigen::Vector3d& p, double u, double v) {
   const Eigen::Vector3d q = R * p + t;
   if (!(q.z() > 0.0)) return std::numeric_limits<double>::infinity();
-  return std::hypot(cam.fx * q.x() / q.z() + cam.cx - u, cam.fy * q.y() / q.z() + cam.cy - v);
+  const double du = cam.fx * q.x() / q.z() + cam.cx - u;
+  const double dv = cam.fy * q.y() / q.z() + cam.cy - v;
+  return du * du + dv * dv;
 }
 
 }  // namespace
@@ -164,10 +166,10 @@ PnpStatus PnpRansac::solve(const CorrespondenceSet& points, const PinholeCamera&
     const int check = sample[3];
     const Eigen::Vector3d check_point(points.x_m[check], points.y_m[check], points.z_m[check]);
     int chosen = -1;
-    double chosen_error = options.threshold_px;
+    double chosen_error = options.threshold_px * options.threshold_px;
     for (int s = 0; s < num_solutions; ++s) {
-      const double e = reprojection_error_px(camera, solutions[s].R_C_O, solutions[s].t_C_O, check_point,
-                                             points.u_px[check], points.v_px[check]);
+      const double e = squared_reprojection_error_px(camera, solutions[s].R_C_O, solutions[s].t_C_O, check_point,
+                                                     points.u_px[check], points.v_px[check]);
       if (e < chosen_error) {
         chosen_error = e;
         chosen = s;
@@ -220,10 +222,9 @@ PnpStatus PnpRansac::solve(const CorrespondenceSet& points, const PinholeCamera&
 
   double sum_sq = 0.0;
   for (int i : result->inliers) {
-    const double e = reprojection_error_px(camera, best_R, best_t,
-                                           Eigen::Vector3d(points.x_m[i], points.y_m[i], points.z_m[i]),
-                                           points.u_px[i], points.v_px[i]);
-    sum_sq += e * e;
+    sum_sq += squared_reprojection_error_px(camera, best_R, best_t,
+                                            Eigen::Vector3d(points.x_m[i], points.y_m[i], points.z_m[i]),
+                                            points.u_px[i], points.v_px[i]);
   }
   result->rms_px = std::sqrt(sum_sq / result->num_inliers());
   result->T_C_O.setIdentity();
