@@ -92,3 +92,25 @@ TEST(Cli, DotWritesGraphviz) {
 
 }  // namespace
 }  // namespace pushflow::testing
+
+namespace pushflow::testing {
+namespace {
+
+TEST(Cli, TrialsRunEverySweepValueAndAggregateMetrics) {
+  const std::string json = temp_path("trials.json");
+  const Result r = pushflow("run " + std::string(PUSHFLOW_SOURCE_DIR) + "/tests/graphs/trials.pbtxt --trials 3 "
+                            "--trials-json " + json);
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("3 trials, src.count=5"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("3 trials, src.count=7"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("rec.lines                                3      5.0000"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("rec.lines                                3      7.0000"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("6/6 trials"), std::string::npos) << r.output;
+  const std::string check = "python3 -c \"import json,sys; d=json.load(open('" + json +
+                            "')); s=[t['seed'] for t in d['combinations'][0]['trials']]; sys.exit(0 if s==[10,11,12] "
+                            "else 1)\"";
+  EXPECT_EQ(std::system(check.c_str()), 0);
+}
+
+}  // namespace
+}  // namespace pushflow::testing

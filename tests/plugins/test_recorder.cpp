@@ -30,11 +30,13 @@ class TestRecorder : public Node {
     write(line, "b", ctx.input(b_), ctx.input_stamp_ns(b_));
     write(line, "c", ctx.input(c_), ctx.input_stamp_ns(c_));
     out_ << line.str() << "\n";
+    ++lines_;
     if (fail_value_ >= 0 && ctx.input(a_)->value() == static_cast<double>(fail_value_))
       return Status::Error("asked to fail at this value");
     return Status::Ok();
   }
-  Status close(Context&) override {
+  Status close(Context& ctx) override {
+    ctx.record_metric("lines", static_cast<double>(lines_));
     out_.close();
     return Status::Ok();
   }
@@ -50,6 +52,7 @@ class TestRecorder : public Node {
   Param<int64_t> fail_at_;
   std::ofstream out_;
   int64_t fail_value_ = -1;
+  int64_t lines_ = 0;
 };
 
 }  // namespace pushflow

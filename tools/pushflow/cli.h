@@ -39,6 +39,7 @@ struct LoadedGraph {
 int load_graph(const Args& args, LoadedGraph* out);
 
 int run_verb(const Args& args);
+int run_trials(const Args& args, int trials_per_combination);
 int validate_verb(const Args& args);
 int inspect_verb(const Args& args);
 int dot_verb(const Args& args);

@@ -37,6 +37,9 @@ Runs GRAPH until its duration, the end of its streams, a node's stop request or 
   --trace FILE       write a Chrome trace-event file (Perfetto, chrome://tracing)
   --no-profile       turn profiling off (invocation counts only)
   --quiet            no table and no progress
+  --trials N         run N trials (seeds seed..seed+N-1) for every combination of the graph's experiment sweeps, and
+                     report the figures nodes record (mean, std, min, max); with a progress bar
+  --trials-json FILE also write every trial and the summaries as JSON
 )";
   if (verb == "validate")
     return "usage: pushflow validate GRAPH [--set NODE.PARAM=VALUE]...\n\nChecks GRAPH against the plugins' "
@@ -62,7 +65,8 @@ alignment and profiling on).
 int main(int argc, char** argv) {
   using namespace pushflow::cli;
   Args args;
-  const std::set<std::string> with_value = {"--duration", "--profile", "--trace", "--messages", "--repeats", "-o"};
+  const std::set<std::string> with_value = {"--duration", "--profile", "--trace", "--messages", "--repeats", "-o",
+                                             "--trials", "--trials-json"};
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     auto value = [&](const std::string& name) -> const char* {

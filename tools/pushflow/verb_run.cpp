@@ -6,6 +6,7 @@
 #include <unistd.h>
 
 #include <csignal>
+#include <cstdlib>
 #include <cstdio>
 #include <iostream>
 
@@ -33,11 +34,16 @@ void print_progress(double fraction, int64_t graph_time_ns) {
 }  // namespace
 
 int run_verb(const Args& args) {
+  if (const std::string trials = args.option("--trials"); !trials.empty()) {
+    const int n = std::atoi(trials.c_str());
+    if (n <= 0) {
+      std::cerr << "pushflow run: --trials needs a positive count, got '" << trials << "'\n";
+      return kUsage;
+    }
+    return run_trials(args, n);
+  }
   Args with_duration = args;
   if (auto d = args.option("--duration"); !d.empty()) with_duration.sets.push_back("executor.duration_s=" + d);
-  if (args.has_flag("--no-profile")) {
-    // Profiling is a graph option; the flag wins over the file.
-  }
   LoadedGraph g;
   int rc = load_graph(with_duration, &g);
   if (rc != kOk) return rc;

@@ -161,6 +161,12 @@ class Context {
   virtual uint64_t seed() const = 0;
   // Asks the executor to end the run (e.g. an episode is over). Queued work is drained first.
   virtual void request_stop(const std::string& reason) = 0;
+  // Records a named figure of this run, e.g. "success" (0/1) or "final_error_m". Figures recorded several times are
+  // averaged. `pushflow run --trials N` reports their mean and spread over the trials.
+  virtual void record_metric(const std::string& name, double value) {
+    (void)name;
+    (void)value;
+  }
 
   template <class T>
   const T& param(Param<T> p) const {

@@ -99,6 +99,16 @@ struct Executor::Impl {
   int64_t wall_start = 0;
   int64_t now() const { return sim ? sim_now.load(std::memory_order_relaxed) : wall_ns() - wall_start; }
 
+  // Figures nodes record: "node.name" -> (sum, count).
+  std::mutex metrics_mu;
+  std::map<std::string, std::pair<double, int>> metrics;
+  void record_metric(const std::string& node, const std::string& name, double value) {
+    std::lock_guard<std::mutex> lock(metrics_mu);
+    auto& m = metrics[node + "." + name];
+    m.first += value;
+    ++m.second;
+  }
+
   // Stop requests from nodes.
   std::mutex stop_mu;
   std::string stop_reason;
@@ -398,6 +408,9 @@ class Executor::Impl::FiringContext : public ProcessContext {
   int64_t now_ns() const override { return ex_->now(); }
   uint64_t seed() const override { return node_->seed; }
   void request_stop(const std::string& reason) override { ex_->request_stop(node_->spec->name, reason); }
+  void record_metric(const std::string& name, double value) override {
+    ex_->record_metric(node_->spec->name, name, value);
+  }
   int64_t stamp_ns() const override { return firing_->stamp_ns; }
   void schedule_tick(int64_t t_ns) override { next_tick_ = std::max(t_ns, ex_->now() + 1); }
 
@@ -428,13 +441,15 @@ class Executor::Impl::FiringContext : public ProcessContext {
 // Context for open() and close().
 class LifecycleContext : public Context {
  public:
-  LifecycleContext(const ResolvedNode& node, spdlog::logger& log, uint64_t seed, int64_t now_ns)
-      : node_(node), log_(log), seed_(seed), now_ns_(now_ns) {}
+  using MetricSink = std::function<void(const std::string&, double)>;
+  LifecycleContext(const ResolvedNode& node, spdlog::logger& log, uint64_t seed, int64_t now_ns, MetricSink metrics)
+      : node_(node), log_(log), seed_(seed), now_ns_(now_ns), metrics_(std::move(metrics)) {}
   const std::string& node_name() const override { return node_.name; }
   spdlog::logger& log() override { return log_; }
   int64_t now_ns() const override { return now_ns_; }
   uint64_t seed() const override { return seed_; }
   void request_stop(const std::string&) override {}
+  void record_metric(const std::string& name, double value) override { metrics_(name, value); }
 
  protected:
   const ParamValue& param_value(int index) const override { return node_.params[index]; }
@@ -444,6 +459,7 @@ class LifecycleContext : public Context {
   spdlog::logger& log_;
   uint64_t seed_;
   int64_t now_ns_;
+  MetricSink metrics_;
 };
 
 std::optional<int64_t> Executor::Impl::fire(NodeRt& n, const Firing& f, uint64_t firing) {
@@ -495,7 +511,8 @@ std::optional<int64_t> Executor::Impl::fire(NodeRt& n, const Firing& f, uint64_t
 
 Status Executor::Impl::open_all() {
   for (auto& n : nodes) {
-    LifecycleContext ctx(*n->spec, *n->log, n->seed, 0);
+    LifecycleContext ctx(*n->spec, *n->log, n->seed, 0,
+                         [this, &n](const std::string& k, double v) { record_metric(n->spec->name, k, v); });
     Status s;
     try {
       s = n->spec->node->open(ctx);
@@ -515,7 +532,8 @@ Status Executor::Impl::open_all() {
 void Executor::Impl::close_all() {
   for (auto& n : nodes) {
     if (!n->opened) continue;
-    LifecycleContext ctx(*n->spec, *n->log, n->seed, now());
+    LifecycleContext ctx(*n->spec, *n->log, n->seed, now(),
+                         [this, &n](const std::string& k, double v) { record_metric(n->spec->name, k, v); });
     Status s;
     try {
       s = n->spec->node->close(ctx);
@@ -772,6 +790,7 @@ void Executor::Impl::fill_report(RunReport* report) {
   for (const auto& l : profiler->latencies())
     report->latencies.push_back({graph->nodes[l.from].name, graph->nodes[l.to].name, l.latency_ns});
   report->trace = profiler->trace();
+  for (const auto& [name, sum_count] : metrics) report->metrics[name] = sum_count.first / sum_count.second;
 }
 
 Executor::Executor(ResolvedGraph* graph) : impl_(std::make_unique<Impl>(graph)) {}

@@ -28,6 +28,7 @@
 
 #include <atomic>
 #include <functional>
+#include <map>
 #include <memory>
 #include <string>
 #include <vector>
@@ -67,6 +68,7 @@ struct RunReport {
   std::vector<EdgeReport> edges;
   std::vector<LatencyReport> latencies;
   std::vector<TraceEvent> trace;
+  std::map<std::string, double> metrics;  // "node.name" -> mean of what the node recorded
   uint64_t node_errors() const;
 };
 
