@@ -1,0 +1,108 @@
+#pragma once
+// FakeProcessContext: a test double for unit-testing a node without the executor. Parameters start at the contract's
+// defaults; tests set inputs by port name, call open()/process(), and read what the node emitted, recorded, asked
+// for (ticks, stop).
+//
+//   MyNode node;
+//   pushflow::testing::FakeProcessContext ctx(node.contract());
+//   ctx.set_param("gain", 2.0);
+//   ASSERT_TRUE(node.open(ctx).ok());
+//   ctx.set_input("in", msg, /*stamp_ns=*/100);
+//   ASSERT_TRUE(node.process(ctx).ok());
+//   auto out = ctx.outputs<msg::Scalar>("out");  // [(stamp_ns, const msg::Scalar*)]
+
+#include <pushflow/node.h>
+
+#include <spdlog/sinks/null_sink.h>
+#include <spdlog/spdlog.h>
+
+#include <map>
+#include <memory>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace pushflow::testing {
+
+class FakeProcessContext : public ProcessContext {
+ public:
+  explicit FakeProcessContext(const NodeContract& contract, std::string name = "node_under_test")
+      : contract_(contract),
+        name_(std::move(name)),
+        logger_(std::make_shared<spdlog::logger>(name_, std::make_shared<spdlog::sinks::null_sink_mt>())) {
+    for (const ParamSpec& p : contract.params) params_.push_back(p.default_value);
+    inputs_.resize(contract.inputs.size());
+  }
+
+  // Replaces the value of a parameter (the type must match its declaration).
+  void set_param(const std::string& name, ParamValue value) { params_[index_of(contract_.params, name)] = std::move(value); }
+
+  template <class T>
+  void set_input(const std::string& port, T value, int64_t stamp_ns) {
+    inputs_[index_of(contract_.inputs, port)] = Packet{stamp_ns, stamp_ns, std::make_shared<const T>(std::move(value))};
+  }
+  void clear_input(const std::string& port) { inputs_[index_of(contract_.inputs, port)] = Packet{}; }
+  void clear_inputs() {
+    for (Packet& p : inputs_) p = Packet{};
+  }
+  // The firing time (and the graph clock, which the fake keeps equal to it).
+  void set_stamp_ns(int64_t t) { stamp_ns_ = t; }
+
+  // What the node emitted on one output port, in order: (stamp_ns, payload).
+  template <class T>
+  std::vector<std::pair<int64_t, const T*>> outputs(const std::string& port) const {
+    const int index = static_cast<int>(index_of(contract_.outputs, port));
+    std::vector<std::pair<int64_t, const T*>> found;
+    for (const auto& e : emitted_)
+      if (e.first == index) found.emplace_back(e.second.stamp_ns, static_cast<const T*>(e.second.data.get()));
+    return found;
+  }
+  void clear_outputs() { emitted_.clear(); }
+
+  const std::map<std::string, double>& metrics() const { return metrics_; }
+  const std::optional<std::string>& stop_reason() const { return stop_reason_; }
+  const std::optional<int64_t>& next_tick_ns() const { return next_tick_; }
+
+  // Context / ProcessContext.
+  const std::string& node_name() const override { return name_; }
+  spdlog::logger& log() override { return *logger_; }
+  int64_t now_ns() const override { return stamp_ns_; }
+  uint64_t seed() const override { return 7; }
+  void request_stop(const std::string& reason) override { stop_reason_ = reason; }
+  void record_metric(const std::string& name, double value) override { metrics_[name] = value; }
+  int64_t stamp_ns() const override { return stamp_ns_; }
+  void schedule_tick(int64_t t_ns) override { next_tick_ = t_ns; }
+
+ protected:
+  const ParamValue& param_value(int index) const override { return params_[static_cast<size_t>(index)]; }
+  const Packet* input_packet(int index) const override {
+    const Packet& p = inputs_[static_cast<size_t>(index)];
+    return p.data ? &p : nullptr;
+  }
+  void emit_packet(int index, int64_t stamp_ns, std::shared_ptr<const void> data) override {
+    emitted_.emplace_back(index, Packet{stamp_ns, stamp_ns, std::move(data)});
+  }
+
+ private:
+  template <class Spec>
+  static size_t index_of(const std::vector<Spec>& specs, const std::string& name) {
+    for (size_t i = 0; i < specs.size(); ++i)
+      if (specs[i].name == name) return i;
+    throw std::invalid_argument("the node declares no '" + name + "'");
+  }
+
+  NodeContract contract_;
+  std::string name_;
+  std::shared_ptr<spdlog::logger> logger_;
+  std::vector<ParamValue> params_;
+  std::vector<Packet> inputs_;
+  std::vector<std::pair<int, Packet>> emitted_;
+  std::map<std::string, double> metrics_;
+  std::optional<std::string> stop_reason_;
+  std::optional<int64_t> next_tick_;
+  int64_t stamp_ns_ = 0;
+};
+
+}  // namespace pushflow::testing

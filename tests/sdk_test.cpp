@@ -1,0 +1,105 @@
+// The SDK as a plugin author sees it: contracts, parameter handles, and the FakeProcessContext test double driving
+// real plugins loaded from their .so files.
+#include "test_util.h"
+
+#include <pushflow/image.h>
+#include <pushflow/testing/fake_process_context.h>
+
+namespace pushflow::testing {
+namespace {
+
+runtime::NodePtr load_node(runtime::PluginLoader& loader, const std::string& plugin) {
+  const runtime::LoadedPlugin* p = nullptr;
+  const Status s = loader.load(plugin, &p);
+  EXPECT_TRUE(s.ok()) << s.message();
+  return p ? p->create() : runtime::NodePtr(nullptr, nullptr);
+}
+
+TEST(Sdk, RelayMultipliesByItsGainAndKeepsTheStamp) {
+  runtime::PluginLoader loader(test_search_path());
+  auto node = load_node(loader, "scalar_relay");
+  ASSERT_TRUE(node);
+  FakeProcessContext ctx(node->contract());
+  ctx.set_param("gain", 2.5);
+  ASSERT_TRUE(node->open(ctx).ok());
+  msg::Scalar in;
+  in.set_value(4);
+  ctx.set_input("in", in, 1000);
+  ctx.set_stamp_ns(1000);
+  ASSERT_TRUE(node->process(ctx).ok());
+  const auto out = ctx.outputs<msg::Scalar>("out");
+  ASSERT_EQ(out.size(), 1u);
+  EXPECT_EQ(out[0].first, 1000);
+  EXPECT_DOUBLE_EQ(out[0].second->value(), 10.0);
+}
+
+TEST(Sdk, SourceSchedulesItsNextTickAndEndsItsStream) {
+  runtime::PluginLoader loader(test_search_path());
+  auto node = load_node(loader, "scalar_source");
+  ASSERT_TRUE(node);
+  EXPECT_TRUE(node->contract().is_source);
+  FakeProcessContext ctx(node->contract());
+  ctx.set_param("count", int64_t{2});
+  ctx.set_param("rate_hz", 10.0);
+  ASSERT_TRUE(node->open(ctx).ok());
+  ASSERT_TRUE(node->process(ctx).ok());
+  ASSERT_TRUE(ctx.next_tick_ns().has_value());
+  EXPECT_EQ(*ctx.next_tick_ns(), 100'000'000);
+  FakeProcessContext last(node->contract());
+  ASSERT_TRUE(node->process(last).ok());
+  EXPECT_FALSE(last.next_tick_ns().has_value());  // two values emitted: the stream has ended
+}
+
+TEST(Sdk, InterpolationOfPosesSlerpsAndLerps) {
+  msg::Pose a, b;
+  a.mutable_header()->set_stamp_ns(0);
+  b.mutable_header()->set_stamp_ns(100);
+  a.mutable_orientation()->set_w(1);
+  b.mutable_position()->set_x(2);
+  b.mutable_orientation()->set_w(std::cos(M_PI / 4));  // 90 deg about z
+  b.mutable_orientation()->set_z(std::sin(M_PI / 4));
+  const msg::Pose m = interpolate_pose(a, b, 0.5);
+  EXPECT_EQ(m.header().stamp_ns(), 50);
+  EXPECT_DOUBLE_EQ(m.position().x(), 1.0);
+  EXPECT_NEAR(m.orientation().w(), std::cos(M_PI / 8), 1e-12);
+  EXPECT_NEAR(m.orientation().z(), std::sin(M_PI / 8), 1e-12);
+}
+
+TEST(Sdk, InterpolationOfHeadingsTakesTheShortArc) {
+  msg::RobotState a, b;
+  a.set_theta(M_PI - 0.1);
+  b.set_theta(-M_PI + 0.1);
+  EXPECT_NEAR(std::abs(interpolate_robot_state(a, b, 0.5).theta()), M_PI, 1e-12);
+}
+
+TEST(Sdk, ImageFramesRoundTripThroughTheirCodec) {
+  ImageFrame f;
+  f.pixels = cv::Mat(3, 4, CV_8UC3, cv::Scalar(1, 2, 3));
+  f.camera.set_fx(260.8);
+  std::string bytes;
+  ASSERT_TRUE(PortTraits<ImageFrame>::encode(f, &bytes));
+  ImageFrame g;
+  ASSERT_TRUE(PortTraits<ImageFrame>::decode(bytes, &g));
+  EXPECT_EQ(g.pixels.size(), f.pixels.size());
+  EXPECT_EQ(cv::norm(g.pixels, f.pixels, cv::NORM_INF), 0.0);
+  EXPECT_DOUBLE_EQ(g.camera.fx(), 260.8);
+  EXPECT_FALSE(PortTraits<ImageFrame>::decode("not an image", &g));
+}
+
+TEST(Sdk, EveryMessageTypeRoundTripsThroughItsPortCodec) {
+  msg::Control c;
+  c.set_v(0.4);
+  c.set_w(-0.2);
+  const PortType t = port_type_of<msg::Control>();
+  EXPECT_EQ(t.name, "pushflow.msg.Control");
+  std::string bytes;
+  ASSERT_TRUE(t.encode(&c, &bytes));
+  const auto back = std::static_pointer_cast<const msg::Control>(t.decode(bytes));
+  ASSERT_TRUE(back);
+  EXPECT_DOUBLE_EQ(back->w(), -0.2);
+  EXPECT_EQ(t.interpolate, nullptr);  // commands are not interpolated
+  EXPECT_NE(port_type_of<msg::Pose>().interpolate, nullptr);
+}
+
+}  // namespace
+}  // namespace pushflow::testing
