@@ -16,6 +16,8 @@
 // and status carries 0. That is data, not a node error: process() still returns ok. A missing camera_info is an
 // error, since nothing can be solved without intrinsics.
 //
+// Threading: the node reuses its solver's scratch buffers across frames, so keep max_concurrency at 1.
+//
 // Example config:
 //   node {
 //     name: "pnp"  plugin: "pnp"

@@ -82,8 +82,9 @@ Sample run_opencv(const std::vector<cv::Point3f>& object, const std::vector<cv::
   return evaluate(ok, T, truth, ms);
 }
 
-// Median and fastest time: on a shared machine the fastest run is the best estimate of the unloaded cost.
-void print_row(const Method& m, double reference_ms, double reference_min_ms) {
+// Speed-up two ways: the ratio of median times, and the median over trials of the per-trial ratio (the two solvers
+// ran back to back on the same data, so a loaded machine slows both alike).
+void print_row(const Method& m, const Method* reference) {
   std::vector<double> t, r, d;
   int failures = 0;
   for (const Sample& s : m.samples) {
@@ -95,10 +96,19 @@ void print_row(const Method& m, double reference_ms, double reference_min_ms) {
     r.push_back(s.rot_deg);
     d.push_back(s.trans_mm);
   }
-  const double med_ms = percentile(t, 0.5), min_ms = percentile(t, 0.0);
-  std::printf("  %-26s %9.3f %8.3f %8.1fx %8.1fx %9.3f %9.3f %8.1f %8.1f %5d\n", m.name.c_str(), med_ms, min_ms,
-              reference_ms > 0 ? reference_ms / med_ms : 0.0, reference_min_ms > 0 ? reference_min_ms / min_ms : 0.0,
-              percentile(r, 0.5), percentile(r, 0.9), percentile(d, 0.5), percentile(d, 0.9), failures);
+  const double med_ms = percentile(t, 0.5);
+  double ratio_of_medians = 0.0, median_ratio = 0.0;
+  if (reference) {
+    std::vector<double> ref_t, ratios;
+    for (std::size_t i = 0; i < m.samples.size(); ++i) {
+      ref_t.push_back(reference->samples[i].time_ms);
+      ratios.push_back(reference->samples[i].time_ms / m.samples[i].time_ms);
+    }
+    ratio_of_medians = percentile(ref_t, 0.5) / med_ms;
+    median_ratio = percentile(ratios, 0.5);
+  }
+  std::printf("  %-26s %9.3f %8.1fx %8.1fx %9.3f %9.3f %8.1f %8.1f %5d\n", m.name.c_str(), med_ms, ratio_of_medians,
+              median_ratio, percentile(r, 0.5), percentile(r, 0.9), percentile(d, 0.5), percentile(d, 0.9), failures);
 }
 
 }  // namespace
@@ -199,17 +209,14 @@ int main(int argc, char** argv) {
       T.translation() = t;
       oracle.samples.push_back(evaluate(true, T, scene.T_C_O, 0.0));
     }
-    std::vector<double> epnp_times;
-    for (const Sample& s : epnp.samples) epnp_times.push_back(s.time_ms);
-    const double epnp_ms = percentile(epnp_times, 0.5), epnp_min_ms = percentile(epnp_times, 0.0);
-    std::printf("\n%d correspondences (speed-up relative to OpenCV EPnP: of the medians, of the fastest runs)\n", n);
-    std::printf("  %-26s %9s %8s %9s %9s %9s %9s %8s %8s %5s\n", "method", "median ms", "min ms", "x median",
-                "x min", "rot50 deg", "rot90 deg", "t50 mm", "t90 mm", "fail");
-    print_row(ours, epnp_ms, epnp_min_ms);
-    print_row(ours_all, epnp_ms, epnp_min_ms);
-    print_row(epnp, epnp_ms, epnp_min_ms);
-    print_row(p3p, epnp_ms, epnp_min_ms);
-    print_row(oracle, 0.0, 0.0);
+    std::printf("\n%d correspondences (speed-up vs OpenCV EPnP: ratio of medians, median of per-trial ratios)\n", n);
+    std::printf("  %-26s %9s %9s %9s %9s %9s %8s %8s %5s\n", "method", "median ms", "x medians", "x paired",
+                "rot50 deg", "rot90 deg", "t50 mm", "t90 mm", "fail");
+    print_row(ours, &epnp);
+    print_row(ours_all, &epnp);
+    print_row(epnp, &epnp);
+    print_row(p3p, &epnp);
+    print_row(oracle, nullptr);
   }
   return 0;
 }
