@@ -116,3 +116,29 @@ TEST(CodeBook, TruncatedBookIsTheBookOfTheCoarseCodes) {
 
 }  // namespace
 }  // namespace surface_codes
+
+namespace surface_codes {
+namespace {
+
+TEST(ShippedCodeBook, CoversTheShippedBoxWithSixteenFullLevels) {
+  const std::string root = PUSHFLOW_SOURCE_DIR;
+  CodeBook book;
+  const pushflow::Status read = CodeBook::read(root + "/plugins/zebrapose/assets/obj_000001.pfcodes", &book);
+  ASSERT_TRUE(read.ok()) << read.message();
+  TriangleMesh mesh;
+  ASSERT_TRUE(read_ply_mesh(root + "/plugins/sim_world/assets/obj_000001.ply", 0.001, &mesh).ok());
+  EXPECT_EQ(book.levels(), 16);
+  EXPECT_EQ(book.num_empty_classes(), 0u);
+  EXPECT_EQ(book.num_source_points(), 4u << 16);
+  const Eigen::Vector3f lo = mesh.min_corner_m().cast<float>(), hi = mesh.max_corner_m().cast<float>();
+  for (uint32_t c = 0; c < book.num_classes(); ++c) {
+    const Eigen::Vector3f& p = book.point_m(c);
+    ASSERT_TRUE((p.array() >= lo.array() - 1e-5f).all() && (p.array() <= hi.array() + 1e-5f).all()) << c;
+    // Class points sit on the surface, or just inside it where a class straddles an edge.
+    const float to_surface = std::min((p - lo).minCoeff(), (hi - p).minCoeff());
+    ASSERT_LT(to_surface, 0.004f) << "class " << c << " lies " << to_surface << " m inside the box";
+  }
+}
+
+}  // namespace
+}  // namespace surface_codes

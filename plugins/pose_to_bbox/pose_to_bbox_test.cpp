@@ -1,0 +1,421 @@
+#include "pose_to_bbox_node.h"
+#include "roi_crop.h"
+#include "roi_projection.h"
+
+#include <gtest/gtest.h>
+#include <opencv2/calib3d.hpp>
+#include <opencv2/core/eigen.hpp>
+#include <spdlog/sinks/ostream_sink.h>
+#include <spdlog/spdlog.h>
+
+#include <fstream>
+#include <optional>
+#include <sstream>
+
+namespace pushflow::pose_to_bbox {
+namespace {
+
+using surface_codes::PinholeCamera;
+using surface_codes::RoiGeometry;
+
+// ---------------------------------------------------------------------------------------------------------------
+// The maths.
+
+std::array<Eigen::Vector3d, 8> box_corners(const Eigen::Vector3d& lo, const Eigen::Vector3d& hi) {
+  std::array<Eigen::Vector3d, 8> c;
+  for (int k = 0; k < 8; ++k) c[k] = {k & 1 ? hi.x() : lo.x(), k & 2 ? hi.y() : lo.y(), k & 4 ? hi.z() : lo.z()};
+  return c;
+}
+
+const PinholeCamera kCamera{200.0, 200.0, 320.0, 180.0, 640, 360};
+
+TEST(ProjectBox, MatchesHandComputedProjection) {
+  // x = +-0.2 m at depths 2 and 4 m: u = 200 * 0.2 / 2 + 320 = 340 (nearest) down to 300; y = +-0.1 m: v in 170..190.
+  const ProjectedBox p = project_box(box_corners({-0.2, -0.1, 2.0}, {0.2, 0.1, 4.0}), kCamera, 0.05);
+  EXPECT_EQ(p.visibility, Visibility::kInFront);
+  EXPECT_DOUBLE_EQ(p.box.u_min, 300.0);
+  EXPECT_DOUBLE_EQ(p.box.u_max, 340.0);
+  EXPECT_DOUBLE_EQ(p.box.v_min, 170.0);
+  EXPECT_DOUBLE_EQ(p.box.v_max, 190.0);
+}
+
+TEST(ProjectBox, OffCentreBoxUsesTheExtremeCorners) {
+  // x in 0.5..1.0 m at depths 2..3 m: u_min from x = 0.5 at z = 3 (353.33), u_max from x = 1.0 at z = 2 (420).
+  const ProjectedBox p = project_box(box_corners({0.5, 0.2, 2.0}, {1.0, 0.4, 3.0}), kCamera, 0.05);
+  EXPECT_NEAR(p.box.u_min, 200.0 * 0.5 / 3.0 + 320.0, 1e-12);
+  EXPECT_NEAR(p.box.u_max, 420.0, 1e-12);
+  EXPECT_NEAR(p.box.v_min, 200.0 * 0.2 / 3.0 + 180.0, 1e-12);
+  EXPECT_NEAR(p.box.v_max, 220.0, 1e-12);
+}
+
+TEST(ProjectBox, CutsAtTheNearPlaneWhenPartlyBehind) {
+  // z from -1 to 1 with the near plane at 0.5: the part in front spans x = +-0.2 at z = 0.5 (u = 240..400).
+  const ProjectedBox p = project_box(box_corners({-0.2, -0.1, -1.0}, {0.2, 0.1, 1.0}), kCamera, 0.5);
+  EXPECT_EQ(p.visibility, Visibility::kClippedAtNearPlane);
+  EXPECT_NEAR(p.box.u_min, 240.0, 1e-9);
+  EXPECT_NEAR(p.box.u_max, 400.0, 1e-9);
+  EXPECT_NEAR(p.box.v_min, 140.0, 1e-9);
+  EXPECT_NEAR(p.box.v_max, 220.0, 1e-9);
+}
+
+TEST(ProjectBox, WhollyBehindTheCameraHasNoBox) {
+  EXPECT_EQ(project_box(box_corners({-0.2, -0.1, -3.0}, {0.2, 0.1, -1.0}), kCamera, 0.05).visibility,
+            Visibility::kBehindCamera);
+  // In front of the camera but nearer than the near plane counts as behind it.
+  EXPECT_EQ(project_box(box_corners({-0.2, -0.1, 0.01}, {0.2, 0.1, 0.04}), kCamera, 0.05).visibility,
+            Visibility::kBehindCamera);
+}
+
+TEST(SquareAndPad, SquaresOnTheLargerSideAroundTheCentreThenPads) {
+  const RoiGeometry g = square_and_pad({300.0, 170.0, 340.0, 190.0}, 1.5, 256);  // 40 x 20 box at (320, 180)
+  EXPECT_DOUBLE_EQ(g.side_px(), 60.0);
+  EXPECT_DOUBLE_EQ(g.left_edge(), 290.0);
+  EXPECT_DOUBLE_EQ(g.top_edge(), 150.0);
+  EXPECT_DOUBLE_EQ(g.scale, 60.0 / 256.0);
+  EXPECT_DOUBLE_EQ(g.x0, 290.0 + 0.5 * 60.0 / 256.0);
+  const RoiGeometry tall = square_and_pad({10.0, 0.0, 20.0, 100.0}, 1.0, 100);
+  EXPECT_DOUBLE_EQ(tall.side_px(), 100.0);
+  EXPECT_DOUBLE_EQ(tall.left_edge(), -35.0);  // a square may reach past the image; the crop pads it
+  EXPECT_DOUBLE_EQ(square_and_pad({5.0, 5.0, 5.0, 5.0}, 1.5, 64).side_px(), 1.0);  // never empty
+}
+
+TEST(OverlapsImage, CountsAnyOverlapWithThePixels) {
+  EXPECT_TRUE(overlaps_image({-100.0, -100.0, 0.0, 0.0}, 640, 360));
+  EXPECT_TRUE(overlaps_image({639.0, 359.0, 800.0, 800.0}, 640, 360));
+  EXPECT_FALSE(overlaps_image({-100.0, 10.0, -0.6, 20.0}, 640, 360));
+  EXPECT_FALSE(overlaps_image({10.0, 359.6, 20.0, 400.0}, 640, 360));
+}
+
+TEST(CropRoi, SamplesTheImageBilinearlyAtRoiPixelCentres) {
+  // Bilinear interpolation reproduces a linear ramp exactly: value(x, y) = x + 2 y.
+  cv::Mat ramp(100, 120, CV_32FC1);
+  for (int y = 0; y < ramp.rows; ++y)
+    for (int x = 0; x < ramp.cols; ++x) ramp.at<float>(y, x) = static_cast<float>(x + 2 * y);
+  const RoiGeometry g = RoiGeometry::from_square(20.3, 30.1, 50.0, 16);
+  const cv::Mat roi = crop_roi(ramp, g, -1.0);
+  ASSERT_EQ(roi.size(), cv::Size(16, 16));
+  for (int i = 0; i < 16; ++i) {
+    for (int j = 0; j < 16; ++j) {
+      const Eigen::Vector2d p = g.to_image({j, i});
+      // warpAffine rounds sample positions to 1/32 pixel: up to 1/64 in x plus 2/64 in y.
+      EXPECT_NEAR(roi.at<float>(i, j), p.x() + 2 * p.y(), 3.0 / 64 + 1e-3) << i << "," << j;
+    }
+  }
+}
+
+TEST(CropRoi, PadsWhatLiesOutsideTheImage) {
+  cv::Mat image(40, 60, CV_8UC3, cv::Scalar(10, 20, 30));
+  const RoiGeometry g = RoiGeometry::from_square(-20.5, -10.5, 40.0, 20);  // left 10 columns, top 5 rows outside
+  const cv::Mat roi = crop_roi(image, g, 77.0);
+  ASSERT_EQ(roi.type(), CV_8UC3);
+  EXPECT_EQ(roi.at<cv::Vec3b>(0, 0), cv::Vec3b(77, 77, 77));
+  EXPECT_EQ(roi.at<cv::Vec3b>(19, 3), cv::Vec3b(77, 77, 77));
+  EXPECT_EQ(roi.at<cv::Vec3b>(15, 15), cv::Vec3b(10, 20, 30));
+}
+
+// ---------------------------------------------------------------------------------------------------------------
+// The node, driven through a test double of the executor's context.
+
+class FakeProcessContext : public ProcessContext {
+ public:
+  explicit FakeProcessContext(const Node& node)
+      : contract_(node.contract()),
+        inputs_(contract_.inputs.size()),
+        sink_(std::make_shared<spdlog::sinks::ostream_sink_mt>(log_text_)),
+        logger_("roi", sink_) {
+    for (const ParamSpec& p : contract_.params) params_.push_back(p.default_value);
+    logger_.set_pattern("%l %v");
+  }
+
+  void set_param(const std::string& name, ParamValue value) {
+    for (size_t i = 0; i < contract_.params.size(); ++i) {
+      if (contract_.params[i].name == name) params_[i] = std::move(value);
+    }
+  }
+  template <class T>
+  void set_input(InputPort<T> port, const T& value, int64_t stamp_ns) {
+    inputs_[port.index()] = Packet{stamp_ns, stamp_ns, std::make_shared<const T>(value)};
+  }
+  template <class T>
+  void clear_input(InputPort<T> port) {
+    inputs_[port.index()].reset();
+  }
+  void set_stamp(int64_t stamp_ns) { stamp_ns_ = stamp_ns; }
+
+  // The last packet emitted on `port` since clear_emitted(), or null.
+  template <class T>
+  const T* emitted(OutputPort<T> port) const {
+    for (auto it = emitted_.rbegin(); it != emitted_.rend(); ++it) {
+      if (it->first == port.index()) return static_cast<const T*>(it->second.get());
+    }
+    return nullptr;
+  }
+  void clear_emitted() { emitted_.clear(); }
+  std::string log_text() const { return log_text_.str(); }
+
+  const std::string& node_name() const override { return name_; }
+  spdlog::logger& log() override { return logger_; }
+  int64_t now_ns() const override { return stamp_ns_; }
+  uint64_t seed() const override { return 1; }
+  void request_stop(const std::string&) override {}
+  int64_t stamp_ns() const override { return stamp_ns_; }
+  void schedule_tick(int64_t) override {}
+
+ protected:
+  const ParamValue& param_value(int index) const override { return params_.at(index); }
+  const Packet* input_packet(int index) const override {
+    return inputs_.at(index) ? &*inputs_.at(index) : nullptr;
+  }
+  void emit_packet(int index, int64_t stamp_ns, std::shared_ptr<const void> data) override {
+    EXPECT_EQ(stamp_ns, stamp_ns_) << "outputs carry the frame's timestamp";
+    emitted_.emplace_back(index, std::move(data));
+  }
+
+ private:
+  std::string name_ = "roi";
+  const NodeContract& contract_;
+  std::vector<ParamValue> params_;
+  std::vector<std::optional<Packet>> inputs_;
+  std::vector<std::pair<int, std::shared_ptr<const void>>> emitted_;
+  int64_t stamp_ns_ = 0;
+  std::ostringstream log_text_;
+  std::shared_ptr<spdlog::sinks::ostream_sink_mt> sink_;
+  spdlog::logger logger_;
+};
+
+msg::Pose to_msg(const Eigen::Isometry3d& T) {
+  msg::Pose p;
+  p.mutable_position()->set_x(T.translation().x());
+  p.mutable_position()->set_y(T.translation().y());
+  p.mutable_position()->set_z(T.translation().z());
+  const Eigen::Quaterniond q(T.rotation());
+  p.mutable_orientation()->set_w(q.w());
+  p.mutable_orientation()->set_x(q.x());
+  p.mutable_orientation()->set_y(q.y());
+  p.mutable_orientation()->set_z(q.z());
+  return p;
+}
+
+class PoseToBboxNodeTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    model_path_ = ::testing::TempDir() + "/pose_to_bbox_box.ply";
+    std::ofstream out(model_path_);
+    out << "ply\nformat ascii 1.0\nelement vertex 8\nproperty float x\nproperty float y\nproperty float z\n"
+           "element face 6\nproperty list uchar int vertex_indices\nend_header\n";
+    for (int k = 0; k < 8; ++k) out << (k & 1 ? 245 : -245) << " " << (k & 2 ? 165 : -165) << " " << (k & 4 ? 182.5 : -182.5) << "\n";
+    out << "4 0 2 3 1\n4 4 5 7 6\n4 0 1 5 4\n4 2 6 7 3\n4 0 4 6 2\n4 1 3 7 5\n";
+    out.close();
+
+    ctx_.set_param("model", std::string(model_path_));
+    ctx_.set_stamp(kStamp);
+
+    // Camera 0.3 m ahead of and 0.5 m above the base, looking along the robot's x: z_C = x_R, x_C = -y_R.
+    T_R_C_.setIdentity();
+    T_R_C_.linear() << 0, 0, 1, -1, 0, 0, 0, -1, 0;
+    T_R_C_.translation() << 0.3, 0.0, 0.5;
+    T_W_R_ = Eigen::Translation3d(1.0, 2.0, 0.0) * Eigen::AngleAxisd(0.3, Eigen::Vector3d::UnitZ());
+
+    frame_.pixels = cv::Mat(360, 640, CV_8UC3, cv::Scalar(10, 20, 30));
+    auto& info = frame_.camera;
+    info.set_width(640);
+    info.set_height(360);
+    info.set_fx(260.8335);
+    info.set_fy(260.8335);
+    info.set_cx(320.0);
+    info.set_cy(180.0);
+    *info.mutable_t_r_c() = to_msg(T_R_C_);
+  }
+
+  // Fires the node with the object at T_C_O (the test's ground truth, turned into the world prediction).
+  Status fire(const Eigen::Isometry3d& T_C_O) {
+    ctx_.clear_emitted();
+    ctx_.set_input(node_.image_port(), frame_, kStamp);
+    ctx_.set_input(node_.prediction_port(), to_msg(T_W_R_ * T_R_C_ * T_C_O), kStamp - 5'000'000);
+    ctx_.set_input(node_.robot_pose_port(), to_msg(T_W_R_), kStamp);
+    return node_.process(ctx_);
+  }
+
+  // The expected RoI, computed independently with cv::projectPoints.
+  RoiGeometry expected_roi(const Eigen::Isometry3d& T_C_O, double pad_ratio, int size) {
+    std::vector<cv::Point3d> corners;
+    for (int k = 0; k < 8; ++k) corners.emplace_back(k & 1 ? 0.245 : -0.245, k & 2 ? 0.165 : -0.165, k & 4 ? 0.1825 : -0.1825);
+    cv::Mat R, rvec, tvec;
+    cv::eigen2cv(Eigen::Matrix3d(T_C_O.rotation()), R);
+    cv::Rodrigues(R, rvec);
+    cv::eigen2cv(Eigen::Vector3d(T_C_O.translation()), tvec);
+    const cv::Matx33d K(260.8335, 0, 320, 0, 260.8335, 180, 0, 0, 1);
+    std::vector<cv::Point2d> uv;
+    cv::projectPoints(corners, rvec, tvec, K, cv::noArray(), uv);
+    double u_min = 1e9, u_max = -1e9, v_min = 1e9, v_max = -1e9;
+    for (const auto& p : uv) {
+      u_min = std::min(u_min, p.x), u_max = std::max(u_max, p.x);
+      v_min = std::min(v_min, p.y), v_max = std::max(v_max, p.y);
+    }
+    const double side = std::max(u_max - u_min, v_max - v_min) * pad_ratio;
+    return RoiGeometry::from_square(0.5 * (u_min + u_max) - side / 2, 0.5 * (v_min + v_max) - side / 2, side, size);
+  }
+
+  static constexpr int64_t kStamp = 2'000'000'000;
+  PoseToBboxNode node_;
+  FakeProcessContext ctx_{node_};
+  std::string model_path_;
+  Eigen::Isometry3d T_R_C_, T_W_R_;
+  ImageFrame frame_;
+};
+
+TEST_F(PoseToBboxNodeTest, DeclaresThePortsOfTheInterface) {
+  const NodeContract& c = node_.contract();
+  ASSERT_EQ(c.inputs.size(), 3u);
+  EXPECT_EQ(c.find_input("prediction")->type.name, "pushflow.msg.Pose");
+  EXPECT_EQ(c.find_input("image")->type.name, "pushflow.ImageFrame");
+  EXPECT_EQ(c.find_input("robot_pose")->type.name, "pushflow.msg.Pose");
+  EXPECT_EQ(c.find_output("roi")->type.name, "pushflow.msg.Roi");
+  EXPECT_EQ(c.find_output("roi_image")->type.name, "pushflow.ImageFrame");
+  EXPECT_EQ(c.find_output("prediction_camera")->type.name, "pushflow.msg.Pose");
+  EXPECT_EQ(std::get<double>(c.find_param("pad_ratio")->default_value), 1.5);
+  EXPECT_EQ(std::get<int64_t>(c.find_param("size")->default_value), 256);
+  EXPECT_FALSE(c.is_source);
+}
+
+TEST_F(PoseToBboxNodeTest, RoiMatchesAnIndependentProjectionThroughTheFrameChain) {
+  ASSERT_TRUE(node_.open(ctx_).ok()) << ctx_.log_text();
+  const Eigen::Isometry3d T_C_O = Eigen::Translation3d(0.1, 0.15, 1.3) *
+                                  Eigen::AngleAxisd(0.4, Eigen::Vector3d::UnitY()) *
+                                  Eigen::AngleAxisd(-1.2, Eigen::Vector3d::UnitX());
+  ASSERT_TRUE(fire(T_C_O).ok()) << ctx_.log_text();
+
+  const msg::Roi* roi = ctx_.emitted(node_.roi_port());
+  ASSERT_NE(roi, nullptr);
+  EXPECT_TRUE(roi->valid()) << roi->status();
+  EXPECT_EQ(roi->header().stamp_ns(), kStamp);
+  const RoiGeometry expected = expected_roi(T_C_O, 1.5, 256);
+  EXPECT_NEAR(roi->x0(), expected.x0, 1e-6);
+  EXPECT_NEAR(roi->y0(), expected.y0, 1e-6);
+  EXPECT_NEAR(roi->scale(), expected.scale, 1e-9);
+  EXPECT_EQ(roi->size(), 256u);
+
+  const msg::Pose* predicted = ctx_.emitted(node_.prediction_camera_port());
+  ASSERT_NE(predicted, nullptr);
+  EXPECT_NEAR(predicted->position().x(), 0.1, 1e-9);
+  EXPECT_NEAR(predicted->position().z(), 1.3, 1e-9);
+  Eigen::Isometry3d back;
+  ASSERT_TRUE(surface_codes::pose_from_msg(*predicted, "test", &back).ok());
+  EXPECT_TRUE(back.rotation().isApprox(T_C_O.rotation(), 1e-9));
+
+  const ImageFrame* image = ctx_.emitted(node_.roi_image_port());
+  ASSERT_NE(image, nullptr);
+  EXPECT_EQ(image->pixels.size(), cv::Size(256, 256));
+  EXPECT_EQ(image->pixels.type(), CV_8UC3);
+  EXPECT_EQ(image->pixels.at<cv::Vec3b>(128, 128), cv::Vec3b(10, 20, 30));
+  EXPECT_EQ(image->camera.fx(), 260.8335);  // the full image's camera
+}
+
+TEST_F(PoseToBboxNodeTest, PadRatioAndSizeParametersApply) {
+  ctx_.set_param("pad_ratio", 2.0);
+  ctx_.set_param("size", int64_t{128});
+  ASSERT_TRUE(node_.open(ctx_).ok());
+  const Eigen::Isometry3d T_C_O = Eigen::Translation3d(0.0, 0.1, 1.0) * Eigen::Isometry3d::Identity();
+  ASSERT_TRUE(fire(T_C_O).ok());
+  const msg::Roi* roi = ctx_.emitted(node_.roi_port());
+  const RoiGeometry expected = expected_roi(T_C_O, 2.0, 128);
+  EXPECT_NEAR(roi->scale(), expected.scale, 1e-9);
+  EXPECT_EQ(ctx_.emitted(node_.roi_image_port())->pixels.cols, 128);
+}
+
+TEST_F(PoseToBboxNodeTest, PartlyOutsideTheImageIsPaddedWithThePadValue) {
+  ctx_.set_param("pad_value", 77.0);
+  ASSERT_TRUE(node_.open(ctx_).ok());
+  // Centre 0.9 m left of the optical axis at 1.2 m: u ~ 125 px, RoI reaches past the left edge.
+  ASSERT_TRUE(fire(Eigen::Translation3d(-0.9, 0.0, 1.2) * Eigen::Isometry3d::Identity()).ok());
+  const msg::Roi* roi = ctx_.emitted(node_.roi_port());
+  ASSERT_TRUE(roi->valid());
+  EXPECT_LT(roi->x0(), -0.5);
+  const ImageFrame* image = ctx_.emitted(node_.roi_image_port());
+  ASSERT_NE(image, nullptr);
+  EXPECT_EQ(image->pixels.at<cv::Vec3b>(128, 0), cv::Vec3b(77, 77, 77));
+  EXPECT_EQ(image->pixels.at<cv::Vec3b>(128, 255), cv::Vec3b(10, 20, 30));
+}
+
+TEST_F(PoseToBboxNodeTest, BehindTheCameraGivesAnInvalidRoiAndNoImage) {
+  ASSERT_TRUE(node_.open(ctx_).ok());
+  ASSERT_TRUE(fire(Eigen::Translation3d(0.0, 0.0, -2.0) * Eigen::Isometry3d::Identity()).ok());
+  const msg::Roi* roi = ctx_.emitted(node_.roi_port());
+  ASSERT_NE(roi, nullptr);
+  EXPECT_FALSE(roi->valid());
+  EXPECT_NE(roi->status().find("behind the camera"), std::string::npos);
+  EXPECT_EQ(ctx_.emitted(node_.roi_image_port()), nullptr);
+  EXPECT_NE(ctx_.emitted(node_.prediction_camera_port()), nullptr);  // the transform is still meaningful
+  EXPECT_NE(ctx_.log_text().find("behind the camera"), std::string::npos);
+}
+
+TEST_F(PoseToBboxNodeTest, PartlyBehindTheCameraIsCutAtTheNearPlane) {
+  ASSERT_TRUE(node_.open(ctx_).ok());
+  // The box centre 0.1 m in front of the camera: its far half is in front of the 0.05 m near plane.
+  ASSERT_TRUE(fire(Eigen::Translation3d(0.0, 0.0, 0.1) * Eigen::Isometry3d::Identity()).ok());
+  const msg::Roi* roi = ctx_.emitted(node_.roi_port());
+  ASSERT_TRUE(roi->valid());
+  EXPECT_NE(roi->status().find("near plane"), std::string::npos);
+  EXPECT_NE(ctx_.emitted(node_.roi_image_port()), nullptr);
+}
+
+TEST_F(PoseToBboxNodeTest, WhollyOutsideTheImageGivesAnInvalidRoiAndCountsIt) {
+  ASSERT_TRUE(node_.open(ctx_).ok());
+  for (int i = 0; i < 5; ++i) {
+    ASSERT_TRUE(fire(Eigen::Translation3d(5.0, 0.0, 1.5) * Eigen::Isometry3d::Identity()).ok());
+    const msg::Roi* roi = ctx_.emitted(node_.roi_port());
+    ASSERT_NE(roi, nullptr);
+    EXPECT_FALSE(roi->valid());
+    EXPECT_NE(roi->status().find("outside the image"), std::string::npos);
+    EXPECT_EQ(ctx_.emitted(node_.roi_image_port()), nullptr);
+  }
+  ASSERT_TRUE(node_.close(ctx_).ok());
+  EXPECT_NE(ctx_.log_text().find("5 frames, 0 RoIs"), std::string::npos) << ctx_.log_text();
+  EXPECT_NE(ctx_.log_text().find("5 outside the image"), std::string::npos) << ctx_.log_text();
+}
+
+TEST_F(PoseToBboxNodeTest, MissingInputsGiveAnInvalidRoi) {
+  ASSERT_TRUE(node_.open(ctx_).ok());
+  ctx_.set_input(node_.image_port(), frame_, kStamp);
+  ctx_.set_input(node_.prediction_port(), to_msg(T_W_R_), kStamp);
+  ctx_.clear_input(node_.robot_pose_port());
+  ASSERT_TRUE(node_.process(ctx_).ok());
+  EXPECT_FALSE(ctx_.emitted(node_.roi_port())->valid());
+  EXPECT_NE(ctx_.emitted(node_.roi_port())->status().find("no robot pose"), std::string::npos);
+  ctx_.clear_input(node_.prediction_port());
+  ASSERT_TRUE(node_.process(ctx_).ok());
+  EXPECT_NE(ctx_.emitted(node_.roi_port())->status().find("no prediction"), std::string::npos);
+}
+
+TEST_F(PoseToBboxNodeTest, MalformedDataIsAnErrorStatusNotACrash) {
+  ASSERT_TRUE(node_.open(ctx_).ok());
+  frame_.camera.mutable_t_r_c()->mutable_orientation()->set_w(0.0);
+  frame_.camera.mutable_t_r_c()->mutable_orientation()->set_x(0.0);
+  frame_.camera.mutable_t_r_c()->mutable_orientation()->set_y(0.0);
+  frame_.camera.mutable_t_r_c()->mutable_orientation()->set_z(0.0);
+  const Status status = fire(Eigen::Translation3d(0.0, 0.0, 1.5) * Eigen::Isometry3d::Identity());
+  EXPECT_FALSE(status.ok());
+  EXPECT_NE(status.message().find("T_R_C"), std::string::npos) << status.message();
+  EXPECT_FALSE(ctx_.emitted(node_.roi_port())->valid());
+
+  SetUp();
+  frame_.camera.set_fx(0.0);
+  EXPECT_FALSE(fire(Eigen::Translation3d(0.0, 0.0, 1.5) * Eigen::Isometry3d::Identity()).ok());
+}
+
+TEST_F(PoseToBboxNodeTest, DefaultModelIsTheShippedBox) {
+  ctx_.set_param("model", std::string("plugins/sim_world/assets/obj_000001.ply"));  // the default, found in the tree
+  const Status status = node_.open(ctx_);
+  ASSERT_TRUE(status.ok()) << status.message();
+  EXPECT_NE(ctx_.log_text().find("0.490 x 0.330 x 0.365 m"), std::string::npos) << ctx_.log_text();
+}
+
+TEST_F(PoseToBboxNodeTest, OpenNamesAMissingModel) {
+  ctx_.set_param("model", std::string("no/such/model.ply"));
+  const Status status = node_.open(ctx_);
+  EXPECT_FALSE(status.ok());
+  EXPECT_NE(status.message().find("no/such/model.ply"), std::string::npos) << status.message();
+}
+
+}  // namespace
+}  // namespace pushflow::pose_to_bbox

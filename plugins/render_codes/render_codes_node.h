@@ -1,0 +1,80 @@
+#pragma once
+// render_codes: ABLATION / UPPER BOUND correspondence source, not the default estimator. It renders the ground-truth
+// ZebraPose code map of the object in the RoI from the simulator's true object pose, optionally corrupts it, and
+// decodes it exactly as the network's output would be decoded. It answers "how good can RoI + PnP be with a perfect
+// (or a known-noisy) code network", and needs ground truth, so it runs only in simulation.
+//
+//   inputs:  roi              msg::Roi          the RoI the codes are computed over (EXACT: drives the node)
+//            object_pose      msg::Pose         T_W_O ground truth, e.g. sim_world.object_pose_gt (LATEST_BEFORE,
+//                                               interpolate: true)
+//            robot_pose       msg::Pose         T_W_R (LATEST_BEFORE, interpolate: true)
+//            camera_info      msg::CameraInfo   K and T_R_C (LATEST_BEFORE: sent once at start)
+//   outputs: correspondences  msg::Correspondences  image pixels (u, v) <-> object points (x, y, z), stamped with the
+//                                               RoI's time; empty when the RoI is invalid or an input is missing
+//
+// Per RoI: each cell of the (roi.size / output_stride)^2 map casts one ray through its centre (pixel convention of
+// surface_codes/roi_geometry.h) into the mesh in the object frame (CPU); the first hit takes the class of the
+// nearest code book point. Then bits flip inside the mask with probabilities ramping linearly from
+// bit_flip_prob_first (most significant bit) to bit_flip_prob_last (finest bit), the mask erodes by
+// mask_erosion_cells, and surface_codes::decode_code_map turns every mask cell with a non-empty class into a pair.
+//
+// Example config:
+//   node {
+//     name: "codes" plugin: "render_codes"
+//     param { key: "bit_flip_prob_last" value: "0.3" }
+//     input { port: "roi" from: "roi.roi" }
+//     input { port: "object_pose" from: "world.object_pose_gt" policy: LATEST_BEFORE interpolate: true }
+//     input { port: "robot_pose" from: "world.robot_pose" policy: LATEST_BEFORE interpolate: true }
+//     input { port: "camera_info" from: "world.camera_info" policy: LATEST_BEFORE }
+//   }
+
+#include <pushflow/pushflow.h>
+
+#include "surface_codes/code_book.h"
+#include "surface_codes/code_map_renderer.h"
+
+#include <memory>
+#include <random>
+
+namespace pushflow::render_codes {
+
+class RenderCodesNode : public Node {
+ public:
+  RenderCodesNode();
+
+  Status open(Context& ctx) override;
+  Status process(ProcessContext& ctx) override;
+  Status close(Context& ctx) override;
+
+  InputPort<msg::Roi> roi_port() const { return roi_; }
+  InputPort<msg::Pose> object_pose_port() const { return object_pose_; }
+  InputPort<msg::Pose> robot_pose_port() const { return robot_pose_; }
+  InputPort<msg::CameraInfo> camera_info_port() const { return camera_info_; }
+  OutputPort<msg::Correspondences> correspondences_port() const { return correspondences_; }
+
+ private:
+  // Emits an empty set of correspondences (so consumers see every RoI answered) and logs why, sparingly.
+  void emit_empty(ProcessContext& ctx, const std::string& why);
+
+  InputPort<msg::Roi> roi_;
+  InputPort<msg::Pose> object_pose_;
+  InputPort<msg::Pose> robot_pose_;
+  InputPort<msg::CameraInfo> camera_info_;
+  OutputPort<msg::Correspondences> correspondences_;
+
+  Param<std::string> model_;
+  Param<double> model_metres_per_unit_;
+  Param<std::string> codes_;
+  Param<int64_t> output_stride_;
+  Param<double> bit_flip_prob_first_;
+  Param<double> bit_flip_prob_last_;
+  Param<int64_t> mask_erosion_cells_;
+
+  surface_codes::CodeBook book_;
+  std::unique_ptr<surface_codes::CodeMapRenderer> renderer_;
+  std::vector<double> flip_probability_;
+  std::mt19937_64 rng_;
+  int64_t rois_ = 0, empty_ = 0, pairs_ = 0;
+};
+
+}  // namespace pushflow::render_codes
