@@ -59,7 +59,7 @@ StateEstimatorNode::StateEstimatorNode() {
       "warmup_count", 6, "consistent estimates in a row needed before ready (0: ready at once)", {0, 1000});
   settle_tolerance_ = declare_param<double>(
       "settle_tolerance", 0.1,
-      "a consistent estimate's velocity std shrank by at most this fraction at its update (it has converged)",
+      "over a run of consistent estimates the velocity std may shrink by at most this fraction (it has converged)",
       {1e-3, 1.0});
   settled_velocity_std_mps_ = declare_param<double>(
       "settled_velocity_std_mps", 0.3, "a consistent estimate has vx, vy std at most this (m/s)", {1e-6, 100.0});
