@@ -15,4 +15,14 @@ pushflow_add_plugin(NAME bop_writer SOURCES bop_writer_node.cpp LIBS pushflow_bo
 target_compile_definitions(pushflow_bop_writer PRIVATE
   PUSHFLOW_BOP_DEFAULT_MODEL="${PROJECT_SOURCE_DIR}/plugins/sim_world/assets/obj_000001.ply")
 
-pushflow_add_test(NAME bop_writer_test SOURCES bop_writer_test.cpp LIBS pushflow_bop_format)
+# The test also reads the dataset back with the evaluation readers of plugins/lib/pose_metrics.
+pushflow_add_test(NAME bop_writer_test SOURCES bop_writer_test.cpp LIBS pushflow_bop_format pose_metrics)
+
+# End to end through the CLI: graphs/make_dataset.pbtxt with sim_world, push_driver and this plugin.
+pushflow_add_test(NAME make_dataset_graph_test SOURCES make_dataset_graph_test.cpp
+  LIBS pushflow_bop_format pushflow_pnn LABELS integration)
+if(TARGET make_dataset_graph_test)
+  target_compile_definitions(make_dataset_graph_test PRIVATE PUSHFLOW_CLI="$<TARGET_FILE:pushflow>"
+    PUSHFLOW_PLUGIN_DIR="${PUSHFLOW_PLUGIN_OUTPUT_DIR}")
+  add_dependencies(make_dataset_graph_test pushflow)
+endif()

@@ -1,5 +1,6 @@
 // Tests of the BOP dataset writer: JSON text, PLY reading, silhouettes and GT info, the frame selector, and a small
 // dataset written from synthetic frames and read back to check it is self-consistent.
+#include "bop_dataset_check_for_test.h"
 #include "bop_dataset_writer.h"
 #include "frame_selector.h"
 #include "gt_annotation.h"
@@ -7,6 +8,7 @@
 #include "model_info.h"
 
 #include <gtest/gtest.h>
+#include <pose_metrics/bop_ground_truth.h>
 #include <surface_codes/triangle_mesh.h>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
@@ -22,156 +24,12 @@
 
 namespace fs = std::filesystem;
 using namespace pushflow::bop;
+using bop_test::JsonReaderForTest;
+using bop_test::JsonValue;
+using bop_test::project;
+using bop_test::read_json;
 
 namespace {
-
-// ------------------------------------------------------------------------------------------------------------
-// A minimal JSON reader for reading the files back (strict enough to catch malformed output).
-struct JsonValue {
-  enum Kind { kNull, kBool, kNumber, kString, kArray, kObject } kind = kNull;
-  double number = 0.0;
-  bool boolean = false;
-  std::string text;
-  std::vector<JsonValue> items;
-  std::map<std::string, JsonValue> members;
-
-  const JsonValue& operator[](const std::string& key) const {
-    static const JsonValue missing;
-    auto it = members.find(key);
-    return it == members.end() ? missing : it->second;
-  }
-  const JsonValue& operator[](size_t i) const { return items.at(i); }
-  std::vector<double> numbers() const {
-    std::vector<double> out;
-    for (const JsonValue& v : items) out.push_back(v.number);
-    return out;
-  }
-};
-
-class JsonReaderForTest {
- public:
-  explicit JsonReaderForTest(std::string text) : s_(std::move(text)) {}
-  bool parse(JsonValue* out) {
-    if (!value(out)) return false;
-    skip_space();
-    return i_ == s_.size();
-  }
-
- private:
-  void skip_space() {
-    while (i_ < s_.size() && std::isspace(static_cast<unsigned char>(s_[i_]))) ++i_;
-  }
-  bool literal(const char* word) {
-    const size_t n = std::strlen(word);
-    if (s_.compare(i_, n, word) != 0) return false;
-    i_ += n;
-    return true;
-  }
-  bool string(std::string* out) {
-    if (s_[i_] != '"') return false;
-    ++i_;
-    while (i_ < s_.size() && s_[i_] != '"') {
-      if (static_cast<unsigned char>(s_[i_]) < 0x20) return false;
-      if (s_[i_] == '\\') {
-        ++i_;
-        if (i_ >= s_.size()) return false;
-        const char c = s_[i_];
-        if (c == 'n') *out += '\n';
-        else if (c == 't') *out += '\t';
-        else if (c == 'r') *out += '\r';
-        else if (c == 'u') { *out += '?'; i_ += 4; }
-        else if (c == '"' || c == '\\' || c == '/') *out += c;
-        else return false;
-        ++i_;
-      } else {
-        *out += s_[i_++];
-      }
-    }
-    if (i_ >= s_.size()) return false;
-    ++i_;
-    return true;
-  }
-  bool value(JsonValue* out) {
-    skip_space();
-    if (i_ >= s_.size()) return false;
-    const char c = s_[i_];
-    if (c == '{') {
-      out->kind = JsonValue::kObject;
-      ++i_;
-      skip_space();
-      if (s_[i_] == '}') { ++i_; return true; }
-      while (true) {
-        skip_space();
-        std::string key;
-        if (!string(&key)) return false;
-        skip_space();
-        if (s_[i_++] != ':') return false;
-        if (out->members.count(key)) return false;  // duplicate keys are malformed for our purposes
-        if (!value(&out->members[key])) return false;
-        skip_space();
-        if (s_[i_] == ',') { ++i_; continue; }
-        if (s_[i_] == '}') { ++i_; return true; }
-        return false;
-      }
-    }
-    if (c == '[') {
-      out->kind = JsonValue::kArray;
-      ++i_;
-      skip_space();
-      if (s_[i_] == ']') { ++i_; return true; }
-      while (true) {
-        out->items.emplace_back();
-        if (!value(&out->items.back())) return false;
-        skip_space();
-        if (s_[i_] == ',') { ++i_; continue; }
-        if (s_[i_] == ']') { ++i_; return true; }
-        return false;
-      }
-    }
-    if (c == '"') {
-      out->kind = JsonValue::kString;
-      return string(&out->text);
-    }
-    if (literal("true")) { out->kind = JsonValue::kBool; out->boolean = true; return true; }
-    if (literal("false")) { out->kind = JsonValue::kBool; return true; }
-    if (literal("null")) { out->kind = JsonValue::kNull; return true; }
-    // A JSON number: -?digits(.digits)?([eE][+-]?digits)?
-    const size_t start = i_;
-    if (s_[i_] == '-') ++i_;
-    if (i_ >= s_.size() || !std::isdigit(static_cast<unsigned char>(s_[i_]))) return false;
-    while (i_ < s_.size() && std::isdigit(static_cast<unsigned char>(s_[i_]))) ++i_;
-    if (i_ < s_.size() && s_[i_] == '.') {
-      ++i_;
-      if (i_ >= s_.size() || !std::isdigit(static_cast<unsigned char>(s_[i_]))) return false;
-      while (i_ < s_.size() && std::isdigit(static_cast<unsigned char>(s_[i_]))) ++i_;
-    }
-    if (i_ < s_.size() && (s_[i_] == 'e' || s_[i_] == 'E')) {
-      ++i_;
-      if (i_ < s_.size() && (s_[i_] == '+' || s_[i_] == '-')) ++i_;
-      if (i_ >= s_.size() || !std::isdigit(static_cast<unsigned char>(s_[i_]))) return false;
-      while (i_ < s_.size() && std::isdigit(static_cast<unsigned char>(s_[i_]))) ++i_;
-    }
-    out->kind = JsonValue::kNumber;
-    out->number = std::strtod(s_.substr(start, i_ - start).c_str(), nullptr);
-    return true;
-  }
-
-  std::string s_;
-  size_t i_ = 0;
-};
-
-std::string read_text(const fs::path& path) {
-  std::ifstream file(path);
-  std::stringstream buffer;
-  buffer << file.rdbuf();
-  return buffer.str();
-}
-
-JsonValue read_json(const fs::path& path) {
-  JsonValue value;
-  EXPECT_TRUE(JsonReaderForTest(read_text(path)).parse(&value)) << "malformed JSON in " << path;
-  return value;
-}
 
 // ------------------------------------------------------------------------------------------------------------
 // Test fixtures: a box model like the project's (490 x 330 x 365 mm, centred), a camera, synthetic frames.
@@ -256,12 +114,6 @@ BopFrame render_frame_for_test(const surface_codes::TriangleMesh& mesh, const Ei
   frame.rgb.setTo(cv::Scalar(200, 100, 50), frame.visible_mask);
   return frame;
 }
-
-Eigen::Vector2d project(const Intrinsics& K, const Eigen::Vector3d& p) {
-  return {K.fx * p.x() / p.z() + K.cx, K.fy * p.y() / p.z() + K.cy};
-}
-
-bool python3_available() { return std::system("python3 -c 'import json' >/dev/null 2>&1") == 0; }
 
 }  // namespace
 
@@ -528,83 +380,18 @@ TEST_F(BopDatasetTest, WrittenDatasetReadsBackSelfConsistent) {
   EXPECT_TRUE(fs::exists(root / "models" / "obj_000001.ply"));
   EXPECT_TRUE(fs::exists(root / "models" / "box_texture.png"));
 
-  int images_checked = 0;
-  for (const char* split : {"train", "test"}) {
-    for (const char* scene : {"000000", "000001"}) {
-      const fs::path scene_dir = root / split / scene;
-      const JsonValue scene_gt = read_json(scene_dir / "scene_gt.json");
-      const JsonValue scene_gt_info = read_json(scene_dir / "scene_gt_info.json");
-      const JsonValue scene_camera = read_json(scene_dir / "scene_camera.json");
-      ASSERT_EQ(scene_gt.kind, JsonValue::kObject);
-      for (const auto& [id, gt_list] : scene_gt.members) {
-        SCOPED_TRACE(std::string(split) + "/" + scene + "/" + id);
-        char name[16];
-        std::snprintf(name, sizeof(name), "%06d", std::stoi(id));
-        const JsonValue& gt = gt_list[0];
-        const JsonValue& info = scene_gt_info[id][0];
-        const JsonValue& cam = scene_camera[id];
-        EXPECT_EQ(gt["obj_id"].number, 1);
-        ASSERT_EQ(cam["cam_K"].numbers().size(), 9u);
-
-        // Masks against the GT info.
-        const cv::Mat mask_visib = cv::imread((scene_dir / "mask_visib" / (std::string(name) + "_000000.png")).string(),
-                                              cv::IMREAD_UNCHANGED);
-        const cv::Mat mask = cv::imread((scene_dir / "mask" / (std::string(name) + "_000000.png")).string(),
-                                        cv::IMREAD_UNCHANGED);
-        ASSERT_FALSE(mask_visib.empty());
-        ASSERT_FALSE(mask.empty());
-        EXPECT_EQ(cv::countNonZero(mask_visib), info["px_count_visib"].number);
-        const std::array<int, 4> bbox_visib = bop_bbox_of(mask_visib);
-        EXPECT_EQ(std::vector<double>(bbox_visib.begin(), bbox_visib.end()), info["bbox_visib"].numbers());
-        EXPECT_EQ(cv::countNonZero(mask_visib & ~mask), 0) << "visible pixels outside the full mask";
-        EXPECT_LE(cv::countNonZero(mask), info["px_count_all"].number);
-        EXPECT_NEAR(info["visib_fract"].number, info["px_count_visib"].number / info["px_count_all"].number, 1e-12);
-        EXPECT_GT(info["visib_fract"].number, 0.2);
-        EXPECT_LT(info["visib_fract"].number, 1.0);  // the bar occludes part of the box
-
-        // Pose against masks: the model's vertices projected with cam_R_m2c / cam_t_m2c and K span bbox_obj.
-        const std::vector<double> R = gt["cam_R_m2c"].numbers(), t = gt["cam_t_m2c"].numbers();
-        ASSERT_EQ(R.size(), 9u);
-        Eigen::Matrix3d R_m2c;
-        R_m2c << R[0], R[1], R[2], R[3], R[4], R[5], R[6], R[7], R[8];
-        const Eigen::Vector3d t_m2c(t[0], t[1], t[2]);
-        Eigen::Vector2d lo(1e9, 1e9), hi(-1e9, -1e9);
-        for (const auto& v : writer.mesh().vertices_m) {
-          const Eigen::Vector2d uv = project(K, R_m2c * (1000 * v) + t_m2c);
-          lo = lo.cwiseMin(uv);
-          hi = hi.cwiseMax(uv);
-        }
-        const std::vector<double> bbox_obj = info["bbox_obj"].numbers();
-        EXPECT_NEAR(bbox_obj[0], lo.x(), 1.5);
-        EXPECT_NEAR(bbox_obj[1], lo.y(), 1.5);
-        EXPECT_NEAR(bbox_obj[0] + bbox_obj[2], hi.x(), 1.5);
-        EXPECT_NEAR(bbox_obj[1] + bbox_obj[3], hi.y(), 1.5);
-        EXPECT_LE(bbox_obj[0], bbox_visib[0]);
-        EXPECT_GE(bbox_obj[1] + bbox_obj[3], bbox_visib[1] + bbox_visib[3]);
-
-        // World-to-camera composed with the object's pose is model-to-camera (both in mm).
-        const std::vector<double> Rw = cam["cam_R_w2c"].numbers(), tw = cam["cam_t_w2c"].numbers();
-        Eigen::Matrix3d R_w2c;
-        R_w2c << Rw[0], Rw[1], Rw[2], Rw[3], Rw[4], Rw[5], Rw[6], Rw[7], Rw[8];
-        EXPECT_NEAR((R_w2c.transpose() * R_w2c - Eigen::Matrix3d::Identity()).norm(), 0.0, 1e-9);
-        const Eigen::Vector3d box_centre_in_camera = R_w2c * Eigen::Vector3d(0, 0, 0) + Eigen::Vector3d(tw[0], tw[1], tw[2]);
-        EXPECT_LT(box_centre_in_camera.norm(), 1e5);
-
-        // Depth: uint16, value * depth_scale = mm, and matches the box's depth inside the visible mask.
-        const cv::Mat depth = cv::imread((scene_dir / "depth" / (std::string(name) + ".png")).string(),
-                                         cv::IMREAD_UNCHANGED);
-        ASSERT_EQ(depth.type(), CV_16UC1);
-        cv::Point inside;
-        cv::minMaxLoc(mask_visib, nullptr, nullptr, nullptr, &inside);
-        EXPECT_NEAR(depth.at<uint16_t>(inside) * cam["depth_scale"].number, t_m2c.z(), 0.1);
-
-        const cv::Mat rgb = cv::imread((scene_dir / "rgb" / (std::string(name) + ".png")).string());
-        ASSERT_EQ(rgb.size(), cv::Size(K.width, K.height));
-        EXPECT_EQ(rgb.at<cv::Vec3b>(inside), cv::Vec3b(50, 100, 200));  // stored BGR, given RGB
-        ++images_checked;
-      }
-    }
-  }
+  const int images_checked = bop_test::check_bop_dataset(root, writer.mesh(), /*bbox_tolerance_px=*/1.5,
+                                                        [&](const bop_test::ImageEntry& e) {
+    const JsonValue& info = *e.info;
+    EXPECT_GT(info["visib_fract"].number, 0.2);
+    EXPECT_LT(info["visib_fract"].number, 1.0);  // the bar occludes part of the box
+    // Depth: value * depth_scale = mm, the box's depth inside the visible mask.
+    cv::Point inside;
+    cv::minMaxLoc(e.mask_visib, nullptr, nullptr, nullptr, &inside);
+    EXPECT_NEAR(e.depth.at<uint16_t>(inside) * (*e.camera)["depth_scale"].number, e.t_m2c_mm.z(), 0.1);
+    const cv::Mat rgb = cv::imread((e.scene_dir / "rgb" / (e.name + ".png")).string());
+    EXPECT_EQ(rgb.at<cv::Vec3b>(inside), cv::Vec3b(50, 100, 200));  // stored BGR, given RGB
+  });
   EXPECT_EQ(images_checked, written);
 
   const JsonValue targets = read_json(root / "test_targets_bop19.json");
@@ -612,11 +399,17 @@ TEST_F(BopDatasetTest, WrittenDatasetReadsBackSelfConsistent) {
   EXPECT_EQ(targets.items.size(), 4u);
   EXPECT_EQ(targets[0]["inst_count"].number, 1);
 
-  if (python3_available()) {
-    const std::string command = "python3 -c \"import json, pathlib, sys; [json.load(open(p)) for p in "
-                                "pathlib.Path(sys.argv[1]).rglob('*.json')]\" '" + options_.output_dir + "'";
-    EXPECT_EQ(std::system(command.c_str()), 0) << "python's json module rejects a file";
-  }
+  // The project's own evaluation readers accept the files and see the same poses.
+  std::vector<pushflow::metrics::GtPose> poses;
+  ASSERT_TRUE(pushflow::metrics::read_scene_gt((root / "train" / "000000" / "scene_gt.json").string(), &poses).ok());
+  EXPECT_EQ(poses.size(), 4u);
+  std::map<int, double> diameters_mm;
+  ASSERT_TRUE(
+      pushflow::metrics::read_models_info_diameters((root / "models" / "models_info.json").string(), &diameters_mm)
+          .ok());
+  EXPECT_NEAR(diameters_mm[1], std::sqrt(kBoxX * kBoxX + kBoxY * kBoxY + kBoxZ * kBoxZ), 1e-3);
+
+  EXPECT_TRUE(bop_test::python_json_accepts(root)) << "python's json module rejects a file";
 }
 
 TEST_F(BopDatasetTest, RefusesAnExistingDatasetUnlessOverwriteIsSet) {

@@ -73,18 +73,12 @@ class PushDriver : public Node {
     policy_.emplace(options, ctx.seed());
     period_ns_ = static_cast<int64_t>(std::llround(ctx.param(control_period_s_) * 1e9));
 
-    const std::string& path = ctx.param(step_log_);
-    if (!path.empty()) {
+    // The file itself is created at the first command, so a graph that fails to open leaves nothing behind.
+    step_log_path_ = ctx.param(step_log_);
+    if (!step_log_path_.empty()) {
       std::error_code error;
-      PF_CHECK(ctx.param(overwrite_) || !std::filesystem::exists(path, error))
-          << "step log '" << path << "' already exists; choose another step_log or set overwrite: true";
-      const std::filesystem::path parent = std::filesystem::path(path).parent_path();
-      if (!parent.empty()) {
-        std::filesystem::create_directories(parent, error);
-        PF_CHECK(!error) << "cannot create the folder of step log '" << path << "': " << error.message();
-      }
-      PF_RETURN_IF_ERROR(step_log_writer_.open(path));
-      logging_ = true;
+      PF_CHECK(ctx.param(overwrite_) || !std::filesystem::exists(step_log_path_, error))
+          << "step log '" << step_log_path_ << "' already exists; choose another step_log or set overwrite: true";
     }
     return Status::Ok();
   }
@@ -115,6 +109,13 @@ class PushDriver : public Node {
     ++commands_;
     if (command.kind == push_driver::SegmentKind::kReacquire) ++reacquiring_;
 
+    if (!step_log_path_.empty() && !logging_) {
+      const Status opened = open_step_log();
+      if (!opened.ok()) {
+        step_log_path_.clear();  // report it once, then drive on without a log
+        return opened;
+      }
+    }
     if (logging_) {
       Eigen::Matrix<float, pnn::kStateDim, 1> state;
       state << robot->x(), robot->y(), robot->theta(), robot->v(), robot->w(), object->x(), object->y(),
@@ -133,6 +134,18 @@ class PushDriver : public Node {
   }
 
  private:
+  Status open_step_log() {
+    std::error_code error;
+    const std::filesystem::path parent = std::filesystem::path(step_log_path_).parent_path();
+    if (!parent.empty()) {
+      std::filesystem::create_directories(parent, error);
+      PF_CHECK(!error) << "cannot create the folder of step log '" << step_log_path_ << "': " << error.message();
+    }
+    PF_RETURN_IF_ERROR(step_log_writer_.open(step_log_path_));
+    logging_ = true;
+    return Status::Ok();
+  }
+
   // A START newer than the current episode's begins the next one: fresh segment, new episode in the step log.
   void update_episode(ProcessContext& ctx) {
     const msg::EpisodeEvent* event = ctx.input(episode_);
@@ -160,7 +173,8 @@ class PushDriver : public Node {
   std::optional<int64_t> episode_start_ns_;
   int episode_index_ = 0;
   int64_t commands_ = 0, reacquiring_ = 0;
-  bool logging_ = false;
+  std::string step_log_path_;
+  bool logging_ = false;  // the step log is open
   pnn::StepLogWriter step_log_writer_;
 };
 
