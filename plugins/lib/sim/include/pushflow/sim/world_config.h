@@ -46,8 +46,8 @@ struct RandomizationConfig {
   double box_mass_min_kg = 3.6;
   double box_mass_max_kg = 4.4;
   Eigen::Vector2d box_com_offset_max_m{0.03, 0.03};  // |COM offset| along x_O, y_O (z stays at the centre)
-  double robot_yaw_max_rad = 5.0 * EIGEN_PI / 180.0;    // initial robot heading in [-max, max]
-  double box_yaw_max_rad = 30.0 * EIGEN_PI / 180.0;     // initial box yaw relative to the pushed face, [-max, max]
+  double robot_yaw_max_rad = 5.0 * (M_PI / 180.0);   // initial robot heading in [-max, max]
+  double box_yaw_max_rad = 30.0 * (M_PI / 180.0);    // initial box yaw relative to the pushed face, [-max, max]
   double lateral_offset_max_ratio = 1.0;  // robot centre offset along the face, as a fraction of half the face
 };
 
@@ -59,7 +59,7 @@ struct CameraConfig {
   double fovy_rad = 2.0 * std::atan(180.0 / 260.8335);
   // Mounting in the robot frame R: optical centre position and downward pitch of the optical axis.
   Eigen::Vector3d position_R_m{0.20, 0.0, 0.75};
-  double pitch_down_rad = 30.0 * EIGEN_PI / 180.0;
+  double pitch_down_rad = 30.0 * M_PI / 180.0;
 };
 
 // When an episode ends.

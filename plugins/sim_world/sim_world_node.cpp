@@ -1,0 +1,289 @@
+#include "sim_world_node.h"
+
+#include "sim_world_messages.h"
+
+#include <pushflow/sim/seeded_random.h>
+
+#include <spdlog/spdlog.h>
+
+#include <cmath>
+
+namespace pushflow::sim_world {
+namespace {
+
+constexpr double kDegToRad = M_PI / 180.0;
+
+// A [min, max] range parameter.
+Status read_range(const std::vector<double>& v, const char* name, double* lo, double* hi) {
+  PF_CHECK(v.size() == 2 && v[0] <= v[1]) << "parameter '" << name << "' must be [min, max] with min <= max";
+  *lo = v[0];
+  *hi = v[1];
+  return Status::Ok();
+}
+
+}  // namespace
+
+SimWorldNode::SimWorldNode() {
+  declare_source();
+  cmd_vel_ = declare_input<msg::Control>("cmd_vel", "velocity command [v m/s, w rad/s] in the robot frame; held "
+                                                    "until the next, zeroed after cmd_timeout_s",
+                                         /*required=*/false);
+  image_ = declare_output<ImageFrame>("image", "camera image, CV_8UC3 RGB, with K and T_R_C; camera_hz");
+  depth_ = declare_output<ImageFrame>("depth", "CV_32FC1 metres along z_C, 0 = no hit; with render_depth");
+  mask_ = declare_output<ImageFrame>("mask", "CV_8UC1, 255 where the box is visible; with render_mask");
+  robot_pose_ = declare_output<msg::Pose>("robot_pose", "T_W_R (motion capture); pose_hz");
+  robot_state_ = declare_output<msg::RobotState>("robot_state", "planar robot state in W; pose_hz");
+  object_pose_gt_ = declare_output<msg::Pose>("object_pose_gt", "T_W_O, ground truth (motion capture); pose_hz");
+  object_state_gt_ = declare_output<msg::ObjectState>("object_state_gt", "planar box state in W, velocities in W");
+  camera_info_ = declare_output<msg::CameraInfo>("camera_info", "K and T_R_C, once at start");
+  episode_ = declare_output<msg::EpisodeEvent>("episode", "START at each trial, then SUCCESS / CONTACT_LOST / TIMEOUT");
+
+  camera_hz_ = declare_param<double>("camera_hz", 15.0, "image rate, Hz; 0 = no images", {0, 120});
+  pose_hz_ = declare_param<double>("pose_hz", 120.0, "pose and state rate (motion capture), Hz", {1, 1000});
+  physics_hz_ = declare_param<double>("physics_hz", 600.0,
+                                      "physics steps per second; a multiple of pose_hz and camera_hz keeps the world "
+                                      "exactly on graph time",
+                                      {100, 10000});
+  width_ = declare_param<int64_t>("width", 640, "image width, px (K scales with it)", {16, 4096});
+  height_ = declare_param<int64_t>("height", 360, "image height, px (fy = height/2 / tan(fovy/2))", {16, 4096});
+  render_depth_ = declare_param<bool>("render_depth", false, "also publish depth");
+  render_mask_ = declare_param<bool>("render_mask", false, "also publish the box mask");
+  goal_ = declare_param<std::vector<double>>("goal", {5.0, 0.0}, "goal of the box centre in W: x, y (m)", {-100, 100});
+  trial_ = declare_param<int64_t>("trial", 0, "trial index: with the graph seed it fixes the initial conditions",
+                                  {0, 1e12});
+  episodes_ = declare_param<int64_t>("episodes", 1, "trials run one after another (trial, trial + 1, ...)", {1, 1e6});
+  ground_friction_ = declare_param<std::vector<double>>("ground_friction", {0.30, 0.50},
+                                                        "box-floor friction range [min, max], drawn per trial", {0, 2});
+  box_mass_kg_ = declare_param<std::vector<double>>("box_mass_kg", {3.6, 4.4}, "box mass range [min, max], kg",
+                                                    {0.1, 100});
+  box_com_offset_m_ = declare_param<std::vector<double>>(
+      "box_com_offset_m", {0.03, 0.03}, "largest |COM offset| along x_O, y_O, m (uniform in +-)", {0, 0.16});
+  robot_yaw_deg_ = declare_param<double>("robot_yaw_deg", 5.0, "initial robot heading drawn in +-, deg", {0, 45});
+  box_yaw_deg_ = declare_param<double>("box_yaw_deg", 30.0, "initial box yaw drawn in +- (0 = face square), deg",
+                                       {0, 60});
+  lateral_offset_ratio_ = declare_param<double>(
+      "lateral_offset_ratio", 1.0, "robot offset along the pushed face drawn in +- ratio * face/2", {0, 1});
+  pushed_face_ = declare_choice("pushed_face", "long", {"long", "short"},
+                                "face the robot starts behind: the 0.49 m (long) or 0.33 m (short) one");
+  cmd_timeout_s_ = declare_param<double>("cmd_timeout_s", 0.5, "robot stops when no command arrives for this long, s",
+                                         {0.01, 60});
+  max_v_ = declare_param<double>("max_v", 1.0, "|v| limit, m/s (larger commands are clamped)", {0.01, 5});
+  max_w_ = declare_param<double>("max_w", 2.0, "|w| limit, rad/s", {0.01, 10});
+  max_accel_ = declare_param<double>("max_accel", 3.0, "|dv/dt| limit, m/s^2", {0.01, 50});
+  max_ang_accel_ = declare_param<double>("max_ang_accel", 6.0, "|dw/dt| limit, rad/s^2", {0.01, 100});
+  success_radius_m_ = declare_param<double>("success_radius_m", 1.0, "SUCCESS when the box centre is this near the "
+                                                                     "goal, m",
+                                            {0, 100});
+  contact_lost_s_ = declare_param<double>("contact_lost_s", 1.0, "CONTACT_LOST after this long without contact, s",
+                                          {0.01, 1000});
+  timeout_s_ = declare_param<double>("timeout_s", 30.0, "TIMEOUT after this long, s", {0.1, 1e5});
+  stop_on_episode_end_ = declare_param<bool>("stop_on_episode_end", true,
+                                             "after the last trial ends, ask the graph to stop (otherwise the world "
+                                             "keeps running)");
+  image_noise_sigma_ = declare_param<double>("image_noise_sigma", 0.0, "Gaussian pixel noise, grey levels", {0, 100});
+  motion_blur_exposure_s_ = declare_param<double>("motion_blur_exposure_s", 0.0,
+                                                  "shutter time for rotational motion blur, s; 0 = off", {0, 0.1});
+  exposure_gain_ = declare_param<std::vector<double>>("exposure_gain", {1.0, 1.0},
+                                                      "per-frame brightness gain range [min, max]", {0.01, 4});
+  pose_noise_m_ = declare_param<double>("pose_noise_m", 0.0, "motion-capture position noise (sigma, x and y), m",
+                                        {0, 1});
+  pose_noise_yaw_rad_ = declare_param<double>("pose_noise_yaw_rad", 0.0, "motion-capture yaw noise (sigma), rad",
+                                              {0, 1});
+  assets_dir_ = declare_param<std::string>("assets_dir", "",
+                                           "folder with box_texture.png and obj_000001.ply; empty = shipped assets");
+}
+
+Status SimWorldNode::build_config(Context& ctx, sim::PushWorldConfig* c) const {
+  c->physics_rate_hz = ctx.param(physics_hz_);
+  c->camera.width_px = static_cast<int>(ctx.param(width_));
+  c->camera.height_px = static_cast<int>(ctx.param(height_));
+  const std::vector<double>& goal = ctx.param(goal_);
+  PF_CHECK(goal.size() == 2) << "parameter 'goal' must be two numbers x, y (m), got " << goal.size();
+  c->episode.goal_xy_m = Eigen::Vector2d(goal[0], goal[1]);
+  sim::RandomizationConfig& z = c->randomization;
+  PF_RETURN_IF_ERROR(read_range(ctx.param(ground_friction_), "ground_friction", &z.ground_friction_min,
+                                &z.ground_friction_max));
+  PF_RETURN_IF_ERROR(read_range(ctx.param(box_mass_kg_), "box_mass_kg", &z.box_mass_min_kg, &z.box_mass_max_kg));
+  const std::vector<double>& com = ctx.param(box_com_offset_m_);
+  PF_CHECK(com.size() == 2) << "parameter 'box_com_offset_m' must be two numbers (x_O, y_O), got " << com.size();
+  z.box_com_offset_max_m = Eigen::Vector2d(com[0], com[1]);
+  z.robot_yaw_max_rad = ctx.param(robot_yaw_deg_) * kDegToRad;
+  z.box_yaw_max_rad = ctx.param(box_yaw_deg_) * kDegToRad;
+  z.lateral_offset_max_ratio = ctx.param(lateral_offset_ratio_);
+  c->episode.pushed_face = ctx.param(pushed_face_) == "short" ? sim::PushedFace::kShortFace : sim::PushedFace::kLongFace;
+  c->robot.cmd_timeout_s = ctx.param(cmd_timeout_s_);
+  c->robot.max_v_mps = ctx.param(max_v_);
+  c->robot.max_w_radps = ctx.param(max_w_);
+  c->robot.max_accel_mps2 = ctx.param(max_accel_);
+  c->robot.max_ang_accel_radps2 = ctx.param(max_ang_accel_);
+  c->episode.success_radius_m = ctx.param(success_radius_m_);
+  c->episode.contact_lost_after_s = ctx.param(contact_lost_s_);
+  c->episode.timeout_s = ctx.param(timeout_s_);
+  c->assets_dir = ctx.param(assets_dir_);
+  return c->validate();
+}
+
+Status SimWorldNode::open(Context& ctx) {
+  sim::PushWorldConfig config;
+  PF_RETURN_IF_ERROR(build_config(ctx, &config));
+  PF_RETURN_IF_ERROR(sim::PushWorld::create(config, &world_));
+  const double camera_hz = ctx.param(camera_hz_), pose_hz = ctx.param(pose_hz_);
+  if (camera_hz > 0) PF_RETURN_IF_ERROR(sim::CameraRenderer::create(*world_, &renderer_));
+  for (double hz : {camera_hz, pose_hz}) {
+    const double steps = config.physics_rate_hz / hz;
+    if (hz > 0 && std::abs(steps - std::round(steps)) > 1e-9)
+      ctx.log().warn("{} Hz is not a whole number of physics steps at {} Hz: the world lags graph time by up to half "
+                     "a step",
+                     hz, config.physics_rate_hz);
+  }
+  pose_schedule_.emplace(pose_hz);
+  camera_schedule_.emplace(camera_hz);
+
+  graph_seed_ = ctx.seed();
+  sim::ImageDegradationConfig image;
+  image.noise_sigma = ctx.param(image_noise_sigma_);
+  image.motion_blur_exposure_s = ctx.param(motion_blur_exposure_s_);
+  PF_RETURN_IF_ERROR(read_range(ctx.param(exposure_gain_), "exposure_gain", &image.exposure_gain_min,
+                                &image.exposure_gain_max));
+  PF_RETURN_IF_ERROR(image.validate());
+  if (image.enabled()) image_degrader_.emplace(image, sim::mix_seed(graph_seed_, 0x1111));
+  sim::PoseNoiseConfig pose;
+  pose.position_sigma_m = ctx.param(pose_noise_m_);
+  pose.yaw_sigma_rad = ctx.param(pose_noise_yaw_rad_);
+  PF_RETURN_IF_ERROR(pose.validate());
+  if (pose.enabled()) pose_noise_.emplace(pose, sim::mix_seed(graph_seed_, 0x2222));
+
+  trial_index_ = ctx.param(trial_);
+  episodes_done_ = 0;
+  first_tick_ = true;
+  trial_over_ = false;
+  last_command_ = nullptr;
+  bad_commands_ = 0;
+  return Status::Ok();
+}
+
+void SimWorldNode::start_trial(ProcessContext& ctx) {
+  const uint64_t seed = sim::mix_seed(graph_seed_, static_cast<uint64_t>(trial_index_));
+  world_->reset(seed);
+  trial_over_ = false;
+  const sim::TrialParameters& t = world_->trial();
+  msg::EpisodeEvent e;
+  e.mutable_header()->set_stamp_ns(ctx.now_ns());
+  e.set_kind(msg::EpisodeEvent::START);
+  char detail[256];
+  std::snprintf(detail, sizeof(detail),
+                "trial %lld seed %llu goal (%.2f, %.2f) friction %.3f mass %.3f kg com (%.3f, %.3f) m robot yaw %.2f "
+                "deg box yaw %+.2f deg offset %+.3f m",
+                static_cast<long long>(trial_index_), static_cast<unsigned long long>(seed), t.goal_xy_m.x(),
+                t.goal_xy_m.y(), t.ground_friction, t.box_mass_kg, t.box_com_offset_m.x(), t.box_com_offset_m.y(),
+                t.robot_yaw_rad / kDegToRad, t.box_yaw_offset_rad / kDegToRad, t.lateral_offset_m);
+  e.set_detail(detail);
+  ctx.log().info("START {}", detail);
+  ctx.emit(episode_, std::move(e));
+}
+
+Status SimWorldNode::process(ProcessContext& ctx) {
+  const int64_t now = ctx.now_ns();
+  world_->advance_to(now);
+  if (first_tick_) {
+    first_tick_ = false;
+    ctx.emit(camera_info_, to_camera_info_msg(world_->intrinsics(), world_->T_R_C(), now));
+    start_trial(ctx);
+  } else if (!trial_over_ && world_->episode().ended()) {
+    handle_episode_end(ctx);
+  }
+  Status status;
+  if (pose_schedule_->take_if_due(now)) publish_poses(ctx);
+  if (camera_schedule_->take_if_due(now)) status = publish_images(ctx);
+  take_command(ctx);
+  ctx.schedule_tick(std::min(pose_schedule_->next_ns(), camera_schedule_->next_ns()));
+  return status;
+}
+
+void SimWorldNode::handle_episode_end(ProcessContext& ctx) {
+  trial_over_ = true;
+  ++episodes_done_;
+  const sim::EpisodeStatus& status = world_->episode();
+  msg::EpisodeEvent e;
+  e.mutable_header()->set_stamp_ns(ctx.now_ns());
+  switch (status.phase) {
+    case sim::EpisodePhase::kSuccess: e.set_kind(msg::EpisodeEvent::SUCCESS); break;
+    case sim::EpisodePhase::kContactLost: e.set_kind(msg::EpisodeEvent::CONTACT_LOST); break;
+    default: e.set_kind(msg::EpisodeEvent::TIMEOUT); break;
+  }
+  char detail[320];
+  std::snprintf(detail, sizeof(detail), "trial %lld %s at t = %.3f s (%.3f s into the trial): %s",
+                static_cast<long long>(trial_index_), sim::to_string(status.phase), status.end_ns * 1e-9,
+                (status.end_ns - status.start_ns) * 1e-9, status.detail.c_str());
+  e.set_detail(detail);
+  ctx.log().info("{}", detail);
+  ctx.emit(episode_, std::move(e));
+  // Figures that `pushflow run --trials N` averages over trials.
+  const sim::ObjectPlanarState box = world_->object_state();
+  ctx.record_metric("success", status.phase == sim::EpisodePhase::kSuccess ? 1.0 : 0.0);
+  ctx.record_metric("final_goal_distance_m", (Eigen::Vector2d(box.x, box.y) - world_->trial().goal_xy_m).norm());
+  ctx.record_metric("episode_duration_s", (status.end_ns - status.start_ns) * 1e-9);
+  if (episodes_done_ < ctx.param(episodes_)) {
+    ++trial_index_;
+    start_trial(ctx);
+  } else if (ctx.param(stop_on_episode_end_)) {
+    ctx.request_stop(detail);
+  }
+}
+
+void SimWorldNode::publish_poses(ProcessContext& ctx) {
+  const int64_t now = ctx.now_ns();
+  sim::RobotPlanarState robot = world_->robot_state();
+  sim::ObjectPlanarState object = world_->object_state();
+  Eigen::Isometry3d T_W_R = world_->T_W_R(), T_W_O = world_->T_W_O();
+  if (pose_noise_) {
+    pose_noise_->apply(&robot);
+    pose_noise_->apply(&object);
+    T_W_R = sim::with_planar_pose(T_W_R, robot.x, robot.y, robot.theta);
+    T_W_O = sim::with_planar_pose(T_W_O, object.x, object.y, object.theta);
+  }
+  ctx.emit(robot_pose_, to_pose_msg(T_W_R, "W", "R", now));
+  ctx.emit(robot_state_, to_robot_state_msg(robot, now));
+  ctx.emit(object_pose_gt_, to_pose_msg(T_W_O, "W", "O", now));
+  ctx.emit(object_state_gt_, to_object_state_msg(object, now));
+}
+
+Status SimWorldNode::publish_images(ProcessContext& ctx) {
+  if (!renderer_) return Status::Ok();
+  const int64_t now = ctx.now_ns();
+  sim::RenderRequest request;
+  request.depth = ctx.param(render_depth_);
+  request.mask = ctx.param(render_mask_);
+  sim::RenderedFrame frame;
+  PF_RETURN_IF_ERROR(renderer_->render(*world_, request, &frame));
+  if (image_degrader_) image_degrader_->apply(&frame.rgb, world_->robot_state().w, world_->intrinsics().fx);
+  const msg::CameraInfo camera = to_camera_info_msg(world_->intrinsics(), world_->T_R_C(), now);
+  ctx.emit(image_, ImageFrame{frame.rgb, camera});
+  if (request.depth) ctx.emit(depth_, ImageFrame{frame.depth, camera});
+  if (request.mask) ctx.emit(mask_, ImageFrame{frame.mask, camera});
+  return Status::Ok();
+}
+
+void SimWorldNode::take_command(ProcessContext& ctx) {
+  const msg::Control* cmd = ctx.input(cmd_vel_);
+  if (cmd == nullptr || cmd == last_command_) return;  // nothing new: the world holds the last command
+  last_command_ = cmd;
+  const sim::CommandResult result = world_->set_command(cmd->v(), cmd->w());
+  if (result == sim::CommandResult::kAccepted) return;
+  // Warn about the first few bad commands, then every 100th, so a misbehaving controller cannot flood the log.
+  ++bad_commands_;
+  if (bad_commands_ <= 5 || bad_commands_ % 100 == 0) {
+    ctx.log().warn("cmd_vel (v = {}, w = {}) at {} ns {} ({} so far)", cmd->v(), cmd->w(),
+                   ctx.input_stamp_ns(cmd_vel_).value_or(-1),
+                   result == sim::CommandResult::kRejected ? "is not finite: ignored" : "exceeds the limits: clamped",
+                   bad_commands_);
+  }
+}
+
+Status SimWorldNode::close(Context&) {
+  renderer_.reset();
+  world_.reset();
+  return Status::Ok();
+}
+
+}  // namespace pushflow::sim_world
