@@ -20,3 +20,9 @@ endif()
 add_executable(mppi_bench mppi_bench.cpp)
 target_link_libraries(mppi_bench PRIVATE pushflow_mppi_push pushflow_warnings)
 target_compile_definitions(mppi_bench PRIVATE PUSHFLOW_MPPI_ASSETS="${PUSHFLOW_MPPI_ASSETS_DIR}")
+
+# The shipped model against held-out simulated pushes.
+pushflow_add_test(NAME pnn_box_model_test SOURCES pnn_box_model_test.cpp LIBS pushflow_pnn)
+if(TARGET pnn_box_model_test)
+  target_compile_definitions(pnn_box_model_test PRIVATE PUSHFLOW_MPPI_ASSETS="${PUSHFLOW_MPPI_ASSETS_DIR}")
+endif()

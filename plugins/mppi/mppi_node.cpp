@@ -46,7 +46,7 @@ class MppiNode : public Node {
     dt_ = declare_param<double>("dt_s", 0.1, "model step; must match the step the model was trained on", {0.01, 1.0});
     propagation_ = declare_choice("propagation", "mean", {"mean", "ts1", "tsinf"},
                                   "how rollouts use the ensemble (PETS): member mean, or trajectory sampling");
-    temperature_ = declare_param<double>("temperature", 1.0, "MPPI temperature lambda", {1e-6, 1e6});
+    temperature_ = declare_param<double>("temperature", 0.3, "MPPI temperature lambda", {1e-6, 1e6});
     control_term_ = declare_param<double>("control_term_fraction", 0.1,
                                           "weight of MPPI's control-noise cost term, as a fraction of lambda", {0, 1});
     sigma_v_ = declare_param<double>("sigma_v", 0.25, "sampling noise of v, m/s", {1e-4, 10});
@@ -64,7 +64,7 @@ class MppiNode : public Node {
     w_disagreement_ = declare_param<double>("cost_disagreement", 50.0,
                                             "cost per m^2 of ensemble position variance, per step", {0, 1e6});
     contact_offset_ = declare_param<std::vector<double>>(
-        "contact_offset_m", {}, "box centre [x, y] in the robot frame while pushing; empty: taken from the first state");
+        "contact_offset_m", {}, "box centre [x, y] in the robot frame while pushing; empty: [distance ahead in the first state, 0]");
     lateral_tolerance_ = declare_param<double>("lateral_tolerance_m", 0.1,
                                                "box may drift this far sideways on the bumper at no cost", {0, 10});
     max_distance_ = declare_param<double>("max_robot_object_distance_m", 3.0,
@@ -157,12 +157,10 @@ class MppiNode : public Node {
     ctx.emit(cmd_out_, std::move(cmd));
   }
 
-  // The robot starts in contact, so the first accepted state shows where the box sits on the bumper.
+  // The robot starts in contact, so the first accepted state shows how far ahead the box sits on the bumper.
   void latch_contact_offset(ProcessContext& ctx, const mppi::PushState& s) {
-    const float c = std::cos(s(pnn::kRobotTheta)), sn = std::sin(s(pnn::kRobotTheta));
-    const float dx = s(pnn::kObjectX) - s(pnn::kRobotX), dy = s(pnn::kObjectY) - s(pnn::kRobotY);
     mppi::PushTask task = evaluator_->task();
-    task.contact_offset_m << c * dx + sn * dy, -sn * dx + c * dy;
+    task.contact_offset_m = mppi::contact_offset_from_state(s);
     evaluator_->set_task(task);
     contact_known_ = true;
     ctx.log().info("contact offset taken from the first state: box at ({:.3f}, {:.3f}) m in the robot frame",

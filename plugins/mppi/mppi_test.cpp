@@ -168,7 +168,7 @@ TEST(PushRollout, UnicycleStepFollowsTheHeading) {
   s(pnn::kRobotTheta, 0) = static_cast<float>(M_PI / 2);
   pnn::ControlBatch u(2, 1);
   u << 1.0f, 0.0f;
-  mppi::step_unicycle(u, 0.5f, &s);
+  pnn::step_unicycle(u, 0.5f, &s);
   EXPECT_NEAR(s(pnn::kRobotX, 0), 0.0f, 1e-6f);
   EXPECT_NEAR(s(pnn::kRobotY, 0), 0.5f, 1e-6f);
   EXPECT_FLOAT_EQ(s(pnn::kRobotV, 0), 1.0f);

@@ -7,20 +7,13 @@ namespace pushflow::mppi {
 using pnn::kObjectX;
 using pnn::kObjectY;
 using pnn::kRobotTheta;
-using pnn::kRobotV;
-using pnn::kRobotW;
 using pnn::kRobotX;
 using pnn::kRobotY;
 
-void step_unicycle(const pnn::ControlBatch& controls, float dt_s, pnn::StateBatch* states) {
-  auto theta = states->row(kRobotTheta).array();
-  const auto v = controls.row(0).array(), w = controls.row(1).array();
-  const Eigen::ArrayXXf heading = theta + 0.5f * dt_s * w;
-  states->row(kRobotX).array() += dt_s * v * heading.cos();
-  states->row(kRobotY).array() += dt_s * v * heading.sin();
-  theta += dt_s * w;
-  states->row(kRobotV) = controls.row(0);
-  states->row(kRobotW) = controls.row(1);
+Eigen::Vector2f contact_offset_from_state(const PushState& s) {
+  const float c = std::cos(s(kRobotTheta)), sn = std::sin(s(kRobotTheta));
+  const float dx = s(kObjectX) - s(kRobotX), dy = s(kObjectY) - s(kRobotY);
+  return {c * dx + sn * dy, 0.0f};
 }
 
 PushRolloutEvaluator::PushRolloutEvaluator(const pnn::Ensemble* model, pnn::Propagation mode, uint64_t seed)
@@ -38,7 +31,7 @@ void PushRolloutEvaluator::evaluate(const std::vector<Eigen::Matrix2Xf>& control
     // Particle (slot k, sample s) sits in column k * samples + s, so the controls repeat slot by slot.
     particle_controls_ = controls[t].replicate(1, per_sample);
     propagator_.step(particles_, particle_controls_, samples, &next_objects_, &spread_);
-    step_unicycle(particle_controls_, task_.dt_s, &particles_);
+    pnn::step_unicycle(particle_controls_, task_.dt_s, &particles_);
     particles_.bottomRows(pnn::kObjectDim) = next_objects_;
 
     const auto box_x = particles_.row(kObjectX).array(), box_y = particles_.row(kObjectY).array();
@@ -73,7 +66,7 @@ void PushRolloutEvaluator::rollout_mean(const Eigen::Matrix2Xf& plan, pnn::State
   for (int t = 0; t < h; ++t) {
     u = plan.col(t);
     mean_propagator_.step(current, u, 1, &next_objects_, &spread_);
-    step_unicycle(u, task_.dt_s, &current);
+    pnn::step_unicycle(u, task_.dt_s, &current);
     current.bottomRows(pnn::kObjectDim) = next_objects_;
     states->col(t + 1) = current;
   }

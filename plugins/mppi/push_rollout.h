@@ -14,6 +14,7 @@
 #include <pushflow/mppi/mppi.h>
 #include <pushflow/pnn/ensemble.h>
 #include <pushflow/pnn/propagator.h>
+#include <pushflow/pnn/robot_kinematics.h>
 
 #include <Eigen/Core>
 
@@ -37,9 +38,10 @@ struct PushTask {
 
 using PushState = Eigen::Matrix<float, pnn::kStateDim, 1>;
 
-// Robot kinematics for one step of every column: unicycle driven by controls (2 x N), the heading integrated at
-// the midpoint; the state's v, w become the command (the base is assumed to track it).
-void step_unicycle(const pnn::ControlBatch& controls, float dt_s, pnn::StateBatch* states);
+// The contact offset to keep, from a state where the robot touches the box (the start of a trial): the box centre's
+// distance ahead of the robot, and zero sideways, so that pushes aim through the box centre and a box that starts
+// off-centre on the bumper is brought back to the middle instead of being kept at the edge.
+Eigen::Vector2f contact_offset_from_state(const PushState& state);
 
 class PushRolloutEvaluator : public RolloutEvaluator {
  public:

@@ -28,7 +28,7 @@ options:
   --seed S              first trial seed (default 5000)
   --goal X,Y            a goal; may be repeated (default: 5,0 and 4,2)
   --samples N           MPPI samples (default 150)
-  --temperature X       MPPI lambda (default 1.0)
+  --temperature X       MPPI lambda (default 0.3)
   --propagation P       mean, ts1 or tsinf (default mean)
   -h, --help            this text
 )";
@@ -40,7 +40,7 @@ int main(int argc, char** argv) {
   std::string model_path;
   int trials = 10, samples = 150;
   uint64_t seed = 5000;
-  double temperature = 1.0;
+  double temperature = 0.3;
   std::string propagation = "mean";
   std::vector<Eigen::Vector2d> goals;
   for (int i = 1; i < argc; ++i) {
@@ -115,10 +115,8 @@ int main(int argc, char** argv) {
         const auto o = world->object_state();
         mppi::PushState state;
         state << r.x, r.y, r.theta, r.v, r.w, o.x, o.y, o.theta, o.vx, o.vy, o.omega;
-        if (!contact_latched) {  // as the mppi node does: the first state shows the box on the bumper
-          const float c = std::cos(state(2)), sn = std::sin(state(2));
-          const float dx = state(5) - state(0), dy = state(6) - state(1);
-          task.contact_offset_m << c * dx + sn * dy, -sn * dx + c * dy;
+        if (!contact_latched) {  // as the mppi node does
+          task.contact_offset_m = mppi::contact_offset_from_state(state);
           evaluator.set_task(task);
           contact_latched = true;
         }

@@ -142,6 +142,19 @@ std::string describe(const pushflow::pnn::PredictionError& e, int steps) {
   return line;
 }
 
+// The report of a model on held-out trajectories, one line per horizon and robot model; returns the text.
+std::string report(const pushflow::pnn::Ensemble& model, const std::vector<pushflow::pnn::Trajectory>& trajectories,
+                   int steps) {
+  using pushflow::pnn::RobotInRollout;
+  std::string text;
+  text += describe(pushflow::pnn::open_loop_error(model, trajectories, 1), 1) + "\n";
+  text += describe(pushflow::pnn::open_loop_error(model, trajectories, steps), steps) + ", robot replayed from the log\n";
+  text += describe(pushflow::pnn::open_loop_error(model, trajectories, steps, RobotInRollout::kUnicycle), steps) +
+          ", robot rolled out as a unicycle\n";
+  std::fputs(text.c_str(), stdout);
+  return text;
+}
+
 int fail(const std::string& message) {
   std::cerr << "pushflow-train-pnn: " << message << "\n";
   return 1;
@@ -166,8 +179,7 @@ int main(int argc, char** argv) {
     pnn::Ensemble model;
     s = pnn::load_model(options.evaluate, &model);
     if (!s.ok()) return fail(s.message());
-    std::printf("%s\n", describe(pnn::open_loop_error(model, trajectories, 1), 1).c_str());
-    std::printf("%s\n", describe(pnn::open_loop_error(model, trajectories, options.eval_steps), options.eval_steps).c_str());
+    report(model, trajectories, options.eval_steps);
     return 0;
   }
 
@@ -206,13 +218,10 @@ int main(int argc, char** argv) {
       break;
     }
   }
-  const pnn::PredictionError one = pnn::open_loop_error(best, validation, 1);
-  const pnn::PredictionError open = pnn::open_loop_error(best, validation, options.eval_steps);
-  std::printf("held-out, model of epoch %d:\n  %s\n  %s\n", best_epoch, describe(one, 1).c_str(),
-              describe(open, options.eval_steps).c_str());
+  std::printf("held-out episodes, model of epoch %d:\n", best_epoch);
+  const std::string errors = report(best, validation, options.eval_steps);
   best.note = "trained by: " + options.command_line + "\nbest epoch " + std::to_string(best_epoch) +
-              ", validation NLL " + std::to_string(best_val) + "\nheld-out " + describe(one, 1) + "\nheld-out " +
-              describe(open, options.eval_steps) + "\n";
+              ", validation NLL " + std::to_string(best_val) + "\nheld-out episodes:\n" + errors;
   s = pnn::save_model(best, options.out);
   if (!s.ok()) return fail(s.message());
   std::printf("wrote %s\n", options.out.c_str());

@@ -10,7 +10,8 @@ add_library(pushflow_pnn STATIC
   step_log.cpp
   trainer.cpp
   evaluation.cpp
-  push_state_msg.cpp)
+  push_state_msg.cpp
+  robot_kinematics.cpp)
 target_include_directories(pushflow_pnn PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(pushflow_pnn PUBLIC Eigen3::Eigen pushflow::sdk PRIVATE pushflow_warnings)
 # GCC 12 reports (maybe-)uninitialized values inside its own AVX-512 intrinsics headers when Eigen's vectorized

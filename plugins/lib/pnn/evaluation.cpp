@@ -1,13 +1,15 @@
 #include "pushflow/pnn/evaluation.h"
 
 #include "pushflow/pnn/propagator.h"
+#include "pushflow/pnn/robot_kinematics.h"
 
 #include <algorithm>
 #include <cmath>
 
 namespace pushflow::pnn {
 
-PredictionError open_loop_error(const Ensemble& model, const std::vector<Trajectory>& trajectories, int steps) {
+PredictionError open_loop_error(const Ensemble& model, const std::vector<Trajectory>& trajectories, int steps,
+                                RobotInRollout robot) {
   // Every (trajectory, start) pair is one column, so the whole set is propagated as one batch.
   struct Start {
     const Trajectory* trajectory;
@@ -23,15 +25,19 @@ PredictionError open_loop_error(const Ensemble& model, const std::vector<Traject
   StateBatch state(kStateDim, n);
   ControlBatch control(kControlDim, n);
   for (int c = 0; c < n; ++c) state.col(c) = starts[c].trajectory->states.col(starts[c].index);
+  // Trajectories are runs of rows dt apart (read_step_logs), so any one step gives the control period.
+  const Trajectory& first = *starts.front().trajectory;
+  const float dt_s = static_cast<float>(first.t_s[1] - first.t_s[0]);
   ObjectPropagator propagator(&model, Propagation::kMean);
   ObjectBatch next;
   Eigen::VectorXf spread;
   for (int k = 0; k < steps; ++k) {
     for (int c = 0; c < n; ++c) control.col(c) = starts[c].trajectory->controls.col(starts[c].index + k);
     propagator.step(state, control, n, &next, &spread);
+    if (robot == RobotInRollout::kUnicycle) step_unicycle(control, dt_s, &state);
     for (int c = 0; c < n; ++c) {
-      // Logged robot at the next step, predicted object.
-      state.col(c).head<5>() = starts[c].trajectory->states.col(starts[c].index + k + 1).head<5>();
+      if (robot == RobotInRollout::kLogged)
+        state.col(c).head<5>() = starts[c].trajectory->states.col(starts[c].index + k + 1).head<5>();
       state.col(c).tail<kObjectDim>() = next.col(c);
     }
   }

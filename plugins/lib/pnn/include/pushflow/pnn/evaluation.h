@@ -2,8 +2,9 @@
 // Prediction error of a model on logged trajectories, as the trainer reports it and the tests bound it.
 //
 // Open-loop error over `steps` steps: from every start index of every trajectory, the object is propagated with the
-// ensemble mean for `steps` steps, with the logged robot states and commands (the robot is not modelled here), and
-// the predicted object pose is compared with the logged one. steps = 1 is the one-step error.
+// ensemble mean for `steps` steps under the logged commands, and the predicted object pose is compared with the
+// logged one. steps = 1 is the one-step error. The robot either replays its logged states (the model alone is
+// judged) or is rolled out with unicycle kinematics from the start state, as the controller's rollouts do.
 
 #include "pushflow/pnn/ensemble.h"
 #include "pushflow/pnn/step_log.h"
@@ -21,6 +22,9 @@ struct PredictionError {
   double still_mean_position_m = 0;
 };
 
-PredictionError open_loop_error(const Ensemble& model, const std::vector<Trajectory>& trajectories, int steps);
+enum class RobotInRollout { kLogged, kUnicycle };
+
+PredictionError open_loop_error(const Ensemble& model, const std::vector<Trajectory>& trajectories, int steps,
+                                RobotInRollout robot = RobotInRollout::kLogged);
 
 }  // namespace pushflow::pnn
