@@ -2,7 +2,7 @@
 // correspondences (a box of 0.49 x 0.33 x 0.365 m at 1-3 m, 0.5-1 px noise, 30% outliers by default).
 //
 //   pnp_bench [--trials N] [--iterations K] [--confidence C] [--outliers R] [--seed S] [--no-refine]
-//             [--cv-threads N]
+//             [--cv-threads N] [--wall]
 //
 // Every method gets the same points, the same iteration cap, 2 px threshold and confidence. Timing includes
 // turning OpenCV's point vectors into the solver's input, so both sides start from the same data. The "oracle" row
@@ -21,6 +21,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <ctime>
 #include <string>
 #include <vector>
 
@@ -45,10 +46,18 @@ double percentile(std::vector<double> v, double q) {
   return v[k];
 }
 
-using Clock = std::chrono::steady_clock;
-double ms_since(Clock::time_point t0) {
-  return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+// Times are CPU time of the process by default: on a shared machine a long call is preempted more often than a
+// short one, which inflates wall-clock ratios. --wall switches to the steady clock.
+bool g_wall_clock = false;
+double now_ms() {
+  if (g_wall_clock) {
+    return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now().time_since_epoch()).count();
+  }
+  timespec ts;
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+  return 1e3 * ts.tv_sec + 1e-6 * ts.tv_nsec;
 }
+double ms_since(double t0_ms) { return now_ms() - t0_ms; }
 
 Sample evaluate(bool ok, const Eigen::Isometry3d& T, const Eigen::Isometry3d& truth, double ms) {
   if (!ok) return {ms, 0.0, 0.0, true};
@@ -59,7 +68,7 @@ Sample run_opencv(const std::vector<cv::Point3f>& object, const std::vector<cv::
                   int iterations, double confidence, int flags, const Eigen::Isometry3d& truth) {
   cv::Mat rvec, tvec;
   std::vector<int> inliers;
-  const auto t0 = Clock::now();
+  const double t0 = now_ms();
   // OpenCV insists on confidence < 1; 1 - 1e-12 still lets it run about 100 of 150 hypotheses at 70% inliers.
   const double cv_confidence = std::min(confidence, 1.0 - 1e-12);
   bool ok = false;
@@ -118,7 +127,7 @@ int main(int argc, char** argv) {
   double confidence = 0.99, outliers = 0.3;
   uint64_t seed = 1;
   bool refine = true;
-  int cv_threads = -1;  // OpenCV's default
+  int cv_threads = 1;  // OpenCV's RANSAC is serial; extra pool threads would only add to the process CPU time
   for (int i = 1; i < argc; ++i) {
     auto value = [&](const char* flag) -> const char* {
       if (i + 1 >= argc) {
@@ -134,10 +143,11 @@ int main(int argc, char** argv) {
     else if (!std::strcmp(argv[i], "--seed")) seed = std::strtoull(value("--seed"), nullptr, 10);
     else if (!std::strcmp(argv[i], "--no-refine")) refine = false;
     else if (!std::strcmp(argv[i], "--cv-threads")) cv_threads = std::atoi(value("--cv-threads"));
+    else if (!std::strcmp(argv[i], "--wall")) g_wall_clock = true;
     else {
       std::fprintf(stderr,
                    "usage: pnp_bench [--trials N] [--iterations K] [--confidence C] [--outliers R] [--seed S] [--no-refine]\n"
-                   "                 [--cv-threads N]\n");
+                   "                 [--cv-threads N] [--wall]\n");
       return std::strcmp(argv[i], "--help") ? 2 : 0;
     }
   }
@@ -149,7 +159,8 @@ int main(int argc, char** argv) {
   std::printf("pnp_bench: %d trials, %d iterations, threshold 2 px, confidence %.3g, %.0f%% outliers, noise 0.5-1 px\n",
               trials, iterations, confidence, 100 * outliers);
   if (cv_threads >= 0) cv::setNumThreads(cv_threads);
-  std::printf("OpenCV %s, %d threads; pushflow single-threaded\n", CV_VERSION, cv::getNumThreads());
+  std::printf("OpenCV %s, %d threads; pushflow single-threaded; times are %s\n", CV_VERSION, cv::getNumThreads(),
+              g_wall_clock ? "wall clock" : "process CPU time");
   for (int n : {2000, 8000}) {
     std::mt19937_64 rng(seed + n);
     Method ours{"pushflow P3P+LM", {}}, ours_all{"pushflow, all iterations", {}}, epnp{"OpenCV SOLVEPNP_EPNP", {}}, p3p{"OpenCV SOLVEPNP_P3P", {}},
@@ -177,7 +188,7 @@ int main(int argc, char** argv) {
                          spec.camera.cy, 0, 0, 1);
 
       options.seed = seed + trial;
-      const auto t0 = Clock::now();
+      const double t0 = now_ms();
       input.clear();
       for (int i = 0; i < n; ++i) input.add(image[i].x, image[i].y, object[i].x, object[i].y, object[i].z);
       solver.solve(input, spec.camera, options, nullptr, &result);
@@ -186,7 +197,7 @@ int main(int argc, char** argv) {
       // The same without early termination: every one of the iterations is scored.
       PnpOptions all_iterations = options;
       all_iterations.confidence = 1.0;
-      const auto t1 = Clock::now();
+      const double t1 = now_ms();
       input.clear();
       for (int i = 0; i < n; ++i) input.add(image[i].x, image[i].y, object[i].x, object[i].y, object[i].z);
       solver.solve(input, spec.camera, all_iterations, nullptr, &result);

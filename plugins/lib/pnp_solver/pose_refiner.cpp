@@ -116,8 +116,8 @@ RefineStats refine_pose_lm(const PinholeCamera& camera, const double* u, const d
     a.diagonal() *= (1.0 + damping);
     const Vector6d delta = a.ldlt().solve(-current.jtr);
     if (!delta.allFinite()) break;
-    // Radians and metres: a step of 1e-10 moves no pixel measurably.
-    if (delta.norm() < 1e-10) {
+    // Radians and metres: a step of 1e-8 moves no pixel measurably (1e-8 rad at fx = 1000 px is 1e-5 px).
+    if (delta.norm() < 1e-8) {
       stats.converged = true;
       break;
     }
@@ -134,7 +134,8 @@ RefineStats refine_pose_lm(const PinholeCamera& camera, const double* u, const d
       t = t_new;
       current = candidate;
       damping = std::max(damping * 0.1, 1e-9);
-      if (decrease <= 1e-9 * current.cost) {
+      // A relative decrease of 1e-7 changes the pose far below its noise-level uncertainty.
+      if (decrease <= 1e-7 * current.cost) {
         stats.converged = true;
         break;
       }
