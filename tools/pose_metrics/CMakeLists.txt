@@ -11,6 +11,12 @@ if(PUSHFLOW_BUILD_TESTS)
                    --model ${data}/box.ply --models-info ${data}/models_info.json)
   set_tests_properties(pose_metrics_tool.table PROPERTIES
     PASS_REGULAR_EXPRESSION "scene 2:.*1 +10 +9 +694\\.4 +20\\.00 +20\\.00 +0\\.7333 +0\\.9000 +30\\.00")
+  # Boxes: identical (IoU 1), a quarter overlap (2500 / 17500) and disjoint (0) -> mIoU 0.3810.
+  add_test(NAME pose_metrics_tool.miou
+           COMMAND pushflow-pose-metrics --results ${data}/results.csv --scene-gt ${data}/000002/scene_gt.json
+                   --model ${data}/box.ply --boxes ${data}/roi_boxes.csv
+                   --scene-gt-info ${data}/000002/scene_gt_info.json)
+  set_tests_properties(pose_metrics_tool.miou PROPERTIES PASS_REGULAR_EXPRESSION "mIoU 0\\.3810 over 3 images")
   add_test(NAME pose_metrics_tool.help COMMAND pushflow-pose-metrics --help)
   set_tests_properties(pose_metrics_tool.help PROPERTIES PASS_REGULAR_EXPRESSION "usage: pushflow-pose-metrics")
   add_test(NAME pose_metrics_tool.missing_argument COMMAND pushflow-pose-metrics --results ${data}/results.csv)

@@ -3,6 +3,7 @@
 
 #include "pose_metrics/bop_ground_truth.h"
 #include "pose_metrics/bop_results.h"
+#include "pose_metrics/box_records.h"
 #include "pose_metrics/model_points.h"
 #include "pose_metrics/pose_evaluation.h"
 
@@ -42,6 +43,10 @@ options:
   --points N          surface points for ADD (default 1000)
   --auc-min F --auc-max F   AUC threshold range as fractions of d (default 0.02 and 0.10)
   --summary FILE      write the summary as JSON (needs a single object)
+  --boxes FILE        estimated image boxes, CSV scene_id,im_id,obj_id,x0,y0,x1,y1 (e.g. the RoI boxes of a run):
+                      adds their mIoU against the ground-truth boxes of
+  --scene-gt-info FILE  the scene's scene_gt_info.json, field
+  --gt-box FIELD      bbox_obj (default: the whole object's box) or bbox_visib (its visible part)
   --help              this text
 )";
 
@@ -69,7 +74,8 @@ bool parse_double(const std::string& text, double* value) {
 int main(int argc, char** argv) {
   std::map<std::string, std::string> args;
   const std::set<std::string> known = {"--results", "--scene-gt", "--model", "--models-info", "--scene-id",
-                                       "--obj-id", "--points", "--auc-min", "--auc-max", "--summary"};
+                                       "--obj-id", "--points", "--auc-min", "--auc-max", "--summary",
+                                       "--boxes", "--scene-gt-info", "--gt-box"};
   for (int i = 1; i < argc; ++i) {
     const std::string flag = argv[i];
     if (flag == "--help" || flag == "-h") {
@@ -141,6 +147,17 @@ int main(int argc, char** argv) {
   } else {
     for (const GtPose& g : ground_truth) objects.insert(g.obj_id);
   }
+  std::vector<BoxRecord> estimated_boxes, gt_boxes;
+  const std::string gt_box_field = args.count("--gt-box") ? args["--gt-box"] : "bbox_obj";
+  if (args.count("--boxes") != args.count("--scene-gt-info")) {
+    return fail("--boxes and --scene-gt-info go together (mIoU needs both)");
+  }
+  if (args.count("--boxes")) {
+    s = read_box_records_file(args["--boxes"], &estimated_boxes);
+    if (!s.ok()) return fail(s.message());
+    s = read_scene_gt_boxes(args["--scene-gt"], args["--scene-gt-info"], gt_box_field, scene_id, &gt_boxes);
+    if (!s.ok()) return fail(s.message());
+  }
   if (args.count("--summary") && objects.size() != 1) {
     return fail("--summary writes one object's summary: pass --obj-id (the scene has " +
                 std::to_string(objects.size()) + " objects)");
@@ -162,11 +179,19 @@ int main(int argc, char** argv) {
     const std::vector<InstanceEvaluation> instances =
         evaluate_instances(results, ground_truth, scene_id, obj_id, model_points_m);
     if (instances.empty()) return fail("the ground truth has no instance of object " + std::to_string(obj_id));
-    const PoseSummary summary = summarize(instances, scene_id, obj_id, diameter_m, auc);
+    PoseSummary summary = summarize(instances, scene_id, obj_id, diameter_m, auc);
+    int boxes_matched = 0;
+    if (args.count("--boxes")) {
+      summary.miou = mean_iou_of_records(estimated_boxes, gt_boxes, scene_id, obj_id, &boxes_matched);
+    }
     std::printf("%5d %8d %9d %9.1f %12.2f %14.2f %12.4f %12.4f %13.2f\n", obj_id, summary.targets,
                 summary.estimated, 1000.0 * diameter_m, 1000.0 * summary.add_mean_m, 1000.0 * summary.add_median_m,
                 summary.auc_add, summary.recall_add_01d,
                 summary.mean_time_s >= 0.0 ? 1000.0 * summary.mean_time_s : -1.0);
+    if (summary.miou) {
+      std::printf("%5d mIoU %.4f over %d images with a box (against %s)\n", obj_id, *summary.miou, boxes_matched,
+                  gt_box_field.c_str());
+    }
     if (args.count("--summary")) {
       s = write_summary_json(args["--summary"], summary);
       if (!s.ok()) return fail(s.message());

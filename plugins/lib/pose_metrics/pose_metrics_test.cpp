@@ -1,6 +1,7 @@
 #include "pose_metrics/bop_ground_truth.h"
 #include "pose_metrics/bop_results.h"
 #include "pose_metrics/box_iou.h"
+#include "pose_metrics/box_records.h"
 #include "pose_metrics/model_points.h"
 #include "pose_metrics/ply_model.h"
 #include "pose_metrics/pose_accuracy.h"
@@ -186,6 +187,41 @@ TEST(BoxIou, NestedOverlappingDisjointAndIdenticalBoxes) {
   EXPECT_DOUBLE_EQ(box_iou({0, 0, 0, 0}, {0, 0, 0, 0}), 0.0);
   EXPECT_DOUBLE_EQ(mean_iou({a, a, a}, {a, {2, 2, 4, 4}, {20, 20, 25, 25}}), (1.0 + 0.04 + 0.0) / 3.0);
   EXPECT_EQ(mean_iou({}, {}), 0.0);
+}
+
+TEST(BoxRecords, MeanIouAgainstSceneGtInfoBoxes) {
+  const std::string gt_path = temp_path("iou_scene_gt.json");
+  const std::string info_path = temp_path("iou_scene_gt_info.json");
+  const std::string I = R"("cam_R_m2c": [1, 0, 0, 0, 1, 0, 0, 0, 1], "cam_t_m2c": [0, 0, 1000])";
+  write_text(gt_path, "{\"0\": [{" + I + ", \"obj_id\": 1}], \"1\": [{" + I + ", \"obj_id\": 1}], \"2\": [{" + I +
+                          ", \"obj_id\": 1}]}");
+  write_text(info_path, R"({"0": [{"bbox_obj": [0, 0, 10, 10], "bbox_visib": [0, 0, 5, 10]}],
+                            "1": [{"bbox_obj": [0, 0, 10, 10], "bbox_visib": [0, 0, 10, 10]}],
+                            "2": [{"bbox_obj": [100, 100, 10, 10], "bbox_visib": [100, 100, 10, 10]}]})");
+  std::vector<BoxRecord> gt;
+  Status s = read_scene_gt_boxes(gt_path, info_path, "bbox_obj", 5, &gt);
+  ASSERT_TRUE(s.ok()) << s.message();
+  ASSERT_EQ(gt.size(), 3u);
+  EXPECT_DOUBLE_EQ(gt[2].box.x1, 110.0);  // [x, y, w, h] -> corners
+
+  std::istringstream csv("scene_id,im_id,obj_id,x0,y0,x1,y1\n5,0,1,0,0,10,10\n5,1,1,5,5,15,15\n5,2,1,0,0,10,10\n");
+  std::vector<BoxRecord> estimates;
+  s = read_box_records(csv, "boxes.csv", &estimates);
+  ASSERT_TRUE(s.ok()) << s.message();
+  int matched = 0;
+  // IoUs: identical 1, corner overlap 25/175, disjoint 0.
+  EXPECT_NEAR(mean_iou_of_records(estimates, gt, 5, 1, &matched), (1.0 + 25.0 / 175.0 + 0.0) / 3.0, 1e-12);
+  EXPECT_EQ(matched, 3);
+  ASSERT_TRUE(read_scene_gt_boxes(gt_path, info_path, "bbox_visib", 5, &gt).ok());
+  EXPECT_NEAR(mean_iou_of_records(estimates, gt, 5, 1, &matched), (0.5 + 25.0 / 175.0 + 0.0) / 3.0, 1e-12);
+  EXPECT_FALSE(read_scene_gt_boxes(gt_path, info_path, "bbox", 5, &gt).ok());
+  EXPECT_EQ(format_box_record(estimates[1]), "5,1,1,5,5,15,15");
+  std::istringstream bad("scene_id,im_id,obj_id,x0,y0,x1,y1\n5,0,1,0,0,10\n");
+  s = read_box_records(bad, "boxes.csv", &estimates);
+  EXPECT_FALSE(s.ok());
+  EXPECT_NE(s.message().find("boxes.csv line 2"), std::string::npos) << s.message();
+  std::remove(gt_path.c_str());
+  std::remove(info_path.c_str());
 }
 
 // ---- BOP files --------------------------------------------------------------------------------------------------
