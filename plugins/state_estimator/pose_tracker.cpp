@@ -70,6 +70,12 @@ MeasurementOutcome PoseTracker::add_measurement(int64_t stamp_ns, const Eigen::V
   return MeasurementOutcome::kAccepted;
 }
 
+void PoseTracker::reset() {
+  if (has_track_) ++counters_.restarts;
+  has_track_ = false;
+  ready_ = false;
+}
+
 MeasurementOutcome PoseTracker::restart(int64_t stamp_ns, const Eigen::Vector3d& z, MeasurementOutcome why) {
   if (has_track_) ++counters_.restarts;
   filter_->initialize(z);

@@ -80,6 +80,9 @@ class PoseTracker {
   // z = (x m, y m, theta rad) in W at stamp_ns.
   MeasurementOutcome add_measurement(int64_t stamp_ns, const Eigen::Vector3d& z);
 
+  // Forgets the track (e.g. a new episode): the next measurement starts a new one, with a new warm-up.
+  void reset();
+
   bool has_track() const { return has_track_; }
   bool ready() const { return ready_; }
   // The estimate at the last measurement time that produced one. Meaningful only when has_track().

@@ -28,6 +28,9 @@ StateEstimatorNode::StateEstimatorNode() {
   object_pose_ = declare_input<msg::Pose>("object_pose", "T_W_O pose measurements; each one fires the node");
   robot_state_ = declare_input<msg::RobotState>(
       "robot_state", "robot state in W; wire with policy LATEST_BEFORE (the sample at or before the measurement)");
+  episode_ = declare_input<msg::EpisodeEvent>(
+      "episode", "episode events (LATEST_BEFORE); a new START forgets the track and restarts the warm-up",
+      /*required=*/false);
   state_ = declare_output<msg::PushState>(
       "state", "11-D pushing state in W at the measurement's time; object velocities are 0 while ready is false");
 
@@ -105,6 +108,7 @@ Status StateEstimatorNode::open(Context& ctx) {
       << "parameter max_gap_s (" << options.max_gap_s << ") must exceed min_dt_s (" << options.min_dt_s << ")";
   tracker_ = std::make_unique<PoseTracker>(options);
   robot_unavailable_ = 0;
+  last_episode_start_ns_.reset();
   return Status::Ok();
 }
 
@@ -112,6 +116,16 @@ Status StateEstimatorNode::process(ProcessContext& ctx) {
   const msg::Pose* pose = ctx.input(object_pose_);
   PF_CHECK(pose != nullptr) << "fired without an object_pose packet";
   PF_CHECK(tracker_ != nullptr) << "process() before open()";
+
+  const msg::EpisodeEvent* episode = ctx.input(episode_);
+  if (episode && episode->kind() == msg::EpisodeEvent::START) {
+    const int64_t start_ns = *ctx.input_stamp_ns(episode_);
+    if (last_episode_start_ns_ != start_ns) {
+      if (last_episode_start_ns_) ctx.log().info("episode started at {} ns: track reset", start_ns);
+      tracker_->reset();
+      last_episode_start_ns_ = start_ns;
+    }
+  }
 
   const MeasurementOutcome outcome = tracker_->add_measurement(ctx.stamp_ns(), planar_measurement(*pose));
   switch (outcome) {

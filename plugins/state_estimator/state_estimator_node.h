@@ -3,6 +3,8 @@
 //
 //   inputs:  object_pose  msg::Pose        T_W_O measurements (EXACT: each one fires the node)
 //            robot_state  msg::RobotState  the robot in W (wire with policy LATEST_BEFORE)
+//            episode      msg::EpisodeEvent optional (LATEST_BEFORE): each new START forgets the track, so every
+//                                          trial gets its own warm-up instead of a jump rejected as outliers
 //   outputs: state        msg::PushState   robot (x, y, theta, v, w) + object (x, y, theta, vx, vy, omega), W,
 //                                          stamped with the measurement's time; `ready` says it may be used
 //
@@ -26,6 +28,7 @@
 #include <pushflow/pushflow.h>
 
 #include <memory>
+#include <optional>
 
 namespace pushflow::estimator {
 
@@ -39,6 +42,7 @@ class StateEstimatorNode : public Node {
 
   InputPort<msg::Pose> object_pose_port() const { return object_pose_; }
   InputPort<msg::RobotState> robot_state_port() const { return robot_state_; }
+  InputPort<msg::EpisodeEvent> episode_port() const { return episode_; }
   OutputPort<msg::PushState> state_port() const { return state_; }
 
  private:
@@ -47,6 +51,7 @@ class StateEstimatorNode : public Node {
 
   InputPort<msg::Pose> object_pose_;
   InputPort<msg::RobotState> robot_state_;
+  InputPort<msg::EpisodeEvent> episode_;
   OutputPort<msg::PushState> state_;
 
   Param<std::string> filter_;
@@ -62,6 +67,7 @@ class StateEstimatorNode : public Node {
 
   std::unique_ptr<PoseTracker> tracker_;
   int64_t robot_unavailable_ = 0;  // emitted states whose robot part was missing, malformed or stale
+  std::optional<int64_t> last_episode_start_ns_;
 };
 
 }  // namespace pushflow::estimator

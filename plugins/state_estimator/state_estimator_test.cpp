@@ -416,6 +416,8 @@ TEST_F(StateEstimatorNodeTest, DeclaresItsPortsAndParameters) {
   const NodeContract& c = node_.contract();
   ASSERT_NE(c.find_input("object_pose"), nullptr);
   EXPECT_EQ(c.find_input("object_pose")->type.name, "pushflow.msg.Pose");
+  ASSERT_NE(c.find_input("episode"), nullptr);
+  EXPECT_FALSE(c.find_input("episode")->required);
   ASSERT_NE(c.find_input("robot_state"), nullptr);
   EXPECT_EQ(c.find_input("robot_state")->type.name, "pushflow.msg.RobotState");
   ASSERT_NE(c.find_output("state"), nullptr);
@@ -483,6 +485,32 @@ TEST_F(StateEstimatorNodeTest, EmitsZeroVelocitiesUntilReadyThenTheObjectsMotion
     EXPECT_TRUE(node.close(ctx).ok());
     EXPECT_NE(ctx.logged_text().find("74 measurements accepted"), std::string::npos) << ctx.logged_text();
   }
+}
+
+TEST_F(StateEstimatorNodeTest, ANewEpisodeRestartsTheWarmup) {
+  FakeProcessContext ctx(node_);
+  ASSERT_TRUE(node_.open(ctx).ok());
+  msg::EpisodeEvent start;
+  start.set_kind(msg::EpisodeEvent::START);
+  ctx.set_input(node_.episode_port(), start, 0);
+  const msg::PushState* state = nullptr;
+  for (int k = 0; k < 40; ++k) state = fire(ctx, pose_msg(Vector3d(0.02 * k, 0, 0), ns(k / 8.0)), k / 8.0);
+  ASSERT_TRUE(state->ready());
+
+  // The next trial: the box is elsewhere and the world says so. No outlier rejections: the track starts afresh.
+  ctx.set_input(node_.episode_port(), start, ns(5.0));
+  state = fire(ctx, pose_msg(Vector3d(3.0, 1.0, 0.5), ns(5.0)), 5.0);
+  ASSERT_NE(state, nullptr);
+  EXPECT_FALSE(state->ready());
+  EXPECT_EQ(state->object().x(), 3.0);
+  EXPECT_EQ(state->object().vx(), 0.0);
+  EXPECT_NE(ctx.logged_text().find("episode started at 5000000000 ns: track reset"), std::string::npos);
+  // The same START seen again by a later firing (LATEST_BEFORE holds it) does not reset again: one restart in all
+  // (the START before the first track resets nothing).
+  state = fire(ctx, pose_msg(Vector3d(3.0, 1.0, 0.5), ns(5.125)), 5.125);
+  ASSERT_NE(state, nullptr);
+  ASSERT_TRUE(node_.close(ctx).ok());
+  EXPECT_NE(ctx.logged_text().find("0 outliers rejected, 1 restarts"), std::string::npos) << ctx.logged_text();
 }
 
 TEST_F(StateEstimatorNodeTest, MalformedPoseIsDroppedWithAWarning) {
