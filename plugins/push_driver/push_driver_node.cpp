@@ -1,184 +1,145 @@
-// push_driver: randomized in-contact pushes for data collection (see push_policy.h and README.md).
-//
-//   world.robot_state, world.object_state_gt (EXACT, 120 Hz) --> push_driver --> cmd_vel (10 Hz) --> world (back edge)
-//   world.episode (LATEST_BEFORE, optional) ------------------^        \--> step log CSV (one row per command)
-//
-// It fires on every state sample and commands at control_period_s, so each command is computed from, and logged
-// with, the state at exactly its own timestamp. Each row of the step log holds that state and the command applied
-// during [t_s, t_s + control_period_s), the format the object dynamics trainer reads.
-#include "push_policy.h"
-
-#include <pushflow/pnn/step_log.h>
-#include <pushflow/pushflow.h>
+#include "push_driver_node.h"
 
 #include <spdlog/spdlog.h>
 
 #include <cmath>
 #include <filesystem>
-#include <optional>
-#include <string>
 
-namespace pushflow {
-namespace {
+namespace pushflow::push_driver {
 
-class PushDriver : public Node {
- public:
-  PushDriver() {
-    robot_state_ = declare_input<msg::RobotState>("robot_state", "robot state in W; drives the node");
-    object_state_ = declare_input<msg::ObjectState>("object_state", "box state in W at the same stamps");
-    episode_ = declare_input<msg::EpisodeEvent>(
-        "episode", "a new START event restarts the policy and the step log's episode (LATEST_BEFORE)",
-        /*required=*/false);
-    cmd_vel_ = declare_output<msg::Control>("cmd_vel", "v (m/s), w (rad/s), every control_period_s");
+PushDriverNode::PushDriverNode() {
+  robot_state_ = declare_input<msg::RobotState>("robot_state", "robot state in W; drives the node");
+  object_state_ = declare_input<msg::ObjectState>("object_state", "box state in W at the same stamps");
+  episode_ = declare_input<msg::EpisodeEvent>(
+      "episode", "a new START event restarts the policy and the step log's episode (LATEST_BEFORE)",
+      /*required=*/false);
+  cmd_vel_ = declare_output<msg::Control>("cmd_vel", "v (m/s), w (rad/s), every control_period_s");
 
-    control_period_s_ = declare_param<double>("control_period_s", 0.1, "time between commands", {0.005, 10});
-    v_min_ = declare_param<double>("v_min_mps", 0.15, "slowest forward speed of a segment", {0, 5});
-    v_max_ = declare_param<double>("v_max_mps", 0.6, "fastest forward speed of a segment", {0, 5});
-    w_explore_ = declare_param<double>("w_explore_max_radps", 0.6, "turn rates of explore segments: [-max, max]",
-                                       {0, 10});
-    segment_min_ = declare_param<double>("segment_min_s", 0.5, "shortest segment", {0.01, 1000});
-    segment_max_ = declare_param<double>("segment_max_s", 2.5, "longest segment", {0.01, 1000});
-    p_goal_ = declare_param<double>("p_goal", 0.25, "probability of a goal-directed segment", {0, 1});
-    p_straight_ = declare_param<double>("p_straight", 0.25, "probability of a straight segment", {0, 1});
-    k_goal_ = declare_param<double>("k_goal", 1.0, "goal steering gain, rad/s per rad of heading error", {0, 100});
-    k_contact_ = declare_param<double>("k_contact", 1.0, "contact steering gain, rad/s per rad of box bearing",
-                                       {0, 100});
-    reacquire_ = declare_param<double>("reacquire_bearing_rad", 0.5,
-                                       "box bearing beyond which the robot only steers back to the box", {0, 3.2});
-    w_max_ = declare_param<double>("w_max_radps", 1.0, "clamp of the commanded |w|", {0, 10});
-    step_log_ = declare_param<std::string>("step_log", "",
-                                           "step-log CSV to write (one row per command); empty: none");
-    overwrite_ = declare_param<bool>("overwrite", false, "replace an existing step log");
-  }
+  control_period_s_ = declare_param<double>("control_period_s", 0.1, "time between commands", {0.005, 10});
+  v_min_ = declare_param<double>("v_min_mps", 0.15, "slowest forward speed of a segment", {0, 5});
+  v_max_ = declare_param<double>("v_max_mps", 0.6, "fastest forward speed of a segment", {0, 5});
+  w_explore_ = declare_param<double>("w_explore_max_radps", 0.6, "turn rates of explore segments: [-max, max]",
+                                     {0, 10});
+  segment_min_ = declare_param<double>("segment_min_s", 0.5, "shortest segment", {0.01, 1000});
+  segment_max_ = declare_param<double>("segment_max_s", 2.5, "longest segment", {0.01, 1000});
+  p_goal_ = declare_param<double>("p_goal", 0.25, "probability of a goal-directed segment", {0, 1});
+  p_straight_ = declare_param<double>("p_straight", 0.25, "probability of a straight segment", {0, 1});
+  k_goal_ = declare_param<double>("k_goal", 1.0, "goal steering gain, rad/s per rad of heading error", {0, 100});
+  k_contact_ = declare_param<double>("k_contact", 1.0, "contact steering gain, rad/s per rad of box bearing",
+                                     {0, 100});
+  reacquire_ = declare_param<double>("reacquire_bearing_rad", 0.5,
+                                     "box bearing beyond which the robot only steers back to the box", {0, 3.2});
+  w_max_ = declare_param<double>("w_max_radps", 1.0, "clamp of the commanded |w|", {0, 10});
+  step_log_ = declare_param<std::string>("step_log", "",
+                                         "step-log CSV to write (one row per command); empty: none");
+  overwrite_ = declare_param<bool>("overwrite", false, "replace an existing step log");
+}
 
-  Status open(Context& ctx) override {
-    push_driver::PushPolicyOptions options;
-    options.v_min_mps = ctx.param(v_min_);
-    options.v_max_mps = ctx.param(v_max_);
-    options.w_explore_max_radps = ctx.param(w_explore_);
-    options.segment_min_s = ctx.param(segment_min_);
-    options.segment_max_s = ctx.param(segment_max_);
-    options.p_goal = ctx.param(p_goal_);
-    options.p_straight = ctx.param(p_straight_);
-    options.k_goal = ctx.param(k_goal_);
-    options.k_contact = ctx.param(k_contact_);
-    options.reacquire_bearing_rad = ctx.param(reacquire_);
-    options.w_max_radps = ctx.param(w_max_);
-    PF_CHECK(options.v_min_mps <= options.v_max_mps)
-        << "v_min_mps (" << options.v_min_mps << ") exceeds v_max_mps (" << options.v_max_mps << ")";
-    PF_CHECK(options.segment_min_s <= options.segment_max_s)
-        << "segment_min_s (" << options.segment_min_s << ") exceeds segment_max_s (" << options.segment_max_s << ")";
-    PF_CHECK(options.p_goal + options.p_straight <= 1.0)
-        << "p_goal + p_straight must not exceed 1, got " << options.p_goal + options.p_straight;
-    policy_.emplace(options, ctx.seed());
-    period_ns_ = static_cast<int64_t>(std::llround(ctx.param(control_period_s_) * 1e9));
+Status PushDriverNode::open(Context& ctx) {
+  PushPolicyOptions options;
+  options.v_min_mps = ctx.param(v_min_);
+  options.v_max_mps = ctx.param(v_max_);
+  options.w_explore_max_radps = ctx.param(w_explore_);
+  options.segment_min_s = ctx.param(segment_min_);
+  options.segment_max_s = ctx.param(segment_max_);
+  options.p_goal = ctx.param(p_goal_);
+  options.p_straight = ctx.param(p_straight_);
+  options.k_goal = ctx.param(k_goal_);
+  options.k_contact = ctx.param(k_contact_);
+  options.reacquire_bearing_rad = ctx.param(reacquire_);
+  options.w_max_radps = ctx.param(w_max_);
+  PF_CHECK(options.v_min_mps <= options.v_max_mps)
+      << "v_min_mps (" << options.v_min_mps << ") exceeds v_max_mps (" << options.v_max_mps << ")";
+  PF_CHECK(options.segment_min_s <= options.segment_max_s)
+      << "segment_min_s (" << options.segment_min_s << ") exceeds segment_max_s (" << options.segment_max_s << ")";
+  PF_CHECK(options.p_goal + options.p_straight <= 1.0)
+      << "p_goal + p_straight must not exceed 1, got " << options.p_goal + options.p_straight;
+  policy_.emplace(options, ctx.seed());
+  period_ns_ = static_cast<int64_t>(std::llround(ctx.param(control_period_s_) * 1e9));
 
-    // The file itself is created at the first command, so a graph that fails to open leaves nothing behind.
-    step_log_path_ = ctx.param(step_log_);
-    if (!step_log_path_.empty()) {
-      std::error_code error;
-      PF_CHECK(ctx.param(overwrite_) || !std::filesystem::exists(step_log_path_, error))
-          << "step log '" << step_log_path_ << "' already exists; choose another step_log or set overwrite: true";
-    }
-    return Status::Ok();
-  }
-
-  Status process(ProcessContext& ctx) override {
-    const msg::RobotState* robot = ctx.input(robot_state_);
-    const msg::ObjectState* object = ctx.input(object_state_);
-    PF_CHECK(robot && object) << "robot_state and object_state are both needed";
-    update_episode(ctx);
-
-    const int64_t t_ns = ctx.stamp_ns();
-    // Stamps may carry rounding from the physics step; a sample within half a millisecond of the tick counts.
-    constexpr int64_t kTickSlack_ns = 500'000;
-    if (next_command_ns_ && t_ns + kTickSlack_ns < *next_command_ns_) return Status::Ok();
-    // The next tick stays on the period's grid, and never in the past after a gap in the states.
-    int64_t next_ns = (next_command_ns_ ? *next_command_ns_ : t_ns) + period_ns_;
-    while (next_ns <= t_ns) next_ns += period_ns_;
-    next_command_ns_ = next_ns;
-
-    const double t_s = static_cast<double>(t_ns) * 1e-9;
-    const push_driver::PushCommand command =
-        policy_->step(t_s, {robot->x(), robot->y(), robot->theta()}, {object->x(), object->y(), object->theta()});
-    msg::Control control;
-    control.mutable_header()->set_stamp_ns(t_ns);
-    control.set_v(command.v_mps);
-    control.set_w(command.w_radps);
-    ctx.emit(cmd_vel_, std::move(control));
-    ++commands_;
-    if (command.kind == push_driver::SegmentKind::kReacquire) ++reacquiring_;
-
-    if (!step_log_path_.empty() && !logging_) {
-      const Status opened = open_step_log();
-      if (!opened.ok()) {
-        step_log_path_.clear();  // report it once, then drive on without a log
-        return opened;
-      }
-    }
-    if (logging_) {
-      Eigen::Matrix<float, pnn::kStateDim, 1> state;
-      state << robot->x(), robot->y(), robot->theta(), robot->v(), robot->w(), object->x(), object->y(),
-          object->theta(), object->vx(), object->vy(), object->omega();
-      step_log_writer_.write(std::to_string(episode_index_), t_s, state, static_cast<float>(command.v_mps),
-                             static_cast<float>(command.w_radps));
-    }
-    return Status::Ok();
-  }
-
-  Status close(Context& ctx) override {
-    ctx.log().info("{} commands over {} episode(s), {} of them steering back to a slipping box", commands_,
-                   episode_index_ + 1, reacquiring_);
-    if (logging_) return step_log_writer_.close();
-    return Status::Ok();
-  }
-
- private:
-  Status open_step_log() {
+  // The file itself is created at the first command, so a graph that fails to open leaves nothing behind.
+  step_log_path_ = ctx.param(step_log_);
+  if (!step_log_path_.empty()) {
     std::error_code error;
-    const std::filesystem::path parent = std::filesystem::path(step_log_path_).parent_path();
-    if (!parent.empty()) {
-      std::filesystem::create_directories(parent, error);
-      PF_CHECK(!error) << "cannot create the folder of step log '" << step_log_path_ << "': " << error.message();
+    PF_CHECK(ctx.param(overwrite_) || !std::filesystem::exists(step_log_path_, error))
+        << "step log '" << step_log_path_ << "' already exists; choose another step_log or set overwrite: true";
+  }
+  return Status::Ok();
+}
+
+Status PushDriverNode::process(ProcessContext& ctx) {
+  const msg::RobotState* robot = ctx.input(robot_state_);
+  const msg::ObjectState* object = ctx.input(object_state_);
+  PF_CHECK(robot && object) << "robot_state and object_state are both needed";
+  update_episode(ctx);
+
+  const int64_t t_ns = ctx.stamp_ns();
+  // Stamps may carry rounding from the physics step; a sample within half a millisecond of the tick counts.
+  constexpr int64_t kTickSlack_ns = 500'000;
+  if (next_command_ns_ && t_ns + kTickSlack_ns < *next_command_ns_) return Status::Ok();
+  // The next tick stays on the period's grid, and never in the past after a gap in the states.
+  int64_t next_ns = (next_command_ns_ ? *next_command_ns_ : t_ns) + period_ns_;
+  while (next_ns <= t_ns) next_ns += period_ns_;
+  next_command_ns_ = next_ns;
+
+  const double t_s = static_cast<double>(t_ns) * 1e-9;
+  const PushCommand command =
+      policy_->step(t_s, {robot->x(), robot->y(), robot->theta()}, {object->x(), object->y(), object->theta()});
+  msg::Control control;
+  control.mutable_header()->set_stamp_ns(t_ns);
+  control.set_v(command.v_mps);
+  control.set_w(command.w_radps);
+  ctx.emit(cmd_vel_, std::move(control));
+  ++commands_;
+  if (command.kind == SegmentKind::kReacquire) ++reacquiring_;
+
+  if (!step_log_path_.empty() && !logging_) {
+    const Status opened = open_step_log();
+    if (!opened.ok()) {
+      step_log_path_.clear();  // report it once, then drive on without a log
+      return opened;
     }
-    PF_RETURN_IF_ERROR(step_log_writer_.open(step_log_path_));
-    logging_ = true;
-    return Status::Ok();
   }
-
-  // A START newer than the current episode's begins the next one: fresh segment, new episode in the step log.
-  void update_episode(ProcessContext& ctx) {
-    const msg::EpisodeEvent* event = ctx.input(episode_);
-    if (!event || event->kind() != msg::EpisodeEvent::START) return;
-    const int64_t stamp_ns = *ctx.input_stamp_ns(episode_);
-    if (episode_start_ns_ && *episode_start_ns_ == stamp_ns) return;
-    if (episode_start_ns_) ++episode_index_;
-    episode_start_ns_ = stamp_ns;
-    policy_->start_episode();
-    next_command_ns_.reset();  // command at once: the world has just reset
+  if (logging_) {
+    Eigen::Matrix<float, pnn::kStateDim, 1> state;
+    state << robot->x(), robot->y(), robot->theta(), robot->v(), robot->w(), object->x(), object->y(),
+        object->theta(), object->vx(), object->vy(), object->omega();
+    step_log_writer_.write(std::to_string(episode_index_), t_s, state, static_cast<float>(command.v_mps),
+                           static_cast<float>(command.w_radps));
   }
+  return Status::Ok();
+}
 
-  InputPort<msg::RobotState> robot_state_;
-  InputPort<msg::ObjectState> object_state_;
-  InputPort<msg::EpisodeEvent> episode_;
-  OutputPort<msg::Control> cmd_vel_;
-  Param<double> control_period_s_, v_min_, v_max_, w_explore_, segment_min_, segment_max_, p_goal_, p_straight_,
-      k_goal_, k_contact_, reacquire_, w_max_;
-  Param<std::string> step_log_;
-  Param<bool> overwrite_;
+Status PushDriverNode::close(Context& ctx) {
+  ctx.log().info("{} commands over {} episode(s), {} of them steering back to a slipping box", commands_,
+                 episode_index_ + 1, reacquiring_);
+  if (commands_ > 0) ctx.record_metric("reacquire_fraction", static_cast<double>(reacquiring_) / commands_);
+  if (logging_) return step_log_writer_.close();
+  return Status::Ok();
+}
 
-  std::optional<push_driver::PushPolicy> policy_;
-  int64_t period_ns_ = 0;
-  std::optional<int64_t> next_command_ns_;
-  std::optional<int64_t> episode_start_ns_;
-  int episode_index_ = 0;
-  int64_t commands_ = 0, reacquiring_ = 0;
-  std::string step_log_path_;
-  bool logging_ = false;  // the step log is open
-  pnn::StepLogWriter step_log_writer_;
-};
+Status PushDriverNode::open_step_log() {
+  std::error_code error;
+  const std::filesystem::path parent = std::filesystem::path(step_log_path_).parent_path();
+  if (!parent.empty()) {
+    std::filesystem::create_directories(parent, error);
+    PF_CHECK(!error) << "cannot create the folder of step log '" << step_log_path_ << "': " << error.message();
+  }
+  PF_RETURN_IF_ERROR(step_log_writer_.open(step_log_path_));
+  logging_ = true;
+  return Status::Ok();
+}
 
-}  // namespace
-}  // namespace pushflow
+// A START newer than the current episode's begins the next one: fresh segment, new episode in the step log.
+void PushDriverNode::update_episode(ProcessContext& ctx) {
+  const msg::EpisodeEvent* event = ctx.input(episode_);
+  if (!event || event->kind() != msg::EpisodeEvent::START) return;
+  const int64_t stamp_ns = *ctx.input_stamp_ns(episode_);
+  if (episode_start_ns_ && *episode_start_ns_ == stamp_ns) return;
+  if (episode_start_ns_) ++episode_index_;
+  episode_start_ns_ = stamp_ns;
+  policy_->start_episode();
+  next_command_ns_.reset();  // command at once: the world has just reset
+}
 
-PUSHFLOW_PLUGIN(pushflow::PushDriver, "Randomized in-contact pushes for data collection (not MPPI)")
+}  // namespace pushflow::push_driver

@@ -1,10 +1,15 @@
-// Tests of the data-collection pushing policy: determinism, piecewise-constant segments, the contact guard, goal
-// steering and the mix of segment kinds.
+// Tests of the data-collection pushing policy (determinism, piecewise-constant segments, the contact guard, goal
+// steering, the mix of segment kinds) and of the node (control grid, episodes, step log).
+#include "push_driver_node.h"
 #include "push_policy.h"
+
+#include <pushflow/testing/fake_process_context.h>
 
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <filesystem>
+#include <fstream>
 #include <map>
 
 using namespace pushflow::push_driver;
@@ -119,4 +124,118 @@ TEST(PushPolicy, BearingAndAngleWrapping) {
   EXPECT_NEAR(PushPolicy::box_bearing_rad({0, 0, 0}, {0, 1, 0}), M_PI / 2, 1e-12);
   EXPECT_NEAR(wrap_angle_rad(3 * M_PI / 2), -M_PI / 2, 1e-12);
   EXPECT_NEAR(wrap_angle_rad(-M_PI), M_PI, 1e-12);
+}
+
+// ------------------------------------------------------------------------------------------------------------
+// The node, driven through the SDK's FakeProcessContext.
+
+namespace {
+
+namespace fs = std::filesystem;
+using pushflow::msg::Control;
+using pushflow::testing::FakeProcessContext;
+
+// Stamps as the world publishes them at 120 Hz: whole nanoseconds, so not exactly on the 0.1 s grid.
+int64_t state_stamp_ns(int k) { return static_cast<int64_t>(k * (1e9 / 120.0)); }
+
+// Feeds one state sample (robot driving along x, box ahead of it) and fires the node.
+void fire_state(pushflow::push_driver::PushDriverNode& node, FakeProcessContext& ctx, int k) {
+  const int64_t t_ns = state_stamp_ns(k);
+  pushflow::msg::RobotState robot;
+  robot.set_x(0.3 * k / 120.0);
+  robot.set_v(0.3);
+  pushflow::msg::ObjectState object;
+  object.set_x(robot.x() + 0.66);
+  object.set_vx(0.3);
+  ctx.set_input("robot_state", robot, t_ns);
+  ctx.set_input("object_state", object, t_ns);
+  ctx.set_stamp_ns(t_ns);
+  ASSERT_TRUE(node.process(ctx).ok());
+}
+
+fs::path temp_file(const std::string& name) {
+  return fs::temp_directory_path() / ("push_driver_test_" + std::to_string(::getpid()) + "_" + name);
+}
+
+}  // namespace
+
+TEST(PushDriverNode, CommandsOnTheControlGridAndLogsEveryCommand) {
+  const fs::path log = temp_file("grid.csv");
+  fs::remove(log);
+  pushflow::push_driver::PushDriverNode node;
+  FakeProcessContext ctx(node.contract());
+  ctx.set_param("step_log", log.string());
+  ASSERT_TRUE(node.open(ctx).ok());
+  EXPECT_FALSE(fs::exists(log)) << "the log is created at the first command, not at open()";
+  for (int k = 0; k < 120; ++k) fire_state(node, ctx, k);  // 1 s of states
+  ASSERT_TRUE(node.close(ctx).ok());
+
+  const auto commands = ctx.outputs<Control>("cmd_vel");
+  ASSERT_EQ(commands.size(), 10u);  // 10 Hz
+  for (size_t i = 0; i < commands.size(); ++i) {
+    EXPECT_EQ(commands[i].first, state_stamp_ns(static_cast<int>(12 * i))) << "one command every 12th state";
+    EXPECT_EQ(commands[i].second->header().stamp_ns(), commands[i].first);
+  }
+
+  std::vector<pushflow::pnn::Trajectory> trajectories;
+  ASSERT_TRUE(pushflow::pnn::read_step_logs({log.string()}, 0.1, &trajectories).ok());
+  ASSERT_EQ(trajectories.size(), 1u);
+  ASSERT_EQ(trajectories[0].steps(), 10);
+  for (int i = 0; i < 10; ++i) {
+    EXPECT_FLOAT_EQ(trajectories[0].controls(0, i), static_cast<float>(commands[i].second->v()));
+    EXPECT_FLOAT_EQ(trajectories[0].controls(1, i), static_cast<float>(commands[i].second->w()));
+    EXPECT_NEAR(trajectories[0].states(pushflow::pnn::kObjectX, i) - trajectories[0].states(pushflow::pnn::kRobotX, i),
+                0.66, 1e-5);
+  }
+  fs::remove(log);
+}
+
+TEST(PushDriverNode, StartEventBeginsANewEpisodeAndCommandsAtOnce) {
+  const fs::path log = temp_file("episodes.csv");
+  fs::remove(log);
+  pushflow::push_driver::PushDriverNode node;
+  FakeProcessContext ctx(node.contract());
+  ctx.set_param("step_log", log.string());
+  ASSERT_TRUE(node.open(ctx).ok());
+  pushflow::msg::EpisodeEvent start;
+  start.set_kind(pushflow::msg::EpisodeEvent::START);
+  ctx.set_input("episode", start, 0);
+  for (int k = 0; k < 50; ++k) fire_state(node, ctx, k);
+  // The world resets at sample 50 (between control ticks 48 and 60) and says so with a new START.
+  ctx.set_input("episode", start, state_stamp_ns(50));
+  for (int k = 50; k < 80; ++k) fire_state(node, ctx, k);
+  ASSERT_TRUE(node.close(ctx).ok());
+
+  std::vector<int64_t> stamps;
+  for (const auto& c : ctx.outputs<Control>("cmd_vel")) stamps.push_back(c.first);
+  EXPECT_EQ(stamps, (std::vector<int64_t>{state_stamp_ns(0), state_stamp_ns(12), state_stamp_ns(24),
+                                          state_stamp_ns(36), state_stamp_ns(48), state_stamp_ns(50),
+                                          state_stamp_ns(62), state_stamp_ns(74)}));
+  std::vector<pushflow::pnn::Trajectory> trajectories;
+  ASSERT_TRUE(pushflow::pnn::read_step_logs({log.string()}, 0.1, &trajectories).ok());
+  ASSERT_EQ(trajectories.size(), 2u);
+  EXPECT_EQ(trajectories[0].steps(), 5);
+  EXPECT_EQ(trajectories[1].steps(), 3);
+  EXPECT_NE(trajectories[0].episode, trajectories[1].episode);
+  fs::remove(log);
+}
+
+TEST(PushDriverNode, RefusesToOverwriteAStepLogAndChecksItsRanges) {
+  const fs::path log = temp_file("existing.csv");
+  std::ofstream(log) << "keep me";
+  pushflow::push_driver::PushDriverNode node;
+  FakeProcessContext ctx(node.contract());
+  ctx.set_param("step_log", log.string());
+  const pushflow::Status refused = node.open(ctx);
+  ASSERT_FALSE(refused.ok());
+  EXPECT_NE(refused.message().find(log.string()), std::string::npos) << refused.message();
+  ctx.set_param("overwrite", true);
+  EXPECT_TRUE(node.open(ctx).ok());
+  fs::remove(log);
+
+  FakeProcessContext bad(node.contract());
+  bad.set_param("v_min_mps", 0.8);  // above v_max_mps
+  const pushflow::Status status = node.open(bad);
+  ASSERT_FALSE(status.ok());
+  EXPECT_NE(status.message().find("v_min_mps"), std::string::npos) << status.message();
 }
