@@ -193,6 +193,18 @@ node { name: "slow" plugin: "test_busy_relay" charge { mode: FIXED fixed_ms: 30 
   EXPECT_EQ(l.max(), 30'000'000);
 }
 
+TEST(Executor, MaxRateDecimatesAFastStream) {
+  const std::string path = temp_path("rate");
+  const auto report = run_text("executor { clock: SIM duration_s: 1 }\n" + source("pose", 120) + R"(
+node { name: "rec" plugin: "test_recorder" max_rate_hz: 10 param { key: "path" value: ")" + path + R"(" }
+       input { port: "a" from: "pose.out" } }
+)");
+  const auto records = parse_records(path);
+  ASSERT_EQ(records.size(), 11u);  // 0, 0.1, ..., 1.0 s out of 121 states
+  for (size_t i = 1; i < records.size(); ++i) EXPECT_NEAR(records[i].stamp - records[i - 1].stamp, 1e8, kPeriod120);
+  EXPECT_EQ(drops(edge(report, "rec.a"), runtime::DropReason::kRateLimited), 110u);
+}
+
 TEST(Executor, EndOfStreamWhenEverySourceHasFinished) {
   const std::string path = temp_path("eos");
   const auto report = run_text(source("src", 100, 5) + recorder(path, R"(input { port: "a" from: "src.out" })"));

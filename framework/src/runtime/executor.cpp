@@ -157,7 +157,8 @@ struct Executor::Impl {
         }
         configs.push_back(std::move(cfg));
       }
-      rt->aligner = std::make_unique<InputAligner>(std::move(configs));
+      const double rate = graph->nodes[i].max_rate_hz;
+      rt->aligner = std::make_unique<InputAligner>(std::move(configs), rate > 0 ? static_cast<int64_t>(1e9 / rate) : 0);
       rt->input_full = std::make_unique<std::atomic<bool>[]>(c.inputs.size());
       for (size_t p = 0; p < c.inputs.size(); ++p) rt->input_full[p] = false;
       rt->subscribers.resize(c.outputs.size());

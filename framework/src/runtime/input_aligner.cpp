@@ -16,6 +16,7 @@ const char* to_string(DropReason reason) {
     case DropReason::kSuperseded: return "superseded";
     case DropReason::kStampDecreased: return "stamp_decreased";
     case DropReason::kLeftAtShutdown: return "left_at_shutdown";
+    case DropReason::kRateLimited: return "rate_limited";
     case DropReason::kCount: break;
   }
   return "?";
@@ -27,7 +28,7 @@ uint64_t InputStats::total_drops() const {
   return n;
 }
 
-InputAligner::InputAligner(std::vector<InputConfig> inputs) {
+InputAligner::InputAligner(std::vector<InputConfig> inputs, int64_t min_period_ns) : min_period_ns_(min_period_ns) {
   for (size_t i = 0; i < inputs.size(); ++i) {
     Input in;
     in.config = std::move(inputs[i]);
@@ -114,6 +115,10 @@ bool InputAligner::try_take(Firing* out) {
       aligned = aligned && in.queue.front().packet.stamp_ns == t;
     }
     if (!aligned) continue;
+    if (min_period_ns_ > 0 && last_fired_ns_ != INT64_MIN && t + min_period_ns_ / 20 < last_fired_ns_ + min_period_ns_) {
+      drop_driver_heads(DropReason::kRateLimited);
+      continue;
+    }
 
     // 2. WAIT_UNTIL: the latest packet valid at or before t gates the firing.
     bool retry = false;
@@ -177,6 +182,7 @@ bool InputAligner::try_take(Firing* out) {
 
     // Fire: consume the EXACT and WAIT_UNTIL packets; sampled ones stay available for later firings.
     out->stamp_ns = t;
+    last_fired_ns_ = t;
     out->oldest_arrival_ns = INT64_MAX;
     out->oldest_arrival_wall_ns = INT64_MAX;
     auto consume = [&](int index) {

@@ -240,6 +240,9 @@ Status validate_graph(const GraphFile& file, PluginLoader& loader, ResolvedGraph
       problems.add(rn.location, n.name()) << "max_concurrency " << n.max_concurrency() << " is out of range [0, 64]";
     rn.max_concurrency = std::max(1, n.max_concurrency());
     rn.charge = n.charge();
+    rn.max_rate_hz = n.max_rate_hz();
+    if (n.max_rate_hz() < 0 || n.max_rate_hz() > 1e6)
+      problems.add(rn.location, n.name()) << "max_rate_hz " << n.max_rate_hz() << " is out of range [0, 1e6]";
     if (rn.charge.mode() == graph::ComputeCharge::FIXED && rn.charge.fixed_ms() < 0)
       problems.add(rn.location, n.name()) << "charge.fixed_ms must be >= 0";
     const LoadedPlugin* plugin = nullptr;

@@ -25,6 +25,7 @@ enum class DropReason {
   kSuperseded,             // a newer packet made this one useless before it was used
   kStampDecreased,         // the producer broke timestamp order on this stream
   kLeftAtShutdown,         // still queued when the graph stopped
+  kRateLimited,            // the node's max_rate_hz skipped this firing
   kCount
 };
 const char* to_string(DropReason reason);
@@ -58,7 +59,8 @@ class InputAligner {
     PortType type;
   };
 
-  explicit InputAligner(std::vector<InputConfig> inputs);
+  // min_period_ns > 0: fire at most once per period (by timestamp).
+  explicit InputAligner(std::vector<InputConfig> inputs, int64_t min_period_ns = 0);
 
   // Queues a packet (arrival_ns on the graph clock). Returns false when it was refused (and counted).
   bool push(int input, const Packet& packet, int64_t arrival_ns, int64_t arrival_wall_ns);
@@ -101,6 +103,8 @@ class InputAligner {
 
   std::vector<Input> inputs_;
   std::vector<int> drivers_, wait_until_, latest_before_, nearest_;
+  int64_t min_period_ns_;
+  int64_t last_fired_ns_ = INT64_MIN;
 };
 
 }  // namespace pushflow::runtime

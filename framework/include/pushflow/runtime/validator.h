@@ -34,6 +34,7 @@ struct ResolvedNode {
   std::vector<ResolvedInput> inputs;  // by the contract's input index
   int max_concurrency = 1;
   graph::ComputeCharge charge;
+  double max_rate_hz = 0;
   SourceLocation location;
 
   const NodeContract& contract() const { return node->contract(); }
