@@ -78,33 +78,98 @@ const char* to_string(PnpStatus status) {
   return "unknown";
 }
 
-PnpStatus PnpRansac::solve(const CorrespondenceSet& points, const PinholeCamera& camera, const PnpOptions& options,
-                           const Eigen::Isometry3d* initial_guess, PnpResult* result) {
-  result->rms_px = 0.0;
-  result->iterations = 0;
-  result->initial_guess_was_best = false;
+namespace {
+
+// Everything that can be wrong with the input before any work is done; kOk (and *message untouched) otherwise.
+PnpStatus check_input(const CorrespondenceSet& points, const PinholeCamera& camera, const PnpOptions& options,
+                      const Eigen::Isometry3d* initial_guess, std::string* message) {
   std::string reason;
-  if (!options.IsValid(&reason)) return fail(result, PnpStatus::kInvalidInput, "options: " + reason);
+  if (!options.IsValid(&reason)) {
+    *message = "options: " + reason;
+    return PnpStatus::kInvalidInput;
+  }
   if (!(camera.fx > 0.0 && camera.fy > 0.0 && std::isfinite(camera.fx) && std::isfinite(camera.fy) &&
         std::isfinite(camera.cx) && std::isfinite(camera.cy))) {
     std::ostringstream os;
     os << "camera intrinsics must be finite with fx, fy > 0 (got fx=" << camera.fx << " fy=" << camera.fy
        << " cx=" << camera.cx << " cy=" << camera.cy << ")";
-    return fail(result, PnpStatus::kInvalidInput, os.str());
+    *message = os.str();
+    return PnpStatus::kInvalidInput;
   }
   if (initial_guess && !is_valid_pose(*initial_guess)) {
-    return fail(result, PnpStatus::kInvalidInput, "the initial guess is not a finite rigid transform");
+    *message = "the initial guess is not a finite rigid transform";
+    return PnpStatus::kInvalidInput;
   }
   const int n = static_cast<int>(points.size());
   if (n < options.min_correspondences) {
     std::ostringstream os;
     os << n << " correspondences, at least " << options.min_correspondences << " needed";
-    return fail(result, PnpStatus::kTooFewCorrespondences, os.str());
+    *message = os.str();
+    return PnpStatus::kTooFewCorrespondences;
   }
-  if (!all_finite(points, &reason)) return fail(result, PnpStatus::kNonFiniteInput, reason);
-  if (!is_well_conditioned(points, &reason)) return fail(result, PnpStatus::kDegenerateConfiguration, reason);
+  if (!all_finite(points, message)) return PnpStatus::kNonFiniteInput;
+  if (!is_well_conditioned(points, message)) return PnpStatus::kDegenerateConfiguration;
+  return PnpStatus::kOk;
+}
 
-  // Single-precision working copies for the scoring loop (the buffers keep their capacity between calls).
+// Draws kSampleSize distinct indices in [0, n).
+void draw_sample(FastRng* rng, int n, int sample[kSampleSize]) {
+  for (int k = 0; k < kSampleSize; ++k) {
+    do {
+      sample[k] = static_cast<int>(rng->below(static_cast<uint32_t>(n)));
+    } while (std::find(sample, sample + k, sample[k]) != sample + k);
+  }
+}
+
+}  // namespace
+
+PnpStatus PnpRansac::solve(const CorrespondenceSet& points, const PinholeCamera& camera, const PnpOptions& options,
+                           const Eigen::Isometry3d* initial_guess, PnpResult* result) {
+  result->rms_px = 0.0;
+  result->iterations = 0;
+  result->initial_guess_was_best = false;
+  std::string message;
+  const PnpStatus input_status = check_input(points, camera, options, initial_guess, &message);
+  if (input_status != PnpStatus::kOk) return fail(result, input_status, std::move(message));
+
+  prepare_scoring(points, camera);
+  Eigen::Matrix3d R;
+  Eigen::Vector3d t;
+  const int best_count = search(points, camera, options, initial_guess, result, &R, &t);
+  if (best_count < options.min_inliers) {
+    std::ostringstream os;
+    os << "the best of " << result->iterations << " hypotheses explains " << std::max(best_count, 0) << " of "
+       << points.size() << " correspondences within " << options.threshold_px << " px, at least "
+       << options.min_inliers << " needed";
+    return fail(result, PnpStatus::kNoConsensus, os.str());
+  }
+
+  collect_inliers(scoring_points(), make_scoring_pose(R, t, camera.fx, camera.fy), threshold_sq_, &result->inliers);
+  if (options.refine) {
+    refine_and_regate(points, camera, options, &R, &t, &result->inliers);
+    if (result->num_inliers() < options.min_inliers) {
+      std::ostringstream os;
+      os << "refinement left " << result->num_inliers() << " inliers, at least " << options.min_inliers << " needed";
+      return fail(result, PnpStatus::kNoConsensus, os.str());
+    }
+  }
+
+  double sum_sq = 0.0;
+  for (int i : result->inliers) {
+    sum_sq += squared_reprojection_error_px(camera, R, t, Eigen::Vector3d(points.x_m[i], points.y_m[i], points.z_m[i]),
+                                            points.u_px[i], points.v_px[i]);
+  }
+  result->rms_px = std::sqrt(sum_sq / result->num_inliers());
+  result->T_C_O.setIdentity();
+  result->T_C_O.linear() = R;
+  result->T_C_O.translation() = t;
+  result->status = PnpStatus::kOk;
+  result->message.clear();
+  return PnpStatus::kOk;
+}
+
+void PnpRansac::prepare_scoring(const CorrespondenceSet& points, const PinholeCamera& camera) {
+  const int n = static_cast<int>(points.size());
   x_.resize(n);
   y_.resize(n);
   z_.resize(n);
@@ -117,20 +182,29 @@ PnpStatus PnpRansac::solve(const CorrespondenceSet& points, const PinholeCamera&
     u_centered_[i] = static_cast<float>(points.u_px[i] - camera.cx);
     v_centered_[i] = static_cast<float>(points.v_px[i] - camera.cy);
   }
-  const ScoringPoints scoring{x_.data(), y_.data(), z_.data(), u_centered_.data(), v_centered_.data(), n};
-  const float threshold_sq = static_cast<float>(options.threshold_px * options.threshold_px);
+}
 
-  Eigen::Matrix3d best_R = Eigen::Matrix3d::Identity();
-  Eigen::Vector3d best_t = Eigen::Vector3d::Zero();
+ScoringPoints PnpRansac::scoring_points() const {
+  return ScoringPoints{x_.data(), y_.data(), z_.data(), u_centered_.data(), v_centered_.data(),
+                       static_cast<int>(x_.size())};
+}
+
+int PnpRansac::search(const CorrespondenceSet& points, const PinholeCamera& camera, const PnpOptions& options,
+                      const Eigen::Isometry3d* initial_guess, PnpResult* result, Eigen::Matrix3d* best_R,
+                      Eigen::Vector3d* best_t) {
+  const int n = static_cast<int>(points.size());
+  const ScoringPoints scoring = scoring_points();
+  threshold_sq_ = static_cast<float>(options.threshold_px * options.threshold_px);
   int best_count = -1;
   int iteration_limit = options.max_iterations;
   int iterations = 0;
+  // Scores a hypothesis; a new best also tightens the iteration limit.
   auto consider = [&](const Eigen::Matrix3d& R, const Eigen::Vector3d& t) {
-    const int count = count_inliers(scoring, make_scoring_pose(R, t, camera.fx, camera.fy), threshold_sq, best_count);
+    const int count = count_inliers(scoring, make_scoring_pose(R, t, camera.fx, camera.fy), threshold_sq_, best_count);
     if (count <= best_count) return false;
     best_count = count;
-    best_R = R;
-    best_t = t;
+    *best_R = R;
+    *best_t = t;
     iteration_limit = needed_iterations(options.confidence, static_cast<double>(count) / n, options.max_iterations);
     return true;
   };
@@ -140,20 +214,14 @@ PnpStatus PnpRansac::solve(const CorrespondenceSet& points, const PinholeCamera&
     consider(initial_guess->linear(), initial_guess->translation());
     result->initial_guess_was_best = true;
   }
-
   FastRng rng(options.seed);
   std::array<Eigen::Vector3d, 3> bearings, object;
   std::array<P3pPose, 4> solutions;
+  const double threshold_sq = options.threshold_px * options.threshold_px;
   while (iterations < iteration_limit) {
     ++iterations;
     int sample[kSampleSize];
-    for (int k = 0; k < kSampleSize; ++k) {
-      bool repeated;
-      do {
-        sample[k] = static_cast<int>(rng.below(static_cast<uint32_t>(n)));
-        repeated = std::find(sample, sample + k, sample[k]) != sample + k;
-      } while (repeated);
-    }
+    draw_sample(&rng, n, sample);
     for (int k = 0; k < 3; ++k) {
       const int i = sample[k];
       bearings[k] = Eigen::Vector3d((points.u_px[i] - camera.cx) / camera.fx, (points.v_px[i] - camera.cy) / camera.fy,
@@ -166,7 +234,7 @@ PnpStatus PnpRansac::solve(const CorrespondenceSet& points, const PinholeCamera&
     const int check = sample[3];
     const Eigen::Vector3d check_point(points.x_m[check], points.y_m[check], points.z_m[check]);
     int chosen = -1;
-    double chosen_error = options.threshold_px * options.threshold_px;
+    double chosen_error = threshold_sq;
     for (int s = 0; s < num_solutions; ++s) {
       const double e = squared_reprojection_error_px(camera, solutions[s].R_C_O, solutions[s].t_C_O, check_point,
                                                      points.u_px[check], points.v_px[check]);
@@ -175,64 +243,38 @@ PnpStatus PnpRansac::solve(const CorrespondenceSet& points, const PinholeCamera&
         chosen = s;
       }
     }
-    if (chosen < 0) continue;
-    if (consider(solutions[chosen].R_C_O, solutions[chosen].t_C_O)) result->initial_guess_was_best = false;
+    if (chosen >= 0 && consider(solutions[chosen].R_C_O, solutions[chosen].t_C_O)) {
+      result->initial_guess_was_best = false;
+    }
   }
   result->iterations = iterations;
+  return best_count;
+}
 
-  if (best_count < options.min_inliers) {
-    std::ostringstream os;
-    os << "the best of " << iterations << " hypotheses explains " << std::max(best_count, 0) << " of " << n
-       << " correspondences within " << options.threshold_px << " px, at least " << options.min_inliers
-       << " needed";
-    return fail(result, PnpStatus::kNoConsensus, os.str());
-  }
-
-  collect_inliers(scoring, make_scoring_pose(best_R, best_t, camera.fx, camera.fy), threshold_sq, &result->inliers);
-  if (options.refine) {
-    for (int round = 0; round < kMaxRefineRounds; ++round) {
-      const std::vector<int>& inl = result->inliers;
-      const int m = static_cast<int>(inl.size());
-      in_u_.resize(m);
-      in_v_.resize(m);
-      in_x_.resize(m);
-      in_y_.resize(m);
-      in_z_.resize(m);
-      for (int k = 0; k < m; ++k) {
-        in_u_[k] = points.u_px[inl[k]];
-        in_v_[k] = points.v_px[inl[k]];
-        in_x_[k] = points.x_m[inl[k]];
-        in_y_[k] = points.y_m[inl[k]];
-        in_z_[k] = points.z_m[inl[k]];
-      }
-      refine_pose_lm(camera, in_u_.data(), in_v_.data(), in_x_.data(), in_y_.data(), in_z_.data(), m,
-                     options.refine_iterations, &best_R, &best_t);
-      previous_inliers_ = result->inliers;
-      collect_inliers(scoring, make_scoring_pose(best_R, best_t, camera.fx, camera.fy), threshold_sq,
-                      &result->inliers);
-      const bool unchanged = result->inliers == previous_inliers_;
-      if (unchanged) break;
+void PnpRansac::refine_and_regate(const CorrespondenceSet& points, const PinholeCamera& camera,
+                                  const PnpOptions& options, Eigen::Matrix3d* R, Eigen::Vector3d* t,
+                                  std::vector<int>* inliers) {
+  for (int round = 0; round < kMaxRefineRounds; ++round) {
+    const int m = static_cast<int>(inliers->size());
+    in_u_.resize(m);
+    in_v_.resize(m);
+    in_x_.resize(m);
+    in_y_.resize(m);
+    in_z_.resize(m);
+    for (int k = 0; k < m; ++k) {
+      const int i = (*inliers)[k];
+      in_u_[k] = points.u_px[i];
+      in_v_[k] = points.v_px[i];
+      in_x_[k] = points.x_m[i];
+      in_y_[k] = points.y_m[i];
+      in_z_[k] = points.z_m[i];
     }
-    if (result->num_inliers() < options.min_inliers) {
-      std::ostringstream os;
-      os << "refinement left " << result->num_inliers() << " inliers, at least " << options.min_inliers << " needed";
-      return fail(result, PnpStatus::kNoConsensus, os.str());
-    }
+    refine_pose_lm(camera, in_u_.data(), in_v_.data(), in_x_.data(), in_y_.data(), in_z_.data(), m,
+                   options.refine_iterations, R, t);
+    previous_inliers_ = *inliers;
+    collect_inliers(scoring_points(), make_scoring_pose(*R, *t, camera.fx, camera.fy), threshold_sq_, inliers);
+    if (*inliers == previous_inliers_) break;
   }
-
-  double sum_sq = 0.0;
-  for (int i : result->inliers) {
-    sum_sq += squared_reprojection_error_px(camera, best_R, best_t,
-                                            Eigen::Vector3d(points.x_m[i], points.y_m[i], points.z_m[i]),
-                                            points.u_px[i], points.v_px[i]);
-  }
-  result->rms_px = std::sqrt(sum_sq / result->num_inliers());
-  result->T_C_O.setIdentity();
-  result->T_C_O.linear() = best_R;
-  result->T_C_O.translation() = best_t;
-  result->status = PnpStatus::kOk;
-  result->message.clear();
-  return PnpStatus::kOk;
 }
 
 }  // namespace pushflow::pnp

@@ -25,6 +25,8 @@
 
 namespace pushflow::pnp {
 
+struct ScoringPoints;  // inlier_scoring.h
+
 struct PnpOptions {
   int max_iterations = 150;      // RANSAC hypotheses at most (the initial guess, if any, counts as one)
   double threshold_px = 2.0;     // reprojection error below which a correspondence is an inlier
@@ -76,6 +78,18 @@ class PnpRansac {
                   const Eigen::Isometry3d* initial_guess, PnpResult* result);
 
  private:
+  // Fills the single-precision scoring copies.
+  void prepare_scoring(const CorrespondenceSet& points, const PinholeCamera& camera);
+  ScoringPoints scoring_points() const;
+  // The RANSAC loop: returns the best inlier count (-1 when no hypothesis was scored) and its pose.
+  int search(const CorrespondenceSet& points, const PinholeCamera& camera, const PnpOptions& options,
+             const Eigen::Isometry3d* initial_guess, PnpResult* result, Eigen::Matrix3d* best_R,
+             Eigen::Vector3d* best_t);
+  // LM on the inliers, re-gating and refining again while the inlier set changes.
+  void refine_and_regate(const CorrespondenceSet& points, const PinholeCamera& camera, const PnpOptions& options,
+                         Eigen::Matrix3d* R, Eigen::Vector3d* t, std::vector<int>* inliers);
+
+  float threshold_sq_ = 0.0f;
   // Scratch, reused across calls: single-precision copies for scoring and the gathered inliers for LM.
   std::vector<float> x_, y_, z_, u_centered_, v_centered_;
   std::vector<double> in_u_, in_v_, in_x_, in_y_, in_z_;
