@@ -16,3 +16,20 @@ if(TARGET pushflow_sim AND TARGET pushflow_mppi_push)
   target_link_libraries(pushflow_evaluate_mppi PRIVATE pushflow_sim pushflow_mppi_push pushflow_warnings)
   set_target_properties(pushflow_evaluate_mppi PROPERTIES OUTPUT_NAME pushflow-evaluate-mppi)
 endif()
+
+# Command-line checks: a short training run on the held-out pushes writes a model that --evaluate can read, and bad
+# arguments fail with a non-zero exit.
+if(PUSHFLOW_BUILD_TESTS)
+  set(heldout_log ${PROJECT_SOURCE_DIR}/plugins/mppi/test_assets/pushes_heldout.csv)
+  add_test(NAME train_pnn_cli_trains_a_small_model
+    COMMAND pushflow_train_pnn --out ${CMAKE_CURRENT_BINARY_DIR}/cli_test.pnn --epochs 2 --hidden 8 --batch 64
+            ${heldout_log})
+  add_test(NAME train_pnn_cli_evaluates_the_model
+    COMMAND pushflow_train_pnn --evaluate ${CMAKE_CURRENT_BINARY_DIR}/cli_test.pnn ${heldout_log})
+  set_tests_properties(train_pnn_cli_evaluates_the_model PROPERTIES
+    DEPENDS train_pnn_cli_trains_a_small_model PASS_REGULAR_EXPRESSION "20-step: position error mean")
+  add_test(NAME train_pnn_cli_refuses_bad_arguments COMMAND pushflow_train_pnn --out x.pnn --hidden 0 ${heldout_log})
+  add_test(NAME train_pnn_cli_refuses_a_missing_log COMMAND pushflow_train_pnn --out x.pnn /nonexistent.csv)
+  set_tests_properties(train_pnn_cli_refuses_bad_arguments PROPERTIES PASS_REGULAR_EXPRESSION "--hidden needs")
+  set_tests_properties(train_pnn_cli_refuses_a_missing_log PROPERTIES WILL_FAIL TRUE)
+endif()
