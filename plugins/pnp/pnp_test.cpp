@@ -320,5 +320,40 @@ TEST_F(PnpNodeTest, OutOfRangeParametersFailOpen) {
   EXPECT_NE(s.message().find("threshold_px"), std::string::npos) << s.message();
 }
 
+TEST_F(PnpNodeTest, AnUnusableRobotPoseLeavesTheCameraFramePose) {
+  msg::Pose broken = to_pose_msg(world_.T_W_R, 0, "W", "R");
+  broken.mutable_orientation()->set_w(0.0);
+  broken.mutable_orientation()->set_x(0.0);
+  broken.mutable_orientation()->set_y(0.0);
+  broken.mutable_orientation()->set_z(0.0);
+  ctx_.set_input(node_.robot_pose_port(), broken);
+  ASSERT_TRUE(open_and_process().ok());
+  EXPECT_EQ(ctx_.last_output<msg::Pose>("object_pose"), nullptr);
+  EXPECT_NE(ctx_.last_output<msg::Pose>("object_pose_camera"), nullptr);
+  EXPECT_NE(ctx_.logged_text().find("robot_pose unusable"), std::string::npos) << ctx_.logged_text();
+}
+
+TEST(PoseConversion, RoundTripsAndRejectsNonRotations) {
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  T.linear() = Eigen::AngleAxisd(2.5, Eigen::Vector3d(1, -2, 0.5).normalized()).toRotationMatrix();
+  T.translation() = Eigen::Vector3d(0.1, -2.0, 3.5);
+  const msg::Pose m = to_pose_msg(T, 42, "C", "O");
+  EXPECT_EQ(m.header().stamp_ns(), 42);
+  EXPECT_GE(m.orientation().w(), 0.0);
+  Eigen::Isometry3d back;
+  std::string error;
+  ASSERT_TRUE(to_isometry(m, &back, &error)) << error;
+  EXPECT_LT((back.linear() - T.linear()).norm(), 1e-12);
+  EXPECT_LT((back.translation() - T.translation()).norm(), 1e-12);
+
+  msg::Pose bad = m;
+  bad.mutable_orientation()->set_w(2.0);  // norm far from 1
+  EXPECT_FALSE(to_isometry(bad, &back, &error));
+  EXPECT_NE(error.find("quaternion norm"), std::string::npos) << error;
+  bad = m;
+  bad.mutable_position()->set_y(std::numeric_limits<double>::infinity());
+  EXPECT_FALSE(to_isometry(bad, &back, &error));
+}
+
 }  // namespace
 }  // namespace pushflow::pnp
