@@ -109,6 +109,8 @@ Status StateEstimatorNode::open(Context& ctx) {
   tracker_ = std::make_unique<PoseTracker>(options);
   robot_unavailable_ = 0;
   last_episode_start_ns_.reset();
+  first_measurement_ns_.reset();
+  first_ready_ns_.reset();
   return Status::Ok();
 }
 
@@ -147,7 +149,11 @@ Status StateEstimatorNode::process(ProcessContext& ctx) {
                       to_string(outcome), tracker_->last_gate_distance(), tracker_->counters().rejected_outliers);
       break;
   }
-  if (has_estimate_at_measurement(outcome)) ctx.emit(state_, make_state(ctx, *pose));
+  if (!has_estimate_at_measurement(outcome)) return Status::Ok();
+  msg::PushState state = make_state(ctx, *pose);
+  if (!first_measurement_ns_) first_measurement_ns_ = ctx.stamp_ns();
+  if (state.ready() && !first_ready_ns_) first_ready_ns_ = ctx.stamp_ns();
+  ctx.emit(state_, std::move(state));
   return Status::Ok();
 }
 
@@ -192,6 +198,12 @@ Status StateEstimatorNode::close(Context& ctx) {
     ctx.log().info("{} measurements accepted, {} outliers rejected, {} restarts, {} skipped, {} malformed, {} states "
                    "without a usable robot state",
                    c.accepted, c.rejected_outliers, c.restarts, c.skipped, c.malformed, robot_unavailable_);
+    ctx.record_metric("outliers_rejected", static_cast<double>(c.rejected_outliers));
+    ctx.record_metric("restarts", static_cast<double>(c.restarts));
+    ctx.record_metric("malformed_poses", static_cast<double>(c.malformed));
+    ctx.record_metric("time_to_ready_s", first_ready_ns_ && first_measurement_ns_
+                                             ? 1e-9 * static_cast<double>(*first_ready_ns_ - *first_measurement_ns_)
+                                             : -1.0);
   }
   return Status::Ok();
 }

@@ -18,6 +18,9 @@
 // Measurements that are malformed (non-finite, or a quaternion that is no rotation), out of order or too close to
 // the previous one produce no output; outliers produce the prediction at their time.
 //
+// Metrics recorded at close (for `pushflow run --trials`): outliers_rejected, restarts, malformed_poses,
+// time_to_ready_s (graph time from the first measurement to the first ready state; -1 if never ready).
+//
 // Example config:
 //   node { name: "estimator" plugin: "state_estimator" param { key: "filter" value: "kf" }
 //          input { port: "object_pose" from: "world.object_pose_gt" }
@@ -39,11 +42,6 @@ class StateEstimatorNode : public Node {
   Status open(Context& ctx) override;
   Status process(ProcessContext& ctx) override;
   Status close(Context& ctx) override;
-
-  InputPort<msg::Pose> object_pose_port() const { return object_pose_; }
-  InputPort<msg::RobotState> robot_state_port() const { return robot_state_; }
-  InputPort<msg::EpisodeEvent> episode_port() const { return episode_; }
-  OutputPort<msg::PushState> state_port() const { return state_; }
 
  private:
   // The pushing state to emit for the tracker's current estimate.
@@ -68,6 +66,7 @@ class StateEstimatorNode : public Node {
   std::unique_ptr<PoseTracker> tracker_;
   int64_t robot_unavailable_ = 0;  // emitted states whose robot part was missing, malformed or stale
   std::optional<int64_t> last_episode_start_ns_;
+  std::optional<int64_t> first_measurement_ns_, first_ready_ns_;
 };
 
 }  // namespace pushflow::estimator

@@ -6,6 +6,8 @@
 
 #include "filters/angles.h"
 
+#include <pushflow/testing/fake_process_context.h>
+
 #include <gtest/gtest.h>
 #include <spdlog/sinks/ostream_sink.h>
 #include <spdlog/spdlog.h>
@@ -304,64 +306,24 @@ INSTANTIATE_TEST_SUITE_P(Filters, EachFilter, ::testing::Values(FilterKind::kCon
 // ---------------------------------------------------------------------------------------------------------------
 // The node through its SDK interface.
 
-// A test double of the executor's context: parameters from the contract's defaults (overridable by name), one
-// settable packet per input, emitted packets recorded, log lines captured in a string.
-class FakeProcessContext : public ProcessContext {
+// The SDK's test double of the executor's context, with the node's log kept as text ("<level> <message>" lines)
+// so that tests can check what is logged at which level.
+class LogCapturingContext : public pushflow::testing::FakeProcessContext {
  public:
-  explicit FakeProcessContext(const Node& node)
-      : contract_(node.contract()),
-        inputs_(contract_.inputs.size()),
-        log_sink_(std::make_shared<spdlog::sinks::ostream_sink_mt>(log_text_)),
-        logger_("estimator", log_sink_) {
-    for (const ParamSpec& p : contract_.params) params_.push_back(p.default_value);
+  explicit LogCapturingContext(const Node& node)
+      : FakeProcessContext(node.contract(), "estimator"),
+        sink_(std::make_shared<spdlog::sinks::ostream_sink_mt>(text_)),
+        logger_("estimator", sink_) {
     logger_.set_level(spdlog::level::debug);
     logger_.set_pattern("%l %v");
   }
-
-  void set_param(const std::string& name, ParamValue value) {
-    for (size_t i = 0; i < contract_.params.size(); ++i)
-      if (contract_.params[i].name == name) params_[i] = std::move(value);
-  }
-  template <class T>
-  void set_input(InputPort<T> port, const T& value, int64_t stamp_ns) {
-    inputs_[port.index()] = Packet{stamp_ns, stamp_ns, std::make_shared<const T>(value)};
-  }
-  void clear_input(int index) { inputs_[index].reset(); }
-  void set_stamp(int64_t stamp_ns) { stamp_ns_ = stamp_ns; }
-
-  struct Emitted {
-    int port;
-    int64_t stamp_ns;
-    std::shared_ptr<const void> data;
-  };
-  std::vector<Emitted> emitted;
-  std::string logged_text() const { return log_text_.str(); }
-
-  const std::string& node_name() const override { return name_; }
   spdlog::logger& log() override { return logger_; }
-  int64_t now_ns() const override { return stamp_ns_; }
-  uint64_t seed() const override { return 1; }
-  void request_stop(const std::string&) override {}
-  int64_t stamp_ns() const override { return stamp_ns_; }
-  void schedule_tick(int64_t) override {}
-
- protected:
-  const ParamValue& param_value(int index) const override { return params_.at(index); }
-  const Packet* input_packet(int index) const override {
-    return inputs_.at(index) ? &*inputs_.at(index) : nullptr;
-  }
-  void emit_packet(int index, int64_t stamp_ns, std::shared_ptr<const void> data) override {
-    emitted.push_back({index, stamp_ns, std::move(data)});
-  }
+  std::string logged_text() const { return text_.str(); }
+  std::vector<std::pair<int64_t, const msg::PushState*>> states() const { return outputs<msg::PushState>("state"); }
 
  private:
-  std::string name_ = "estimator";
-  const NodeContract& contract_;
-  std::vector<ParamValue> params_;
-  std::vector<std::optional<Packet>> inputs_;
-  int64_t stamp_ns_ = 0;
-  std::ostringstream log_text_;
-  std::shared_ptr<spdlog::sinks::ostream_sink_mt> log_sink_;
+  std::ostringstream text_;
+  std::shared_ptr<spdlog::sinks::ostream_sink_mt> sink_;
   spdlog::logger logger_;
 };
 
@@ -391,22 +353,21 @@ msg::RobotState robot_msg(double t_s, int64_t stamp_ns) {
 
 // Fires the node on one measurement at t_s, with the robot sample of a 120 Hz stream at or before it (what the
 // LATEST_BEFORE policy hands over). Returns the emitted state, or null when there was none.
-const msg::PushState* fire(StateEstimatorNode& node, FakeProcessContext& ctx, const msg::Pose& pose, double t_s) {
+const msg::PushState* fire(StateEstimatorNode& node, LogCapturingContext& ctx, const msg::Pose& pose, double t_s) {
   const int64_t stamp = ns(t_s);
   const int64_t robot_stamp = ns(std::floor(t_s * 120.0) / 120.0);
-  ctx.set_stamp(stamp);
-  ctx.set_input(node.object_pose_port(), pose, stamp);
-  ctx.set_input(node.robot_state_port(), robot_msg(1e-9 * robot_stamp, robot_stamp), robot_stamp);
-  const size_t emitted_before = ctx.emitted.size();
+  ctx.set_stamp_ns(stamp);
+  ctx.set_input("object_pose", pose, stamp);
+  ctx.set_input("robot_state", robot_msg(1e-9 * robot_stamp, robot_stamp), robot_stamp);
+  const size_t emitted_before = ctx.states().size();
   EXPECT_TRUE(node.process(ctx).ok());
-  if (ctx.emitted.size() == emitted_before) return nullptr;
-  EXPECT_EQ(ctx.emitted.back().port, node.state_port().index());
-  return static_cast<const msg::PushState*>(ctx.emitted.back().data.get());
+  if (ctx.states().size() == emitted_before) return nullptr;
+  return ctx.states().back().second;
 }
 
 class StateEstimatorNodeTest : public ::testing::Test {
  protected:
-  const msg::PushState* fire(FakeProcessContext& ctx, const msg::Pose& pose, double t_s) {
+  const msg::PushState* fire(LogCapturingContext& ctx, const msg::Pose& pose, double t_s) {
     return estimator::fire(node_, ctx, pose, t_s);
   }
   StateEstimatorNode node_;
@@ -448,7 +409,7 @@ TEST_F(StateEstimatorNodeTest, EmitsZeroVelocitiesUntilReadyThenTheObjectsMotion
   for (const char* filter : {"kf", "ukf"}) {
     SCOPED_TRACE(filter);
     StateEstimatorNode node;
-    FakeProcessContext ctx(node);
+    LogCapturingContext ctx(node);
     ctx.set_param("filter", std::string(filter));
     ctx.set_param("position_std_m", 0.005);
     ctx.set_param("yaw_std_rad", 0.01);
@@ -465,7 +426,7 @@ TEST_F(StateEstimatorNodeTest, EmitsZeroVelocitiesUntilReadyThenTheObjectsMotion
       last = estimator::fire(node, ctx, pose_msg(measure.of(motion.pose_at(t)), ns(t)), t);
       ASSERT_NE(last, nullptr) << "measurement " << k << " produced no state";
       EXPECT_EQ(last->header().stamp_ns(), ns(t));
-      EXPECT_EQ(ctx.emitted.back().stamp_ns, ns(t));
+      EXPECT_EQ(ctx.states().back().first, ns(t));
       if (!last->ready()) {
         ++not_ready;
         EXPECT_EQ(last->object().vx(), 0.0);
@@ -484,21 +445,23 @@ TEST_F(StateEstimatorNodeTest, EmitsZeroVelocitiesUntilReadyThenTheObjectsMotion
     EXPECT_EQ(last->header().frame_id(), "world");
     EXPECT_TRUE(node.close(ctx).ok());
     EXPECT_NE(ctx.logged_text().find("74 measurements accepted"), std::string::npos) << ctx.logged_text();
+    EXPECT_NEAR(ctx.metrics().at("time_to_ready_s"), not_ready / 15.0, 1e-6);
+    EXPECT_EQ(ctx.metrics().at("outliers_rejected"), 0.0);
   }
 }
 
 TEST_F(StateEstimatorNodeTest, ANewEpisodeRestartsTheWarmup) {
-  FakeProcessContext ctx(node_);
+  LogCapturingContext ctx(node_);
   ASSERT_TRUE(node_.open(ctx).ok());
   msg::EpisodeEvent start;
   start.set_kind(msg::EpisodeEvent::START);
-  ctx.set_input(node_.episode_port(), start, 0);
+  ctx.set_input("episode", start, 0);
   const msg::PushState* state = nullptr;
   for (int k = 0; k < 40; ++k) state = fire(ctx, pose_msg(Vector3d(0.02 * k, 0, 0), ns(k / 8.0)), k / 8.0);
   ASSERT_TRUE(state->ready());
 
   // The next trial: the box is elsewhere and the world says so. No outlier rejections: the track starts afresh.
-  ctx.set_input(node_.episode_port(), start, ns(5.0));
+  ctx.set_input("episode", start, ns(5.0));
   state = fire(ctx, pose_msg(Vector3d(3.0, 1.0, 0.5), ns(5.0)), 5.0);
   ASSERT_NE(state, nullptr);
   EXPECT_FALSE(state->ready());
@@ -514,7 +477,7 @@ TEST_F(StateEstimatorNodeTest, ANewEpisodeRestartsTheWarmup) {
 }
 
 TEST_F(StateEstimatorNodeTest, MalformedPoseIsDroppedWithAWarning) {
-  FakeProcessContext ctx(node_);
+  LogCapturingContext ctx(node_);
   ASSERT_TRUE(node_.open(ctx).ok());
   ASSERT_NE(fire(ctx, pose_msg(Vector3d(0, 0, 0), 0), 0.0), nullptr);
   msg::Pose nan_pose = pose_msg(Vector3d(NAN, 0, 0), ns(0.1));
@@ -527,10 +490,12 @@ TEST_F(StateEstimatorNodeTest, MalformedPoseIsDroppedWithAWarning) {
   EXPECT_NE(ctx.logged_text().find("warning object_pose at 200000000 ns is malformed"), std::string::npos) << ctx.logged_text();
   // The track is intact.
   EXPECT_NE(fire(ctx, pose_msg(Vector3d(0, 0, 0), ns(0.3)), 0.3), nullptr);
+  ASSERT_TRUE(node_.close(ctx).ok());
+  EXPECT_EQ(ctx.metrics().at("malformed_poses"), 2.0);
 }
 
 TEST_F(StateEstimatorNodeTest, OutOfOrderPoseProducesNothingAndOutliersAreLoggedAtDebug) {
-  FakeProcessContext ctx(node_);
+  LogCapturingContext ctx(node_);
   ctx.set_param("warmup_count", int64_t{0});  // a ready track keeps its prediction over an outlier
   ASSERT_TRUE(node_.open(ctx).ok());
   ASSERT_NE(fire(ctx, pose_msg(Vector3d(0, 0, 0), ns(1.0)), 1.0), nullptr);
@@ -544,7 +509,7 @@ TEST_F(StateEstimatorNodeTest, OutOfOrderPoseProducesNothingAndOutliersAreLogged
 }
 
 TEST_F(StateEstimatorNodeTest, MissingOrStaleRobotStateMeansNotReady) {
-  FakeProcessContext ctx(node_);
+  LogCapturingContext ctx(node_);
   ctx.set_param("warmup_count", int64_t{0});
   ASSERT_TRUE(node_.open(ctx).ok());
   const msg::PushState* fresh = fire(ctx, pose_msg(Vector3d(0, 0, 0), 0), 0.0);
@@ -552,19 +517,19 @@ TEST_F(StateEstimatorNodeTest, MissingOrStaleRobotStateMeansNotReady) {
   EXPECT_TRUE(fresh->ready());
 
   // Robot sample 0.2 s older than the measurement (default max_robot_age_s = 0.05).
-  ctx.set_stamp(ns(0.3));
-  ctx.set_input(node_.object_pose_port(), pose_msg(Vector3d(0, 0, 0), ns(0.3)), ns(0.3));
-  ctx.set_input(node_.robot_state_port(), robot_msg(0.1, ns(0.1)), ns(0.1));
+  ctx.set_stamp_ns(ns(0.3));
+  ctx.set_input("object_pose", pose_msg(Vector3d(0, 0, 0), ns(0.3)), ns(0.3));
+  ctx.set_input("robot_state", robot_msg(0.1, ns(0.1)), ns(0.1));
   ASSERT_TRUE(node_.process(ctx).ok());
-  const auto* stale = static_cast<const msg::PushState*>(ctx.emitted.back().data.get());
+  const auto* stale = ctx.states().back().second;
   EXPECT_FALSE(stale->ready());
   EXPECT_NEAR(stale->robot().x(), 0.05, 1e-12) << "a stale robot state is passed on unchanged";
 
-  ctx.set_stamp(ns(0.4));
-  ctx.set_input(node_.object_pose_port(), pose_msg(Vector3d(0, 0, 0), ns(0.4)), ns(0.4));
-  ctx.clear_input(node_.robot_state_port().index());
+  ctx.set_stamp_ns(ns(0.4));
+  ctx.set_input("object_pose", pose_msg(Vector3d(0, 0, 0), ns(0.4)), ns(0.4));
+  ctx.clear_input("robot_state");
   ASSERT_TRUE(node_.process(ctx).ok());
-  EXPECT_FALSE(static_cast<const msg::PushState*>(ctx.emitted.back().data.get())->ready());
+  EXPECT_FALSE(ctx.states().back().second->ready());
 }
 
 }  // namespace
