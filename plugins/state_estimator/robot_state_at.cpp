@@ -6,8 +6,9 @@
 
 namespace pushflow::estimator {
 
-msg::RobotState robot_state_at(const msg::RobotState& robot, int64_t stamp_ns, double max_extrapolation_s) {
-  const double ahead_s = 1e-9 * static_cast<double>(stamp_ns - robot.header().stamp_ns());
+msg::RobotState robot_state_at(const msg::RobotState& robot, int64_t sample_stamp_ns, int64_t stamp_ns,
+                               double max_extrapolation_s) {
+  const double ahead_s = 1e-9 * static_cast<double>(stamp_ns - sample_stamp_ns);
   if (ahead_s <= 0.0 || ahead_s > max_extrapolation_s) return robot;
   const Eigen::Vector3d pose = filters::integrate_body_twist(Eigen::Vector3d(robot.x(), robot.y(), robot.theta()),
                                                              robot.v(), 0.0, robot.w(), ahead_s);

@@ -9,10 +9,11 @@
 
 namespace pushflow::estimator {
 
-// `robot` advanced to stamp_ns at its own (v, w) when it is older by at most max_extrapolation_s; otherwise
-// (newer, or too old to extrapolate trustworthily) returned unchanged. The header stamp becomes stamp_ns only when
-// the state was advanced.
-msg::RobotState robot_state_at(const msg::RobotState& robot, int64_t stamp_ns, double max_extrapolation_s);
+// `robot`, sampled at sample_stamp_ns, advanced to stamp_ns at its own (v, w) when it is older by at most
+// max_extrapolation_s; otherwise (newer, or too old to extrapolate trustworthily) returned unchanged. The header
+// stamp becomes stamp_ns only when the state was advanced.
+msg::RobotState robot_state_at(const msg::RobotState& robot, int64_t sample_stamp_ns, int64_t stamp_ns,
+                               double max_extrapolation_s);
 
 // True when every number of the robot state is finite.
 bool is_finite(const msg::RobotState& robot);

@@ -176,13 +176,14 @@ msg::PushState StateEstimatorNode::make_state(ProcessContext& ctx, const msg::Po
 
   bool robot_ok = false;
   if (const msg::RobotState* robot = ctx.input(robot_state_)) {
-    const double age_s = 1e-9 * static_cast<double>(ctx.stamp_ns() - robot->header().stamp_ns());
+    const int64_t sample_ns = *ctx.input_stamp_ns(robot_state_);
+    const double age_s = 1e-9 * static_cast<double>(ctx.stamp_ns() - sample_ns);
     if (!is_finite(*robot)) {
-      ctx.log().warn("robot_state at {} ns has non-finite values; state marked not ready", robot->header().stamp_ns());
+      ctx.log().warn("robot_state at {} ns has non-finite values; state marked not ready", sample_ns);
     } else if (age_s > ctx.param(max_robot_age_s_)) {
       ctx.log().debug("robot_state is {:.3f} s older than the object measurement; state marked not ready", age_s);
     } else {
-      *out.mutable_robot() = robot_state_at(*robot, ctx.stamp_ns(), ctx.param(max_robot_age_s_));
+      *out.mutable_robot() = robot_state_at(*robot, sample_ns, ctx.stamp_ns(), ctx.param(max_robot_age_s_));
       robot_ok = true;
     }
     if (!robot_ok) *out.mutable_robot() = *robot;

@@ -2,6 +2,7 @@
 // filters, then the node itself driven through the SDK with a test-double context.
 
 #include "pose_tracker.h"
+#include "robot_state_at.h"
 #include "state_estimator_node.h"
 
 #include "filters/angles.h"
@@ -302,6 +303,25 @@ INSTANTIATE_TEST_SUITE_P(Filters, EachFilter, ::testing::Values(FilterKind::kCon
                            return info.param == FilterKind::kConstantVelocityKf ? std::string("Kf")
                                                                                 : std::string("Ukf");
                          });
+
+TEST(RobotStateAt, AdvancesAlongTheUnicycleArc) {
+  msg::RobotState robot;
+  robot.set_x(1.0);
+  robot.set_y(2.0);
+  robot.set_theta(M_PI / 2);
+  robot.set_v(0.5);
+  robot.set_w(1.0);
+  // A quarter turn takes pi/2 s: the robot heading +y turning left ends heading -x, 0.5 m left of its start circle.
+  const msg::RobotState later = robot_state_at(robot, 0, ns(M_PI / 2), 2.0);
+  EXPECT_NEAR(later.x(), 1.0 - 0.5, 1e-9);
+  EXPECT_NEAR(later.y(), 2.0 + 0.5, 1e-9);
+  EXPECT_NEAR(wrap_angle(later.theta() - M_PI), 0.0, 1e-9);
+  EXPECT_EQ(later.header().stamp_ns(), ns(M_PI / 2));
+  EXPECT_EQ(later.v(), 0.5);
+  // Newer than the target, or older than the extrapolation limit: unchanged.
+  EXPECT_EQ(robot_state_at(robot, 100, 50, 2.0).x(), 1.0);
+  EXPECT_EQ(robot_state_at(robot, 0, ns(3.0), 2.0).x(), 1.0);
+}
 
 // ---------------------------------------------------------------------------------------------------------------
 // The node through its SDK interface.
