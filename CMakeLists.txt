@@ -29,7 +29,10 @@ find_package(Threads REQUIRED)
 
 # Warnings apply to project code only (targets opt in through pushflow_warnings).
 add_library(pushflow_warnings INTERFACE)
-target_compile_options(pushflow_warnings INTERFACE -Wall -Wextra $<$<BOOL:${PUSHFLOW_WERROR}>:-Werror>)
+# -Wno-maybe-uninitialized: GCC 12 reports false positives inside its own AVX-512 headers under Eigen with
+# -march=native (GCC bug 105593).
+target_compile_options(pushflow_warnings INTERFACE -Wall -Wextra -Wno-maybe-uninitialized
+  $<$<BOOL:${PUSHFLOW_WERROR}>:-Werror>)
 if(PUSHFLOW_NATIVE AND CMAKE_BUILD_TYPE STREQUAL "Release")
   target_compile_options(pushflow_warnings INTERFACE -march=native)
 endif()

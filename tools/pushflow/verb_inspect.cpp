@@ -37,7 +37,7 @@ int inspect_verb(const Args& args) {
     std::cout << "\n" << title << ":\n";
     if (list.empty()) std::cout << "  (none)\n";
     for (const auto& port : list) {
-      std::cout << "  " << std::left << std::setw(18) << port.name << std::setw(26) << port.type.name
+      std::cout << "  " << std::left << std::setw(22) << port.name << " " << std::setw(28) << port.type.name
                 << (inputs ? (port.required ? "required  " : "optional  ") : "") << port.doc << "\n";
     }
   };
@@ -47,7 +47,7 @@ int inspect_verb(const Args& args) {
   if (c.params.empty()) std::cout << "  (none)\n";
   for (const auto& param : c.params) {
     const std::string range = runtime::describe_range(param);
-    std::cout << "  " << std::left << std::setw(18) << param.name << std::setw(12) << to_string(param.type)
+    std::cout << "  " << std::left << std::setw(22) << param.name << " " << std::setw(12) << to_string(param.type)
               << (param.required ? std::string("required") : "default " + runtime::format_param(param.default_value))
               << (range.empty() ? "" : "  " + range) << "\n      " << param.doc << "\n";
   }

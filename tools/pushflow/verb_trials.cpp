@@ -56,7 +56,7 @@ std::vector<std::vector<std::string>> combinations(const graph::Experiment& e) {
     for (const auto& base : out)
       for (const auto& v : sweep.values()) {
         auto c = base;
-        c.push_back(sweep.key() + "=" + v);
+        for (const auto& key : sweep.key()) c.push_back(key + "=" + v);
         next.push_back(std::move(c));
       }
     out = std::move(next);

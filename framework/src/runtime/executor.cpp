@@ -127,6 +127,10 @@ struct Executor::Impl {
   std::atomic<int64_t> in_flight{0};  // WALL: tokens not yet finished
 
   explicit Impl(ResolvedGraph* g) : graph(g) {}
+  // The oneTBB nodes must go before the graph they belong to.
+  ~Impl() {
+    for (auto& n : nodes) n->body.reset();
+  }
 
   // ------------------------------------------------------------------------------------------------------------
   // Set-up.

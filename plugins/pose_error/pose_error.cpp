@@ -1,0 +1,74 @@
+// pose_error: compares a pose stream (an estimate or a prediction) with the ground truth read at the same time, and
+// records the translational and rotational errors as run metrics (mean, and their maxima), e.g. the predictor's
+// t+1 pose against the simulated box.
+#include <pushflow/pushflow.h>
+
+#include <Eigen/Geometry>
+
+#include <algorithm>
+#include <cmath>
+
+namespace pushflow {
+
+class PoseError : public Node {
+ public:
+  PoseError() {
+    estimate_ = declare_input<msg::Pose>("estimate", "the pose under test, at its own timestamp; drives the node");
+    truth_ = declare_input<msg::Pose>("truth", "ground truth; wire LATEST_BEFORE interpolate: true");
+    error_ = declare_output<msg::Scalar>("translation_error_m", "|t_estimate - t_truth| per estimate, m");
+    planar_ = declare_param<bool>("planar", true, "compare x, y and yaw only (pushing on a plane)");
+  }
+
+  Status process(ProcessContext& ctx) override {
+    const msg::Pose& e = *ctx.input(estimate_);
+    const msg::Pose& t = *ctx.input(truth_);
+    const Eigen::Vector3d de(e.position().x() - t.position().x(), e.position().y() - t.position().y(),
+                             ctx.param(planar_) ? 0.0 : e.position().z() - t.position().z());
+    const double translation = de.norm();
+    const double rotation = ctx.param(planar_) ? std::abs(std::remainder(yaw(e) - yaw(t), 2 * M_PI))
+                                               : quaternion(e).angularDistance(quaternion(t));
+    if (!std::isfinite(translation) || !std::isfinite(rotation)) {
+      ctx.log().warn("non-finite pose at stamp {} ns; skipped", ctx.stamp_ns());
+      return Status::Ok();
+    }
+    sum_translation_ += translation;
+    sum_rotation_ += rotation;
+    max_translation_ = std::max(max_translation_, translation);
+    max_rotation_ = std::max(max_rotation_, rotation);
+    ++count_;
+    msg::Scalar out;
+    out.mutable_header()->set_stamp_ns(ctx.stamp_ns());
+    out.set_value(translation);
+    ctx.emit(error_, std::move(out));
+    return Status::Ok();
+  }
+
+  Status close(Context& ctx) override {
+    if (count_ == 0) return Status::Ok();
+    ctx.record_metric("translation_error_m", sum_translation_ / count_);
+    ctx.record_metric("rotation_error_deg", sum_rotation_ / count_ * 180.0 / M_PI);
+    ctx.record_metric("max_translation_error_m", max_translation_);
+    ctx.record_metric("max_rotation_error_deg", max_rotation_ * 180.0 / M_PI);
+    return Status::Ok();
+  }
+
+ private:
+  static Eigen::Quaterniond quaternion(const msg::Pose& p) {
+    return Eigen::Quaterniond(p.orientation().w(), p.orientation().x(), p.orientation().y(), p.orientation().z())
+        .normalized();
+  }
+  static double yaw(const msg::Pose& p) {
+    const Eigen::Matrix3d r = quaternion(p).toRotationMatrix();
+    return std::atan2(r(1, 0), r(0, 0));
+  }
+
+  InputPort<msg::Pose> estimate_, truth_;
+  OutputPort<msg::Scalar> error_;
+  Param<bool> planar_;
+  double sum_translation_ = 0, sum_rotation_ = 0, max_translation_ = 0, max_rotation_ = 0;
+  int64_t count_ = 0;
+};
+
+}  // namespace pushflow
+
+PUSHFLOW_PLUGIN(pushflow::PoseError, "Translational/rotational error of a pose stream against ground truth")
