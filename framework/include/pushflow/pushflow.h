@@ -4,3 +4,5 @@
 
 #include <pushflow/messages.pb.h>
 #include <pushflow/node.h>
+
+#include <spdlog/spdlog.h>  // ctx.log() is a spdlog::logger

@@ -81,6 +81,10 @@ void print_report_table(const RunReport& r, std::ostream& out) {
           << ms(l.latency_ns.quantile(0.99)) << " ms, max " << ms(l.latency_ns.max()) << " ms\n";
     }
   }
+  if (!r.metrics.empty()) {
+    out << "\nmetrics recorded by nodes\n";
+    for (const auto& [name, value] : r.metrics) out << "  " << std::left << std::setw(40) << name << value << "\n";
+  }
   if (!r.stall_report.empty()) out << "\nwork left when the graph stopped:\n" << r.stall_report;
 }
 
@@ -114,7 +118,13 @@ Status write_profile_json(const RunReport& r, const std::string& path) {
     }
     o << "}}" << (i + 1 < r.edges.size() ? "," : "") << "\n";
   }
-  o << "  ],\n  \"latency\": [\n";
+  o << "  ],\n  \"metrics\": {";
+  bool first_metric = true;
+  for (const auto& [name, value] : r.metrics) {
+    o << (first_metric ? "" : ", ") << "\"" << json_escape(name) << "\": " << value;
+    first_metric = false;
+  }
+  o << "},\n  \"latency\": [\n";
   for (size_t i = 0; i < r.latencies.size(); ++i) {
     o << "    {\"from\": \"" << json_escape(r.latencies[i].from) << "\", \"to\": \"" << json_escape(r.latencies[i].to)
       << "\", \"latency\": ";
