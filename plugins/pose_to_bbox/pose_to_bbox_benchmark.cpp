@@ -32,7 +32,8 @@ void run(int width, int height, int size, int iterations) {
   for (int i = 0; i < iterations; ++i) {
     const double phase = 0.01 * i;
     const Eigen::Isometry3d T_W_R = Eigen::Translation3d(0.001 * i, 0, 0) * Eigen::Isometry3d::Identity();
-    const Eigen::Isometry3d T_W_O = Eigen::Translation3d(0.3 + 0.1 * std::sin(phase), 0.05, 0.5 + 1.25 + 0.25 * std::cos(phase)) *
+    const Eigen::Isometry3d T_W_O =
+        Eigen::Translation3d(0.3 + 0.1 * std::sin(phase), 0.05, 0.5 + 1.25 + 0.25 * std::cos(phase)) *
                                     Eigen::AngleAxisd(phase, Eigen::Vector3d::UnitY());
     const auto start = std::chrono::steady_clock::now();
     const Eigen::Isometry3d T_C_O = T_R_C.inverse() * T_W_R.inverse() * T_W_O;

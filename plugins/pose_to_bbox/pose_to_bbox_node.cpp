@@ -30,7 +30,8 @@ PoseToBboxNode::PoseToBboxNode() {
                                       "directory, then the source tree)");
   model_metres_per_unit_ = declare_param<double>("model_metres_per_unit", 0.001,
                                                  "metres per model unit (BOP models are in millimetres)", {1e-6, 1e3});
-  pad_ratio_ = declare_param<double>("pad_ratio", 1.5, "side of the RoI over the larger side of the 2D box", {1.0, 10.0});
+  pad_ratio_ =
+      declare_param<double>("pad_ratio", 1.5, "side of the RoI over the larger side of the 2D box", {1.0, 10.0});
   size_ = declare_param<int64_t>("size", 256, "RoI image side, pixels (the pose network's input size)", {8, 4096});
   pad_value_ = declare_param<double>("pad_value", 0.0, "value of RoI pixels outside the image", {0.0, 65535.0});
   near_plane_m_ = declare_param<double>("near_plane_m", 0.05, "box parts nearer to the camera than this are cut",

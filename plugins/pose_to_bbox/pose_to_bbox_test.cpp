@@ -203,7 +203,9 @@ class PoseToBboxNodeTest : public ::testing::Test {
     std::ofstream out(model_path_);
     out << "ply\nformat ascii 1.0\nelement vertex 8\nproperty float x\nproperty float y\nproperty float z\n"
            "element face 6\nproperty list uchar int vertex_indices\nend_header\n";
-    for (int k = 0; k < 8; ++k) out << (k & 1 ? 245 : -245) << " " << (k & 2 ? 165 : -165) << " " << (k & 4 ? 182.5 : -182.5) << "\n";
+    for (int k = 0; k < 8; ++k) {
+      out << (k & 1 ? 245 : -245) << " " << (k & 2 ? 165 : -165) << " " << (k & 4 ? 182.5 : -182.5) << "\n";
+    }
     out << "4 0 2 3 1\n4 4 5 7 6\n4 0 1 5 4\n4 2 6 7 3\n4 0 4 6 2\n4 1 3 7 5\n";
     out.close();
 
@@ -239,7 +241,9 @@ class PoseToBboxNodeTest : public ::testing::Test {
   // The expected RoI, computed independently with cv::projectPoints.
   RoiGeometry expected_roi(const Eigen::Isometry3d& T_C_O, double pad_ratio, int size) {
     std::vector<cv::Point3d> corners;
-    for (int k = 0; k < 8; ++k) corners.emplace_back(k & 1 ? 0.245 : -0.245, k & 2 ? 0.165 : -0.165, k & 4 ? 0.1825 : -0.1825);
+    for (int k = 0; k < 8; ++k) {
+      corners.emplace_back(k & 1 ? 0.245 : -0.245, k & 2 ? 0.165 : -0.165, k & 4 ? 0.1825 : -0.1825);
+    }
     cv::Mat R, rvec, tvec;
     cv::eigen2cv(Eigen::Matrix3d(T_C_O.rotation()), R);
     cv::Rodrigues(R, rvec);

@@ -11,3 +11,8 @@ target_link_libraries(pushflow_render_codes_core
 pushflow_add_plugin(NAME render_codes SOURCES plugin.cpp LIBS pushflow_render_codes_core)
 
 pushflow_add_test(NAME render_codes_test SOURCES render_codes_test.cpp LIBS pushflow_render_codes_core)
+
+# Time per RoI of rendering and decoding; prints its figures. Not a test.
+add_executable(render_codes_benchmark render_codes_benchmark.cpp)
+target_link_libraries(render_codes_benchmark PRIVATE pushflow_render_codes_core pushflow_warnings)
+target_compile_definitions(render_codes_benchmark PRIVATE PUSHFLOW_RENDER_CODES_SOURCE_TREE="${PROJECT_SOURCE_DIR}")

@@ -30,7 +30,8 @@ void flip_code_bits(const std::vector<double>& flip_probability, std::mt19937_64
 
 void erode_mask(int radius_cells, cv::Mat* mask) {
   if (radius_cells <= 0) return;
-  const cv::Mat element = cv::getStructuringElement(cv::MORPH_RECT, cv::Size(2 * radius_cells + 1, 2 * radius_cells + 1));
+  const int side = 2 * radius_cells + 1;
+  const cv::Mat element = cv::getStructuringElement(cv::MORPH_RECT, cv::Size(side, side));
   // Cells outside the map count as background, so the silhouette erodes at the map's border too.
   cv::erode(*mask, *mask, element, cv::Point(-1, -1), 1, cv::BORDER_CONSTANT, cv::Scalar(0));
 }

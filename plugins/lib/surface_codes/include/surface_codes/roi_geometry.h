@@ -34,7 +34,9 @@ struct RoiGeometry {
   // Fills x0, y0, scale, size and sets valid; leaves header and status alone.
   void to_msg(pushflow::msg::Roi* roi) const;
 
-  Eigen::Vector2d to_image(const Eigen::Vector2d& roi_px) const { return {x0 + scale * roi_px.x(), y0 + scale * roi_px.y()}; }
+  Eigen::Vector2d to_image(const Eigen::Vector2d& roi_px) const {
+    return {x0 + scale * roi_px.x(), y0 + scale * roi_px.y()};
+  }
   Eigen::Vector2d to_roi(const Eigen::Vector2d& image_px) const {
     return {(image_px.x() - x0) / scale, (image_px.y() - y0) / scale};
   }
