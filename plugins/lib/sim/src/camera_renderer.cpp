@@ -27,11 +27,16 @@ struct CameraRenderer::Impl {
     if (gl) make_current();
     if (context_made) mjr_freeContext(&context);
     if (scene_made) mjv_freeScene(&scene);
-    if (gl) OSMesaDestroyContext(gl);
+    if (gl) {
+      release_current();
+      OSMesaDestroyContext(gl);
+    }
   }
   bool make_current() {
     return OSMesaMakeCurrent(gl, gl_buffer.data(), GL_UNSIGNED_BYTE, width, height) == GL_TRUE;
   }
+  // Releases the context from this thread, so that the next render() may run on another one.
+  static void release_current() { OSMesaMakeCurrent(nullptr, nullptr, 0, 0, 0); }
   // One render pass; segmentation pass draws every geom in its id colour.
   void draw(mjData* data, bool segmentation) {
     scene.flags[mjRND_SEGMENT] = segmentation;
@@ -85,6 +90,14 @@ Status CameraRenderer::create(const PushWorld& world, std::unique_ptr<CameraRend
       << "offscreen framebuffer " << impl->context.offWidth << "x" << impl->context.offHeight << " is smaller than "
       << impl->width << "x" << impl->height;
 
+  // Bilinear filtering within one mipmap level instead of MuJoCo's trilinear: the software rasterizer spends most
+  // of a frame sampling the floor texture.
+  for (int i = 0; i < impl->context.ntexture; ++i) {
+    if (impl->context.textureType[i] != mjTEXTURE_2D) continue;
+    glBindTexture(GL_TEXTURE_2D, impl->context.texture[i]);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR_MIPMAP_NEAREST);
+  }
+  Impl::release_current();
   impl->camera.type = mjCAMERA_FIXED;
   impl->camera.fixedcamid = world.camera_id();
   for (int f : {mjRND_SHADOW, mjRND_REFLECTION, mjRND_SKYBOX, mjRND_FOG, mjRND_WIREFRAME}) impl->scene.flags[f] = 0;
@@ -100,6 +113,9 @@ Status CameraRenderer::render(PushWorld& world, const RenderRequest& request, Re
   Impl& r = *impl_;
   PF_CHECK(world.mujoco_model() == r.model) << "render() was given a different world than create()";
   PF_CHECK(r.make_current()) << "cannot make the OSMesa context current";
+  struct Release {
+    ~Release() { Impl::release_current(); }
+  } release_on_return;
   *frame = RenderedFrame();
   bool depth_read = false;
   if (request.rgb) {
