@@ -18,7 +18,7 @@ add_library(pushflow_sim STATIC
 target_include_directories(pushflow_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include ${CMAKE_CURRENT_SOURCE_DIR}/../../../framework/include)
 target_link_libraries(pushflow_sim
   PUBLIC Eigen3::Eigen opencv_core opencv_imgproc
-  PRIVATE ${MUJOCO_LIBRARY} ${OSMESA_LIBRARY} pushflow_warnings)
+  PRIVATE ${MUJOCO_LIBRARY} ${OSMESA_LIBRARY} ${CMAKE_DL_LIBS} pushflow_warnings)
 # The shipped box model and texture, used when a config leaves assets_dir empty.
 target_compile_definitions(pushflow_sim PRIVATE
   PUSHFLOW_SIM_DEFAULT_ASSETS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/../../sim_world/assets")

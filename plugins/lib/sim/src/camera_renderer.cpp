@@ -1,6 +1,7 @@
 #include <pushflow/sim/camera_renderer.h>
 
 #include <GL/osmesa.h>
+#include <dlfcn.h>
 #include <mujoco/mujoco.h>
 
 #include <opencv2/core.hpp>
@@ -64,6 +65,12 @@ CameraRenderer::CameraRenderer(std::unique_ptr<Impl> impl) : impl_(std::move(imp
 CameraRenderer::~CameraRenderer() = default;
 
 Status CameraRenderer::create(const PushWorld& world, std::unique_ptr<CameraRenderer>* renderer) {
+  // MuJoCo looks its OpenGL entry points up in the process's global symbol scope and takes GLX's when libGLX is
+  // there (OpenCV pulls it in). When this code lives in a plugin loaded with RTLD_LOCAL, OSMesa is not in that
+  // scope and GLX wins, which fails without an X display. Promote the already loaded OSMesa to the global scope.
+  PF_CHECK(dlopen("libOSMesa.so.8", RTLD_NOW | RTLD_GLOBAL | RTLD_NOLOAD) != nullptr ||
+           dlopen("libOSMesa.so", RTLD_NOW | RTLD_GLOBAL) != nullptr)
+      << "cannot load OSMesa (libOSMesa.so.8) into the global symbol scope: " << dlerror();
   auto impl = std::make_unique<Impl>();
   const CameraIntrinsics k = world.intrinsics();
   impl->width = k.width_px;
