@@ -1,196 +1,156 @@
-// bop_writer: a sink that turns rendered frames and ground-truth poses into a BOP dataset (see README.md).
-//
-//   image, depth, mask (EXACT, one render) --+
-//   object_pose_gt, robot_pose (LATEST_BEFORE, interpolate) --+--> bop_writer --> <output_dir>/{camera.json, models,
-//   robot_state, episode (optional)  --------+                                     train/, test/}
-//
-// Per frame: skip if the robot barely moved since the last written frame; annotate (full silhouette, GT info);
-// pick the split (80/20 per manoeuvre); skip if too little of the box is visible for that split; write. Stops the
-// graph once num_images are written.
-#include "bop_dataset_writer.h"
-#include "frame_selector.h"
+#include "bop_writer_node.h"
 
-#include <pushflow/image.h>
-#include <pushflow/pushflow.h>
 #include <surface_codes/message_geometry.h>
 
 #include <spdlog/spdlog.h>
 
-#include <chrono>
-#include <cstdint>
-#include <optional>
+namespace pushflow::bop {
 
-namespace pushflow {
-namespace {
+BopWriterNode::BopWriterNode() {
+  image_ = declare_input<ImageFrame>("image", "RGB frame (CV_8UC3) with its camera info (K, T_R_C); drives the node");
+  depth_ = declare_input<ImageFrame>("depth", "depth at the image's stamp: CV_32FC1, metres along z, 0 = no hit");
+  mask_ = declare_input<ImageFrame>("mask", "visible-box mask at the image's stamp: CV_8UC1, nonzero = box");
+  object_pose_ = declare_input<msg::Pose>("object_pose_gt", "T_W_O at the image's time (LATEST_BEFORE, interpolate)");
+  robot_pose_ = declare_input<msg::Pose>("robot_pose", "T_W_R at the image's time (LATEST_BEFORE, interpolate)");
+  robot_state_ = declare_input<msg::RobotState>(
+      "robot_state", "yaw rate w sorts frames into left/straight/right for the split; all straight if unconnected",
+      /*required=*/false);
+  episode_ = declare_input<msg::EpisodeEvent>(
+      "episode", "each new START event begins a new BOP scene (LATEST_BEFORE); one scene if unconnected",
+      /*required=*/false);
 
-class BopWriter : public Node {
- public:
-  BopWriter() {
-    image_ = declare_input<ImageFrame>("image", "RGB frame (CV_8UC3) with its camera info (K, T_R_C); drives the node");
-    depth_ = declare_input<ImageFrame>("depth", "depth at the image's stamp: CV_32FC1, metres along z, 0 = no hit");
-    mask_ = declare_input<ImageFrame>("mask", "visible-box mask at the image's stamp: CV_8UC1, nonzero = box");
-    object_pose_ = declare_input<msg::Pose>("object_pose_gt", "T_W_O at the image's time (LATEST_BEFORE, interpolate)");
-    robot_pose_ = declare_input<msg::Pose>("robot_pose", "T_W_R at the image's time (LATEST_BEFORE, interpolate)");
-    robot_state_ = declare_input<msg::RobotState>(
-        "robot_state", "yaw rate w sorts frames into left/straight/right for the split; all straight if unconnected",
-        /*required=*/false);
-    episode_ = declare_input<msg::EpisodeEvent>(
-        "episode", "each new START event begins a new BOP scene (LATEST_BEFORE); one scene if unconnected",
-        /*required=*/false);
+  output_dir_ = declare_param<std::string>("output_dir", "./dataset",
+                                           "dataset folder, relative to the directory the graph runs from");
+  num_images_ = declare_param<int64_t>("num_images", 200, "images to write (train + test); then the graph stops",
+                                       {1, 1e7});
+  overwrite_ = declare_param<bool>("overwrite", false,
+                                   "replace an existing dataset in output_dir (its BOP files and folders only)");
+  model_ply_ = declare_param<std::string>("model_ply", PUSHFLOW_BOP_DEFAULT_MODEL,
+                                          "object model (ASCII or binary PLY, millimetres, object frame O)");
+  obj_id_ = declare_param<int64_t>("obj_id", 1, "BOP object id of the model", {1, 999999});
+  depth_scale_ = declare_param<double>("depth_scale", 0.1, "mm per depth PNG unit (0.1: up to 6.55 m)",
+                                       {1e-3, 100});
+  min_motion_m_ = declare_param<double>("min_motion_m", 0.02,
+                                        "skip a frame unless the robot moved this far since the last written frame "
+                                        "(or turned min_rotation_rad)",
+                                        {0, 10});
+  min_rotation_rad_ = declare_param<double>("min_rotation_rad", 0.035, "see min_motion_m", {0, 3.2});
+  test_every_ = declare_param<int64_t>("test_every", 5, "every n-th image of a manoeuvre goes to test (5: 80/20)",
+                                       {2, 1000});
+  split_block_ = declare_param<int64_t>("split_block", 1,
+                                        "consecutive images of a manoeuvre that share a split (1: interleaved)",
+                                        {1, 100000});
+  min_visib_train_ = declare_param<double>("min_visib_fract_train", 0.2,
+                                           "training frames need at least this visible fraction of the box", {0, 1});
+  min_visib_test_ = declare_param<double>("min_visib_fract_test", 0.1,
+                                          "test frames need at least this visible fraction of the box", {0, 1});
+  turn_threshold_ = declare_param<double>("turn_threshold_rad_s", 0.15,
+                                          "|yaw rate| above which a frame counts as a left or right turn", {0, 10});
+}
 
-    output_dir_ = declare_param<std::string>("output_dir", "./dataset",
-                                             "dataset folder, relative to the directory the graph runs from");
-    num_images_ = declare_param<int64_t>("num_images", 200, "images to write (train + test); then the graph stops",
-                                         {1, 1e7});
-    overwrite_ = declare_param<bool>("overwrite", false,
-                                     "replace an existing dataset in output_dir (its BOP files and folders only)");
-    model_ply_ = declare_param<std::string>("model_ply", PUSHFLOW_BOP_DEFAULT_MODEL,
-                                            "object model (ASCII or binary PLY, millimetres, object frame O)");
-    obj_id_ = declare_param<int64_t>("obj_id", 1, "BOP object id of the model", {1, 999999});
-    depth_scale_ = declare_param<double>("depth_scale", 0.1, "mm per depth PNG unit (0.1: up to 6.55 m)",
-                                         {1e-3, 100});
-    min_motion_m_ = declare_param<double>("min_motion_m", 0.02,
-                                          "skip a frame unless the robot moved this far since the last written frame "
-                                          "(or turned min_rotation_rad)",
-                                          {0, 10});
-    min_rotation_rad_ = declare_param<double>("min_rotation_rad", 0.035, "see min_motion_m", {0, 3.2});
-    test_every_ = declare_param<int64_t>("test_every", 5, "every n-th image of a manoeuvre goes to test (5: 80/20)",
-                                         {2, 1000});
-    split_block_ = declare_param<int64_t>("split_block", 1,
-                                          "consecutive images of a manoeuvre that share a split (1: interleaved)",
-                                          {1, 100000});
-    min_visib_train_ = declare_param<double>("min_visib_fract_train", 0.2,
-                                             "training frames need at least this visible fraction of the box", {0, 1});
-    min_visib_test_ = declare_param<double>("min_visib_fract_test", 0.1,
-                                            "test frames need at least this visible fraction of the box", {0, 1});
-    turn_threshold_ = declare_param<double>("turn_threshold_rad_s", 0.15,
-                                            "|yaw rate| above which a frame counts as a left or right turn", {0, 10});
-  }
+Status BopWriterNode::open(Context& ctx) {
+  BopDatasetOptions options;
+  options.output_dir = ctx.param(output_dir_);
+  options.model_ply_path = ctx.param(model_ply_);
+  options.obj_id = static_cast<int>(ctx.param(obj_id_));
+  options.depth_scale = ctx.param(depth_scale_);
+  options.overwrite = ctx.param(overwrite_);
+  PF_RETURN_IF_ERROR(writer_.open(options));
 
-  Status open(Context& ctx) override {
-    bop::BopDatasetOptions options;
-    options.output_dir = ctx.param(output_dir_);
-    options.model_ply_path = ctx.param(model_ply_);
-    options.obj_id = static_cast<int>(ctx.param(obj_id_));
-    options.depth_scale = ctx.param(depth_scale_);
-    options.overwrite = ctx.param(overwrite_);
-    PF_RETURN_IF_ERROR(writer_.open(options));
+  FrameSelectorOptions selection;
+  selection.min_motion_m = ctx.param(min_motion_m_);
+  selection.min_rotation_rad = ctx.param(min_rotation_rad_);
+  selection.test_every = static_cast<int>(ctx.param(test_every_));
+  selection.split_block = static_cast<int>(ctx.param(split_block_));
+  selection.min_visib_fract_train = ctx.param(min_visib_train_);
+  selection.min_visib_fract_test = ctx.param(min_visib_test_);
+  selection.turn_threshold_rad_s = ctx.param(turn_threshold_);
+  selector_.emplace(selection);
+  num_images_target_ = ctx.param(num_images_);
+  started_ = std::chrono::steady_clock::now();
+  ctx.log().info("writing {} images to '{}'", num_images_target_, options.output_dir);
+  return Status::Ok();
+}
 
-    bop::FrameSelectorOptions selection;
-    selection.min_motion_m = ctx.param(min_motion_m_);
-    selection.min_rotation_rad = ctx.param(min_rotation_rad_);
-    selection.test_every = static_cast<int>(ctx.param(test_every_));
-    selection.split_block = static_cast<int>(ctx.param(split_block_));
-    selection.min_visib_fract_train = ctx.param(min_visib_train_);
-    selection.min_visib_fract_test = ctx.param(min_visib_test_);
-    selection.turn_threshold_rad_s = ctx.param(turn_threshold_);
-    selector_.emplace(selection);
-    num_images_target_ = ctx.param(num_images_);
-    started_ = std::chrono::steady_clock::now();
-    ctx.log().info("writing {} images to '{}'", num_images_target_, options.output_dir);
+Status BopWriterNode::process(ProcessContext& ctx) {
+  if (done_) return Status::Ok();  // frames already in flight when the stop was requested
+  const ImageFrame* image = ctx.input(image_);
+  const ImageFrame* depth = ctx.input(depth_);
+  const ImageFrame* mask = ctx.input(mask_);
+  const msg::Pose* object_pose = ctx.input(object_pose_);
+  const msg::Pose* robot_pose = ctx.input(robot_pose_);
+  PF_CHECK(image && depth && mask && object_pose && robot_pose) << "a required input is missing at this frame";
+  update_scene(ctx);
+
+  Eigen::Isometry3d T_W_R, T_R_C, T_W_O;
+  PF_RETURN_IF_ERROR(surface_codes::pose_from_msg(*robot_pose, "robot_pose", &T_W_R));
+  PF_RETURN_IF_ERROR(surface_codes::pose_from_msg(*object_pose, "object_pose_gt", &T_W_O));
+  PF_RETURN_IF_ERROR(surface_codes::pose_from_msg(image->camera.t_r_c(), "image camera T_R_C", &T_R_C));
+  if (!selector_->moved_enough(T_W_R)) {
+    ++skipped_motion_;
     return Status::Ok();
   }
 
-  Status process(ProcessContext& ctx) override {
-    if (done_) return Status::Ok();  // frames already in flight when the stop was requested
-    const ImageFrame* image = ctx.input(image_);
-    const ImageFrame* depth = ctx.input(depth_);
-    const ImageFrame* mask = ctx.input(mask_);
-    const msg::Pose* object_pose = ctx.input(object_pose_);
-    const msg::Pose* robot_pose = ctx.input(robot_pose_);
-    PF_CHECK(image && depth && mask && object_pose && robot_pose) << "a required input is missing at this frame";
-    update_scene(ctx);
+  surface_codes::PinholeCamera camera;
+  PF_RETURN_IF_ERROR(surface_codes::camera_from_msg(image->camera, &camera));
+  BopFrame frame;
+  frame.rgb = image->pixels;
+  frame.depth_m = depth->pixels;
+  frame.visible_mask = mask->pixels;
+  frame.K = {camera.width, camera.height, camera.fx, camera.fy, camera.cx, camera.cy};
+  frame.T_W_C = T_W_R * T_R_C;
+  frame.T_W_O = T_W_O;
+  Annotation annotation;
+  PF_RETURN_IF_ERROR(writer_.annotate(frame, &annotation));
 
-    Eigen::Isometry3d T_W_R, T_R_C, T_W_O;
-    PF_RETURN_IF_ERROR(surface_codes::pose_from_msg(*robot_pose, "robot_pose", &T_W_R));
-    PF_RETURN_IF_ERROR(surface_codes::pose_from_msg(*object_pose, "object_pose_gt", &T_W_O));
-    PF_RETURN_IF_ERROR(surface_codes::pose_from_msg(image->camera.t_r_c(), "image camera T_R_C", &T_R_C));
-    if (!selector_->moved_enough(T_W_R)) {
-      ++skipped_motion_;
-      return Status::Ok();
-    }
-
-    surface_codes::PinholeCamera camera;
-    PF_RETURN_IF_ERROR(surface_codes::camera_from_msg(image->camera, &camera));
-    bop::BopFrame frame;
-    frame.rgb = image->pixels;
-    frame.depth_m = depth->pixels;
-    frame.visible_mask = mask->pixels;
-    frame.K = {camera.width, camera.height, camera.fx, camera.fy, camera.cx, camera.cy};
-    frame.T_W_C = T_W_R * T_R_C;
-    frame.T_W_O = T_W_O;
-    bop::Annotation annotation;
-    PF_RETURN_IF_ERROR(writer_.annotate(frame, &annotation));
-
-    const msg::RobotState* robot_state = ctx.input(robot_state_);
-    const bop::Manoeuvre manoeuvre =
-        robot_state ? selector_->classify(robot_state->w()) : bop::Manoeuvre::kStraight;
-    const std::optional<bop::Split> split = selector_->choose_split(manoeuvre, annotation.info.visib_fract);
-    if (!split) {
-      ++skipped_visibility_;
-      return Status::Ok();
-    }
-    PF_RETURN_IF_ERROR(writer_.write(*split, scene_id_, frame, annotation));
-    selector_->record_written(T_W_R, manoeuvre);
-
-    const int64_t written = writer_.images_written();
-    if (written % 100 == 0) ctx.log().info("{} / {} images", written, num_images_target_);
-    if (written >= num_images_target_) {
-      done_ = true;
-      ctx.request_stop("bop_writer: dataset complete (" + std::to_string(written) + " images)");
-    }
+  const msg::RobotState* robot_state = ctx.input(robot_state_);
+  const Manoeuvre manoeuvre =
+      robot_state ? selector_->classify(robot_state->w()) : Manoeuvre::kStraight;
+  const std::optional<Split> split = selector_->choose_split(manoeuvre, annotation.info.visib_fract);
+  if (!split) {
+    ++skipped_visibility_;
     return Status::Ok();
   }
+  PF_RETURN_IF_ERROR(writer_.write(*split, scene_id_, frame, annotation));
+  selector_->record_written(T_W_R, manoeuvre);
 
-  Status close(Context& ctx) override {
-    PF_RETURN_IF_ERROR(writer_.close());
-    const double wall_s =
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - started_).count();
-    ctx.log().info(
-        "wrote {} images (train {}, test {}; left/straight/right {}/{}/{}) in {} scene(s) to '{}' in {:.1f} s wall; "
-        "skipped {} frames (robot barely moved) and {} (box too little visible); {} depth pixels beyond the PNG range",
-        writer_.images_written(), writer_.images_written(bop::Split::kTrain),
-        writer_.images_written(bop::Split::kTest), selector_->written(bop::Manoeuvre::kLeft),
-        selector_->written(bop::Manoeuvre::kStraight), selector_->written(bop::Manoeuvre::kRight), scene_id_ + 1,
-        writer_.options().output_dir, wall_s, skipped_motion_, skipped_visibility_,
-        writer_.depth_pixels_out_of_range());
-    return Status::Ok();
+  const int64_t written = writer_.images_written();
+  if (written % 100 == 0) ctx.log().info("{} / {} images", written, num_images_target_);
+  if (written >= num_images_target_) {
+    done_ = true;
+    ctx.request_stop("bop_writer: dataset complete (" + std::to_string(written) + " images)");
   }
+  return Status::Ok();
+}
 
- private:
-  // A START event newer than the one that began the current scene begins the next scene.
-  void update_scene(ProcessContext& ctx) {
-    const msg::EpisodeEvent* event = ctx.input(episode_);
-    if (!event || event->kind() != msg::EpisodeEvent::START) return;
-    const int64_t stamp_ns = *ctx.input_stamp_ns(episode_);
-    if (scene_start_ns_ && *scene_start_ns_ == stamp_ns) return;
-    if (scene_start_ns_) {
-      ++scene_id_;
-      selector_->start_scene();
-    }
-    scene_start_ns_ = stamp_ns;
+Status BopWriterNode::close(Context& ctx) {
+  PF_RETURN_IF_ERROR(writer_.close());
+  const double wall_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - started_).count();
+  ctx.log().info(
+      "wrote {} images (train {}, test {}; left/straight/right {}/{}/{}) in {} scene(s) to '{}' in {:.1f} s wall; "
+      "skipped {} frames (robot barely moved) and {} (box too little visible); {} depth pixels beyond the PNG range",
+      writer_.images_written(), writer_.images_written(Split::kTrain),
+      writer_.images_written(Split::kTest), selector_->written(Manoeuvre::kLeft),
+      selector_->written(Manoeuvre::kStraight), selector_->written(Manoeuvre::kRight), scene_id_ + 1,
+      writer_.options().output_dir, wall_s, skipped_motion_, skipped_visibility_,
+      writer_.depth_pixels_out_of_range());
+  ctx.record_metric("images_written", static_cast<double>(writer_.images_written()));
+  ctx.record_metric("frames_skipped_motion", static_cast<double>(skipped_motion_));
+  ctx.record_metric("frames_skipped_visibility", static_cast<double>(skipped_visibility_));
+  return Status::Ok();
+}
+
+void BopWriterNode::update_scene(ProcessContext& ctx) {
+  const msg::EpisodeEvent* event = ctx.input(episode_);
+  if (!event || event->kind() != msg::EpisodeEvent::START) return;
+  const int64_t stamp_ns = *ctx.input_stamp_ns(episode_);
+  if (scene_start_ns_ && *scene_start_ns_ == stamp_ns) return;
+  if (scene_start_ns_) {
+    ++scene_id_;
+    selector_->start_scene();
   }
+  scene_start_ns_ = stamp_ns;
+}
 
-  InputPort<ImageFrame> image_, depth_, mask_;
-  InputPort<msg::Pose> object_pose_, robot_pose_;
-  InputPort<msg::RobotState> robot_state_;
-  InputPort<msg::EpisodeEvent> episode_;
-  Param<std::string> output_dir_, model_ply_;
-  Param<int64_t> num_images_, obj_id_, test_every_, split_block_;
-  Param<bool> overwrite_;
-  Param<double> depth_scale_, min_motion_m_, min_rotation_rad_, min_visib_train_, min_visib_test_, turn_threshold_;
-
-  bop::BopDatasetWriter writer_;
-  std::optional<bop::FrameSelector> selector_;
-  int64_t num_images_target_ = 0;
-  int scene_id_ = 0;
-  std::optional<int64_t> scene_start_ns_;
-  bool done_ = false;
-  int64_t skipped_motion_ = 0, skipped_visibility_ = 0;
-  std::chrono::steady_clock::time_point started_;
-};
-
-}  // namespace
-}  // namespace pushflow
-
-PUSHFLOW_PLUGIN(pushflow::BopWriter, "Writes rendered frames and ground-truth poses as a BOP dataset")
+}  // namespace pushflow::bop

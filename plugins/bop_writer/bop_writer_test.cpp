@@ -2,6 +2,7 @@
 // dataset written from synthetic frames and read back to check it is self-consistent.
 #include "bop_dataset_check_for_test.h"
 #include "bop_dataset_writer.h"
+#include "bop_writer_node.h"
 #include "frame_selector.h"
 #include "gt_annotation.h"
 #include "json_writer.h"
@@ -9,6 +10,8 @@
 
 #include <gtest/gtest.h>
 #include <pose_metrics/bop_ground_truth.h>
+#include <pushflow/testing/fake_process_context.h>
+#include <surface_codes/message_geometry.h>
 #include <surface_codes/triangle_mesh.h>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
@@ -314,7 +317,7 @@ TEST(FrameSelector, SplitsEightyTwentyWithinEachManoeuvreAndKeepsTheRatioWhenSki
   const int total = counts[Split::kTrain] + counts[Split::kTest];
   EXPECT_EQ(total, 300 - skipped);
   EXPECT_NEAR(counts[Split::kTest], total / 5.0, 3.0);  // exact per manoeuvre, up to one image each
-  EXPECT_LT(selector.choose_split(Manoeuvre::kLeft, 0.05).has_value() ? 1 : 0, 1);
+  EXPECT_FALSE(selector.choose_split(Manoeuvre::kLeft, 0.05).has_value());  // below both thresholds
 }
 
 TEST(FrameSelector, SplitBlocksKeepConsecutiveImagesTogether) {
@@ -480,4 +483,77 @@ TEST_F(BopDatasetTest, RejectsFramesThatDoNotMatchTheCamera) {
   BopFrame bad_pose = frame;
   bad_pose.T_W_O.translation().x() = std::nan("");
   EXPECT_FALSE(writer.annotate(bad_pose, &annotation).ok());
+}
+
+// ------------------------------------------------------------------------------------------------------------
+// The node, driven through the SDK's FakeProcessContext.
+
+namespace {
+
+// Sets the node's inputs to one synthetic frame with the robot at (x, 0, 0) and the box 1.4 m ahead of it.
+void set_frame_inputs(pushflow::testing::FakeProcessContext& ctx, const surface_codes::TriangleMesh& mesh, double x_m,
+                      int64_t stamp_ns) {
+  Eigen::Isometry3d T_W_R = Eigen::Isometry3d::Identity();
+  T_W_R.translation().x() = x_m;
+  const Eigen::Isometry3d T_R_C = camera_at(0, 0, 0);
+  const BopFrame frame = render_frame_for_test(mesh, T_W_R * T_R_C, box_at(x_m + 1.4, 0.05, 0.2), 28);
+  pushflow::msg::CameraInfo camera;
+  camera.set_width(frame.K.width);
+  camera.set_height(frame.K.height);
+  camera.set_fx(frame.K.fx);
+  camera.set_fy(frame.K.fy);
+  camera.set_cx(frame.K.cx);
+  camera.set_cy(frame.K.cy);
+  *camera.mutable_t_r_c() = surface_codes::pose_to_msg(T_R_C, stamp_ns, "R", "C");
+  ctx.set_input("image", pushflow::ImageFrame{frame.rgb, camera}, stamp_ns);
+  ctx.set_input("depth", pushflow::ImageFrame{frame.depth_m, camera}, stamp_ns);
+  ctx.set_input("mask", pushflow::ImageFrame{frame.visible_mask, camera}, stamp_ns);
+  ctx.set_input("robot_pose", surface_codes::pose_to_msg(T_W_R, stamp_ns, "W", "R"), stamp_ns);
+  ctx.set_input("object_pose_gt", surface_codes::pose_to_msg(frame.T_W_O, stamp_ns, "W", "O"), stamp_ns);
+  ctx.set_stamp_ns(stamp_ns);
+}
+
+}  // namespace
+
+TEST_F(BopDatasetTest, NodeStartsASceneAtEachStartSkipsStillFramesAndStopsWhenFull) {
+  pushflow::bop::BopWriterNode node;
+  pushflow::testing::FakeProcessContext ctx(node.contract());
+  ctx.set_param("output_dir", options_.output_dir);
+  ctx.set_param("model_ply", options_.model_ply_path);
+  ctx.set_param("num_images", int64_t{6});
+  ASSERT_TRUE(node.open(ctx).ok());
+  surface_codes::TriangleMesh mesh;
+  ASSERT_TRUE(surface_codes::read_ply_mesh(options_.model_ply_path, 0.001, &mesh).ok());
+
+  pushflow::msg::EpisodeEvent start;
+  start.set_kind(pushflow::msg::EpisodeEvent::START);
+  ctx.set_input("episode", start, 0);
+  int64_t t_ns = 0;
+  auto fire = [&](double x_m) {
+    t_ns += 66'666'667;
+    set_frame_inputs(ctx, mesh, x_m, t_ns);
+    const pushflow::Status status = node.process(ctx);
+    EXPECT_TRUE(status.ok()) << status.message();
+  };
+  fire(0.0);
+  fire(0.005);  // barely moved: skipped
+  fire(0.05);
+  fire(0.10);
+  EXPECT_FALSE(ctx.stop_reason().has_value());
+  ctx.set_input("episode", start, t_ns);  // the next trial
+  fire(0.0);  // a new scene's first frame is always written
+  fire(0.05);
+  fire(0.10);  // the 6th image: the node asks the graph to stop
+  ASSERT_TRUE(ctx.stop_reason().has_value());
+  EXPECT_NE(ctx.stop_reason()->find("6 images"), std::string::npos) << *ctx.stop_reason();
+  fire(0.15);  // already in flight when the stop was asked for: ignored
+  ASSERT_TRUE(node.close(ctx).ok());
+
+  const fs::path root(options_.output_dir);
+  EXPECT_EQ(read_json(root / "train" / "000000" / "scene_gt.json").members.size(), 3u);
+  EXPECT_EQ(read_json(root / "train" / "000001" / "scene_gt.json").members.size(), 2u);
+  EXPECT_EQ(read_json(root / "test" / "000001" / "scene_gt.json").members.count("1"), 1u);  // image 4 of 6 overall
+  EXPECT_EQ(ctx.metrics().at("images_written"), 6.0);
+  EXPECT_EQ(ctx.metrics().at("frames_skipped_motion"), 1.0);
+  EXPECT_EQ(bop_test::check_bop_dataset(root, mesh, 1.5), 6);
 }
