@@ -25,20 +25,13 @@ std::string read_text(const fs::path& path) {
 
 }  // namespace
 
-// MuJoCo's OpenGL loader looks the OSMesa functions up in the global symbol scope, which a plugin library loaded with
-// RTLD_LOCAL does not reach; preloading libOSMesa puts them there. Empty when the library is not where Debian puts it.
-std::string osmesa_preload() {
-  const char* library = "/usr/lib/x86_64-linux-gnu/libOSMesa.so.8";
-  return fs::exists(library) ? std::string("LD_PRELOAD=") + library + " " : std::string();
-}
-
 TEST(MakeDatasetGraph, WritesASmallSelfConsistentDatasetAndStepLogThroughTheCli) {
   if (!fs::exists(PUSHFLOW_PLUGIN_DIR "/libpushflow_sim_world.so")) GTEST_SKIP() << "sim_world plugin not built";
   const fs::path dir = fs::temp_directory_path() / ("make_dataset_graph_test_" + std::to_string(::getpid()));
   fs::remove_all(dir);
   fs::create_directories(dir);
   constexpr int kImages = 24;
-  const std::string command = "cd '" + dir.string() + "' && " + osmesa_preload() + "'" + PUSHFLOW_CLI + "' run '" PUSHFLOW_SOURCE_DIR
+  const std::string command = "cd '" + dir.string() + "' && '" + PUSHFLOW_CLI + "' run '" PUSHFLOW_SOURCE_DIR
                               "/graphs/make_dataset.pbtxt' --set bop.num_images=" + std::to_string(kImages) +
                               " > run.log 2>&1";
   const int rc = std::system(command.c_str());
