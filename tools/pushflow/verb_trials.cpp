@@ -135,9 +135,9 @@ int run_trials(const Args& args, int trials_per_combination) {
                 << std::setprecision(4) << std::setw(12) << s.mean << std::setw(12) << s.std << std::setw(12) << s.min
                 << std::setw(12) << s.max << "\n";
     }
-    std::map<std::string, int> reasons;
+    std::map<std::string, int> reasons;  // "stopped by world: trial 0 success at ..." counts as "stopped by world"
     for (const auto& t : trials)
-      if (t.combination == name) ++reasons[t.end_reason];
+      if (t.combination == name) ++reasons[t.end_reason.substr(0, t.end_reason.find(':'))];
     std::cout << "end of run:";
     for (const auto& [r, n] : reasons) std::cout << " " << r << " x" << n;
     std::cout << "\n";
