@@ -31,3 +31,19 @@ function(pushflow_add_test)
   gtest_discover_tests(${T_NAME} DISCOVERY_TIMEOUT 60
     PROPERTIES ENVIRONMENT "PUSHFLOW_PLUGIN_PATH=${CMAKE_BINARY_DIR}/tests/plugins" LABELS "${T_LABELS}")
 endfunction()
+
+# pushflow_add_subfolders([SKIP name...]): add_subdirectory for every subfolder with a CMakeLists.txt, in sorted
+# order, honouring PUSHFLOW_ONLY (plugins/, plugins/lib/ and tools/ use it).
+function(pushflow_add_subfolders)
+  cmake_parse_arguments(S "" "" "SKIP" ${ARGN})
+  file(GLOB children RELATIVE ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/*)
+  list(SORT children)
+  foreach(child ${children})
+    if(child IN_LIST S_SKIP OR (PUSHFLOW_ONLY AND NOT child IN_LIST PUSHFLOW_ONLY))
+      continue()
+    endif()
+    if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${child}/CMakeLists.txt)
+      add_subdirectory(${child})
+    endif()
+  endforeach()
+endfunction()

@@ -1,16 +1,5 @@
 # Every folder here with a CMakeLists.txt is one plugin (one .so), except lib/, which holds the libraries that
-# several plugins and tools share (the PNN model, geometry, metrics...).
+# several plugins and tools share (simulation, PNN, MPPI core, filters, geometry, metrics).
 add_custom_target(pushflow_plugins)
-if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/lib/CMakeLists.txt)
-  add_subdirectory(lib)
-endif()
-file(GLOB children RELATIVE ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/*)
-list(SORT children)
-foreach(child ${children})
-  if(PUSHFLOW_ONLY AND NOT child IN_LIST PUSHFLOW_ONLY)
-    continue()
-  endif()
-  if(NOT child STREQUAL "lib" AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${child}/CMakeLists.txt)
-    add_subdirectory(${child})
-  endif()
-endforeach()
+add_subdirectory(lib)
+pushflow_add_subfolders(SKIP lib)

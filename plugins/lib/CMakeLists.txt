@@ -1,11 +1,2 @@
 # Shared libraries: each subfolder builds one static library used by plugins and tools.
-file(GLOB children RELATIVE ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/*)
-list(SORT children)
-foreach(child ${children})
-  if(PUSHFLOW_ONLY AND NOT child IN_LIST PUSHFLOW_ONLY)
-    continue()
-  endif()
-  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${child}/CMakeLists.txt)
-    add_subdirectory(${child})
-  endif()
-endforeach()
+pushflow_add_subfolders()

@@ -60,6 +60,8 @@ using MinHeap = std::priority_queue<T, std::vector<T>, std::greater<T>>;
 
 }  // namespace
 
+class LifecycleContext;
+
 struct Executor::Impl {
   struct NodeRt {
     int index = 0;
@@ -386,6 +388,21 @@ struct Executor::Impl {
     return s.str();
   }
 
+  // A node's stop request or an interrupt: sets the report's end reason and returns true.
+  bool stop_condition(const RunOptions& options, RunReport* report) {
+    if (stop_requested) {
+      std::lock_guard<std::mutex> lock(stop_mu);
+      report->end_reason = stop_reason;
+      return true;
+    }
+    if (options.interrupt && options.interrupt->load()) {
+      report->end_reason = "interrupted";
+      return true;
+    }
+    return false;
+  }
+
+  LifecycleContext lifecycle_context(NodeRt& n, int64_t now_ns);
   Status open_all();
   void close_all();
   void run_sim(const RunOptions& options, RunReport* report);
@@ -514,10 +531,14 @@ std::optional<int64_t> Executor::Impl::fire(NodeRt& n, const Firing& f, uint64_t
 // ----------------------------------------------------------------------------------------------------------------
 // Lifecycle.
 
+LifecycleContext Executor::Impl::lifecycle_context(NodeRt& n, int64_t now_ns) {
+  return LifecycleContext(*n.spec, *n.log, n.seed, now_ns,
+                          [this, &n](const std::string& k, double v) { record_metric(n.spec->name, k, v); });
+}
+
 Status Executor::Impl::open_all() {
   for (auto& n : nodes) {
-    LifecycleContext ctx(*n->spec, *n->log, n->seed, 0,
-                         [this, &n](const std::string& k, double v) { record_metric(n->spec->name, k, v); });
+    LifecycleContext ctx = lifecycle_context(*n, 0);
     Status s;
     try {
       s = n->spec->node->open(ctx);
@@ -537,8 +558,7 @@ Status Executor::Impl::open_all() {
 void Executor::Impl::close_all() {
   for (auto& n : nodes) {
     if (!n->opened) continue;
-    LifecycleContext ctx(*n->spec, *n->log, n->seed, now(),
-                         [this, &n](const std::string& k, double v) { record_metric(n->spec->name, k, v); });
+    LifecycleContext ctx = lifecycle_context(*n, now());
     Status s;
     try {
       s = n->spec->node->close(ctx);
@@ -624,14 +644,7 @@ void Executor::Impl::run_sim(const RunOptions& options, RunReport* report) {
   };
 
   for (;;) {
-    if (stop_requested) {
-      report->end_reason = stop_reason;
-      break;
-    }
-    if (options.interrupt && options.interrupt->load()) {
-      report->end_reason = "interrupted";
-      break;
-    }
+    if (stop_condition(options, report)) break;
     const std::optional<int64_t> t = next_event();
     if (!t) {
       std::lock_guard<std::mutex> lock(tick_mu);
@@ -707,14 +720,7 @@ void Executor::Impl::run_wall(const RunOptions& options, RunReport* report) {
 
   std::unique_lock<std::mutex> lock(tick_mu);
   for (;;) {
-    if (stop_requested) {
-      report->end_reason = stop_reason;
-      break;
-    }
-    if (options.interrupt && options.interrupt->load()) {
-      report->end_reason = "interrupted";
-      break;
-    }
+    if (stop_condition(options, report)) break;
     const int64_t t = now();
     if (duration_ns > 0 && t >= duration_ns) {
       report->end_reason = "duration";
