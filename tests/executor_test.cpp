@@ -91,6 +91,17 @@ TEST(Executor, LatestBeforeInterpolatesAtTheFrameTime) {
   }
 }
 
+TEST(Executor, OptionalLatestBeforeInputIsAbsentUntilItsFirstSample) {
+  const std::string path = temp_path("optional");
+  run_text("executor { clock: SIM duration_s: 1 }\n" + source("camera", 10) +
+           R"(node { name: "late" plugin: "test_stamp_shift" param { key: "shift_ns" value: "500000000" }
+                     input { port: "in" from: "camera.out" } })" +
+           recorder(path, R"(input { port: "a" from: "camera.out" } input { port: "b" from: "late.out" policy: LATEST_BEFORE })"));
+  const auto records = parse_records(path);
+  ASSERT_EQ(records.size(), 11u);  // the recorder's b is optional: it never holds the camera back
+  for (const auto& r : records) EXPECT_EQ(r.has_b, r.stamp >= 500000000) << r.stamp;
+}
+
 TEST(Executor, NearestPicksTheClosestWithinTolerance) {
   const std::string path = temp_path("nearest");
   const auto report = run_text(

@@ -154,6 +154,7 @@ struct Executor::Impl {
         cfg.type = c.inputs[p].type;
         const ResolvedInput& ri = rn.inputs[p];
         cfg.connected = ri.connected;
+        cfg.required = c.inputs[p].required;
         if (ri.connected) {
           cfg.policy = ri.spec.policy();
           cfg.tolerance_ns = ri.spec.tolerance_ns();

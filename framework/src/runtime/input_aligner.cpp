@@ -150,6 +150,8 @@ bool InputAligner::try_take(Firing* out) {
         const Packet& b = in.queue.front().packet;
         const double alpha = static_cast<double>(t - a.stamp_ns) / static_cast<double>(b.stamp_ns - a.stamp_ns);
         sampled[l] = Packet{t, a.lineage_ns, in.config.type.interpolate(a.data.get(), b.data.get(), alpha)};
+      } else if (!in.held && !in.config.required) {
+        continue;  // an optional input with nothing at or before t yet is absent from this firing
       } else if (!in.held && !in.queue.empty()) {
         drop_driver_heads(DropReason::kNoSampleBefore);
         retry = true;

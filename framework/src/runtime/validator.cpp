@@ -11,6 +11,8 @@ namespace pushflow::runtime {
 namespace {
 
 constexpr uint32_t kDefaultQueueCapacity = 16;
+// Sampled inputs buffer high-rate streams (a 120 Hz pose read at 15 Hz frames that may wait for a prediction).
+constexpr uint32_t kDefaultSampledQueueCapacity = 64;
 constexpr uint32_t kMaxQueueCapacity = 1u << 20;
 
 std::string join_names(const std::vector<PortSpec>& ports) {
@@ -130,7 +132,9 @@ void resolve_input(const graph::Input& in, const SourceLocation& where, const Gr
   ri.from_port = out_port;
   ri.spec = in;
   ri.location = where;
-  if (ri.spec.queue().capacity() == 0) ri.spec.mutable_queue()->set_capacity(kDefaultQueueCapacity);
+  const bool sampled_policy = in.policy() == graph::LATEST_BEFORE || in.policy() == graph::NEAREST;
+  if (ri.spec.queue().capacity() == 0)
+    ri.spec.mutable_queue()->set_capacity(sampled_policy ? kDefaultSampledQueueCapacity : kDefaultQueueCapacity);
   if (ri.spec.queue().overflow() == graph::Queue::DEFAULT) {
     const bool sampled =
         c.is_source || in.policy() == graph::LATEST_BEFORE || in.policy() == graph::NEAREST;

@@ -51,6 +51,7 @@ class InputAligner {
   struct InputConfig {
     std::string name;
     bool connected = false;
+    bool required = true;  // an optional LATEST_BEFORE input does not wait for its first sample: it is absent
     graph::Policy policy = graph::EXACT;
     int64_t tolerance_ns = 0;
     bool interpolate = false;
