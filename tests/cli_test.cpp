@@ -3,6 +3,8 @@
 
 #include <sys/wait.h>
 
+#include <map>
+
 namespace pushflow::testing {
 namespace {
 
@@ -110,6 +112,43 @@ TEST(Cli, TrialsRunEverySweepValueAndAggregateMetrics) {
                             "')); s=[t['seed'] for t in d['combinations'][0]['trials']]; sys.exit(0 if s==[10,11,12] "
                             "else 1)\"";
   EXPECT_EQ(std::system(check.c_str()), 0);
+}
+
+}  // namespace
+}  // namespace pushflow::testing
+
+namespace pushflow::testing {
+namespace {
+
+// Runs a shipped graph and returns the metrics its nodes recorded (from the --profile JSON).
+std::map<std::string, double> run_and_read_metrics(const std::string& graph) {
+  const std::string profile = temp_path("integration_profile.json");
+  const Result r = pushflow("run " + std::string(PUSHFLOW_SOURCE_DIR) + "/graphs/" + graph + " --quiet --profile " + profile);
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+  const std::string flat = temp_path("integration_metrics.txt");
+  const std::string cmd = "python3 -c \"import json; m=json.load(open('" + profile +
+                          "'))['metrics']; print('\\n'.join(k+' '+repr(v) for k,v in m.items()))\" > " + flat;
+  EXPECT_EQ(std::system(cmd.c_str()), 0);
+  std::map<std::string, double> metrics;
+  for (const auto& line : read_lines(flat)) {
+    const size_t space = line.find(' ');
+    metrics[line.substr(0, space)] = std::stod(line.substr(space + 1));
+  }
+  return metrics;
+}
+
+TEST(Integration, MocapLoopPushesTheBoxToTheGoal) {
+  auto m = run_and_read_metrics("push_mocap.pbtxt");
+  EXPECT_EQ(m["world.success"], 1.0);
+  EXPECT_LE(m["world.final_goal_distance_m"], 1.0);
+  EXPECT_LT(m["prediction_error.translation_error_m"], 0.02);  // the predictor's t+1 pose against ground truth
+}
+
+TEST(Integration, VisionLoopWithRenderCodesReachesTheGoal) {
+  auto m = run_and_read_metrics("push_vision.pbtxt");
+  EXPECT_EQ(m["world.success"], 1.0);
+  EXPECT_LT(m["vision_error.translation_error_m"], 0.05);  // PnP on noisy ground-truth codes
+  EXPECT_GT(m.count("vision_error.translation_error_m"), 0u);
 }
 
 }  // namespace
