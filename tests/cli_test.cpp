@@ -148,7 +148,9 @@ TEST(Integration, VisionLoopWithRenderCodesReachesTheGoal) {
   auto m = run_and_read_metrics("push_vision.pbtxt");
   EXPECT_EQ(m["world.success"], 1.0);
   EXPECT_LT(m["vision_error.translation_error_m"], 0.05);  // PnP on noisy ground-truth codes
-  EXPECT_GT(m.count("vision_error.translation_error_m"), 0u);
+  EXPECT_GT(m["accuracy.estimates"], 30.0);
+  EXPECT_LT(m["accuracy.add_mm"], 40.0);
+  EXPECT_GT(m["accuracy.auc_add_thesis"], 0.5);
 }
 
 }  // namespace

@@ -1,0 +1,75 @@
+// pose_accuracy: scores camera-frame pose estimates against the ground truth as BOP does. Writes one BOP results
+// CSV row per estimate (scene_id,im_id,obj_id,score,R,t,time) and records ADD, the thesis' AUC of ADD (recall
+// averaged over 0.02..0.10 d) and BOP's recall at 0.1 d as run metrics, so `--trials` reports them.
+#include <pushflow/pushflow.h>
+
+#include <pose_metrics/bop_results.h>
+#include <pose_metrics/model_points.h>
+#include <pose_metrics/pose_accuracy.h>
+#include <surface_codes/message_geometry.h>
+
+namespace pushflow {
+
+class PoseAccuracy : public Node {
+ public:
+  PoseAccuracy() {
+    estimate_ = declare_input<msg::Pose>("estimate_camera", "estimated T_C_O (e.g. pnp.object_pose_camera); drives");
+    truth_ = declare_input<msg::Pose>("truth", "ground-truth T_W_O; wire LATEST_BEFORE interpolate: true");
+    robot_ = declare_input<msg::Pose>("robot_pose", "T_W_R at the frame; wire LATEST_BEFORE interpolate: true");
+    camera_ = declare_input<msg::CameraInfo>("camera_info", "T_R_C; wire LATEST_BEFORE");
+    model_ = declare_param<std::string>("model", PUSHFLOW_DEFAULT_OBJECT_MODEL, "object model PLY (mm)");
+    results_ = declare_param<std::string>("results_csv", "", "BOP results CSV to write; empty = none");
+    scene_id_ = declare_param<int64_t>("scene_id", 1, "scene_id of the CSV rows", {0, 1e9});
+    obj_id_ = declare_param<int64_t>("obj_id", 1, "obj_id of the CSV rows", {0, 1e9});
+  }
+
+  Status open(Context& ctx) override {
+    PF_RETURN_IF_ERROR(metrics::load_model_points_m(ctx.param(model_), 1000, &points_m_, &diameter_m_)
+                           .prepend("parameter 'model': "));
+    if (!ctx.param(results_).empty())
+      PF_RETURN_IF_ERROR(writer_.open(ctx.param(results_)).prepend("parameter 'results_csv': "));
+    return Status::Ok();
+  }
+
+  Status process(ProcessContext& ctx) override {
+    Eigen::Isometry3d T_C_O, T_W_O, T_W_R, T_R_C;
+    PF_RETURN_IF_ERROR(surface_codes::pose_from_msg(*ctx.input(estimate_), "estimate_camera", &T_C_O));
+    PF_RETURN_IF_ERROR(surface_codes::pose_from_msg(*ctx.input(truth_), "truth", &T_W_O));
+    PF_RETURN_IF_ERROR(surface_codes::pose_from_msg(*ctx.input(robot_), "robot_pose", &T_W_R));
+    PF_RETURN_IF_ERROR(surface_codes::pose_from_msg(ctx.input(camera_)->t_r_c(), "camera_info.T_R_C", &T_R_C));
+    const Eigen::Isometry3d T_C_O_truth = (T_W_R * T_R_C).inverse() * T_W_O;
+    errors_m_.push_back(metrics::add_error(T_C_O, T_C_O_truth, points_m_));
+    if (!ctx.param(results_).empty()) {
+      PF_RETURN_IF_ERROR(writer_.write(metrics::BopResult::from_pose(
+          static_cast<int>(ctx.param(scene_id_)), frame_++, static_cast<int>(ctx.param(obj_id_)), 1.0, T_C_O, -1.0)));
+    }
+    return Status::Ok();
+  }
+
+  Status close(Context& ctx) override {
+    if (!ctx.param(results_).empty()) PF_RETURN_IF_ERROR(writer_.close());
+    if (errors_m_.empty()) return Status::Ok();
+    double sum = 0;
+    for (double e : errors_m_) sum += e;
+    ctx.record_metric("add_mm", 1000.0 * sum / static_cast<double>(errors_m_.size()));
+    ctx.record_metric("auc_add_thesis", metrics::auc_of_add(errors_m_, diameter_m_));
+    ctx.record_metric("bop_add_recall", metrics::bop_add_recall(errors_m_, diameter_m_));
+    ctx.record_metric("estimates", static_cast<double>(errors_m_.size()));
+    return Status::Ok();
+  }
+
+ private:
+  InputPort<msg::Pose> estimate_, truth_, robot_;
+  InputPort<msg::CameraInfo> camera_;
+  Param<std::string> model_, results_;
+  Param<int64_t> scene_id_, obj_id_;
+  std::vector<Eigen::Vector3d> points_m_;
+  double diameter_m_ = 0;
+  std::vector<double> errors_m_;
+  metrics::BopResultsWriter writer_;
+  int frame_ = 0;
+};
+
+}  // namespace pushflow
+
+PUSHFLOW_PLUGIN(pushflow::PoseAccuracy, "ADD, AUC of ADD and BOP recall of pose estimates; BOP results CSV")
