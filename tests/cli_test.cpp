@@ -151,6 +151,7 @@ TEST(Integration, VisionLoopWithRenderCodesReachesTheGoal) {
   EXPECT_GT(m["accuracy.estimates"], 30.0);
   EXPECT_LT(m["accuracy.add_mm"], 40.0);
   EXPECT_GT(m["accuracy.auc_add_thesis"], 0.5);
+  EXPECT_GT(m["accuracy.roi_miou"], 0.5);  // the predicted RoI against the one the true pose gives
 }
 
 }  // namespace

@@ -1,9 +1,12 @@
 // pose_accuracy: scores camera-frame pose estimates against the ground truth as BOP does. Writes one BOP results
 // CSV row per estimate (scene_id,im_id,obj_id,score,R,t,time) and records ADD, the thesis' AUC of ADD (recall
-// averaged over 0.02..0.10 d) and BOP's recall at 0.1 d as run metrics, so `--trials` reports them.
+// averaged over 0.02..0.10 d) and BOP's recall at 0.1 d as run metrics, so `--trials` reports them. Given the RoI
+// of the frame, it also records the mIoU of that RoI against the RoI the ground-truth pose would have given.
 #include <pushflow/pushflow.h>
 
 #include <pose_metrics/bop_results.h>
+#include <pose_metrics/box_iou.h>
+#include <pose_metrics/ply_model.h>
 #include <pose_metrics/model_points.h>
 #include <pose_metrics/pose_accuracy.h>
 #include <surface_codes/message_geometry.h>
@@ -16,7 +19,9 @@ class PoseAccuracy : public Node {
     estimate_ = declare_input<msg::Pose>("estimate_camera", "estimated T_C_O (e.g. pnp.object_pose_camera); drives");
     truth_ = declare_input<msg::Pose>("truth", "ground-truth T_W_O; wire LATEST_BEFORE interpolate: true");
     robot_ = declare_input<msg::Pose>("robot_pose", "T_W_R at the frame; wire LATEST_BEFORE interpolate: true");
-    camera_ = declare_input<msg::CameraInfo>("camera_info", "T_R_C; wire LATEST_BEFORE");
+    camera_ = declare_input<msg::CameraInfo>("camera_info", "K and T_R_C; wire LATEST_BEFORE");
+    roi_ = declare_input<msg::Roi>("roi", "the frame's RoI (pose_to_bbox.roi); wire LATEST_BEFORE", false);
+    pad_ratio_ = declare_param<double>("pad_ratio", 1.5, "padding of the ground-truth RoI, as pose_to_bbox's", {1, 10});
     model_ = declare_param<std::string>("model", PUSHFLOW_DEFAULT_OBJECT_MODEL, "object model PLY (mm)");
     results_ = declare_param<std::string>("results_csv", "", "BOP results CSV to write; empty = none");
     scene_id_ = declare_param<int64_t>("scene_id", 1, "scene_id of the CSV rows", {0, 1e9});
@@ -26,6 +31,11 @@ class PoseAccuracy : public Node {
   Status open(Context& ctx) override {
     PF_RETURN_IF_ERROR(metrics::load_model_points_m(ctx.param(model_), 1000, &points_m_, &diameter_m_)
                            .prepend("parameter 'model': "));
+    metrics::PlyModel model;
+    PF_RETURN_IF_ERROR(metrics::read_ply(ctx.param(model_), &model).prepend("parameter 'model': "));
+    Eigen::AlignedBox3d box;
+    for (const auto& v : model.vertices) box.extend(v * 1e-3);  // mm -> m
+    for (int i = 0; i < 8; ++i) box_corners_m_.push_back(box.corner(static_cast<Eigen::AlignedBox3d::CornerType>(i)));
     if (!ctx.param(results_).empty())
       PF_RETURN_IF_ERROR(writer_.open(ctx.param(results_)).prepend("parameter 'results_csv': "));
     return Status::Ok();
@@ -39,6 +49,11 @@ class PoseAccuracy : public Node {
     PF_RETURN_IF_ERROR(surface_codes::pose_from_msg(ctx.input(camera_)->t_r_c(), "camera_info.T_R_C", &T_R_C));
     const Eigen::Isometry3d T_C_O_truth = (T_W_R * T_R_C).inverse() * T_W_O;
     errors_m_.push_back(metrics::add_error(T_C_O, T_C_O_truth, points_m_));
+    if (const msg::Roi* roi = ctx.input(roi_); roi && roi->valid()) {
+      surface_codes::PinholeCamera camera;
+      PF_RETURN_IF_ERROR(surface_codes::camera_from_msg(*ctx.input(camera_), &camera));
+      ious_.push_back(metrics::box_iou(roi_box(*roi), truth_roi_box(T_C_O_truth, camera, ctx.param(pad_ratio_))));
+    }
     if (!ctx.param(results_).empty()) {
       PF_RETURN_IF_ERROR(writer_.write(metrics::BopResult::from_pose(
           static_cast<int>(ctx.param(scene_id_)), frame_++, static_cast<int>(ctx.param(obj_id_)), 1.0, T_C_O, -1.0)));
@@ -55,17 +70,45 @@ class PoseAccuracy : public Node {
     ctx.record_metric("auc_add_thesis", metrics::auc_of_add(errors_m_, diameter_m_));
     ctx.record_metric("bop_add_recall", metrics::bop_add_recall(errors_m_, diameter_m_));
     ctx.record_metric("estimates", static_cast<double>(errors_m_.size()));
+    if (!ious_.empty()) {
+      double iou_sum = 0;
+      for (double v : ious_) iou_sum += v;
+      ctx.record_metric("roi_miou", iou_sum / static_cast<double>(ious_.size()));
+    }
     return Status::Ok();
   }
 
  private:
+  // The image area a RoI covers: image = (x0, y0) + roi pixel * scale, integer coordinates at pixel centres.
+  static metrics::Box2d roi_box(const msg::Roi& r) {
+    const double half = 0.5 * r.scale();
+    return {r.x0() - half, r.y0() - half, r.x0() + (r.size() - 0.5) * r.scale(), r.y0() + (r.size() - 0.5) * r.scale()};
+  }
+  // The square, padded box around the projected corners of the object at its true pose (corners behind the camera
+  // are left out).
+  metrics::Box2d truth_roi_box(const Eigen::Isometry3d& T_C_O, const surface_codes::PinholeCamera& camera,
+                               double pad_ratio) const {
+    Eigen::AlignedBox2d box;
+    for (const auto& c : box_corners_m_) {
+      const Eigen::Vector3d p = T_C_O * c;
+      if (p.z() > 1e-3) box.extend(camera.project(p));
+    }
+    if (box.isEmpty()) return {};
+    const Eigen::Vector2d centre = box.center();
+    const double half = 0.5 * pad_ratio * box.sizes().maxCoeff();
+    return {centre.x() - half, centre.y() - half, centre.x() + half, centre.y() + half};
+  }
+
   InputPort<msg::Pose> estimate_, truth_, robot_;
   InputPort<msg::CameraInfo> camera_;
+  InputPort<msg::Roi> roi_;
+  Param<double> pad_ratio_;
   Param<std::string> model_, results_;
   Param<int64_t> scene_id_, obj_id_;
   std::vector<Eigen::Vector3d> points_m_;
   double diameter_m_ = 0;
-  std::vector<double> errors_m_;
+  std::vector<Eigen::Vector3d> box_corners_m_;
+  std::vector<double> errors_m_, ious_;
   metrics::BopResultsWriter writer_;
   int frame_ = 0;
 };
