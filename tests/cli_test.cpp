@@ -3,6 +3,7 @@
 
 #include <sys/wait.h>
 
+#include <cmath>
 #include <map>
 
 namespace pushflow::testing {
@@ -137,21 +138,31 @@ std::map<std::string, double> run_and_read_metrics(const std::string& graph) {
   return metrics;
 }
 
+// A recorded metric; a missing one fails the test rather than reading as 0.
+double metric(const std::map<std::string, double>& m, const std::string& name) {
+  const auto it = m.find(name);
+  if (it == m.end()) {
+    ADD_FAILURE() << "no metric " << name;
+    return std::nan("");
+  }
+  return it->second;
+}
+
 TEST(Integration, MocapLoopPushesTheBoxToTheGoal) {
   auto m = run_and_read_metrics("push_mocap.pbtxt");
-  EXPECT_EQ(m["world.success"], 1.0);
-  EXPECT_LE(m["world.final_goal_distance_m"], 1.0);
-  EXPECT_LT(m["prediction_error.translation_error_m"], 0.02);  // the predictor's t+1 pose against ground truth
+  EXPECT_EQ(metric(m, "world.success"), 1.0);
+  EXPECT_LE(metric(m, "world.final_goal_distance_m"), 1.0);
+  EXPECT_LT(metric(m, "prediction_error.translation_error_m"), 0.02);  // the predictor's t+1 pose against ground truth
 }
 
 TEST(Integration, VisionLoopWithRenderCodesReachesTheGoal) {
   auto m = run_and_read_metrics("push_vision.pbtxt");
-  EXPECT_EQ(m["world.success"], 1.0);
-  EXPECT_LT(m["vision_error.translation_error_m"], 0.05);  // PnP on noisy ground-truth codes
-  EXPECT_GT(m["accuracy.estimates"], 30.0);
-  EXPECT_LT(m["accuracy.add_mm"], 40.0);
-  EXPECT_GT(m["accuracy.auc_add_thesis"], 0.5);
-  EXPECT_GT(m["accuracy.roi_miou"], 0.5);  // the predicted RoI against the one the true pose gives
+  EXPECT_EQ(metric(m, "world.success"), 1.0);
+  EXPECT_LT(metric(m, "vision_error.translation_error_m"), 0.05);  // PnP on noisy ground-truth codes
+  EXPECT_GT(metric(m, "accuracy.estimates"), 30.0);
+  EXPECT_LT(metric(m, "accuracy.add_mm"), 40.0);
+  EXPECT_GT(metric(m, "accuracy.auc_add_thesis"), 0.5);
+  EXPECT_GT(metric(m, "accuracy.roi_miou"), 0.5);  // the predicted RoI against the one the true pose gives
 }
 
 }  // namespace
