@@ -10,7 +10,6 @@
 #include <pushflow/testing/fake_process_context.h>
 
 #include <gtest/gtest.h>
-#include <spdlog/sinks/ostream_sink.h>
 #include <spdlog/spdlog.h>
 
 #include <cmath>
@@ -330,21 +329,9 @@ TEST(RobotStateAt, AdvancesAlongTheUnicycleArc) {
 // so that tests can check what is logged at which level.
 class LogCapturingContext : public pushflow::testing::FakeProcessContext {
  public:
-  explicit LogCapturingContext(const Node& node)
-      : FakeProcessContext(node.contract(), "estimator"),
-        sink_(std::make_shared<spdlog::sinks::ostream_sink_mt>(text_)),
-        logger_("estimator", sink_) {
-    logger_.set_level(spdlog::level::debug);
-    logger_.set_pattern("%l %v");
-  }
-  spdlog::logger& log() override { return logger_; }
-  std::string logged_text() const { return text_.str(); }
+  explicit LogCapturingContext(const Node& node) : FakeProcessContext(node.contract(), "estimator") {}
+  std::string logged_text() const { return log_text(); }
   std::vector<std::pair<int64_t, const msg::PushState*>> states() const { return outputs<msg::PushState>("state"); }
-
- private:
-  std::ostringstream text_;
-  std::shared_ptr<spdlog::sinks::ostream_sink_mt> sink_;
-  spdlog::logger logger_;
 };
 
 msg::Pose pose_msg(const Vector3d& planar, int64_t stamp_ns) {

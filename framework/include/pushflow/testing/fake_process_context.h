@@ -1,7 +1,7 @@
 #pragma once
 // FakeProcessContext: a test double for unit-testing a node without the executor. Parameters start at the contract's
 // defaults; tests set inputs by port name, call open()/process(), and read what the node emitted, recorded, asked
-// for (ticks, stop).
+// for (ticks, stop), and what it logged.
 //
 //   MyNode node;
 //   pushflow::testing::FakeProcessContext ctx(node.contract());
@@ -13,12 +13,13 @@
 
 #include <pushflow/node.h>
 
-#include <spdlog/sinks/null_sink.h>
+#include <spdlog/sinks/ostream_sink.h>
 #include <spdlog/spdlog.h>
 
 #include <map>
 #include <memory>
 #include <optional>
+#include <sstream>
 #include <stdexcept>
 #include <string>
 #include <utility>
@@ -31,7 +32,9 @@ class FakeProcessContext : public ProcessContext {
   explicit FakeProcessContext(const NodeContract& contract, std::string name = "node_under_test")
       : contract_(contract),
         name_(std::move(name)),
-        logger_(std::make_shared<spdlog::logger>(name_, std::make_shared<spdlog::sinks::null_sink_mt>())) {
+        logger_(std::make_shared<spdlog::logger>(name_, std::make_shared<spdlog::sinks::ostream_sink_mt>(log_text_))) {
+    logger_->set_level(spdlog::level::debug);
+    logger_->set_pattern("%l %v");
     for (const ParamSpec& p : contract.params) params_.push_back(p.default_value);
     inputs_.resize(contract.inputs.size());
   }
@@ -62,6 +65,8 @@ class FakeProcessContext : public ProcessContext {
   void clear_outputs() { emitted_.clear(); }
 
   const std::map<std::string, double>& metrics() const { return metrics_; }
+  // Everything the node logged, one "level message" line each (debug and up).
+  std::string log_text() const { return log_text_.str(); }
   const std::optional<std::string>& stop_reason() const { return stop_reason_; }
   const std::optional<int64_t>& next_tick_ns() const { return next_tick_; }
 
@@ -95,6 +100,7 @@ class FakeProcessContext : public ProcessContext {
 
   NodeContract contract_;
   std::string name_;
+  std::ostringstream log_text_;  // before logger_, which writes into it
   std::shared_ptr<spdlog::logger> logger_;
   std::vector<ParamValue> params_;
   std::vector<Packet> inputs_;
