@@ -11,7 +11,7 @@ target_compile_definitions(pushflow_mppi PRIVATE PUSHFLOW_MPPI_ASSETS="${PUSHFLO
 
 # The node source is compiled into the test as well, which reaches it through its plugin entry point.
 pushflow_add_test(NAME mppi_test SOURCES mppi_test.cpp mppi_node.cpp
-  LIBS pushflow_mppi_push pushflow_control_test_support pushflow::sdk)
+  LIBS pushflow_mppi_push pushflow::sdk)
 if(TARGET mppi_test)
   target_compile_definitions(mppi_test PRIVATE PUSHFLOW_MPPI_ASSETS="${PUSHFLOW_MPPI_ASSETS_DIR}")
 endif()

@@ -8,6 +8,10 @@
 // A state that is not ready, not finite or implausible is refused: the robot is told to stop (v = w = 0) and the plan
 // is forgotten, so that a glitch in estimation never turns into a lunge.
 //
+// The push ends when the box is within goal_tolerance_m of the goal, or within give_up_radius_m while the plan no
+// longer brings it closer: the node then sends its final command, a stop, and holds the robot still until the goal
+// changes.
+//
 // Example graph snippet:
 //   node { name: "mppi" plugin: "mppi"
 //          param { key: "goal" value: "5.0, 0.0" }
@@ -49,8 +53,8 @@ class MppiNode : public Node {
     temperature_ = declare_param<double>("temperature", 0.3, "MPPI temperature lambda", {1e-6, 1e6});
     control_term_ = declare_param<double>("control_term_fraction", 0.1,
                                           "weight of MPPI's control-noise cost term, as a fraction of lambda", {0, 1});
-    sigma_v_ = declare_param<double>("sigma_v", 0.25, "sampling noise of v, m/s", {1e-4, 10});
-    sigma_w_ = declare_param<double>("sigma_w", 0.5, "sampling noise of w, rad/s", {1e-4, 10});
+    sigma_v_ = declare_param<double>("sigma_v", 0.15, "sampling noise of v, m/s", {1e-4, 10});
+    sigma_w_ = declare_param<double>("sigma_w", 0.3, "sampling noise of w, rad/s", {1e-4, 10});
     v_min_ = declare_param<double>("v_min", -0.2, "lowest forward speed, m/s", {-10, 10});
     v_max_ = declare_param<double>("v_max", 0.8, "highest forward speed, m/s", {-10, 10});
     w_max_ = declare_param<double>("w_max", 1.0, "largest |yaw rate|, rad/s", {1e-3, 20});
@@ -61,12 +65,23 @@ class MppiNode : public Node {
     w_control_ = declare_param<double>("cost_control", 0.1, "cost per (v^2 + w^2), per step", {0, 1e6});
     w_contact_ = declare_param<double>("cost_contact", 20.0, "cost per m^2 of box offset from the contact pose",
                                        {0, 1e6});
+    w_alignment_ = declare_param<double>("cost_alignment", 3.0,
+                                         "cost per (1 - cos) of the angle between the push line and the box-to-goal "
+                                         "line, per step",
+                                         {0, 1e6});
     w_disagreement_ = declare_param<double>("cost_disagreement", 50.0,
                                             "cost per m^2 of ensemble position variance, per step", {0, 1e6});
     contact_offset_ = declare_param<std::vector<double>>(
         "contact_offset_m", {}, "box centre [x, y] in the robot frame while pushing; empty: [distance ahead in the first state, 0]");
     lateral_tolerance_ = declare_param<double>("lateral_tolerance_m", 0.1,
                                                "box may drift this far sideways on the bumper at no cost", {0, 10});
+    goal_tolerance_ = declare_param<double>("goal_tolerance_m", 0.1, "the push ends with the box this near the goal",
+                                            {0, 100});
+    give_up_radius_ = declare_param<double>("give_up_radius_m", 0.5,
+                                            "... or this near, once the plan brings the box less than "
+                                            "min_progress_m closer",
+                                            {0, 100});
+    min_progress_ = declare_param<double>("min_progress_m", 0.02, "see give_up_radius_m", {0, 100});
     max_distance_ = declare_param<double>("max_robot_object_distance_m", 3.0,
                                           "states with the box farther from the robot are refused", {0.1, 1000});
   }
@@ -102,7 +117,11 @@ class MppiNode : public Node {
     task.weights.terminal_goal = static_cast<float>(ctx.param(w_terminal_));
     task.weights.control = static_cast<float>(ctx.param(w_control_));
     task.weights.contact = static_cast<float>(ctx.param(w_contact_));
+    task.weights.alignment = static_cast<float>(ctx.param(w_alignment_));
     task.weights.disagreement = static_cast<float>(ctx.param(w_disagreement_));
+    task.stop.goal_tolerance_m = static_cast<float>(ctx.param(goal_tolerance_));
+    task.stop.give_up_radius_m = static_cast<float>(ctx.param(give_up_radius_));
+    task.stop.min_progress_m = static_cast<float>(ctx.param(min_progress_));
     contact_known_ = !contact.empty();
     if (contact_known_) task.contact_offset_m << static_cast<float>(contact[0]), static_cast<float>(contact[1]);
     evaluator_->set_task(task);
@@ -115,7 +134,9 @@ class MppiNode : public Node {
     const msg::PushState& state_msg = *ctx.input(state_in_);
     if (const msg::Pose* goal = ctx.input(goal_in_)) {
       mppi::PushTask task = evaluator_->task();
-      task.goal_xy_m << static_cast<float>(goal->position().x()), static_cast<float>(goal->position().y());
+      const Eigen::Vector2f goal_xy(static_cast<float>(goal->position().x()), static_cast<float>(goal->position().y()));
+      if (goal_xy != task.goal_xy_m) finished_ = false;  // a new goal: a new push
+      task.goal_xy_m = goal_xy;
       evaluator_->set_task(task);
     }
     if (!state_msg.ready()) {
@@ -130,20 +151,31 @@ class MppiNode : public Node {
     }
     if (!contact_known_) latch_contact_offset(ctx, state);
 
+    if (finished_) {
+      stop(ctx);
+      return Status::Ok();
+    }
     evaluator_->set_state(state);
     controller_->optimize(*evaluator_);
+    mppi::PlannedRollout rollout;
+    rollout.dt_s = evaluator_->task().dt_s;
+    rollout.cost = controller_->min_cost();
+    rollout.controls = controller_->nominal();
+    evaluator_->rollout_mean(rollout.controls, &rollout.states);
+    if (mppi::push_finished(evaluator_->task(), rollout.states)) {
+      finished_ = true;
+      const Eigen::Vector2f box(state(pnn::kObjectX), state(pnn::kObjectY));
+      ctx.log().info("push finished with the box {:.3f} m from the goal: stopping",
+                     (box - evaluator_->task().goal_xy_m).norm());
+      stop(ctx);
+      return Status::Ok();
+    }
     const Eigen::Vector2f u = controller_->first_control();
     msg::Control cmd;
     cmd.mutable_header()->set_stamp_ns(ctx.stamp_ns());
     cmd.set_v(u(0));
     cmd.set_w(u(1));
     ctx.emit(cmd_out_, std::move(cmd));
-
-    mppi::PlannedRollout rollout;
-    rollout.dt_s = evaluator_->task().dt_s;
-    rollout.cost = controller_->min_cost();
-    rollout.controls = controller_->nominal();
-    evaluator_->rollout_mean(rollout.controls, &rollout.states);
     ctx.emit(rollout_out_, std::move(rollout));
     controller_->shift();
     return Status::Ok();
@@ -175,13 +207,15 @@ class MppiNode : public Node {
   Param<std::vector<double>> goal_, contact_offset_;
   Param<int64_t> horizon_, samples_, smoothing_;
   Param<double> dt_, temperature_, control_term_, sigma_v_, sigma_w_, v_min_, v_max_, w_max_;
-  Param<double> w_goal_, w_terminal_, w_control_, w_contact_, w_disagreement_, lateral_tolerance_, max_distance_;
+  Param<double> w_goal_, w_terminal_, w_control_, w_contact_, w_alignment_, w_disagreement_, lateral_tolerance_;
+  Param<double> goal_tolerance_, give_up_radius_, min_progress_, max_distance_;
 
   pnn::Ensemble model_data_;
   std::unique_ptr<mppi::PushRolloutEvaluator> evaluator_;
   std::unique_ptr<mppi::Mppi> controller_;
   pnn::StateLimits limits_;
   bool contact_known_ = false;
+  bool finished_ = false;  // the push is over: hold still
 };
 
 }  // namespace

@@ -1,7 +1,7 @@
 #include "planned_rollout.h"
 #include "push_rollout.h"
 
-#include <fake_process_context_for_test.h>
+#include <pushflow/testing/fake_process_context.h>
 #include <pushflow/pnn/model_file.h>
 #include <pushflow/pushflow.h>
 
@@ -15,7 +15,7 @@ extern "C" const pushflow::PluginEntry* pushflow_plugin_entry();
 namespace pushflow {
 namespace {
 
-using testing::FakeProcessContextForTest;
+using testing::FakeProcessContext;
 
 // A hand-built model of a box glued to the bumper: it moves v * dt along the robot's heading and turns w * dt.
 // Each member is the same, written with ReLUs: v = relu(v) - relu(-v).
@@ -58,12 +58,12 @@ msg::PushState push_state(double robot_x, double box_x, int64_t stamp_ns) {
 
 struct NodeForTest {
   std::unique_ptr<Node, void (*)(Node*)> node{nullptr, [](Node*) {}};
-  std::unique_ptr<FakeProcessContextForTest> ctx;
+  std::unique_ptr<FakeProcessContext> ctx;
 
   explicit NodeForTest(const std::string& model_path) {
     const PluginEntry* entry = pushflow_plugin_entry();
     node = std::unique_ptr<Node, void (*)(Node*)>(entry->create(), entry->destroy);
-    ctx = std::make_unique<FakeProcessContextForTest>(node->contract());
+    ctx = std::make_unique<FakeProcessContext>(node->contract());
     ctx->set_param("model", model_path);
   }
   Status open() { return node->open(*ctx); }
@@ -145,6 +145,43 @@ TEST(MppiNode, PushesACarriedBoxTowardsTheGoal) {
     EXPECT_EQ(rollouts[0].second->controls.cols(), 20);
   }
   EXPECT_GT(box_x, 0.5 + 0.8);  // at least 0.4 m/s on average towards the goal at x = 5
+}
+
+TEST(MppiNode, StopsForGoodOnceTheBoxIsAtTheGoal) {
+  NodeForTest t(write_test_model());
+  t.ctx->set_param("goal", std::vector<double>{1.5, 0.0});
+  ASSERT_TRUE(t.open().ok());
+  double robot_x = 0.0, box_x = 0.5;
+  int finished_at = -1;
+  for (int i = 0; i < 60; ++i) {
+    ASSERT_TRUE(t.step(push_state(robot_x, box_x, 100000000LL * i)).ok());
+    const msg::Control u = t.last_command();
+    if (finished_at < 0 && t.ctx->log_text().find("push finished") != std::string::npos) finished_at = i;
+    if (finished_at >= 0) {  // the final command and every one after it: stand still
+      EXPECT_EQ(u.v(), 0.0) << "step " << i;
+      EXPECT_EQ(u.w(), 0.0) << "step " << i;
+    }
+    robot_x += 0.1 * u.v();
+    box_x += 0.1 * u.v();
+  }
+  ASSERT_GE(finished_at, 0) << "the push never finished; box at x = " << box_x;
+  EXPECT_LT(std::abs(box_x - 1.5), 0.1 + 0.02);  // goal_tolerance_m, plus a step's overshoot at most
+}
+
+TEST(PushRollout, PushFinishesAtTheGoalOrWhenItCanGetNoCloser) {
+  mppi::PushTask task;
+  task.goal_xy_m = Eigen::Vector2f(0.0f, 0.0f);
+  // Box positions along a straight plan: from x0, moving by dx per step.
+  auto plan = [](float x0, float dx) {
+    pnn::StateBatch states = pnn::StateBatch::Zero(pnn::kStateDim, 21);
+    for (int t = 0; t <= 20; ++t) states(pnn::kObjectX, t) = x0 + dx * t;
+    return states;
+  };
+  EXPECT_TRUE(mppi::push_finished(task, plan(0.05f, 0.05f)));   // within goal_tolerance_m
+  EXPECT_TRUE(mppi::push_finished(task, plan(0.3f, 0.01f)));    // near, and the plan only moves it away
+  EXPECT_TRUE(mppi::push_finished(task, plan(0.3f, -0.0005f))); // near, and the plan gains 1 cm < min_progress_m
+  EXPECT_FALSE(mppi::push_finished(task, plan(0.3f, -0.01f)));  // near, and still getting closer
+  EXPECT_FALSE(mppi::push_finished(task, plan(2.0f, 0.01f)));   // moving away, but far: keep trying
 }
 
 TEST(PlannedRollout, CodecRoundTrips) {

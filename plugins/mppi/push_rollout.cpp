@@ -16,6 +16,15 @@ Eigen::Vector2f contact_offset_from_state(const PushState& s) {
   return {c * dx + sn * dy, 0.0f};
 }
 
+bool push_finished(const PushTask& task, const pnn::StateBatch& planned) {
+  const Eigen::VectorXf to_goal =
+      (planned.middleRows<2>(kObjectX).colwise() - task.goal_xy_m).colwise().norm().transpose();
+  const float now = to_goal(0);
+  if (now <= task.stop.goal_tolerance_m) return true;
+  return now <= task.stop.give_up_radius_m &&
+         to_goal.tail(to_goal.size() - 1).minCoeff() > now - task.stop.min_progress_m;
+}
+
 PushRolloutEvaluator::PushRolloutEvaluator(const pnn::Ensemble* model, pnn::Propagation mode, uint64_t seed)
     : model_(model), propagator_(model, mode, seed), mean_propagator_(model, pnn::Propagation::kMean, seed) {}
 
@@ -47,6 +56,12 @@ void PushRolloutEvaluator::evaluate(const std::vector<Eigen::Matrix2Xf>& control
         ((-s * dx + c * dy - task_.contact_offset_m.y()).abs() - task_.lateral_tolerance_m).max(0.0f);
     const Eigen::ArrayXf effort = particle_controls_.colwise().squaredNorm().transpose().array();
     particle_costs_.array() += w.goal * to_goal + w.contact * (forward.square() + lateral.square()) + w.control * effort;
+    if (w.alignment > 0) {
+      // cos of the angle between robot->box and box->goal.
+      const Eigen::ArrayXf gx = (task_.goal_xy_m.x() - box_x).transpose(), gy = (task_.goal_xy_m.y() - box_y).transpose();
+      const Eigen::ArrayXf cos_a = (dx * gx + dy * gy) / ((dx.square() + dy.square()).sqrt() * to_goal + 1e-6f);
+      particle_costs_.array() += w.alignment * (1.0f - cos_a) * (to_goal / task_.alignment_fade_m).min(1.0f);
+    }
     if (t + 1 == controls.size()) particle_costs_.array() += w.terminal_goal * to_goal;
     disagreement += spread_;
   }

@@ -9,6 +9,9 @@
 //   contact       * ((x_R - x_c)^2 + max(0, |y_R - y_c| - lateral_tolerance)^2)
 //                 where (x_R, y_R) is the box centre in the robot frame and (x_c, y_c) the contact offset: keeps
 //                 the robot behind the box, where the bumper touches it
+//   alignment     * (1 - cos a) * min(1, |p_box - goal| / alignment_fade_m)    every step, where a is the angle between
+//                 the push line (robot to box) and the line from the box to the goal: pushes aim at the goal before
+//                 the box drifts where it can no longer be steered; it fades out near the goal
 //   disagreement  * ensemble position variance (m^2)  every step: avoids pushes the model does not know
 
 #include <pushflow/mppi/mppi.h>
@@ -25,14 +28,26 @@ struct PushCostWeights {
   float terminal_goal = 10.0f;
   float control = 0.1f;
   float contact = 20.0f;
+  float alignment = 3.0f;
   float disagreement = 50.0f;
+};
+
+// When the controller ends the push (its final control action, after which it holds the robot still): the box is
+// within goal_tolerance_m of the goal, or it is within give_up_radius_m and the optimized plan brings it less than
+// min_progress_m closer than it is now (the box is passing the goal, and pushing on would only move it away).
+struct PushStopRule {
+  float goal_tolerance_m = 0.1f;
+  float give_up_radius_m = 0.5f;
+  float min_progress_m = 0.02f;
 };
 
 struct PushTask {
   float dt_s = 0.1f;                            // one model step
   Eigen::Vector2f goal_xy_m{5.0f, 0.0f};
+  PushStopRule stop;
   Eigen::Vector2f contact_offset_m{0.5f, 0.0f};  // box centre in the robot frame when pushing
   float lateral_tolerance_m = 0.1f;
+  float alignment_fade_m = 0.5f;
   PushCostWeights weights;
 };
 
@@ -42,6 +57,10 @@ using PushState = Eigen::Matrix<float, pnn::kStateDim, 1>;
 // distance ahead of the robot, and zero sideways, so that pushes aim through the box centre and a box that starts
 // off-centre on the bumper is brought back to the middle instead of being kept at the edge.
 Eigen::Vector2f contact_offset_from_state(const PushState& state);
+
+// Whether the push is over by task.stop, from the current state and the plan's mean rollout (11 x (H + 1), column 0
+// the current state, as rollout_mean() gives it).
+bool push_finished(const PushTask& task, const pnn::StateBatch& planned_states);
 
 class PushRolloutEvaluator : public RolloutEvaluator {
  public:

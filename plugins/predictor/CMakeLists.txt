@@ -10,7 +10,7 @@ target_compile_definitions(pushflow_predictor PRIVATE PUSHFLOW_MPPI_ASSETS="${PU
 
 # The node source is compiled into the test as well, which reaches it through its plugin entry point.
 pushflow_add_test(NAME predictor_test SOURCES predictor_test.cpp predictor_node.cpp
-  LIBS pushflow_predictor_core pushflow_control_test_support pushflow::sdk)
+  LIBS pushflow_predictor_core pushflow::sdk)
 if(TARGET predictor_test)
   target_compile_definitions(predictor_test PRIVATE PUSHFLOW_MPPI_ASSETS="${PUSHFLOW_MPPI_ASSETS_DIR}")
 endif()

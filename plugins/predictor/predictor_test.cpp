@@ -1,6 +1,6 @@
 #include "object_pose_prediction.h"
 
-#include <fake_process_context_for_test.h>
+#include <pushflow/testing/fake_process_context.h>
 #include <pushflow/pnn/model_file.h>
 #include <pushflow/pushflow.h>
 
@@ -15,7 +15,7 @@ extern "C" const pushflow::PluginEntry* pushflow_plugin_entry();
 namespace pushflow {
 namespace {
 
-using testing::FakeProcessContextForTest;
+using testing::FakeProcessContext;
 
 // A random (untrained) ensemble with realistic normalizers: its mean is some smooth function, which is all the
 // node has to reproduce.
@@ -48,11 +48,11 @@ msg::PushState test_state(int64_t stamp_ns) {
 
 struct PredictorForTest {
   std::unique_ptr<Node, void (*)(Node*)> node{nullptr, [](Node*) {}};
-  std::unique_ptr<FakeProcessContextForTest> ctx;
+  std::unique_ptr<FakeProcessContext> ctx;
   explicit PredictorForTest(const std::string& model_path) {
     const PluginEntry* entry = pushflow_plugin_entry();
     node = std::unique_ptr<Node, void (*)(Node*)>(entry->create(), entry->destroy);
-    ctx = std::make_unique<FakeProcessContextForTest>(node->contract());
+    ctx = std::make_unique<FakeProcessContext>(node->contract());
     ctx->set_param("model", model_path);
   }
 };

@@ -36,7 +36,7 @@ SimWorldNode::SimWorldNode() {
   object_pose_gt_ = declare_output<msg::Pose>("object_pose_gt", "T_W_O, ground truth (motion capture); pose_hz");
   object_state_gt_ = declare_output<msg::ObjectState>("object_state_gt", "planar box state in W, velocities in W");
   camera_info_ = declare_output<msg::CameraInfo>("camera_info", "K and T_R_C, once at start");
-  episode_ = declare_output<msg::EpisodeEvent>("episode", "START at each trial, then SUCCESS / CONTACT_LOST / TIMEOUT");
+  episode_ = declare_output<msg::EpisodeEvent>("episode", "START at each trial, then SUCCESS / STOPPED / CONTACT_LOST / TIMEOUT");
 
   camera_hz_ = declare_param<double>("camera_hz", 15.0, "image rate, Hz; 0 = no images", {0, 120});
   pose_hz_ = declare_param<double>("pose_hz", 120.0, "pose and state rate (motion capture), Hz", {1, 1000});
@@ -71,9 +71,16 @@ SimWorldNode::SimWorldNode() {
   max_w_ = declare_param<double>("max_w", 2.0, "|w| limit, rad/s", {0.01, 10});
   max_accel_ = declare_param<double>("max_accel", 3.0, "|dv/dt| limit, m/s^2", {0.01, 50});
   max_ang_accel_ = declare_param<double>("max_ang_accel", 6.0, "|dw/dt| limit, rad/s^2", {0.01, 100});
-  success_radius_m_ = declare_param<double>("success_radius_m", 1.0, "SUCCESS when the box centre is this near the "
-                                                                     "goal, m",
+  success_radius_m_ = declare_param<double>("success_radius_m", 1.0,
+                                            "a finished push is a SUCCESS with the box centre this near the goal, m",
                                             {0, 100});
+  arrival_radius_m_ = declare_param<double>("arrival_radius_m", 0.0,
+                                            "the push is finished once the box centre is this near the goal; 0 = never, m",
+                                            {0, 100});
+  settle_s_ = declare_param<double>("settle_s", 1.0,
+                                    "the push is finished when the robot has stood still this long after moving; "
+                                    "0 = never, s",
+                                    {0, 1000});
   contact_lost_s_ = declare_param<double>("contact_lost_s", 1.0, "CONTACT_LOST after this long without contact, s",
                                           {0.01, 1000});
   timeout_s_ = declare_param<double>("timeout_s", 30.0, "TIMEOUT after this long, s", {0.1, 1e5});
@@ -117,6 +124,8 @@ Status SimWorldNode::build_config(Context& ctx, sim::PushWorldConfig* c) const {
   c->robot.max_accel_mps2 = ctx.param(max_accel_);
   c->robot.max_ang_accel_radps2 = ctx.param(max_ang_accel_);
   c->episode.success_radius_m = ctx.param(success_radius_m_);
+  c->episode.arrival_radius_m = ctx.param(arrival_radius_m_);
+  c->episode.settle_s = ctx.param(settle_s_);
   c->episode.contact_lost_after_s = ctx.param(contact_lost_s_);
   c->episode.timeout_s = ctx.param(timeout_s_);
   c->assets_dir = ctx.param(assets_dir_);
@@ -208,6 +217,7 @@ void SimWorldNode::handle_episode_end(ProcessContext& ctx) {
   e.mutable_header()->set_stamp_ns(ctx.now_ns());
   switch (status.phase) {
     case sim::EpisodePhase::kSuccess: e.set_kind(msg::EpisodeEvent::SUCCESS); break;
+    case sim::EpisodePhase::kStopped: e.set_kind(msg::EpisodeEvent::STOPPED); break;
     case sim::EpisodePhase::kContactLost: e.set_kind(msg::EpisodeEvent::CONTACT_LOST); break;
     default: e.set_kind(msg::EpisodeEvent::TIMEOUT); break;
   }
@@ -222,7 +232,7 @@ void SimWorldNode::handle_episode_end(ProcessContext& ctx) {
   const sim::ObjectPlanarState box = world_->object_state();
   ctx.record_metric("success", status.phase == sim::EpisodePhase::kSuccess ? 1.0 : 0.0);
   ctx.record_metric("final_goal_distance_m", (Eigen::Vector2d(box.x, box.y) - world_->trial().goal_xy_m).norm());
-  ctx.record_metric("episode_duration_s", (status.end_ns - status.start_ns) * 1e-9);
+  ctx.record_metric("episode_duration_s", (status.push_end_ns - status.start_ns) * 1e-9);
   if (episodes_done_ < ctx.param(episodes_)) {
     ++trial_index_;
     start_trial(ctx);

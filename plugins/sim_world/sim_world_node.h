@@ -63,7 +63,7 @@ class SimWorldNode : public Node {
   Param<double> robot_yaw_deg_, box_yaw_deg_, lateral_offset_ratio_;
   Param<std::string> pushed_face_;
   Param<double> cmd_timeout_s_, max_v_, max_w_, max_accel_, max_ang_accel_;
-  Param<double> success_radius_m_, contact_lost_s_, timeout_s_;
+  Param<double> success_radius_m_, arrival_radius_m_, settle_s_, contact_lost_s_, timeout_s_;
   Param<bool> stop_on_episode_end_;
   Param<double> image_noise_sigma_, motion_blur_exposure_s_, pose_noise_m_, pose_noise_yaw_rad_;
   Param<std::string> assets_dir_;

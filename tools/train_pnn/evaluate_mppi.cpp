@@ -1,13 +1,14 @@
 // pushflow-evaluate-mppi: closed-loop pushing trials in the simulated world with the MPPI controller fed by the
 // ground-truth state (the "MoCap" baseline), to measure what a trained model is worth to the controller.
-// Success as in the thesis: the box ends within the world's success radius (1 m) of the goal, contact is kept,
-// within the time limit (30 s).
+// Success as in the thesis: the push ends (the controller stops the robot, or the box arrives) with the box within
+// the world's success radius (1 m) of the goal, contact kept, within the time limit (30 s).
 
 #include <pushflow/mppi/mppi.h>
 #include <pushflow/pnn/model_file.h>
 #include <pushflow/sim/push_world.h>
 #include <push_rollout.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -30,6 +31,17 @@ options:
   --samples N           MPPI samples (default 150)
   --temperature X       MPPI lambda (default 0.3)
   --propagation P       mean, ts1 or tsinf (default mean)
+  --cost-goal X, --cost-terminal X, --cost-control X, --cost-contact X, --cost-alignment X,
+  --cost-disagreement X
+                        MPPI cost weights (defaults as the mppi plugin's)
+  --goal-tolerance M    the controller stops with the box this near the goal (default 0.1)
+  --give-up-radius M    ... or this near when its plan brings the box no closer (default 0.5)
+  --min-progress M      ... closer by at least this much (default 0.02)
+  --lateral-tolerance M free sideways drift of the box on the bumper (default 0.1)
+  --smoothing N         odd moving-average window over the plan (default 1: off)
+  --sigma-v X, --sigma-w X   sampling noise (defaults 0.25 m/s, 0.5 rad/s)
+  --success-radius M    a finished push within this distance is a success (default 1.0)
+  --trace FILE          write every control step as CSV (trial, t, robot x y theta, box x y theta, v, w)
   -h, --help            this text
 )";
 
@@ -42,6 +54,11 @@ int main(int argc, char** argv) {
   uint64_t seed = 5000;
   double temperature = 0.3;
   std::string propagation = "mean";
+  mppi::PushTask task;
+  sim::PushWorldConfig world_config;
+  std::string trace_path;
+  int smoothing = 1;
+  Eigen::Vector2f sigma = mppi::MppiOptions().noise_sigma;
   std::vector<Eigen::Vector2d> goals;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
@@ -60,6 +77,21 @@ int main(int argc, char** argv) {
     else if (a == "--samples") samples = std::atoi(v.c_str());
     else if (a == "--temperature") temperature = std::atof(v.c_str());
     else if (a == "--propagation") propagation = v;
+    else if (a == "--cost-goal") task.weights.goal = std::stof(v);
+    else if (a == "--cost-terminal") task.weights.terminal_goal = std::stof(v);
+    else if (a == "--cost-control") task.weights.control = std::stof(v);
+    else if (a == "--cost-contact") task.weights.contact = std::stof(v);
+    else if (a == "--cost-alignment") task.weights.alignment = std::stof(v);
+    else if (a == "--cost-disagreement") task.weights.disagreement = std::stof(v);
+    else if (a == "--lateral-tolerance") task.lateral_tolerance_m = std::stof(v);
+    else if (a == "--min-progress") task.stop.min_progress_m = std::stof(v);
+    else if (a == "--smoothing") smoothing = std::atoi(v.c_str());
+    else if (a == "--sigma-v") sigma.x() = std::stof(v);
+    else if (a == "--sigma-w") sigma.y() = std::stof(v);
+    else if (a == "--goal-tolerance") task.stop.goal_tolerance_m = std::stof(v);
+    else if (a == "--give-up-radius") task.stop.give_up_radius_m = std::stof(v);
+    else if (a == "--trace") trace_path = v;
+    else if (a == "--success-radius") world_config.episode.success_radius_m = std::stod(v);
     else if (a == "--goal") {
       double x = 0, y = 0;
       if (std::sscanf(v.c_str(), "%lf,%lf", &x, &y) != 2) {
@@ -89,27 +121,40 @@ int main(int argc, char** argv) {
     return 1;
   }
   std::unique_ptr<sim::PushWorld> world;
-  s = sim::PushWorld::create(sim::PushWorldConfig(), &world);
+  s = sim::PushWorld::create(world_config, &world);
   if (!s.ok()) {
     std::cerr << "pushflow-evaluate-mppi: " << s.message() << "\n";
     return 1;
+  }
+  std::FILE* trace = nullptr;
+  if (!trace_path.empty()) {
+    trace = std::fopen(trace_path.c_str(), "w");
+    if (trace == nullptr) {
+      std::cerr << "pushflow-evaluate-mppi: cannot write --trace file '" << trace_path << "'\n";
+      return 1;
+    }
+    std::fprintf(trace, "trial,t_s,robot_x,robot_y,robot_theta,box_x,box_y,box_theta,v,w\n");
   }
   const double dt_s = 0.1;
   int successes = 0, count = 0;
   double distance_sum = 0, time_sum = 0;
   for (const Eigen::Vector2d& goal : goals) {
+    int goal_successes = 0;
+    double goal_distance_sum = 0, goal_distance_sq = 0;
     for (int t = 0; t < trials; ++t, ++count) {
       const uint64_t trial_seed = seed + static_cast<uint64_t>(count);
       world->reset(trial_seed, goal);
       mppi::MppiOptions options;
       options.num_samples = samples;
       options.temperature = temperature;
+      options.smoothing_window = smoothing;
+      options.noise_sigma = sigma;
       options.seed = trial_seed;
       mppi::Mppi controller(options);
       mppi::PushRolloutEvaluator evaluator(&model, mode, trial_seed + 1);
-      mppi::PushTask task;
       task.goal_xy_m = goal.cast<float>();
-      bool contact_latched = false;
+      bool contact_latched = false, finished = false;
+      pnn::StateBatch planned;
       while (!world->episode().ended()) {
         const auto r = world->robot_state();
         const auto o = world->object_state();
@@ -121,26 +166,46 @@ int main(int argc, char** argv) {
           contact_latched = true;
         }
         evaluator.set_state(state);
+        if (finished) {  // the final control action was sent: hold still
+          world->set_command(0.0, 0.0);
+          world->advance_by(dt_s);
+          continue;
+        }
         controller.optimize(evaluator);
-        const Eigen::Vector2f u = controller.first_control();
+        evaluator.rollout_mean(controller.nominal(), &planned);
+        finished = mppi::push_finished(task, planned);
+        const Eigen::Vector2f u = finished ? Eigen::Vector2f::Zero() : controller.first_control();
+        if (trace != nullptr) {
+          std::fprintf(trace, "%d,%.2f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.3f,%.3f\n", count,
+                       static_cast<double>(world->time_ns() - world->episode().start_ns) * 1e-9, r.x, r.y, r.theta,
+                       o.x, o.y, o.theta, u.x(), u.y());
+        }
         world->set_command(u.x(), u.y());
         controller.shift();
         world->advance_by(dt_s);
       }
       const auto o = world->object_state();
       const double distance = std::hypot(o.x - goal.x(), o.y - goal.y());
-      const double duration = static_cast<double>(world->episode().end_ns - world->episode().start_ns) * 1e-9;
+      const double duration = static_cast<double>(world->episode().push_end_ns - world->episode().start_ns) * 1e-9;
       const bool success = world->episode().phase == sim::EpisodePhase::kSuccess;
       successes += success;
       distance_sum += distance;
+      goal_successes += success;
+      goal_distance_sum += distance;
+      goal_distance_sq += distance * distance;
       time_sum += duration;
       std::printf("trial %3d seed %llu goal (%.1f, %.1f): %-12s final distance %.2f m after %.1f s\n", count,
                   static_cast<unsigned long long>(trial_seed), goal.x(), goal.y(),
                   sim::to_string(world->episode().phase), distance, duration);
       std::fflush(stdout);
     }
+    const double mean = goal_distance_sum / trials;
+    std::printf("goal (%.1f, %.1f): success %d/%d (%.1f%%), final distance %.3f +- %.3f m\n", goal.x(), goal.y(),
+                goal_successes, trials, 100.0 * goal_successes / trials, mean,
+                std::sqrt(std::max(0.0, goal_distance_sq / trials - mean * mean)));
   }
   std::printf("success %d/%d (%.1f%%), mean final distance %.2f m, mean time %.1f s\n", successes, count,
               100.0 * successes / count, distance_sum / count, time_sum / count);
+  if (trace != nullptr) std::fclose(trace);
   return 0;
 }

@@ -5,7 +5,3 @@ target_link_libraries(pushflow_mppi_core PUBLIC Eigen3::Eigen pushflow::sdk PRIV
 
 pushflow_add_test(NAME mppi_core_test SOURCES mppi_core_test.cpp LIBS pushflow_mppi_core)
 
-# Test double shared by the node tests of the control plugins (mppi, predictor).
-add_library(pushflow_control_test_support INTERFACE)
-target_include_directories(pushflow_control_test_support INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/testing)
-target_link_libraries(pushflow_control_test_support INTERFACE pushflow::sdk)

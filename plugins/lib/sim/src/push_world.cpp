@@ -13,6 +13,7 @@
 #include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <mutex>
 #include <unistd.h>
 
 namespace pushflow::sim {
@@ -23,6 +24,31 @@ namespace {
 constexpr double kStartGapM = 0.0005;
 
 double wrap_angle(double a) { return std::remainder(a, 2.0 * M_PI); }
+
+// MuJoCo 2.2's box-box test sometimes reports a corner of the box meeting the bumper at an angle as a contact tens
+// of centimetres deep (0.85 m seen), and the solver then fires the box away at metres per second (about 4% of
+// randomized starts, and now and then while pushing). Real penetrations at 600 Hz stay within millimetres, so the
+// guard drops box-box contacts deeper than this; the true contact is found again on the next steps.
+constexpr mjtNum kMaxBoxBoxPenetrationM = 0.02;
+mjfCollision mujoco_box_box = nullptr;
+
+int box_box_without_false_depths(const mjModel* m, const mjData* d, mjContact* con, int g1, int g2, mjtNum margin) {
+  const int found = mujoco_box_box(m, d, con, g1, g2, margin);
+  int kept = 0;
+  for (int i = 0; i < found; ++i) {
+    if (con[i].dist > -kMaxBoxBoxPenetrationM) con[kept++] = con[i];
+  }
+  return kept;
+}
+
+// MuJoCo's collision table is process-wide, so the guard is installed once, for every world.
+void install_box_box_guard() {
+  static std::once_flag once;
+  std::call_once(once, [] {
+    mujoco_box_box = mjCOLLISIONFUNC[mjGEOM_BOX][mjGEOM_BOX];
+    mjCOLLISIONFUNC[mjGEOM_BOX][mjGEOM_BOX] = box_box_without_false_depths;
+  });
+}
 
 Eigen::Isometry3d body_pose(const mjData* d, int body) {
   Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
@@ -57,6 +83,7 @@ const char* to_string(EpisodePhase phase) {
     case EpisodePhase::kNotStarted: return "not started";
     case EpisodePhase::kRunning: return "running";
     case EpisodePhase::kSuccess: return "success";
+    case EpisodePhase::kStopped: return "stopped";
     case EpisodePhase::kContactLost: return "contact lost";
     case EpisodePhase::kTimeout: return "timeout";
   }
@@ -71,6 +98,7 @@ Eigen::Matrix3d CameraIntrinsics::K() const {
 
 Status PushWorld::create(const PushWorldConfig& config, std::unique_ptr<PushWorld>* world) {
   PF_RETURN_IF_ERROR(config.validate());
+  install_box_box_guard();
   const std::string assets = config.resolved_assets_dir();
   const std::string texture_path = assets + "/box_texture.png";
   const std::string model_path = assets + "/obj_000001.ply";
@@ -145,6 +173,7 @@ void PushWorld::reset(const TrialParameters& trial) {
   setpoint_v_ = setpoint_w_ = 0;
   command_time_ns_ = time_ns();
   last_contact_ns_ = time_ns();
+  last_moving_ns_ = -1;
   episode_ = EpisodeStatus();
   episode_.phase = EpisodePhase::kRunning;
   episode_.start_ns = time_ns();
@@ -259,26 +288,30 @@ int64_t PushWorld::time_ns() const {
 void PushWorld::update_episode() {
   if (episode_.phase != EpisodePhase::kRunning) return;
   const int64_t now = time_ns();
+  const EpisodeConfig& e = config_.episode;
   if (in_contact()) last_contact_ns_ = now;
+  if (setpoint_v_ != 0 || setpoint_w_ != 0) last_moving_ns_ = now;
   const ObjectPlanarState o = object_state();
   const double goal_distance = (Eigen::Vector2d(o.x, o.y) - trial_.goal_xy_m).norm();
+  const bool arrived = goal_distance <= e.arrival_radius_m;
+  const bool settled = e.settle_s > 0 && last_moving_ns_ >= 0 && static_cast<double>(now - last_moving_ns_) * 1e-9 >= e.settle_s;
   char detail[160];
-  if (goal_distance <= config_.episode.success_radius_m) {
-    episode_.phase = EpisodePhase::kSuccess;
-    std::snprintf(detail, sizeof(detail), "box %.3f m from the goal (radius %.3f m)", goal_distance,
-                  config_.episode.success_radius_m);
-  } else if (static_cast<double>(now - last_contact_ns_) * 1e-9 > config_.episode.contact_lost_after_s) {
+  if (arrived || settled) {
+    episode_.phase = goal_distance <= e.success_radius_m ? EpisodePhase::kSuccess : EpisodePhase::kStopped;
+    std::snprintf(detail, sizeof(detail), "%s; box %.3f m from the goal (success radius %.3f m)",
+                  arrived ? "box arrived" : "robot stopped", goal_distance, e.success_radius_m);
+  } else if (static_cast<double>(now - last_contact_ns_) * 1e-9 > e.contact_lost_after_s) {
     episode_.phase = EpisodePhase::kContactLost;
     std::snprintf(detail, sizeof(detail), "no robot-box contact for %.2f s; box %.3f m from the goal",
-                  config_.episode.contact_lost_after_s, goal_distance);
-  } else if (static_cast<double>(now - episode_.start_ns) * 1e-9 >= config_.episode.timeout_s) {
+                  e.contact_lost_after_s, goal_distance);
+  } else if (static_cast<double>(now - episode_.start_ns) * 1e-9 >= e.timeout_s) {
     episode_.phase = EpisodePhase::kTimeout;
-    std::snprintf(detail, sizeof(detail), "%.1f s elapsed; box %.3f m from the goal", config_.episode.timeout_s,
-                  goal_distance);
+    std::snprintf(detail, sizeof(detail), "%.1f s elapsed; box %.3f m from the goal", e.timeout_s, goal_distance);
   } else {
     return;
   }
   episode_.end_ns = now;
+  episode_.push_end_ns = settled && !arrived ? last_moving_ns_ : now;
   episode_.detail = detail;
 }
 

@@ -56,6 +56,8 @@ Status PushWorldConfig::validate() const {
   const EpisodeConfig& e = episode;
   PF_CHECK(e.goal_xy_m.allFinite()) << "episode goal must be finite";
   PF_CHECK(non_negative(e.success_radius_m)) << "episode success_radius_m must be >= 0";
+  PF_CHECK(non_negative(e.arrival_radius_m)) << "episode arrival_radius_m must be >= 0";
+  PF_CHECK(non_negative(e.settle_s)) << "episode settle_s must be >= 0";
   PF_CHECK(positive(e.contact_lost_after_s)) << "episode contact_lost_after_s must be positive";
   PF_CHECK(positive(e.contact_distance_m) && e.contact_distance_m <= 0.1)
       << "episode contact_distance_m must be in (0, 0.1]";

@@ -249,9 +249,9 @@ TEST(PushWorldEpisodes, ContactLostWhenTheRobotBacksAway) {
   EXPECT_LT(t_s, 1.3);
 }
 
-TEST(PushWorldEpisodes, SuccessWhenTheBoxReachesTheGoal) {
+TEST(PushWorldEpisodes, SuccessWhenTheBoxArrivesAtTheGoal) {
   PushWorldConfig config;
-  config.episode.success_radius_m = 0.2;
+  config.episode.arrival_radius_m = 0.2;
   auto world = make_world(config);
   TrialParameters t = square_trial(*world);
   t.goal_xy_m = Eigen::Vector2d(1.0, 0.0);
@@ -263,6 +263,69 @@ TEST(PushWorldEpisodes, SuccessWhenTheBoxReachesTheGoal) {
   }
   EXPECT_EQ(world->episode().phase, EpisodePhase::kSuccess) << world->episode().detail;
   EXPECT_NEAR(world->object_state().x, 0.8, 0.002);
+}
+
+// Without the box-box guard in push_world.cpp, MuJoCo 2.2 reports a contact 0.85 m deep when the bumper meets a
+// corner of the box at an angle, and these starts (4% of 400 seeds) fire the box away at up to 2.8 m/s.
+TEST(PushWorldEpisodes, AngledStartsPushTheBoxNoFasterThanTheRobot) {
+  auto world = make_world();
+  for (uint64_t seed : {5002, 5011, 5057, 5167, 5270}) {
+    world->reset(seed, Eigen::Vector2d(4.0, 2.0));
+    double fastest = 0;
+    for (int i = 0; i < 12; ++i) {
+      world->set_command(0.8, 0.0);
+      world->advance_by(0.05);
+      fastest = std::max(fastest, std::hypot(world->object_state().vx, world->object_state().vy));
+    }
+    EXPECT_LT(fastest, 1.1) << "seed " << seed;
+  }
+}
+
+// Pushes straight at 0.5 m/s for `push_s`, then stops and waits; returns the phase the episode ended in.
+EpisodePhase push_then_stop(const PushWorldConfig& config, double push_s, double* end_s) {
+  auto world = make_world(config);
+  TrialParameters t = square_trial(*world);
+  t.goal_xy_m = Eigen::Vector2d(2.0, 0.0);
+  world->reset(t);
+  for (double s = 0; s < push_s; s += 0.1) {
+    world->set_command(0.5, 0.0);
+    world->advance_by(0.1);
+  }
+  for (int i = 0; i < 100 && !world->episode().ended(); ++i) {
+    world->set_command(0.0, 0.0);
+    world->advance_by(0.1);
+  }
+  *end_s = (world->episode().end_ns - world->episode().start_ns) * 1e-9;
+  return world->episode().phase;
+}
+
+TEST(PushWorldEpisodes, StoppingNearTheGoalEndsThePushAsSuccess) {
+  PushWorldConfig config;
+  config.episode.success_radius_m = 1.0;
+  config.episode.settle_s = 1.0;
+  double end_s = 0;
+  // The box starts at the origin: 2.4 s at 0.5 m/s leave it about 0.85 m short of (2, 0), inside the radius.
+  EXPECT_EQ(push_then_stop(config, 2.4, &end_s), EpisodePhase::kSuccess);
+  // The base ramps down after the last command, then must stand still settle_s.
+  EXPECT_GT(end_s, 2.4 + 1.0);
+  EXPECT_LT(end_s, 2.4 + 1.5);
+}
+
+TEST(PushWorldEpisodes, StoppingFarFromTheGoalEndsThePushAsStopped) {
+  PushWorldConfig config;
+  config.episode.settle_s = 1.0;
+  double end_s = 0;
+  EXPECT_EQ(push_then_stop(config, 0.5, &end_s), EpisodePhase::kStopped);
+}
+
+TEST(PushWorldEpisodes, WaitingBeforeTheFirstMoveDoesNotEndThePush) {
+  PushWorldConfig config;
+  config.episode.settle_s = 0.5;
+  config.episode.timeout_s = 2.0;
+  auto world = make_world(config);
+  world->reset(square_trial(*world));
+  world->advance_by(1.5);  // never commanded: the controller is still starting up
+  EXPECT_EQ(world->episode().phase, EpisodePhase::kRunning);
 }
 
 TEST(PushWorldDeterminism, SameSeedAndCommandsGiveBitIdenticalStates) {

@@ -32,7 +32,7 @@ struct MppiOptions {
   int horizon_steps = 20;                        // H
   int num_samples = 150;                         // K, sample 0 included
   double temperature = 0.3;                      // lambda: lower concentrates the average on the best samples
-  Eigen::Vector2f noise_sigma{0.25f, 0.5f};      // standard deviation of [v m/s, w rad/s] perturbations
+  Eigen::Vector2f noise_sigma{0.15f, 0.3f};      // standard deviation of [v m/s, w rad/s] perturbations
   Eigen::Vector2f u_min{-0.2f, -1.0f};           // control limits [v, w]
   Eigen::Vector2f u_max{0.8f, 1.0f};
   double control_term_fraction = 0.1;            // gamma / lambda, in [0, 1]

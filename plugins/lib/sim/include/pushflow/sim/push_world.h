@@ -67,16 +67,18 @@ struct TrialParameters {
   double lateral_offset_m = 0;      // robot centre offset along the pushed face (positive: to the robot's left)
 };
 
-enum class EpisodePhase { kNotStarted, kRunning, kSuccess, kContactLost, kTimeout };
+// kStopped: the robot stopped (the push is over) with the box outside the success radius.
+enum class EpisodePhase { kNotStarted, kRunning, kSuccess, kStopped, kContactLost, kTimeout };
 const char* to_string(EpisodePhase phase);
 
 struct EpisodeStatus {
   EpisodePhase phase = EpisodePhase::kNotStarted;
   int64_t start_ns = 0;  // world time of reset()
   int64_t end_ns = 0;    // world time the episode ended (when ended())
+  int64_t push_end_ns = 0;  // when the push itself ended: the robot came to rest (settled), else end_ns
   std::string detail;    // why it ended, in words
   bool ended() const {
-    return phase == EpisodePhase::kSuccess || phase == EpisodePhase::kContactLost || phase == EpisodePhase::kTimeout;
+    return phase != EpisodePhase::kNotStarted && phase != EpisodePhase::kRunning;
   }
 };
 
@@ -165,6 +167,7 @@ class PushWorld {
   int64_t command_time_ns_ = 0;
   double setpoint_v_ = 0, setpoint_w_ = 0;
   int64_t last_contact_ns_ = 0;
+  int64_t last_moving_ns_ = -1;  // last time the base had a non-zero set-point this trial; -1: not moved yet
 };
 
 }  // namespace pushflow::sim
