@@ -9,8 +9,8 @@
 // is forgotten, so that a glitch in estimation never turns into a lunge.
 //
 // The push ends when the box is within goal_tolerance_m of the goal, or within give_up_radius_m while the plan no
-// longer brings it closer: the node then sends its final command, a stop, and holds the robot still until the goal
-// changes.
+// longer brings it closer: the node then sends its final command (a stop, marked `final`) and holds the robot still
+// until the goal changes.
 //
 // Example graph snippet:
 //   node { name: "mppi" plugin: "mppi"
@@ -152,7 +152,7 @@ class MppiNode : public Node {
     if (!contact_known_) latch_contact_offset(ctx, state);
 
     if (finished_) {
-      stop(ctx);
+      stop(ctx, /*final=*/true);
       return Status::Ok();
     }
     evaluator_->set_state(state);
@@ -167,7 +167,7 @@ class MppiNode : public Node {
       const Eigen::Vector2f box(state(pnn::kObjectX), state(pnn::kObjectY));
       ctx.log().info("push finished with the box {:.3f} m from the goal: stopping",
                      (box - evaluator_->task().goal_xy_m).norm());
-      stop(ctx);
+      stop(ctx, /*final=*/true);
       return Status::Ok();
     }
     const Eigen::Vector2f u = controller_->first_control();
@@ -182,10 +182,11 @@ class MppiNode : public Node {
   }
 
  private:
-  void stop(ProcessContext& ctx) {
+  void stop(ProcessContext& ctx, bool final = false) {
     controller_->reset();
     msg::Control cmd;
     cmd.mutable_header()->set_stamp_ns(ctx.stamp_ns());
+    cmd.set_final(final);
     ctx.emit(cmd_out_, std::move(cmd));
   }
 

@@ -77,7 +77,7 @@ SimWorldNode::SimWorldNode() {
   arrival_radius_m_ = declare_param<double>("arrival_radius_m", 0.0,
                                             "the push is finished once the box centre is this near the goal; 0 = never, m",
                                             {0, 100});
-  settle_s_ = declare_param<double>("settle_s", 1.0,
+  settle_s_ = declare_param<double>("settle_s", 0.0,
                                     "the push is finished when the robot has stood still this long after moving; "
                                     "0 = never, s",
                                     {0, 1000});
@@ -167,6 +167,7 @@ Status SimWorldNode::open(Context& ctx) {
   first_tick_ = true;
   trial_over_ = false;
   last_command_ = nullptr;
+  last_command_stamp_ns_ = -1;
   bad_commands_ = 0;
   return Status::Ok();
 }
@@ -276,8 +277,15 @@ Status SimWorldNode::publish_images(ProcessContext& ctx) {
 
 void SimWorldNode::take_command(ProcessContext& ctx) {
   const msg::Control* cmd = ctx.input(cmd_vel_);
-  if (cmd == nullptr || cmd == last_command_) return;  // nothing new: the world holds the last command
+  if (cmd == nullptr) return;
+  const int64_t stamp_ns = ctx.input_stamp_ns(cmd_vel_).value_or(-1);
+  if (cmd == last_command_ && stamp_ns == last_command_stamp_ns_) return;  // nothing new: the world holds the last one
   last_command_ = cmd;
+  last_command_stamp_ns_ = stamp_ns;
+  if (cmd->final()) {
+    world_->end_push();
+    return;
+  }
   const sim::CommandResult result = world_->set_command(cmd->v(), cmd->w());
   if (result == sim::CommandResult::kAccepted) return;
   // Warn about the first few bad commands, then every 100th, so a misbehaving controller cannot flood the log.

@@ -77,7 +77,10 @@ class SimWorldNode : public Node {
   uint64_t graph_seed_ = 0;
   int64_t trial_index_ = 0, episodes_done_ = 0;
   bool first_tick_ = true, trial_over_ = false;
-  const void* last_command_ = nullptr;  // identity of the last cmd_vel packet taken
+  // Identity of the last cmd_vel packet taken: its address and stamp (an address alone can be reused by a later
+  // packet once the earlier one is freed).
+  const void* last_command_ = nullptr;
+  int64_t last_command_stamp_ns_ = -1;
   int64_t bad_commands_ = 0;
 };
 

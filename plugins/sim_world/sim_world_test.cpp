@@ -34,10 +34,11 @@ class FakeExecutorContextForTest : public ProcessContext {
     ASSERT_NE(spec, nullptr) << name;
     params_[spec - contract_.params.data()] = std::move(v);
   }
-  void set_command(double v, double w, int64_t stamp_ns) {
+  void set_command(double v, double w, int64_t stamp_ns, bool final = false) {
     msg::Control c;
     c.set_v(v);
     c.set_w(w);
+    c.set_final(final);
     command_ = Packet{stamp_ns, stamp_ns, std::make_shared<const msg::Control>(c)};
     has_command_ = true;
   }
@@ -223,6 +224,27 @@ TEST(SimWorldNode, EpisodeEndIsPublishedAndStopsTheGraph) {
   EXPECT_EQ(events[1].second->kind(), msg::EpisodeEvent::TIMEOUT);
   EXPECT_GE(events[1].first, kSecond / 2);
   EXPECT_LT(events[1].first, kSecond / 2 + kSecond / 100);
+}
+
+TEST(SimWorldNode, AFinalCommandEndsThePushAndItIsJudgedWhereTheBoxLies) {
+  SimWorldNode node;
+  FakeExecutorContextForTest ctx(node.contract());
+  ctx.set_param("camera_hz", 0.0);
+  ctx.set_param("goal", std::vector<double>{1.5, 0.0});
+  ASSERT_TRUE(node.open(ctx).ok());
+  ctx.set_command(0.5, 0.0, 0);
+  for (int i = 1; i < 20; ++i) {  // 2 s at 0.5 m/s, commands at 10 Hz
+    ctx.run_until(node, i * kSecond / 10);
+    ctx.set_command(0.5, 0.0, i * kSecond / 10);
+  }
+  ctx.set_command(0.0, 0.0, 2 * kSecond, /*final=*/true);
+  ctx.run_until(node, 3 * kSecond);
+  EXPECT_TRUE(ctx.stopped());
+  const auto events = ctx.outputs<msg::EpisodeEvent>("episode");
+  ASSERT_EQ(events.size(), 2u);
+  EXPECT_EQ(events[1].second->kind(), msg::EpisodeEvent::SUCCESS) << events[1].second->detail();
+  EXPECT_NE(events[1].second->detail().find("the controller ended the push"), std::string::npos);
+  EXPECT_LT(events[1].first, 2 * kSecond + kSecond / 2);  // once the base has ramped down, not at the timeout
 }
 
 TEST(SimWorldNode, SeveralEpisodesRunBackToBack) {

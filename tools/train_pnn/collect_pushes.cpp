@@ -111,7 +111,6 @@ int main(int argc, char** argv) {
   sim::PushWorldConfig config;
   config.episode.timeout_s = options.max_steps * options.dt_s + 1.0;  // the step limit ends trials, not the world
   config.episode.arrival_radius_m = config.episode.success_radius_m;  // a trial ends when the box comes near the goal
-  config.episode.settle_s = 0;                                         // and not when the policy pauses
   std::unique_ptr<sim::PushWorld> world;
   Status s = sim::PushWorld::create(config, &world);
   if (!s.ok()) {

@@ -166,8 +166,7 @@ int main(int argc, char** argv) {
           contact_latched = true;
         }
         evaluator.set_state(state);
-        if (finished) {  // the final control action was sent: hold still
-          world->set_command(0.0, 0.0);
+        if (finished) {  // the final control action was sent: the world judges once the robot is at rest
           world->advance_by(dt_s);
           continue;
         }
@@ -180,7 +179,8 @@ int main(int argc, char** argv) {
                        static_cast<double>(world->time_ns() - world->episode().start_ns) * 1e-9, r.x, r.y, r.theta,
                        o.x, o.y, o.theta, u.x(), u.y());
         }
-        world->set_command(u.x(), u.y());
+        if (finished) world->end_push();
+        else world->set_command(u.x(), u.y());
         controller.shift();
         world->advance_by(dt_s);
       }

@@ -174,6 +174,7 @@ void PushWorld::reset(const TrialParameters& trial) {
   command_time_ns_ = time_ns();
   last_contact_ns_ = time_ns();
   last_moving_ns_ = -1;
+  push_ended_ns_ = -1;
   episode_ = EpisodeStatus();
   episode_.phase = EpisodePhase::kRunning;
   episode_.start_ns = time_ns();
@@ -238,6 +239,11 @@ CommandResult PushWorld::set_command(double v_mps, double w_radps) {
   return (v != v_mps || w != w_radps) ? CommandResult::kClamped : CommandResult::kAccepted;
 }
 
+void PushWorld::end_push() {
+  set_command(0.0, 0.0);
+  if (push_ended_ns_ < 0) push_ended_ns_ = time_ns();
+}
+
 void PushWorld::update_setpoint(double dt_s) {
   const RobotConfig& r = config_.robot;
   const bool stale = static_cast<double>(time_ns() - command_time_ns_) * 1e-9 > r.cmd_timeout_s;
@@ -293,13 +299,17 @@ void PushWorld::update_episode() {
   if (setpoint_v_ != 0 || setpoint_w_ != 0) last_moving_ns_ = now;
   const ObjectPlanarState o = object_state();
   const double goal_distance = (Eigen::Vector2d(o.x, o.y) - trial_.goal_xy_m).norm();
+  const bool at_rest = setpoint_v_ == 0 && setpoint_w_ == 0;
+  const bool ended_by_controller = push_ended_ns_ >= 0 && at_rest;
   const bool arrived = goal_distance <= e.arrival_radius_m;
-  const bool settled = e.settle_s > 0 && last_moving_ns_ >= 0 && static_cast<double>(now - last_moving_ns_) * 1e-9 >= e.settle_s;
+  const bool settled = e.settle_s > 0 && last_moving_ns_ >= 0 &&
+                       static_cast<double>(now - last_moving_ns_) * 1e-9 >= e.settle_s;
   char detail[160];
-  if (arrived || settled) {
+  if (ended_by_controller || arrived || settled) {
     episode_.phase = goal_distance <= e.success_radius_m ? EpisodePhase::kSuccess : EpisodePhase::kStopped;
-    std::snprintf(detail, sizeof(detail), "%s; box %.3f m from the goal (success radius %.3f m)",
-                  arrived ? "box arrived" : "robot stopped", goal_distance, e.success_radius_m);
+    const char* why = ended_by_controller ? "the controller ended the push" : arrived ? "box arrived" : "robot stopped";
+    std::snprintf(detail, sizeof(detail), "%s; box %.3f m from the goal (success radius %.3f m)", why, goal_distance,
+                  e.success_radius_m);
   } else if (static_cast<double>(now - last_contact_ns_) * 1e-9 > e.contact_lost_after_s) {
     episode_.phase = EpisodePhase::kContactLost;
     std::snprintf(detail, sizeof(detail), "no robot-box contact for %.2f s; box %.3f m from the goal",
@@ -311,7 +321,7 @@ void PushWorld::update_episode() {
     return;
   }
   episode_.end_ns = now;
-  episode_.push_end_ns = settled && !arrived ? last_moving_ns_ : now;
+  episode_.push_end_ns = ended_by_controller ? push_ended_ns_ : settled && !arrived ? last_moving_ns_ : now;
   episode_.detail = detail;
 }
 

@@ -318,6 +318,28 @@ TEST(PushWorldEpisodes, StoppingFarFromTheGoalEndsThePushAsStopped) {
   EXPECT_EQ(push_then_stop(config, 0.5, &end_s), EpisodePhase::kStopped);
 }
 
+TEST(PushWorldEpisodes, TheControllersFinalCommandEndsThePushOnceTheRobotIsAtRest) {
+  for (double push_s : {2.4, 0.5}) {
+    auto world = make_world();
+    TrialParameters t = square_trial(*world);
+    t.goal_xy_m = Eigen::Vector2d(2.0, 0.0);
+    world->reset(t);
+    for (double s = 0; s < push_s; s += 0.1) {
+      world->set_command(0.5, 0.0);
+      world->advance_by(0.1);
+    }
+    const int64_t final_command_ns = world->time_ns();
+    world->end_push();
+    EXPECT_EQ(world->episode().phase, EpisodePhase::kRunning);  // still moving: the base ramps down first
+    world->advance_by(0.5);
+    ASSERT_TRUE(world->episode().ended()) << "push " << push_s << " s";
+    EXPECT_EQ(world->episode().phase, push_s > 2 ? EpisodePhase::kSuccess : EpisodePhase::kStopped)
+        << world->episode().detail;
+    EXPECT_EQ(world->episode().push_end_ns, final_command_ns);
+    EXPECT_NE(world->episode().detail.find("the controller ended the push"), std::string::npos);
+  }
+}
+
 TEST(PushWorldEpisodes, WaitingBeforeTheFirstMoveDoesNotEndThePush) {
   PushWorldConfig config;
   config.episode.settle_s = 0.5;

@@ -75,7 +75,7 @@ struct EpisodeStatus {
   EpisodePhase phase = EpisodePhase::kNotStarted;
   int64_t start_ns = 0;  // world time of reset()
   int64_t end_ns = 0;    // world time the episode ended (when ended())
-  int64_t push_end_ns = 0;  // when the push itself ended: the robot came to rest (settled), else end_ns
+  int64_t push_end_ns = 0;  // when the push itself ended: the final command, or when the robot came to rest
   std::string detail;    // why it ended, in words
   bool ended() const {
     return phase != EpisodePhase::kNotStarted && phase != EpisodePhase::kRunning;
@@ -108,6 +108,8 @@ class PushWorld {
 
   // The command [v, w] in the robot frame, held until the next call or until cmd_timeout_s has passed.
   CommandResult set_command(double v_mps, double w_radps);
+  // The controller's final control action: the robot is stopped, and once it is at rest the push is judged.
+  void end_push();
 
   // One physics step; advance_to steps until time_ns() reaches t_ns (to the nearest step), advance_by for dt_s.
   void step();
@@ -168,6 +170,7 @@ class PushWorld {
   double setpoint_v_ = 0, setpoint_w_ = 0;
   int64_t last_contact_ns_ = 0;
   int64_t last_moving_ns_ = -1;  // last time the base had a non-zero set-point this trial; -1: not moved yet
+  int64_t push_ended_ns_ = -1;   // when end_push() was called this trial; -1: not yet
 };
 
 }  // namespace pushflow::sim

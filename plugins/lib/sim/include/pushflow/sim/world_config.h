@@ -62,14 +62,15 @@ struct CameraConfig {
   double pitch_down_rad = 30.0 * M_PI / 180.0;
 };
 
-// When an episode ends, and how it is judged (thesis section 4.3). The push is over when the controller has stopped
-// the robot (its final control action) or when the box has arrived; it is a SUCCESS when the box then lies within
+// When an episode ends, and how it is judged (thesis section 4.3). The push is over when the controller says so
+// (PushWorld::end_push(), its final control action) and the robot has come to rest, or when the box has arrived, or
+// (if settle_s > 0) when the robot has stood still for settle_s; it is a SUCCESS when the box then lies within
 // success_radius_m of the goal. Losing contact or running out of time ends it as a failure.
 struct EpisodeConfig {
   Eigen::Vector2d goal_xy_m{5.0, 0.0};   // default goal; reset() may override it
   double success_radius_m = 1.0;         // a finished push is a SUCCESS when the box centre is this close to the goal
   double arrival_radius_m = 0.0;         // the push is over as soon as the box centre is this close (0: never)
-  double settle_s = 1.0;                 // the push is over when the robot has stood still this long after moving (0: never)
+  double settle_s = 0.0;                 // the push is over when the robot has stood still this long after moving (0: never)
   double contact_lost_after_s = 1.0;     // CONTACT_LOST when robot and box have not touched for longer than this
   double contact_distance_m = 0.01;      // robot and box count as touching below this gap
   double timeout_s = 30.0;               // TIMEOUT after this long
