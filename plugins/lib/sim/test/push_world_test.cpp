@@ -281,8 +281,8 @@ TEST(PushWorldEpisodes, AngledStartsPushTheBoxNoFasterThanTheRobot) {
   }
 }
 
-// Pushes straight at 0.5 m/s for `push_s`, then stops and waits; returns the phase the episode ended in.
-EpisodePhase push_then_stop(const PushWorldConfig& config, double push_s, double* end_s) {
+// A world whose square trial, goal (2, 0), has been pushed straight at 0.5 m/s for `push_s`.
+std::unique_ptr<PushWorld> pushed_straight(const PushWorldConfig& config, double push_s) {
   auto world = make_world(config);
   TrialParameters t = square_trial(*world);
   t.goal_xy_m = Eigen::Vector2d(2.0, 0.0);
@@ -291,6 +291,12 @@ EpisodePhase push_then_stop(const PushWorldConfig& config, double push_s, double
     world->set_command(0.5, 0.0);
     world->advance_by(0.1);
   }
+  return world;
+}
+
+// Pushes straight for `push_s`, then stops and waits; returns the phase the episode ended in.
+EpisodePhase push_then_stop(const PushWorldConfig& config, double push_s, double* end_s) {
+  auto world = pushed_straight(config, push_s);
   for (int i = 0; i < 100 && !world->episode().ended(); ++i) {
     world->set_command(0.0, 0.0);
     world->advance_by(0.1);
@@ -320,14 +326,7 @@ TEST(PushWorldEpisodes, StoppingFarFromTheGoalEndsThePushAsStopped) {
 
 TEST(PushWorldEpisodes, TheControllersFinalCommandEndsThePushOnceTheRobotIsAtRest) {
   for (double push_s : {2.4, 0.5}) {
-    auto world = make_world();
-    TrialParameters t = square_trial(*world);
-    t.goal_xy_m = Eigen::Vector2d(2.0, 0.0);
-    world->reset(t);
-    for (double s = 0; s < push_s; s += 0.1) {
-      world->set_command(0.5, 0.0);
-      world->advance_by(0.1);
-    }
+    auto world = pushed_straight(PushWorldConfig(), push_s);
     const int64_t final_command_ns = world->time_ns();
     world->end_push();
     EXPECT_EQ(world->episode().phase, EpisodePhase::kRunning);  // still moving: the base ramps down first
