@@ -2,93 +2,20 @@
 #include "pnp_solver/synthetic_scene.h"
 #include "pose_conversion.h"
 
+#include <pushflow/testing/fake_process_context.h>
+
 #include <gtest/gtest.h>
-#include <spdlog/sinks/ostream_sink.h>
-#include <spdlog/spdlog.h>
 
 #include <limits>
-#include <optional>
 #include <random>
-#include <sstream>
 
 namespace pushflow::pnp {
 namespace {
 
-// A test double of the executor's context: parameters from the contract defaults (overridable), inputs set by the
-// test, emitted packets and log lines recorded.
-class FakeProcessContext : public ProcessContext {
- public:
-  explicit FakeProcessContext(const Node& node)
-      : contract_(node.contract()),
-        inputs_(contract_.inputs.size()),
-        log_sink_(std::make_shared<spdlog::sinks::ostream_sink_mt>(log_text_)),
-        logger_("pnp", log_sink_) {
-    for (const ParamSpec& p : contract_.params) params_.push_back(p.default_value);
-    logger_.set_pattern("%l %v");
-  }
+using testing::FakeProcessContext;
 
-  void set_param(const std::string& name, ParamValue value) {
-    for (size_t i = 0; i < contract_.params.size(); ++i) {
-      if (contract_.params[i].name == name) {
-        params_[i] = std::move(value);
-        return;
-      }
-    }
-    ADD_FAILURE() << "no parameter " << name;
-  }
-  template <class T>
-  void set_input(InputPort<T> port, const T& value) {
-    inputs_[port.index()] = Packet{stamp_ns_, stamp_ns_, std::make_shared<const T>(value)};
-  }
-  template <class T>
-  void clear_input(InputPort<T> port) {
-    inputs_[port.index()].reset();
-  }
-
-  // The last packet emitted on the output called `name`, or null.
-  template <class T>
-  const T* last_output(const std::string& name) const {
-    for (auto it = emitted_.rbegin(); it != emitted_.rend(); ++it) {
-      if (contract_.outputs[it->port].name == name) return static_cast<const T*>(it->data.get());
-    }
-    return nullptr;
-  }
-  void clear_outputs() { emitted_.clear(); }
-  std::string logged_text() const { return log_text_.str(); }
-
-  const std::string& node_name() const override { return name_; }
-  spdlog::logger& log() override { return logger_; }
-  int64_t now_ns() const override { return stamp_ns_; }
-  uint64_t seed() const override { return 7; }
-  void request_stop(const std::string&) override {}
-  int64_t stamp_ns() const override { return stamp_ns_; }
-  void schedule_tick(int64_t) override {}
-
- protected:
-  const ParamValue& param_value(int index) const override { return params_.at(index); }
-  const Packet* input_packet(int index) const override {
-    return inputs_.at(index) ? &*inputs_.at(index) : nullptr;
-  }
-  void emit_packet(int index, int64_t stamp_ns, std::shared_ptr<const void> data) override {
-    emitted_.push_back({index, stamp_ns, std::move(data)});
-  }
-
- private:
-  struct Emitted {
-    int port;
-    int64_t stamp_ns;
-    std::shared_ptr<const void> data;
-  };
-  std::string name_ = "pnp";
-  const NodeContract& contract_;
-  std::vector<ParamValue> params_;
-  std::vector<std::optional<Packet>> inputs_;
-  std::vector<Emitted> emitted_;
-  int64_t stamp_ns_ = 1'000'000'000;
-  std::ostringstream log_text_;
-  std::shared_ptr<spdlog::sinks::ostream_sink_mt> log_sink_;
-  spdlog::logger logger_;
-};
+// Frames fire at 1 s; every input carries the frame's time.
+constexpr int64_t kStamp = 1'000'000'000;
 
 // A camera 0.6 m above the robot base looking forward and 15 degrees down; the robot somewhere in the world; the
 // box 1.6 m ahead of the camera.
@@ -153,12 +80,13 @@ Eigen::Isometry3d perturbed(const Eigen::Isometry3d& T, double angle_rad, double
 
 class PnpNodeTest : public ::testing::Test {
  protected:
-  PnpNodeTest() : ctx_(node_) {
+  PnpNodeTest() : ctx_(node_.contract(), "pnp") {
+    ctx_.set_stamp_ns(kStamp);
     std::mt19937_64 rng(11);
     scene_ = make_box_scene(SyntheticSceneSpec(), world_.T_C_O, rng);
-    ctx_.set_input(node_.correspondences_port(), to_message(scene_.points));
-    ctx_.set_input(node_.camera_info_port(), camera_info(world_));
-    ctx_.set_input(node_.robot_pose_port(), to_pose_msg(world_.T_W_R, 0, "W", "R"));
+    ctx_.set_input("correspondences", to_message(scene_.points), kStamp);
+    ctx_.set_input("camera_info", camera_info(world_), kStamp);
+    ctx_.set_input("robot_pose", to_pose_msg(world_.T_W_R, 0, "W", "R"), kStamp);
   }
 
   Status open_and_process() {
@@ -199,7 +127,7 @@ TEST_F(PnpNodeTest, RecoversTheWorldPoseThroughTheRobotAndCameraTransforms) {
   const msg::Pose* world = ctx_.last_output<msg::Pose>("object_pose");
   const msg::Pose* camera = ctx_.last_output<msg::Pose>("object_pose_camera");
   const msg::Scalar* status = ctx_.last_output<msg::Scalar>("status");
-  ASSERT_TRUE(world && camera && status) << ctx_.logged_text();
+  ASSERT_TRUE(world && camera && status) << ctx_.log_text();
   EXPECT_EQ(world->header().frame_id(), "W");
   EXPECT_EQ(world->child_frame_id(), "O");
   EXPECT_EQ(world->header().stamp_ns(), ctx_.stamp_ns());
@@ -211,7 +139,7 @@ TEST_F(PnpNodeTest, RecoversTheWorldPoseThroughTheRobotAndCameraTransforms) {
 }
 
 TEST_F(PnpNodeTest, WithoutARobotPoseOnlyTheCameraFramePoseIsEmitted) {
-  ctx_.clear_input(node_.robot_pose_port());
+  ctx_.clear_input("robot_pose");
   ASSERT_TRUE(open_and_process().ok());
   EXPECT_EQ(ctx_.last_output<msg::Pose>("object_pose"), nullptr);
   ASSERT_NE(ctx_.last_output<msg::Pose>("object_pose_camera"), nullptr);
@@ -219,12 +147,12 @@ TEST_F(PnpNodeTest, WithoutARobotPoseOnlyTheCameraFramePoseIsEmitted) {
 
 TEST_F(PnpNodeTest, TheInitialGuessIsTheOnlyHypothesisWithOneIteration) {
   const Eigen::Isometry3d guess = perturbed(world_.T_C_O, 0.01, 0.01);
-  ctx_.set_input(node_.initial_guess_port(), to_pose_msg(guess, 0, "C", "O"));
+  ctx_.set_input("initial_guess", to_pose_msg(guess, 0, "C", "O"), kStamp);
   ctx_.set_param("iterations", int64_t{1});
   ctx_.set_param("refine", false);
   ASSERT_TRUE(open_and_process().ok());
   const msg::Pose* camera = ctx_.last_output<msg::Pose>("object_pose_camera");
-  ASSERT_NE(camera, nullptr) << ctx_.logged_text();
+  ASSERT_NE(camera, nullptr) << ctx_.log_text();
   EXPECT_LT(translation_error_m(pose_of(camera), guess), 1e-9);  // returned as it came: it was the best
   EXPECT_LT(rotation_error_deg(pose_of(camera), guess), 1e-6);
 
@@ -239,18 +167,18 @@ TEST_F(PnpNodeTest, TheInitialGuessIsTheOnlyHypothesisWithOneIteration) {
 
 TEST_F(PnpNodeTest, AWorldFrameGuessIsMovedIntoTheCameraFrame) {
   const Eigen::Isometry3d guess_W = world_.T_W_O;
-  ctx_.set_input(node_.initial_guess_port(), to_pose_msg(guess_W, 0, "W", "O"));
+  ctx_.set_input("initial_guess", to_pose_msg(guess_W, 0, "W", "O"), kStamp);
   ctx_.set_param("iterations", int64_t{1});
   ctx_.set_param("refine", false);
   ASSERT_TRUE(open_and_process().ok());
   const msg::Pose* camera = ctx_.last_output<msg::Pose>("object_pose_camera");
-  ASSERT_NE(camera, nullptr) << ctx_.logged_text();
+  ASSERT_NE(camera, nullptr) << ctx_.log_text();
   EXPECT_LT(translation_error_m(pose_of(camera), world_.T_C_O), 1e-9);
 }
 
 TEST_F(PnpNodeTest, TheGuessIsIgnoredWhenDisabled) {
   const Eigen::Isometry3d guess = perturbed(world_.T_C_O, 0.01, 0.01);
-  ctx_.set_input(node_.initial_guess_port(), to_pose_msg(guess, 0, "C", "O"));
+  ctx_.set_input("initial_guess", to_pose_msg(guess, 0, "C", "O"), kStamp);
   ctx_.set_param("iterations", int64_t{1});
   ctx_.set_param("refine", false);
   ctx_.set_param("use_initial_guess", false);
@@ -267,7 +195,7 @@ void expect_no_pose(const FakeProcessContext& ctx, const std::string& reason) {
   const msg::Scalar* status = ctx.last_output<msg::Scalar>("status");
   ASSERT_NE(status, nullptr);
   EXPECT_EQ(status->value(), 0.0);
-  EXPECT_NE(ctx.logged_text().find(reason), std::string::npos) << ctx.logged_text();
+  EXPECT_NE(ctx.log_text().find(reason), std::string::npos) << ctx.log_text();
 }
 
 TEST_F(PnpNodeTest, FewerThanSixCorrespondencesGiveNoPose) {
@@ -276,7 +204,7 @@ TEST_F(PnpNodeTest, FewerThanSixCorrespondencesGiveNoPose) {
     five.add(scene_.points.u_px[i], scene_.points.v_px[i], scene_.points.x_m[i], scene_.points.y_m[i],
              scene_.points.z_m[i]);
   }
-  ctx_.set_input(node_.correspondences_port(), to_message(five));
+  ctx_.set_input("correspondences", to_message(five), kStamp);
   ASSERT_TRUE(open_and_process().ok());
   expect_no_pose(ctx_, "too few correspondences");
 }
@@ -284,7 +212,7 @@ TEST_F(PnpNodeTest, FewerThanSixCorrespondencesGiveNoPose) {
 TEST_F(PnpNodeTest, NaNsGiveNoPose) {
   msg::Correspondences pairs = to_message(scene_.points);
   pairs.mutable_pair(42)->set_v(std::numeric_limits<double>::quiet_NaN());
-  ctx_.set_input(node_.correspondences_port(), pairs);
+  ctx_.set_input("correspondences", pairs, kStamp);
   ASSERT_TRUE(open_and_process().ok());
   expect_no_pose(ctx_, "non-finite");
 }
@@ -299,13 +227,13 @@ TEST_F(PnpNodeTest, DegenerateSetsGiveNoPose) {
     c->set_y(0.1);
     c->set_z(0.1);
   }
-  ctx_.set_input(node_.correspondences_port(), pairs);
+  ctx_.set_input("correspondences", pairs, kStamp);
   ASSERT_TRUE(open_and_process().ok());
   expect_no_pose(ctx_, "degenerate configuration");
 }
 
 TEST_F(PnpNodeTest, MissingCameraInfoIsAnError) {
-  ctx_.clear_input(node_.camera_info_port());
+  ctx_.clear_input("camera_info");
   ASSERT_TRUE(node_.open(ctx_).ok());
   const Status s = node_.process(ctx_);
   EXPECT_FALSE(s.ok());
@@ -326,11 +254,11 @@ TEST_F(PnpNodeTest, AnUnusableRobotPoseLeavesTheCameraFramePose) {
   broken.mutable_orientation()->set_x(0.0);
   broken.mutable_orientation()->set_y(0.0);
   broken.mutable_orientation()->set_z(0.0);
-  ctx_.set_input(node_.robot_pose_port(), broken);
+  ctx_.set_input("robot_pose", broken, kStamp);
   ASSERT_TRUE(open_and_process().ok());
   EXPECT_EQ(ctx_.last_output<msg::Pose>("object_pose"), nullptr);
   EXPECT_NE(ctx_.last_output<msg::Pose>("object_pose_camera"), nullptr);
-  EXPECT_NE(ctx_.logged_text().find("robot_pose unusable"), std::string::npos) << ctx_.logged_text();
+  EXPECT_NE(ctx_.log_text().find("robot_pose unusable"), std::string::npos) << ctx_.log_text();
 }
 
 TEST(PoseConversion, RoundTripsAndRejectsNonRotations) {

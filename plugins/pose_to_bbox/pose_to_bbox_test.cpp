@@ -2,21 +2,20 @@
 #include "roi_crop.h"
 #include "roi_projection.h"
 
+#include <pushflow/testing/fake_process_context.h>
+
 #include <gtest/gtest.h>
 #include <opencv2/calib3d.hpp>
 #include <opencv2/core/eigen.hpp>
-#include <spdlog/sinks/ostream_sink.h>
-#include <spdlog/spdlog.h>
 
 #include <fstream>
-#include <optional>
-#include <sstream>
 
 namespace pushflow::pose_to_bbox {
 namespace {
 
 using surface_codes::PinholeCamera;
 using surface_codes::RoiGeometry;
+using testing::FakeProcessContext;
 
 // ---------------------------------------------------------------------------------------------------------------
 // The maths.
@@ -114,74 +113,7 @@ TEST(CropRoi, PadsWhatLiesOutsideTheImage) {
 }
 
 // ---------------------------------------------------------------------------------------------------------------
-// The node, driven through a test double of the executor's context.
-
-class FakeProcessContext : public ProcessContext {
- public:
-  explicit FakeProcessContext(const Node& node)
-      : contract_(node.contract()),
-        inputs_(contract_.inputs.size()),
-        sink_(std::make_shared<spdlog::sinks::ostream_sink_mt>(log_text_)),
-        logger_("roi", sink_) {
-    for (const ParamSpec& p : contract_.params) params_.push_back(p.default_value);
-    logger_.set_pattern("%l %v");
-  }
-
-  void set_param(const std::string& name, ParamValue value) {
-    for (size_t i = 0; i < contract_.params.size(); ++i) {
-      if (contract_.params[i].name == name) params_[i] = std::move(value);
-    }
-  }
-  template <class T>
-  void set_input(InputPort<T> port, const T& value, int64_t stamp_ns) {
-    inputs_[port.index()] = Packet{stamp_ns, stamp_ns, std::make_shared<const T>(value)};
-  }
-  template <class T>
-  void clear_input(InputPort<T> port) {
-    inputs_[port.index()].reset();
-  }
-  void set_stamp(int64_t stamp_ns) { stamp_ns_ = stamp_ns; }
-
-  // The last packet emitted on `port` since clear_emitted(), or null.
-  template <class T>
-  const T* emitted(OutputPort<T> port) const {
-    for (auto it = emitted_.rbegin(); it != emitted_.rend(); ++it) {
-      if (it->first == port.index()) return static_cast<const T*>(it->second.get());
-    }
-    return nullptr;
-  }
-  void clear_emitted() { emitted_.clear(); }
-  std::string log_text() const { return log_text_.str(); }
-
-  const std::string& node_name() const override { return name_; }
-  spdlog::logger& log() override { return logger_; }
-  int64_t now_ns() const override { return stamp_ns_; }
-  uint64_t seed() const override { return 1; }
-  void request_stop(const std::string&) override {}
-  int64_t stamp_ns() const override { return stamp_ns_; }
-  void schedule_tick(int64_t) override {}
-
- protected:
-  const ParamValue& param_value(int index) const override { return params_.at(index); }
-  const Packet* input_packet(int index) const override {
-    return inputs_.at(index) ? &*inputs_.at(index) : nullptr;
-  }
-  void emit_packet(int index, int64_t stamp_ns, std::shared_ptr<const void> data) override {
-    EXPECT_EQ(stamp_ns, stamp_ns_) << "outputs carry the frame's timestamp";
-    emitted_.emplace_back(index, std::move(data));
-  }
-
- private:
-  std::string name_ = "roi";
-  const NodeContract& contract_;
-  std::vector<ParamValue> params_;
-  std::vector<std::optional<Packet>> inputs_;
-  std::vector<std::pair<int, std::shared_ptr<const void>>> emitted_;
-  int64_t stamp_ns_ = 0;
-  std::ostringstream log_text_;
-  std::shared_ptr<spdlog::sinks::ostream_sink_mt> sink_;
-  spdlog::logger logger_;
-};
+// The node, driven through the SDK's test double of the executor's context.
 
 msg::Pose to_msg(const Eigen::Isometry3d& T) {
   msg::Pose p;
@@ -210,7 +142,7 @@ class PoseToBboxNodeTest : public ::testing::Test {
     out.close();
 
     ctx_.set_param("model", std::string(model_path_));
-    ctx_.set_stamp(kStamp);
+    ctx_.set_stamp_ns(kStamp);
 
     // Camera 0.3 m ahead of and 0.5 m above the base, looking along the robot's x: z_C = x_R, x_C = -y_R.
     T_R_C_.setIdentity();
@@ -228,13 +160,24 @@ class PoseToBboxNodeTest : public ::testing::Test {
     info.set_cy(180.0);
     *info.mutable_t_r_c() = to_msg(T_R_C_);
   }
+  void TearDown() override { expect_outputs_carry_the_frame_stamp(); }
+
+  // Every packet emitted since the last fire() (or in the whole test) carries the frame's timestamp.
+  void expect_outputs_carry_the_frame_stamp() const {
+    std::vector<int64_t> stamps;
+    for (const auto& out : ctx_.outputs<msg::Roi>("roi")) stamps.push_back(out.first);
+    for (const auto& out : ctx_.outputs<ImageFrame>("roi_image")) stamps.push_back(out.first);
+    for (const auto& out : ctx_.outputs<msg::Pose>("prediction_camera")) stamps.push_back(out.first);
+    for (int64_t stamp : stamps) EXPECT_EQ(stamp, ctx_.stamp_ns()) << "outputs carry the frame's timestamp";
+  }
 
   // Fires the node with the object at T_C_O (the test's ground truth, turned into the world prediction).
   Status fire(const Eigen::Isometry3d& T_C_O) {
-    ctx_.clear_emitted();
-    ctx_.set_input(node_.image_port(), frame_, kStamp);
-    ctx_.set_input(node_.prediction_port(), to_msg(T_W_R_ * T_R_C_ * T_C_O), kStamp - 5'000'000);
-    ctx_.set_input(node_.robot_pose_port(), to_msg(T_W_R_), kStamp);
+    expect_outputs_carry_the_frame_stamp();
+    ctx_.clear_outputs();
+    ctx_.set_input("image", frame_, kStamp);
+    ctx_.set_input("prediction", to_msg(T_W_R_ * T_R_C_ * T_C_O), kStamp - 5'000'000);
+    ctx_.set_input("robot_pose", to_msg(T_W_R_), kStamp);
     return node_.process(ctx_);
   }
 
@@ -262,7 +205,7 @@ class PoseToBboxNodeTest : public ::testing::Test {
 
   static constexpr int64_t kStamp = 2'000'000'000;
   PoseToBboxNode node_;
-  FakeProcessContext ctx_{node_};
+  FakeProcessContext ctx_{node_.contract(), "roi"};
   std::string model_path_;
   Eigen::Isometry3d T_R_C_, T_W_R_;
   ImageFrame frame_;
@@ -289,7 +232,7 @@ TEST_F(PoseToBboxNodeTest, RoiMatchesAnIndependentProjectionThroughTheFrameChain
                                   Eigen::AngleAxisd(-1.2, Eigen::Vector3d::UnitX());
   ASSERT_TRUE(fire(T_C_O).ok()) << ctx_.log_text();
 
-  const msg::Roi* roi = ctx_.emitted(node_.roi_port());
+  const msg::Roi* roi = ctx_.last_output<msg::Roi>("roi");
   ASSERT_NE(roi, nullptr);
   EXPECT_TRUE(roi->valid()) << roi->status();
   EXPECT_EQ(roi->header().stamp_ns(), kStamp);
@@ -299,7 +242,7 @@ TEST_F(PoseToBboxNodeTest, RoiMatchesAnIndependentProjectionThroughTheFrameChain
   EXPECT_NEAR(roi->scale(), expected.scale, 1e-9);
   EXPECT_EQ(roi->size(), 256u);
 
-  const msg::Pose* predicted = ctx_.emitted(node_.prediction_camera_port());
+  const msg::Pose* predicted = ctx_.last_output<msg::Pose>("prediction_camera");
   ASSERT_NE(predicted, nullptr);
   EXPECT_NEAR(predicted->position().x(), 0.1, 1e-9);
   EXPECT_NEAR(predicted->position().z(), 1.3, 1e-9);
@@ -307,7 +250,7 @@ TEST_F(PoseToBboxNodeTest, RoiMatchesAnIndependentProjectionThroughTheFrameChain
   ASSERT_TRUE(surface_codes::pose_from_msg(*predicted, "test", &back).ok());
   EXPECT_TRUE(back.rotation().isApprox(T_C_O.rotation(), 1e-9));
 
-  const ImageFrame* image = ctx_.emitted(node_.roi_image_port());
+  const ImageFrame* image = ctx_.last_output<ImageFrame>("roi_image");
   ASSERT_NE(image, nullptr);
   EXPECT_EQ(image->pixels.size(), cv::Size(256, 256));
   EXPECT_EQ(image->pixels.type(), CV_8UC3);
@@ -321,10 +264,10 @@ TEST_F(PoseToBboxNodeTest, PadRatioAndSizeParametersApply) {
   ASSERT_TRUE(node_.open(ctx_).ok());
   const Eigen::Isometry3d T_C_O = Eigen::Translation3d(0.0, 0.1, 1.0) * Eigen::Isometry3d::Identity();
   ASSERT_TRUE(fire(T_C_O).ok());
-  const msg::Roi* roi = ctx_.emitted(node_.roi_port());
+  const msg::Roi* roi = ctx_.last_output<msg::Roi>("roi");
   const RoiGeometry expected = expected_roi(T_C_O, 2.0, 128);
   EXPECT_NEAR(roi->scale(), expected.scale, 1e-9);
-  EXPECT_EQ(ctx_.emitted(node_.roi_image_port())->pixels.cols, 128);
+  EXPECT_EQ(ctx_.last_output<ImageFrame>("roi_image")->pixels.cols, 128);
 }
 
 TEST_F(PoseToBboxNodeTest, PartlyOutsideTheImageIsPaddedWithThePadValue) {
@@ -332,10 +275,10 @@ TEST_F(PoseToBboxNodeTest, PartlyOutsideTheImageIsPaddedWithThePadValue) {
   ASSERT_TRUE(node_.open(ctx_).ok());
   // Centre 0.9 m left of the optical axis at 1.2 m: u ~ 125 px, RoI reaches past the left edge.
   ASSERT_TRUE(fire(Eigen::Translation3d(-0.9, 0.0, 1.2) * Eigen::Isometry3d::Identity()).ok());
-  const msg::Roi* roi = ctx_.emitted(node_.roi_port());
+  const msg::Roi* roi = ctx_.last_output<msg::Roi>("roi");
   ASSERT_TRUE(roi->valid());
   EXPECT_LT(roi->x0(), -0.5);
-  const ImageFrame* image = ctx_.emitted(node_.roi_image_port());
+  const ImageFrame* image = ctx_.last_output<ImageFrame>("roi_image");
   ASSERT_NE(image, nullptr);
   EXPECT_EQ(image->pixels.at<cv::Vec3b>(128, 0), cv::Vec3b(77, 77, 77));
   EXPECT_EQ(image->pixels.at<cv::Vec3b>(128, 255), cv::Vec3b(10, 20, 30));
@@ -344,12 +287,12 @@ TEST_F(PoseToBboxNodeTest, PartlyOutsideTheImageIsPaddedWithThePadValue) {
 TEST_F(PoseToBboxNodeTest, BehindTheCameraGivesAnInvalidRoiAndNoImage) {
   ASSERT_TRUE(node_.open(ctx_).ok());
   ASSERT_TRUE(fire(Eigen::Translation3d(0.0, 0.0, -2.0) * Eigen::Isometry3d::Identity()).ok());
-  const msg::Roi* roi = ctx_.emitted(node_.roi_port());
+  const msg::Roi* roi = ctx_.last_output<msg::Roi>("roi");
   ASSERT_NE(roi, nullptr);
   EXPECT_FALSE(roi->valid());
   EXPECT_NE(roi->status().find("behind the camera"), std::string::npos);
-  EXPECT_EQ(ctx_.emitted(node_.roi_image_port()), nullptr);
-  EXPECT_NE(ctx_.emitted(node_.prediction_camera_port()), nullptr);  // the transform is still meaningful
+  EXPECT_EQ(ctx_.last_output<ImageFrame>("roi_image"), nullptr);
+  EXPECT_NE(ctx_.last_output<msg::Pose>("prediction_camera"), nullptr);  // the transform is still meaningful
   EXPECT_NE(ctx_.log_text().find("behind the camera"), std::string::npos);
 }
 
@@ -357,21 +300,21 @@ TEST_F(PoseToBboxNodeTest, PartlyBehindTheCameraIsCutAtTheNearPlane) {
   ASSERT_TRUE(node_.open(ctx_).ok());
   // The box centre 0.1 m in front of the camera: its far half is in front of the 0.05 m near plane.
   ASSERT_TRUE(fire(Eigen::Translation3d(0.0, 0.0, 0.1) * Eigen::Isometry3d::Identity()).ok());
-  const msg::Roi* roi = ctx_.emitted(node_.roi_port());
+  const msg::Roi* roi = ctx_.last_output<msg::Roi>("roi");
   ASSERT_TRUE(roi->valid());
   EXPECT_NE(roi->status().find("near plane"), std::string::npos);
-  EXPECT_NE(ctx_.emitted(node_.roi_image_port()), nullptr);
+  EXPECT_NE(ctx_.last_output<ImageFrame>("roi_image"), nullptr);
 }
 
 TEST_F(PoseToBboxNodeTest, WhollyOutsideTheImageGivesAnInvalidRoiAndCountsIt) {
   ASSERT_TRUE(node_.open(ctx_).ok());
   for (int i = 0; i < 5; ++i) {
     ASSERT_TRUE(fire(Eigen::Translation3d(5.0, 0.0, 1.5) * Eigen::Isometry3d::Identity()).ok());
-    const msg::Roi* roi = ctx_.emitted(node_.roi_port());
+    const msg::Roi* roi = ctx_.last_output<msg::Roi>("roi");
     ASSERT_NE(roi, nullptr);
     EXPECT_FALSE(roi->valid());
     EXPECT_NE(roi->status().find("outside the image"), std::string::npos);
-    EXPECT_EQ(ctx_.emitted(node_.roi_image_port()), nullptr);
+    EXPECT_EQ(ctx_.last_output<ImageFrame>("roi_image"), nullptr);
   }
   ASSERT_TRUE(node_.close(ctx_).ok());
   EXPECT_NE(ctx_.log_text().find("5 frames, 0 RoIs"), std::string::npos) << ctx_.log_text();
@@ -380,15 +323,15 @@ TEST_F(PoseToBboxNodeTest, WhollyOutsideTheImageGivesAnInvalidRoiAndCountsIt) {
 
 TEST_F(PoseToBboxNodeTest, MissingInputsGiveAnInvalidRoi) {
   ASSERT_TRUE(node_.open(ctx_).ok());
-  ctx_.set_input(node_.image_port(), frame_, kStamp);
-  ctx_.set_input(node_.prediction_port(), to_msg(T_W_R_), kStamp);
-  ctx_.clear_input(node_.robot_pose_port());
+  ctx_.set_input("image", frame_, kStamp);
+  ctx_.set_input("prediction", to_msg(T_W_R_), kStamp);
+  ctx_.clear_input("robot_pose");
   ASSERT_TRUE(node_.process(ctx_).ok());
-  EXPECT_FALSE(ctx_.emitted(node_.roi_port())->valid());
-  EXPECT_NE(ctx_.emitted(node_.roi_port())->status().find("no robot pose"), std::string::npos);
-  ctx_.clear_input(node_.prediction_port());
+  EXPECT_FALSE(ctx_.last_output<msg::Roi>("roi")->valid());
+  EXPECT_NE(ctx_.last_output<msg::Roi>("roi")->status().find("no robot pose"), std::string::npos);
+  ctx_.clear_input("prediction");
   ASSERT_TRUE(node_.process(ctx_).ok());
-  EXPECT_NE(ctx_.emitted(node_.roi_port())->status().find("no prediction"), std::string::npos);
+  EXPECT_NE(ctx_.last_output<msg::Roi>("roi")->status().find("no prediction"), std::string::npos);
 }
 
 TEST_F(PoseToBboxNodeTest, MalformedDataIsAnErrorStatusNotACrash) {
@@ -400,7 +343,7 @@ TEST_F(PoseToBboxNodeTest, MalformedDataIsAnErrorStatusNotACrash) {
   const Status status = fire(Eigen::Translation3d(0.0, 0.0, 1.5) * Eigen::Isometry3d::Identity());
   EXPECT_FALSE(status.ok());
   EXPECT_NE(status.message().find("T_R_C"), std::string::npos) << status.message();
-  EXPECT_FALSE(ctx_.emitted(node_.roi_port())->valid());
+  EXPECT_FALSE(ctx_.last_output<msg::Roi>("roi")->valid());
 
   SetUp();
   frame_.camera.set_fx(0.0);

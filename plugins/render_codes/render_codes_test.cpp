@@ -3,15 +3,16 @@
 
 #include "surface_codes/triangle_mesh.h"
 
+#include <pushflow/testing/fake_process_context.h>
+
 #include <gtest/gtest.h>
-#include <spdlog/sinks/ostream_sink.h>
-#include <spdlog/spdlog.h>
 
 #include <optional>
-#include <sstream>
 
 namespace pushflow::render_codes {
 namespace {
+
+using testing::FakeProcessContext;
 
 // ---------------------------------------------------------------------------------------------------------------
 // Noise helpers.
@@ -47,63 +48,7 @@ TEST(CodeNoise, ErosionShrinksTheMaskByItsRadius) {
 }
 
 // ---------------------------------------------------------------------------------------------------------------
-// The node, driven through a test double of the executor's context.
-
-class FakeProcessContext : public ProcessContext {
- public:
-  explicit FakeProcessContext(const Node& node)
-      : contract_(node.contract()),
-        inputs_(contract_.inputs.size()),
-        sink_(std::make_shared<spdlog::sinks::ostream_sink_mt>(log_text_)),
-        logger_("codes", sink_) {
-    for (const ParamSpec& p : contract_.params) params_.push_back(p.default_value);
-    logger_.set_pattern("%l %v");
-  }
-  void set_param(const std::string& name, ParamValue value) {
-    for (size_t i = 0; i < contract_.params.size(); ++i) {
-      if (contract_.params[i].name == name) params_[i] = std::move(value);
-    }
-  }
-  template <class T>
-  void set_input(InputPort<T> port, const T& value, int64_t stamp_ns) {
-    inputs_[port.index()] = Packet{stamp_ns, stamp_ns, std::make_shared<const T>(value)};
-  }
-  void set_stamp(int64_t stamp_ns) { stamp_ns_ = stamp_ns; }
-  template <class T>
-  const T* last_emitted(OutputPort<T> port) const {
-    for (auto it = emitted_.rbegin(); it != emitted_.rend(); ++it) {
-      if (it->first == port.index()) return static_cast<const T*>(it->second.get());
-    }
-    return nullptr;
-  }
-  std::string log_text() const { return log_text_.str(); }
-
-  const std::string& node_name() const override { return name_; }
-  spdlog::logger& log() override { return logger_; }
-  int64_t now_ns() const override { return stamp_ns_; }
-  uint64_t seed() const override { return 7; }
-  void request_stop(const std::string&) override {}
-  int64_t stamp_ns() const override { return stamp_ns_; }
-  void schedule_tick(int64_t) override {}
-
- protected:
-  const ParamValue& param_value(int index) const override { return params_.at(index); }
-  const Packet* input_packet(int index) const override { return inputs_.at(index) ? &*inputs_.at(index) : nullptr; }
-  void emit_packet(int index, int64_t, std::shared_ptr<const void> data) override {
-    emitted_.emplace_back(index, std::move(data));
-  }
-
- private:
-  std::string name_ = "codes";
-  const NodeContract& contract_;
-  std::vector<ParamValue> params_;
-  std::vector<std::optional<Packet>> inputs_;
-  std::vector<std::pair<int, std::shared_ptr<const void>>> emitted_;
-  int64_t stamp_ns_ = 0;
-  std::ostringstream log_text_;
-  std::shared_ptr<spdlog::sinks::ostream_sink_mt> sink_;
-  spdlog::logger logger_;
-};
+// The node, driven through the SDK's test double of the executor's context.
 
 msg::Pose to_msg(const Eigen::Isometry3d& T) {
   msg::Pose p;
@@ -146,7 +91,7 @@ std::optional<Eigen::Vector3d> ray_box_hit(const Eigen::Vector3d& half_extent_m,
 class RenderCodesNodeTest : public ::testing::Test {
  protected:
   void SetUp() override {
-    ctx_.set_stamp(kStamp);
+    ctx_.set_stamp_ns(kStamp);
     T_R_C_.setIdentity();
     T_R_C_.linear() << 0, 0, 1, -1, 0, 0, 0, -1, 0;  // looking along the robot's x
     T_R_C_.translation() << 0.3, 0.0, 0.5;
@@ -169,13 +114,13 @@ class RenderCodesNodeTest : public ::testing::Test {
   }
 
   const msg::Correspondences* fire() {
-    ctx_.set_input(node_.roi_port(), roi_, kStamp);
-    ctx_.set_input(node_.object_pose_port(), to_msg(T_W_R_ * T_R_C_ * T_C_O_), kStamp);
-    ctx_.set_input(node_.robot_pose_port(), to_msg(T_W_R_), kStamp);
-    ctx_.set_input(node_.camera_info_port(), camera_, 0);
+    ctx_.set_input("roi", roi_, kStamp);
+    ctx_.set_input("object_pose", to_msg(T_W_R_ * T_R_C_ * T_C_O_), kStamp);
+    ctx_.set_input("robot_pose", to_msg(T_W_R_), kStamp);
+    ctx_.set_input("camera_info", camera_, 0);
     const Status status = node_.process(ctx_);
     EXPECT_TRUE(status.ok()) << status.message();
-    return ctx_.last_emitted(node_.correspondences_port());
+    return ctx_.last_output<msg::Correspondences>("correspondences");
   }
 
   Eigen::Vector2d project(const Eigen::Vector3d& p_O) const {
@@ -185,7 +130,7 @@ class RenderCodesNodeTest : public ::testing::Test {
 
   static constexpr int64_t kStamp = 3'000'000'000;
   RenderCodesNode node_;
-  FakeProcessContext ctx_{node_};
+  FakeProcessContext ctx_{node_.contract(), "codes"};
   Eigen::Isometry3d T_R_C_, T_W_R_, T_C_O_;
   msg::CameraInfo camera_;
   msg::Roi roi_;
@@ -237,14 +182,14 @@ TEST_F(RenderCodesNodeTest, FineBitNoiseAndErosionDegradeButKeepTheCoarseGeometr
   const double mean_noisy_px = sum_error_px / noisy_pairs;
 
   RenderCodesNode clean_node;
-  FakeProcessContext clean_ctx(clean_node);
+  FakeProcessContext clean_ctx(clean_node.contract(), "codes");
   ASSERT_TRUE(clean_node.open(clean_ctx).ok());
-  clean_ctx.set_input(clean_node.roi_port(), roi_, kStamp);
-  clean_ctx.set_input(clean_node.object_pose_port(), to_msg(T_W_R_ * T_R_C_ * T_C_O_), kStamp);
-  clean_ctx.set_input(clean_node.robot_pose_port(), to_msg(T_W_R_), kStamp);
-  clean_ctx.set_input(clean_node.camera_info_port(), camera_, 0);
+  clean_ctx.set_input("roi", roi_, kStamp);
+  clean_ctx.set_input("object_pose", to_msg(T_W_R_ * T_R_C_ * T_C_O_), kStamp);
+  clean_ctx.set_input("robot_pose", to_msg(T_W_R_), kStamp);
+  clean_ctx.set_input("camera_info", camera_, 0);
   ASSERT_TRUE(clean_node.process(clean_ctx).ok());
-  const int clean_pairs = clean_ctx.last_emitted(clean_node.correspondences_port())->pair_size();
+  const int clean_pairs = clean_ctx.last_output<msg::Correspondences>("correspondences")->pair_size();
 
   EXPECT_LT(noisy_pairs, clean_pairs - 200);  // three cells eroded all round the silhouette
   EXPECT_GT(mean_noisy_px, 1.0);              // fine bits are now random
@@ -264,10 +209,10 @@ TEST_F(RenderCodesNodeTest, InvalidRoiGivesEmptyCorrespondences) {
 TEST_F(RenderCodesNodeTest, RoiSizeMustFitTheStride) {
   ASSERT_TRUE(node_.open(ctx_).ok());
   roi_.set_size(255);
-  ctx_.set_input(node_.roi_port(), roi_, kStamp);
-  ctx_.set_input(node_.object_pose_port(), to_msg(T_W_R_ * T_R_C_ * T_C_O_), kStamp);
-  ctx_.set_input(node_.robot_pose_port(), to_msg(T_W_R_), kStamp);
-  ctx_.set_input(node_.camera_info_port(), camera_, 0);
+  ctx_.set_input("roi", roi_, kStamp);
+  ctx_.set_input("object_pose", to_msg(T_W_R_ * T_R_C_ * T_C_O_), kStamp);
+  ctx_.set_input("robot_pose", to_msg(T_W_R_), kStamp);
+  ctx_.set_input("camera_info", camera_, 0);
   const Status status = node_.process(ctx_);
   EXPECT_FALSE(status.ok());
   EXPECT_NE(status.message().find("output_stride"), std::string::npos);

@@ -10,6 +10,7 @@
 //   ctx.set_input("in", msg, /*stamp_ns=*/100);
 //   ASSERT_TRUE(node.process(ctx).ok());
 //   auto out = ctx.outputs<msg::Scalar>("out");  // [(stamp_ns, const msg::Scalar*)]
+//   const msg::Scalar* last = ctx.last_output<msg::Scalar>("out");  // or null
 
 #include <pushflow/node.h>
 
@@ -61,6 +62,14 @@ class FakeProcessContext : public ProcessContext {
     for (const auto& e : emitted_)
       if (e.first == index) found.emplace_back(e.second.stamp_ns, static_cast<const T*>(e.second.data.get()));
     return found;
+  }
+  // The last payload emitted on one output port (since clear_outputs()), or null when there was none.
+  template <class T>
+  const T* last_output(const std::string& port) const {
+    const int index = static_cast<int>(index_of(contract_.outputs, port));
+    for (auto it = emitted_.rbegin(); it != emitted_.rend(); ++it)
+      if (it->first == index) return static_cast<const T*>(it->second.data.get());
+    return nullptr;
   }
   void clear_outputs() { emitted_.clear(); }
 
