@@ -664,8 +664,11 @@ void Executor::Impl::run_sim(const RunOptions& options, RunReport* report) {
     }
     sim_now = std::max(sim_now.load(), *t);
     const int64_t now_ns = sim_now;
-    // One instant: source ticks, then delta cycles until nothing more happens at this time.
+    // One instant: source ticks, then delta cycles until nothing more happens at this time. The sources must all
+    // have finished before the first delivery, so that everything they emit at this instant arrives in one cycle
+    // (a consumer must never see one source's packet at t without another's at the same t).
     tick_sources_due(now_ns);
+    tbb_graph->wait_for_all();
     deliver_due(now_ns);
     tbb_graph->wait_for_all();
     for (;;) {
