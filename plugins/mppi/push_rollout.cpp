@@ -58,7 +58,8 @@ void PushRolloutEvaluator::evaluate(const std::vector<Eigen::Matrix2Xf>& control
     particle_costs_.array() += w.goal * to_goal + w.contact * (forward.square() + lateral.square()) + w.control * effort;
     if (w.alignment > 0) {
       // cos of the angle between robot->box and box->goal.
-      const Eigen::ArrayXf gx = (task_.goal_xy_m.x() - box_x).transpose(), gy = (task_.goal_xy_m.y() - box_y).transpose();
+      const Eigen::ArrayXf gx = (task_.goal_xy_m.x() - box_x).transpose();
+      const Eigen::ArrayXf gy = (task_.goal_xy_m.y() - box_y).transpose();
       const Eigen::ArrayXf cos_a = (dx * gx + dy * gy) / ((dx.square() + dy.square()).sqrt() * to_goal + 1e-6f);
       particle_costs_.array() += w.alignment * (1.0f - cos_a) * (to_goal / task_.alignment_fade_m).min(1.0f);
     }

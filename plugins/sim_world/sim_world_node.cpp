@@ -36,7 +36,8 @@ SimWorldNode::SimWorldNode() {
   object_pose_gt_ = declare_output<msg::Pose>("object_pose_gt", "T_W_O, ground truth (motion capture); pose_hz");
   object_state_gt_ = declare_output<msg::ObjectState>("object_state_gt", "planar box state in W, velocities in W");
   camera_info_ = declare_output<msg::CameraInfo>("camera_info", "K and T_R_C, once at start");
-  episode_ = declare_output<msg::EpisodeEvent>("episode", "START at each trial, then SUCCESS / STOPPED / CONTACT_LOST / TIMEOUT");
+  episode_ = declare_output<msg::EpisodeEvent>("episode",
+                                               "START at each trial, then SUCCESS / STOPPED / CONTACT_LOST / TIMEOUT");
 
   camera_hz_ = declare_param<double>("camera_hz", 15.0, "image rate, Hz; 0 = no images", {0, 120});
   pose_hz_ = declare_param<double>("pose_hz", 120.0, "pose and state rate (motion capture), Hz", {1, 1000});
@@ -75,7 +76,8 @@ SimWorldNode::SimWorldNode() {
                                             "a finished push is a SUCCESS with the box centre this near the goal, m",
                                             {0, 100});
   arrival_radius_m_ = declare_param<double>("arrival_radius_m", 0.0,
-                                            "the push is finished once the box centre is this near the goal; 0 = never, m",
+                                            "the push is finished once the box centre is this near the goal, m; "
+                                            "0 = never",
                                             {0, 100});
   settle_s_ = declare_param<double>("settle_s", 0.0,
                                     "the push is finished when the robot has stood still this long after moving; "

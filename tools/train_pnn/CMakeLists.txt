@@ -32,4 +32,16 @@ if(PUSHFLOW_BUILD_TESTS)
   add_test(NAME train_pnn_cli_refuses_a_missing_log COMMAND pushflow_train_pnn --out x.pnn /nonexistent.csv)
   set_tests_properties(train_pnn_cli_refuses_bad_arguments PROPERTIES PASS_REGULAR_EXPRESSION "--hidden needs")
   set_tests_properties(train_pnn_cli_refuses_a_missing_log PROPERTIES WILL_FAIL TRUE)
+  if(TARGET pushflow_evaluate_mppi)
+    # Two pushes to (5, 0) with the shipped model: both succeed and end, on average, within 0.1 m of the goal.
+    add_test(NAME evaluate_mppi_cli_pushes_to_the_goal
+      COMMAND pushflow_evaluate_mppi --model ${PROJECT_SOURCE_DIR}/plugins/mppi/assets/pnn_box.pnn --trials 2
+              --goal 5,0)
+    set_tests_properties(evaluate_mppi_cli_pushes_to_the_goal PROPERTIES
+      PASS_REGULAR_EXPRESSION "goal \\(5.0, 0.0\\): success 2/2 \\(100.0%\\), final distance 0\\.0")
+    add_test(NAME evaluate_mppi_cli_refuses_bad_numbers
+      COMMAND pushflow_evaluate_mppi --model x.pnn --cost-alignment lots)
+    set_tests_properties(evaluate_mppi_cli_refuses_bad_numbers PROPERTIES
+      PASS_REGULAR_EXPRESSION "--cost-alignment needs a number, got 'lots'")
+  endif()
 endif()

@@ -13,6 +13,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <iostream>
+#include <map>
 #include <memory>
 #include <string>
 
@@ -39,27 +40,47 @@ options:
   --min-progress M      ... closer by at least this much (default 0.02)
   --lateral-tolerance M free sideways drift of the box on the bumper (default 0.1)
   --smoothing N         odd moving-average window over the plan (default 1: off)
-  --sigma-v X, --sigma-w X   sampling noise (defaults 0.25 m/s, 0.5 rad/s)
+  --sigma-v X, --sigma-w X   sampling noise (defaults 0.15 m/s, 0.3 rad/s)
   --success-radius M    a finished push within this distance is a success (default 1.0)
   --trace FILE          write every control step as CSV (trial, t, robot x y theta, box x y theta, v, w)
   -h, --help            this text
 )";
+
+// A whole-string number, or false.
+bool parse_number(const std::string& text, double* value) {
+  char* end = nullptr;
+  *value = std::strtod(text.c_str(), &end);
+  return !text.empty() && end == text.c_str() + text.size() && std::isfinite(*value);
+}
 
 }  // namespace
 
 int main(int argc, char** argv) {
   using namespace pushflow;
   std::string model_path;
-  int trials = 10, samples = 150;
-  uint64_t seed = 5000;
-  double temperature = 0.3;
+  double trials = 10, samples = 150, seed = 5000, smoothing = 1, temperature = 0.3;
   std::string propagation = "mean";
   mppi::PushTask task;
   sim::PushWorldConfig world_config;
   std::string trace_path;
-  int smoothing = 1;
   Eigen::Vector2f sigma = mppi::MppiOptions().noise_sigma;
   std::vector<Eigen::Vector2d> goals;
+  const std::map<std::string, double*> double_options = {
+      {"--trials", &trials}, {"--samples", &samples}, {"--seed", &seed}, {"--smoothing", &smoothing},
+      {"--temperature", &temperature}, {"--success-radius", &world_config.episode.success_radius_m}};
+  const std::map<std::string, float*> float_options = {
+      {"--cost-goal", &task.weights.goal},
+      {"--cost-terminal", &task.weights.terminal_goal},
+      {"--cost-control", &task.weights.control},
+      {"--cost-contact", &task.weights.contact},
+      {"--cost-alignment", &task.weights.alignment},
+      {"--cost-disagreement", &task.weights.disagreement},
+      {"--lateral-tolerance", &task.lateral_tolerance_m},
+      {"--goal-tolerance", &task.stop.goal_tolerance_m},
+      {"--give-up-radius", &task.stop.give_up_radius_m},
+      {"--min-progress", &task.stop.min_progress_m},
+      {"--sigma-v", &sigma.x()},
+      {"--sigma-w", &sigma.y()}};
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     if (a == "-h" || a == "--help") {
@@ -71,28 +92,23 @@ int main(int argc, char** argv) {
       return 2;
     }
     const std::string v = argv[++i];
-    if (a == "--model") model_path = v;
-    else if (a == "--trials") trials = std::atoi(v.c_str());
-    else if (a == "--seed") seed = std::strtoull(v.c_str(), nullptr, 10);
-    else if (a == "--samples") samples = std::atoi(v.c_str());
-    else if (a == "--temperature") temperature = std::atof(v.c_str());
-    else if (a == "--propagation") propagation = v;
-    else if (a == "--cost-goal") task.weights.goal = std::stof(v);
-    else if (a == "--cost-terminal") task.weights.terminal_goal = std::stof(v);
-    else if (a == "--cost-control") task.weights.control = std::stof(v);
-    else if (a == "--cost-contact") task.weights.contact = std::stof(v);
-    else if (a == "--cost-alignment") task.weights.alignment = std::stof(v);
-    else if (a == "--cost-disagreement") task.weights.disagreement = std::stof(v);
-    else if (a == "--lateral-tolerance") task.lateral_tolerance_m = std::stof(v);
-    else if (a == "--min-progress") task.stop.min_progress_m = std::stof(v);
-    else if (a == "--smoothing") smoothing = std::atoi(v.c_str());
-    else if (a == "--sigma-v") sigma.x() = std::stof(v);
-    else if (a == "--sigma-w") sigma.y() = std::stof(v);
-    else if (a == "--goal-tolerance") task.stop.goal_tolerance_m = std::stof(v);
-    else if (a == "--give-up-radius") task.stop.give_up_radius_m = std::stof(v);
-    else if (a == "--trace") trace_path = v;
-    else if (a == "--success-radius") world_config.episode.success_radius_m = std::stod(v);
-    else if (a == "--goal") {
+    const auto as_double = double_options.find(a);
+    const auto as_float = float_options.find(a);
+    if (as_double != double_options.end() || as_float != float_options.end()) {
+      double x = 0;
+      if (!parse_number(v, &x)) {
+        std::cerr << "pushflow-evaluate-mppi: " << a << " needs a number, got '" << v << "'\n";
+        return 2;
+      }
+      if (as_double != double_options.end()) *as_double->second = x;
+      else *as_float->second = static_cast<float>(x);
+    } else if (a == "--model") {
+      model_path = v;
+    } else if (a == "--propagation") {
+      propagation = v;
+    } else if (a == "--trace") {
+      trace_path = v;
+    } else if (a == "--goal") {
       double x = 0, y = 0;
       if (std::sscanf(v.c_str(), "%lf,%lf", &x, &y) != 2) {
         std::cerr << "pushflow-evaluate-mppi: --goal needs X,Y\n";
@@ -104,8 +120,20 @@ int main(int argc, char** argv) {
       return 2;
     }
   }
-  if (model_path.empty() || trials < 1) {
-    std::cerr << "pushflow-evaluate-mppi: --model is required and --trials must be >= 1\n\n" << kUsage;
+  if (model_path.empty() || trials < 1 || seed < 0) {
+    std::cerr << "pushflow-evaluate-mppi: --model is required, --trials must be >= 1 and --seed >= 0\n\n" << kUsage;
+    return 2;
+  }
+  const int trials_per_goal = static_cast<int>(trials);
+  const uint64_t first_seed = static_cast<uint64_t>(seed);
+  mppi::MppiOptions options;
+  options.num_samples = static_cast<int>(samples);
+  options.temperature = temperature;
+  options.smoothing_window = static_cast<int>(smoothing);
+  options.noise_sigma = sigma;
+  Status valid = options.validate();
+  if (!valid.ok()) {
+    std::cerr << "pushflow-evaluate-mppi: " << valid.message() << "\n";
     return 2;
   }
   if (goals.empty()) goals = {{5.0, 0.0}, {4.0, 2.0}};
@@ -141,14 +169,9 @@ int main(int argc, char** argv) {
   for (const Eigen::Vector2d& goal : goals) {
     int goal_successes = 0;
     double goal_distance_sum = 0, goal_distance_sq = 0;
-    for (int t = 0; t < trials; ++t, ++count) {
-      const uint64_t trial_seed = seed + static_cast<uint64_t>(count);
+    for (int t = 0; t < trials_per_goal; ++t, ++count) {
+      const uint64_t trial_seed = first_seed + static_cast<uint64_t>(count);
       world->reset(trial_seed, goal);
-      mppi::MppiOptions options;
-      options.num_samples = samples;
-      options.temperature = temperature;
-      options.smoothing_window = smoothing;
-      options.noise_sigma = sigma;
       options.seed = trial_seed;
       mppi::Mppi controller(options);
       mppi::PushRolloutEvaluator evaluator(&model, mode, trial_seed + 1);
@@ -199,10 +222,10 @@ int main(int argc, char** argv) {
                   sim::to_string(world->episode().phase), distance, duration);
       std::fflush(stdout);
     }
-    const double mean = goal_distance_sum / trials;
+    const double mean = goal_distance_sum / trials_per_goal;
     std::printf("goal (%.1f, %.1f): success %d/%d (%.1f%%), final distance %.3f +- %.3f m\n", goal.x(), goal.y(),
-                goal_successes, trials, 100.0 * goal_successes / trials, mean,
-                std::sqrt(std::max(0.0, goal_distance_sq / trials - mean * mean)));
+                goal_successes, trials_per_goal, 100.0 * goal_successes / trials_per_goal, mean,
+                std::sqrt(std::max(0.0, goal_distance_sq / trials_per_goal - mean * mean)));
   }
   std::printf("success %d/%d (%.1f%%), mean final distance %.2f m, mean time %.1f s\n", successes, count,
               100.0 * successes / count, distance_sum / count, time_sum / count);

@@ -70,7 +70,7 @@ struct EpisodeConfig {
   Eigen::Vector2d goal_xy_m{5.0, 0.0};   // default goal; reset() may override it
   double success_radius_m = 1.0;         // a finished push is a SUCCESS when the box centre is this close to the goal
   double arrival_radius_m = 0.0;         // the push is over as soon as the box centre is this close (0: never)
-  double settle_s = 0.0;                 // the push is over when the robot has stood still this long after moving (0: never)
+  double settle_s = 0.0;                 // the push is over when the robot has stood still this long (0: never)
   double contact_lost_after_s = 1.0;     // CONTACT_LOST when robot and box have not touched for longer than this
   double contact_distance_m = 0.01;      // robot and box count as touching below this gap
   double timeout_s = 30.0;               // TIMEOUT after this long
