@@ -33,6 +33,25 @@ TEST(Sdk, RelayMultipliesByItsGainAndKeepsTheStamp) {
   EXPECT_DOUBLE_EQ(out[0].second->value(), 10.0);
 }
 
+TEST(Sdk, FakeContextGivesTheLastOutputOfAPortOrNull) {
+  runtime::PluginLoader loader(test_search_path());
+  auto node = load_node(loader, "scalar_relay");
+  ASSERT_TRUE(node);
+  FakeProcessContext ctx(node->contract());
+  ASSERT_TRUE(node->open(ctx).ok());
+  EXPECT_EQ(ctx.last_output<msg::Scalar>("out"), nullptr);  // nothing emitted yet
+  for (double v : {1.0, 2.0}) {
+    msg::Scalar in;
+    in.set_value(v);
+    ctx.set_input("in", in, 0);
+    ASSERT_TRUE(node->process(ctx).ok());
+  }
+  ASSERT_NE(ctx.last_output<msg::Scalar>("out"), nullptr);
+  EXPECT_DOUBLE_EQ(ctx.last_output<msg::Scalar>("out")->value(), 2.0);  // the gain defaults to 1
+  ctx.clear_outputs();
+  EXPECT_EQ(ctx.last_output<msg::Scalar>("out"), nullptr);
+}
+
 TEST(Sdk, SourceSchedulesItsNextTickAndEndsItsStream) {
   runtime::PluginLoader loader(test_search_path());
   auto node = load_node(loader, "scalar_source");
