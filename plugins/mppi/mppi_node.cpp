@@ -155,8 +155,14 @@ class MppiNode : public Node {
       stop(ctx, /*final=*/true);
       return Status::Ok();
     }
+    // Warm start: the previous plan, moved on by the time since it was made (iterations need not be dt apart).
+    if (plan_stamp_ns_ >= 0) {
+      controller_->shift(static_cast<float>(static_cast<double>(ctx.stamp_ns() - plan_stamp_ns_) * 1e-9 /
+                                            evaluator_->task().dt_s));
+    }
     evaluator_->set_state(state);
     controller_->optimize(*evaluator_);
+    plan_stamp_ns_ = ctx.stamp_ns();
     mppi::PlannedRollout rollout;
     rollout.dt_s = evaluator_->task().dt_s;
     rollout.cost = controller_->min_cost();
@@ -177,13 +183,13 @@ class MppiNode : public Node {
     cmd.set_w(u(1));
     ctx.emit(cmd_out_, std::move(cmd));
     ctx.emit(rollout_out_, std::move(rollout));
-    controller_->shift();
     return Status::Ok();
   }
 
  private:
   void stop(ProcessContext& ctx, bool final = false) {
     controller_->reset();
+    plan_stamp_ns_ = -1;
     msg::Control cmd;
     cmd.mutable_header()->set_stamp_ns(ctx.stamp_ns());
     cmd.set_final(final);
@@ -217,6 +223,7 @@ class MppiNode : public Node {
   pnn::StateLimits limits_;
   bool contact_known_ = false;
   bool finished_ = false;  // the push is over: hold still
+  int64_t plan_stamp_ns_ = -1;  // when the current plan was made; -1: no plan
 };
 
 }  // namespace

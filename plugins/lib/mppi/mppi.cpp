@@ -1,5 +1,6 @@
 #include "pushflow/mppi/mppi.h"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -29,9 +30,15 @@ Mppi::Mppi(const MppiOptions& options) : options_(options), rng_(static_cast<uin
 
 void Mppi::reset() { nominal_ = Eigen::Matrix2Xf::Zero(2, options_.horizon_steps); }
 
-void Mppi::shift() {
+void Mppi::shift(float steps) {
   const int h = options_.horizon_steps;
-  for (int t = 0; t + 1 < h; ++t) nominal_.col(t) = nominal_.col(t + 1);
+  const Eigen::Matrix2Xf old = nominal_;
+  for (int t = 0; t < h; ++t) {
+    const float source = std::min(static_cast<float>(t) + std::max(steps, 0.0f), static_cast<float>(h - 1));
+    const int i = static_cast<int>(source);
+    const float frac = source - static_cast<float>(i);
+    nominal_.col(t) = i + 1 < h ? ((1.0f - frac) * old.col(i) + frac * old.col(i + 1)).eval() : old.col(h - 1);
+  }
 }
 
 void Mppi::optimize(RolloutEvaluator& evaluator) {

@@ -87,6 +87,20 @@ TEST(Mppi, ShiftMovesThePlanOneStepAndRepeatsTheLast) {
   EXPECT_EQ(controller.nominal().col(3), before.col(3));
 }
 
+TEST(Mppi, FractionalShiftResamplesThePlanBetweenSteps) {
+  MppiOptions options;
+  options.horizon_steps = 4;
+  Mppi controller(options);
+  QuadraticInControlsForTest system;
+  for (int i = 0; i < 3; ++i) controller.optimize(system);
+  const Eigen::Matrix2Xf before = controller.nominal();
+  controller.shift(1.5f);  // e.g. 150 ms between iterations of a 100 ms plan
+  EXPECT_TRUE(controller.nominal().col(0).isApprox(0.5f * (before.col(1) + before.col(2))));
+  EXPECT_TRUE(controller.nominal().col(1).isApprox(0.5f * (before.col(2) + before.col(3))));
+  EXPECT_EQ(controller.nominal().col(2), before.col(3));  // beyond the end: the last control, repeated
+  EXPECT_EQ(controller.nominal().col(3), before.col(3));
+}
+
 TEST(Mppi, SmoothingAveragesNeighbouringSteps) {
   MppiOptions options;
   options.horizon_steps = 6;

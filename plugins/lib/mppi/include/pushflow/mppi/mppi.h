@@ -62,8 +62,9 @@ class Mppi {
   Eigen::Vector2f first_control() const { return nominal_.col(0); }
   // The plan: 2 x H, column t applied during step t.
   const Eigen::Matrix2Xf& nominal() const { return nominal_; }
-  // Warm start: drops the first control and repeats the last one.
-  void shift();
+  // Warm start: drops the first control and repeats the last one. shift(s) moves the plan by s steps (s >= 0, may be
+  // fractional: the plan is resampled linearly), for iterations that do not come exactly one step apart.
+  void shift(float steps = 1.0f);
   // Forgets the plan (all zero controls).
   void reset();
   const MppiOptions& options() const { return options_; }
