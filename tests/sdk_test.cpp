@@ -3,6 +3,7 @@
 #include "test_util.h"
 
 #include <pushflow/image.h>
+#include <pushflow/pose_conversions.h>
 #include <pushflow/testing/fake_process_context.h>
 
 namespace pushflow::testing {
@@ -82,6 +83,29 @@ TEST(Sdk, InterpolationOfPosesSlerpsAndLerps) {
   EXPECT_DOUBLE_EQ(m.position().x(), 1.0);
   EXPECT_NEAR(m.orientation().w(), std::cos(M_PI / 8), 1e-12);
   EXPECT_NEAR(m.orientation().z(), std::sin(M_PI / 8), 1e-12);
+}
+
+TEST(Sdk, PoseConversionsRoundTripThroughTheMessage) {
+  const Eigen::Isometry3d T_W_O = Eigen::Translation3d(0.4, -1.2, 0.18) *
+                                  Eigen::AngleAxisd(0.7, Eigen::Vector3d(1, 2, 3).normalized());
+  const msg::Pose m = pose_to_msg(T_W_O, 1234, "W", "O");
+  EXPECT_EQ(m.header().stamp_ns(), 1234);
+  EXPECT_EQ(m.header().frame_id(), "W");
+  EXPECT_EQ(m.child_frame_id(), "O");
+  EXPECT_DOUBLE_EQ(m.position().y(), -1.2);
+  EXPECT_TRUE(pose_from_msg(m).isApprox(T_W_O, 1e-12));
+}
+
+TEST(Sdk, PoseConversionsNormalizeTheQuaternionWhenReading) {
+  msg::Pose m;
+  m.mutable_position()->set_x(1.0);
+  m.mutable_orientation()->set_w(2.0 * std::cos(M_PI / 4));  // 90 deg about z, twice unit length
+  m.mutable_orientation()->set_z(2.0 * std::sin(M_PI / 4));
+  const Eigen::Isometry3d T = pose_from_msg(m);
+  EXPECT_TRUE(T.linear().isApprox(Eigen::AngleAxisd(M_PI / 2, Eigen::Vector3d::UnitZ()).toRotationMatrix(), 1e-12));
+  EXPECT_NEAR(T.linear().determinant(), 1.0, 1e-12);
+  EXPECT_TRUE((T * Eigen::Vector3d(1, 0, 0)).isApprox(Eigen::Vector3d(1, 1, 0), 1e-12));
+  EXPECT_NEAR(quaternion_from_msg(m.orientation()).norm(), 1.0, 1e-12);
 }
 
 TEST(Sdk, InterpolationOfHeadingsTakesTheShortArc) {

@@ -504,12 +504,12 @@ void set_frame_inputs(pushflow::testing::FakeProcessContext& ctx, const surface_
   camera.set_fy(frame.K.fy);
   camera.set_cx(frame.K.cx);
   camera.set_cy(frame.K.cy);
-  *camera.mutable_t_r_c() = surface_codes::pose_to_msg(T_R_C, stamp_ns, "R", "C");
+  *camera.mutable_t_r_c() = pushflow::pose_to_msg(T_R_C, stamp_ns, "R", "C");
   ctx.set_input("image", pushflow::ImageFrame{frame.rgb, camera}, stamp_ns);
   ctx.set_input("depth", pushflow::ImageFrame{frame.depth_m, camera}, stamp_ns);
   ctx.set_input("mask", pushflow::ImageFrame{frame.visible_mask, camera}, stamp_ns);
-  ctx.set_input("robot_pose", surface_codes::pose_to_msg(T_W_R, stamp_ns, "W", "R"), stamp_ns);
-  ctx.set_input("object_pose_gt", surface_codes::pose_to_msg(frame.T_W_O, stamp_ns, "W", "O"), stamp_ns);
+  ctx.set_input("robot_pose", pushflow::pose_to_msg(T_W_R, stamp_ns, "W", "R"), stamp_ns);
+  ctx.set_input("object_pose_gt", pushflow::pose_to_msg(frame.T_W_O, stamp_ns, "W", "O"), stamp_ns);
   ctx.set_stamp_ns(stamp_ns);
 }
 

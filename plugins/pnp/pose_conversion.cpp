@@ -7,9 +7,8 @@ namespace pushflow::pnp {
 
 bool to_isometry(const msg::Pose& pose, Eigen::Isometry3d* T, std::string* error) {
   const Eigen::Vector3d p(pose.position().x(), pose.position().y(), pose.position().z());
-  Eigen::Quaterniond q(pose.orientation().w(), pose.orientation().x(), pose.orientation().y(),
-                       pose.orientation().z());
-  const double norm = q.norm();
+  const auto& q = pose.orientation();
+  const double norm = Eigen::Quaterniond(q.w(), q.x(), q.y(), q.z()).norm();
   if (!p.allFinite() || !std::isfinite(norm) || std::abs(norm - 1.0) > 1e-3) {
     std::ostringstream os;
     os << "pose " << pose.header().frame_id() << "->" << pose.child_frame_id()
@@ -17,29 +16,17 @@ bool to_isometry(const msg::Pose& pose, Eigen::Isometry3d* T, std::string* error
     *error = os.str();
     return false;
   }
-  q.normalize();
-  T->setIdentity();
-  T->linear() = q.toRotationMatrix();
-  T->translation() = p;
+  *T = pose_from_msg(pose);
   return true;
 }
 
 msg::Pose to_pose_msg(const Eigen::Isometry3d& T, int64_t stamp_ns, const std::string& frame_id,
                       const std::string& child_frame_id) {
-  msg::Pose pose;
-  pose.mutable_header()->set_stamp_ns(stamp_ns);
-  pose.mutable_header()->set_frame_id(frame_id);
-  pose.set_child_frame_id(child_frame_id);
-  const Eigen::Vector3d p = T.translation();
-  pose.mutable_position()->set_x(p.x());
-  pose.mutable_position()->set_y(p.y());
-  pose.mutable_position()->set_z(p.z());
-  Eigen::Quaterniond q(Eigen::Matrix3d(T.linear()));
-  if (q.w() < 0.0) q.coeffs() = -q.coeffs();  // one sign for the same rotation, easier to read and compare
-  pose.mutable_orientation()->set_w(q.w());
-  pose.mutable_orientation()->set_x(q.x());
-  pose.mutable_orientation()->set_y(q.y());
-  pose.mutable_orientation()->set_z(q.z());
+  msg::Pose pose = pose_to_msg(T, stamp_ns, frame_id, child_frame_id);
+  const auto& q = pose.orientation();
+  if (q.w() < 0.0) {  // one sign for the same rotation, easier to read and compare
+    *pose.mutable_orientation() = quaternion_to_msg(Eigen::Quaterniond(-q.w(), -q.x(), -q.y(), -q.z()));
+  }
   return pose;
 }
 

@@ -1,5 +1,6 @@
 #pragma once
-// msg::Pose <-> Eigen::Isometry3d. The message stores T_parent_child as a position and a unit quaternion.
+// msg::Pose <-> Eigen::Isometry3d for the PnP node: the SDK's conversions (pushflow/pose_conversions.h) with the
+// checks and the quaternion sign the node's inputs and outputs need.
 
 #include <pushflow/pushflow.h>
 
@@ -14,6 +15,7 @@ namespace pushflow::pnp {
 // rotation; a slightly off-unit quaternion is normalized.
 bool to_isometry(const msg::Pose& pose, Eigen::Isometry3d* T, std::string* error);
 
+// pose_to_msg with the quaternion's sign chosen so that w >= 0.
 msg::Pose to_pose_msg(const Eigen::Isometry3d& T, int64_t stamp_ns, const std::string& frame_id,
                       const std::string& child_frame_id);
 

@@ -25,8 +25,10 @@ class PoseError : public Node {
     const Eigen::Vector3d de(e.position().x() - t.position().x(), e.position().y() - t.position().y(),
                              ctx.param(planar_) ? 0.0 : e.position().z() - t.position().z());
     const double translation = de.norm();
-    const double rotation = ctx.param(planar_) ? std::abs(std::remainder(yaw(e) - yaw(t), 2 * M_PI))
-                                               : quaternion(e).angularDistance(quaternion(t));
+    const double rotation =
+        ctx.param(planar_)
+            ? std::abs(std::remainder(yaw(e) - yaw(t), 2 * M_PI))
+            : quaternion_from_msg(e.orientation()).angularDistance(quaternion_from_msg(t.orientation()));
     if (!std::isfinite(translation) || !std::isfinite(rotation)) {
       ctx.log().warn("non-finite pose at stamp {} ns; skipped", ctx.stamp_ns());
       return Status::Ok();
@@ -53,12 +55,8 @@ class PoseError : public Node {
   }
 
  private:
-  static Eigen::Quaterniond quaternion(const msg::Pose& p) {
-    return Eigen::Quaterniond(p.orientation().w(), p.orientation().x(), p.orientation().y(), p.orientation().z())
-        .normalized();
-  }
   static double yaw(const msg::Pose& p) {
-    const Eigen::Matrix3d r = quaternion(p).toRotationMatrix();
+    const Eigen::Matrix3d r = quaternion_from_msg(p.orientation()).toRotationMatrix();
     return std::atan2(r(1, 0), r(0, 0));
   }
 

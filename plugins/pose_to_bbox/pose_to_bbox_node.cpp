@@ -90,7 +90,7 @@ Status PoseToBboxNode::process(ProcessContext& ctx) {
   }
 
   const Eigen::Isometry3d T_C_O = T_R_C.inverse() * T_W_R.inverse() * T_W_O;  // eq. 3
-  ctx.emit(prediction_camera_, surface_codes::pose_to_msg(T_C_O, ctx.stamp_ns(), "camera", "object"));
+  ctx.emit(prediction_camera_, pose_to_msg(T_C_O, ctx.stamp_ns(), "camera", "object"));
 
   std::array<Eigen::Vector3d, 8> corners_C;
   for (int k = 0; k < 8; ++k) corners_C[k] = T_C_O * corners_O_[k];  // eqs. 4-5

@@ -115,19 +115,6 @@ TEST(CropRoi, PadsWhatLiesOutsideTheImage) {
 // ---------------------------------------------------------------------------------------------------------------
 // The node, driven through the SDK's test double of the executor's context.
 
-msg::Pose to_msg(const Eigen::Isometry3d& T) {
-  msg::Pose p;
-  p.mutable_position()->set_x(T.translation().x());
-  p.mutable_position()->set_y(T.translation().y());
-  p.mutable_position()->set_z(T.translation().z());
-  const Eigen::Quaterniond q(T.rotation());
-  p.mutable_orientation()->set_w(q.w());
-  p.mutable_orientation()->set_x(q.x());
-  p.mutable_orientation()->set_y(q.y());
-  p.mutable_orientation()->set_z(q.z());
-  return p;
-}
-
 class PoseToBboxNodeTest : public ::testing::Test {
  protected:
   void SetUp() override {
@@ -158,7 +145,7 @@ class PoseToBboxNodeTest : public ::testing::Test {
     info.set_fy(260.8335);
     info.set_cx(320.0);
     info.set_cy(180.0);
-    *info.mutable_t_r_c() = to_msg(T_R_C_);
+    *info.mutable_t_r_c() = pose_to_msg(T_R_C_, 0, "R", "C");
   }
   void TearDown() override { expect_outputs_carry_the_frame_stamp(); }
 
@@ -176,8 +163,8 @@ class PoseToBboxNodeTest : public ::testing::Test {
     expect_outputs_carry_the_frame_stamp();
     ctx_.clear_outputs();
     ctx_.set_input("image", frame_, kStamp);
-    ctx_.set_input("prediction", to_msg(T_W_R_ * T_R_C_ * T_C_O), kStamp - 5'000'000);
-    ctx_.set_input("robot_pose", to_msg(T_W_R_), kStamp);
+    ctx_.set_input("prediction", pose_to_msg(T_W_R_ * T_R_C_ * T_C_O, 0, "W", "O"), kStamp - 5'000'000);
+    ctx_.set_input("robot_pose", pose_to_msg(T_W_R_, 0, "W", "R"), kStamp);
     return node_.process(ctx_);
   }
 
@@ -324,7 +311,7 @@ TEST_F(PoseToBboxNodeTest, WhollyOutsideTheImageGivesAnInvalidRoiAndCountsIt) {
 TEST_F(PoseToBboxNodeTest, MissingInputsGiveAnInvalidRoi) {
   ASSERT_TRUE(node_.open(ctx_).ok());
   ctx_.set_input("image", frame_, kStamp);
-  ctx_.set_input("prediction", to_msg(T_W_R_), kStamp);
+  ctx_.set_input("prediction", pose_to_msg(T_W_R_, 0, "W", "O"), kStamp);
   ctx_.clear_input("robot_pose");
   ASSERT_TRUE(node_.process(ctx_).ok());
   EXPECT_FALSE(ctx_.last_output<msg::Roi>("roi")->valid());

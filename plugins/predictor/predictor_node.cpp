@@ -73,19 +73,7 @@ class PredictorNode : public Node {
         predictor::lift_to_pose(next(pnn::kX), next(pnn::kY), next(pnn::kTheta), T_W_O_estimate);
 
     const int64_t valid_at_ns = ctx.stamp_ns() + dt_ns_;
-    msg::Pose pose;
-    pose.mutable_header()->set_stamp_ns(valid_at_ns);
-    pose.mutable_header()->set_frame_id("W");
-    pose.set_child_frame_id("O");
-    pose.mutable_position()->set_x(T_W_O.translation().x());
-    pose.mutable_position()->set_y(T_W_O.translation().y());
-    pose.mutable_position()->set_z(T_W_O.translation().z());
-    const Eigen::Quaterniond q(T_W_O.linear());
-    pose.mutable_orientation()->set_w(q.w());
-    pose.mutable_orientation()->set_x(q.x());
-    pose.mutable_orientation()->set_y(q.y());
-    pose.mutable_orientation()->set_z(q.z());
-    ctx.emit(pose_out_, std::move(pose), valid_at_ns);
+    ctx.emit(pose_out_, pose_to_msg(T_W_O, valid_at_ns, "W", "O"), valid_at_ns);
     return Status::Ok();
   }
 

@@ -50,19 +50,6 @@ TEST(CodeNoise, ErosionShrinksTheMaskByItsRadius) {
 // ---------------------------------------------------------------------------------------------------------------
 // The node, driven through the SDK's test double of the executor's context.
 
-msg::Pose to_msg(const Eigen::Isometry3d& T) {
-  msg::Pose p;
-  p.mutable_position()->set_x(T.translation().x());
-  p.mutable_position()->set_y(T.translation().y());
-  p.mutable_position()->set_z(T.translation().z());
-  const Eigen::Quaterniond q(T.rotation());
-  p.mutable_orientation()->set_w(q.w());
-  p.mutable_orientation()->set_x(q.x());
-  p.mutable_orientation()->set_y(q.y());
-  p.mutable_orientation()->set_z(q.z());
-  return p;
-}
-
 // The shipped box: its half extents, read from the model the node uses.
 Eigen::Vector3d shipped_half_extent_m() {
   surface_codes::TriangleMesh mesh;
@@ -104,7 +91,7 @@ class RenderCodesNodeTest : public ::testing::Test {
     camera_.set_fy(260.8335);
     camera_.set_cx(320.0);
     camera_.set_cy(180.0);
-    *camera_.mutable_t_r_c() = to_msg(T_R_C_);
+    *camera_.mutable_t_r_c() = pose_to_msg(T_R_C_, 0, "R", "C");
     // A 256-pixel RoI over the 240-pixel image square around the box.
     roi_.set_x0(200.0 + 0.5 * 240.0 / 256.0);
     roi_.set_y0(60.0 + 0.5 * 240.0 / 256.0);
@@ -115,8 +102,8 @@ class RenderCodesNodeTest : public ::testing::Test {
 
   const msg::Correspondences* fire() {
     ctx_.set_input("roi", roi_, kStamp);
-    ctx_.set_input("object_pose", to_msg(T_W_R_ * T_R_C_ * T_C_O_), kStamp);
-    ctx_.set_input("robot_pose", to_msg(T_W_R_), kStamp);
+    ctx_.set_input("object_pose", pose_to_msg(T_W_R_ * T_R_C_ * T_C_O_, 0, "W", "O"), kStamp);
+    ctx_.set_input("robot_pose", pose_to_msg(T_W_R_, 0, "W", "R"), kStamp);
     ctx_.set_input("camera_info", camera_, 0);
     const Status status = node_.process(ctx_);
     EXPECT_TRUE(status.ok()) << status.message();
@@ -185,8 +172,8 @@ TEST_F(RenderCodesNodeTest, FineBitNoiseAndErosionDegradeButKeepTheCoarseGeometr
   FakeProcessContext clean_ctx(clean_node.contract(), "codes");
   ASSERT_TRUE(clean_node.open(clean_ctx).ok());
   clean_ctx.set_input("roi", roi_, kStamp);
-  clean_ctx.set_input("object_pose", to_msg(T_W_R_ * T_R_C_ * T_C_O_), kStamp);
-  clean_ctx.set_input("robot_pose", to_msg(T_W_R_), kStamp);
+  clean_ctx.set_input("object_pose", pose_to_msg(T_W_R_ * T_R_C_ * T_C_O_, 0, "W", "O"), kStamp);
+  clean_ctx.set_input("robot_pose", pose_to_msg(T_W_R_, 0, "W", "R"), kStamp);
   clean_ctx.set_input("camera_info", camera_, 0);
   ASSERT_TRUE(clean_node.process(clean_ctx).ok());
   const int clean_pairs = clean_ctx.last_output<msg::Correspondences>("correspondences")->pair_size();
@@ -210,8 +197,8 @@ TEST_F(RenderCodesNodeTest, RoiSizeMustFitTheStride) {
   ASSERT_TRUE(node_.open(ctx_).ok());
   roi_.set_size(255);
   ctx_.set_input("roi", roi_, kStamp);
-  ctx_.set_input("object_pose", to_msg(T_W_R_ * T_R_C_ * T_C_O_), kStamp);
-  ctx_.set_input("robot_pose", to_msg(T_W_R_), kStamp);
+  ctx_.set_input("object_pose", pose_to_msg(T_W_R_ * T_R_C_ * T_C_O_, 0, "W", "O"), kStamp);
+  ctx_.set_input("robot_pose", pose_to_msg(T_W_R_, 0, "W", "R"), kStamp);
   ctx_.set_input("camera_info", camera_, 0);
   const Status status = node_.process(ctx_);
   EXPECT_FALSE(status.ok());

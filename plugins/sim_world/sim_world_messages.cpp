@@ -2,23 +2,6 @@
 
 namespace pushflow::sim_world {
 
-msg::Pose to_pose_msg(const Eigen::Isometry3d& T, const std::string& parent, const std::string& child,
-                      int64_t stamp_ns) {
-  msg::Pose m;
-  m.mutable_header()->set_stamp_ns(stamp_ns);
-  m.mutable_header()->set_frame_id(parent);
-  m.set_child_frame_id(child);
-  m.mutable_position()->set_x(T.translation().x());
-  m.mutable_position()->set_y(T.translation().y());
-  m.mutable_position()->set_z(T.translation().z());
-  const Eigen::Quaterniond q(T.linear());
-  m.mutable_orientation()->set_w(q.w());
-  m.mutable_orientation()->set_x(q.x());
-  m.mutable_orientation()->set_y(q.y());
-  m.mutable_orientation()->set_z(q.z());
-  return m;
-}
-
 msg::RobotState to_robot_state_msg(const sim::RobotPlanarState& s, int64_t stamp_ns) {
   msg::RobotState m;
   m.mutable_header()->set_stamp_ns(stamp_ns);
@@ -54,7 +37,7 @@ msg::CameraInfo to_camera_info_msg(const sim::CameraIntrinsics& k, const Eigen::
   m.set_fy(k.fy);
   m.set_cx(k.cx);
   m.set_cy(k.cy);
-  *m.mutable_t_r_c() = to_pose_msg(T_R_C, "R", "C", stamp_ns);
+  *m.mutable_t_r_c() = pose_to_msg(T_R_C, stamp_ns, "R", "C");
   return m;
 }
 

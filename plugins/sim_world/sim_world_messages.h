@@ -1,17 +1,13 @@
 #pragma once
-// Conversions from the simulated world's states to the port messages.
+// Conversions from the simulated world's states to the port messages (poses: pose_to_msg of the SDK).
 
 #include <pushflow/pushflow.h>
 #include <pushflow/sim/push_world.h>
 
 #include <Eigen/Geometry>
 
-#include <string>
-
 namespace pushflow::sim_world {
 
-msg::Pose to_pose_msg(const Eigen::Isometry3d& T_parent_child, const std::string& parent, const std::string& child,
-                      int64_t stamp_ns);
 msg::RobotState to_robot_state_msg(const sim::RobotPlanarState& s, int64_t stamp_ns);
 msg::ObjectState to_object_state_msg(const sim::ObjectPlanarState& s, int64_t stamp_ns);
 msg::CameraInfo to_camera_info_msg(const sim::CameraIntrinsics& k, const Eigen::Isometry3d& T_R_C, int64_t stamp_ns);

@@ -255,9 +255,9 @@ void SimWorldNode::publish_poses(ProcessContext& ctx) {
     T_W_R = sim::with_planar_pose(T_W_R, robot.x, robot.y, robot.theta);
     T_W_O = sim::with_planar_pose(T_W_O, object.x, object.y, object.theta);
   }
-  ctx.emit(robot_pose_, to_pose_msg(T_W_R, "W", "R", now));
+  ctx.emit(robot_pose_, pose_to_msg(T_W_R, now, "W", "R"));
   ctx.emit(robot_state_, to_robot_state_msg(robot, now));
-  ctx.emit(object_pose_gt_, to_pose_msg(T_W_O, "W", "O", now));
+  ctx.emit(object_pose_gt_, pose_to_msg(T_W_O, now, "W", "O"));
   ctx.emit(object_state_gt_, to_object_state_msg(object, now));
 }
 

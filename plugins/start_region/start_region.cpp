@@ -30,28 +30,13 @@ class StartRegion : public Node {
       }
       return Status::Ok();
     }
-    const msg::Pose& r = *ctx.input(robot_);
-    const Eigen::Isometry3d T_W_R =
-        Eigen::Translation3d(r.position().x(), r.position().y(), r.position().z()) *
-        Eigen::Quaterniond(r.orientation().w(), r.orientation().x(), r.orientation().y(), r.orientation().z()).normalized();
+    const Eigen::Isometry3d T_W_R = pose_from_msg(*ctx.input(robot_));
     const std::vector<double> o = ctx.param(offset_);
     PF_CHECK(o.size() == 3) << "parameter 'box_in_robot_m' needs 3 values (x, y, z), got " << o.size();
     const Eigen::Isometry3d T_R_O = Eigen::Translation3d(o[0], o[1], o[2]) *
                                     Eigen::AngleAxisd(ctx.param(yaw_deg_) * M_PI / 180.0, Eigen::Vector3d::UnitZ());
     const Eigen::Isometry3d T_W_O = T_W_R * T_R_O;
-    const Eigen::Quaterniond q(T_W_O.rotation());
-    msg::Pose out;
-    out.mutable_header()->set_stamp_ns(ctx.stamp_ns());
-    out.mutable_header()->set_frame_id("W");
-    out.set_child_frame_id("O");
-    out.mutable_position()->set_x(T_W_O.translation().x());
-    out.mutable_position()->set_y(T_W_O.translation().y());
-    out.mutable_position()->set_z(T_W_O.translation().z());
-    out.mutable_orientation()->set_w(q.w());
-    out.mutable_orientation()->set_x(q.x());
-    out.mutable_orientation()->set_y(q.y());
-    out.mutable_orientation()->set_z(q.z());
-    ctx.emit(out_, std::move(out));
+    ctx.emit(out_, pose_to_msg(T_W_O, ctx.stamp_ns(), "W", "O"));
     last_out_ns_ = ctx.stamp_ns();
     return Status::Ok();
   }

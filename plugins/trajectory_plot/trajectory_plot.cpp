@@ -19,8 +19,7 @@ struct PlanarPose {
 };
 
 PlanarPose planar(const msg::Pose& p) {
-  const Eigen::Quaterniond q(p.orientation().w(), p.orientation().x(), p.orientation().y(), p.orientation().z());
-  const Eigen::Matrix3d r = q.normalized().toRotationMatrix();
+  const Eigen::Matrix3d r = quaternion_from_msg(p.orientation()).toRotationMatrix();
   return {p.position().x(), p.position().y(), std::atan2(r(1, 0), r(0, 0))};
 }
 

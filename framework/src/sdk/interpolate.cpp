@@ -1,6 +1,7 @@
 // Interpolation of the common message types, used by LATEST_BEFORE inputs with `interpolate: true`.
 #include <pushflow/messages.pb.h>
 #include <pushflow/port_type.h>
+#include <pushflow/pose_conversions.h>
 
 #include <Eigen/Geometry>
 #include <cmath>
@@ -30,13 +31,9 @@ msg::Pose interpolate_pose(const msg::Pose& a, const msg::Pose& b, double alpha)
   out.mutable_position()->set_x(lerp(a.position().x(), b.position().x(), alpha));
   out.mutable_position()->set_y(lerp(a.position().y(), b.position().y(), alpha));
   out.mutable_position()->set_z(lerp(a.position().z(), b.position().z(), alpha));
-  const Eigen::Quaterniond qa(a.orientation().w(), a.orientation().x(), a.orientation().y(), a.orientation().z());
-  const Eigen::Quaterniond qb(b.orientation().w(), b.orientation().x(), b.orientation().y(), b.orientation().z());
-  const Eigen::Quaterniond q = qa.normalized().slerp(alpha, qb.normalized());
-  out.mutable_orientation()->set_w(q.w());
-  out.mutable_orientation()->set_x(q.x());
-  out.mutable_orientation()->set_y(q.y());
-  out.mutable_orientation()->set_z(q.z());
+  const Eigen::Quaterniond q =
+      quaternion_from_msg(a.orientation()).slerp(alpha, quaternion_from_msg(b.orientation()));
+  *out.mutable_orientation() = quaternion_to_msg(q);
   return out;
 }
 

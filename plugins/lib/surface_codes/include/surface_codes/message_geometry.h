@@ -1,8 +1,9 @@
 #pragma once
-// Conversions between the geometry messages (msg::Pose, msg::CameraInfo) and Eigen, with the checks that keep bad
-// data from turning into silent garbage.
+// Conversions from the geometry messages (msg::Pose, msg::CameraInfo) to Eigen, with the checks that keep bad data
+// from turning into silent garbage. The plain conversions, and pose_to_msg, are in pushflow/pose_conversions.h.
 
 #include <pushflow/messages.pb.h>
+#include <pushflow/pose_conversions.h>
 #include <pushflow/status.h>
 
 #include <Eigen/Geometry>
@@ -23,10 +24,9 @@ struct PinholeCamera {
   Eigen::Vector3d ray(const Eigen::Vector2d& uv) const { return {(uv.x() - cx) / fx, (uv.y() - cy) / fy, 1.0}; }
 };
 
+// pushflow::pose_from_msg, but an error when the position is not finite or the quaternion has no length.
 // `what` names the message in error texts, e.g. "prediction".
 pushflow::Status pose_from_msg(const pushflow::msg::Pose& pose, const std::string& what, Eigen::Isometry3d* T);
-pushflow::msg::Pose pose_to_msg(const Eigen::Isometry3d& T, int64_t stamp_ns, const std::string& frame_id,
-                                const std::string& child_frame_id);
 pushflow::Status camera_from_msg(const pushflow::msg::CameraInfo& info, PinholeCamera* camera);
 
 }  // namespace surface_codes

@@ -1,0 +1,61 @@
+#pragma once
+// Conversions between the geometry messages of proto/pushflow/messages.proto and Eigen.
+//
+// A msg::Pose holds T_parent_child: it maps points in `child_frame_id` to `header.frame_id`, as a position (the
+// child's origin in the parent frame) and an orientation quaternion (w, x, y, z). An Eigen::Isometry3d T_parent_child
+// has the same meaning, so p_parent = T_parent_child * p_child holds on both sides of a conversion.
+//
+// These functions convert only; they do not validate. A node that must reject a malformed pose (non-finite numbers,
+// a quaternion far from unit length) checks the message before reading it.
+
+#include <pushflow/messages.pb.h>
+
+#include <Eigen/Geometry>
+
+#include <cstdint>
+#include <string>
+
+namespace pushflow {
+
+// Reads the quaternion of a message and normalizes it, so a rotation written with rounding error, or by hand with
+// any length, reads as the unit quaternion of that rotation. A zero quaternion stays zero (Eigen's normalized()).
+inline Eigen::Quaterniond quaternion_from_msg(const msg::Quaternion& q) {
+  return Eigen::Quaterniond(q.w(), q.x(), q.y(), q.z()).normalized();
+}
+
+// Writes the coefficients of q as they are: no normalization and no choice of sign.
+inline msg::Quaternion quaternion_to_msg(const Eigen::Quaterniond& q) {
+  msg::Quaternion out;
+  out.set_w(q.w());
+  out.set_x(q.x());
+  out.set_y(q.y());
+  out.set_z(q.z());
+  return out;
+}
+
+// Returns T_parent_child of the message: translation from `position`, rotation from `orientation` normalized as in
+// quaternion_from_msg. The header and child_frame_id are not read; the caller knows which frames it expects.
+inline Eigen::Isometry3d pose_from_msg(const msg::Pose& pose) {
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  T.linear() = quaternion_from_msg(pose.orientation()).toRotationMatrix();
+  T.translation() = Eigen::Vector3d(pose.position().x(), pose.position().y(), pose.position().z());
+  return T;
+}
+
+// Returns the message of T_parent_child, stamped `stamp_ns` (graph clock, ns), with `frame_id` the parent frame
+// (header.frame_id) and `child_frame_id` the child frame. The orientation is the quaternion Eigen computes from
+// T.linear(), which must be a rotation; its sign is whatever Eigen's conversion gives.
+inline msg::Pose pose_to_msg(const Eigen::Isometry3d& T_parent_child, int64_t stamp_ns, const std::string& frame_id,
+                             const std::string& child_frame_id) {
+  msg::Pose pose;
+  pose.mutable_header()->set_stamp_ns(stamp_ns);
+  pose.mutable_header()->set_frame_id(frame_id);
+  pose.set_child_frame_id(child_frame_id);
+  pose.mutable_position()->set_x(T_parent_child.translation().x());
+  pose.mutable_position()->set_y(T_parent_child.translation().y());
+  pose.mutable_position()->set_z(T_parent_child.translation().z());
+  *pose.mutable_orientation() = quaternion_to_msg(Eigen::Quaterniond(T_parent_child.linear()));
+  return pose;
+}
+
+}  // namespace pushflow
