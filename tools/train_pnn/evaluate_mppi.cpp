@@ -120,8 +120,11 @@ int main(int argc, char** argv) {
       return 2;
     }
   }
-  if (model_path.empty() || trials < 1 || seed < 0) {
-    std::cerr << "pushflow-evaluate-mppi: --model is required, --trials must be >= 1 and --seed >= 0\n\n" << kUsage;
+  if (model_path.empty() || trials < 1 || trials > 1e6 || seed < 0 || seed > 1e18 || samples > 1e6 ||
+      std::abs(smoothing) > 999) {
+    std::cerr << "pushflow-evaluate-mppi: --model is required; --trials must be in [1, 1e6], --seed in [0, 1e18], "
+                 "--samples at most 1e6, --smoothing at most 999\n\n"
+              << kUsage;
     return 2;
   }
   const int trials_per_goal = static_cast<int>(trials);
