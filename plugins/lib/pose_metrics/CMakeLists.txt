@@ -4,6 +4,7 @@ add_library(pose_metrics STATIC
   model_points.cpp
   pose_accuracy.cpp
   box_iou.cpp
+  csv_table.cpp
   box_records.cpp
   bop_results.cpp
   bop_ground_truth.cpp

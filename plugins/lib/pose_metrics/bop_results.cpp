@@ -1,5 +1,7 @@
 #include "pose_metrics/bop_results.h"
 
+#include "csv_table.h"
+
 #include <cmath>
 #include <iomanip>
 #include <limits>
@@ -79,23 +81,7 @@ bool parse_numbers(const std::string& field, int expected, double* out) {
 
 Status read_bop_results(std::istream& in, const std::string& source, std::vector<BopResult>* results) {
   results->clear();
-  std::string line;
-  int line_no = 0;
-  bool have_header = false;
-  while (std::getline(in, line)) {
-    ++line_no;
-    if (!line.empty() && line.back() == '\r') line.pop_back();
-    if (line.empty()) continue;
-    if (!have_header) {
-      PF_CHECK(line == kBopResultsHeader) << source << " line " << line_no << ": expected the header '"
-                                          << kBopResultsHeader << "', got '" << line << "'";
-      have_header = true;
-      continue;
-    }
-    std::vector<std::string> fields;
-    std::stringstream ss(line);
-    std::string field;
-    while (std::getline(ss, field, ',')) fields.push_back(field);
+  const auto read_row = [&](int line_no, const std::vector<std::string>& fields) -> Status {
     PF_CHECK(fields.size() == 7) << source << " line " << line_no << ": expected 7 comma-separated fields, got "
                                  << fields.size();
     BopResult r;
@@ -114,9 +100,9 @@ Status read_bop_results(std::istream& in, const std::string& source, std::vector
     r.t_mm = Eigen::Vector3d(t[0], t[1], t[2]);
     r.time_s = time;
     results->push_back(r);
-  }
-  PF_CHECK(have_header) << source << ": empty file (no header)";
-  return Status::Ok();
+    return Status::Ok();
+  };
+  return read_csv_table(in, source, kBopResultsHeader, read_row);
 }
 
 Status read_bop_results_file(const std::string& path, std::vector<BopResult>* results) {

@@ -1,6 +1,7 @@
 #include "pose_metrics/box_records.h"
 
 #include "pose_metrics/bop_ground_truth.h"
+#include "csv_table.h"
 
 #include <google/protobuf/struct.pb.h>
 #include <google/protobuf/util/json_util.h>
@@ -27,43 +28,24 @@ std::string format_box_record(const BoxRecord& r) {
 
 Status read_box_records(std::istream& in, const std::string& source, std::vector<BoxRecord>* records) {
   records->clear();
-  std::string line;
-  int line_no = 0;
-  bool have_header = false;
-  while (std::getline(in, line)) {
-    ++line_no;
-    if (!line.empty() && line.back() == '\r') line.pop_back();
-    if (line.empty()) continue;
-    if (!have_header) {
-      PF_CHECK(line == kBoxRecordsHeader) << source << " line " << line_no << ": expected the header '"
-                                          << kBoxRecordsHeader << "', got '" << line << "'";
-      have_header = true;
-      continue;
-    }
-    std::stringstream ss(line);
-    std::string field;
+  const auto read_row = [&](int line_no, const std::vector<std::string>& fields) -> Status {
     double v[7];
-    int n = 0;
-    bool ok = true;
-    while (std::getline(ss, field, ',')) {
+    bool ok = fields.size() == 7;
+    for (size_t i = 0; ok && i < fields.size(); ++i) {
       char* end = nullptr;
-      const double value = std::strtod(field.c_str(), &end);
-      if (n >= 7 || field.empty() || *end != '\0' || !std::isfinite(value)) {
-        ok = false;
-        break;
-      }
-      v[n++] = value;
+      v[i] = std::strtod(fields[i].c_str(), &end);
+      ok = !fields[i].empty() && *end == '\0' && std::isfinite(v[i]);
     }
-    PF_CHECK(ok && n == 7) << source << " line " << line_no << ": expected 7 numbers (" << kBoxRecordsHeader << ")";
+    PF_CHECK(ok) << source << " line " << line_no << ": expected 7 numbers (" << kBoxRecordsHeader << ")";
     BoxRecord r;
     r.scene_id = static_cast<int>(v[0]);
     r.im_id = static_cast<int>(v[1]);
     r.obj_id = static_cast<int>(v[2]);
     r.box = Box2d{v[3], v[4], v[5], v[6]};
     records->push_back(r);
-  }
-  PF_CHECK(have_header) << source << ": empty file (no header)";
-  return Status::Ok();
+    return Status::Ok();
+  };
+  return read_csv_table(in, source, kBoxRecordsHeader, read_row);
 }
 
 Status read_box_records_file(const std::string& path, std::vector<BoxRecord>* records) {

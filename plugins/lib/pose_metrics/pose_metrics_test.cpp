@@ -6,6 +6,7 @@
 #include "pose_metrics/ply_model.h"
 #include "pose_metrics/pose_accuracy.h"
 #include "pose_metrics/pose_evaluation.h"
+#include "csv_table.h"
 
 #include <gtest/gtest.h>
 
@@ -339,6 +340,36 @@ TEST(PoseEvaluation, MissingEstimatesCountAgainstRecall) {
   const std::string json = summary_to_json(s);
   EXPECT_NE(json.find("\"recall_add_0.1d\": 0.75"), std::string::npos) << json;
   EXPECT_NE(json.find("\"miou\": null"), std::string::npos) << json;
+}
+
+TEST(CsvTable, RowsComeWithTheirLineNumbersAfterTheHeader) {
+  std::istringstream in("a,b\r\n\n1,2\r\n3,x,\n");
+  std::vector<std::pair<int, std::vector<std::string>>> rows;
+  const Status s = read_csv_table(in, "t.csv", "a,b", [&](int line_no, const std::vector<std::string>& fields) {
+    rows.emplace_back(line_no, fields);
+    return Status::Ok();
+  });
+  ASSERT_TRUE(s.ok()) << s.message();
+  ASSERT_EQ(rows.size(), 2u);
+  EXPECT_EQ(rows[0].first, 3);  // the blank line 2 is skipped, '\r' dropped
+  EXPECT_EQ(rows[0].second, (std::vector<std::string>{"1", "2"}));
+  EXPECT_EQ(rows[1].first, 4);
+  EXPECT_EQ(rows[1].second, (std::vector<std::string>{"3", "x"}));
+}
+
+TEST(CsvTable, AWrongHeaderAnEmptyFileAndARowErrorNameTheSource) {
+  auto read = [](const std::string& text) {
+    std::istringstream in(text);
+    return read_csv_table(in, "t.csv", "a,b", [](int line_no, const std::vector<std::string>&) {
+      return line_no == 3 ? Status::Error("row refused") : Status::Ok();
+    });
+  };
+  const Status wrong = read("a,c\n");
+  EXPECT_NE(wrong.message().find("t.csv line 1: expected the header 'a,b'"), std::string::npos) << wrong.message();
+  const Status empty = read("\n\n");
+  EXPECT_NE(empty.message().find("t.csv: empty file"), std::string::npos) << empty.message();
+  const Status row = read("a,b\n1,2\n3,4\n");
+  EXPECT_EQ(row.message(), "row refused");
 }
 
 }  // namespace
