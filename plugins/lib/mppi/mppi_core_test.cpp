@@ -74,13 +74,26 @@ TEST(Mppi, ConvergesToTheCheapestControlSequence) {
   EXPECT_GT(controller.effective_samples(), 1.0f);
 }
 
+// A 4-step controller after three iterations on the quadratic test system, and its plan at that point.
+struct FourStepPlanForTest {
+  static MppiOptions four_steps() {
+    MppiOptions options;
+    options.horizon_steps = 4;
+    return options;
+  }
+  FourStepPlanForTest() : controller(four_steps()) {
+    QuadraticInControlsForTest system;
+    for (int i = 0; i < 3; ++i) controller.optimize(system);
+    before = controller.nominal();
+  }
+  Mppi controller;
+  Eigen::Matrix2Xf before;
+};
+
 TEST(Mppi, ShiftMovesThePlanOneStepAndRepeatsTheLast) {
-  MppiOptions options;
-  options.horizon_steps = 4;
-  Mppi controller(options);
-  QuadraticInControlsForTest system;
-  for (int i = 0; i < 3; ++i) controller.optimize(system);
-  const Eigen::Matrix2Xf before = controller.nominal();
+  FourStepPlanForTest plan;
+  Mppi& controller = plan.controller;
+  const Eigen::Matrix2Xf& before = plan.before;
   controller.shift();
   EXPECT_EQ(controller.nominal().col(0), before.col(1));
   EXPECT_EQ(controller.nominal().col(2), before.col(3));
@@ -88,12 +101,9 @@ TEST(Mppi, ShiftMovesThePlanOneStepAndRepeatsTheLast) {
 }
 
 TEST(Mppi, FractionalShiftResamplesThePlanBetweenSteps) {
-  MppiOptions options;
-  options.horizon_steps = 4;
-  Mppi controller(options);
-  QuadraticInControlsForTest system;
-  for (int i = 0; i < 3; ++i) controller.optimize(system);
-  const Eigen::Matrix2Xf before = controller.nominal();
+  FourStepPlanForTest plan;
+  Mppi& controller = plan.controller;
+  const Eigen::Matrix2Xf& before = plan.before;
   controller.shift(1.5f);  // e.g. 150 ms between iterations of a 100 ms plan
   EXPECT_TRUE(controller.nominal().col(0).isApprox(0.5f * (before.col(1) + before.col(2))));
   EXPECT_TRUE(controller.nominal().col(1).isApprox(0.5f * (before.col(2) + before.col(3))));

@@ -137,17 +137,22 @@ TEST(PushWorldPhysics, UntouchedBoxStaysPut) {
   EXPECT_LT(std::hypot(b.vx, b.vy), 1e-3);
 }
 
+// How far the box turns (rad) in 1.5 s of pushing straight at 0.4 m/s from a square start, robot at `offset`.
+double yaw_turned_by_straight_push(double offset) {
+  auto world = make_world();
+  world->reset(square_trial(*world, offset));
+  const double yaw0 = world->object_state().theta;
+  for (int i = 0; i < 15; ++i) {
+    world->set_command(0.4, 0.0);
+    world->advance_by(0.1);
+  }
+  return std::remainder(world->object_state().theta - yaw0, 2 * M_PI);
+}
+
 // A flat bumper that covers the box's friction centre pushes it straight (stable pushing), whatever the offset.
 TEST(PushWorldPhysics, CentredFlatPushDoesNotTurnTheBox) {
   for (double offset : {0.0, 0.1, -0.1}) {
-    auto world = make_world();
-    world->reset(square_trial(*world, offset));
-    const double yaw0 = world->object_state().theta;
-    for (int i = 0; i < 15; ++i) {
-      world->set_command(0.4, 0.0);
-      world->advance_by(0.1);
-    }
-    EXPECT_LT(std::abs(std::remainder(world->object_state().theta - yaw0, 2 * M_PI)), 0.03) << "offset " << offset;
+    EXPECT_LT(std::abs(yaw_turned_by_straight_push(offset)), 0.03) << "offset " << offset;
   }
 }
 
@@ -155,14 +160,7 @@ TEST(PushWorldPhysics, CentredFlatPushDoesNotTurnTheBox) {
 // torque: the box turns to negative yaw, and the mirrored push turns it the other way.
 TEST(PushWorldPhysics, OffCentrePushTurnsTheBoxAwayFromTheContact) {
   for (double offset : {0.45, -0.45}) {
-    auto world = make_world();
-    world->reset(square_trial(*world, offset));
-    const double yaw0 = world->object_state().theta;
-    for (int i = 0; i < 15; ++i) {
-      world->set_command(0.4, 0.0);
-      world->advance_by(0.1);
-    }
-    const double turned = std::remainder(world->object_state().theta - yaw0, 2 * M_PI);
+    const double turned = yaw_turned_by_straight_push(offset);
     EXPECT_GT(std::abs(turned), 0.1) << "offset " << offset;
     EXPECT_LT(turned * offset, 0.0) << "offset " << offset << " turned " << turned;
   }
