@@ -26,7 +26,7 @@ constexpr double kStartGapM = 0.0005;
 double wrap_angle(double a) { return std::remainder(a, 2.0 * M_PI); }
 
 // MuJoCo 2.2's box-box test sometimes reports a corner of the box meeting the bumper at an angle as a contact tens
-// of centimetres deep (0.85 m seen), and the solver then fires the box away at metres per second (about 4% of
+// of centimetres deep (0.85 m seen), and the solver then fires the box away at metres per second (on a few
 // randomized starts, and now and then while pushing). Real penetrations at 600 Hz stay within millimetres, so the
 // guard drops box-box contacts deeper than this; the true contact is found again on the next steps.
 constexpr mjtNum kMaxBoxBoxPenetrationM = 0.02;

@@ -264,10 +264,11 @@ TEST(PushWorldEpisodes, SuccessWhenTheBoxArrivesAtTheGoal) {
 }
 
 // Without the box-box guard in push_world.cpp, MuJoCo 2.2 reports a contact 0.85 m deep when the bumper meets a
-// corner of the box at an angle, and these starts (4% of 400 seeds) fire the box away at up to 2.8 m/s.
+// corner of the box at an angle, and some starts (seeds 5002, 5011, 5057, 5167 and 5270 among them) fire the box
+// away faster than the robot drives. Checked over 400 randomized starts.
 TEST(PushWorldEpisodes, AngledStartsPushTheBoxNoFasterThanTheRobot) {
   auto world = make_world();
-  for (uint64_t seed : {5002, 5011, 5057, 5167, 5270}) {
+  for (uint64_t seed = 5000; seed < 5400; ++seed) {
     world->reset(seed, Eigen::Vector2d(4.0, 2.0));
     double fastest = 0;
     for (int i = 0; i < 12; ++i) {
