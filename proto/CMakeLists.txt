@@ -1,5 +1,6 @@
 # Generated message code lives in one shared library so the host and every plugin share one descriptor pool.
-set(PROTO_FILES ${CMAKE_CURRENT_SOURCE_DIR}/pushflow/graph.proto ${CMAKE_CURRENT_SOURCE_DIR}/pushflow/messages.proto)
+set(PROTO_FILES ${CMAKE_CURRENT_SOURCE_DIR}/pushflow/graph.proto ${CMAKE_CURRENT_SOURCE_DIR}/pushflow/messages.proto
+  ${CMAKE_CURRENT_SOURCE_DIR}/pushflow/model_card.proto)
 set(GEN_DIR ${CMAKE_CURRENT_BINARY_DIR}/gen)
 file(MAKE_DIRECTORY ${GEN_DIR}/pushflow)
 set(GEN_SRCS)

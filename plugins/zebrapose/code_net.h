@@ -1,0 +1,53 @@
+#pragma once
+// CodeNet: a ZebraPose-style code network in ONNX, run by OpenCV DNN on the CPU.
+//
+// I/O contract (the trainer's side of it is in README.md):
+//   input   1 x 3 x S x S float32, RGB, pixel / 255        (S = input_size, 256)
+//   output  1 x (1 + B) x M x M float32 logits              (M = output_size, 64; B = code_bits)
+//           channel 0 the object mask, channels 1..B the code bits, most significant first.
+//
+// Not thread-safe: one CodeNet runs one forward pass at a time (the node runs with max_concurrency 1).
+
+#include <pushflow/status.h>
+
+#include <opencv2/dnn.hpp>
+
+#include <string>
+
+namespace pushflow::zebrapose {
+
+struct CodeNetShape {
+  int input_size = 256;  // S
+  int output_size = 64;  // M
+  int code_bits = 16;    // B
+};
+
+class CodeNet {
+ public:
+  // Loads `onnx_path` (OpenCV backend, CPU target) and runs `warmup_runs` (>= 1) forward passes of a zero input,
+  // checking the output is 1 x (1 + B) x M x M. Errors name the file: it cannot be parsed or imported, the forward
+  // pass fails, or the output shape differs from `shape`.
+  Status load(const std::string& onnx_path, const CodeNetShape& shape, int warmup_runs);
+
+  // Inputs: `rgb` CV_8UC3, S x S, RGB order.
+  // Outputs: `*logits` the output blob, 1 x (1 + B) x M x M CV_32F. It may share memory with the network's buffers:
+  // valid until the next run().
+  // Errors: the image's type or size does not fit, or OpenCV throws.
+  Status run(const cv::Mat& rgb, cv::Mat* logits);
+  // The same from an input blob 1 x 3 x S x S CV_32F (already scaled).
+  Status run_blob(const cv::Mat& input, cv::Mat* logits);
+
+  const CodeNetShape& shape() const { return shape_; }
+
+ private:
+  Status check_output(const cv::Mat& logits) const;
+
+  cv::dnn::Net net_;
+  CodeNetShape shape_;
+  std::string path_;
+};
+
+// "1 x 17 x 64 x 64" for a blob's shape.
+std::string shape_string(const cv::Mat& blob);
+
+}  // namespace pushflow::zebrapose

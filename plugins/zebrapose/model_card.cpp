@@ -1,0 +1,109 @@
+#include "model_card.h"
+
+#include "surface_codes/asset_path.h"
+
+#include <google/protobuf/io/tokenizer.h>
+#include <google/protobuf/text_format.h>
+
+#include <cctype>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+namespace pushflow::zebrapose {
+namespace {
+
+namespace pb = google::protobuf;
+namespace fs = std::filesystem;
+
+class CollectErrors : public pb::io::ErrorCollector {
+ public:
+  explicit CollectErrors(std::string file) : file_(std::move(file)) {}
+  void AddError(int line, pb::io::ColumnNumber column, const std::string& message) override {
+    errors_ << file_ << ":" << line + 1 << ":" << column + 1 << ": " << message << "\n";
+  }
+  void AddWarning(int line, pb::io::ColumnNumber column, const std::string& message) override {
+    AddError(line, column, "warning: " + message);
+  }
+  std::string text() const { return errors_.str(); }
+
+ private:
+  std::string file_;
+  std::ostringstream errors_;
+};
+
+bool is_hex_digest(const std::string& s) {
+  if (s.size() != 64) return false;
+  for (char c : s)
+    if (!std::isxdigit(static_cast<unsigned char>(c))) return false;
+  return true;
+}
+
+// `file` against the card's folder when relative; absolute paths stay as they are.
+std::string beside_card(const std::string& card_path, const std::string& file) {
+  const fs::path p(file);
+  return p.is_absolute() ? file : (fs::path(card_path).parent_path() / p).lexically_normal().string();
+}
+
+bool exists(const std::string& path) {
+  std::error_code error;
+  return fs::is_regular_file(path, error);
+}
+
+}  // namespace
+
+std::string ModelCardFile::where(const std::string& field) const {
+  const auto it = field_lines.find(field);
+  return it == field_lines.end() ? path : path + ":" + std::to_string(it->second);
+}
+
+Status read_model_card(const std::string& path, ModelCardFile* out) {
+  *out = ModelCardFile();
+  out->path = path;
+  PF_CHECK(exists(path)) << "model card " << path << " does not exist (the `model` parameter names a .model.pbtxt "
+                         << "card, see plugins/zebrapose/README.md)";
+  std::ifstream in(path);
+  PF_CHECK(in.good()) << "model card " << path << " cannot be read";
+  std::stringstream text;
+  text << in.rdbuf();
+
+  pb::TextFormat::Parser parser;
+  pb::TextFormat::ParseInfoTree tree;
+  CollectErrors errors(path);
+  parser.WriteLocationsTo(&tree);
+  parser.RecordErrorsTo(&errors);
+  PF_CHECK(parser.ParseFromString(text.str(), &out->card))
+      << errors.text()
+      << "(a model card is protobuf text of pushflow.model.ModelCard, see proto/pushflow/model_card.proto)";
+  const pb::Descriptor* descriptor = out->card.GetDescriptor();
+  for (int i = 0; i < descriptor->field_count(); ++i) {
+    const pb::FieldDescriptor* field = descriptor->field(i);
+    const pb::TextFormat::ParseLocation at = tree.GetLocation(field, field->is_repeated() ? 0 : -1);
+    if (at.line >= 0) out->field_lines[field->name()] = at.line + 1;
+  }
+
+  const model::ModelCard& card = out->card;
+  PF_CHECK(!card.onnx_file().empty()) << out->where("onnx_file") << ": onnx_file is not set";
+  PF_CHECK(!card.codes_file().empty()) << out->where("codes_file") << ": codes_file is not set";
+  PF_CHECK(is_hex_digest(card.onnx_sha256()))
+      << out->where("onnx_sha256") << ": onnx_sha256 must be the 64 hex digits of the ONNX file's SHA-256 (sha256sum), "
+      << "is '" << card.onnx_sha256() << "'";
+  PF_CHECK(card.input_size() > 0) << out->where("input_size") << ": input_size must be positive, is "
+                                  << card.input_size();
+  PF_CHECK(card.output_size() > 0 && card.input_size() % card.output_size() == 0)
+      << out->where("output_size") << ": output_size must be positive and divide input_size " << card.input_size()
+      << ", is " << card.output_size();
+  PF_CHECK(card.code_bits() >= 1 && card.code_bits() <= 24)
+      << out->where("code_bits") << ": code_bits must be 1..24, is " << card.code_bits();
+
+  out->onnx_path = beside_card(path, card.onnx_file());
+  PF_CHECK(exists(out->onnx_path)) << out->where("onnx_file") << ": the ONNX file " << out->onnx_path
+                                   << " does not exist";
+  out->codes_path = beside_card(path, card.codes_file());
+  if (!exists(out->codes_path)) out->codes_path = surface_codes::resolve_asset_path(card.codes_file());
+  PF_CHECK(exists(out->codes_path)) << out->where("codes_file") << ": the code book " << card.codes_file()
+                                    << " does not exist (looked beside the card and as an asset path)";
+  return Status::Ok();
+}
+
+}  // namespace pushflow::zebrapose

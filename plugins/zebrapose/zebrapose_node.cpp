@@ -1,0 +1,134 @@
+#include "zebrapose_node.h"
+
+#include "sha256.h"
+
+#include "surface_codes/asset_path.h"
+#include "surface_codes/code_map.h"
+#include "surface_codes/code_map_decoder.h"
+#include "surface_codes/roi_geometry.h"
+
+#include <opencv2/core/utility.hpp>
+#include <spdlog/spdlog.h>
+
+#include <algorithm>
+#include <cctype>
+
+namespace pushflow::zebrapose {
+
+ZebraPoseNode::ZebraPoseNode() {
+  roi_image_ = declare_input<ImageFrame>(
+      "roi_image", "the RoI crop, RGB8, input_size a side (LATEST_BEFORE: pose_to_bbox sends it for valid RoIs only)",
+      /*required=*/false);
+  roi_ = declare_input<msg::Roi>("roi", "the RoI's geometry; drives the node (EXACT)");
+  correspondences_ = declare_output<msg::Correspondences>(
+      "correspondences", "image pixels <-> object points from the network's codes; no pairs for an invalid RoI");
+
+  model_ = declare_param<std::string>("model", "plugins/zebrapose/assets/zebrapose.model.pbtxt",
+                                      "model card (.model.pbtxt) naming the ONNX network and its code book");
+  code_bits_ = declare_param<int64_t>(
+      "code_bits", 0, "bit channels to decode, most significant first (0 = all the model's; fewer = coarser codes)",
+      {0, 24});
+  threads_ = declare_param<int64_t>("threads", 1, "OpenCV threads (cv::setNumThreads: process-wide)", {1, 64});
+  mask_threshold_logit_ = declare_param<double>("mask_threshold_logit", 0.0,
+                                                "mask logits above it are object cells (0: probability 0.5)",
+                                                {-50.0, 50.0});
+  warmup_runs_ = declare_param<int64_t>("warmup_runs", 2, "forward passes of a zero input at open", {1, 10});
+}
+
+Status ZebraPoseNode::open(Context& ctx) {
+  PF_RETURN_IF_ERROR(read_model_card(surface_codes::resolve_asset_path(ctx.param(model_)), &card_));
+  const model::ModelCard& card = card_.card;
+
+  surface_codes::CodeBook full_book;
+  Status read = surface_codes::CodeBook::read(card_.codes_path, &full_book);
+  if (!read.ok()) return read.prepend(card_.where("codes_file") + ": ");
+  PF_CHECK(card.code_bits() <= full_book.levels())
+      << card_.where("code_bits") << ": code_bits " << card.code_bits() << " exceeds the " << full_book.levels()
+      << " levels of the code book " << card_.codes_path;
+  const int64_t requested = ctx.param(code_bits_);
+  PF_CHECK(requested <= card.code_bits())
+      << "parameter code_bits " << requested << " exceeds the " << card.code_bits() << " bit channels of the model "
+      << card_.where("code_bits");
+  decoded_bits_ = requested > 0 ? static_cast<int>(requested) : card.code_bits();
+  book_ = decoded_bits_ == full_book.levels() ? std::move(full_book) : full_book.truncated(decoded_bits_);
+
+  std::string digest;
+  PF_RETURN_IF_ERROR(sha256_file_hex(card_.onnx_path, &digest));
+  std::string expected = card.onnx_sha256();
+  std::transform(expected.begin(), expected.end(), expected.begin(), [](unsigned char c) { return std::tolower(c); });
+  PF_CHECK(digest == expected) << card_.onnx_path << ": SHA-256 " << digest << " does not match onnx_sha256 "
+                               << expected << " of " << card_.where("onnx_sha256")
+                               << " (a different or damaged file; update the card only if the file is right)";
+
+  cv::setNumThreads(static_cast<int>(ctx.param(threads_)));
+  Status loaded = net_.load(card_.onnx_path, {card.input_size(), card.output_size(), card.code_bits()},
+                            static_cast<int>(ctx.param(warmup_runs_)));
+  if (!loaded.ok()) return loaded.prepend("model card " + card_.path + ": ");
+  ctx.log().info("model '{}' ({}): {} x {} in, {} x {} x {} out, decoding {} of {} bits with {}", card.name(),
+                 card_.onnx_path, card.input_size(), card.input_size(), 1 + card.code_bits(), card.output_size(),
+                 card.output_size(), decoded_bits_, card.code_bits(), card_.codes_path);
+  return Status::Ok();
+}
+
+void ZebraPoseNode::emit_empty(ProcessContext& ctx, const std::string& why) {
+  if (++empty_ <= 3 || empty_ % 100 == 0) {
+    ctx.log().warn("RoI at {} ns: no correspondences, {} ({} such RoIs so far)", ctx.stamp_ns(), why, empty_);
+  }
+  msg::Correspondences none;
+  none.mutable_header()->set_stamp_ns(ctx.stamp_ns());
+  none.mutable_header()->set_frame_id("camera");
+  ctx.emit(correspondences_, std::move(none));
+}
+
+Status ZebraPoseNode::process(ProcessContext& ctx) {
+  ++rois_;
+  const msg::Roi* roi = ctx.input(roi_);
+  if (!roi) return Status::Error("fired without a RoI");
+  if (!roi->valid()) {
+    emit_empty(ctx, "the RoI is invalid (" + roi->status() + ")");
+    return Status::Ok();
+  }
+  const ImageFrame* image = ctx.input(roi_image_);
+  const std::optional<int64_t> image_stamp = ctx.input_stamp_ns(roi_image_);
+  if (!image || *image_stamp != ctx.stamp_ns()) {
+    emit_empty(ctx, image ? "the latest roi_image is from " + std::to_string(*image_stamp) + " ns, not the RoI's time"
+                          : "no roi_image yet");
+    return Status::Ok();
+  }
+
+  surface_codes::RoiGeometry geometry;
+  Status status = surface_codes::RoiGeometry::from_msg(*roi, &geometry);
+  const int input_size = card_.card.input_size();
+  if (status.ok() && geometry.size != input_size) {
+    status = StatusBuilder() << "RoI size " << geometry.size << " differs from the model's input_size " << input_size
+                             << " (set pose_to_bbox's size to " << input_size << ")";
+  }
+  cv::Mat logits;
+  if (status.ok()) status = net_.run(image->pixels, &logits);
+  std::vector<cv::Mat> channels;
+  if (status.ok()) status = surface_codes::split_blob_channels(logits, &channels);
+  if (!status.ok()) {
+    emit_empty(ctx, status.message());
+    return status;
+  }
+  channels.resize(1 + decoded_bits_);  // the mask and the first (most significant) decoded_bits_ bits
+
+  msg::Correspondences out;
+  out.mutable_header()->set_stamp_ns(ctx.stamp_ns());
+  out.mutable_header()->set_frame_id("camera");
+  surface_codes::CodeMapDecodeOptions options;
+  options.mask_threshold = static_cast<float>(ctx.param(mask_threshold_logit_));
+  options.bit_threshold = 0.0f;
+  PF_RETURN_IF_ERROR(surface_codes::decode_code_map(channels, geometry, book_, options, &out));
+  pairs_ += out.pair_size();
+  ctx.emit(correspondences_, std::move(out));
+  return Status::Ok();
+}
+
+Status ZebraPoseNode::close(Context& ctx) {
+  ctx.log().info("{} RoIs, {} without correspondences, {:.1f} pairs per RoI on average", rois_, empty_,
+                 rois_ > empty_ ? static_cast<double>(pairs_) / (rois_ - empty_) : 0.0);
+  return Status::Ok();
+}
+
+}  // namespace pushflow::zebrapose

@@ -1,0 +1,78 @@
+#pragma once
+// zebrapose: the dense-correspondence CNN (ZebraPose-style) on the CPU. Per RoI it runs the network on the RoI
+// image, reads the object mask and the surface code bits from its output, and turns every mask cell whose code names
+// a non-empty class into one 2D-3D pair. A drop-in for render_codes, without ground truth.
+//
+//   inputs:  roi_image        pushflow::ImageFrame   the RoI crop, CV_8UC3 RGB, input_size x input_size
+//                                                    (pose_to_bbox.roi_image; LATEST_BEFORE, see below)
+//            roi              msg::Roi               the RoI's geometry (pose_to_bbox.roi; EXACT: drives the node)
+//   outputs: correspondences  msg::Correspondences   image pixels (u, v) <-> object points (x, y, z), stamped with
+//                                                    the RoI's time, frame_id "camera"; no pairs when the RoI is
+//                                                    invalid or no roi_image of the RoI's time came
+//
+// Wiring. pose_to_bbox emits roi_image only for valid RoIs, always before the roi of the same firing. With roi EXACT
+// and roi_image LATEST_BEFORE the node fires once per roi: for a valid RoI the latest image is the RoI's own (the
+// node checks the stamps match); an invalid RoI fires at once with a stale or no image and is answered with no pairs.
+// An EXACT or NEAREST roi_image would drop invalid RoIs instead (no image ever comes for their stamp), so consumers
+// would not see them answered. roi_image is declared optional, so the first RoIs do not wait for a first image.
+//
+// open() reads the model card (`model`), checks its files, the ONNX file's SHA-256, the code book's levels, loads the
+// network with OpenCV DNN and checks its output shape on warm-up passes: a bad model fails at open, never at a frame.
+//
+// Example config:
+//   node {
+//     name: "codes" plugin: "zebrapose"
+//     param { key: "model" value: "plugins/zebrapose/assets/zebrapose.model.pbtxt" }
+//     input { port: "roi" from: "roi.roi" }
+//     input { port: "roi_image" from: "roi.roi_image" policy: LATEST_BEFORE }
+//   }
+
+#include "code_net.h"
+#include "model_card.h"
+
+#include <pushflow/image.h>
+#include <pushflow/pushflow.h>
+
+#include "surface_codes/code_book.h"
+
+namespace pushflow::zebrapose {
+
+class ZebraPoseNode : public Node {
+ public:
+  ZebraPoseNode();
+
+  Status open(Context& ctx) override;
+  Status process(ProcessContext& ctx) override;
+  Status close(Context& ctx) override;
+
+  InputPort<ImageFrame> roi_image_port() const { return roi_image_; }
+  InputPort<msg::Roi> roi_port() const { return roi_; }
+  OutputPort<msg::Correspondences> correspondences_port() const { return correspondences_; }
+
+  // After open(): the card, and the code book the bits are decoded with (truncated to the decoded bits).
+  const ModelCardFile& model_card() const { return card_; }
+  const surface_codes::CodeBook& decode_book() const { return book_; }
+  int decoded_bits() const { return decoded_bits_; }
+
+ private:
+  // Emits a set of correspondences without pairs (so consumers see every RoI answered) and logs why, sparingly.
+  void emit_empty(ProcessContext& ctx, const std::string& why);
+
+  InputPort<ImageFrame> roi_image_;
+  InputPort<msg::Roi> roi_;
+  OutputPort<msg::Correspondences> correspondences_;
+
+  Param<std::string> model_;
+  Param<int64_t> code_bits_;
+  Param<int64_t> threads_;
+  Param<double> mask_threshold_logit_;
+  Param<int64_t> warmup_runs_;
+
+  ModelCardFile card_;
+  CodeNet net_;
+  surface_codes::CodeBook book_;
+  int decoded_bits_ = 0;
+  int64_t rois_ = 0, empty_ = 0, pairs_ = 0;
+};
+
+}  // namespace pushflow::zebrapose
