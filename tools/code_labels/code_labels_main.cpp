@@ -1,0 +1,230 @@
+// pushflow-code-labels: writes the ground-truth ZebraPose code map of every image of a BOP dataset, the labels the
+// zebrapose network trains on. ZebraPose keeps such maps as extra images beside the BOP ones; so does this tool:
+//
+//   <dataset>/<split>/<scene>/code/<im>_000000.png   8-bit, 3 channels, image size
+//       channel 0 (R): class id >> 8, channel 1 (G): class id & 255  (16-level class id, most significant bit first)
+//       channel 2 (B): 255 where the pixel shows the object (the ray through the pixel centre hits the mesh and
+//                      mask_visib marks it visible), 0 elsewhere (the class bytes are 0 there)
+//
+// The class of a pixel is the code book class of the surface point seen through the pixel's centre
+// (surface_codes::CodeMapRenderer, the labels' geometry of roi_geometry.h at one cell per pixel).
+//
+//   pushflow-code-labels --dataset DIR [--codes plugins/zebrapose/assets/obj_000001.pfcodes]
+//       [--model DIR/models/obj_000001.ply] [--splits train,test] [--overwrite]
+
+#include "pose_metrics/bop_ground_truth.h"
+#include "surface_codes/code_book.h"
+#include "surface_codes/code_map.h"
+#include "surface_codes/code_map_renderer.h"
+#include "surface_codes/asset_path.h"
+#include "surface_codes/message_geometry.h"
+#include "surface_codes/roi_geometry.h"
+#include "surface_codes/triangle_mesh.h"
+
+#include <google/protobuf/struct.pb.h>
+#include <google/protobuf/util/json_util.h>
+#include <opencv2/imgcodecs.hpp>
+
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+namespace fs = std::filesystem;
+using pushflow::Status;
+
+namespace {
+
+struct Arguments {
+  std::string dataset;
+  std::string codes = "plugins/zebrapose/assets/obj_000001.pfcodes";
+  std::string model;  // default: <dataset>/models/obj_000001.ply
+  std::vector<std::string> splits = {"train", "test"};
+  bool overwrite = false;
+};
+
+void print_usage() {
+  std::fprintf(stderr,
+               "usage: pushflow-code-labels --dataset DIR [--codes CODES.pfcodes] [--model MODEL.ply]\n"
+               "         [--splits train,test] [--overwrite]\n"
+               "Writes <split>/<scene>/code/<im>_000000.png, the ground-truth code map of every image of the BOP\n"
+               "dataset DIR (R, G: class id high and low byte; B: 255 on the visible object). Exit codes: 0 ok,\n"
+               "1 bad command line, 2 bad dataset or files.\n");
+}
+
+std::vector<std::string> split_commas(const std::string& text) {
+  std::vector<std::string> parts;
+  std::stringstream in(text);
+  for (std::string part; std::getline(in, part, ',');) {
+    if (!part.empty()) parts.push_back(part);
+  }
+  return parts;
+}
+
+bool parse_arguments(int argc, char** argv, Arguments* args, std::string* error) {
+  for (int i = 1; i < argc; ++i) {
+    const std::string flag = argv[i];
+    if (flag == "--help" || flag == "-h") return false;
+    if (flag == "--overwrite") {
+      args->overwrite = true;
+      continue;
+    }
+    if (i + 1 >= argc) {
+      *error = "flag " + flag + " needs a value";
+      return false;
+    }
+    const std::string value = argv[++i];
+    if (flag == "--dataset") {
+      args->dataset = value;
+    } else if (flag == "--codes") {
+      args->codes = value;
+    } else if (flag == "--model") {
+      args->model = value;
+    } else if (flag == "--splits") {
+      args->splits = split_commas(value);
+    } else {
+      *error = "unknown flag " + flag;
+      return false;
+    }
+  }
+  if (args->dataset.empty()) *error = "--dataset is required";
+  return error->empty();
+}
+
+// The dataset's one camera (bop_writer's camera.json: fx, fy, cx, cy, width, height).
+Status read_camera(const std::string& path, surface_codes::PinholeCamera* camera) {
+  std::ifstream in(path);
+  PF_CHECK(in.good()) << "cannot open '" << path << "'";
+  std::stringstream text;
+  text << in.rdbuf();
+  google::protobuf::Struct root;
+  PF_CHECK(google::protobuf::util::JsonStringToMessage(text.str(), &root).ok()) << "'" << path << "' is not JSON";
+  auto number = [&](const char* key, double* value) -> Status {
+    auto it = root.fields().find(key);
+    PF_CHECK(it != root.fields().end() && it->second.has_number_value()) << "'" << path << "': no number '" << key
+                                                                         << "'";
+    *value = it->second.number_value();
+    return Status::Ok();
+  };
+  double width = 0, height = 0;
+  PF_RETURN_IF_ERROR(number("fx", &camera->fx));
+  PF_RETURN_IF_ERROR(number("fy", &camera->fy));
+  PF_RETURN_IF_ERROR(number("cx", &camera->cx));
+  PF_RETURN_IF_ERROR(number("cy", &camera->cy));
+  PF_RETURN_IF_ERROR(number("width", &width));
+  PF_RETURN_IF_ERROR(number("height", &height));
+  camera->width = static_cast<int>(width);
+  camera->height = static_cast<int>(height);
+  PF_CHECK(camera->fx > 0 && camera->fy > 0 && camera->width > 0 && camera->height > 0)
+      << "'" << path << "': bad intrinsics";
+  return Status::Ok();
+}
+
+std::string six_digits(int n) {
+  char buffer[16];
+  std::snprintf(buffer, sizeof(buffer), "%06d", n);
+  return buffer;
+}
+
+// The label image of one view: one ray per pixel centre over the whole frame.
+cv::Mat label_image(const surface_codes::CodeMapRenderer& renderer, const pushflow::metrics::GtPose& gt,
+                    const surface_codes::PinholeCamera& camera, const cv::Mat& visible) {
+  Eigen::Isometry3d T_C_O = Eigen::Isometry3d::Identity();
+  T_C_O.linear() = gt.R;
+  T_C_O.translation() = 0.001 * gt.t_mm;
+  const int side = std::max(camera.width, camera.height);
+  // A square "RoI" at one image pixel per cell whose cell (c, r) is image pixel (c, r).
+  const auto whole = surface_codes::RoiGeometry::from_square(-0.5, -0.5, side, side);
+  const cv::Mat classes = renderer.render(T_C_O, camera, whole, side).class_map;
+  cv::Mat label(camera.height, camera.width, CV_8UC3, cv::Scalar::all(0));
+  for (int r = 0; r < camera.height; ++r) {
+    for (int c = 0; c < camera.width; ++c) {
+      const int id = classes.at<int>(r, c);
+      if (id == surface_codes::kNoClass || visible.at<uint8_t>(r, c) == 0) continue;
+      // OpenCV writes BGR: store B, G, R so the PNG reads R = high byte, G = low byte, B = mask.
+      label.at<cv::Vec3b>(r, c) = cv::Vec3b(255, static_cast<uint8_t>(id & 255), static_cast<uint8_t>(id >> 8));
+    }
+  }
+  return label;
+}
+
+Status label_scene(const fs::path& scene_dir, const surface_codes::CodeMapRenderer& renderer,
+                   const surface_codes::PinholeCamera& camera, bool overwrite, int* written, int* skipped) {
+  std::vector<pushflow::metrics::GtPose> poses;
+  PF_RETURN_IF_ERROR(pushflow::metrics::read_scene_gt((scene_dir / "scene_gt.json").string(), &poses));
+  fs::create_directories(scene_dir / "code");
+  for (const auto& gt : poses) {
+    const std::string name = six_digits(gt.im_id) + "_000000.png";
+    const fs::path out = scene_dir / "code" / name;
+    if (!overwrite && fs::exists(out)) {
+      ++*skipped;
+      continue;
+    }
+    const fs::path mask_path = scene_dir / "mask_visib" / name;
+    const cv::Mat visible = cv::imread(mask_path.string(), cv::IMREAD_GRAYSCALE);
+    PF_CHECK(!visible.empty()) << "cannot read '" << mask_path.string() << "'";
+    PF_CHECK(visible.cols == camera.width && visible.rows == camera.height)
+        << "'" << mask_path.string() << "' is " << visible.cols << "x" << visible.rows << ", the camera "
+        << camera.width << "x" << camera.height;
+    PF_CHECK(cv::imwrite(out.string(), label_image(renderer, gt, camera, visible))) << "cannot write '"
+                                                                                    << out.string() << "'";
+    ++*written;
+  }
+  return Status::Ok();
+}
+
+Status run(const Arguments& args) {
+  const fs::path dataset(args.dataset);
+  surface_codes::PinholeCamera camera;
+  PF_RETURN_IF_ERROR(read_camera((dataset / "camera.json").string(), &camera));
+  const std::string model = args.model.empty() ? (dataset / "models" / "obj_000001.ply").string() : args.model;
+  surface_codes::TriangleMesh mesh;
+  PF_RETURN_IF_ERROR(surface_codes::read_ply_mesh(model, 0.001, &mesh));
+  surface_codes::CodeBook book;
+  PF_RETURN_IF_ERROR(surface_codes::CodeBook::read(surface_codes::resolve_asset_path(args.codes), &book));
+  PF_CHECK(book.levels() == 16) << "'" << args.codes << "' has " << book.levels()
+                                << " levels; the label images hold 16-level class ids";
+  const surface_codes::CodeMapRenderer renderer(std::move(mesh), book);
+
+  const auto start = std::chrono::steady_clock::now();
+  int written = 0, skipped = 0, scenes = 0;
+  for (const std::string& split : args.splits) {
+    const fs::path split_dir = dataset / split;
+    PF_CHECK(fs::is_directory(split_dir)) << "no split folder '" << split_dir.string() << "'";
+    std::vector<fs::path> scene_dirs;
+    for (const auto& entry : fs::directory_iterator(split_dir)) {
+      if (entry.is_directory()) scene_dirs.push_back(entry.path());
+    }
+    std::sort(scene_dirs.begin(), scene_dirs.end());
+    for (const fs::path& scene_dir : scene_dirs) {
+      PF_RETURN_IF_ERROR(label_scene(scene_dir, renderer, camera, args.overwrite, &written, &skipped));
+      ++scenes;
+      std::fprintf(stderr, "\r%s: %d scenes, %d label images written", split.c_str(), scenes, written);
+    }
+  }
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  std::fprintf(stderr, "\n");
+  std::printf("%d label images written (%d already there), %d scenes, %.1f s\n", written, skipped, scenes, seconds);
+  return Status::Ok();
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  Arguments args;
+  std::string error;
+  if (!parse_arguments(argc, argv, &args, &error)) {
+    if (!error.empty()) std::fprintf(stderr, "pushflow-code-labels: %s\n", error.c_str());
+    print_usage();
+    return error.empty() ? 0 : 1;
+  }
+  const Status status = run(args);
+  if (!status.ok()) {
+    std::fprintf(stderr, "pushflow-code-labels: %s\n", status.message().c_str());
+    return 2;
+  }
+  return 0;
+}
