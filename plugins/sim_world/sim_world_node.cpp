@@ -89,11 +89,35 @@ SimWorldNode::SimWorldNode() {
   stop_on_episode_end_ = declare_param<bool>("stop_on_episode_end", true,
                                              "after the last trial ends, ask the graph to stop (otherwise the world "
                                              "keeps running)");
-  image_noise_sigma_ = declare_param<double>("image_noise_sigma", 0.0, "Gaussian pixel noise, grey levels", {0, 100});
+  image_noise_sigma_ = declare_param<std::vector<double>>(
+      "image_noise_sigma", {0.0}, "Gaussian pixel noise sigma, grey levels: one value, or [min, max] drawn per image",
+      {0, 100});
   motion_blur_exposure_s_ = declare_param<double>("motion_blur_exposure_s", 0.0,
                                                   "shutter time for rotational motion blur, s; 0 = off", {0, 0.1});
+  image_blur_sigma_px_ = declare_param<std::vector<double>>(
+      "image_blur_sigma_px", {0.0, 0.0}, "Gaussian (defocus) blur sigma range [min, max] drawn per image, px; 0 = none",
+      {0, 10});
   exposure_gain_ = declare_param<std::vector<double>>("exposure_gain", {1.0, 1.0},
                                                       "per-frame brightness gain range [min, max]", {0.01, 4});
+  floor_tint_brightness_ = declare_param<std::vector<double>>(
+      "floor_tint_brightness", {1.0, 1.0},
+      "floor tint brightness (HSV value) range [min, max] drawn per image; the tint multiplies the floor texture",
+      {0, 1});
+  floor_tint_saturation_ = declare_param<std::vector<double>>(
+      "floor_tint_saturation", {0.0, 0.0},
+      "floor tint saturation range [min, max] per image (hue is uniform); 0 = grey",
+      {0, 1});
+  floor_texrepeat_scale_ = declare_param<std::vector<double>>(
+      "floor_texrepeat_scale", {1.0, 1.0},
+      "floor checker repeat scale range [min, max] per image: 2 = squares half as large", {0.05, 20});
+  light_cone_deg_ = declare_param<double>(
+      "light_cone_deg", 0.0, "sun direction drawn per image within this angle of straight down, deg; 0 = fixed",
+      {0, 80});
+  light_diffuse_ = declare_param<std::vector<double>>(
+      "light_diffuse", {}, "sun diffuse intensity range [min, max] drawn per image; unset = the model's 0.45", {0, 1});
+  ambient_light_ = declare_param<std::vector<double>>(
+      "ambient_light", {}, "ambient (headlight) intensity range [min, max] drawn per image; unset = the model's 0.35",
+      {0, 1});
   pose_noise_m_ = declare_param<double>("pose_noise_m", 0.0, "motion-capture position noise (sigma, x and y), m",
                                         {0, 1});
   pose_noise_yaw_rad_ = declare_param<double>("pose_noise_yaw_rad", 0.0, "motion-capture yaw noise (sigma), rad",
@@ -134,9 +158,47 @@ Status SimWorldNode::build_config(Context& ctx, sim::PushWorldConfig* c) const {
   return c->validate();
 }
 
+Status SimWorldNode::build_image_config(Context& ctx, sim::ImageDegradationConfig* image,
+                                        sim::RenderRandomizationConfig* render) const {
+  const std::vector<double>& noise = ctx.param(image_noise_sigma_);
+  PF_CHECK(noise.size() == 1 || noise.size() == 2)
+      << "parameter 'image_noise_sigma' must be one sigma or a range [min, max], got " << noise.size() << " numbers";
+  if (noise.size() == 1) image->noise_sigma_min = image->noise_sigma_max = noise[0];
+  else PF_RETURN_IF_ERROR(read_range(noise, "image_noise_sigma", &image->noise_sigma_min, &image->noise_sigma_max));
+  image->motion_blur_exposure_s = ctx.param(motion_blur_exposure_s_);
+  PF_RETURN_IF_ERROR(read_range(ctx.param(image_blur_sigma_px_), "image_blur_sigma_px", &image->blur_sigma_min_px,
+                                &image->blur_sigma_max_px));
+  PF_RETURN_IF_ERROR(read_range(ctx.param(exposure_gain_), "exposure_gain", &image->exposure_gain_min,
+                                &image->exposure_gain_max));
+  PF_RETURN_IF_ERROR(image->validate());
+
+  const auto range = [&ctx](const Param<std::vector<double>>& p, const char* name, sim::UniformRange* r) {
+    return read_range(ctx.param(p), name, &r->min, &r->max);
+  };
+  // Unset (empty) keeps the model's value.
+  const auto optional_range = [&ctx](const Param<std::vector<double>>& p, const char* name,
+                                     std::optional<sim::UniformRange>* r) {
+    if (ctx.param(p).empty()) return Status::Ok();
+    r->emplace();
+    return read_range(ctx.param(p), name, &(*r)->min, &(*r)->max);
+  };
+  PF_RETURN_IF_ERROR(range(floor_tint_brightness_, "floor_tint_brightness", &render->floor_tint_brightness));
+  PF_RETURN_IF_ERROR(range(floor_tint_saturation_, "floor_tint_saturation", &render->floor_tint_saturation));
+  PF_RETURN_IF_ERROR(range(floor_texrepeat_scale_, "floor_texrepeat_scale", &render->floor_texrepeat_scale));
+  render->light_cone_deg = ctx.param(light_cone_deg_);
+  PF_RETURN_IF_ERROR(optional_range(light_diffuse_, "light_diffuse", &render->light_diffuse));
+  PF_RETURN_IF_ERROR(optional_range(ambient_light_, "ambient_light", &render->ambient_light));
+  const Status valid = render->validate();
+  PF_CHECK(valid.ok()) << "parameter " << valid.message();
+  return Status::Ok();
+}
+
 Status SimWorldNode::open(Context& ctx) {
   sim::PushWorldConfig config;
   PF_RETURN_IF_ERROR(build_config(ctx, &config));
+  sim::ImageDegradationConfig image;
+  sim::RenderRandomizationConfig render;
+  PF_RETURN_IF_ERROR(build_image_config(ctx, &image, &render));
   PF_RETURN_IF_ERROR(sim::PushWorld::create(config, &world_));
   const double camera_hz = ctx.param(camera_hz_), pose_hz = ctx.param(pose_hz_);
   if (camera_hz > 0) PF_RETURN_IF_ERROR(sim::CameraRenderer::create(*world_, &renderer_));
@@ -151,13 +213,10 @@ Status SimWorldNode::open(Context& ctx) {
   camera_schedule_.emplace(camera_hz);
 
   graph_seed_ = ctx.seed();
-  sim::ImageDegradationConfig image;
-  image.noise_sigma = ctx.param(image_noise_sigma_);
-  image.motion_blur_exposure_s = ctx.param(motion_blur_exposure_s_);
-  PF_RETURN_IF_ERROR(read_range(ctx.param(exposure_gain_), "exposure_gain", &image.exposure_gain_min,
-                                &image.exposure_gain_max));
-  PF_RETURN_IF_ERROR(image.validate());
+  image_degrader_.reset();
+  render_randomizer_.reset();
   if (image.enabled()) image_degrader_.emplace(image, sim::mix_seed(graph_seed_, 0x1111));
+  if (render.enabled()) render_randomizer_.emplace(render, sim::mix_seed(graph_seed_, 0x3333));
   sim::PoseNoiseConfig pose;
   pose.position_sigma_m = ctx.param(pose_noise_m_);
   pose.yaw_sigma_rad = ctx.param(pose_noise_yaw_rad_);
@@ -267,6 +326,12 @@ Status SimWorldNode::publish_images(ProcessContext& ctx) {
   sim::RenderRequest request;
   request.depth = ctx.param(render_depth_);
   request.mask = ctx.param(render_mask_);
+  // Drawn for every image, whichever ports are connected, so a seed gives the same looks in every graph.
+  sim::SceneAppearance appearance;
+  if (render_randomizer_) {
+    appearance = render_randomizer_->draw();
+    request.appearance = &appearance;
+  }
   sim::RenderedFrame frame;
   PF_RETURN_IF_ERROR(renderer_->render(*world_, request, &frame));
   if (image_degrader_) image_degrader_->apply(&frame.rgb, world_->robot_state().w, world_->intrinsics().fx);

@@ -22,6 +22,7 @@
 #include <pushflow/sim/camera_renderer.h>
 #include <pushflow/sim/degradations.h>
 #include <pushflow/sim/push_world.h>
+#include <pushflow/sim/render_randomization.h>
 
 #include "periodic_schedule.h"
 
@@ -39,6 +40,8 @@ class SimWorldNode : public Node {
 
  private:
   Status build_config(Context& ctx, sim::PushWorldConfig* config) const;
+  Status build_image_config(Context& ctx, sim::ImageDegradationConfig* image,
+                            sim::RenderRandomizationConfig* render) const;
   void start_trial(ProcessContext& ctx);
   void publish_poses(ProcessContext& ctx);
   Status publish_images(ProcessContext& ctx);
@@ -65,13 +68,18 @@ class SimWorldNode : public Node {
   Param<double> cmd_timeout_s_, max_v_, max_w_, max_accel_, max_ang_accel_;
   Param<double> success_radius_m_, arrival_radius_m_, settle_s_, contact_lost_s_, timeout_s_;
   Param<bool> stop_on_episode_end_;
-  Param<double> image_noise_sigma_, motion_blur_exposure_s_, pose_noise_m_, pose_noise_yaw_rad_;
+  Param<std::vector<double>> image_noise_sigma_, image_blur_sigma_px_;
+  Param<double> motion_blur_exposure_s_, pose_noise_m_, pose_noise_yaw_rad_;
+  Param<std::vector<double>> floor_tint_brightness_, floor_tint_saturation_, floor_texrepeat_scale_;
+  Param<std::vector<double>> light_diffuse_, ambient_light_;
+  Param<double> light_cone_deg_;
   Param<std::string> assets_dir_;
 
   // Run state (from open()).
   std::unique_ptr<sim::PushWorld> world_;
   std::unique_ptr<sim::CameraRenderer> renderer_;
   std::optional<sim::ImageDegrader> image_degrader_;
+  std::optional<sim::RenderRandomizer> render_randomizer_;
   std::optional<sim::PoseNoise> pose_noise_;
   std::optional<PeriodicSchedule> pose_schedule_, camera_schedule_;
   uint64_t graph_seed_ = 0;

@@ -1,6 +1,7 @@
 // sim_world node: contract, publishing rates and stamps, world time = graph time, commands (good, malformed,
-// missing), episode events and stop requests, parameter and asset errors. Driven by a test-double context that
-// plays the executor's part for a source (tick at 0, then at each scheduled time).
+// missing), episode events and stop requests, render randomisation (RGB only, seeded), parameter and asset errors.
+// Driven by a test-double context that plays the executor's part for a source (tick at 0, then at each scheduled
+// time).
 
 #include "sim_world_node.h"
 
@@ -8,6 +9,7 @@
 #include <pushflow/sim/seeded_random.h>
 
 #include <gtest/gtest.h>
+#include <opencv2/core.hpp>
 #include <spdlog/sinks/null_sink.h>
 #include <spdlog/spdlog.h>
 
@@ -16,6 +18,7 @@
 #include <map>
 #include <memory>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace pushflow::sim_world {
@@ -68,7 +71,8 @@ class FakeExecutorContextForTest : public ProcessContext {
   const std::string& node_name() const override { return name_; }
   spdlog::logger& log() override { return *logger_; }
   int64_t now_ns() const override { return now_ns_; }
-  uint64_t seed() const override { return 1234; }
+  uint64_t seed() const override { return seed_; }
+  void set_seed(uint64_t seed) { seed_ = seed; }
   void request_stop(const std::string& reason) override {
     stopped_ = true;
     stop_reason_ = reason;
@@ -93,6 +97,7 @@ class FakeExecutorContextForTest : public ProcessContext {
   };
   NodeContract contract_;
   std::string name_ = "world";
+  uint64_t seed_ = 1234;
   std::shared_ptr<spdlog::logger> logger_;
   std::vector<ParamValue> params_;
   Packet command_;
@@ -261,6 +266,118 @@ TEST(SimWorldNode, SeveralEpisodesRunBackToBack) {
     EXPECT_EQ(events[i].second->kind(), i % 2 == 0 ? msg::EpisodeEvent::START : msg::EpisodeEvent::TIMEOUT) << i;
   EXPECT_NE(events[0].second->detail(), events[2].second->detail());  // different trials
   EXPECT_TRUE(ctx.stopped());
+}
+
+// The randomisation the dataset graph uses (graphs/make_dataset.pbtxt).
+void set_render_randomisation(FakeExecutorContextForTest& ctx) {
+  ctx.set_param("floor_tint_brightness", std::vector<double>{0.5, 1.0});
+  ctx.set_param("floor_tint_saturation", std::vector<double>{0.0, 0.5});
+  ctx.set_param("floor_texrepeat_scale", std::vector<double>{0.5, 2.0});
+  ctx.set_param("light_cone_deg", 40.0);
+  ctx.set_param("light_diffuse", std::vector<double>{0.3, 0.9});
+  ctx.set_param("ambient_light", std::vector<double>{0.15, 0.5});
+  ctx.set_param("exposure_gain", std::vector<double>{0.7, 1.3});
+  ctx.set_param("image_noise_sigma", std::vector<double>{0.0, 6.0});
+  ctx.set_param("image_blur_sigma_px", std::vector<double>{0.0, 1.2});
+}
+
+// Images of a world run for 0.4 s (7 frames at 15 Hz) with the robot standing still.
+struct Frames {
+  std::vector<cv::Mat> rgb, mask, depth;
+};
+Frames run_frames(FakeExecutorContextForTest& ctx, SimWorldNode& node) {
+  Frames f;
+  ctx.set_param("render_mask", true);
+  ctx.set_param("render_depth", true);
+  const Status s = node.open(ctx);
+  EXPECT_TRUE(s.ok()) << s.message();
+  if (!s.ok()) return f;
+  ctx.run_until(node, 4 * kSecond / 10);
+  for (const auto& [stamp, frame] : ctx.outputs<ImageFrame>("image")) f.rgb.push_back(frame->pixels);
+  for (const auto& [stamp, frame] : ctx.outputs<ImageFrame>("mask")) f.mask.push_back(frame->pixels);
+  for (const auto& [stamp, frame] : ctx.outputs<ImageFrame>("depth")) f.depth.push_back(frame->pixels);
+  return f;
+}
+
+double mean_abs_difference(const cv::Mat& a, const cv::Mat& b) { return cv::norm(a, b, cv::NORM_L1) / a.total(); }
+
+TEST(SimWorldNode, RenderRandomisationChangesEachImageButNotTheGroundTruth) {
+  SimWorldNode plain_node, varied_node;
+  FakeExecutorContextForTest plain_ctx(plain_node.contract()), varied_ctx(varied_node.contract());
+  set_render_randomisation(varied_ctx);
+  const Frames plain = run_frames(plain_ctx, plain_node), varied = run_frames(varied_ctx, varied_node);
+  ASSERT_EQ(plain.rgb.size(), 7u);
+  ASSERT_EQ(varied.rgb.size(), plain.rgb.size());
+  ASSERT_EQ(varied.mask.size(), plain.mask.size());
+  for (size_t k = 0; k < plain.rgb.size(); ++k) {
+    EXPECT_GT(mean_abs_difference(plain.rgb[k], varied.rgb[k]), 3.0) << "frame " << k;
+    // Same physics, same ground truth: randomisation touches the RGB only.
+    EXPECT_EQ(cv::norm(plain.mask[k], varied.mask[k], cv::NORM_INF), 0.0) << "frame " << k;
+    EXPECT_EQ(cv::norm(plain.depth[k], varied.depth[k], cv::NORM_INF), 0.0) << "frame " << k;
+  }
+  // The robot stands still: late frames show the same state, and the same mask, but a new look every time.
+  const size_t a = plain.rgb.size() - 2, b = plain.rgb.size() - 1;
+  EXPECT_EQ(cv::norm(plain.mask[a], plain.mask[b], cv::NORM_INF), 0.0);
+  EXPECT_LT(mean_abs_difference(plain.rgb[a], plain.rgb[b]), 0.5);
+  EXPECT_GT(mean_abs_difference(varied.rgb[a], varied.rgb[b]), 3.0);
+}
+
+TEST(SimWorldNode, RenderRandomisationIsSeededByTheGraph) {
+  SimWorldNode first_node, second_node, other_seed_node;
+  FakeExecutorContextForTest first(first_node.contract()), second(second_node.contract()),
+      other_seed(other_seed_node.contract());
+  set_render_randomisation(first);
+  set_render_randomisation(second);
+  set_render_randomisation(other_seed);
+  other_seed.set_seed(99);
+  const Frames a = run_frames(first, first_node), b = run_frames(second, second_node),
+               c = run_frames(other_seed, other_seed_node);
+  ASSERT_EQ(a.rgb.size(), 7u);
+  ASSERT_EQ(b.rgb.size(), a.rgb.size());
+  ASSERT_EQ(c.rgb.size(), a.rgb.size());
+  for (size_t k = 0; k < a.rgb.size(); ++k) EXPECT_EQ(cv::norm(a.rgb[k], b.rgb[k], cv::NORM_INF), 0.0) << k;
+  // Another graph seed draws another trial too, so only the looks are compared: the floor far ahead (top rows).
+  const cv::Rect far_floor(0, 0, a.rgb[0].cols, a.rgb[0].rows / 4);
+  EXPECT_GT(mean_abs_difference(a.rgb[3](far_floor), c.rgb[3](far_floor)), 3.0);
+}
+
+TEST(SimWorldNode, NeutralRandomisationSettingsGiveTheDefaultImages) {
+  SimWorldNode default_node, neutral_node;
+  FakeExecutorContextForTest default_ctx(default_node.contract()), neutral_ctx(neutral_node.contract());
+  neutral_ctx.set_param("floor_tint_brightness", std::vector<double>{1.0, 1.0});
+  neutral_ctx.set_param("floor_tint_saturation", std::vector<double>{0.0, 0.0});
+  neutral_ctx.set_param("floor_texrepeat_scale", std::vector<double>{1.0, 1.0});
+  neutral_ctx.set_param("light_cone_deg", 0.0);
+  neutral_ctx.set_param("image_noise_sigma", std::vector<double>{0.0, 0.0});
+  neutral_ctx.set_param("image_blur_sigma_px", std::vector<double>{0.0, 0.0});
+  const Frames a = run_frames(default_ctx, default_node), b = run_frames(neutral_ctx, neutral_node);
+  ASSERT_EQ(a.rgb.size(), 7u);
+  ASSERT_EQ(b.rgb.size(), a.rgb.size());
+  for (size_t k = 0; k < a.rgb.size(); ++k) EXPECT_EQ(cv::norm(a.rgb[k], b.rgb[k], cv::NORM_INF), 0.0) << k;
+}
+
+TEST(SimWorldNode, BadRandomisationRangesFailOpenNamingTheParameter) {
+  const std::vector<std::pair<std::string, ParamValue>> bad = {
+      {"floor_tint_brightness", std::vector<double>{0.9, 0.2}},  // min > max
+      {"floor_tint_saturation", std::vector<double>{-0.2, 0.5}},  // negative
+      {"floor_texrepeat_scale", std::vector<double>{0.0, 2.0}},
+      {"light_cone_deg", 120.0},
+      {"light_diffuse", std::vector<double>{-0.1, 0.5}},
+      {"ambient_light", std::vector<double>{0.5}},  // not a range
+      {"image_blur_sigma_px", std::vector<double>{2.0, 1.0}},
+      {"image_noise_sigma", std::vector<double>{-1.0}},
+      {"image_noise_sigma", std::vector<double>{1.0, 2.0, 3.0}},
+      {"exposure_gain", std::vector<double>{1.3, 0.7}},
+  };
+  for (const auto& [name, value] : bad) {
+    SimWorldNode node;
+    FakeExecutorContextForTest ctx(node.contract());
+    ctx.set_param(name, value);
+    const Status s = node.open(ctx);
+    ASSERT_FALSE(s.ok()) << name;
+    EXPECT_NE(s.message().find(name), std::string::npos) << s.message();
+    RecordProperty(name, s.message());
+  }
 }
 
 TEST(SimWorldNode, BadParametersAndAssetsFailOpenWithAClearMessage) {

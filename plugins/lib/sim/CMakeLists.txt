@@ -13,6 +13,7 @@ add_library(pushflow_sim STATIC
   src/initial_placement.cpp
   src/push_world.cpp
   src/camera_renderer.cpp
+  src/render_randomization.cpp
   src/degradations.cpp)
 # Of the SDK only the header-only pushflow::Status is used, so no link to libpushflow_sdk is needed.
 target_include_directories(pushflow_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include ${CMAKE_CURRENT_SOURCE_DIR}/../../../framework/include)

@@ -15,7 +15,7 @@ struct CameraRenderer::Impl {
   std::vector<unsigned char> gl_buffer;  // OSMesa's window-system buffer; MuJoCo draws into its own offscreen FBO
   int width = 0, height = 0;
   const mjModel* model = nullptr;
-  int box_geom = -1;
+  int box_geom = -1, floor_geom = -1;
   mjvScene scene;
   mjvCamera camera;
   mjvOption option;
@@ -38,13 +38,40 @@ struct CameraRenderer::Impl {
   }
   // Releases the context from this thread, so that the next render() may run on another one.
   static void release_current() { OSMesaMakeCurrent(nullptr, nullptr, 0, 0, 0); }
-  // One render pass; segmentation pass draws every geom in its id colour.
-  void draw(mjData* data, bool segmentation) {
+  // One render pass; segmentation pass draws every geom in its id colour. `appearance` (may be null) changes the
+  // abstract scene that mjv_updateScene made from the model, so the shared model is never written to.
+  void draw(mjData* data, bool segmentation, const SceneAppearance* appearance = nullptr) {
     scene.flags[mjRND_SEGMENT] = segmentation;
     scene.flags[mjRND_IDCOLOR] = segmentation;
     mjv_updateScene(model, data, &option, nullptr, &camera, mjCAT_ALL, &scene);
+    if (appearance) apply(*appearance);
     const mjrRect viewport{0, 0, width, height};
     mjr_render(viewport, &scene, &context);
+  }
+  // mjv_updateScene copies the floor material's rgba and texrepeat into its mjvGeom, the lights' colours from the
+  // model (the headlight's from vis.headlight) and the sun's direction from mjData light_xdir into scene.lights;
+  // mjr_render reads only the scene.
+  void apply(const SceneAppearance& a) {
+    for (int i = 0; i < scene.ngeom; ++i) {
+      mjvGeom& g = scene.geoms[i];
+      if (g.objtype != mjOBJ_GEOM || g.objid != floor_geom) continue;
+      if (a.floor_tint_rgb)
+        for (int c = 0; c < 3; ++c) g.rgba[c] *= (*a.floor_tint_rgb)[c];
+      if (a.floor_texrepeat_scale)
+        for (int c = 0; c < 2; ++c) g.texrepeat[c] *= *a.floor_texrepeat_scale;
+    }
+    for (int i = 0; i < scene.nlight; ++i) {
+      mjvLight& light = scene.lights[i];
+      if (light.headlight) {
+        if (a.headlight_ambient)
+          for (int c = 0; c < 3; ++c) light.ambient[c] = *a.headlight_ambient;
+      } else if (light.directional) {
+        if (a.sun_direction_W)
+          for (int c = 0; c < 3; ++c) light.dir[c] = (*a.sun_direction_W)[c];
+        if (a.sun_diffuse)
+          for (int c = 0; c < 3; ++c) light.diffuse[c] = *a.sun_diffuse;
+      }
+    }
   }
   void read(bool want_rgb, bool want_depth) {
     const mjrRect viewport{0, 0, width, height};
@@ -77,6 +104,7 @@ Status CameraRenderer::create(const PushWorld& world, std::unique_ptr<CameraRend
   impl->height = k.height_px;
   impl->model = world.mujoco_model();
   impl->box_geom = world.box_visual_geom_id();
+  impl->floor_geom = world.floor_geom_id();
   impl->gl = OSMesaCreateContextExt(OSMESA_RGBA, 24, 0, 0, nullptr);
   PF_CHECK(impl->gl != nullptr) << "cannot create an OSMesa (software OpenGL) context";
   impl->gl_buffer.resize(static_cast<size_t>(impl->width) * impl->height * 4);
@@ -126,7 +154,7 @@ Status CameraRenderer::render(PushWorld& world, const RenderRequest& request, Re
   *frame = RenderedFrame();
   bool depth_read = false;
   if (request.rgb) {
-    r.draw(world.mujoco_data(), /*segmentation=*/false);
+    r.draw(world.mujoco_data(), /*segmentation=*/false, request.appearance);
     r.read(/*want_rgb=*/true, request.depth);
     depth_read = request.depth;
     cv::flip(r.read_rgb, frame->rgb, 0);

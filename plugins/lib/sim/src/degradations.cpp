@@ -6,14 +6,21 @@
 
 namespace pushflow::sim {
 
+// Messages name the sim_world parameters that set the fields.
 Status ImageDegradationConfig::validate() const {
-  PF_CHECK(std::isfinite(noise_sigma) && noise_sigma >= 0 && noise_sigma <= 100)
-      << "image noise sigma must be in [0, 100] grey levels, got " << noise_sigma;
+  PF_CHECK(std::isfinite(noise_sigma_min) && std::isfinite(noise_sigma_max) && noise_sigma_min >= 0 &&
+           noise_sigma_max >= noise_sigma_min && noise_sigma_max <= 100)
+      << "image_noise_sigma must be a range with 0 <= min <= max <= 100 grey levels, got [" << noise_sigma_min << ", "
+      << noise_sigma_max << "]";
   PF_CHECK(std::isfinite(motion_blur_exposure_s) && motion_blur_exposure_s >= 0 && motion_blur_exposure_s <= 0.1)
-      << "motion blur exposure must be in [0, 0.1] s, got " << motion_blur_exposure_s;
+      << "motion_blur_exposure_s must be in [0, 0.1] s, got " << motion_blur_exposure_s;
+  PF_CHECK(std::isfinite(blur_sigma_min_px) && std::isfinite(blur_sigma_max_px) && blur_sigma_min_px >= 0 &&
+           blur_sigma_max_px >= blur_sigma_min_px && blur_sigma_max_px <= 10)
+      << "image_blur_sigma_px must be a range with 0 <= min <= max <= 10 px, got [" << blur_sigma_min_px << ", "
+      << blur_sigma_max_px << "]";
   PF_CHECK(std::isfinite(exposure_gain_min) && std::isfinite(exposure_gain_max) && exposure_gain_min > 0 &&
            exposure_gain_max >= exposure_gain_min && exposure_gain_max <= 4)
-      << "exposure gain range must satisfy 0 < min <= max <= 4, got [" << exposure_gain_min << ", "
+      << "exposure_gain must be a range with 0 < min <= max <= 4, got [" << exposure_gain_min << ", "
       << exposure_gain_max << "]";
   return Status::Ok();
 }
@@ -27,11 +34,15 @@ void ImageDegrader::apply(cv::Mat* rgb, double yaw_rate_radps, double fx_px) {
     const int length = static_cast<int>(std::lround(streak_px)) | 1;  // odd, so the streak is centred
     cv::blur(*rgb, *rgb, cv::Size(length, 1));
   }
+  // Ranges of zero width draw nothing, so fixed settings give the same stream as before ranges existed.
+  const double blur_sigma_px = random_.uniform(config_.blur_sigma_min_px, config_.blur_sigma_max_px);
+  if (blur_sigma_px > 0) cv::GaussianBlur(*rgb, *rgb, cv::Size(0, 0), blur_sigma_px);
   const double gain = random_.uniform(config_.exposure_gain_min, config_.exposure_gain_max);
   if (gain != 1.0) rgb->convertTo(*rgb, CV_8UC3, gain);
-  if (config_.noise_sigma > 0) {
+  const double noise_sigma = random_.uniform(config_.noise_sigma_min, config_.noise_sigma_max);
+  if (noise_sigma > 0) {
     cv::Mat noise(rgb->size(), CV_16SC3);
-    noise_.fill(noise, cv::RNG::NORMAL, 0.0, config_.noise_sigma);
+    noise_.fill(noise, cv::RNG::NORMAL, 0.0, noise_sigma);
     cv::Mat wide;
     rgb->convertTo(wide, CV_16SC3);
     wide += noise;

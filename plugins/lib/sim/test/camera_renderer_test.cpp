@@ -1,9 +1,11 @@
 // CameraRenderer: the box mask agrees with the box projected through K and T_R_C, depth is metric, RGB is in RGB
-// order, renders are repeatable; and the seeded image degradations.
+// order, renders are repeatable, a scene appearance changes the RGB only; the seeded appearance randomizer and the
+// seeded image degradations.
 
 #include <pushflow/sim/camera_renderer.h>
 #include <pushflow/sim/degradations.h>
 #include <pushflow/sim/push_world.h>
+#include <pushflow/sim/render_randomization.h>
 #include <pushflow/sim/seeded_random.h>
 
 #include <gtest/gtest.h>
@@ -13,6 +15,7 @@
 #include <algorithm>
 #include <cmath>
 #include <memory>
+#include <string>
 
 namespace pushflow::sim {
 namespace {
@@ -141,11 +144,195 @@ TEST_F(CameraRendererTest, RgbIsInRgbOrderAndRepeatable) {
   EXPECT_LT(max_depth, 1.5);
 }
 
+// Every part of a scene appearance on at once, each well away from the model's own look.
+SceneAppearance strong_appearance() {
+  SceneAppearance a;
+  a.floor_tint_rgb = Eigen::Vector3f(0.9f, 0.5f, 0.2f);
+  a.floor_texrepeat_scale = 3.0f;
+  a.sun_direction_W = Eigen::Vector3f(-0.5f, 0.3f, -0.81f).normalized();
+  a.sun_diffuse = 0.85f;
+  a.headlight_ambient = 0.15f;
+  return a;
+}
+
+TEST_F(CameraRendererTest, AppearanceChangesTheRgbButNotMaskOrDepth) {
+  world_->reset(3);
+  RenderedFrame plain, neutral, varied, again;
+  ASSERT_TRUE(renderer_->render(*world_, {true, true, true}, &plain).ok());
+  const SceneAppearance nothing_set;
+  RenderRequest request{true, true, true};
+  request.appearance = &nothing_set;
+  ASSERT_TRUE(renderer_->render(*world_, request, &neutral).ok());
+  EXPECT_EQ(cv::norm(plain.rgb, neutral.rgb, cv::NORM_INF), 0.0);  // unset parts keep the model's look exactly
+
+  const SceneAppearance strong = strong_appearance();
+  request.appearance = &strong;
+  ASSERT_TRUE(renderer_->render(*world_, request, &varied).ok());
+  EXPECT_GT(cv::norm(plain.rgb, varied.rgb, cv::NORM_L1) / plain.rgb.total(), 20.0);
+  EXPECT_EQ(cv::norm(plain.mask, varied.mask, cv::NORM_INF), 0.0);
+  EXPECT_EQ(cv::norm(plain.depth, varied.depth, cv::NORM_INF), 0.0);
+  // The tint is orange: the floor (bottom rows, outside the box) is now clearly redder than blue.
+  cv::Mat floor_only;
+  cv::bitwise_not(varied.mask, floor_only);
+  const cv::Scalar floor_mean = cv::mean(varied.rgb, floor_only);
+  EXPECT_GT(floor_mean[0], floor_mean[2] + 20) << floor_mean;
+
+  // Nothing is left behind in the model: the next plain render is the first one.
+  ASSERT_TRUE(renderer_->render(*world_, {true, true, true}, &again).ok());
+  EXPECT_EQ(cv::norm(plain.rgb, again.rgb, cv::NORM_INF), 0.0);
+}
+
+TEST_F(CameraRendererTest, EachAppearancePartChangesTheImage) {
+  world_->reset(3);
+  RenderedFrame plain;
+  ASSERT_TRUE(renderer_->render(*world_, {true, false, false}, &plain).ok());
+  const SceneAppearance strong = strong_appearance();
+  for (int part = 0; part < 5; ++part) {
+    SceneAppearance one;
+    if (part == 0) one.floor_tint_rgb = strong.floor_tint_rgb;
+    if (part == 1) one.floor_texrepeat_scale = strong.floor_texrepeat_scale;
+    if (part == 2) one.sun_direction_W = strong.sun_direction_W;
+    if (part == 3) one.sun_diffuse = strong.sun_diffuse;
+    if (part == 4) one.headlight_ambient = strong.headlight_ambient;
+    RenderRequest request;
+    request.appearance = &one;
+    RenderedFrame frame;
+    ASSERT_TRUE(renderer_->render(*world_, request, &frame).ok());
+    EXPECT_GT(cv::norm(plain.rgb, frame.rgb, cv::NORM_L1) / plain.rgb.total(), 2.0) << "part " << part;
+  }
+}
+
+TEST(RenderRandomizer, OffByDefaultSeededAndWithinItsRanges) {
+  RenderRandomizationConfig off;
+  ASSERT_TRUE(off.validate().ok());
+  EXPECT_FALSE(off.enabled());
+  const SceneAppearance none = RenderRandomizer(off, 1).draw();
+  EXPECT_FALSE(none.floor_tint_rgb || none.floor_texrepeat_scale || none.sun_direction_W || none.sun_diffuse ||
+               none.headlight_ambient);
+
+  RenderRandomizationConfig c;
+  c.floor_tint_brightness = {0.5, 1.0};
+  c.floor_tint_saturation = {0.0, 0.6};
+  c.floor_texrepeat_scale = {0.5, 2.0};
+  c.light_cone_deg = 40;
+  c.light_diffuse = UniformRange{0.3, 0.9};
+  c.ambient_light = UniformRange{0.15, 0.5};
+  ASSERT_TRUE(c.validate().ok());
+  EXPECT_TRUE(c.enabled());
+  RenderRandomizer a(c, 21), b(c, 21), other(c, 22);
+  double widest_cone_deg = 0;
+  for (int i = 0; i < 500; ++i) {
+    const SceneAppearance x = a.draw(), y = b.draw(), z = other.draw();
+    ASSERT_TRUE(x.floor_tint_rgb && x.floor_texrepeat_scale && x.sun_direction_W && x.sun_diffuse &&
+                x.headlight_ambient);
+    EXPECT_EQ(*x.floor_tint_rgb, *y.floor_tint_rgb);
+    EXPECT_EQ(*x.sun_direction_W, *y.sun_direction_W);
+    EXPECT_EQ(*x.headlight_ambient, *y.headlight_ambient);
+    EXPECT_NE(*x.sun_diffuse, *z.sun_diffuse);
+    // HSV: the largest channel is the brightness, the smallest brightness * (1 - saturation).
+    const float value = x.floor_tint_rgb->maxCoeff(), low = x.floor_tint_rgb->minCoeff();
+    EXPECT_GE(value, 0.5f - 1e-6f);
+    EXPECT_LE(value, 1.0f + 1e-6f);
+    EXPECT_GE(low, value * (1.0f - 0.6f) - 1e-5f);
+    EXPECT_GE(*x.floor_texrepeat_scale, 0.5f);
+    EXPECT_LE(*x.floor_texrepeat_scale, 2.0f);
+    EXPECT_NEAR(x.sun_direction_W->norm(), 1.0f, 1e-5f);
+    const double cone_deg = std::acos(-x.sun_direction_W->z()) * 180.0 / M_PI;
+    EXPECT_LE(cone_deg, 40.0 + 1e-3);
+    widest_cone_deg = std::max(widest_cone_deg, cone_deg);
+    EXPECT_GE(*x.sun_diffuse, 0.3f);
+    EXPECT_LE(*x.sun_diffuse, 0.9f);
+    EXPECT_GE(*x.headlight_ambient, 0.15f);
+    EXPECT_LE(*x.headlight_ambient, 0.5f);
+  }
+  EXPECT_GT(widest_cone_deg, 35.0);  // the whole cone is used
+}
+
+TEST(RenderRandomizer, HueSaturationValueToRgb) {
+  EXPECT_TRUE(hsv_to_rgb(0.0, 1.0, 1.0).isApprox(Eigen::Vector3f(1, 0, 0)));
+  EXPECT_TRUE(hsv_to_rgb(1.0 / 3, 1.0, 1.0).isApprox(Eigen::Vector3f(0, 1, 0)));
+  EXPECT_TRUE(hsv_to_rgb(2.0 / 3, 1.0, 0.5).isApprox(Eigen::Vector3f(0, 0, 0.5)));
+  EXPECT_TRUE(hsv_to_rgb(1.0 / 12, 1.0, 1.0).isApprox(Eigen::Vector3f(1, 0.5, 0)));  // orange
+  EXPECT_TRUE(hsv_to_rgb(0.37, 0.0, 0.8).isApprox(Eigen::Vector3f(0.8f, 0.8f, 0.8f)));
+}
+
+TEST(RenderRandomizationConfig, BadRangesNameTheField) {
+  const auto message = [](const RenderRandomizationConfig& c) {
+    const Status s = c.validate();
+    return s.ok() ? std::string("ok") : s.message();
+  };
+  RenderRandomizationConfig c;
+  c.floor_tint_brightness = {0.9, 0.5};
+  EXPECT_NE(message(c).find("floor_tint_brightness"), std::string::npos) << message(c);
+  c = RenderRandomizationConfig();
+  c.floor_tint_saturation = {0.0, 1.5};
+  EXPECT_NE(message(c).find("floor_tint_saturation"), std::string::npos) << message(c);
+  c = RenderRandomizationConfig();
+  c.floor_texrepeat_scale = {0.0, 1.0};
+  EXPECT_NE(message(c).find("floor_texrepeat_scale"), std::string::npos) << message(c);
+  c = RenderRandomizationConfig();
+  c.light_cone_deg = 95;
+  EXPECT_NE(message(c).find("light_cone_deg"), std::string::npos) << message(c);
+  c = RenderRandomizationConfig();
+  c.light_diffuse = UniformRange{-0.1, 0.5};
+  EXPECT_NE(message(c).find("light_diffuse"), std::string::npos) << message(c);
+  c = RenderRandomizationConfig();
+  c.ambient_light = UniformRange{0.5, std::nan("")};
+  EXPECT_NE(message(c).find("ambient_light"), std::string::npos) << message(c);
+}
+
+TEST(ImageDegrader, GaussianBlurAndNoiseRangesAreDrawnPerImage) {
+  cv::Mat base(60, 80, CV_8UC3, cv::Scalar(100, 120, 140));
+  cv::rectangle(base, cv::Rect(30, 10, 10, 40), cv::Scalar(250, 250, 250), cv::FILLED);
+  ImageDegradationConfig blur;
+  blur.blur_sigma_min_px = blur.blur_sigma_max_px = 1.5;
+  ASSERT_TRUE(blur.validate().ok());
+  ASSERT_TRUE(blur.enabled());
+  cv::Mat e = base.clone();
+  ImageDegrader(blur, 1).apply(&e, 0, 260);
+  EXPECT_LT(e.at<cv::Vec3b>(30, 30)[0], 250);      // the bar's edge is softened...
+  EXPECT_GT(e.at<cv::Vec3b>(30, 29)[0], 100 + 5);  // ...in every direction
+  EXPECT_GT(e.at<cv::Vec3b>(9, 35)[0], 100 + 5);
+  EXPECT_EQ(e.at<cv::Vec3b>(30, 5), base.at<cv::Vec3b>(30, 5));  // flat regions stay flat
+
+  // A sigma range: each image gets its own sigma, so the measured noise varies from image to image.
+  ImageDegradationConfig noisy;
+  noisy.noise_sigma_min = 0;
+  noisy.noise_sigma_max = 6;
+  noisy.blur_sigma_min_px = 0;
+  noisy.blur_sigma_max_px = 1.2;
+  ASSERT_TRUE(noisy.validate().ok());
+  ImageDegrader a(noisy, 5), b(noisy, 5);
+  const cv::Mat flat(60, 80, CV_8UC3, cv::Scalar(128, 128, 128));
+  double lowest = 1e9, highest = 0;
+  for (int i = 0; i < 30; ++i) {
+    cv::Mat x = flat.clone(), y = flat.clone();
+    a.apply(&x, 0, 260);
+    b.apply(&y, 0, 260);
+    ASSERT_EQ(cv::norm(x, y, cv::NORM_INF), 0.0);
+    const double sigma = cv::norm(x, flat, cv::NORM_L2) / std::sqrt(double(flat.total() * 3));
+    EXPECT_LT(sigma, 6.5);
+    lowest = std::min(lowest, sigma), highest = std::max(highest, sigma);
+  }
+  EXPECT_LT(lowest, 2.0);
+  EXPECT_GT(highest, 4.5);
+
+  ImageDegradationConfig bad;
+  bad.blur_sigma_min_px = 2;
+  bad.blur_sigma_max_px = 1;
+  ASSERT_FALSE(bad.validate().ok());
+  EXPECT_NE(bad.validate().message().find("image_blur_sigma_px"), std::string::npos);
+  bad = ImageDegradationConfig();
+  bad.noise_sigma_min = -1;
+  ASSERT_FALSE(bad.validate().ok());
+  EXPECT_NE(bad.validate().message().find("image_noise_sigma"), std::string::npos);
+}
+
 TEST(ImageDegrader, IsSeededAndDoesWhatItSays) {
   cv::Mat base(60, 80, CV_8UC3, cv::Scalar(100, 120, 140));
   cv::rectangle(base, cv::Rect(30, 10, 10, 40), cv::Scalar(250, 250, 250), cv::FILLED);
   ImageDegradationConfig noisy;
-  noisy.noise_sigma = 5;
+  noisy.noise_sigma_min = noisy.noise_sigma_max = 5;
   ASSERT_TRUE(noisy.validate().ok());
   cv::Mat a = base.clone(), b = base.clone(), c = base.clone();
   ImageDegrader(noisy, 11).apply(&a, 0, 260);

@@ -13,10 +13,14 @@
 //   mask  CV_8UC1, 255 where the box is visible, 0 elsewhere (occlusion by the robot's bumper included)
 // The camera is world.T_R_C() with intrinsics world.intrinsics().
 //
+// A request may carry a SceneAppearance (render_randomization.h): the floor tint and checker scale and the lights
+// it sets apply to the RGB pass only, so mask and depth are those of the unchanged scene.
+//
 // Threading: an OpenGL context is used by one thread at a time; render() makes it current on the calling thread,
 // so calls may come from different threads as long as they do not overlap.
 
 #include <pushflow/sim/push_world.h>
+#include <pushflow/sim/render_randomization.h>
 #include <pushflow/status.h>
 
 #include <opencv2/core.hpp>
@@ -29,6 +33,7 @@ struct RenderRequest {
   bool rgb = true;
   bool depth = false;
   bool mask = false;
+  const SceneAppearance* appearance = nullptr;  // not owned; nullptr = the model's own look
 };
 
 struct RenderedFrame {

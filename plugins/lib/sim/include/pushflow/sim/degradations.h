@@ -1,6 +1,6 @@
 #pragma once
-// Optional, seeded imperfections for the simulated sensors: camera noise, motion blur and exposure changes for the
-// images; Gaussian noise for the motion-capture pose streams. All are off by default (zero settings).
+// Optional, seeded imperfections for the simulated sensors: camera noise, motion blur, defocus blur and exposure
+// changes for the images; Gaussian noise for the motion-capture pose streams. All are off by default (zero settings).
 
 #include <pushflow/sim/push_world.h>
 #include <pushflow/sim/seeded_random.h>
@@ -13,20 +13,27 @@
 namespace pushflow::sim {
 
 struct ImageDegradationConfig {
-  double noise_sigma = 0.0;          // additive Gaussian pixel noise, in 8-bit grey levels
+  // Additive Gaussian pixel noise, in 8-bit grey levels; its sigma is drawn per frame in [min, max].
+  double noise_sigma_min = 0.0;
+  double noise_sigma_max = 0.0;
   double motion_blur_exposure_s = 0.0;  // shutter time: the horizontal blur streak is fx * |w| * exposure pixels
+  // Gaussian blur (defocus), sigma in pixels drawn per frame in [min, max]; 0 = none.
+  double blur_sigma_min_px = 0.0;
+  double blur_sigma_max_px = 0.0;
   double exposure_gain_min = 1.0;    // per-frame brightness gain, drawn uniformly in [min, max]
   double exposure_gain_max = 1.0;
   Status validate() const;
   bool enabled() const {
-    return noise_sigma > 0 || motion_blur_exposure_s > 0 || exposure_gain_min != 1.0 || exposure_gain_max != 1.0;
+    return noise_sigma_max > 0 || motion_blur_exposure_s > 0 || blur_sigma_max_px > 0 || exposure_gain_min != 1.0 ||
+           exposure_gain_max != 1.0;
   }
 };
 
 class ImageDegrader {
  public:
   ImageDegrader(const ImageDegradationConfig& config, uint64_t seed);
-  // Degrades a CV_8UC3 image in place. `yaw_rate_radps` and `fx_px` size the rotational motion blur.
+  // Degrades a CV_8UC3 image in place: motion blur, defocus blur, exposure gain, then noise (the order of a camera).
+  // `yaw_rate_radps` and `fx_px` size the rotational motion blur.
   void apply(cv::Mat* rgb, double yaw_rate_radps, double fx_px);
 
  private:

@@ -143,6 +143,7 @@ class PushWorld {
   const mjModel_* mujoco_model() const { return model_; }
   mjData_* mujoco_data() { return data_; }
   int box_visual_geom_id() const { return box_visual_geom_; }
+  int floor_geom_id() const { return floor_geom_; }
   int camera_id() const { return camera_id_; }
 
  private:
