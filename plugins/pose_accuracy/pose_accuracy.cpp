@@ -2,6 +2,8 @@
 // CSV row per estimate (scene_id,im_id,obj_id,score,R,t,time) and records ADD, the thesis' AUC of ADD (recall
 // averaged over 0.02..0.10 d) and BOP's recall at 0.1 d as run metrics, so `--trials` reports them. Given the RoI
 // of the frame, it also records the mIoU of that RoI against the RoI the ground-truth pose would have given.
+// The rows' scene_id and im_id are the parameter and a frame counter, unless a dataset player says which BOP image a
+// frame is (bop_player's scene_id and im_id outputs), so that the rows match the dataset's ground truth.
 #include <pushflow/pushflow.h>
 
 #include <pose_metrics/bop_results.h>
@@ -10,6 +12,8 @@
 #include <pose_metrics/model_points.h>
 #include <pose_metrics/pose_accuracy.h>
 #include <surface_codes/message_geometry.h>
+
+#include <cmath>
 
 namespace pushflow {
 
@@ -21,6 +25,10 @@ class PoseAccuracy : public Node {
     robot_ = declare_input<msg::Pose>("robot_pose", "T_W_R at the frame; wire LATEST_BEFORE interpolate: true");
     camera_ = declare_input<msg::CameraInfo>("camera_info", "K and T_R_C; wire LATEST_BEFORE");
     roi_ = declare_input<msg::Roi>("roi", "the frame's RoI (pose_to_bbox.roi); wire LATEST_BEFORE", false);
+    scene_id_in_ = declare_input<msg::Scalar>(
+        "scene_id", "BOP scene id of the frame (bop_player.scene_id); wire LATEST_BEFORE; else the parameter", false);
+    im_id_in_ = declare_input<msg::Scalar>(
+        "im_id", "BOP image id of the frame (bop_player.im_id); wire LATEST_BEFORE; else a frame counter", false);
     pad_ratio_ = declare_param<double>("pad_ratio", 1.5, "padding of the ground-truth RoI, as pose_to_bbox's", {1, 10});
     model_ = declare_param<std::string>("model", PUSHFLOW_DEFAULT_OBJECT_MODEL, "object model PLY (mm)");
     results_ = declare_param<std::string>("results_csv", "", "BOP results CSV to write; empty = none");
@@ -55,8 +63,12 @@ class PoseAccuracy : public Node {
       ious_.push_back(metrics::box_iou(roi_box(*roi), truth_roi_box(T_C_O_truth, camera, ctx.param(pad_ratio_))));
     }
     if (!ctx.param(results_).empty()) {
-      PF_RETURN_IF_ERROR(writer_.write(metrics::BopResult::from_pose(
-          static_cast<int>(ctx.param(scene_id_)), frame_++, static_cast<int>(ctx.param(obj_id_)), 1.0, T_C_O, -1.0)));
+      int scene_id = static_cast<int>(ctx.param(scene_id_)), im_id = frame_;
+      PF_RETURN_IF_ERROR(read_id(ctx.input(scene_id_in_), "scene_id", &scene_id));
+      PF_RETURN_IF_ERROR(read_id(ctx.input(im_id_in_), "im_id", &im_id));
+      ++frame_;
+      PF_RETURN_IF_ERROR(writer_.write(
+          metrics::BopResult::from_pose(scene_id, im_id, static_cast<int>(ctx.param(obj_id_)), 1.0, T_C_O, -1.0)));
     }
     return Status::Ok();
   }
@@ -79,6 +91,14 @@ class PoseAccuracy : public Node {
   }
 
  private:
+  // An id from an input, when one is connected and has arrived: a non-negative integer.
+  static Status read_id(const msg::Scalar* in, const char* port, int* id) {
+    if (!in) return Status::Ok();
+    const double v = in->value();
+    PF_CHECK(v >= 0 && v <= 1e9 && v == std::floor(v)) << "input '" << port << "': " << v << " is not a BOP id";
+    *id = static_cast<int>(v);
+    return Status::Ok();
+  }
   // The image area a RoI covers: image = (x0, y0) + roi pixel * scale, integer coordinates at pixel centres.
   static metrics::Box2d roi_box(const msg::Roi& r) {
     const double half = 0.5 * r.scale();
@@ -102,6 +122,7 @@ class PoseAccuracy : public Node {
   InputPort<msg::Pose> estimate_, truth_, robot_;
   InputPort<msg::CameraInfo> camera_;
   InputPort<msg::Roi> roi_;
+  InputPort<msg::Scalar> scene_id_in_, im_id_in_;
   Param<double> pad_ratio_;
   Param<std::string> model_, results_;
   Param<int64_t> scene_id_, obj_id_;

@@ -302,6 +302,60 @@ TEST(BopGroundTruth, ReadsSceneGtAndModelsInfo) {
   std::remove(info_path.c_str());
 }
 
+TEST(BopGroundTruth, ReadsCameraSceneCameraAndVisibleFractions) {
+  const std::string camera_path = temp_path("camera.json");
+  write_text(camera_path, R"({"width": 640, "height": 360, "fx": 260.8, "fy": 260.8, "cx": 320, "cy": 180,
+                              "depth_scale": 0.1})");
+  BopCamera camera;
+  Status s = read_bop_camera(camera_path, &camera);
+  ASSERT_TRUE(s.ok()) << s.message();
+  EXPECT_EQ(camera.width, 640);
+  EXPECT_EQ(camera.height, 360);
+  EXPECT_EQ(camera.fx, 260.8);
+  write_text(camera_path, R"({"width": 640.5, "height": 360, "fx": 1, "fy": 1, "cx": 0, "cy": 0})");
+  s = read_bop_camera(camera_path, &camera);
+  EXPECT_FALSE(s.ok());
+  EXPECT_NE(s.message().find(camera_path), std::string::npos) << s.message();
+
+  const std::string scene_camera_path = temp_path("scene_camera.json");
+  write_text(scene_camera_path,
+             R"({"3": {"cam_K": [500, 0, 320, 0, 501, 180, 0, 0, 1], "depth_scale": 0.1},
+                 "1": {"cam_K": [500, 0, 320, 0, 501, 180, 0, 0, 1], "cam_R_w2c": [0, -1, 0, 1, 0, 0, 0, 0, 1],
+                       "cam_t_w2c": [10, 20, 30]}})");
+  std::vector<SceneCamera> cameras;
+  s = read_scene_camera(scene_camera_path, &cameras);
+  ASSERT_TRUE(s.ok()) << s.message();
+  ASSERT_EQ(cameras.size(), 2u);
+  EXPECT_EQ(cameras[0].im_id, 1);  // ordered by image
+  EXPECT_TRUE(cameras[0].has_world_pose);
+  EXPECT_EQ(cameras[0].R_w2c(0, 1), -1.0);
+  EXPECT_EQ(cameras[0].t_w2c_mm, Eigen::Vector3d(10, 20, 30));
+  EXPECT_EQ(cameras[0].K(1, 1), 501.0);
+  EXPECT_FALSE(cameras[1].has_world_pose);  // optional in BOP
+  write_text(scene_camera_path, R"({"0": {"cam_K": [500, 0, 320, 0, 501, 180, 0, 0, 1], "cam_R_w2c": [1, 0, 0,
+                                     0, 1, 0, 0, 0, 1]}})");
+  s = read_scene_camera(scene_camera_path, &cameras);
+  EXPECT_FALSE(s.ok());
+  EXPECT_NE(s.message().find("cam_t_w2c"), std::string::npos) << s.message();
+  write_text(scene_camera_path, R"({"0": {"cam_K": [0, 0, 320, 0, 501, 180, 0, 0, 1]}})");
+  EXPECT_FALSE(read_scene_camera(scene_camera_path, &cameras).ok());
+
+  const std::string info_path = temp_path("scene_gt_info.json");
+  write_text(info_path, R"({"0": [{"visib_fract": 0.5, "px_count_all": 10}, {"visib_fract": 0.05}], "2": []})");
+  std::map<int, std::vector<double>> visib;
+  s = read_scene_gt_visib_fract(info_path, &visib);
+  ASSERT_TRUE(s.ok()) << s.message();
+  EXPECT_EQ(visib.at(0), (std::vector<double>{0.5, 0.05}));
+  EXPECT_TRUE(visib.at(2).empty());
+  write_text(info_path, R"({"0": [{"px_count_all": 10}]})");
+  s = read_scene_gt_visib_fract(info_path, &visib);
+  EXPECT_FALSE(s.ok());
+  EXPECT_NE(s.message().find("visib_fract"), std::string::npos) << s.message();
+  std::remove(camera_path.c_str());
+  std::remove(scene_camera_path.c_str());
+  std::remove(info_path.c_str());
+}
+
 TEST(PoseEvaluation, MissingEstimatesCountAgainstRecall) {
   const std::vector<Eigen::Vector3d> pts = sample_surface_points(box_model(0.49, 0.33, 0.365), 200);
   std::vector<GtPose> gt(4);
