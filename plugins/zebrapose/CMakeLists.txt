@@ -1,13 +1,11 @@
 # The dense-correspondence CNN (ZebraPose-style, ONNX) on OpenCV DNN. The node and its helpers are a static library
 # so the unit test can drive them without loading the plugin.
 add_library(pushflow_zebrapose_core STATIC
-  sha256.cpp
-  model_card.cpp
   code_net.cpp
   zebrapose_node.cpp)
 target_include_directories(pushflow_zebrapose_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(pushflow_zebrapose_core
-  PUBLIC pushflow::sdk pushflow_surface_codes opencv_dnn
+  PUBLIC pushflow::sdk pushflow_model_card pushflow_surface_codes opencv_dnn
   PRIVATE pushflow_warnings)
 
 pushflow_add_plugin(NAME zebrapose SOURCES plugin.cpp LIBS pushflow_zebrapose_core)

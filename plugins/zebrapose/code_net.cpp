@@ -11,6 +11,23 @@ std::string shape_string(const cv::Mat& blob) {
   return blob.dims ? s.str() : "empty";
 }
 
+Status code_net_shape_from_card(const model_card::ModelCardFile& card_file, CodeNetShape* shape) {
+  const model::ModelCard& card = card_file.card;
+  PF_CHECK(card.input_size() > 0 && card_file.input_width() == card.input_size() &&
+           card_file.input_height() == card.input_size())
+      << card_file.where("input_size") << ": a code network's input is square, input_size a side (positive), is "
+      << card_file.input_width() << " x " << card_file.input_height() << " (input_size " << card.input_size() << ")";
+  PF_CHECK(card.output_size() > 0 && card.input_size() % card.output_size() == 0)
+      << card_file.where("output_size") << ": output_size must be positive and divide input_size "
+      << card.input_size() << ", is " << card.output_size();
+  PF_CHECK(card.code_bits() >= 1 && card.code_bits() <= 24)
+      << card_file.where("code_bits") << ": code_bits must be 1..24 for a code network, is " << card.code_bits();
+  PF_CHECK(!card.codes_file().empty()) << card_file.where("codes_file")
+                                       << ": codes_file is not set (a code network needs its code book)";
+  *shape = {card.input_size(), card.output_size(), card.code_bits()};
+  return Status::Ok();
+}
+
 Status CodeNet::load(const std::string& onnx_path, const CodeNetShape& shape, int warmup_runs) {
   path_ = onnx_path;
   shape_ = shape;

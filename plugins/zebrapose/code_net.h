@@ -8,6 +8,8 @@
 //
 // Not thread-safe: one CodeNet runs one forward pass at a time (the node runs with max_concurrency 1).
 
+#include "model_card/model_card.h"
+
 #include <pushflow/status.h>
 
 #include <opencv2/dnn.hpp>
@@ -21,6 +23,11 @@ struct CodeNetShape {
   int output_size = 64;  // M
   int code_bits = 16;    // B
 };
+
+// What a code network's card must hold on top of what every card holds: a square input (input_width and
+// input_height unset or equal to input_size), output_size positive and dividing input_size, code_bits 1..24 and a
+// code book (codes_file). Errors name the card's line.
+Status code_net_shape_from_card(const model_card::ModelCardFile& card, CodeNetShape* shape);
 
 class CodeNet {
  public:

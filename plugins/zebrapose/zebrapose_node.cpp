@@ -1,7 +1,5 @@
 #include "zebrapose_node.h"
 
-#include "sha256.h"
-
 #include "surface_codes/asset_path.h"
 #include "surface_codes/code_map.h"
 #include "surface_codes/code_map_decoder.h"
@@ -9,9 +7,6 @@
 
 #include <opencv2/core/utility.hpp>
 #include <spdlog/spdlog.h>
-
-#include <algorithm>
-#include <cctype>
 
 namespace pushflow::zebrapose {
 
@@ -36,8 +31,10 @@ ZebraPoseNode::ZebraPoseNode() {
 }
 
 Status ZebraPoseNode::open(Context& ctx) {
-  PF_RETURN_IF_ERROR(read_model_card(surface_codes::resolve_asset_path(ctx.param(model_)), &card_));
+  PF_RETURN_IF_ERROR(model_card::read_model_card(surface_codes::resolve_asset_path(ctx.param(model_)), &card_));
   const model::ModelCard& card = card_.card;
+  CodeNetShape shape;
+  PF_RETURN_IF_ERROR(code_net_shape_from_card(card_, &shape));
 
   surface_codes::CodeBook full_book;
   Status read = surface_codes::CodeBook::read(card_.codes_path, &full_book);
@@ -52,17 +49,10 @@ Status ZebraPoseNode::open(Context& ctx) {
   decoded_bits_ = requested > 0 ? static_cast<int>(requested) : card.code_bits();
   book_ = decoded_bits_ == full_book.levels() ? std::move(full_book) : full_book.truncated(decoded_bits_);
 
-  std::string digest;
-  PF_RETURN_IF_ERROR(sha256_file_hex(card_.onnx_path, &digest));
-  std::string expected = card.onnx_sha256();
-  std::transform(expected.begin(), expected.end(), expected.begin(), [](unsigned char c) { return std::tolower(c); });
-  PF_CHECK(digest == expected) << card_.onnx_path << ": SHA-256 " << digest << " does not match onnx_sha256 "
-                               << expected << " of " << card_.where("onnx_sha256")
-                               << " (a different or damaged file; update the card only if the file is right)";
+  PF_RETURN_IF_ERROR(model_card::check_onnx_sha256(card_));
 
   cv::setNumThreads(static_cast<int>(ctx.param(threads_)));
-  Status loaded = net_.load(card_.onnx_path, {card.input_size(), card.output_size(), card.code_bits()},
-                            static_cast<int>(ctx.param(warmup_runs_)));
+  Status loaded = net_.load(card_.onnx_path, shape, static_cast<int>(ctx.param(warmup_runs_)));
   if (!loaded.ok()) return loaded.prepend("model card " + card_.path + ": ");
   ctx.log().info("model '{}' ({}): {} x {} in, {} x {} x {} out, decoding {} of {} bits with {}", card.name(),
                  card_.onnx_path, card.input_size(), card.input_size(), 1 + card.code_bits(), card.output_size(),

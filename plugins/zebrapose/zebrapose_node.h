@@ -16,8 +16,9 @@
 // An EXACT or NEAREST roi_image would drop invalid RoIs instead (no image ever comes for their stamp), so consumers
 // would not see them answered. roi_image is declared optional, so the first RoIs do not wait for a first image.
 //
-// open() reads the model card (`model`), checks its files, the ONNX file's SHA-256, the code book's levels, loads the
-// network with OpenCV DNN and checks its output shape on warm-up passes: a bad model fails at open, never at a frame.
+// open() reads the model card (`model`, plugins/lib/model_card), checks its files, the fields a code network needs
+// (code_net_shape_from_card), the ONNX file's SHA-256 and the code book's levels, loads the network with OpenCV DNN
+// and checks its output shape on warm-up passes: a bad model fails at open, never at a frame.
 //
 // Example config:
 //   node {
@@ -28,7 +29,8 @@
 //   }
 
 #include "code_net.h"
-#include "model_card.h"
+
+#include "model_card/model_card.h"
 
 #include <pushflow/image.h>
 #include <pushflow/pushflow.h>
@@ -36,6 +38,8 @@
 #include "surface_codes/code_book.h"
 
 namespace pushflow::zebrapose {
+
+using model_card::ModelCardFile;
 
 class ZebraPoseNode : public Node {
  public:

@@ -1,7 +1,8 @@
 #include "code_net.h"
-#include "model_card.h"
-#include "sha256.h"
 #include "zebrapose_node.h"
+
+#include "model_card/model_card.h"
+#include "model_card/sha256.h"
 
 #include "surface_codes/roi_geometry.h"
 
@@ -28,6 +29,8 @@ namespace pushflow::zebrapose {
 namespace {
 
 namespace fs = std::filesystem;
+using model_card::read_model_card;
+using model_card::sha256_hex;
 using testing::FakeProcessContext;
 
 // The fixture of test_assets/ (make_fixture.py): a random-weights network 1 x 3 x 256 x 256 -> 1 x 5 x 64 x 64
@@ -142,31 +145,8 @@ std::string write_card(const TempDir& dir, const std::map<std::string, std::stri
 }
 
 // ---------------------------------------------------------------------------------------------------------------
-// SHA-256.
-
-TEST(Sha256, MatchesTheFips180Vectors) {
-  EXPECT_EQ(sha256_hex(""), "e3b0c44298fc1c149afbf4c8996fb92427ae41e4649b934ca495991b7852b855");
-  EXPECT_EQ(sha256_hex("abc"), "ba7816bf8f01cfea414140de5dae2223b00361a396177a9cb410ff61f20015ad");
-  // 56 bytes: the padding spills into a second block.
-  EXPECT_EQ(sha256_hex("abcdbcdecdefdefgefghfghighijhijkijkljklmklmnlmnomnopnopq"),
-            "248d6a61d20638b8e5c026930c3e6039a33ce45964ff2167f6ecedd419db06c1");
-  EXPECT_EQ(sha256_hex(std::string(1000000, 'a')),
-            "cdc76e5c9914fb9281a1c7e284d73e67f1809a48a497200e046d39ccc7112cd0");
-}
-
-TEST(Sha256, HashesFilesAndNamesOnesItCannotRead) {
-  TempDir dir("sha");
-  write_bytes(dir.file("abc"), "abc");
-  std::string hex;
-  ASSERT_TRUE(sha256_file_hex(dir.file("abc"), &hex).ok());
-  EXPECT_EQ(hex, sha256_hex("abc"));
-  const Status status = sha256_file_hex(dir.file("missing"), &hex);
-  EXPECT_FALSE(status.ok());
-  EXPECT_NE(status.message().find(dir.file("missing")), std::string::npos);
-}
-
-// ---------------------------------------------------------------------------------------------------------------
-// The model card.
+// The model card (read by plugins/lib/model_card, whose own test covers SHA-256 and the common fields) and what a
+// code network needs on top.
 
 TEST(ModelCard, ReadsTheFixtureCardAndFindsItsFiles) {
   ModelCardFile card;
@@ -180,25 +160,41 @@ TEST(ModelCard, ReadsTheFixtureCardAndFindsItsFiles) {
   EXPECT_EQ(card.where("code_bits"), asset("tiny.model.pbtxt") + ":7");
 }
 
-TEST(ModelCard, ParseErrorsGiveFileAndLine) {
-  TempDir dir("parse");
-  write_bytes(dir.file("bad.model.pbtxt"), "name: \"x\"\ninput_size: 256\noutput_size 64 64\n");
+TEST(ModelCard, TheFixtureCardGivesTheCodeNetShape) {
   ModelCardFile card;
-  const Status status = read_model_card(dir.file("bad.model.pbtxt"), &card);
-  EXPECT_FALSE(status.ok());
-  EXPECT_NE(status.message().find(dir.file("bad.model.pbtxt") + ":3:"), std::string::npos) << status.message();
+  ASSERT_TRUE(read_model_card(asset("tiny.model.pbtxt"), &card).ok());
+  CodeNetShape shape;
+  const Status status = code_net_shape_from_card(card, &shape);
+  ASSERT_TRUE(status.ok()) << status.message();
+  EXPECT_EQ(shape.input_size, kInputSize);
+  EXPECT_EQ(shape.output_size, kOutputSize);
+  EXPECT_EQ(shape.code_bits, kCodeBits);
 }
 
-TEST(ModelCard, BadFieldsGiveTheirLine) {
+// Fields every card may hold but a code network cannot work with, each named with its line.
+TEST(ModelCard, CodeNetFieldsGiveTheirLine) {
   TempDir dir("field");
-  write_bytes(dir.file("c.model.pbtxt"),
-              "onnx_file: \"a.onnx\"\ncodes_file: \"b\"\n\ninput_size: 256\noutput_size: 60\ncode_bits: 4\n"
-              "onnx_sha256: \"" + std::string(64, '0') + "\"\n");
-  ModelCardFile card;
-  const Status status = read_model_card(dir.file("c.model.pbtxt"), &card);
-  EXPECT_FALSE(status.ok());
-  EXPECT_NE(status.message().find(dir.file("c.model.pbtxt") + ":5: output_size"), std::string::npos)
-      << status.message();
+  const std::string path = dir.file("c.model.pbtxt");
+  const std::string head =
+      "onnx_file: \"" + asset("tiny.onnx") + "\"\nonnx_sha256: \"" + std::string(64, '0') + "\"\n";
+  auto check = [&](const std::string& fields) {
+    write_bytes(path, head + fields);
+    ModelCardFile card;
+    const Status read = read_model_card(path, &card);
+    if (!read.ok()) return read;
+    CodeNetShape shape;
+    return code_net_shape_from_card(card, &shape);
+  };
+  const std::string book = "codes_file: \"plugins/zebrapose/assets/obj_000001.pfcodes\"\n";
+  ASSERT_TRUE(check("input_size: 256\noutput_size: 64\ncode_bits: 4\n" + book).ok());
+  Status status = check("\ninput_size: 256\noutput_size: 60\ncode_bits: 4\n" + book);
+  EXPECT_NE(status.message().find(path + ":5: output_size"), std::string::npos) << status.message();
+  status = check("input_size: 256\noutput_size: 64\ncode_bits: 0\n" + book);
+  EXPECT_NE(status.message().find(path + ":5: code_bits must be 1..24"), std::string::npos) << status.message();
+  status = check("input_size: 256\noutput_size: 64\ncode_bits: 4\n");  // a detector-like card: no code book
+  EXPECT_NE(status.message().find("codes_file is not set"), std::string::npos) << status.message();
+  status = check("input_width: 320\ninput_height: 192\noutput_size: 64\ncode_bits: 4\n" + book);
+  EXPECT_NE(status.message().find("a code network's input is square"), std::string::npos) << status.message();
 }
 
 // ---------------------------------------------------------------------------------------------------------------
@@ -522,6 +518,14 @@ TEST_F(ZebraPoseNodeTest, OpenRefusesMoreCardBitsThanTheCodeBookHas) {
   EXPECT_NE(status.message().find(card + ":"), std::string::npos) << status.message();
   EXPECT_NE(status.message().find("obj_000001.pfcodes"), std::string::npos) << status.message();
   EXPECT_NE(status.message().find("16 levels"), std::string::npos) << status.message();
+}
+
+TEST_F(ZebraPoseNodeTest, OpenRefusesACardWithoutCodes) {
+  TempDir dir("no_codes");
+  const std::string card = write_card(dir, {{"code_bits", "0"}});  // what a detector's card holds
+  const Status status = open_with("model", card);
+  EXPECT_FALSE(status.ok());
+  EXPECT_NE(status.message().find(card + ":7: code_bits must be 1..24"), std::string::npos) << status.message();
 }
 
 TEST_F(ZebraPoseNodeTest, OpenRefusesMoreParamBitsThanTheModelHas) {

@@ -6,7 +6,7 @@
 
 #include <string>
 
-namespace pushflow::zebrapose {
+namespace pushflow::model_card {
 
 // The digest of `bytes`, 64 lower-case hex digits.
 std::string sha256_hex(const std::string& bytes);
@@ -14,4 +14,4 @@ std::string sha256_hex(const std::string& bytes);
 // The digest of the file's bytes. Errors: the file cannot be read (the message names it).
 Status sha256_file_hex(const std::string& path, std::string* hex);
 
-}  // namespace pushflow::zebrapose
+}  // namespace pushflow::model_card

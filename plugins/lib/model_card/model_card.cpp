@@ -1,16 +1,20 @@
-#include "model_card.h"
+#include "model_card/model_card.h"
+
+#include "model_card/sha256.h"
 
 #include "surface_codes/asset_path.h"
 
 #include <google/protobuf/io/tokenizer.h>
 #include <google/protobuf/text_format.h>
 
+#include <algorithm>
 #include <cctype>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+#include <utility>
 
-namespace pushflow::zebrapose {
+namespace pushflow::model_card {
 namespace {
 
 namespace pb = google::protobuf;
@@ -61,7 +65,7 @@ Status read_model_card(const std::string& path, ModelCardFile* out) {
   *out = ModelCardFile();
   out->path = path;
   PF_CHECK(exists(path)) << "model card " << path << " does not exist (the `model` parameter names a .model.pbtxt "
-                         << "card, see plugins/zebrapose/README.md)";
+                         << "card, see proto/pushflow/model_card.proto)";
   std::ifstream in(path);
   PF_CHECK(in.good()) << "model card " << path << " cannot be read";
   std::stringstream text;
@@ -84,26 +88,44 @@ Status read_model_card(const std::string& path, ModelCardFile* out) {
 
   const model::ModelCard& card = out->card;
   PF_CHECK(!card.onnx_file().empty()) << out->where("onnx_file") << ": onnx_file is not set";
-  PF_CHECK(!card.codes_file().empty()) << out->where("codes_file") << ": codes_file is not set";
   PF_CHECK(is_hex_digest(card.onnx_sha256()))
       << out->where("onnx_sha256") << ": onnx_sha256 must be the 64 hex digits of the ONNX file's SHA-256 (sha256sum), "
       << "is '" << card.onnx_sha256() << "'";
-  PF_CHECK(card.input_size() > 0) << out->where("input_size") << ": input_size must be positive, is "
-                                  << card.input_size();
-  PF_CHECK(card.output_size() > 0 && card.input_size() % card.output_size() == 0)
-      << out->where("output_size") << ": output_size must be positive and divide input_size " << card.input_size()
-      << ", is " << card.output_size();
-  PF_CHECK(card.code_bits() >= 1 && card.code_bits() <= 24)
-      << out->where("code_bits") << ": code_bits must be 1..24, is " << card.code_bits();
+  const std::pair<const char*, int32_t> sizes[] = {{"input_size", card.input_size()},
+                                                    {"input_width", card.input_width()},
+                                                    {"input_height", card.input_height()},
+                                                    {"output_size", card.output_size()}};
+  for (const auto& [field, value] : sizes) {
+    PF_CHECK(value >= 0) << out->where(field) << ": " << field << " must not be negative, is " << value;
+  }
+  PF_CHECK(out->input_width() > 0 && out->input_height() > 0)
+      << out->where(card.input_width() > 0 ? "input_height" : "input_width")
+      << ": the input size is not set (input_size, or input_width and input_height), width " << out->input_width()
+      << ", height " << out->input_height();
+  PF_CHECK(card.code_bits() >= 0 && card.code_bits() <= 24)
+      << out->where("code_bits") << ": code_bits must be 0..24, is " << card.code_bits();
 
   out->onnx_path = beside_card(path, card.onnx_file());
   PF_CHECK(exists(out->onnx_path)) << out->where("onnx_file") << ": the ONNX file " << out->onnx_path
                                    << " does not exist";
-  out->codes_path = beside_card(path, card.codes_file());
-  if (!exists(out->codes_path)) out->codes_path = surface_codes::resolve_asset_path(card.codes_file());
-  PF_CHECK(exists(out->codes_path)) << out->where("codes_file") << ": the code book " << card.codes_file()
-                                    << " does not exist (looked beside the card and as an asset path)";
+  if (!card.codes_file().empty()) {
+    out->codes_path = beside_card(path, card.codes_file());
+    if (!exists(out->codes_path)) out->codes_path = surface_codes::resolve_asset_path(card.codes_file());
+    PF_CHECK(exists(out->codes_path)) << out->where("codes_file") << ": the code book " << card.codes_file()
+                                      << " does not exist (looked beside the card and as an asset path)";
+  }
   return Status::Ok();
 }
 
-}  // namespace pushflow::zebrapose
+Status check_onnx_sha256(const ModelCardFile& card) {
+  std::string digest;
+  PF_RETURN_IF_ERROR(sha256_file_hex(card.onnx_path, &digest));
+  std::string expected = card.card.onnx_sha256();
+  std::transform(expected.begin(), expected.end(), expected.begin(), [](unsigned char c) { return std::tolower(c); });
+  PF_CHECK(digest == expected) << card.onnx_path << ": SHA-256 " << digest << " does not match onnx_sha256 "
+                               << expected << " of " << card.where("onnx_sha256")
+                               << " (a different or damaged file; update the card only if the file is right)";
+  return Status::Ok();
+}
+
+}  // namespace pushflow::model_card

@@ -1,11 +1,11 @@
-#include "sha256.h"
+#include "model_card/sha256.h"
 
 #include <array>
 #include <cstdint>
 #include <fstream>
 #include <iterator>
 
-namespace pushflow::zebrapose {
+namespace pushflow::model_card {
 namespace {
 
 constexpr std::array<uint32_t, 64> kRound = {
@@ -92,4 +92,4 @@ Status sha256_file_hex(const std::string& path, std::string* hex) {
   return Status::Ok();
 }
 
-}  // namespace pushflow::zebrapose
+}  // namespace pushflow::model_card

@@ -1,0 +1,157 @@
+#include "model_card/model_card.h"
+#include "model_card/sha256.h"
+
+#include <gtest/gtest.h>
+
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+
+namespace pushflow::model_card {
+namespace {
+
+namespace fs = std::filesystem;
+
+void write_bytes(const std::string& path, const std::string& bytes) {
+  std::ofstream out(path, std::ios::binary);
+  out << bytes;
+  ASSERT_TRUE(out.good()) << path;
+}
+
+// A folder of its own under the system's temporary folder, removed at the end.
+struct TempDir {
+  explicit TempDir(const std::string& name)
+      : path(fs::temp_directory_path() / ("model_card_test_" + name + "_" + std::to_string(::getpid()))) {
+    fs::remove_all(path);
+    fs::create_directories(path);
+  }
+  ~TempDir() { fs::remove_all(path); }
+  std::string file(const std::string& name) const { return (path / name).string(); }
+  fs::path path;
+};
+
+// A card in `dir` naming net.onnx (written beside it, 3 bytes) with the right digest, plus `fields` (card lines).
+std::string write_card(const TempDir& dir, const std::string& fields) {
+  write_bytes(dir.file("net.onnx"), "abc");
+  const std::string path = dir.file("net.model.pbtxt");
+  write_bytes(path, "name: \"net\"\nonnx_file: \"net.onnx\"\nonnx_sha256: \"" + sha256_hex("abc") + "\"\n" + fields);
+  return path;
+}
+
+Status read(const std::string& path, ModelCardFile* card) { return read_model_card(path, card); }
+
+// ---------------------------------------------------------------------------------------------------------------
+// SHA-256.
+
+TEST(Sha256, MatchesTheFips180Vectors) {
+  EXPECT_EQ(sha256_hex(""), "e3b0c44298fc1c149afbf4c8996fb92427ae41e4649b934ca495991b7852b855");
+  EXPECT_EQ(sha256_hex("abc"), "ba7816bf8f01cfea414140de5dae2223b00361a396177a9cb410ff61f20015ad");
+  // 56 bytes: the padding spills into a second block.
+  EXPECT_EQ(sha256_hex("abcdbcdecdefdefgefghfghighijhijkijkljklmklmnlmnomnopnopq"),
+            "248d6a61d20638b8e5c026930c3e6039a33ce45964ff2167f6ecedd419db06c1");
+  EXPECT_EQ(sha256_hex(std::string(1000000, 'a')),
+            "cdc76e5c9914fb9281a1c7e284d73e67f1809a48a497200e046d39ccc7112cd0");
+}
+
+TEST(Sha256, HashesFilesAndNamesOnesItCannotRead) {
+  TempDir dir("sha");
+  write_bytes(dir.file("abc"), "abc");
+  std::string hex;
+  ASSERT_TRUE(sha256_file_hex(dir.file("abc"), &hex).ok());
+  EXPECT_EQ(hex, sha256_hex("abc"));
+  const Status status = sha256_file_hex(dir.file("missing"), &hex);
+  EXPECT_FALSE(status.ok());
+  EXPECT_NE(status.message().find(dir.file("missing")), std::string::npos);
+}
+
+// ---------------------------------------------------------------------------------------------------------------
+// The card.
+
+TEST(ModelCard, ReadsACodeNetworkCardAndFindsItsCodeBookAsAnAssetPath) {
+  TempDir dir("code");
+  ModelCardFile card;
+  const Status status = read(write_card(dir, "input_size: 256\noutput_size: 64\ncode_bits: 16\n"
+                                             "codes_file: \"plugins/zebrapose/assets/obj_000001.pfcodes\"\n"),
+                             &card);
+  ASSERT_TRUE(status.ok()) << status.message();
+  EXPECT_EQ(card.onnx_path, dir.file("net.onnx"));
+  EXPECT_TRUE(fs::exists(card.codes_path)) << card.codes_path;
+  EXPECT_EQ(card.input_width(), 256);  // input_width / input_height unset: input_size
+  EXPECT_EQ(card.input_height(), 256);
+  EXPECT_EQ(card.where("code_bits"), dir.file("net.model.pbtxt") + ":6");
+  EXPECT_EQ(card.where("notes"), dir.file("net.model.pbtxt"));  // not set: the file alone
+}
+
+TEST(ModelCard, AcceptsADetectorCardWithoutCodeBookAndANonSquareInput) {
+  TempDir dir("detector");
+  ModelCardFile card;
+  const Status status =
+      read(write_card(dir, "input_width: 320\ninput_height: 192\noutput_size: 0\ncode_bits: 0\n"), &card);
+  ASSERT_TRUE(status.ok()) << status.message();
+  EXPECT_EQ(card.input_width(), 320);
+  EXPECT_EQ(card.input_height(), 192);
+  EXPECT_TRUE(card.codes_path.empty());
+}
+
+TEST(ModelCard, ParseErrorsGiveFileAndLine) {
+  TempDir dir("parse");
+  write_bytes(dir.file("bad.model.pbtxt"), "name: \"x\"\ninput_size: 256\noutput_size 64 64\n");
+  ModelCardFile card;
+  const Status status = read(dir.file("bad.model.pbtxt"), &card);
+  EXPECT_FALSE(status.ok());
+  EXPECT_NE(status.message().find(dir.file("bad.model.pbtxt") + ":3:"), std::string::npos) << status.message();
+}
+
+TEST(ModelCard, BadFieldsGiveTheirLine) {
+  TempDir dir("fields");
+  const std::string path = dir.file("net.model.pbtxt");
+  ModelCardFile card;
+  Status status = read(write_card(dir, "input_size: 256\ncode_bits: 30\n"), &card);
+  EXPECT_NE(status.message().find(path + ":5: code_bits must be 0..24"), std::string::npos) << status.message();
+  status = read(write_card(dir, "input_width: -320\ninput_height: 192\n"), &card);
+  EXPECT_NE(status.message().find(path + ":4: input_width must not be negative"), std::string::npos)
+      << status.message();
+  status = read(write_card(dir, "input_width: 320\n"), &card);  // no height, no input_size
+  EXPECT_NE(status.message().find("the input size is not set"), std::string::npos) << status.message();
+  status = read(write_card(dir, "output_size: 64\n"), &card);
+  EXPECT_NE(status.message().find("the input size is not set"), std::string::npos) << status.message();
+}
+
+TEST(ModelCard, NamesMissingFiles) {
+  TempDir dir("files");
+  ModelCardFile card;
+  Status status = read(dir.file("none.model.pbtxt"), &card);
+  EXPECT_NE(status.message().find(dir.file("none.model.pbtxt") + " does not exist"), std::string::npos)
+      << status.message();
+  status = read(write_card(dir, "input_size: 64\ncodes_file: \"no_such.pfcodes\"\n"), &card);
+  EXPECT_NE(status.message().find("the code book no_such.pfcodes does not exist"), std::string::npos)
+      << status.message();
+  write_bytes(dir.file("other.model.pbtxt"), "onnx_file: \"gone.onnx\"\ninput_size: 64\nonnx_sha256: \"" +
+                                                 std::string(64, 'a') + "\"\n");
+  status = read(dir.file("other.model.pbtxt"), &card);
+  EXPECT_NE(status.message().find("the ONNX file " + dir.file("gone.onnx") + " does not exist"), std::string::npos)
+      << status.message();
+}
+
+TEST(ModelCard, ChecksTheOnnxDigestCaseInsensitively) {
+  TempDir dir("digest");
+  ModelCardFile card;
+  ASSERT_TRUE(read(write_card(dir, "input_size: 64\n"), &card).ok());
+  EXPECT_TRUE(check_onnx_sha256(card).ok());
+  std::string upper = card.card.onnx_sha256();
+  for (char& c : upper) c = static_cast<char>(std::toupper(static_cast<unsigned char>(c)));
+  card.card.set_onnx_sha256(upper);
+  EXPECT_TRUE(check_onnx_sha256(card).ok());
+
+  write_bytes(dir.file("net.onnx"), "abd");  // the file changed after the card was written
+  const Status status = check_onnx_sha256(card);
+  EXPECT_FALSE(status.ok());
+  EXPECT_NE(status.message().find(dir.file("net.onnx") + ": SHA-256 " + sha256_hex("abd") + " does not match"),
+            std::string::npos)
+      << status.message();
+  EXPECT_NE(status.message().find(dir.file("net.model.pbtxt") + ":3"), std::string::npos) << status.message();
+}
+
+}  // namespace
+}  // namespace pushflow::model_card
