@@ -6,6 +6,8 @@ pushflow_add_test(NAME executor_test SOURCES executor_test.cpp LIBS ${FRAMEWORK_
 pushflow_add_test(NAME profiler_test SOURCES profiler_test.cpp LIBS ${FRAMEWORK_TEST_LIBS})
 pushflow_add_test(NAME loader_test SOURCES loader_test.cpp LIBS ${FRAMEWORK_TEST_LIBS})
 pushflow_add_test(NAME sdk_test SOURCES sdk_test.cpp LIBS ${FRAMEWORK_TEST_LIBS} opencv_core)
+pushflow_add_test(NAME graphs_test SOURCES graphs_test.cpp LIBS ${FRAMEWORK_TEST_LIBS})
+target_compile_definitions(graphs_test PRIVATE PUSHFLOW_BUILD_PLUGIN_DIR="${CMAKE_BINARY_DIR}/plugins")
 if(TARGET pushflow)
   pushflow_add_test(NAME cli_test SOURCES cli_test.cpp LIBS ${FRAMEWORK_TEST_LIBS})
   target_compile_definitions(cli_test PRIVATE PUSHFLOW_BIN="$<TARGET_FILE:pushflow>")

@@ -4,6 +4,7 @@
 #include <sys/wait.h>
 
 #include <cmath>
+#include <filesystem>
 #include <map>
 
 namespace pushflow::testing {
@@ -121,7 +122,12 @@ TEST(Cli, TrialsRunEverySweepValueAndAggregateMetrics) {
 namespace pushflow::testing {
 namespace {
 
-// Runs a shipped graph and returns the metrics its nodes recorded (from the --profile JSON).
+// The shipped zebrapose model's accuracy floor (plugins/zebrapose/README.md).
+constexpr double kZebraposeFloorAddMm = 30.0;
+constexpr double kZebraposeFloorAuc = 0.75;
+
+// Runs a shipped graph (with any extra arguments) and returns the metrics its nodes recorded (from the --profile
+// JSON).
 std::map<std::string, double> run_and_read_metrics(const std::string& graph) {
   const std::string profile = temp_path("integration_profile.json");
   const Result r = pushflow("run " + std::string(PUSHFLOW_SOURCE_DIR) + "/graphs/" + graph + " --quiet --profile " + profile);
@@ -155,8 +161,34 @@ TEST(Integration, MocapLoopPushesTheBoxToTheGoal) {
   EXPECT_LT(metric(m, "prediction_error.translation_error_m"), 0.02);  // the predictor's t+1 pose against ground truth
 }
 
+TEST(Integration, VisionLoopWithTheCnnReachesTheGoal) {
+  auto m = run_and_read_metrics("push_vision.pbtxt");  // the shipped zebrapose model
+  EXPECT_EQ(metric(m, "world.success"), 1.0);
+  EXPECT_LT(metric(m, "vision_error.translation_error_m"), 0.05);
+  EXPECT_GT(metric(m, "accuracy.estimates"), 30.0);
+  EXPECT_LT(metric(m, "accuracy.add_mm"), 40.0);
+  EXPECT_GT(metric(m, "accuracy.auc_add_thesis"), 0.5);
+  EXPECT_GT(metric(m, "accuracy.roi_miou"), 0.5);
+}
+
+// The shipped model on a small test set it never saw (another seed than the training data's): the accuracy floor
+// stated in plugins/zebrapose/README.md, RoI from the ground-truth box, 150 PnP iterations.
+TEST(Integration, ShippedZebraposeModelMeetsItsAccuracyFloor) {
+  const std::string dataset = temp_path("floor_dataset");
+  std::filesystem::remove_all(dataset);
+  const Result made = pushflow("run " + std::string(PUSHFLOW_SOURCE_DIR) + "/graphs/make_dataset.pbtxt --quiet "
+                               "--set executor.seed=9001 --set bop.num_images=100 --set bop.output_dir=" + dataset +
+                               " --set driver.step_log=" + dataset + "/step_log.csv");
+  ASSERT_EQ(made.exit_code, 0) << made.output;
+  auto m = run_and_read_metrics("eval_bop_zebrapose.pbtxt --set player.dataset_dir=" + dataset +
+                                " --set accuracy.results_csv=" + dataset + "/results.csv");
+  EXPECT_GE(metric(m, "accuracy.estimates"), 15.0);
+  EXPECT_LT(metric(m, "accuracy.add_mm"), kZebraposeFloorAddMm);
+  EXPECT_GT(metric(m, "accuracy.auc_add_thesis"), kZebraposeFloorAuc);
+}
+
 TEST(Integration, VisionLoopWithRenderCodesReachesTheGoal) {
-  auto m = run_and_read_metrics("push_vision.pbtxt");
+  auto m = run_and_read_metrics("push_vision_ablation_gt_codes.pbtxt");
   EXPECT_EQ(metric(m, "world.success"), 1.0);
   EXPECT_LT(metric(m, "vision_error.translation_error_m"), 0.05);  // PnP on noisy ground-truth codes
   EXPECT_GT(metric(m, "accuracy.estimates"), 30.0);

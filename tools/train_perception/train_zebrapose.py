@@ -37,13 +37,21 @@ JITTER = 0.25    # scale and shift jitter of the training RoIs
 def parse_args(argv):
     p = training.make_parser("pushflow-train-zebrapose", __doc__, "zebrapose", "16,24,48,96", 3000, 16)
     p.add_argument("--out-dir", default="plugins/zebrapose/assets", help="where the model files go")
-    p.add_argument("--codes", default="obj_000001.pfcodes", help="code book as the card names it (relative to "
-                   "--out-dir); the label images' 16-level class ids come from it")
+    p.add_argument("--codes", default="plugins/zebrapose/assets/obj_000001.pfcodes",
+                   help="the 16-level code book the label images were made with; the card names it relative to "
+                   "--out-dir")
     p.add_argument("--code-bits", type=int, default=12, help="bit channels, most significant first")
     args = p.parse_args(argv)
     if not 1 <= args.code_bits <= 16:
         p.error("--code-bits must be in 1..16 (the label images hold 16-level codes)")
     training.check_args(p, args, argv)
+    try:
+        with open(args.codes, "rb") as f:
+            header = f.read(12)
+    except OSError as e:
+        p.error(f"--codes: {e}")
+    if header[:8] != b"PFCODES1" or int.from_bytes(header[8:12], "little") != 16:
+        p.error(f"--codes '{args.codes}' is not a 16-level .pfcodes code book")
     return args
 
 
@@ -149,7 +157,7 @@ def main(argv):
     training.export_model(
         args, model, INPUT_SIZE, INPUT_SIZE,
         [("input_size", INPUT_SIZE), ("output_size", OUTPUT_SIZE), ("code_bits", args.code_bits),
-         ("codes_file", args.codes)],
+         ("codes_file", os.path.relpath(os.path.abspath(args.codes), os.path.abspath(args.out_dir)))],
         [("mmac", macs / 1e6, "multiply-accumulates per RoI, millions"),
          ("val_mask_iou", iou, f"ground-truth RoIs of {len(val)} test-split views"),
          ("val_bit_error_msb", error[0], "first bit, inside the true mask"),

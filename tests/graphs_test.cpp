@@ -1,0 +1,96 @@
+// The shipped graph files: every one validates against the built plugins, and the documented one-node swaps of the
+// vision loop (graphs/push_vision.pbtxt) are exactly that.
+
+#include <pushflow/runtime/graph_file.h>
+#include <pushflow/runtime/plugin_loader.h>
+#include <pushflow/runtime/validator.h>
+
+#include <google/protobuf/util/message_differencer.h>
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <map>
+#include <set>
+#include <string>
+
+namespace pushflow::runtime {
+namespace {
+
+namespace fs = std::filesystem;
+const std::string kGraphs = std::string(PUSHFLOW_SOURCE_DIR) + "/graphs/";
+
+GraphFile load(const std::string& name) {
+  GraphFile file;
+  const Status status = load_graph_file(kGraphs + name, &file);
+  EXPECT_TRUE(status.ok()) << status.message();
+  return file;
+}
+
+std::map<std::string, graph::Node> nodes_by_name(const GraphFile& file) {
+  std::map<std::string, graph::Node> nodes;
+  for (const auto& node : file.graph.node()) nodes[node.name()] = node;
+  return nodes;
+}
+
+// The names of the nodes that differ between two graphs (present in one only, or not equal).
+std::set<std::string> differing_nodes(const GraphFile& a, const GraphFile& b) {
+  std::set<std::string> names;
+  const auto na = nodes_by_name(a), nb = nodes_by_name(b);
+  for (const auto& [name, node] : na) {
+    auto it = nb.find(name);
+    if (it == nb.end() || !google::protobuf::util::MessageDifferencer::Equals(node, it->second)) names.insert(name);
+  }
+  for (const auto& [name, node] : nb) {
+    if (!na.count(name)) names.insert(name);
+  }
+  return names;
+}
+
+TEST(Graphs, EveryShippedGraphValidates) {
+  PluginLoader loader({PUSHFLOW_BUILD_PLUGIN_DIR});
+  int count = 0;
+  for (const auto& entry : fs::directory_iterator(kGraphs)) {
+    if (entry.path().extension() != ".pbtxt") continue;
+    GraphFile file;
+    Status status = load_graph_file(entry.path().string(), &file);
+    ResolvedGraph resolved;
+    if (status.ok()) status = validate_graph(file, loader, &resolved);
+    EXPECT_TRUE(status.ok()) << entry.path().filename() << ": " << status.message();
+    ++count;
+  }
+  EXPECT_GE(count, 10);
+}
+
+TEST(Graphs, TheVisionLoopRunsTheCnnAndTheAblationSwapsOnlyTheCodesNode) {
+  const GraphFile vision = load("push_vision.pbtxt");
+  const GraphFile ablation = load("push_vision_ablation_gt_codes.pbtxt");
+  EXPECT_EQ(nodes_by_name(vision).at("codes").plugin(), "zebrapose");
+  EXPECT_EQ(nodes_by_name(ablation).at("codes").plugin(), "render_codes");
+  EXPECT_EQ(differing_nodes(vision, ablation), std::set<std::string>{"codes"});
+  EXPECT_TRUE(google::protobuf::util::MessageDifferencer::Equals(vision.graph.executor(), ablation.graph.executor()));
+}
+
+TEST(Graphs, TheDetectorBaselineSwapsTheRoiNodeAndDropsOnlyThePredictedInitialGuess) {
+  const GraphFile vision = load("push_vision.pbtxt");
+  const GraphFile detector = load("push_vision_cnn_detector.pbtxt");
+  EXPECT_EQ(nodes_by_name(detector).at("roi").plugin(), "cnn_detector");
+  EXPECT_EQ(differing_nodes(vision, detector), (std::set<std::string>{"pnp", "roi"}));
+  graph::Node pnp = nodes_by_name(vision).at("pnp");
+  auto* inputs = pnp.mutable_input();
+  for (int i = 0; i < inputs->size(); ++i) {
+    if (inputs->Get(i).port() == "initial_guess") {
+      inputs->DeleteSubrange(i, 1);
+      break;
+    }
+  }
+  EXPECT_TRUE(google::protobuf::util::MessageDifferencer::Equals(pnp, nodes_by_name(detector).at("pnp")));
+}
+
+TEST(Graphs, TheOtherVisionLoopsRunTheCnnToo) {
+  for (const char* name : {"push_vision_cold_start.pbtxt", "push_vision_wait_until.pbtxt"}) {
+    EXPECT_EQ(nodes_by_name(load(name)).at("codes").plugin(), "zebrapose") << name;
+  }
+}
+
+}  // namespace
+}  // namespace pushflow::runtime

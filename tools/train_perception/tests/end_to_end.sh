@@ -1,0 +1,35 @@
+#!/usr/bin/env bash
+# The perception tools end to end on a tiny dataset, in CI time: render a BOP dataset, label it, train both networks
+# for a few iterations (stopping and resuming once), export them to ONNX and run them in their plugins through the
+# accuracy graph. It checks that the pieces fit, not that the models are any good.
+#   tests/end_to_end.sh BUILD_DIR
+set -euo pipefail
+root="$(cd "$(dirname "$0")/../../.." && pwd)"
+bin="$1/bin"
+work="$(mktemp -d)"
+trap 'rm -rf "$work"' EXIT
+cd "$root"
+py=/usr/bin/python3
+
+"$bin/pushflow" run graphs/make_dataset.pbtxt --quiet --set bop.num_images=40 --set "bop.output_dir=$work/data" \
+  --set "driver.step_log=$work/data/step_log.csv"
+"$bin/pushflow-code-labels" --dataset "$work/data"
+test -f "$work/data/train/000000/code/000000_000000.png"
+
+tiny=(--dataset "$work/data" --out-dir "$work/model" --widths 4,4,8,8 --batch 2 --val-views 4 --val-every 2
+      --threads 1)
+# Stop after 2 of 4 iterations (exit 3, a checkpoint), then resume to the end and export.
+set +e
+$py tools/train_perception/train_zebrapose.py "${tiny[@]}" --name zp --iterations 4 --minutes 0.0001
+code=$?
+set -e
+test "$code" -eq 3
+$py tools/train_perception/train_zebrapose.py "${tiny[@]}" --name zp --iterations 4 --resume 2>&1 | tee "$work/log"
+grep -q "resumed" "$work/log"
+test -f "$work/model/zp.onnx" -a -f "$work/model/zp.model.pbtxt" -a -f "$work/model/zp.sha256"
+(cd "$work/model" && sha256sum -c zp.sha256)
+
+"$bin/pushflow" run graphs/eval_bop_zebrapose.pbtxt --quiet --set "player.dataset_dir=$work/data" \
+  --set "codes.model=$work/model/zp.model.pbtxt" --set "accuracy.results_csv=$work/results.csv"
+test -s "$work/results.csv"
+echo "end to end: dataset -> labels -> training (stopped and resumed) -> ONNX -> zebrapose plugin: ok"
