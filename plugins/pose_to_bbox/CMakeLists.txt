@@ -2,6 +2,7 @@
 add_library(pushflow_pose_to_bbox_core STATIC
   roi_projection.cpp
   roi_crop.cpp
+  roi_output.cpp
   pose_to_bbox_node.cpp)
 target_include_directories(pushflow_pose_to_bbox_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(pushflow_pose_to_bbox_core

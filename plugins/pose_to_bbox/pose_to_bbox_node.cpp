@@ -1,6 +1,6 @@
 #include "pose_to_bbox_node.h"
 
-#include "roi_crop.h"
+#include "roi_output.h"
 #include "roi_projection.h"
 
 #include "surface_codes/asset_path.h"
@@ -53,12 +53,7 @@ void PoseToBboxNode::emit_invalid(ProcessContext& ctx, Reason reason, const std:
   if (count <= 3 || count % 100 == 0) {
     ctx.log().warn("frame at {} ns: no RoI, {} ({} such frames so far)", ctx.stamp_ns(), status, count);
   }
-  msg::Roi roi;
-  roi.mutable_header()->set_stamp_ns(ctx.stamp_ns());
-  roi.set_size(static_cast<uint32_t>(ctx.param(size_)));
-  roi.set_valid(false);
-  roi.set_status(status);
-  ctx.emit(roi_, std::move(roi));
+  emit_no_roi(ctx, {roi_image_, roi_}, static_cast<int>(ctx.param(size_)), status);
 }
 
 Status PoseToBboxNode::process(ProcessContext& ctx) {
@@ -105,18 +100,9 @@ Status PoseToBboxNode::process(ProcessContext& ctx) {
   }
   if (projected.visibility == Visibility::kClippedAtNearPlane) ++clipped_;
 
-  const surface_codes::RoiGeometry geometry =
-      square_and_pad(projected.box, ctx.param(pad_ratio_), static_cast<int>(ctx.param(size_)));
-  ImageFrame roi_image;
-  roi_image.pixels = crop_roi(image->pixels, geometry, ctx.param(pad_value_));
-  roi_image.camera = image->camera;
-  ctx.emit(roi_image_, std::move(roi_image));
-
-  msg::Roi roi;
-  roi.mutable_header()->set_stamp_ns(ctx.stamp_ns());
-  geometry.to_msg(&roi);
-  roi.set_status(projected.visibility == Visibility::kInFront ? "ok" : "ok, box cut at the near plane");
-  ctx.emit(roi_, std::move(roi));
+  const RoiOptions options{ctx.param(pad_ratio_), static_cast<int>(ctx.param(size_)), ctx.param(pad_value_)};
+  emit_roi(ctx, {roi_image_, roi_}, *image, projected.box, options,
+           projected.visibility == Visibility::kInFront ? "ok" : "ok, box cut at the near plane");
   return Status::Ok();
 }
 
