@@ -17,6 +17,15 @@ if(PUSHFLOW_BUILD_TESTS)
                    --model ${data}/box.ply --boxes ${data}/roi_boxes.csv
                    --scene-gt-info ${data}/000002/scene_gt_info.json)
   set_tests_properties(pose_metrics_tool.miou PROPERTIES PASS_REGULAR_EXPRESSION "mIoU 0\\.3810 over 3 images")
+  # --split scores every scene folder of testdata/ (just 000002): the same figures.
+  add_test(NAME pose_metrics_tool.split
+           COMMAND pushflow-pose-metrics --results ${data}/results.csv --split ${data} --model ${data}/box.ply
+                   --models-info ${data}/models_info.json)
+  set_tests_properties(pose_metrics_tool.split PROPERTIES
+    PASS_REGULAR_EXPRESSION "1 scenes of .*1 +10 +9 +694\\.4 +20\\.00 +20\\.00 +0\\.7333 +0\\.9000 +30\\.00")
+  add_test(NAME pose_metrics_tool.split_and_scene COMMAND pushflow-pose-metrics --results ${data}/results.csv
+           --split ${data} --scene-gt ${data}/000002/scene_gt.json --model ${data}/box.ply)
+  set_tests_properties(pose_metrics_tool.split_and_scene PROPERTIES WILL_FAIL TRUE)
   add_test(NAME pose_metrics_tool.help COMMAND pushflow-pose-metrics --help)
   set_tests_properties(pose_metrics_tool.help PROPERTIES PASS_REGULAR_EXPRESSION "usage: pushflow-pose-metrics")
   add_test(NAME pose_metrics_tool.missing_argument COMMAND pushflow-pose-metrics --results ${data}/results.csv)

@@ -7,6 +7,7 @@
 #include "pose_metrics/model_points.h"
 #include "pose_metrics/pose_evaluation.h"
 
+#include <algorithm>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -22,9 +23,11 @@ using namespace pushflow;
 using namespace pushflow::metrics;
 
 constexpr const char* kUsage = R"(usage: pushflow-pose-metrics --results RESULTS.csv --scene-gt scene_gt.json --model obj.ply [options]
+       pushflow-pose-metrics --results RESULTS.csv --split DATASET/test --model obj.ply [options]
 
 Scores the pose estimates of a BOP results CSV (scene_id,im_id,obj_id,score,R,t,time) against the ground truth of
-one BOP scene and prints, per object:
+one BOP scene, or of every scene of a split (--split: each subfolder with a scene_gt.json, named by its scene id),
+and prints, per object:
   ADD            mean distance of model points under the estimated and true pose (mm), mean and median over
                  the estimated instances
   AUC of ADD     the thesis' metric: recall averaged over thresholds 0.02 d .. 0.10 d in steps of 0.01 d
@@ -33,7 +36,8 @@ Instances without an estimate count as misses in both recalls. d is the object d
 
 required:
   --results FILE      BOP results CSV
-  --scene-gt FILE     the scene's scene_gt.json
+  --scene-gt FILE     the scene's scene_gt.json, or
+  --split DIR         a split folder of a BOP dataset: all its scenes together
   --model FILE        the object model (ASCII PLY, mm); ADD is averaged over points sampled on its surface
 options:
   --models-info FILE  models_info.json: take the diameter from it instead of the model's vertices
@@ -69,11 +73,48 @@ bool parse_double(const std::string& text, double* value) {
   return !text.empty() && *end == '\0';
 }
 
+// The scene id of --scene-gt: --scene-id, else its folder's name (000002 -> 2), else the results' only scene.
+Status scene_id_of(std::map<std::string, std::string>& args, const std::vector<BopResult>& results, int* scene_id) {
+  if (args.count("--scene-id")) {
+    PF_CHECK(parse_int(args["--scene-id"], scene_id)) << "--scene-id must be an integer";
+    return Status::Ok();
+  }
+  const std::string folder = std::filesystem::path(args["--scene-gt"]).parent_path().filename().string();
+  if (parse_int(folder, scene_id)) return Status::Ok();
+  std::set<int> scenes;
+  for (const BopResult& r : results) scenes.insert(r.scene_id);
+  PF_CHECK(scenes.size() == 1) << "cannot tell which scene '" << args["--scene-gt"]
+                               << "' belongs to (its folder is not a number and the results hold " << scenes.size()
+                               << " scenes): pass --scene-id";
+  *scene_id = *scenes.begin();
+  return Status::Ok();
+}
+
+// Every scene of a BOP split folder: the subfolders named by a number that hold a scene_gt.json.
+Status read_split_ground_truth(const std::string& split_dir,
+                               std::vector<std::pair<int, std::vector<GtPose>>>* scenes) {
+  namespace fs = std::filesystem;
+  PF_CHECK(fs::is_directory(split_dir)) << "--split '" << split_dir << "' is not a folder";
+  for (const auto& entry : fs::directory_iterator(split_dir)) {
+    int scene_id = 0;
+    const fs::path gt_path = entry.path() / "scene_gt.json";
+    if (!entry.is_directory() || !parse_int(entry.path().filename().string(), &scene_id) || !fs::exists(gt_path)) {
+      continue;
+    }
+    std::vector<GtPose> gt;
+    PF_RETURN_IF_ERROR(read_scene_gt(gt_path.string(), &gt));
+    scenes->emplace_back(scene_id, std::move(gt));
+  }
+  std::sort(scenes->begin(), scenes->end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+  PF_CHECK(!scenes->empty()) << "--split '" << split_dir << "' holds no scene folder with a scene_gt.json";
+  return Status::Ok();
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   std::map<std::string, std::string> args;
-  const std::set<std::string> known = {"--results", "--scene-gt", "--model", "--models-info", "--scene-id",
+  const std::set<std::string> known = {"--results", "--scene-gt", "--split", "--model", "--models-info", "--scene-id",
                                        "--obj-id", "--points", "--auc-min", "--auc-max", "--summary",
                                        "--boxes", "--scene-gt-info", "--gt-box"};
   for (int i = 1; i < argc; ++i) {
@@ -86,8 +127,12 @@ int main(int argc, char** argv) {
     if (i + 1 >= argc) return fail(flag + " needs a value");
     args[flag] = argv[++i];
   }
-  for (const char* required : {"--results", "--scene-gt", "--model"}) {
+  for (const char* required : {"--results", "--model"}) {
     if (!args.count(required)) return fail(std::string("missing ") + required + " (see --help)");
+  }
+  if (args.count("--scene-gt") == args.count("--split")) return fail("give one of --scene-gt and --split (see --help)");
+  if (args.count("--split") && (args.count("--scene-id") || args.count("--boxes"))) {
+    return fail("--scene-id and --boxes need a single scene (--scene-gt)");
   }
 
   int points = 1000;
@@ -108,10 +153,6 @@ int main(int argc, char** argv) {
   std::vector<BopResult> results;
   Status s = read_bop_results_file(args["--results"], &results);
   if (!s.ok()) return fail(s.message());
-  std::vector<GtPose> ground_truth;
-  s = read_scene_gt(args["--scene-gt"], &ground_truth);
-  if (!s.ok()) return fail(s.message());
-  if (ground_truth.empty()) return fail("'" + args["--scene-gt"] + "' has no annotated instances");
 
   std::vector<Eigen::Vector3d> model_points_m;
   double model_diameter_m = 0.0;
@@ -123,21 +164,24 @@ int main(int argc, char** argv) {
     if (!s.ok()) return fail(s.message());
   }
 
-  int scene_id = 0;
-  if (args.count("--scene-id")) {
-    if (!parse_int(args["--scene-id"], &scene_id)) return fail("--scene-id must be an integer");
+  // The scenes scored: (scene id, its ground truth).
+  std::vector<std::pair<int, std::vector<GtPose>>> scenes;
+  if (args.count("--split")) {
+    s = read_split_ground_truth(args["--split"], &scenes);
+    if (!s.ok()) return fail(s.message());
   } else {
-    const std::string folder = std::filesystem::path(args["--scene-gt"]).parent_path().filename().string();
-    if (!parse_int(folder, &scene_id)) {
-      std::set<int> scenes;
-      for (const BopResult& r : results) scenes.insert(r.scene_id);
-      if (scenes.size() != 1) {
-        return fail("cannot tell which scene '" + args["--scene-gt"] + "' belongs to (its folder is not a number "
-                    "and the results hold " + std::to_string(scenes.size()) + " scenes): pass --scene-id");
-      }
-      scene_id = *scenes.begin();
-    }
+    std::vector<GtPose> ground_truth;
+    s = read_scene_gt(args["--scene-gt"], &ground_truth);
+    if (!s.ok()) return fail(s.message());
+    if (ground_truth.empty()) return fail("'" + args["--scene-gt"] + "' has no annotated instances");
+    int id = 0;
+    s = scene_id_of(args, results, &id);
+    if (!s.ok()) return fail(s.message());
+    scenes.emplace_back(id, std::move(ground_truth));
   }
+  const int scene_id = scenes.size() == 1 ? scenes.front().first : -1;
+  size_t annotated = 0;
+  for (const auto& [id, gt] : scenes) annotated += gt.size();
 
   std::set<int> objects;
   if (args.count("--obj-id")) {
@@ -145,8 +189,11 @@ int main(int argc, char** argv) {
     if (!parse_int(args["--obj-id"], &obj_id)) return fail("--obj-id must be an integer");
     objects.insert(obj_id);
   } else {
-    for (const GtPose& g : ground_truth) objects.insert(g.obj_id);
+    for (const auto& [id, gt] : scenes) {
+      for (const GtPose& g : gt) objects.insert(g.obj_id);
+    }
   }
+
   std::vector<BoxRecord> estimated_boxes, gt_boxes;
   const std::string gt_box_field = args.count("--gt-box") ? args["--gt-box"] : "bbox_obj";
   if (args.count("--boxes") != args.count("--scene-gt-info")) {
@@ -163,8 +210,13 @@ int main(int argc, char** argv) {
                 std::to_string(objects.size()) + " objects)");
   }
 
-  std::printf("scene %d: %zu results, %zu annotated instances; ADD over %zu surface points of '%s'\n", scene_id,
-              results.size(), ground_truth.size(), model_points_m.size(), args["--model"].c_str());
+  if (!args.count("--split")) {
+    std::printf("scene %d: ", scene_id);
+  } else {
+    std::printf("%zu scenes of '%s': ", scenes.size(), args["--split"].c_str());
+  }
+  std::printf("%zu results, %zu annotated instances; ADD over %zu surface points of '%s'\n", results.size(),
+              annotated, model_points_m.size(), args["--model"].c_str());
   std::printf("%5s %8s %9s %9s %12s %14s %12s %12s %13s\n", "obj", "targets", "estimated", "d mm", "ADD mean mm",
               "ADD median mm", "AUC ADD", "recall 0.1d", "mean time ms");
   for (int obj_id : objects) {
@@ -176,8 +228,11 @@ int main(int argc, char** argv) {
       }
       diameter_m = 1e-3 * it->second;
     }
-    const std::vector<InstanceEvaluation> instances =
-        evaluate_instances(results, ground_truth, scene_id, obj_id, model_points_m);
+    std::vector<InstanceEvaluation> instances;
+    for (const auto& [id, gt] : scenes) {
+      const auto scene_instances = evaluate_instances(results, gt, id, obj_id, model_points_m);
+      instances.insert(instances.end(), scene_instances.begin(), scene_instances.end());
+    }
     if (instances.empty()) return fail("the ground truth has no instance of object " + std::to_string(obj_id));
     PoseSummary summary = summarize(instances, scene_id, obj_id, diameter_m, auc);
     int boxes_matched = 0;
