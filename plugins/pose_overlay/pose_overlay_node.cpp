@@ -1,0 +1,171 @@
+#include "pose_overlay_node.h"
+
+#include "overlay_drawing.h"
+
+#include "surface_codes/asset_path.h"
+#include "surface_codes/message_geometry.h"
+#include "surface_codes/roi_geometry.h"
+#include "surface_codes/triangle_mesh.h"
+
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <iomanip>
+#include <optional>
+#include <sstream>
+#include <vector>
+
+namespace pushflow::pose_overlay {
+
+PoseOverlayNode::PoseOverlayNode() {
+  image_ = declare_input<ImageFrame>("image", "the full camera frame (RGB8) with K and T_R_C; EXACT: drives");
+  estimate_ = declare_input<msg::Pose>(
+      "estimate_camera",
+      "T_C_O estimated for the frame (pnp.object_pose_camera): EXACT to draw only frames with a pose, LATEST_BEFORE "
+      "when pnp_status drives; used only at the frame's stamp",
+      /*required=*/false);
+  pnp_status_ = declare_input<msg::Scalar>(
+      "pnp_status", "pnp.status (one per answered frame, 0 = no pose); wire EXACT to draw frames without a pose too",
+      false);
+  roi_ = declare_input<msg::Roi>("roi", "the frame's RoI (pose_to_bbox.roi); wire LATEST_BEFORE", false);
+  truth_ = declare_input<msg::Pose>("truth", "ground-truth T_W_O; wire LATEST_BEFORE interpolate: true", false);
+  robot_pose_ = declare_input<msg::Pose>(
+      "robot_pose", "T_W_R at the frame, needed with truth; wire LATEST_BEFORE interpolate: true", false);
+  camera_info_ = declare_input<msg::CameraInfo>(
+      "camera_info", "K and T_R_C; wire LATEST_BEFORE; else the image's own camera", false);
+
+  out_dir_ = declare_param<std::string>("out_dir", "pushflow_output/overlays", "folder for overlay_NNNN.png");
+  save_every_n_ = declare_param<int64_t>("save_every_n", 5, "draw and save one frame in n; 0 = none", {0, 100000});
+  max_frames_ = declare_param<int64_t>("max_frames", 30, "overlays written at most; 0 = unlimited", {0, 1e9});
+  model_ = declare_param<std::string>("model", "plugins/sim_world/assets/obj_000001.ply",
+                                      "object model PLY whose bounding box is drawn (relative paths: working "
+                                      "directory, then the source tree)");
+  model_metres_per_unit_ = declare_param<double>("model_metres_per_unit", 0.001,
+                                                 "metres per model unit (BOP models are in millimetres)", {1e-6, 1e3});
+  inset_px_ = declare_param<int64_t>("inset_px", 160, "side of the RoI inset at the top-right corner, px; 0 = none",
+                                     {0, 4096});
+}
+
+Status PoseOverlayNode::open(Context& ctx) {
+  const std::string path = surface_codes::resolve_asset_path(ctx.param(model_));
+  surface_codes::TriangleMesh mesh;
+  PF_RETURN_IF_ERROR(
+      surface_codes::read_ply_mesh(path, ctx.param(model_metres_per_unit_), &mesh).prepend("parameter 'model': "));
+  corners_O_ = mesh.bounding_box_corners_m();
+  axis_length_m_ = 0.5 * (mesh.max_corner_m() - mesh.min_corner_m()).minCoeff();
+
+  dir_ = ctx.param(out_dir_);
+  if (ctx.param(save_every_n_) > 0) {
+    std::error_code ec;
+    std::filesystem::create_directories(dir_, ec);
+    PF_CHECK(!ec) << "parameter 'out_dir': cannot create " << dir_ << ": " << ec.message();
+    PF_CHECK(std::filesystem::is_directory(dir_, ec)) << "parameter 'out_dir': " << dir_ << " is not a folder";
+  }
+  return Status::Ok();
+}
+
+Status PoseOverlayNode::process(ProcessContext& ctx) {
+  const int64_t frame = frames_++, every_n = ctx.param(save_every_n_), max_frames = ctx.param(max_frames_);
+  if (every_n == 0 || frame % every_n != 0 || (max_frames > 0 && written_ >= max_frames)) return Status::Ok();
+  const ImageFrame* image = ctx.input(image_);
+  if (!image) return Status::Error("fired without an image");
+  PF_CHECK(!image->pixels.empty() && image->pixels.type() == CV_8UC3)
+      << "input 'image': expected an RGB8 (CV_8UC3) frame, got " << image->pixels.cols << "x" << image->pixels.rows
+      << " of type " << image->pixels.type();
+
+  // Intrinsics and T_R_C: the camera_info input when wired, else the frame's own.
+  const msg::CameraInfo& info = ctx.input(camera_info_) ? *ctx.input(camera_info_) : image->camera;
+  surface_codes::PinholeCamera camera;
+  PF_RETURN_IF_ERROR(surface_codes::camera_from_msg(info, &camera).prepend("camera of the frame: "));
+
+  // Results of other frames (a sampled input's held packet) are not this frame's.
+  const auto at_frame = [&](auto port) { return ctx.input_stamp_ns(port) == ctx.stamp_ns() ? ctx.input(port) : nullptr; };
+  std::optional<Eigen::Isometry3d> T_C_O_est, T_C_O_truth;
+  if (const msg::Pose* estimate = at_frame(estimate_)) {
+    Eigen::Isometry3d T;
+    PF_RETURN_IF_ERROR(surface_codes::pose_from_msg(*estimate, "estimate_camera", &T));
+    T_C_O_est = T;
+  }
+  std::optional<surface_codes::RoiGeometry> roi;
+  if (const msg::Roi* r = at_frame(roi_); r && r->valid()) {
+    surface_codes::RoiGeometry g;
+    PF_RETURN_IF_ERROR(surface_codes::RoiGeometry::from_msg(*r, &g).prepend("input 'roi': "));
+    roi = g;
+  }
+  if (const msg::Pose* truth = ctx.input(truth_)) {
+    if (const msg::Pose* robot = ctx.input(robot_pose_)) {
+      Eigen::Isometry3d T_W_O, T_W_R, T_R_C;
+      PF_RETURN_IF_ERROR(surface_codes::pose_from_msg(*truth, "truth", &T_W_O));
+      PF_RETURN_IF_ERROR(surface_codes::pose_from_msg(*robot, "robot_pose", &T_W_R));
+      PF_RETURN_IF_ERROR(surface_codes::pose_from_msg(info.t_r_c(), "camera T_R_C", &T_R_C));
+      T_C_O_truth = T_R_C.inverse() * T_W_R.inverse() * T_W_O;
+    } else if (!warned_truth_without_robot_) {
+      warned_truth_without_robot_ = true;
+      ctx.log().warn("truth is wired but robot_pose is not (or has not arrived): the truth is not drawn");
+    }
+  }
+
+  cv::Mat bgr;
+  cv::cvtColor(image->pixels, bgr, cv::COLOR_RGB2BGR);
+  const int inset_px = static_cast<int>(ctx.param(inset_px_));
+  cv::Mat inset;
+  if (roi && inset_px > 0) inset = crop_square(bgr, *roi, inset_px);  // before anything is drawn over it
+
+  auto corners_C = [&](const Eigen::Isometry3d& T_C_O) {
+    std::array<Eigen::Vector3d, 8> c;
+    for (int k = 0; k < 8; ++k) c[k] = T_C_O * corners_O_[k];
+    return c;
+  };
+  if (T_C_O_truth) draw_box_wireframe(bgr, corners_C(*T_C_O_truth), camera, kTruthColour, 1);
+  if (roi) draw_roi_square(bgr, *roi, kRoiColour, 2);
+  if (T_C_O_est) {
+    draw_box_wireframe(bgr, corners_C(*T_C_O_est), camera, kEstimateColour, 2);
+    draw_axes(bgr, *T_C_O_est, axis_length_m_, camera, 2);
+  }
+  if (!inset.empty()) paste_inset(bgr, inset, kRoiColour, "RoI crop");
+
+  std::vector<LegendEntry> legend = {{"RoI", {kRoiColour}}, {"estimate (PnP)", {kEstimateColour}}};
+  if (T_C_O_truth) legend.push_back({"ground truth", {kTruthColour}});
+  legend.push_back({"axes x y z", {kAxisColours[0], kAxisColours[1], kAxisColours[2]}});
+  draw_legend(bgr, legend);
+
+  std::ostringstream caption;
+  caption << std::fixed << std::setprecision(3) << "t = " << static_cast<double>(ctx.stamp_ns()) * 1e-9 << " s";
+  if (T_C_O_est && T_C_O_truth) {
+    const double dt_mm = 1000.0 * (T_C_O_est->translation() - T_C_O_truth->translation()).norm();
+    const double dr_deg =
+        Eigen::AngleAxisd(T_C_O_est->linear().transpose() * T_C_O_truth->linear()).angle() * 180.0 / M_PI;
+    caption << std::setprecision(1) << "   estimate - truth: " << dt_mm << " mm, " << dr_deg << " deg";
+  } else if (!T_C_O_est) {
+    caption << "   no pose";
+  }
+  if (const msg::Scalar* status = at_frame(pnp_status_); status && status->value() > 0) {
+    caption << std::setprecision(0) << "   PnP inliers " << status->value();
+  }
+  if (!roi) caption << "   no RoI";
+  draw_caption(bgr, caption.str());
+
+  char name[32];
+  std::snprintf(name, sizeof(name), "overlay_%04lld.png", static_cast<long long>(written_));
+  const std::string path = (std::filesystem::path(dir_) / name).string();
+  bool written = false;
+  std::string why;
+  try {
+    written = cv::imwrite(path, bgr);
+  } catch (const cv::Exception& e) {
+    why = std::string(": ") + e.what();
+  }
+  PF_CHECK(written) << "cannot write " << path << why;
+  ++written_;
+  return Status::Ok();
+}
+
+Status PoseOverlayNode::close(Context& ctx) {
+  ctx.log().info("wrote {} overlays in {} ({} frames seen)", written_, dir_, frames_);
+  return Status::Ok();
+}
+
+}  // namespace pushflow::pose_overlay
