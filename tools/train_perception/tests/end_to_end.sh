@@ -32,4 +32,10 @@ test -f "$work/model/zp.onnx" -a -f "$work/model/zp.model.pbtxt" -a -f "$work/mo
 "$bin/pushflow" run graphs/eval_bop_zebrapose.pbtxt --quiet --set "player.dataset_dir=$work/data" \
   --set "codes.model=$work/model/zp.model.pbtxt" --set "accuracy.results_csv=$work/results.csv"
 test -s "$work/results.csv"
-echo "end to end: dataset -> labels -> training (stopped and resumed) -> ONNX -> zebrapose plugin: ok"
+
+$py tools/train_perception/train_detector.py "${tiny[@]}" --name det --iterations 2
+(cd "$work/model" && sha256sum -c det.sha256)
+"$bin/pushflow" run graphs/eval_bop_cnn_detector.pbtxt --quiet --set "player.dataset_dir=$work/data" \
+  --set "roi.model=$work/model/det.model.pbtxt" --set "roi.min_score=0" --set "codes.model=$work/model/zp.model.pbtxt" \
+  --set "accuracy.results_csv=$work/results_detector.csv"
+echo "end to end: dataset -> labels -> training (stopped and resumed) -> ONNX -> zebrapose and cnn_detector: ok"
