@@ -1,22 +1,62 @@
 // Time per RoI of pose_to_bbox's per-frame work: frame chain (eq. 3), corner projection (eqs. 4-7), square, pad,
-// crop and bilinear resize. Prints median and 99th percentile per image size.
+// crop and bilinear resize to 256 x 256. Three ways, measured in the same run on the same frames:
+//   warp:    one cv::warpAffine (crop_roi_warp, the former path);
+//   snapped: the square snapped to whole pixels, an integer crop and cv::resize INTER_LINEAR (tried, not kept: it
+//            moves the RoI by up to half a pixel and is still ~0.1 ms here);
+//   crop:    crop_roi, the separable 8-bit resampler pose_to_bbox uses.
+// For each frame size, with the box in the frame and with it partly out of the frame, on one OpenCV thread and on
+// OpenCV's default thread count. Prints medians and 99th percentiles, and the speed-up of crop's median over warp's.
 //
-//   build/<dir>/bin/pose_to_bbox_benchmark
+//   build/<dir>/bin/pose_to_bbox_benchmark [--iterations N]
 
 #include "roi_crop.h"
 #include "roi_projection.h"
 
+#include <opencv2/core/utility.hpp>
+#include <opencv2/imgproc.hpp>
+
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
+#include <cstdlib>
+#include <cstring>
 #include <vector>
 
 using namespace pushflow::pose_to_bbox;
 
 namespace {
 
-void run(int width, int height, int size, int iterations) {
-  // The box 1.0 .. 1.5 m in front of the camera, moving a little every frame as a prediction would.
+enum class Path { kWarp, kSnapped, kCrop };
+
+// Idea (a): snap the square's edges and side to whole pixels and let cv::resize do an integer crop (a pad_value
+// copy where the crop leaves the frame). Not exact at the crop's outer half pixel when upscaling (cv::resize clamps).
+cv::Mat snapped_resize(const cv::Mat& image, const ImageBox& box, double pad_ratio, int size) {
+  const double side = std::max(1.0, std::round(std::max(box.width(), box.height()) * pad_ratio));
+  const cv::Rect rect(static_cast<int>(std::floor(0.5 * (box.u_min + box.u_max) - 0.5 * side + 1.0)),
+                      static_cast<int>(std::floor(0.5 * (box.v_min + box.v_max) - 0.5 * side + 1.0)),
+                      static_cast<int>(side), static_cast<int>(side));
+  const cv::Rect frame(0, 0, image.cols, image.rows);
+  cv::Mat source;
+  if ((rect & frame) == rect) {
+    source = image(rect);
+  } else {
+    source = cv::Mat(rect.size(), image.type(), cv::Scalar::all(0));
+    const cv::Rect inside = rect & frame;
+    if (!inside.empty()) image(inside).copyTo(source(inside - rect.tl()));
+  }
+  cv::Mat out;
+  cv::resize(source, out, cv::Size(size, size), 0, 0, cv::INTER_LINEAR);
+  return out;
+}
+
+struct Figures {
+  double median_ms = 0, p99_ms = 0;
+};
+
+// The box 1.0 .. 1.5 m in front of the camera, moving a little every frame as a prediction would; `lateral_m`
+// moves it sideways (1.3 m at 1.25 m puts the RoI partly past the left edge of the frame).
+Figures run(Path path, int width, int height, int size, double lateral_m, int iterations, double* checksum) {
   const double fx = 260.8335 * width / 640.0;
   const surface_codes::PinholeCamera camera{fx, fx, width / 2.0, height / 2.0, width, height};
   cv::Mat image(height, width, CV_8UC3);
@@ -28,35 +68,74 @@ void run(int width, int height, int size, int iterations) {
   const Eigen::Isometry3d T_R_C = Eigen::Translation3d(0.3, 0, 0.5) * Eigen::Isometry3d::Identity();
 
   std::vector<double> times_ms;
-  double checksum = 0;
   for (int i = 0; i < iterations; ++i) {
     const double phase = 0.01 * i;
     const Eigen::Isometry3d T_W_R = Eigen::Translation3d(0.001 * i, 0, 0) * Eigen::Isometry3d::Identity();
     const Eigen::Isometry3d T_W_O =
-        Eigen::Translation3d(0.3 + 0.1 * std::sin(phase), 0.05, 0.5 + 1.25 + 0.25 * std::cos(phase)) *
-                                    Eigen::AngleAxisd(phase, Eigen::Vector3d::UnitY());
+        Eigen::Translation3d(0.3 + lateral_m + 0.1 * std::sin(phase), 0.05, 0.5 + 1.25 + 0.25 * std::cos(phase)) *
+        Eigen::AngleAxisd(phase, Eigen::Vector3d::UnitY());
     const auto start = std::chrono::steady_clock::now();
     const Eigen::Isometry3d T_C_O = T_R_C.inverse() * T_W_R.inverse() * T_W_O;
     std::array<Eigen::Vector3d, 8> corners_C;
     for (int k = 0; k < 8; ++k) corners_C[k] = T_C_O * corners_O[k];
     const ProjectedBox projected = project_box(corners_C, camera, 0.05);
-    const surface_codes::RoiGeometry roi = square_and_pad(projected.box, 1.5, size);
-    const cv::Mat crop = crop_roi(image, roi, 0.0);
+    cv::Mat crop;
+    if (path == Path::kWarp) {
+      crop = crop_roi_warp(image, square_and_pad(projected.box, 1.5, size), 0.0);
+    } else if (path == Path::kSnapped) {
+      crop = snapped_resize(image, projected.box, 1.5, size);
+    } else {
+      crop = crop_roi(image, square_and_pad(projected.box, 1.5, size), 0.0);
+    }
     const auto stop = std::chrono::steady_clock::now();
-    checksum += crop.at<cv::Vec3b>(size / 2, size / 2)[0];
+    *checksum += crop.at<cv::Vec3b>(size / 2, size / 2)[0];
     times_ms.push_back(std::chrono::duration<double, std::milli>(stop - start).count());
   }
   std::sort(times_ms.begin(), times_ms.end());
-  std::printf("pose_to_bbox %dx%d -> %dx%d: median %.3f ms, p99 %.3f ms per RoI over %d calls (checksum %.0f)\n",
-              width, height, size, size, times_ms[times_ms.size() / 2], times_ms[times_ms.size() * 99 / 100],
-              iterations, checksum);
+  return {times_ms[times_ms.size() / 2], times_ms[times_ms.size() * 99 / 100]};
 }
 
 }  // namespace
 
-int main() {
-  cv::setNumThreads(1);  // the figure for one core, as a node would run beside others
-  run(640, 360, 256, 2000);
-  run(1280, 720, 256, 2000);
+int main(int argc, char** argv) {
+  int iterations = 2000;
+  for (int i = 1; i < argc; ++i) {
+    if (!std::strcmp(argv[i], "--iterations") && i + 1 < argc) {
+      iterations = std::max(100, std::atoi(argv[++i]));
+    } else {
+      std::fprintf(stderr, "usage: pose_to_bbox_benchmark [--iterations N]\n");
+      return 2;
+    }
+  }
+  const int default_threads = cv::getNumThreads();
+  double checksum = 0;
+  std::printf("median / p99 per RoI, ms\n%-9s %-11s %-7s %17s %17s %17s %8s\n", "frame", "box", "threads", "warp",
+              "snapped resize", "crop", "speed-up");
+  for (const int threads : {1, default_threads}) {
+    cv::setNumThreads(threads);
+    for (const auto& [width, height] : {std::pair{640, 360}, std::pair{1280, 720}}) {
+      for (const double lateral_m : {0.0, -1.3}) {
+        // Interleaved in halves, so a change of the machine's load hits every path alike.
+        std::array<Figures, 3> f;
+        for (int half = 0; half < 2; ++half) {
+          for (const Path path : {Path::kWarp, Path::kSnapped, Path::kCrop}) {
+            const Figures g = run(path, width, height, 256, lateral_m, iterations / 2, &checksum);
+            Figures& sum = f[static_cast<int>(path)];
+            sum.median_ms += 0.5 * g.median_ms;
+            sum.p99_ms = std::max(sum.p99_ms, g.p99_ms);
+          }
+        }
+        char frame[32];
+        std::snprintf(frame, sizeof frame, "%dx%d", width, height);
+        std::printf("%-9s %-11s %-7d %7.3f / %7.3f %7.3f / %7.3f %7.3f / %7.3f %7.1fx\n", frame,
+                    lateral_m == 0.0 ? "in frame" : "partly out", threads, f[0].median_ms, f[0].p99_ms,
+                    f[1].median_ms, f[1].p99_ms, f[2].median_ms, f[2].p99_ms, f[0].median_ms / f[2].median_ms);
+      }
+    }
+    if (default_threads == 1) break;
+  }
+  std::printf("RoI 256 x 256 from an 8-bit RGB frame, %d calls per row and path, medians averaged over two "
+              "interleaved halves (checksum %.0f)\n",
+              iterations, checksum);
   return 0;
 }

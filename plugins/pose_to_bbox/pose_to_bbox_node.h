@@ -15,7 +15,7 @@
 //
 // Per frame: T_C_O = T_R_C^-1 T_W_R^-1 T_W_O (eq. 3); the 8 corners of the model's bounding box go to the camera
 // frame (eqs. 4-5) and through K (eqs. 6-7); their 2D box is squared, padded by pad_ratio, cropped and resized
-// bilinearly (one cv::warpAffine). Parts outside the image take pad_value. A box partly behind the camera is cut at
+// bilinearly (crop_roi). Parts outside the image take pad_value. A box partly behind the camera is cut at
 // near_plane_m; a box wholly behind it, or wholly outside the image, gives no RoI image and an invalid roi; the
 // reasons are counted and reported at close.
 //

@@ -29,7 +29,7 @@ struct RoiPorts {
   OutputPort<msg::Roi> roi;
 };
 
-// Squares and pads `box` (square_and_pad), crops and resizes `frame` there (crop_roi, one bilinear warp), and emits
+// Squares and pads `box` (square_and_pad), crops and resizes `frame` there (crop_roi, bilinear), and emits
 // roi_image (the crop, with the frame's camera) then roi (the geometry, valid, with `status`) at ctx.stamp_ns().
 // Returns the geometry.
 surface_codes::RoiGeometry emit_roi(ProcessContext& ctx, const RoiPorts& ports, const ImageFrame& frame,
