@@ -35,6 +35,8 @@ def make_parser(prog, doc, default_name, default_widths, default_iterations, def
     p.add_argument("--resume", action="store_true", help="continue from --checkpoint")
     p.add_argument("--minutes", type=float, default=0, help="stop after this wall time with a checkpoint (0 = none)")
     p.add_argument("--no-augment", action="store_true", help="train without the image augmentations")
+    p.add_argument("--export-only", action="store_true",
+                   help="export the model of --checkpoint as it is, without training (e.g. a run stopped early)")
     return p
 
 
@@ -51,7 +53,9 @@ def check_args(parser, args, argv):
     if not args.checkpoint:
         args.checkpoint = os.path.join(os.path.dirname(os.path.abspath(args.out_dir)), "checkpoints",
                                        args.name + ".pt")
-    args.command = " ".join([parser.prog] + [shlex.quote(a) for a in argv if a != "--resume"])
+    args.command = " ".join([parser.prog] + [shlex.quote(a) for a in argv if a not in ("--resume", "--export-only")])
+    if args.export_only:
+        args.resume = True
 
 
 def to_input_tensor(images):
@@ -107,8 +111,12 @@ class Trainer:
         os.replace(path + ".tmp", path)
 
     def run(self, step, validate):
-        """Returns EXIT_OK when all iterations ran, else the exit code (checkpoint written)."""
+        """Returns EXIT_OK when all iterations ran, else the exit code (checkpoint written). With --export-only it
+        returns EXIT_OK at once, the model as resumed."""
         args = self.args
+        if args.export_only:
+            self.model.eval()
+            return EXIT_OK
         interrupted = []
         previous_handler = signal.signal(signal.SIGINT, lambda *_: interrupted.append(True))
         t0, start_iteration, seconds_before = time.time(), self.iteration, self.seconds
