@@ -123,8 +123,8 @@ namespace pushflow::testing {
 namespace {
 
 // The shipped zebrapose model's accuracy floor (plugins/zebrapose/README.md).
-constexpr double kZebraposeFloorAddMm = 30.0;
-constexpr double kZebraposeFloorAuc = 0.75;
+constexpr double kZebraposeFloorAddMm = 12.0;  // measured 4.1 mm
+constexpr double kZebraposeFloorAuc = 0.90;    // measured 1.00 (19 test images)
 
 // Runs a shipped graph (with any extra arguments) and returns the metrics its nodes recorded (from the --profile
 // JSON).

@@ -443,16 +443,11 @@ TEST_F(CnnDetectorNodeTest, OpenNamesAMissingCard) {
   EXPECT_NE(status.message().find("no/such/detector.model.pbtxt"), std::string::npos) << status.message();
 }
 
-TEST_F(CnnDetectorNodeTest, OpenWithTheDefaultCardFailsClearlyUntilAModelIsShipped) {
+TEST_F(CnnDetectorNodeTest, OpenWithTheDefaultCardLoadsTheShippedModel) {
   CnnDetectorNode node;
   FakeProcessContext ctx(node.contract(), "detector");
-  if (fs::exists(std::string(PUSHFLOW_SOURCE_DIR) + "/plugins/cnn_detector/assets/cnn_detector.model.pbtxt")) {
-    GTEST_SKIP() << "a trained model is shipped";
-  }
-  const Status status = node.open(ctx);
-  EXPECT_FALSE(status.ok());
-  EXPECT_NE(status.message().find("plugins/cnn_detector/assets/cnn_detector.model.pbtxt"), std::string::npos)
-      << status.message();
+  const Status status = node.open(ctx);  // card, checksum, import, warm-up and output shape
+  EXPECT_TRUE(status.ok()) << status.message();
 }
 
 TEST_F(CnnDetectorNodeTest, OpenNamesAMissingOnnxFile) {

@@ -1,5 +1,5 @@
 // perception_benchmark: the per-call cost of every perception stage, in one run, on one thread, on the same
-// simulated 640 x 360 frame (the box about 1.25 m in front of the camera, its true pose used for the RoI):
+// simulated 640 x 360 frame (a push's start, the box in contact about 1.2 m in front of the camera, its true pose used for the RoI):
 //
 //   pose_to_bbox   frame chain, projection, square, pad, crop and resize to the RoI (the prediction-based RoI)
 //   zebrapose      the code network's forward pass on that RoI and the decoding into 2D-3D pairs
@@ -9,9 +9,9 @@
 // and the ratio cnn_detector / pose_to_bbox. Usage (--help prints it):
 //
 //   build/<dir>/bin/perception_benchmark [--zebrapose CARD] [--detector CARD] [--fixtures] [--iterations N]
-//                                        [--confidence C] [--save-frame PNG]
+//                                        [--confidence C] [--threshold-px T] [--save-frame PNG]
 //
-// By default it loads the shipped models (plugins/zebrapose/assets/zebrapose.model.pbtxt and
+// By default it loads the shipped models (plugins/zebrapose/assets/zebrapose_small.model.pbtxt and
 // plugins/cnn_detector/assets/cnn_detector.model.pbtxt); where one is missing it says so and uses the test fixture
 // (random weights: a tiny network's cost, not the trained model's). --fixtures uses the fixtures outright.
 
@@ -54,24 +54,25 @@ namespace {
 
 constexpr char kUsage[] =
     "usage: perception_benchmark [--zebrapose CARD] [--detector CARD] [--fixtures] [--iterations N] "
-    "[--confidence C] [--save-frame PNG]\n"
+    "[--confidence C] [--threshold-px T] [--save-frame PNG]\n"
     "\n"
-    "Per-call medians, one thread, one simulated 640 x 360 frame (box ~1.25 m ahead, RoI from its true pose):\n"
+    "Per-call medians, one thread, one simulated 640 x 360 frame (a push's start, RoI from the true pose):\n"
     "pose_to_bbox (projection + crop), zebrapose (forward + decode on the RoI), pnp (RANSAC 150 and 25 hypotheses\n"
     "on zebrapose's pairs), cnn_detector (full-frame forward + decode + crop), and cnn_detector / pose_to_bbox.\n"
     "\n"
-    "  --zebrapose CARD   code network card (default plugins/zebrapose/assets/zebrapose.model.pbtxt)\n"
+    "  --zebrapose CARD   code network card (default plugins/zebrapose/assets/zebrapose_small.model.pbtxt)\n"
     "  --detector CARD    detector card (default plugins/cnn_detector/assets/cnn_detector.model.pbtxt)\n"
     "  --fixtures         use the random-weights test fixtures (plugins/*/test_assets) for both networks\n"
     "  --iterations N     timed calls of each network (default 20; the cheap stages run more)\n"
     "  --confidence C     RANSAC early-termination confidence (default 1: every hypothesis runs)\n"
+    "  --threshold-px T   RANSAC inlier threshold, px (default 8, as the vision graphs' pnp)\n"
     "  --save-frame PNG   also write the frame to PNG and its RoI to PNG.roi.png\n"
     "\n"
     "A missing default card falls back to its fixture with a message; a card named on the command line must load.\n"
     "Example: build/release/bin/perception_benchmark\n";
 
 const std::string kSource = PUSHFLOW_SOURCE_DIR;
-const std::string kZebraPoseShipped = "plugins/zebrapose/assets/zebrapose.model.pbtxt";
+const std::string kZebraPoseShipped = "plugins/zebrapose/assets/zebrapose_small.model.pbtxt";
 const std::string kZebraPoseFixture = "plugins/zebrapose/test_assets/tiny.model.pbtxt";
 const std::string kDetectorShipped = "plugins/cnn_detector/assets/cnn_detector.model.pbtxt";
 const std::string kDetectorFixture = "plugins/cnn_detector/test_assets/tiny_detector.model.pbtxt";
@@ -133,6 +134,7 @@ int main(int argc, char** argv) {
   bool fixtures = false;
   int iterations = 20;
   double confidence = 1.0;
+  double threshold_px = 8.0;  // the vision graphs' pnp threshold_px
   for (int i = 1; i < argc; ++i) {
     const std::string arg = argv[i];
     if (arg == "--help" || arg == "-h") {
@@ -150,6 +152,8 @@ int main(int argc, char** argv) {
       iterations = std::atoi(argv[++i]);
     } else if (arg == "--confidence" && i + 1 < argc) {
       confidence = std::atof(argv[++i]);
+    } else if (arg == "--threshold-px" && i + 1 < argc) {
+      threshold_px = std::atof(argv[++i]);
     } else {
       std::fprintf(stderr, "perception_benchmark: unknown argument %s\n%s", arg.c_str(), kUsage);
       return 2;
@@ -161,14 +165,11 @@ int main(int argc, char** argv) {
   }
   cv::setNumThreads(1);  // every stage on one thread, as a node beside others
 
-  // The frame: the simulated world's camera (640 x 360), the box about 1.25 m from the camera, turned a little.
+  // The frame: the simulated world's camera (640 x 360) at the start of a push, the robot in contact behind the box
+  // (a seeded trial draw, as the pushing graphs start), so the networks see what they were trained on.
   std::unique_ptr<sim::PushWorld> world;
   if (fail(sim::PushWorld::create(sim::PushWorldConfig{}, &world), "simulated world")) return 1;
-  sim::RobotPlanarState robot;
-  sim::ObjectPlanarState box;
-  box.x = 1.3;
-  box.theta = 0.35;
-  world->teleport(robot, box);
+  world->reset(/*seed=*/7);
   std::unique_ptr<sim::CameraRenderer> renderer;
   sim::RenderedFrame rendered;
   if (fail(sim::CameraRenderer::create(*world, &renderer), "renderer")) return 1;
@@ -273,6 +274,7 @@ int main(int argc, char** argv) {
     pnp::PnpOptions options;
     options.max_iterations = run.hypotheses;
     options.confidence = confidence;
+    options.threshold_px = threshold_px;
     std::string error;
     if (!options.IsValid(&error)) {
       std::fprintf(stderr, "perception_benchmark: pnp options: %s\n", error.c_str());

@@ -18,7 +18,7 @@ ZebraPoseNode::ZebraPoseNode() {
   correspondences_ = declare_output<msg::Correspondences>(
       "correspondences", "image pixels <-> object points from the network's codes; no pairs for an invalid RoI");
 
-  model_ = declare_param<std::string>("model", "plugins/zebrapose/assets/zebrapose.model.pbtxt",
+  model_ = declare_param<std::string>("model", "plugins/zebrapose/assets/zebrapose_small.model.pbtxt",
                                       "model card (.model.pbtxt) naming the ONNX network and its code book");
   code_bits_ = declare_param<int64_t>(
       "code_bits", 0, "bit channels to decode, most significant first (0 = all the model's; fewer = coarser codes)",

@@ -23,7 +23,7 @@
 // Example config:
 //   node {
 //     name: "codes" plugin: "zebrapose"
-//     param { key: "model" value: "plugins/zebrapose/assets/zebrapose.model.pbtxt" }
+//     param { key: "model" value: "plugins/zebrapose/assets/zebrapose_small.model.pbtxt" }
 //     input { port: "roi" from: "roi.roi" }
 //     input { port: "roi_image" from: "roi.roi_image" policy: LATEST_BEFORE }
 //   }

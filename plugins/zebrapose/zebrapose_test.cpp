@@ -462,15 +462,11 @@ TEST_F(ZebraPoseNodeTest, OpenNamesAMissingCard) {
   EXPECT_NE(status.message().find("no/such/model.model.pbtxt"), std::string::npos) << status.message();
 }
 
-TEST_F(ZebraPoseNodeTest, OpenWithTheDefaultCardFailsClearlyUntilAModelIsShipped) {
+TEST_F(ZebraPoseNodeTest, OpenWithTheDefaultCardLoadsTheShippedModel) {
   ZebraPoseNode node;
   FakeProcessContext ctx(node.contract(), "codes");
-  if (fs::exists(std::string(PUSHFLOW_SOURCE_DIR) + "/plugins/zebrapose/assets/zebrapose.model.pbtxt")) {
-    GTEST_SKIP() << "a trained model is shipped";
-  }
-  const Status status = node.open(ctx);
-  EXPECT_FALSE(status.ok());
-  EXPECT_NE(status.message().find("plugins/zebrapose/assets/zebrapose.model.pbtxt"), std::string::npos);
+  const Status status = node.open(ctx);  // card, checksum, code book, import, warm-up and output shape
+  EXPECT_TRUE(status.ok()) << status.message();
 }
 
 TEST_F(ZebraPoseNodeTest, OpenNamesAMissingOnnxFile) {
