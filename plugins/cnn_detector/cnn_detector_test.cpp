@@ -6,28 +6,25 @@
 #include "roi_projection.h"
 
 #include "model_card/sha256.h"
+#include "model_card/testing/model_card_test_util.h"
 
 #include <pushflow/testing/fake_process_context.h>
 
 #include <gtest/gtest.h>
 #include <opencv2/imgproc.hpp>
 
-#include <unistd.h>
-
 #include <cmath>
 #include <cstring>
-#include <filesystem>
-#include <fstream>
-#include <iterator>
 #include <limits>
 #include <map>
-#include <set>
-#include <sstream>
+#include <vector>
 
 namespace pushflow::cnn_detector {
 namespace {
 
-namespace fs = std::filesystem;
+using model_card::testing::read_bytes;
+using model_card::testing::TempDir;
+using model_card::testing::write_bytes;
 using pose_to_bbox::ImageBox;
 using surface_codes::RoiGeometry;
 using testing::FakeProcessContext;
@@ -40,18 +37,6 @@ constexpr float kTorchTolerance = 1e-4f;
 
 std::string asset(const std::string& name) {
   return std::string(PUSHFLOW_SOURCE_DIR) + "/plugins/cnn_detector/test_assets/" + name;
-}
-
-std::string read_bytes(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  EXPECT_TRUE(in.good()) << path;
-  return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-}
-
-void write_bytes(const std::string& path, const std::string& bytes) {
-  std::ofstream out(path, std::ios::binary);
-  out << bytes;
-  ASSERT_TRUE(out.good()) << path;
 }
 
 // make_fixture.py's fixture_image(): RGB8, 320 x 192, a gradient plus an integer texture.
@@ -71,11 +56,10 @@ cv::Mat fixture_image() {
 
 // The torch output as a 1 x 5 x 48 x 80 blob.
 cv::Mat torch_output() {
-  const std::string bytes = read_bytes(asset("output_f32.bin"));
   const int dims[4] = {1, kOutputChannels, kRows, kCols};
   cv::Mat blob(4, dims, CV_32F);
-  EXPECT_EQ(bytes.size(), blob.total() * sizeof(float));
-  std::memcpy(blob.ptr<float>(), bytes.data(), std::min(bytes.size(), blob.total() * sizeof(float)));
+  const std::vector<float> values = model_card::testing::read_f32_file(asset("output_f32.bin"), blob.total());
+  std::memcpy(blob.ptr<float>(), values.data(), values.size() * sizeof(float));
   return blob;
 }
 
@@ -102,40 +86,10 @@ void expect_box_near(const ImageBox& got, const ImageBox& want, double tolerance
   EXPECT_NEAR(got.v_max, want.v_max, tolerance);
 }
 
-// A folder of its own under the system's temporary folder, removed at the end.
-struct TempDir {
-  explicit TempDir(const std::string& name)
-      : path(fs::temp_directory_path() / ("cnn_detector_test_" + name + "_" + std::to_string(::getpid()))) {
-    fs::remove_all(path);
-    fs::create_directories(path);
-  }
-  ~TempDir() { fs::remove_all(path); }
-  std::string file(const std::string& name) const { return (path / name).string(); }
-  fs::path path;
-};
-
 // The fixture card with some fields replaced (`field: value` lines), written to `dir`; the ONNX file named absolute
 // unless replaced.
 std::string write_card(const TempDir& dir, const std::map<std::string, std::string>& fields) {
-  std::istringstream in(read_bytes(asset("tiny_detector.model.pbtxt")));
-  std::ostringstream out;
-  std::set<std::string> replaced;
-  for (std::string line; std::getline(in, line);) {
-    const std::string field = line.substr(0, line.find(':'));
-    if (const auto it = fields.find(field); it != fields.end()) {
-      line = field + ": " + it->second;
-      replaced.insert(field);
-    } else if (field == "onnx_file") {
-      line = "onnx_file: \"" + asset("tiny_detector.onnx") + "\"";
-    }
-    out << line << "\n";
-  }
-  for (const auto& [field, value] : fields) {
-    if (!replaced.count(field)) out << field << ": " << value << "\n";
-  }
-  const std::string path = dir.file("card.model.pbtxt");
-  write_bytes(path, out.str());
-  return path;
+  return model_card::testing::write_card(dir, asset("tiny_detector.model.pbtxt"), asset("tiny_detector.onnx"), fields);
 }
 
 // ---------------------------------------------------------------------------------------------------------------

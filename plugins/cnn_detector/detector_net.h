@@ -8,6 +8,7 @@
 // Not thread-safe: one DetectorNet runs one forward pass at a time (the node runs with max_concurrency 1).
 
 #include "model_card/model_card.h"
+#include "model_card/onnx_network.h"
 
 #include <pushflow/status.h>
 
@@ -28,7 +29,7 @@ Status detector_shape_from_card(const model_card::ModelCardFile& card, DetectorS
 
 class DetectorNet {
  public:
-  // Loads `onnx_path` (OpenCV backend, CPU target) and runs `warmup_runs` (>= 1) forward passes of a zero input,
+  // Loads `onnx_path` (model_card::OnnxNetwork: OpenCV backend, CPU target) and runs `warmup_runs` (>= 1) forward passes of a zero input,
   // checking the output is 1 x 5 x H/4 x W/4. Errors name the file: it cannot be parsed or imported, the forward
   // pass fails, or the output shape differs.
   Status load(const std::string& onnx_path, const DetectorShape& shape, int warmup_runs);
@@ -44,15 +45,12 @@ class DetectorNet {
   const DetectorShape& shape() const { return shape_; }
 
  private:
-  Status check_output(const cv::Mat& output) const;
-
-  cv::dnn::Net net_;
+  model_card::OnnxNetwork net_;
   DetectorShape shape_;
-  std::string path_;
   cv::Mat blob_;  // the input blob, reused
 };
 
 // "1 x 5 x 48 x 80" for a blob's shape.
-std::string shape_string(const cv::Mat& blob);
+using model_card::shape_string;
 
 }  // namespace pushflow::cnn_detector

@@ -1,15 +1,8 @@
 #include "code_net.h"
 
-#include <algorithm>
 #include <sstream>
 
 namespace pushflow::zebrapose {
-
-std::string shape_string(const cv::Mat& blob) {
-  std::ostringstream s;
-  for (int d = 0; d < blob.dims; ++d) s << (d ? " x " : "") << blob.size[d];
-  return blob.dims ? s.str() : "empty";
-}
 
 Status code_net_shape_from_card(const model_card::ModelCardFile& card_file, CodeNetShape* shape) {
   const model::ModelCard& card = card_file.card;
@@ -29,36 +22,12 @@ Status code_net_shape_from_card(const model_card::ModelCardFile& card_file, Code
 }
 
 Status CodeNet::load(const std::string& onnx_path, const CodeNetShape& shape, int warmup_runs) {
-  path_ = onnx_path;
   shape_ = shape;
-  try {
-    net_ = cv::dnn::readNetFromONNX(onnx_path);
-  } catch (const cv::Exception& e) {
-    return StatusBuilder() << onnx_path << ": OpenCV DNN cannot import this ONNX file: " << e.what();
-  }
-  PF_CHECK(!net_.empty()) << onnx_path << ": OpenCV DNN imported an empty network";
-  net_.setPreferableBackend(cv::dnn::DNN_BACKEND_OPENCV);
-  net_.setPreferableTarget(cv::dnn::DNN_TARGET_CPU);
-
-  const int dims[4] = {1, 3, shape.input_size, shape.input_size};
-  const cv::Mat zeros(4, dims, CV_32F, cv::Scalar(0));
-  for (int i = 0; i < std::max(warmup_runs, 1); ++i) {
-    cv::Mat logits;
-    const Status status = run_blob(zeros, &logits);
-    PF_CHECK(status.ok()) << "warm-up forward pass of a zero input failed: " << status.message();
-    PF_RETURN_IF_ERROR(check_output(logits));
-  }
-  return Status::Ok();
-}
-
-Status CodeNet::check_output(const cv::Mat& logits) const {
-  const int c = 1 + shape_.code_bits, m = shape_.output_size;
-  const bool fits = logits.dims == 4 && logits.depth() == CV_32F && logits.size[0] == 1 && logits.size[1] == c &&
-                    logits.size[2] == m && logits.size[3] == m;
-  PF_CHECK(fits) << path_ << ": the network puts out " << shape_string(logits) << ", the model card says 1 x " << c
-                 << " x " << m << " x " << m << " (1 mask + code_bits " << shape_.code_bits << " channels, output_size "
-                 << m << ") float32";
-  return Status::Ok();
+  const int c = 1 + shape.code_bits, m = shape.output_size;
+  std::ostringstream contract;
+  contract << "the model card says 1 x " << c << " x " << m << " x " << m << " (1 mask + code_bits "
+           << shape.code_bits << " channels, output_size " << m << ") float32";
+  return net_.load(onnx_path, {1, 3, shape.input_size, shape.input_size}, {1, c, m, m}, contract.str(), warmup_runs);
 }
 
 Status CodeNet::run(const cv::Mat& rgb, cv::Mat* logits) {
@@ -71,14 +40,6 @@ Status CodeNet::run(const cv::Mat& rgb, cv::Mat* logits) {
                   logits);
 }
 
-Status CodeNet::run_blob(const cv::Mat& input, cv::Mat* logits) {
-  try {
-    net_.setInput(input);
-    *logits = net_.forward();
-  } catch (const cv::Exception& e) {
-    return StatusBuilder() << path_ << ": forward pass failed: " << e.what();
-  }
-  return Status::Ok();
-}
+Status CodeNet::run_blob(const cv::Mat& input, cv::Mat* logits) { return net_.forward(input, logits); }
 
 }  // namespace pushflow::zebrapose

@@ -9,6 +9,7 @@
 // Not thread-safe: one CodeNet runs one forward pass at a time (the node runs with max_concurrency 1).
 
 #include "model_card/model_card.h"
+#include "model_card/onnx_network.h"
 
 #include <pushflow/status.h>
 
@@ -31,7 +32,7 @@ Status code_net_shape_from_card(const model_card::ModelCardFile& card, CodeNetSh
 
 class CodeNet {
  public:
-  // Loads `onnx_path` (OpenCV backend, CPU target) and runs `warmup_runs` (>= 1) forward passes of a zero input,
+  // Loads `onnx_path` (model_card::OnnxNetwork: OpenCV backend, CPU target) and runs `warmup_runs` (>= 1) forward passes of a zero input,
   // checking the output is 1 x (1 + B) x M x M. Errors name the file: it cannot be parsed or imported, the forward
   // pass fails, or the output shape differs from `shape`.
   Status load(const std::string& onnx_path, const CodeNetShape& shape, int warmup_runs);
@@ -47,14 +48,11 @@ class CodeNet {
   const CodeNetShape& shape() const { return shape_; }
 
  private:
-  Status check_output(const cv::Mat& logits) const;
-
-  cv::dnn::Net net_;
+  model_card::OnnxNetwork net_;
   CodeNetShape shape_;
-  std::string path_;
 };
 
 // "1 x 17 x 64 x 64" for a blob's shape.
-std::string shape_string(const cv::Mat& blob);
+using model_card::shape_string;
 
 }  // namespace pushflow::zebrapose

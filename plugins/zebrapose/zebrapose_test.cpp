@@ -3,6 +3,7 @@
 
 #include "model_card/model_card.h"
 #include "model_card/sha256.h"
+#include "model_card/testing/model_card_test_util.h"
 
 #include "surface_codes/roi_geometry.h"
 
@@ -13,16 +14,11 @@
 #include <google/protobuf/wire_format_lite.h>
 #include <gtest/gtest.h>
 
-#include <unistd.h>
-
 #include <cmath>
 #include <cstring>
 #include <filesystem>
-#include <fstream>
-#include <iterator>
 #include <map>
 #include <set>
-#include <sstream>
 #include <tuple>
 
 namespace pushflow::zebrapose {
@@ -31,6 +27,9 @@ namespace {
 namespace fs = std::filesystem;
 using model_card::read_model_card;
 using model_card::sha256_hex;
+using model_card::testing::read_bytes;
+using model_card::testing::TempDir;
+using model_card::testing::write_bytes;
 using testing::FakeProcessContext;
 
 // The fixture of test_assets/ (make_fixture.py): a random-weights network 1 x 3 x 256 x 256 -> 1 x 5 x 64 x 64
@@ -43,18 +42,6 @@ std::string asset(const std::string& name) {
   return std::string(PUSHFLOW_SOURCE_DIR) + "/plugins/zebrapose/test_assets/" + name;
 }
 
-std::string read_bytes(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  EXPECT_TRUE(in.good()) << path;
-  return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-}
-
-void write_bytes(const std::string& path, const std::string& bytes) {
-  std::ofstream out(path, std::ios::binary);
-  out << bytes;
-  ASSERT_TRUE(out.good()) << path;
-}
-
 cv::Mat fixture_image() {
   const std::string bytes = read_bytes(asset("input_rgb8.bin"));
   EXPECT_EQ(bytes.size(), static_cast<size_t>(kInputSize * kInputSize * 3));
@@ -63,11 +50,7 @@ cv::Mat fixture_image() {
 
 // The torch output, channel-major: value (c, row, col) at [(c * 64 + row) * 64 + col].
 std::vector<float> torch_output() {
-  const std::string bytes = read_bytes(asset("output_f32.bin"));
-  std::vector<float> values((1 + kCodeBits) * kOutputSize * kOutputSize);
-  EXPECT_EQ(bytes.size(), values.size() * sizeof(float));
-  std::memcpy(values.data(), bytes.data(), std::min(bytes.size(), values.size() * sizeof(float)));
-  return values;
+  return model_card::testing::read_f32_file(asset("output_f32.bin"), (1 + kCodeBits) * kOutputSize * kOutputSize);
 }
 
 float torch_at(const std::vector<float>& y, int channel, int row, int col) {
@@ -108,40 +91,10 @@ std::vector<std::string> onnx_op_types(const std::string& model_bytes) {
   return types;
 }
 
-// A folder of its own under the system's temporary folder, removed at the end.
-struct TempDir {
-  explicit TempDir(const std::string& name)
-      : path(fs::temp_directory_path() / ("zebrapose_test_" + name + "_" + std::to_string(::getpid()))) {
-    fs::remove_all(path);
-    fs::create_directories(path);
-  }
-  ~TempDir() { fs::remove_all(path); }
-  std::string file(const std::string& name) const { return (path / name).string(); }
-  fs::path path;
-};
-
 // The fixture card with some fields replaced (`field: value` lines), written to `dir`; the ONNX file named absolute
 // unless replaced.
 std::string write_card(const TempDir& dir, const std::map<std::string, std::string>& fields) {
-  std::istringstream in(read_bytes(asset("tiny.model.pbtxt")));
-  std::ostringstream out;
-  std::set<std::string> replaced;
-  for (std::string line; std::getline(in, line);) {
-    const std::string field = line.substr(0, line.find(':'));
-    if (const auto it = fields.find(field); it != fields.end()) {
-      line = field + ": " + it->second;
-      replaced.insert(field);
-    } else if (field == "onnx_file") {
-      line = "onnx_file: \"" + asset("tiny.onnx") + "\"";
-    }
-    out << line << "\n";
-  }
-  for (const auto& [field, value] : fields) {
-    if (!replaced.count(field)) out << field << ": " << value << "\n";
-  }
-  const std::string path = dir.file("card.model.pbtxt");
-  write_bytes(path, out.str());
-  return path;
+  return model_card::testing::write_card(dir, asset("tiny.model.pbtxt"), asset("tiny.onnx"), fields);
 }
 
 // ---------------------------------------------------------------------------------------------------------------

@@ -6,7 +6,8 @@
 Deterministic (seed 1): the same torch version writes the same files.
 
   tiny_detector.onnx         1 x 3 x 192 x 320 float32 (RGB / 255) -> 1 x 5 x 48 x 80 float32 (heatmap logit, dx, dy,
-                             log width, log height); opset 11, fixed shapes, no Identity nodes
+                             log width, log height); opset 11, fixed shapes, no Identity nodes (the trainer's export,
+                             tools/train_perception/onnx_export.py)
   output_f32.bin             the torch output for the fixture input, 1 x 5 x 48 x 80 float32 little-endian, C order
   tiny_detector.model.pbtxt  the model card (input_width 320, input_height 192, no code book)
   stride1.onnx               a 1 x 1 convolution, 1 x 3 x 192 x 320 -> 1 x 5 x 192 x 320: a network whose output
@@ -21,16 +22,19 @@ head is then scaled so that the output looks like a detector's on the fixture in
 whose maximum is 1.0 (score 0.73) at one cell, offsets of spread 0.2 cells around 0, log sizes around log 64
 (width) and log 40 (height) with spread 0.1.
 """
-import hashlib
 import math
 import os
+import sys
 
 import numpy as np
-import onnx
 import torch
 from torch import nn
 
 HERE = os.path.dirname(os.path.abspath(__file__))
+sys.path.insert(0, os.path.join(HERE, "..", "..", "lib", "model_card", "testing"))
+
+import onnx_fixture  # noqa: E402  (plugins/lib/model_card/testing: the trainer's ONNX export and the .bin files)
+
 WIDTH, HEIGHT, STRIDE = 320, 192, 4
 
 
@@ -61,50 +65,14 @@ class TinyDetector(nn.Module):
         return self.head(self.fuse(torch.cat([s4, up], dim=1)))
 
 
-def remove_identity_nodes(model):
-    """Drops every Identity node, wiring its consumers (and a graph output) to its input."""
-    graph = model.graph
-    rename = {}
-    for node in list(graph.node):
-        if node.op_type == "Identity":
-            rename[node.output[0]] = node.input[0]
-            graph.node.remove(node)
-
-    def resolve(name):
-        while name in rename:
-            name = rename[name]
-        return name
-
-    for node in graph.node:
-        for i, name in enumerate(node.input):
-            node.input[i] = resolve(name)
-    for out in graph.output:
-        if out.name in rename:  # keep the output's name: give the producing node's output that name
-            src = resolve(out.name)
-            for node in graph.node:
-                for i, name in enumerate(node.output):
-                    if name == src:
-                        node.output[i] = out.name
-                for i, name in enumerate(node.input):
-                    if name == src:
-                        node.input[i] = out.name
-    return len(rename)
-
-
 def main():
     torch.manual_seed(1)
     net = TinyDetector()
-    with torch.no_grad():  # random running statistics, so batch norm is not an identity
-        for m in net.modules():
-            if isinstance(m, nn.BatchNorm2d):
-                m.running_mean.uniform_(-0.2, 0.2)
-                m.running_var.uniform_(0.5, 1.5)
-                m.weight.uniform_(0.5, 1.5)
-                m.bias.uniform_(-0.1, 0.1)
+    onnx_fixture.randomize_batch_norm(net)
     net.eval()
 
     image = fixture_image()
-    x = torch.from_numpy(image.astype(np.float32) / 255.0).permute(2, 0, 1).unsqueeze(0).contiguous()
+    x = onnx_fixture.input_blob(image)
 
     # Per output channel: unit spread, then the scale and centre a detector's output has (see the docstring).
     with torch.no_grad():
@@ -120,31 +88,19 @@ def main():
         net.head.bias.copy_(centre - anchor)
 
     onnx_path = os.path.join(HERE, "tiny_detector.onnx")
-    torch.onnx.export(net, x, onnx_path, opset_version=11, input_names=["image"], output_names=["output"],
-                      do_constant_folding=True)
-    model = onnx.load(onnx_path)
-    removed = remove_identity_nodes(model)
-    onnx.checker.check_model(model)
-    onnx.save(model, onnx_path)
-    assert not any(n.op_type == "Identity" for n in model.graph.node)
+    model, digest = onnx_fixture.export(net, onnx_path, HEIGHT, WIDTH)
 
     with torch.no_grad():
-        y = net(x).numpy().astype("<f4")
+        y = net(x).numpy()
     assert y.shape == (1, 5, HEIGHT // STRIDE, WIDTH // STRIDE), y.shape
-    y.tofile(os.path.join(HERE, "output_f32.bin"))
+    onnx_fixture.write_f32(y, os.path.join(HERE, "output_f32.bin"))
     heat = y[0, 0].ravel()
     best, second = np.sort(heat)[-1], np.sort(heat)[-2]
     row, col = np.unravel_index(np.argmax(y[0, 0]), y[0, 0].shape)
 
     stride1_path = os.path.join(HERE, "stride1.onnx")
-    torch.onnx.export(nn.Conv2d(3, 5, 1).eval(), x, stride1_path, opset_version=11, input_names=["image"],
-                      output_names=["output"], do_constant_folding=True)
-    stride1 = onnx.load(stride1_path)
-    remove_identity_nodes(stride1)
-    onnx.checker.check_model(stride1)
-    onnx.save(stride1, stride1_path)
+    onnx_fixture.export(nn.Conv2d(3, 5, 1), stride1_path, HEIGHT, WIDTH)
 
-    digest = hashlib.sha256(open(onnx_path, "rb").read()).hexdigest()
     with open(os.path.join(HERE, "tiny_detector.model.pbtxt"), "w") as f:
         f.write(f"""# cnn_detector test fixture, written by make_fixture.py: random weights, not a trained model.
 name: "tiny_detector_random"
@@ -158,9 +114,7 @@ training_config: "none: random weights (torch.manual_seed(1)), plugins/cnn_detec
 train_minutes: 0
 metric {{ key: "best_score" value: {1 / (1 + math.exp(-best)):.4f} note: "on the fixture image" }}
 """)
-    ops = sorted({n.op_type for n in model.graph.node})
-    print(f"tiny_detector.onnx: {os.path.getsize(onnx_path)} bytes, {len(model.graph.node)} nodes ({', '.join(ops)}), "
-          f"{removed} Identity nodes removed, sha256 {digest}")
+    print(onnx_fixture.describe(model, onnx_path, digest))
     print(f"best heatmap logit {best:.4f} at row {row} col {col} (next {second:.4f}); "
           f"offsets {y[0, 1:3].min():.3f}..{y[0, 1:3].max():.3f}; "
           f"sizes {np.exp(y[0, 3]).min():.1f}..{np.exp(y[0, 3]).max():.1f} x "

@@ -1,35 +1,19 @@
 #include "model_card/model_card.h"
+#include "model_card/onnx_network.h"
 #include "model_card/sha256.h"
+#include "model_card/testing/model_card_test_util.h"
 
 #include <gtest/gtest.h>
 
-#include <unistd.h>
-
 #include <filesystem>
-#include <fstream>
 
 namespace pushflow::model_card {
 namespace {
 
 namespace fs = std::filesystem;
 
-void write_bytes(const std::string& path, const std::string& bytes) {
-  std::ofstream out(path, std::ios::binary);
-  out << bytes;
-  ASSERT_TRUE(out.good()) << path;
-}
-
-// A folder of its own under the system's temporary folder, removed at the end.
-struct TempDir {
-  explicit TempDir(const std::string& name)
-      : path(fs::temp_directory_path() / ("model_card_test_" + name + "_" + std::to_string(::getpid()))) {
-    fs::remove_all(path);
-    fs::create_directories(path);
-  }
-  ~TempDir() { fs::remove_all(path); }
-  std::string file(const std::string& name) const { return (path / name).string(); }
-  fs::path path;
-};
+using testing::TempDir;
+using testing::write_bytes;
 
 // A card in `dir` naming net.onnx (written beside it, 3 bytes) with the right digest, plus `fields` (card lines).
 std::string write_card(const TempDir& dir, const std::string& fields) {
@@ -151,6 +135,27 @@ TEST(ModelCard, ChecksTheOnnxDigestCaseInsensitively) {
             std::string::npos)
       << status.message();
   EXPECT_NE(status.message().find(dir.file("net.model.pbtxt") + ":3"), std::string::npos) << status.message();
+}
+
+// The import, warm-up and output check with real networks are tested by zebrapose_test and cnn_detector_test (their
+// fixtures); here what needs no network.
+TEST(OnnxNetwork, NamesAFileItCannotImport) {
+  TempDir dir("onnx");
+  write_bytes(dir.file("net.onnx"), "abc");
+  OnnxNetwork net;
+  Status status = net.load(dir.file("net.onnx"), {1, 3, 8, 8}, {1, 1, 8, 8}, "1 x 1 x 8 x 8", 1);
+  EXPECT_FALSE(status.ok());
+  EXPECT_NE(status.message().find(dir.file("net.onnx") + ": OpenCV DNN cannot import"), std::string::npos)
+      << status.message();
+  status = net.load(dir.file("gone.onnx"), {1, 3, 8, 8}, {1, 1, 8, 8}, "1 x 1 x 8 x 8", 1);
+  EXPECT_FALSE(status.ok());
+  EXPECT_NE(status.message().find(dir.file("gone.onnx")), std::string::npos) << status.message();
+}
+
+TEST(OnnxNetwork, ShapeStringListsTheDimensions) {
+  const int dims[4] = {1, 5, 48, 80};
+  EXPECT_EQ(shape_string(cv::Mat(4, dims, CV_32F)), "1 x 5 x 48 x 80");
+  EXPECT_EQ(shape_string(cv::Mat()), "empty");
 }
 
 }  // namespace
