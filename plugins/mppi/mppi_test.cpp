@@ -9,6 +9,7 @@
 
 #include <cmath>
 #include <memory>
+#include <unistd.h>
 
 extern "C" const pushflow::PluginEntry* pushflow_plugin_entry();
 
@@ -42,7 +43,7 @@ pnn::Ensemble carried_box_model_for_test(float dt_s) {
 }
 
 std::string write_test_model() {
-  const std::string path = ::testing::TempDir() + "/mppi_test_carried_box.pnn";
+  const std::string path = ::testing::TempDir() + "/mppi_test_carried_box_" + std::to_string(::getpid()) + ".pnn";
   EXPECT_TRUE(pnn::save_model(carried_box_model_for_test(0.1f), path).ok());
   return path;
 }

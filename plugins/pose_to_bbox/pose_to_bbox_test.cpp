@@ -10,6 +10,8 @@
 
 #include <fstream>
 
+#include <unistd.h>
+
 namespace pushflow::pose_to_bbox {
 namespace {
 
@@ -218,7 +220,8 @@ TEST(CropRoi, PadsWhatLiesOutsideTheImage) {
 class PoseToBboxNodeTest : public ::testing::Test {
  protected:
   void SetUp() override {
-    model_path_ = ::testing::TempDir() + "/pose_to_bbox_box.ply";
+    // One file per test process: ctest runs the tests of this binary in parallel processes.
+    model_path_ = ::testing::TempDir() + "/pose_to_bbox_box_" + std::to_string(::getpid()) + ".ply";
     std::ofstream out(model_path_);
     out << "ply\nformat ascii 1.0\nelement vertex 8\nproperty float x\nproperty float y\nproperty float z\n"
            "element face 6\nproperty list uchar int vertex_indices\nend_header\n";

@@ -9,6 +9,7 @@
 #include <cmath>
 #include <memory>
 #include <random>
+#include <unistd.h>
 
 extern "C" const pushflow::PluginEntry* pushflow_plugin_entry();
 
@@ -23,7 +24,7 @@ std::string write_random_model(pnn::Ensemble* model) {
   std::mt19937 rng(21);
   *model = pnn::Ensemble::random(3, {16, 16}, pnn::Activation::kSilu, rng);
   model->target.std.setConstant(0.05f);
-  const std::string path = ::testing::TempDir() + "/predictor_test.pnn";
+  const std::string path = ::testing::TempDir() + "/predictor_test_" + std::to_string(::getpid()) + ".pnn";
   EXPECT_TRUE(pnn::save_model(*model, path).ok());
   return path;
 }
