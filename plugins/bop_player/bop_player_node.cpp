@@ -12,18 +12,9 @@ namespace pushflow::bop_player {
 namespace {
 
 msg::CameraInfo camera_info_of(const BopFrame& frame, int64_t stamp_ns) {
-  msg::CameraInfo info;
-  info.mutable_header()->set_stamp_ns(stamp_ns);
-  info.mutable_header()->set_frame_id("C");
-  info.set_width(static_cast<uint32_t>(frame.width));
-  info.set_height(static_cast<uint32_t>(frame.height));
-  info.set_fx(frame.fx);
-  info.set_fy(frame.fy);
-  info.set_cx(frame.cx);
-  info.set_cy(frame.cy);
   // The published "robot" is the camera itself.
-  *info.mutable_t_r_c() = pose_to_msg(Eigen::Isometry3d::Identity(), stamp_ns, "R", "C");
-  return info;
+  return camera_info_to_msg(frame.width, frame.height, frame.fx, frame.fy, frame.cx, frame.cy,
+                            Eigen::Isometry3d::Identity(), stamp_ns);
 }
 
 msg::Scalar scalar(double value, int64_t stamp_ns) {

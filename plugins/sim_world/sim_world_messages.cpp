@@ -28,17 +28,7 @@ msg::ObjectState to_object_state_msg(const sim::ObjectPlanarState& s, int64_t st
 }
 
 msg::CameraInfo to_camera_info_msg(const sim::CameraIntrinsics& k, const Eigen::Isometry3d& T_R_C, int64_t stamp_ns) {
-  msg::CameraInfo m;
-  m.mutable_header()->set_stamp_ns(stamp_ns);
-  m.mutable_header()->set_frame_id("C");
-  m.set_width(static_cast<uint32_t>(k.width_px));
-  m.set_height(static_cast<uint32_t>(k.height_px));
-  m.set_fx(k.fx);
-  m.set_fy(k.fy);
-  m.set_cx(k.cx);
-  m.set_cy(k.cy);
-  *m.mutable_t_r_c() = pose_to_msg(T_R_C, stamp_ns, "R", "C");
-  return m;
+  return camera_info_to_msg(k.width_px, k.height_px, k.fx, k.fy, k.cx, k.cy, T_R_C, stamp_ns);
 }
 
 }  // namespace pushflow::sim_world

@@ -58,4 +58,21 @@ inline msg::Pose pose_to_msg(const Eigen::Isometry3d& T_parent_child, int64_t st
   return pose;
 }
 
+// Returns the message of a pinhole camera without distortion: image size (px), focal lengths and principal point
+// (px, pixel-centre convention) and T_R_C, the camera in the robot frame; stamped `stamp_ns`, frame "C".
+inline msg::CameraInfo camera_info_to_msg(int width_px, int height_px, double fx, double fy, double cx, double cy,
+                                          const Eigen::Isometry3d& T_R_C, int64_t stamp_ns) {
+  msg::CameraInfo info;
+  info.mutable_header()->set_stamp_ns(stamp_ns);
+  info.mutable_header()->set_frame_id("C");
+  info.set_width(static_cast<uint32_t>(width_px));
+  info.set_height(static_cast<uint32_t>(height_px));
+  info.set_fx(fx);
+  info.set_fy(fy);
+  info.set_cx(cx);
+  info.set_cy(cy);
+  *info.mutable_t_r_c() = pose_to_msg(T_R_C, stamp_ns, "R", "C");
+  return info;
+}
+
 }  // namespace pushflow
