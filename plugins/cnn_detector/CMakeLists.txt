@@ -1,5 +1,5 @@
 # The full-frame detector baseline (CenterNet-style, ONNX) on OpenCV DNN. The node and its helpers are a static library
-# so the unit test and the benchmark can drive them without loading the plugin. The RoI is made by pose_to_bbox's
+# so the unit test and perception_benchmark can drive them without loading the plugin. The RoI is made by pose_to_bbox's
 # own code (pushflow_pose_to_bbox_core: square, pad, crop, and the roi_image-then-roi emission).
 add_library(pushflow_cnn_detector_core STATIC
   letterbox.cpp
@@ -15,7 +15,4 @@ pushflow_add_plugin(NAME cnn_detector SOURCES plugin.cpp LIBS pushflow_cnn_detec
 
 pushflow_add_test(NAME cnn_detector_test SOURCES cnn_detector_test.cpp LIBS pushflow_cnn_detector_core)
 
-# The detector's time per frame against pose_to_bbox's, on one thread; prints its figures. Not a test.
-add_executable(cnn_detector_benchmark cnn_detector_benchmark.cpp)
-target_link_libraries(cnn_detector_benchmark PRIVATE pushflow_cnn_detector_core pushflow_warnings)
-target_compile_definitions(cnn_detector_benchmark PRIVATE PUSHFLOW_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+# Its time per frame against pose_to_bbox's is measured by perception_benchmark (plugins/zebrapose/).

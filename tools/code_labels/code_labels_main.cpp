@@ -21,14 +21,11 @@
 #include "surface_codes/roi_geometry.h"
 #include "surface_codes/triangle_mesh.h"
 
-#include <google/protobuf/struct.pb.h>
-#include <google/protobuf/util/json_util.h>
 #include <opencv2/imgcodecs.hpp>
 
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -94,35 +91,6 @@ bool parse_arguments(int argc, char** argv, Arguments* args, std::string* error)
   return error->empty();
 }
 
-// The dataset's one camera (bop_writer's camera.json: fx, fy, cx, cy, width, height).
-Status read_camera(const std::string& path, surface_codes::PinholeCamera* camera) {
-  std::ifstream in(path);
-  PF_CHECK(in.good()) << "cannot open '" << path << "'";
-  std::stringstream text;
-  text << in.rdbuf();
-  google::protobuf::Struct root;
-  PF_CHECK(google::protobuf::util::JsonStringToMessage(text.str(), &root).ok()) << "'" << path << "' is not JSON";
-  auto number = [&](const char* key, double* value) -> Status {
-    auto it = root.fields().find(key);
-    PF_CHECK(it != root.fields().end() && it->second.has_number_value()) << "'" << path << "': no number '" << key
-                                                                         << "'";
-    *value = it->second.number_value();
-    return Status::Ok();
-  };
-  double width = 0, height = 0;
-  PF_RETURN_IF_ERROR(number("fx", &camera->fx));
-  PF_RETURN_IF_ERROR(number("fy", &camera->fy));
-  PF_RETURN_IF_ERROR(number("cx", &camera->cx));
-  PF_RETURN_IF_ERROR(number("cy", &camera->cy));
-  PF_RETURN_IF_ERROR(number("width", &width));
-  PF_RETURN_IF_ERROR(number("height", &height));
-  camera->width = static_cast<int>(width);
-  camera->height = static_cast<int>(height);
-  PF_CHECK(camera->fx > 0 && camera->fy > 0 && camera->width > 0 && camera->height > 0)
-      << "'" << path << "': bad intrinsics";
-  return Status::Ok();
-}
-
 std::string six_digits(int n) {
   char buffer[16];
   std::snprintf(buffer, sizeof(buffer), "%06d", n);
@@ -178,8 +146,11 @@ Status label_scene(const fs::path& scene_dir, const surface_codes::CodeMapRender
 
 Status run(const Arguments& args) {
   const fs::path dataset(args.dataset);
-  surface_codes::PinholeCamera camera;
-  PF_RETURN_IF_ERROR(read_camera((dataset / "camera.json").string(), &camera));
+  pushflow::metrics::BopCamera bop_camera;
+  PF_RETURN_IF_ERROR(pushflow::metrics::read_bop_camera((dataset / "camera.json").string(), &bop_camera));
+  const surface_codes::PinholeCamera camera{bop_camera.fx, bop_camera.fy, bop_camera.cx,
+                                            bop_camera.cy, bop_camera.width, bop_camera.height};
+  PF_CHECK(camera.fx > 0 && camera.fy > 0) << "'" << (dataset / "camera.json").string() << "': bad focal lengths";
   const std::string model = args.model.empty() ? (dataset / "models" / "obj_000001.ply").string() : args.model;
   surface_codes::TriangleMesh mesh;
   PF_RETURN_IF_ERROR(surface_codes::read_ply_mesh(model, 0.001, &mesh));

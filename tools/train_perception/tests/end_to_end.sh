@@ -30,12 +30,16 @@ test -f "$work/model/zp.onnx" -a -f "$work/model/zp.model.pbtxt" -a -f "$work/mo
 (cd "$work/model" && sha256sum -c zp.sha256)
 
 "$bin/pushflow" run graphs/eval_bop_zebrapose.pbtxt --quiet --set "player.dataset_dir=$work/data" \
-  --set "codes.model=$work/model/zp.model.pbtxt" --set "accuracy.results_csv=$work/results.csv"
-test -s "$work/results.csv"
+  --set "codes.model=$work/model/zp.model.pbtxt" --set "accuracy.results_csv=$work/results.csv" 2>&1 |
+  tee "$work/eval.log"
+# The plugin loaded the network just trained (its card's name) and answered the RoIs.
+grep -q "model 'zp'" "$work/eval.log"
+grep -Eq "\[codes\] ([0-9]+) RoIs" "$work/eval.log"
 
 $py tools/train_perception/train_detector.py "${tiny[@]}" --name det --iterations 2
 (cd "$work/model" && sha256sum -c det.sha256)
 "$bin/pushflow" run graphs/eval_bop_cnn_detector.pbtxt --quiet --set "player.dataset_dir=$work/data" \
   --set "roi.model=$work/model/det.model.pbtxt" --set "roi.min_score=0" --set "codes.model=$work/model/zp.model.pbtxt" \
-  --set "accuracy.results_csv=$work/results_detector.csv"
+  --set "accuracy.results_csv=$work/results_detector.csv" 2>&1 | tee "$work/eval_detector.log"
+grep -q "detector 'det'" "$work/eval_detector.log"
 echo "end to end: dataset -> labels -> training (stopped and resumed) -> ONNX -> zebrapose and cnn_detector: ok"
