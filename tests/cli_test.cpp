@@ -116,6 +116,17 @@ TEST(Cli, TrialsRunEverySweepValueAndAggregateMetrics) {
   EXPECT_EQ(std::system(check.c_str()), 0);
 }
 
+TEST(Cli, TrialsStartAtTheSeedSetOnTheCommandLine) {
+  const std::string json = temp_path("trials_seed.json");
+  const Result r = pushflow("run " + std::string(PUSHFLOW_SOURCE_DIR) + "/tests/graphs/trials.pbtxt --trials 3 "
+                            "--set executor.seed=20 --trials-json " + json);
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const std::string check = "python3 -c \"import json,sys; d=json.load(open('" + json +
+                            "')); s=[t['seed'] for t in d['combinations'][0]['trials']]; sys.exit(0 if s==[20,21,22] "
+                            "else 1)\"";
+  EXPECT_EQ(std::system(check.c_str()), 0);
+}
+
 }  // namespace
 }  // namespace pushflow::testing
 

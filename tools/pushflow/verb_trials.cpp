@@ -90,6 +90,13 @@ int run_trials(const Args& args, int trials_per_combination) {
     std::cerr << s.message() << "\n";
     return kInvalid;
   }
+  // The first trial's seed is the graph's, after the command line's overrides (--set executor.seed=N).
+  for (const std::string& assignment : args.sets) {
+    if (const Status s = runtime::apply_override(assignment, &file); !s.ok()) {
+      std::cerr << s.message() << "\n";
+      return kInvalid;
+    }
+  }
   const uint64_t base_seed = file.graph.executor().seed();
   const auto combos = combinations(file.graph.experiment());
   const size_t total = combos.size() * static_cast<size_t>(trials_per_combination);
