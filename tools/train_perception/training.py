@@ -94,7 +94,10 @@ class Trainer:
         state = torch.load(path)
         if tuple(state["widths"]) != self.args.widths:
             raise SystemExit(f"'{path}' is a {state['widths']} network, not {self.args.widths}")
-        self.model.load_state_dict(state["model"])
+        try:
+            self.model.load_state_dict(state["model"])
+        except RuntimeError as e:  # another head (e.g. another --code-bits): shapes differ
+            raise SystemExit(f"'{path}' does not fit this network: {str(e).splitlines()[0]}")
         self.optimizer.load_state_dict(state["optimizer"])
         self.rng.bit_generator.state = state["rng"]
         self.extra_state.update(state["extra"])
