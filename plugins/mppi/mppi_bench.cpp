@@ -6,9 +6,9 @@
 // Times are the thread's CPU time (CLOCK_THREAD_CPUTIME_ID), medians over many repeats, so that other processes on a
 // busy machine do not inflate them; on an idle machine they equal wall-clock times.
 
-#include "push_rollout.h"
+#include "mppi/push_rollout.h"
 
-#include <pushflow/mppi/mppi.h>
+#include <mppi/mppi.h>
 #include <pushflow/pnn/model_file.h>
 
 #include <algorithm>

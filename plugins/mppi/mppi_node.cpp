@@ -17,8 +17,8 @@
 //          param { key: "goal" value: "5.0, 0.0" }
 //          input { port: "state" from: "estimator.state" } }
 
-#include "planned_rollout.h"
-#include "push_rollout.h"
+#include "mppi/planned_rollout.h"
+#include "mppi/push_rollout.h"
 
 #include <pushflow/pnn/model_file.h>
 #include <pushflow/pnn/push_state_msg.h>

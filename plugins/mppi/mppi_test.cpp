@@ -1,5 +1,5 @@
-#include "planned_rollout.h"
-#include "push_rollout.h"
+#include "mppi/planned_rollout.h"
+#include "mppi/push_rollout.h"
 
 #include <pushflow/testing/fake_process_context.h>
 #include <pushflow/pnn/model_file.h>

@@ -6,7 +6,7 @@ target_include_directories(pushflow_predictor_core PUBLIC ${CMAKE_CURRENT_SOURCE
 target_link_libraries(pushflow_predictor_core PUBLIC pushflow_pnn PRIVATE pushflow_warnings)
 
 pushflow_add_plugin(NAME predictor SOURCES predictor_node.cpp LIBS pushflow_predictor_core)
-target_compile_definitions(pushflow_predictor PRIVATE PUSHFLOW_MPPI_ASSETS="${PUSHFLOW_MPPI_ASSETS_DIR}")
+target_compile_definitions(pushflow_plugin_predictor PRIVATE PUSHFLOW_MPPI_ASSETS="${PUSHFLOW_MPPI_ASSETS_DIR}")
 
 # The node source is compiled into the test as well, which reaches it through its plugin entry point.
 pushflow_add_test(NAME predictor_test SOURCES predictor_test.cpp predictor_node.cpp

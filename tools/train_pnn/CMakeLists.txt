@@ -11,9 +11,9 @@ if(TARGET pushflow_sim)
 endif()
 
 # pushflow-evaluate-mppi: closed-loop pushing trials with the controller on the ground-truth state.
-if(TARGET pushflow_sim AND TARGET pushflow_mppi_push)
+if(TARGET pushflow_sim AND TARGET pushflow::mppi)
   add_executable(pushflow_evaluate_mppi evaluate_mppi.cpp)
-  target_link_libraries(pushflow_evaluate_mppi PRIVATE pushflow_sim pushflow_mppi_push pushflow_warnings)
+  target_link_libraries(pushflow_evaluate_mppi PRIVATE pushflow_sim pushflow::mppi pushflow_warnings)
   set_target_properties(pushflow_evaluate_mppi PROPERTIES OUTPUT_NAME pushflow-evaluate-mppi)
 endif()
 

@@ -3,10 +3,10 @@
 // Success as in the thesis: the push ends (the controller stops the robot, or the box arrives) with the box within
 // the world's success radius (1 m) of the goal, contact kept, within the time limit (30 s).
 
-#include <pushflow/mppi/mppi.h>
+#include <mppi/mppi.h>
 #include <pushflow/pnn/model_file.h>
 #include <pushflow/sim/push_world.h>
-#include <push_rollout.h>
+#include <mppi/push_rollout.h>
 
 #include <algorithm>
 #include <cmath>

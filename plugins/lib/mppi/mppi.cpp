@@ -1,4 +1,4 @@
-#include "pushflow/mppi/mppi.h"
+#include "mppi/mppi.h"
 
 #include <algorithm>
 #include <cmath>

@@ -1,4 +1,4 @@
-#include "pushflow/mppi/mppi.h"
+#include "mppi/mppi.h"
 
 #include <gtest/gtest.h>
 

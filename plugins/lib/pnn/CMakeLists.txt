@@ -12,6 +12,7 @@ add_library(pushflow_pnn STATIC
   evaluation.cpp
   push_state_msg.cpp
   robot_kinematics.cpp)
+add_library(pushflow::pnn ALIAS pushflow_pnn)
 target_include_directories(pushflow_pnn PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(pushflow_pnn PUBLIC Eigen3::Eigen pushflow::sdk PRIVATE pushflow_warnings)
 # GCC 12 reports (maybe-)uninitialized values inside its own AVX-512 intrinsics headers when Eigen's vectorized

@@ -14,7 +14,7 @@
 //                 the box drifts where it can no longer be steered; it fades out near the goal
 //   disagreement  * ensemble position variance (m^2)  every step: avoids pushes the model does not know
 
-#include <pushflow/mppi/mppi.h>
+#include <mppi/mppi.h>
 #include <pushflow/pnn/ensemble.h>
 #include <pushflow/pnn/propagator.h>
 #include <pushflow/pnn/robot_kinematics.h>

@@ -1,4 +1,4 @@
-#include "push_rollout.h"
+#include "mppi/push_rollout.h"
 
 #include <cmath>
 
