@@ -7,24 +7,13 @@
 
 namespace pushflow::cli {
 
-bool Args::has_flag(const std::string& f) const {
-  for (const auto& x : flags)
-    if (x == f) return true;
-  return false;
-}
-
-std::string Args::option(const std::string& name, const std::string& fallback) const {
-  auto it = options.find(name);
-  return it == options.end() ? fallback : it->second;
-}
-
 int load_graph(const Args& args, LoadedGraph* out) {
-  if (args.positional.empty()) {
+  if (args.target.empty()) {
     std::cerr << "pushflow " << args.verb << ": missing GRAPH (a .pbtxt file); see pushflow " << args.verb
               << " --help\n";
     return kUsage;
   }
-  const std::string path = args.positional[0];
+  const std::string path = args.target;
   runtime::GraphFile file;
   Status s = runtime::load_graph_file(path, &file);
   for (const auto& set : args.sets) {
@@ -46,6 +35,7 @@ int load_graph(const Args& args, LoadedGraph* out) {
     std::cerr << s.message() << "\n";
     return kInvalid;
   }
+  for (const std::string& warning : out->graph.warnings) std::cerr << "warning: " << warning << "\n";
   return kOk;
 }
 
@@ -56,7 +46,7 @@ int validate_verb(const Args& args) {
   size_t edges = 0;
   for (const auto& n : g.graph.nodes)
     for (const auto& in : n.inputs) edges += in.connected;
-  std::cout << args.positional[0] << ": ok (" << g.graph.nodes.size() << " nodes, " << edges << " edges)\n";
+  std::cout << args.target << ": ok (" << g.graph.nodes.size() << " nodes, " << edges << " edges)\n";
   return kOk;
 }
 

@@ -24,22 +24,38 @@
 // Timestamps. Every output packet carries the timestamp of the data it derives from (ctx.stamp_ns(), the firing
 // time, by default), or the time it is valid at for predictions. Per output port, timestamps must not decrease.
 //
+// Parameters. A node keeps its settings in a plain options struct whose in-class initialisers are the defaults,
+// and binds each parameter to a field with one declaring call. The runtime writes the graph's values into the bound
+// fields before open(), so open() and process() read the struct and never copy parameters by hand. Treat bound
+// fields as read-only once the node runs.
+//
+// Inputs. An input declares its default wiring: the timestamp policy (see proto/pushflow/graph.proto), whether
+// samples are interpolated, and whether the port is required. A graph states only what differs.
+//
 // Example:
 //   class Scale : public pushflow::Node {
 //    public:
+//     struct Options {
+//       double gain = 2.0;  // multiplier
+//     };
 //     Scale() {
 //       in_ = declare_input<msg::Scalar>("in", "value to scale");
+//       offset_ = declare_input<msg::Scalar>("offset", "added after scaling",
+//                                            InputWiring::latest_before().optional());
 //       out_ = declare_output<msg::Scalar>("out", "scaled value");
-//       gain_ = declare_param<double>("gain", 2.0, "multiplier", {-100, 100});
+//       bind_param("gain", &options_.gain, "multiplier", {-100, 100});
 //     }
 //     Status process(ProcessContext& ctx) override {
 //       msg::Scalar s = *ctx.input(in_);
-//       s.set_value(s.value() * ctx.param(gain_));
+//       s.set_value(s.value() * options_.gain);
+//       if (const msg::Scalar* offset = ctx.input(offset_)) s.set_value(s.value() + offset->value());
 //       ctx.emit(out_, std::move(s));
 //       return Status::Ok();
 //     }
 //    private:
-//     InputPort<msg::Scalar> in_; OutputPort<msg::Scalar> out_; Param<double> gain_;
+//     Options options_;
+//     InputPort<msg::Scalar> in_, offset_;
+//     OutputPort<msg::Scalar> out_;
 //   };
 //   PUSHFLOW_PLUGIN(Scale, "Multiplies a scalar stream by a gain")
 
@@ -47,10 +63,13 @@
 #include <pushflow/status.h>
 
 #include <cstdint>
+#include <functional>
+#include <initializer_list>
 #include <limits>
 #include <memory>
 #include <optional>
 #include <string>
+#include <type_traits>
 #include <utility>
 #include <variant>
 #include <vector>
@@ -62,7 +81,7 @@ class logger;
 namespace pushflow {
 
 // Bumped whenever this header changes in a way that breaks compiled plugins.
-inline constexpr uint32_t kAbiVersion = 1;
+inline constexpr uint32_t kAbiVersion = 2;
 
 // ---------------------------------------------------------------------------------------------------------------
 // Contract: what a node declares.
@@ -87,11 +106,56 @@ struct ParamSpec {
   bool required = false;             // no default: the graph must set it
 };
 
+// How an input is matched against the firing time; the policies of proto/pushflow/graph.proto (Policy).
+enum class InputPolicy { kExact, kNearest, kLatestBefore, kWaitUntil };
+const char* to_string(InputPolicy policy);  // "EXACT", "NEAREST", "LATEST_BEFORE", "WAIT_UNTIL"
+
+// The default wiring of an input port: what a graph gets when its `input { port: ... from: ... }` says nothing
+// else. Build one with the named constructors, e.g. InputWiring::latest_before().interpolated().optional().
+struct InputWiring {
+  InputPolicy policy = InputPolicy::kExact;
+  bool interpolate = false;   // LATEST_BEFORE only: interpolate between the samples around the firing time
+  int64_t tolerance_ns = 0;   // NEAREST only: how far the nearest packet may be
+  bool required = true;       // must be connected
+
+  // The packets of this input drive the node: it fires once per matching stamp (the default).
+  static InputWiring exact() { return {}; }
+  // A sampled stream: the latest packet at or before the firing time (sample and hold).
+  static InputWiring latest_before() { return with(InputPolicy::kLatestBefore); }
+  // The packet nearest the firing time, at most tolerance_ns away.
+  static InputWiring nearest(int64_t tolerance_ns) {
+    InputWiring w = with(InputPolicy::kNearest);
+    w.tolerance_ns = tolerance_ns;
+    return w;
+  }
+  // A packet valid at its own stamp (a prediction): used once, by the first firing at or after it.
+  static InputWiring wait_until() { return with(InputPolicy::kWaitUntil); }
+
+  InputWiring interpolated() const {
+    InputWiring w = *this;
+    w.interpolate = true;
+    return w;
+  }
+  InputWiring optional() const {
+    InputWiring w = *this;
+    w.required = false;
+    return w;
+  }
+
+ private:
+  static InputWiring with(InputPolicy p) {
+    InputWiring w;
+    w.policy = p;
+    return w;
+  }
+};
+
 struct PortSpec {
   std::string name;
   PortType type;
   std::string doc;
   bool required = true;  // inputs only: must be connected
+  InputWiring wiring;    // inputs only: the default wiring (wiring.required == required)
 };
 
 struct NodeContract {
@@ -178,6 +242,12 @@ class Context {
 };
 
 class ProcessContext : public Context {
+  template <class T, class = void>
+  struct has_header : std::false_type {};
+  template <class T>
+  struct has_header<T, std::void_t<decltype(std::declval<T&>().mutable_header()->set_stamp_ns(int64_t{}))>>
+      : std::true_type {};
+
  public:
   // The time this firing is for: the aligned timestamp, or the tick time of a source.
   virtual int64_t stamp_ns() const = 0;
@@ -200,8 +270,10 @@ class ProcessContext : public Context {
   void emit(OutputPort<T> port, T value) {
     emit(port, std::move(value), stamp_ns());
   }
+  // A message with a `header` gets the packet's stamp written into header.stamp_ns: one stamp, set by the runtime.
   template <class T>
   void emit(OutputPort<T> port, T value, int64_t stamp_ns) {
+    if constexpr (has_header<T>::value) value.mutable_header()->set_stamp_ns(stamp_ns);
     emit_packet(port.index(), stamp_ns, std::make_shared<const T>(std::move(value)));
   }
 
@@ -235,21 +307,71 @@ class Node {
 
   const NodeContract& contract() const { return contract_; }
 
+  // Called by the runtime (and the test fake) before open(): writes the values, by the contract's parameter index,
+  // into the bound fields. The values have been checked against the contract.
+  void assign_params(const std::vector<ParamValue>& values) {
+    for (size_t i = 0; i < values.size() && i < binders_.size(); ++i) assign_param(static_cast<int>(i), values[i]);
+  }
+  void assign_param(int index, const ParamValue& value) {
+    const auto i = static_cast<size_t>(index);
+    if (i < binders_.size() && binders_[i]) binders_[i](value);
+  }
+
  protected:
   Node() = default;
 
+  // An input port with its default wiring (see InputWiring); exact and required unless said otherwise.
   template <class T>
-  InputPort<T> declare_input(std::string name, std::string doc, bool required = true) {
-    contract_.inputs.push_back({std::move(name), port_type_of<T>(), std::move(doc), required});
+  InputPort<T> declare_input(std::string name, std::string doc, InputWiring wiring = {}) {
+    contract_.inputs.push_back({std::move(name), port_type_of<T>(), std::move(doc), wiring.required, wiring});
     return InputPort<T>(static_cast<int>(contract_.inputs.size()) - 1);
   }
   template <class T>
   OutputPort<T> declare_output(std::string name, std::string doc) {
-    contract_.outputs.push_back({std::move(name), port_type_of<T>(), std::move(doc), false});
+    contract_.outputs.push_back({std::move(name), port_type_of<T>(), std::move(doc), false, {}});
     return OutputPort<T>(static_cast<int>(contract_.outputs.size()) - 1);
   }
 
-  // Parameters: T is bool, int64_t, double, std::string or std::vector<double>. The default must satisfy the range.
+  // A parameter bound to a field of the node's options struct: the field's current value is the default, and the
+  // runtime writes the graph's value into the field before open(). Field types: bool, any integer type (declared
+  // as int), float or double, std::string, std::vector<double>. The default must satisfy the range.
+  template <class Field>
+  void bind_param(std::string name, Field* field, std::string doc, ParamRange range = {}) {
+    using T = param_value_type_of<Field>;
+    declare_param<T>(std::move(name), static_cast<T>(*field), std::move(doc), range);
+    binders_.resize(contract_.params.size());
+    binders_.back() = [field](const ParamValue& v) { *field = static_cast<Field>(std::get<T>(v)); };
+  }
+  // A bound parameter the graph must set (no default; the field's value is ignored).
+  template <class Field>
+  void bind_required_param(std::string name, Field* field, std::string doc, ParamRange range = {}) {
+    bind_param(std::move(name), field, std::move(doc), range);
+    contract_.params.back().required = true;
+  }
+  // A string parameter restricted to `choices`, bound to a std::string field.
+  void bind_choice(std::string name, std::string* field, std::vector<std::string> choices, std::string doc);
+  // A string parameter whose choices name the values of an enum field: {{"kf", Filter::kKf}, {"ukf", Filter::kUkf}}.
+  template <class Enum>
+  void bind_choice(std::string name, Enum* field, std::initializer_list<std::pair<const char*, Enum>> choices,
+                   std::string doc) {
+    static_assert(std::is_enum_v<Enum>, "bind_choice with a value table needs an enum field");
+    std::vector<std::pair<std::string, Enum>> table(choices.begin(), choices.end());
+    std::vector<std::string> names;
+    std::string default_name;
+    for (const auto& [choice, value] : table) {
+      names.push_back(choice);
+      if (value == *field) default_name = choice;
+    }
+    declare_choice(std::move(name), default_name, std::move(names), std::move(doc));
+    binders_.resize(contract_.params.size());
+    binders_.back() = [field, table](const ParamValue& v) {
+      for (const auto& [choice, value] : table)
+        if (choice == std::get<std::string>(v)) *field = value;
+    };
+  }
+
+  // An unbound parameter, read with ctx.param(handle): T is bool, int64_t, double, std::string or
+  // std::vector<double>. Prefer bind_param; this form suits a value read in one place only.
   template <class T>
   Param<T> declare_param(std::string name, T default_value, std::string doc, ParamRange range = {}) {
     ParamSpec s;
@@ -276,6 +398,12 @@ class Node {
   void declare_source() { contract_.is_source = true; }
 
  private:
+  // The parameter type that holds a field of type F.
+  template <class F>
+  using param_value_type_of = std::conditional_t<
+      std::is_same_v<F, bool>, bool,
+      std::conditional_t<std::is_integral_v<F>, int64_t, std::conditional_t<std::is_floating_point_v<F>, double, F>>>;
+
   template <class T>
   static constexpr ParamType param_type_of() {
     if constexpr (std::is_same_v<T, bool>) return ParamType::kBool;
@@ -288,6 +416,7 @@ class Node {
     }
   }
   NodeContract contract_;
+  std::vector<std::function<void(const ParamValue&)>> binders_;  // [param index]; empty for unbound parameters
 };
 
 // ---------------------------------------------------------------------------------------------------------------

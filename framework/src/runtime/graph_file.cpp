@@ -3,7 +3,9 @@
 #include <google/protobuf/io/tokenizer.h>
 #include <google/protobuf/text_format.h>
 
+#include <filesystem>
 #include <fstream>
+#include <set>
 #include <sstream>
 
 namespace pushflow::runtime {
@@ -73,12 +75,208 @@ Status parse_graph_text(const std::string& text, const std::string& name, GraphF
   return Status::Ok();
 }
 
-Status load_graph_file(const std::string& path, GraphFile* out) {
+namespace {
+
+namespace fs = std::filesystem;
+
+// A graph file can extend another, which can extend another: a chain this long is surely a mistake.
+constexpr int kMaxExtendsDepth = 16;
+
+int find_node(const GraphFile& file, const std::string& name) {
+  for (int i = 0; i < file.graph.node_size(); ++i)
+    if (file.graph.node(i).name() == name) return i;
+  return -1;
+}
+
+void append_node(const graph::Node& node, const GraphFile& from, int from_index, GraphFile* to) {
+  *to->graph.add_node() = node;
+  to->node_locations.push_back(from.node_locations[from_index]);
+  to->input_locations.push_back(from.input_locations[from_index]);
+  to->param_locations.push_back(from.param_locations[from_index]);
+}
+
+void erase_node(int index, GraphFile* file) {
+  auto* nodes = file->graph.mutable_node();
+  nodes->erase(nodes->begin() + index);
+  file->node_locations.erase(file->node_locations.begin() + index);
+  file->input_locations.erase(file->input_locations.begin() + index);
+  file->param_locations.erase(file->param_locations.begin() + index);
+}
+
+// Only the fields an overlay's input sets replace those of the base input on the same port.
+void amend_input(const graph::Input& patch, graph::Input* in) {
+  if (!patch.from().empty()) {
+    in->set_from(patch.from());
+    in->set_back_edge(patch.back_edge());
+  }
+  if (patch.has_policy()) in->set_policy(patch.policy());
+  if (patch.has_tolerance_ns()) in->set_tolerance_ns(patch.tolerance_ns());
+  if (patch.has_interpolate()) in->set_interpolate(patch.interpolate());
+  if (patch.has_queue()) *in->mutable_queue() = patch.queue();
+  if (patch.back_edge()) in->set_back_edge(true);
+}
+
+// Amends base node `b` with overlay node `o` (which names no plugin).
+Status amend_node(const GraphFile& overlay, int o, GraphFile* base, int b) {
+  const graph::Node& patch = overlay.graph.node(o);
+  graph::Node* node = base->graph.mutable_node(b);
+  for (int k = 0; k < patch.param_size(); ++k) {
+    int found = -1;
+    for (int j = 0; j < node->param_size(); ++j)
+      if (node->param(j).key() == patch.param(k).key()) found = j;
+    if (found < 0) {
+      *node->add_param() = patch.param(k);
+      base->param_locations[b].push_back(overlay.param_locations[o][k]);
+    } else {
+      node->mutable_param(found)->set_value(patch.param(k).value());
+      base->param_locations[b][found] = overlay.param_locations[o][k];
+    }
+  }
+  for (int k = 0; k < patch.input_size(); ++k) {
+    int found = -1;
+    for (int j = 0; j < node->input_size(); ++j)
+      if (node->input(j).port() == patch.input(k).port()) found = j;
+    if (patch.input(k).disconnect()) {
+      if (found < 0) {
+        return StatusBuilder() << overlay.input_locations[o][k].str() << ": node '" << patch.name() << "': input '"
+                               << patch.input(k).port() << "': disconnect: true, but it is not wired in "
+                               << base->path;
+      }
+      node->mutable_input()->DeleteSubrange(found, 1);
+      base->input_locations[b].erase(base->input_locations[b].begin() + found);
+    } else if (found < 0) {
+      *node->add_input() = patch.input(k);
+      base->input_locations[b].push_back(overlay.input_locations[o][k]);
+    } else {
+      amend_input(patch.input(k), node->mutable_input(found));
+      base->input_locations[b][found] = overlay.input_locations[o][k];
+    }
+  }
+  if (patch.max_concurrency() != 0) node->set_max_concurrency(patch.max_concurrency());
+  if (patch.max_rate_hz() != 0) node->set_max_rate_hz(patch.max_rate_hz());
+  if (patch.has_charge()) *node->mutable_charge() = patch.charge();
+  return Status::Ok();
+}
+
+// Applies `overlay` to `base` (see Graph.extends in graph.proto). `base` keeps its locations; what the overlay
+// brings carries the overlay's.
+Status apply_overlay(const GraphFile& overlay, GraphFile* base) {
+  const graph::Graph& o = overlay.graph;
+  graph::Graph& g = base->graph;
+  for (int i = 0; i < o.node_size(); ++i) {
+    const graph::Node& n = o.node(i);
+    const int b = find_node(*base, n.name());
+    if (n.remove()) {
+      if (b < 0) {
+        return StatusBuilder() << overlay.node_locations[i].str() << ": node '" << n.name()
+                               << "': remove: true, but the base graph " << base->path << " has no such node";
+      }
+      erase_node(b, base);
+    } else if (b < 0) {
+      append_node(n, overlay, i, base);
+    } else if (!n.plugin().empty()) {
+      *g.mutable_node(b) = n;
+      base->node_locations[b] = overlay.node_locations[i];
+      base->input_locations[b] = overlay.input_locations[i];
+      base->param_locations[b] = overlay.param_locations[i];
+    } else {
+      PF_RETURN_IF_ERROR(amend_node(overlay, i, base, b));
+    }
+  }
+  g.mutable_executor()->MergeFrom(o.executor());
+  if (o.profiler().latency_size() > 0) {
+    g.mutable_profiler()->clear_latency();
+    base->latency_locations.clear();
+  }
+  for (int i = 0; i < o.profiler().latency_size(); ++i) {
+    *g.mutable_profiler()->add_latency() = o.profiler().latency(i);
+    base->latency_locations.push_back(overlay.latency_locations[i]);
+  }
+  if (o.profiler().disabled()) g.mutable_profiler()->set_disabled(true);
+  if (o.profiler().max_trace_events() != 0) g.mutable_profiler()->set_max_trace_events(o.profiler().max_trace_events());
+  if (o.has_experiment()) *g.mutable_experiment() = o.experiment();
+  for (const std::string& p : o.plugin_path()) g.add_plugin_path(p);
+  g.clear_extends();
+  base->path = overlay.path;
+  base->file_location = overlay.file_location;
+  return Status::Ok();
+}
+
+Status load_graph_chain(const std::string& path, std::vector<std::string>* chain, GraphFile* out) {
   std::ifstream in(path);
-  if (!in) return StatusBuilder() << "cannot read graph file " << path;
+  if (!in || fs::is_directory(path)) return StatusBuilder() << "cannot read graph file " << path;
   std::stringstream text;
   text << in.rdbuf();
-  return parse_graph_text(text.str(), path, out);
+  GraphFile file;
+  PF_RETURN_IF_ERROR(parse_graph_text(text.str(), path, &file));
+  const fs::path dir = fs::path(path).parent_path();
+  // Relative plugin paths are relative to the file that names them; make them absolute so a file extending this
+  // one, from another folder, still finds them.
+  for (std::string& p : *file.graph.mutable_plugin_path())
+    if (fs::path(p).is_relative()) p = (dir / p).lexically_normal().string();
+  if (file.graph.extends().empty()) {
+    *out = std::move(file);
+    return Status::Ok();
+  }
+  const std::string base_path = (dir / file.graph.extends()).lexically_normal().string();
+  const std::string canonical = fs::weakly_canonical(base_path).string();
+  for (const std::string& seen : *chain) {
+    if (seen == canonical) return StatusBuilder() << path << ": extends: \"" << file.graph.extends()
+                                                  << "\" makes a cycle of graph files";
+  }
+  if (static_cast<int>(chain->size()) >= kMaxExtendsDepth)
+    return StatusBuilder() << path << ": more than " << kMaxExtendsDepth << " graph files extend one another";
+  chain->push_back(canonical);
+  GraphFile base;
+  if (const Status s = load_graph_chain(base_path, chain, &base); !s.ok())
+    return StatusBuilder() << path << ": in the graph it extends: " << s.message();
+  PF_RETURN_IF_ERROR(apply_overlay(file, &base));
+  *out = std::move(base);
+  return Status::Ok();
+}
+
+// --set NODE.PORT.FIELD=VALUE: FIELD is a field of graph::Input (policy, interpolate, tolerance_ns, from, back_edge,
+// queue.capacity, queue.overflow, disconnect). An input not yet wired gets a new entry.
+Status override_input(const std::string& port, const std::string& field, const std::string& value,
+                      const SourceLocation& where, int node_index, GraphFile* file) {
+  // "queue.capacity: 4" is written "queue { capacity: 4 }" in text format.
+  std::string text = field + ": " + value;
+  if (const size_t dot = field.find('.'); dot != std::string::npos)
+    text = field.substr(0, dot) + " { " + field.substr(dot + 1) + ": " + value + " }";
+  graph::Input patch;
+  pb::TextFormat::Parser parser;
+  CollectErrors errors(where.str());
+  parser.RecordErrorsTo(&errors);
+  if (!parser.ParseFromString(text, &patch) || !patch.port().empty()) {
+    return StatusBuilder() << where.str() << ": not a valid input field (policy, interpolate, tolerance_ns, from, "
+                              "back_edge, queue.capacity, queue.overflow, disconnect): "
+                           << errors.text();
+  }
+  graph::Node* n = file->graph.mutable_node(node_index);
+  for (int j = 0; j < n->input_size(); ++j) {
+    if (n->input(j).port() != port) continue;
+    if (patch.disconnect()) {
+      n->mutable_input()->DeleteSubrange(j, 1);
+      file->input_locations[node_index].erase(file->input_locations[node_index].begin() + j);
+      return Status::Ok();
+    }
+    amend_input(patch, n->mutable_input(j));
+    file->input_locations[node_index][j] = where;
+    return Status::Ok();
+  }
+  if (patch.disconnect())
+    return StatusBuilder() << where.str() << ": node '" << n->name() << "' has no wired input '" << port << "'";
+  patch.set_port(port);
+  *n->add_input() = patch;
+  file->input_locations[node_index].push_back(where);
+  return Status::Ok();
+}
+
+}  // namespace
+
+Status load_graph_file(const std::string& path, GraphFile* out) {
+  std::vector<std::string> chain{fs::weakly_canonical(path).string()};
+  return load_graph_chain(path, &chain, out);
 }
 
 Status apply_override(const std::string& assignment, GraphFile* file) {
@@ -86,7 +284,9 @@ Status apply_override(const std::string& assignment, GraphFile* file) {
   const size_t eq = assignment.find('=');
   const size_t dot = assignment.find('.');
   if (eq == std::string::npos || dot == std::string::npos || dot > eq) {
-    return StatusBuilder() << where.str() << ": expected NODE.PARAM=VALUE, NODE.plugin=NAME or executor.FIELD=VALUE";
+    return StatusBuilder() << where.str()
+                           << ": expected NODE.PARAM=VALUE, NODE.plugin=NAME, NODE.PORT.FIELD=VALUE or "
+                              "executor.FIELD=VALUE";
   }
   const std::string target = assignment.substr(0, dot);
   const std::string key = assignment.substr(dot + 1, eq - dot - 1);
@@ -115,6 +315,8 @@ Status apply_override(const std::string& assignment, GraphFile* file) {
       file->node_locations[i] = where;
       return Status::Ok();
     }
+    if (const size_t field_dot = key.find('.'); field_dot != std::string::npos)
+      return override_input(key.substr(0, field_dot), key.substr(field_dot + 1), value, where, i, file);
     for (int k = 0; k < n->param_size(); ++k) {
       if (n->param(k).key() == key) {
         n->mutable_param(k)->set_value(value);

@@ -80,9 +80,30 @@ void resolve_params(const graph::Node& n, const std::vector<SourceLocation>& par
   }
 }
 
+graph::Policy to_graph_policy(InputPolicy p) {
+  switch (p) {
+    case InputPolicy::kExact: return graph::EXACT;
+    case InputPolicy::kNearest: return graph::NEAREST;
+    case InputPolicy::kLatestBefore: return graph::LATEST_BEFORE;
+    case InputPolicy::kWaitUntil: return graph::WAIT_UNTIL;
+  }
+  return graph::EXACT;
+}
+
+bool is_sampled(graph::Policy p) { return p == graph::LATEST_BEFORE || p == graph::NEAREST; }
+
+// The input as the executor runs it: what the graph states, and the port's declared wiring for the rest.
+graph::Input with_port_defaults(const graph::Input& in, const InputWiring& wiring) {
+  graph::Input out = in;
+  if (!in.has_policy()) out.set_policy(to_graph_policy(wiring.policy));
+  if (!in.has_interpolate()) out.set_interpolate(out.policy() == graph::LATEST_BEFORE && wiring.interpolate);
+  if (!in.has_tolerance_ns()) out.set_tolerance_ns(out.policy() == graph::NEAREST ? wiring.tolerance_ns : 0);
+  return out;
+}
+
 void resolve_input(const graph::Input& in, const SourceLocation& where, const GraphFile& file,
                    const std::map<std::string, int>& index, const std::vector<ResolvedNode>& nodes, ResolvedNode* rn,
-                   Problems* problems) {
+                   Problems* problems, std::vector<std::string>* warnings) {
   const NodeContract& c = rn->contract();
   int port = -1;
   for (size_t i = 0; i < c.inputs.size(); ++i)
@@ -130,14 +151,19 @@ void resolve_input(const graph::Input& in, const SourceLocation& where, const Gr
   ri.connected = true;
   ri.from_node = it->second;
   ri.from_port = out_port;
-  ri.spec = in;
+  ri.spec = with_port_defaults(in, c.inputs[port].wiring);
   ri.location = where;
-  const bool sampled_policy = in.policy() == graph::LATEST_BEFORE || in.policy() == graph::NEAREST;
+  const graph::Policy declared = to_graph_policy(c.inputs[port].wiring.policy);
+  if (in.has_policy() && in.policy() == graph::EXACT && is_sampled(declared)) {
+    warnings->push_back(where.str() + ": node '" + rn->name + "': input '" + in.port() + "' is declared " +
+                        graph::Policy_Name(declared) +
+                        " (a sampled stream) but wired EXACT: every packet on it must find a matching stamp");
+  }
+  const bool sampled_policy = is_sampled(ri.spec.policy());
   if (ri.spec.queue().capacity() == 0)
     ri.spec.mutable_queue()->set_capacity(sampled_policy ? kDefaultSampledQueueCapacity : kDefaultQueueCapacity);
   if (ri.spec.queue().overflow() == graph::Queue::DEFAULT) {
-    const bool sampled =
-        c.is_source || in.policy() == graph::LATEST_BEFORE || in.policy() == graph::NEAREST;
+    const bool sampled = c.is_source || sampled_policy;
     ri.spec.mutable_queue()->set_overflow(sampled ? graph::Queue::DROP_OLDEST : graph::Queue::BLOCK);
   }
   (void)file;
@@ -160,6 +186,11 @@ void check_policies(ResolvedNode* rn, Problems* problems) {
       problems->add(ri.location, rn->name) << port << "type " << c.inputs[i].type.name << " cannot be interpolated";
     if (s.policy() == graph::NEAREST && s.tolerance_ns() <= 0)
       problems->add(ri.location, rn->name) << port << "NEAREST needs tolerance_ns > 0, got " << s.tolerance_ns();
+    else if (s.tolerance_ns() < 0)
+      problems->add(ri.location, rn->name) << port << "tolerance_ns must be >= 0, got " << s.tolerance_ns();
+    else if (s.tolerance_ns() > 0 && s.policy() != graph::NEAREST)
+      problems->add(ri.location, rn->name) << port << "tolerance_ns applies to policy NEAREST only, not "
+                                           << graph::Policy_Name(s.policy());
     if (s.queue().capacity() > kMaxQueueCapacity)
       problems->add(ri.location, rn->name) << port << "queue capacity " << s.queue().capacity() << " is out of range [1, "
                                            << kMaxQueueCapacity << "]";
@@ -267,7 +298,8 @@ Status validate_graph(const GraphFile& file, PluginLoader& loader, ResolvedGraph
     if (!rn.node) continue;
     const graph::Node& n = g.node(i);
     for (int j = 0; j < n.input_size(); ++j)
-      resolve_input(n.input(j), file.input_locations[i][j], file, out->node_index, out->nodes, &rn, &problems);
+      resolve_input(n.input(j), file.input_locations[i][j], file, out->node_index, out->nodes, &rn, &problems,
+                    &out->warnings);
     const NodeContract& c = rn.contract();
     for (size_t p = 0; p < c.inputs.size(); ++p) {
       if (c.inputs[p].required && !rn.inputs[p].connected) {
@@ -278,6 +310,9 @@ Status validate_graph(const GraphFile& file, PluginLoader& loader, ResolvedGraph
     check_policies(&rn, &problems);
   }
   if (problems.empty()) check_cycles(*out, &problems);
+  // Bound parameters (Node::bind_param) hold the graph's values from here on, before open().
+  if (problems.empty())
+    for (ResolvedNode& rn : out->nodes) rn.node->assign_params(rn.params);
 
   for (int i = 0; i < g.profiler().latency_size(); ++i) {
     const auto& pair = g.profiler().latency(i);

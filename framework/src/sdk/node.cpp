@@ -13,6 +13,16 @@ const char* to_string(ParamType type) {
   return "?";
 }
 
+const char* to_string(InputPolicy policy) {
+  switch (policy) {
+    case InputPolicy::kExact: return "EXACT";
+    case InputPolicy::kNearest: return "NEAREST";
+    case InputPolicy::kLatestBefore: return "LATEST_BEFORE";
+    case InputPolicy::kWaitUntil: return "WAIT_UNTIL";
+  }
+  return "?";
+}
+
 namespace {
 template <class Spec>
 const Spec* find_by_name(const std::vector<Spec>& specs, const std::string& name) {
@@ -31,6 +41,12 @@ Param<std::string> Node::declare_choice(std::string name, std::string default_va
   Param<std::string> p = declare_param<std::string>(std::move(name), std::move(default_value), std::move(doc));
   contract_.params.back().choices = std::move(choices);
   return p;
+}
+
+void Node::bind_choice(std::string name, std::string* field, std::vector<std::string> choices, std::string doc) {
+  declare_choice(std::move(name), *field, std::move(choices), std::move(doc));
+  binders_.resize(contract_.params.size());
+  binders_.back() = [field](const ParamValue& v) { *field = std::get<std::string>(v); };
 }
 
 }  // namespace pushflow

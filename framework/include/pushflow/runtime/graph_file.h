@@ -26,13 +26,16 @@ struct GraphFile {
   std::vector<SourceLocation> latency_locations;     // [profiler.latency]
 };
 
-// Reads and parses `path`. A syntax error reports file:line:column.
+// Reads and parses `path`. A syntax error reports file:line:column. A file with `extends: "base.pbtxt"` is applied
+// as an overlay on the graph it extends (see graph.proto); every element keeps the location of the file it came from.
 Status load_graph_file(const std::string& path, GraphFile* out);
 // Parses graph text; `name` is used in messages (e.g. the path).
 Status parse_graph_text(const std::string& text, const std::string& name, GraphFile* out);
 
-// Applies one override: "node.param=value", "node.plugin=name", "executor.threads=4" (clock, threads, duration_s,
-// seed, stall_timeout_s). The value is checked later by the validator, which names the override as the location.
+// Applies one override: "node.param=value", "node.plugin=name", "node.port.policy=WAIT_UNTIL" (any field of an input:
+// policy, interpolate, tolerance_ns, from, back_edge, queue.capacity, queue.overflow), "executor.threads=4" (clock,
+// threads, duration_s, seed, stall_timeout_s). Values are checked later by the validator, which names the override
+// as the location.
 Status apply_override(const std::string& assignment, GraphFile* graph);
 
 }  // namespace pushflow::runtime

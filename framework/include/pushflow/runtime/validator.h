@@ -7,6 +7,8 @@
 //   - duplicate node names, required inputs left unconnected;
 //   - cycles without a declared back edge;
 //   - input policies that can never fire.
+// Inputs get the wiring their port declares (InputWiring) for whatever the graph leaves unsaid. Once the graph is
+// valid, every node's bound parameters (Node::bind_param) hold the graph's values.
 
 #include <pushflow/node.h>
 #include <pushflow/runtime/graph_file.h>
@@ -46,6 +48,8 @@ struct ResolvedGraph {
   graph::ProfilerOptions profiler;
   std::vector<ResolvedNode> nodes;
   std::map<std::string, int> node_index;
+  // Wiring that is legal but probably wrong (file:line: node: ...), e.g. a sampled input wired EXACT.
+  std::vector<std::string> warnings;
 };
 
 // Returns every problem found (one per line), or ok with `out` filled in.

@@ -1,11 +1,11 @@
 #pragma once
 // FakeProcessContext: a test double for unit-testing a node without the executor. Parameters start at the contract's
-// defaults; tests set inputs by port name, call open()/process(), and read what the node emitted, recorded, asked
-// for (ticks, stop), and what it logged.
+// defaults; tests set inputs by port name, call open()/process() (or run_source() for a source), and read what the
+// node emitted, recorded, asked for (ticks, stop), and what it logged.
 //
 //   MyNode node;
-//   pushflow::testing::FakeProcessContext ctx(node.contract());
-//   ctx.set_param("gain", 2.0);
+//   pushflow::testing::FakeProcessContext ctx(node);
+//   ctx.set_param("gain", 2.0);  // also written into the node's bound options field, as the runtime does
 //   ASSERT_TRUE(node.open(ctx).ok());
 //   ctx.set_input("in", msg, /*stamp_ns=*/100);
 //   ASSERT_TRUE(node.process(ctx).ok());
@@ -39,9 +39,19 @@ class FakeProcessContext : public ProcessContext {
     for (const ParamSpec& p : contract.params) params_.push_back(p.default_value);
     inputs_.resize(contract.inputs.size());
   }
+  // A context for `node` that also writes parameters into the node's bound fields (Node::bind_param).
+  explicit FakeProcessContext(Node& node, std::string name = "node_under_test")
+      : FakeProcessContext(node.contract(), std::move(name)) {
+    node_ = &node;
+    node.assign_params(params_);
+  }
 
   // Replaces the value of a parameter (the type must match its declaration).
-  void set_param(const std::string& name, ParamValue value) { params_[index_of(contract_.params, name)] = std::move(value); }
+  void set_param(const std::string& name, ParamValue value) {
+    const size_t index = index_of(contract_.params, name);
+    params_[index] = std::move(value);
+    if (node_) node_->assign_param(static_cast<int>(index), params_[index]);
+  }
 
   template <class T>
   void set_input(const std::string& port, T value, int64_t stamp_ns) {
@@ -53,6 +63,32 @@ class FakeProcessContext : public ProcessContext {
   }
   // The firing time (and the graph clock, which the fake keeps equal to it).
   void set_stamp_ns(int64_t t) { stamp_ns_ = t; }
+  // The graph seed the node sees (ctx.seed(); 7 unless set).
+  void set_seed(uint64_t seed) { seed_ = seed; }
+
+  // Sources: plays the executor's ticking. The first call fires the node at time 0, then at each time it asks for
+  // with schedule_tick (a time not after the current tick becomes 1 ns after it, as in the executor), moving the
+  // clock (stamp_ns, now_ns) to every tick, up to and including until_ns. It returns Ok when the next tick lies
+  // beyond until_ns, or early when the node asks to stop or schedules no further tick, and the error of the first
+  // process() call that fails. Call it again with a later time to go on; inputs set in between are what the node
+  // reads (as "latest arrived") from its next tick on.
+  //
+  //   ctx.set_input("cmd_vel", command, /*stamp_ns=*/0);
+  //   ASSERT_TRUE(ctx.run_source(node, /*until_ns=*/1'000'000'000).ok());
+  Status run_source(Node& node, int64_t until_ns) {
+    if (!source_started_) {
+      source_started_ = true;
+      next_tick_ = 0;
+    }
+    while (next_tick_ && *next_tick_ <= until_ns && !stop_reason_) {
+      stamp_ns_ = *next_tick_;
+      next_tick_.reset();
+      Status status = node.process(*this);
+      if (!status.ok()) return status;
+      if (next_tick_ && *next_tick_ <= stamp_ns_) next_tick_ = stamp_ns_ + 1;
+    }
+    return Status::Ok();
+  }
 
   // What the node emitted on one output port, in order: (stamp_ns, payload).
   template <class T>
@@ -83,7 +119,7 @@ class FakeProcessContext : public ProcessContext {
   const std::string& node_name() const override { return name_; }
   spdlog::logger& log() override { return *logger_; }
   int64_t now_ns() const override { return stamp_ns_; }
-  uint64_t seed() const override { return 7; }
+  uint64_t seed() const override { return seed_; }
   void request_stop(const std::string& reason) override { stop_reason_ = reason; }
   void record_metric(const std::string& name, double value) override { metrics_[name] = value; }
   int64_t stamp_ns() const override { return stamp_ns_; }
@@ -108,6 +144,7 @@ class FakeProcessContext : public ProcessContext {
   }
 
   NodeContract contract_;
+  Node* node_ = nullptr;  // set by the Node constructor: parameters are written into its bound fields
   std::string name_;
   std::ostringstream log_text_;  // before logger_, which writes into it
   std::shared_ptr<spdlog::logger> logger_;
@@ -118,6 +155,8 @@ class FakeProcessContext : public ProcessContext {
   std::optional<std::string> stop_reason_;
   std::optional<int64_t> next_tick_;
   int64_t stamp_ns_ = 0;
+  uint64_t seed_ = 7;
+  bool source_started_ = false;  // run_source has fired the first tick
 };
 
 }  // namespace pushflow::testing
