@@ -4,15 +4,8 @@
 # The default model file lives beside the plugin; relative `model` paths are resolved from the working directory.
 set(PUSHFLOW_MPPI_ASSETS_DIR ${CMAKE_CURRENT_SOURCE_DIR}/assets)
 
-pushflow_add_plugin(NAME mppi SOURCES mppi_node.cpp LIBS pushflow::mppi)
-target_compile_definitions(pushflow_plugin_mppi PRIVATE PUSHFLOW_MPPI_ASSETS="${PUSHFLOW_MPPI_ASSETS_DIR}")
-
-# The node source is compiled into the test as well, which reaches it through its plugin entry point.
-pushflow_add_test(NAME mppi_test SOURCES mppi_test.cpp mppi_node.cpp
-  LIBS pushflow::mppi pushflow::sdk)
-if(TARGET mppi_test)
-  target_compile_definitions(mppi_test PRIVATE PUSHFLOW_MPPI_ASSETS="${PUSHFLOW_MPPI_ASSETS_DIR}")
-endif()
+pushflow_add_plugin(NAME mppi NODE_SOURCES mppi_node.cpp LIBS pushflow::mppi TEST mppi_test.cpp)
+target_compile_definitions(pushflow_mppi_core PUBLIC PUSHFLOW_MPPI_ASSETS="${PUSHFLOW_MPPI_ASSETS_DIR}")
 
 # Benchmark of one controller iteration (not a test): prints timings and GFLOP/s, see README.md.
 add_executable(mppi_bench mppi_bench.cpp)

@@ -1,5 +1,4 @@
-#include "mppi/planned_rollout.h"
-#include "mppi/push_rollout.h"
+#include "mppi_node.h"
 
 #include <pushflow/testing/fake_process_context.h>
 #include <pushflow/pnn/model_file.h>
@@ -7,11 +6,10 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <memory>
 #include <unistd.h>
-
-extern "C" const pushflow::PluginEntry* pushflow_plugin_entry();
 
 namespace pushflow {
 namespace {
@@ -58,15 +56,10 @@ msg::PushState push_state(double robot_x, double box_x, int64_t stamp_ns) {
 }
 
 struct NodeForTest {
-  std::unique_ptr<Node, void (*)(Node*)> node{nullptr, [](Node*) {}};
-  std::unique_ptr<FakeProcessContext> ctx;
+  std::unique_ptr<MppiNode> node = std::make_unique<MppiNode>();
+  std::unique_ptr<FakeProcessContext> ctx = std::make_unique<FakeProcessContext>(*node);
 
-  explicit NodeForTest(const std::string& model_path) {
-    const PluginEntry* entry = pushflow_plugin_entry();
-    node = std::unique_ptr<Node, void (*)(Node*)>(entry->create(), entry->destroy);
-    ctx = std::make_unique<FakeProcessContext>(node->contract());
-    ctx->set_param("model", model_path);
-  }
+  explicit NodeForTest(const std::string& model_path) { ctx->set_param("model", model_path); }
   Status open() { return node->open(*ctx); }
   Status step(const msg::PushState& s) {
     ctx->clear_outputs();
@@ -146,6 +139,28 @@ TEST(MppiNode, PushesACarriedBoxTowardsTheGoal) {
     EXPECT_EQ(rollouts[0].second->controls.cols(), 20);
   }
   EXPECT_GT(box_x, 0.5 + 0.8);  // at least 0.4 m/s on average towards the goal at x = 5
+}
+
+TEST(MppiNode, CommandsStayWithinTheLimitsTheGraphSets) {
+  NodeForTest t(write_test_model());
+  t.ctx->set_param("v_max_mps", 0.3);
+  t.ctx->set_param("w_max_radps", 0.2);
+  t.ctx->set_param("horizon", int64_t{10});
+  EXPECT_FLOAT_EQ(t.node->options().v_max_mps, 0.3);
+  EXPECT_EQ(t.node->options().mppi.horizon_steps, 10);
+  ASSERT_TRUE(t.open().ok());
+  double robot_x = 0.0, box_x = 0.5, max_v = 0.0;
+  for (int i = 0; i < 10; ++i) {
+    ASSERT_TRUE(t.step(push_state(robot_x, box_x, 100000000LL * i)).ok());
+    const msg::Control u = t.last_command();
+    EXPECT_LE(u.v(), 0.3 + 1e-6);
+    EXPECT_LE(std::abs(u.w()), 0.2 + 1e-6);
+    max_v = std::max(max_v, u.v());
+    robot_x += 0.1 * u.v();
+    box_x += 0.1 * u.v();
+    EXPECT_EQ(t.ctx->outputs<mppi::PlannedRollout>("rollout")[0].second->controls.cols(), 10);
+  }
+  EXPECT_GT(max_v, 0.2);  // it still pushes, near the lowered limit
 }
 
 TEST(MppiNode, StopsForGoodOnceTheBoxIsAtTheGoal) {

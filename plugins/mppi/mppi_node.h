@@ -1,0 +1,82 @@
+#pragma once
+// mppi: the pushing controller. Each `state` runs one MPPI iteration over sampled command sequences, rolling the
+// robot with unicycle kinematics and the box with the learned ensemble, and sends the plan's first command.
+//
+//   state (PushState)          --+
+//   goal_pose (Pose, optional) --+--> mppi --> cmd_vel (Control: u_opt, stamped with the state's time)
+//                                         --> rollout (PlannedRollout: the optimized plan and its predicted states)
+//
+// A state that is not ready, not finite or implausible is refused: the robot is told to stop (v = w = 0) and the plan
+// is forgotten, so that a glitch in estimation never turns into a lunge.
+//
+// The push ends when the box is within goal_tolerance_m of the goal, or within give_up_radius_m while the plan no
+// longer brings it closer: the node then sends its final command (a stop, marked `final`) and holds the robot still
+// until the goal changes.
+//
+// Example graph snippet:
+//   node { name: "mppi" plugin: "mppi"
+//          param { key: "goal" value: "5.0, 0.0" }
+//          input { port: "state" from: "estimator.state" } }
+
+#include <mppi/mppi.h>
+#include "mppi/planned_rollout.h"
+#include "mppi/push_rollout.h"
+
+#include <pushflow/pnn/model_file.h>
+#include <pushflow/pnn/propagator.h>
+#include <pushflow/pnn/push_state_msg.h>
+#include <pushflow/pushflow.h>
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#ifndef PUSHFLOW_MPPI_ASSETS
+#error "PUSHFLOW_MPPI_ASSETS must name the plugin's assets folder"
+#endif
+
+namespace pushflow {
+
+class MppiNode : public Node {
+ public:
+  // The parameters. The sampling core's settings, the pushing task and the state checks bind straight to the
+  // libraries' own structs; what those keep as vectors (goal, noise, limits) is kept here as numbers.
+  struct Options {
+    std::string model = PUSHFLOW_MPPI_ASSETS "/pnn_box.pnn";  // object dynamics model file (.pnn)
+    std::vector<double> goal = {5.0, 0.0};                    // box goal [x, y] in W, m
+    pnn::Propagation propagation = pnn::Propagation::kMean;   // how rollouts use the ensemble
+    double sigma_v_mps = 0.15;                                // sampling noise of v, m/s
+    double sigma_w_radps = 0.3;                               // sampling noise of w, rad/s
+    double v_min_mps = -0.2;                                  // lowest forward speed, m/s
+    double v_max_mps = 0.8;                                   // highest forward speed, m/s
+    double w_max_radps = 1.0;                                 // largest |yaw rate|, rad/s
+    std::vector<double> contact_offset_m;                     // box centre [x, y] in R while pushing; empty: latched
+    mppi::MppiOptions mppi;                                   // horizon, samples, temperature, smoothing
+    mppi::PushTask task;                                      // dt_s, costs, lateral tolerance, stop rule
+    pnn::StateLimits limits;                                  // max_robot_object_distance_m
+  };
+
+  MppiNode();
+  Status open(Context& ctx) override;
+  Status process(ProcessContext& ctx) override;
+  const Options& options() const { return options_; }
+
+ private:
+  void stop(ProcessContext& ctx, bool final = false);
+  void latch_contact_offset(ProcessContext& ctx, const mppi::PushState& s);
+
+  Options options_;
+  InputPort<msg::PushState> state_in_;
+  InputPort<msg::Pose> goal_in_;
+  OutputPort<msg::Control> cmd_out_;
+  OutputPort<mppi::PlannedRollout> rollout_out_;
+
+  pnn::Ensemble model_data_;
+  std::unique_ptr<mppi::PushRolloutEvaluator> evaluator_;
+  std::unique_ptr<mppi::Mppi> controller_;
+  bool contact_known_ = false;
+  bool finished_ = false;       // the push is over: hold still
+  int64_t plan_stamp_ns_ = -1;  // when the current plan was made; -1: no plan
+};
+
+}  // namespace pushflow
