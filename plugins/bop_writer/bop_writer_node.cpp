@@ -83,9 +83,9 @@ Status BopWriterNode::process(ProcessContext& ctx) {
   update_scene(ctx);
 
   Eigen::Isometry3d T_W_R, T_R_C, T_W_O;
-  PF_RETURN_IF_ERROR(surface_codes::pose_from_msg(*robot_pose, "robot_pose", &T_W_R));
-  PF_RETURN_IF_ERROR(surface_codes::pose_from_msg(*object_pose, "object_pose_gt", &T_W_O));
-  PF_RETURN_IF_ERROR(surface_codes::pose_from_msg(image->camera.t_r_c(), "image camera T_R_C", &T_R_C));
+  PF_RETURN_IF_ERROR(pose_from_msg(*robot_pose, "robot_pose", &T_W_R));
+  PF_RETURN_IF_ERROR(pose_from_msg(*object_pose, "object_pose_gt", &T_W_O));
+  PF_RETURN_IF_ERROR(pose_from_msg(image->camera.t_r_c(), "image camera T_R_C", &T_R_C));
   if (!selector_->moved_enough(T_W_R)) {
     ++skipped_motion_;
     return Status::Ok();

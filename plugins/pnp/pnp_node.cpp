@@ -49,7 +49,10 @@ Status PnpNode::open(Context& ctx) {
 bool PnpNode::initial_guess_in_camera(const msg::Pose& guess, const Eigen::Isometry3d* T_W_C,
                                       Eigen::Isometry3d* T_C_O, std::string* error) const {
   Eigen::Isometry3d T;
-  if (!to_isometry(guess, &T, error)) return false;
+  if (const Status status = pose_from_msg(guess, "initial_guess", &T); !status.ok()) {
+    *error = status.message();
+    return false;
+  }
   if (guess.header().frame_id() != "W") {
     *T_C_O = T;
     return true;
@@ -85,10 +88,11 @@ Status PnpNode::process(ProcessContext& ctx) {
   bool have_world = false;
   if (const msg::Pose* robot = ctx.input(robot_pose_)) {
     Eigen::Isometry3d T_W_R, T_R_C;
-    if (!to_isometry(*robot, &T_W_R, &error)) {
-      ctx.log().warn("robot_pose unusable, emitting the camera-frame pose only: {}", error);
-    } else if (!to_isometry(camera->t_r_c(), &T_R_C, &error)) {
-      ctx.log().warn("camera_info.T_R_C unusable, emitting the camera-frame pose only: {}", error);
+    if (const Status robot_ok = pose_from_msg(*robot, "robot_pose", &T_W_R); !robot_ok.ok()) {
+      ctx.log().warn("robot_pose unusable, emitting the camera-frame pose only: {}", robot_ok.message());
+    } else if (const Status camera_ok = pose_from_msg(camera->t_r_c(), "camera_info.T_R_C", &T_R_C);
+               !camera_ok.ok()) {
+      ctx.log().warn("camera_info.T_R_C unusable, emitting the camera-frame pose only: {}", camera_ok.message());
     } else {
       T_W_C = T_W_R * T_R_C;
       have_world = true;

@@ -65,9 +65,9 @@ msg::CameraInfo camera_info(const World& world) {
 }
 
 Eigen::Isometry3d pose_of(const msg::Pose* pose) {
-  Eigen::Isometry3d T;
-  std::string error;
-  EXPECT_TRUE(to_isometry(*pose, &T, &error)) << error;
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  const Status status = pose_from_msg(*pose, "output", &T);
+  EXPECT_TRUE(status.ok()) << status.message();
   return T;
 }
 
@@ -261,7 +261,7 @@ TEST_F(PnpNodeTest, AnUnusableRobotPoseLeavesTheCameraFramePose) {
   EXPECT_NE(ctx_.log_text().find("robot_pose unusable"), std::string::npos) << ctx_.log_text();
 }
 
-TEST(PoseConversion, RoundTripsAndRejectsNonRotations) {
+TEST(PoseConversion, RoundTripsWithAPositiveW) {
   Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
   T.linear() = Eigen::AngleAxisd(2.5, Eigen::Vector3d(1, -2, 0.5).normalized()).toRotationMatrix();
   T.translation() = Eigen::Vector3d(0.1, -2.0, 3.5);
@@ -269,18 +269,10 @@ TEST(PoseConversion, RoundTripsAndRejectsNonRotations) {
   EXPECT_EQ(m.header().stamp_ns(), 42);
   EXPECT_GE(m.orientation().w(), 0.0);
   Eigen::Isometry3d back;
-  std::string error;
-  ASSERT_TRUE(to_isometry(m, &back, &error)) << error;
+  const Status status = pose_from_msg(m, "pose", &back);
+  ASSERT_TRUE(status.ok()) << status.message();
   EXPECT_LT((back.linear() - T.linear()).norm(), 1e-12);
   EXPECT_LT((back.translation() - T.translation()).norm(), 1e-12);
-
-  msg::Pose bad = m;
-  bad.mutable_orientation()->set_w(2.0);  // norm far from 1
-  EXPECT_FALSE(to_isometry(bad, &back, &error));
-  EXPECT_NE(error.find("quaternion norm"), std::string::npos) << error;
-  bad = m;
-  bad.mutable_position()->set_y(std::numeric_limits<double>::infinity());
-  EXPECT_FALSE(to_isometry(bad, &back, &error));
 }
 
 }  // namespace

@@ -51,10 +51,10 @@ class PoseAccuracy : public Node {
 
   Status process(ProcessContext& ctx) override {
     Eigen::Isometry3d T_C_O, T_W_O, T_W_R, T_R_C;
-    PF_RETURN_IF_ERROR(surface_codes::pose_from_msg(*ctx.input(estimate_), "estimate_camera", &T_C_O));
-    PF_RETURN_IF_ERROR(surface_codes::pose_from_msg(*ctx.input(truth_), "truth", &T_W_O));
-    PF_RETURN_IF_ERROR(surface_codes::pose_from_msg(*ctx.input(robot_), "robot_pose", &T_W_R));
-    PF_RETURN_IF_ERROR(surface_codes::pose_from_msg(ctx.input(camera_)->t_r_c(), "camera_info.T_R_C", &T_R_C));
+    PF_RETURN_IF_ERROR(pose_from_msg(*ctx.input(estimate_), "estimate_camera", &T_C_O));
+    PF_RETURN_IF_ERROR(pose_from_msg(*ctx.input(truth_), "truth", &T_W_O));
+    PF_RETURN_IF_ERROR(pose_from_msg(*ctx.input(robot_), "robot_pose", &T_W_R));
+    PF_RETURN_IF_ERROR(pose_from_msg(ctx.input(camera_)->t_r_c(), "camera_info.T_R_C", &T_R_C));
     const Eigen::Isometry3d T_C_O_truth = (T_W_R * T_R_C).inverse() * T_W_O;
     errors_m_.push_back(metrics::add_error(T_C_O, T_C_O_truth, points_m_));
     if (const msg::Roi* roi = ctx.input(roi_); roi && roi->valid()) {

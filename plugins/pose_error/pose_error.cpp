@@ -27,7 +27,7 @@ class PoseError : public Node {
     const double translation = de.norm();
     const double rotation =
         ctx.param(planar_)
-            ? std::abs(std::remainder(yaw(e) - yaw(t), 2 * M_PI))
+            ? std::abs(wrap_angle(yaw(e) - yaw(t)))
             : quaternion_from_msg(e.orientation()).angularDistance(quaternion_from_msg(t.orientation()));
     if (!std::isfinite(translation) || !std::isfinite(rotation)) {
       ctx.log().warn("non-finite pose at stamp {} ns; skipped", ctx.stamp_ns());
@@ -56,8 +56,7 @@ class PoseError : public Node {
 
  private:
   static double yaw(const msg::Pose& p) {
-    const Eigen::Matrix3d r = quaternion_from_msg(p.orientation()).toRotationMatrix();
-    return std::atan2(r(1, 0), r(0, 0));
+    return yaw_of(quaternion_from_msg(p.orientation()).toRotationMatrix());
   }
 
   InputPort<msg::Pose> estimate_, truth_;

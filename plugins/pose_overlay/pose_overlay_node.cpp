@@ -86,7 +86,7 @@ Status PoseOverlayNode::process(ProcessContext& ctx) {
   std::optional<Eigen::Isometry3d> T_C_O_est, T_C_O_truth;
   if (const msg::Pose* estimate = at_frame(estimate_)) {
     Eigen::Isometry3d T;
-    PF_RETURN_IF_ERROR(surface_codes::pose_from_msg(*estimate, "estimate_camera", &T));
+    PF_RETURN_IF_ERROR(pose_from_msg(*estimate, "estimate_camera", &T));
     T_C_O_est = T;
   }
   std::optional<surface_codes::RoiGeometry> roi;
@@ -98,9 +98,9 @@ Status PoseOverlayNode::process(ProcessContext& ctx) {
   if (const msg::Pose* truth = ctx.input(truth_)) {
     if (const msg::Pose* robot = ctx.input(robot_pose_)) {
       Eigen::Isometry3d T_W_O, T_W_R, T_R_C;
-      PF_RETURN_IF_ERROR(surface_codes::pose_from_msg(*truth, "truth", &T_W_O));
-      PF_RETURN_IF_ERROR(surface_codes::pose_from_msg(*robot, "robot_pose", &T_W_R));
-      PF_RETURN_IF_ERROR(surface_codes::pose_from_msg(info.t_r_c(), "camera T_R_C", &T_R_C));
+      PF_RETURN_IF_ERROR(pose_from_msg(*truth, "truth", &T_W_O));
+      PF_RETURN_IF_ERROR(pose_from_msg(*robot, "robot_pose", &T_W_R));
+      PF_RETURN_IF_ERROR(pose_from_msg(info.t_r_c(), "camera T_R_C", &T_R_C));
       T_C_O_truth = T_R_C.inverse() * T_W_R.inverse() * T_W_O;
     } else if (!warned_truth_without_robot_) {
       warned_truth_without_robot_ = true;

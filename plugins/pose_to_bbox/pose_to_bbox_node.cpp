@@ -74,9 +74,9 @@ Status PoseToBboxNode::process(ProcessContext& ctx) {
   // Malformed data is the producer's error: report it as an error status as well as an invalid RoI.
   Eigen::Isometry3d T_W_O, T_W_R, T_R_C;
   surface_codes::PinholeCamera camera;
-  Status status = surface_codes::pose_from_msg(*prediction, "prediction", &T_W_O);
-  if (status.ok()) status = surface_codes::pose_from_msg(*robot_pose, "robot_pose", &T_W_R);
-  if (status.ok()) status = surface_codes::pose_from_msg(image->camera.t_r_c(), "image camera T_R_C", &T_R_C);
+  Status status = pose_from_msg(*prediction, "prediction", &T_W_O);
+  if (status.ok()) status = pose_from_msg(*robot_pose, "robot_pose", &T_W_R);
+  if (status.ok()) status = pose_from_msg(image->camera.t_r_c(), "image camera T_R_C", &T_R_C);
   if (status.ok()) status = surface_codes::camera_from_msg(image->camera, &camera);
   if (status.ok() && image->pixels.empty()) status = Status::Error("image has no pixels");
   if (!status.ok()) {

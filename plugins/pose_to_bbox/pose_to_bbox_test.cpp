@@ -337,7 +337,7 @@ TEST_F(PoseToBboxNodeTest, RoiMatchesAnIndependentProjectionThroughTheFrameChain
   EXPECT_NEAR(predicted->position().x(), 0.1, 1e-9);
   EXPECT_NEAR(predicted->position().z(), 1.3, 1e-9);
   Eigen::Isometry3d back;
-  ASSERT_TRUE(surface_codes::pose_from_msg(*predicted, "test", &back).ok());
+  ASSERT_TRUE(pose_from_msg(*predicted, "test", &back).ok());
   EXPECT_TRUE(back.rotation().isApprox(T_C_O.rotation(), 1e-9));
 
   const ImageFrame* image = ctx_.last_output<ImageFrame>("roi_image");

@@ -1,5 +1,7 @@
 #include "object_pose_prediction.h"
 
+#include <pushflow/planar_pose.h>
+
 #include <cmath>
 
 namespace pushflow::predictor {
@@ -19,7 +21,7 @@ Eigen::Matrix<float, pnn::kObjectDim, 1> predict_object(const pnn::Ensemble& mod
 Eigen::Isometry3d lift_to_pose(double x_m, double y_m, double yaw_rad, const Eigen::Isometry3d& T_W_O_estimate) {
   const Eigen::Matrix3d R = T_W_O_estimate.linear();
   // Yaw of the object's x axis, as in the planar state; what is left after removing it is the tilt.
-  const double estimate_yaw = std::atan2(R(1, 0), R(0, 0));
+  const double estimate_yaw = yaw_of(R);
   const Eigen::Matrix3d tilt = Eigen::AngleAxisd(-estimate_yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix() * R;
   Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
   T.linear() = Eigen::AngleAxisd(yaw_rad, Eigen::Vector3d::UnitZ()).toRotationMatrix() * tilt;

@@ -62,11 +62,10 @@ class PredictorNode : public Node {
     Eigen::Isometry3d T_W_O_estimate = Eigen::Isometry3d::Identity();
     T_W_O_estimate.translation().z() = ctx.param(z_);
     if (const msg::Pose* estimate = ctx.input(estimate_in_)) {
-      const auto& q = estimate->orientation();
-      const Eigen::Quaterniond rotation(q.w(), q.x(), q.y(), q.z());
-      if (rotation.norm() > 0.5 && std::isfinite(estimate->position().z())) {
-        T_W_O_estimate.linear() = rotation.normalized().toRotationMatrix();
-        T_W_O_estimate.translation().z() = estimate->position().z();
+      Eigen::Isometry3d T;  // a malformed estimate leaves the default height and no tilt
+      if (pose_from_msg(*estimate, "estimate", &T).ok()) {
+        T_W_O_estimate.linear() = T.linear();
+        T_W_O_estimate.translation().z() = T.translation().z();
       }
     }
     const Eigen::Isometry3d T_W_O =

@@ -98,8 +98,7 @@ TEST(Predictor, EmitsThePnnMeanStampedOneStepAhead) {
   EXPECT_NEAR(p.position().x(), expected(pnn::kX, 0), 1e-5);
   EXPECT_NEAR(p.position().y(), expected(pnn::kY, 0), 1e-5);
   EXPECT_NEAR(p.position().z(), 0.19, 1e-9);  // lifted from the estimate (eq. 2)
-  const double yaw = 2.0 * std::atan2(p.orientation().z(), p.orientation().w());
-  EXPECT_NEAR(std::remainder(yaw - expected(pnn::kTheta, 0), 2 * M_PI), 0.0, 1e-5);
+  EXPECT_NEAR(wrap_angle(yaw_of(quaternion_from_msg(p.orientation())) - expected(pnn::kTheta, 0)), 0.0, 1e-5);
   EXPECT_NEAR(p.orientation().x(), 0.0, 1e-9);
   EXPECT_NE(p.position().x(), 1.6);  // the model moved the box
 }
@@ -137,7 +136,7 @@ TEST(LiftToPose, KeepsTheTiltOfTheEstimateAndTakesThePredictedYaw) {
                           .toRotationMatrix();
   estimate.translation() << 9, 9, 0.2;
   const Eigen::Isometry3d T = predictor::lift_to_pose(1.0, 2.0, -0.4, estimate);
-  EXPECT_NEAR(std::atan2(T.linear()(1, 0), T.linear()(0, 0)), -0.4, 1e-9);
+  EXPECT_NEAR(yaw_of(T.linear()), -0.4, 1e-9);
   EXPECT_NEAR(T.translation().z(), 0.2, 1e-12);
   EXPECT_NEAR(T.translation().x(), 1.0, 1e-12);
   // The tilt about the object's own x axis survives.

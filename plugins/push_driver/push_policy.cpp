@@ -15,20 +15,15 @@ const char* to_string(SegmentKind kind) {
   return "?";
 }
 
-double wrap_angle_rad(double a) {
-  a = std::remainder(a, 2.0 * M_PI);
-  return a <= -M_PI ? a + 2.0 * M_PI : a;
-}
-
 PushPolicy::PushPolicy(const PushPolicyOptions& options, uint64_t seed) : options_(options), rng_(seed) {}
 
-double PushPolicy::box_bearing_rad(const RobotPlanar& robot, const ObjectPlanar& object) {
+double PushPolicy::box_bearing_rad(const PlanarPose& robot, const PlanarPose& object) {
   const double dx = object.x - robot.x, dy = object.y - robot.y;
   const double c = std::cos(robot.theta), s = std::sin(robot.theta);
   return std::atan2(-s * dx + c * dy, c * dx + s * dy);
 }
 
-void PushPolicy::draw_segment(double t_s, const RobotPlanar& robot, const ObjectPlanar& object) {
+void PushPolicy::draw_segment(double t_s, const PlanarPose& robot, const PlanarPose& object) {
   Segment next;
   next.end_s = t_s + uniform(options_.segment_min_s, options_.segment_max_s);
   next.v_mps = uniform(options_.v_min_mps, options_.v_max_mps);
@@ -49,7 +44,7 @@ void PushPolicy::draw_segment(double t_s, const RobotPlanar& robot, const Object
   segment_valid_ = true;
 }
 
-PushCommand PushPolicy::step(double t_s, const RobotPlanar& robot, const ObjectPlanar& object) {
+PushCommand PushPolicy::step(double t_s, const PlanarPose& robot, const PlanarPose& object) {
   if (!segment_valid_ || t_s >= segment_.end_s) draw_segment(t_s, robot, object);
 
   PushCommand command;
@@ -64,7 +59,7 @@ PushCommand PushPolicy::step(double t_s, const RobotPlanar& robot, const ObjectP
     double w = segment_.w_radps;
     if (segment_.kind == SegmentKind::kGoal) {
       const double to_goal = std::atan2(segment_.goal_y - object.y, segment_.goal_x - object.x);
-      w = options_.k_goal * wrap_angle_rad(to_goal - robot.theta);
+      w = options_.k_goal * wrap_angle(to_goal - robot.theta);
     }
     command.w_radps = w + options_.k_contact * bearing;
   }

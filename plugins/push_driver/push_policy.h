@@ -13,6 +13,8 @@
 //
 // Deterministic: the same seed and the same sequence of states give the same commands.
 
+#include <pushflow/planar_pose.h>
+
 #include <cstdint>
 #include <random>
 
@@ -34,14 +36,6 @@ struct PushPolicyOptions {
   double w_max_radps = 1.0;  // final clamp of |w|
 };
 
-// Planar states in the world frame W.
-struct RobotPlanar {
-  double x = 0, y = 0, theta = 0;
-};
-struct ObjectPlanar {
-  double x = 0, y = 0, theta = 0;
-};
-
 enum class SegmentKind { kExplore, kStraight, kGoal, kReacquire };
 const char* to_string(SegmentKind kind);
 
@@ -56,12 +50,12 @@ class PushPolicy {
   PushPolicy(const PushPolicyOptions& options, uint64_t seed);
 
   // The command for time t_s given the current states. Draws a new segment when the current one has ended.
-  PushCommand step(double t_s, const RobotPlanar& robot, const ObjectPlanar& object);
+  PushCommand step(double t_s, const PlanarPose& robot, const PlanarPose& object);
   // A new episode: the next step() starts a fresh segment.
   void start_episode() { segment_valid_ = false; }
 
   // Box centre bearing in the robot frame (0 = straight ahead, positive = to the left).
-  static double box_bearing_rad(const RobotPlanar& robot, const ObjectPlanar& object);
+  static double box_bearing_rad(const PlanarPose& robot, const PlanarPose& object);
 
  private:
   struct Segment {
@@ -71,7 +65,7 @@ class PushPolicy {
     double goal_x = 0.0, goal_y = 0.0;
     double end_s = 0.0;
   };
-  void draw_segment(double t_s, const RobotPlanar& robot, const ObjectPlanar& object);
+  void draw_segment(double t_s, const PlanarPose& robot, const PlanarPose& object);
   double uniform(double lo, double hi) { return std::uniform_real_distribution<double>(lo, hi)(rng_); }
 
   PushPolicyOptions options_;
@@ -79,8 +73,5 @@ class PushPolicy {
   Segment segment_;
   bool segment_valid_ = false;
 };
-
-// Wraps an angle to (-pi, pi].
-double wrap_angle_rad(double a);
 
 }  // namespace pushflow::push_driver

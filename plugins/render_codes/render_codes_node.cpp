@@ -77,9 +77,9 @@ Status RenderCodesNode::process(ProcessContext& ctx) {
   Eigen::Isometry3d T_W_O, T_W_R, T_R_C;
   surface_codes::PinholeCamera camera;
   Status status = surface_codes::RoiGeometry::from_msg(*roi, &geometry);
-  if (status.ok()) status = surface_codes::pose_from_msg(*object_pose, "object_pose", &T_W_O);
-  if (status.ok()) status = surface_codes::pose_from_msg(*robot_pose, "robot_pose", &T_W_R);
-  if (status.ok()) status = surface_codes::pose_from_msg(camera_info->t_r_c(), "camera_info T_R_C", &T_R_C);
+  if (status.ok()) status = pose_from_msg(*object_pose, "object_pose", &T_W_O);
+  if (status.ok()) status = pose_from_msg(*robot_pose, "robot_pose", &T_W_R);
+  if (status.ok()) status = pose_from_msg(camera_info->t_r_c(), "camera_info T_R_C", &T_R_C);
   if (status.ok()) status = surface_codes::camera_from_msg(*camera_info, &camera);
   const int64_t stride = ctx.param(output_stride_);
   if (status.ok() && geometry.size % stride != 0) {

@@ -7,7 +7,7 @@
 
 #include "pose_tracker.h"
 
-#include "filters/angles.h"
+#include <pushflow/planar_pose.h>
 
 #include <algorithm>
 #include <chrono>
@@ -45,7 +45,7 @@ void time_per_update(filters::FilterKind kind) {
     const double t = k / rate_hz;
     const Eigen::Vector3d truth = true_pose(t);
     const Eigen::Vector3d z(truth(0) + 0.01 * unit(rng), truth(1) + 0.01 * unit(rng),
-                            filters::wrap_angle(truth(2) + 0.03 * unit(rng)));
+                            wrap_angle(truth(2) + 0.03 * unit(rng)));
     const auto start = std::chrono::steady_clock::now();
     tracker.add_measurement(static_cast<int64_t>(t * 1e9), z);
     const auto stop = std::chrono::steady_clock::now();
@@ -70,7 +70,7 @@ double worst_emitted_speed(const PoseTrackerOptions& options, uint32_t seed) {
     const Eigen::Vector3d truth = true_pose(t);
     Eigen::Vector3d z(truth(0) + 0.01 * unit(rng), truth(1) + 0.01 * unit(rng), truth(2) + 0.03 * unit(rng));
     if (k < bad) z += Eigen::Vector3d(off(rng), off(rng), 2.0 * off(rng));
-    z(2) = filters::wrap_angle(z(2));
+    z(2) = wrap_angle(z(2));
     if (!has_estimate_at_measurement(tracker.add_measurement(static_cast<int64_t>(t * 1e9), z))) continue;
     if (tracker.ready()) worst = std::max(worst, tracker.estimate().velocity.head<2>().norm());
   }

@@ -1,6 +1,5 @@
 #include "state_estimator_node.h"
 
-#include "filters/angles.h"
 #include "robot_state_at.h"
 
 #include <spdlog/spdlog.h>
@@ -14,12 +13,12 @@ namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
-// The planar measurement (x, y, yaw) of a pose; NaN where the pose has non-finite numbers or no rotation, which
-// the tracker rejects as malformed.
+// The planar measurement (x, y, yaw) of a pose; NaN where the pose has non-finite numbers or a quaternion that is
+// no rotation (is_rotation), which the tracker rejects as malformed.
 Eigen::Vector3d planar_measurement(const msg::Pose& pose) {
   const auto& q = pose.orientation();
-  const std::optional<double> yaw = filters::yaw_from_quaternion(q.w(), q.x(), q.y(), q.z());
-  return Eigen::Vector3d(pose.position().x(), pose.position().y(), yaw.value_or(NAN));
+  const double yaw = is_rotation(q) ? yaw_of(Eigen::Quaterniond(q.w(), q.x(), q.y(), q.z())) : NAN;
+  return Eigen::Vector3d(pose.position().x(), pose.position().y(), yaw);
 }
 
 }  // namespace

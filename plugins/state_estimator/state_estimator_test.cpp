@@ -5,8 +5,7 @@
 #include "robot_state_at.h"
 #include "state_estimator_node.h"
 
-#include "filters/angles.h"
-
+#include <pushflow/planar_pose.h>
 #include <pushflow/testing/fake_process_context.h>
 
 #include <gtest/gtest.h>
@@ -21,7 +20,6 @@ namespace pushflow::estimator {
 namespace {
 
 using filters::FilterKind;
-using filters::wrap_angle;
 using Eigen::Vector3d;
 
 constexpr int64_t kNsPerS = 1'000'000'000;

@@ -14,13 +14,8 @@
 namespace pushflow {
 namespace {
 
-struct PlanarPose {
-  double x, y, yaw;
-};
-
 PlanarPose planar(const msg::Pose& p) {
-  const Eigen::Matrix3d r = quaternion_from_msg(p.orientation()).toRotationMatrix();
-  return {p.position().x(), p.position().y(), std::atan2(r(1, 0), r(0, 0))};
+  return {p.position().x(), p.position().y(), yaw_of(quaternion_from_msg(p.orientation()).toRotationMatrix())};
 }
 
 }  // namespace
@@ -98,7 +93,7 @@ class TrajectoryPlot : public Node {
     for (size_t i = 0; i < object_path_.size(); i += 10) {  // box outline every second (at the 0.1 s default)
       const PlanarPose& p = object_path_[i];
       const cv::RotatedRect r(to_px(p.x, p.y), cv::Size2f(size[0] * px_per_m, size[1] * px_per_m),
-                              static_cast<float>(-p.yaw * 180.0 / M_PI));
+                              static_cast<float>(-p.theta * 180.0 / M_PI));
       cv::Point2f corners[4];
       r.points(corners);
       for (int k = 0; k < 4; ++k) cv::line(img, corners[k], corners[(k + 1) % 4], cv::Scalar(120, 120, 220), 1, cv::LINE_AA);

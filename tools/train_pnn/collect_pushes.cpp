@@ -141,7 +141,7 @@ int main(int argc, char** argv) {
     for (int step = 0; step < options.max_steps; ++step) {
       const auto r = world->robot_state();
       const auto o = world->object_state();
-      const Eigen::Vector2d u = policy.command({r.x, r.y, r.theta}, {o.x, o.y, o.theta}, options.dt_s);
+      const Eigen::Vector2d u = policy.command(r, o, options.dt_s);
       world->set_command(u.x(), u.y());
       log.write(std::to_string(trial_seed), (static_cast<double>(world->time_ns()) - t0_ns) * 1e-9, state_of(*world),
                 static_cast<float>(u.x()), static_cast<float>(u.y()));

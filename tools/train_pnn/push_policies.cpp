@@ -4,11 +4,6 @@
 #include <cmath>
 
 namespace pushflow::train_pnn {
-namespace {
-
-double wrap(double a) { return std::remainder(a, 2.0 * M_PI); }
-
-}  // namespace
 
 PushPolicy::PushPolicy(PolicyKind kind, const Eigen::Vector2d& goal_xy_m, uint64_t seed)
     : kind_(kind), goal_(goal_xy_m), rng_(seed) {
@@ -36,7 +31,7 @@ Eigen::Vector2d PushPolicy::command(const PlanarPose& robot, const PlanarPose& b
   } else {
     // Turn so that the box heads for the goal, while keeping it centred on the bumper.
     const double to_goal = std::atan2(goal_.y() - box.y, goal_.x() - box.x);
-    const double heading_error = wrap(to_goal - robot.theta);
+    const double heading_error = wrap_angle(to_goal - robot.theta);
     v = std::min(v_mean_ + 0.2, 0.8) + 0.3 * v_noise_;
     w = 1.2 * heading_error + 1.5 * bearing + 0.3 * w_noise_;
   }

@@ -3,15 +3,13 @@
 // mostly pushes that keep the box on the bumper, steered in many directions and at many speeds, some that lose it,
 // and pushes that head for a goal the way a controller does.
 
+#include <pushflow/planar_pose.h>
+
 #include <Eigen/Core>
 
 #include <random>
 
 namespace pushflow::train_pnn {
-
-struct PlanarPose {
-  double x = 0, y = 0, theta = 0;
-};
 
 enum class PolicyKind {
   kExploratory,   // smoothly varying random commands, steered back towards the box so contact mostly holds

@@ -5,17 +5,53 @@
 // child's origin in the parent frame) and an orientation quaternion (w, x, y, z). An Eigen::Isometry3d T_parent_child
 // has the same meaning, so p_parent = T_parent_child * p_child holds on both sides of a conversion.
 //
-// These functions convert only; they do not validate. A node that must reject a malformed pose (non-finite numbers,
-// a quaternion far from unit length) checks the message before reading it.
+// The plain conversions (quaternion_from_msg, pose_from_msg(pose)) do not validate. A node that reads poses from the
+// graph (sensor data, other nodes, files) reads them with the validating pose_from_msg(pose, what, &T), or checks
+// them with check_pose / is_rotation, so that every node rejects the same malformed poses: non-finite numbers, or a
+// quaternion whose length is not 1 within kQuaternionNormTolerance.
+//
+// Planar helpers (PlanarPose, wrap_angle, yaw_of) are in pushflow/planar_pose.h, included here.
 
 #include <pushflow/messages.pb.h>
+#include <pushflow/planar_pose.h>
+#include <pushflow/status.h>
 
 #include <Eigen/Geometry>
 
+#include <cmath>
 #include <cstdint>
 #include <string>
 
 namespace pushflow {
+
+// How far the length of a message quaternion may be from 1 for it still to be read as a rotation:
+// | |q| - 1 | <= kQuaternionNormTolerance. Wide enough for every honest writer (rounding in double, a float32
+// round trip ~1e-7, six printed digits ~1e-6), narrow enough that a quaternion that is not a rotation (zero, a
+// component overwritten, an unnormalized sum) is refused rather than silently normalized into some other rotation.
+inline constexpr double kQuaternionNormTolerance = 1e-3;
+
+// True when all four components are finite and | |q| - 1 | <= kQuaternionNormTolerance (the boundary included).
+inline bool is_rotation(const msg::Quaternion& q) {
+  const double norm = Eigen::Quaterniond(q.w(), q.x(), q.y(), q.z()).norm();
+  return std::isfinite(norm) && std::abs(norm - 1.0) <= kQuaternionNormTolerance;
+}
+
+// Ok when the position is finite and the orientation is_rotation. Otherwise an error that starts with `what` (the
+// message's name for the reader, e.g. "robot_pose") and its frames, and says which part is wrong and the values:
+//   robot_pose (W->R) is not a rotation: quaternion norm 2.2 (w 2, x 0, y 0, z 0.9), must be 1 within 0.001
+inline Status check_pose(const msg::Pose& pose, const std::string& what) {
+  const auto& p = pose.position();
+  PF_CHECK(std::isfinite(p.x()) && std::isfinite(p.y()) && std::isfinite(p.z()))
+      << what << " (" << pose.header().frame_id() << "->" << pose.child_frame_id()
+      << ") has a non-finite position (" << p.x() << ", " << p.y() << ", " << p.z() << ")";
+  const auto& q = pose.orientation();
+  PF_CHECK(is_rotation(q)) << what << " (" << pose.header().frame_id() << "->" << pose.child_frame_id()
+                           << ") is not a rotation: quaternion norm "
+                           << Eigen::Quaterniond(q.w(), q.x(), q.y(), q.z()).norm() << " (w " << q.w() << ", x "
+                           << q.x() << ", y " << q.y() << ", z " << q.z() << "), must be 1 within "
+                           << kQuaternionNormTolerance;
+  return Status::Ok();
+}
 
 // Reads the quaternion of a message and normalizes it, so a rotation written with rounding error, or by hand with
 // any length, reads as the unit quaternion of that rotation. A zero quaternion stays zero (Eigen's normalized()).
@@ -40,6 +76,13 @@ inline Eigen::Isometry3d pose_from_msg(const msg::Pose& pose) {
   T.linear() = quaternion_from_msg(pose.orientation()).toRotationMatrix();
   T.translation() = Eigen::Vector3d(pose.position().x(), pose.position().y(), pose.position().z());
   return T;
+}
+
+// The validating read: check_pose, then *T = pose_from_msg(pose). On an error *T is left unchanged.
+inline Status pose_from_msg(const msg::Pose& pose, const std::string& what, Eigen::Isometry3d* T) {
+  PF_RETURN_IF_ERROR(check_pose(pose, what));
+  *T = pose_from_msg(pose);
+  return Status::Ok();
 }
 
 // Returns the message of T_parent_child, stamped `stamp_ns` (graph clock, ns), with `frame_id` the parent frame

@@ -13,8 +13,8 @@ double lerp(double a, double b, double alpha) { return a + (b - a) * alpha; }
 
 // Interpolates an angle along the shorter arc.
 double lerp_angle(double a, double b, double alpha) {
-  const double d = std::remainder(b - a, 2.0 * M_PI);
-  return std::remainder(a + d * alpha, 2.0 * M_PI);
+  const double d = wrap_angle(b - a);
+  return wrap_angle(a + d * alpha);
 }
 
 msg::Header lerp_header(const msg::Header& a, const msg::Header& b, double alpha) {

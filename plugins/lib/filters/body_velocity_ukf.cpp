@@ -1,6 +1,6 @@
 #include "filters/body_velocity_ukf.h"
 
-#include "filters/angles.h"
+#include <pushflow/planar_pose.h>
 #include "filters/covariance_checks.h"
 #include "filters/planar_motion_model.h"
 

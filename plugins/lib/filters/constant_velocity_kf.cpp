@@ -1,6 +1,6 @@
 #include "filters/constant_velocity_kf.h"
 
-#include "filters/angles.h"
+#include <pushflow/planar_pose.h>
 #include "filters/covariance_checks.h"
 
 #include <Eigen/Cholesky>

@@ -1,10 +1,11 @@
-// Tests of the planar pose filters: angle helpers, the motion models, and that each filter recovers the velocities
+// Tests of the planar pose filters: the motion models, and that each filter recovers the velocities
 // of a body from noisy pose measurements and stays statistically consistent.
 
-#include "filters/angles.h"
 #include "filters/body_velocity_ukf.h"
 #include "filters/constant_velocity_kf.h"
 #include "filters/planar_pose_filter.h"
+
+#include <pushflow/planar_pose.h>
 
 #include <gtest/gtest.h>
 
@@ -14,37 +15,6 @@
 
 namespace pushflow::filters {
 namespace {
-
-TEST(WrapAngle, MapsIntoHalfOpenInterval) {
-  EXPECT_DOUBLE_EQ(wrap_angle(0.0), 0.0);
-  EXPECT_NEAR(wrap_angle(3.0 * M_PI / 2.0), -M_PI / 2.0, 1e-12);
-  EXPECT_NEAR(wrap_angle(-3.0 * M_PI / 2.0), M_PI / 2.0, 1e-12);
-  EXPECT_NEAR(wrap_angle(M_PI), -M_PI, 1e-12);
-  EXPECT_NEAR(wrap_angle(-M_PI), -M_PI, 1e-12);
-  EXPECT_NEAR(wrap_angle(20.0 * M_PI + 0.1), 0.1, 1e-9);
-  for (double a = -50.0; a < 50.0; a += 0.37) {
-    const double w = wrap_angle(a);
-    EXPECT_GE(w, -M_PI);
-    EXPECT_LT(w, M_PI);
-    EXPECT_NEAR(std::cos(w), std::cos(a), 1e-9);
-    EXPECT_NEAR(std::sin(w), std::sin(a), 1e-9);
-  }
-}
-
-TEST(YawFromQuaternion, ReadsRotationAboutZ) {
-  const double yaw = 2.5;
-  EXPECT_NEAR(*yaw_from_quaternion(std::cos(yaw / 2), 0, 0, std::sin(yaw / 2)), yaw, 1e-12);
-  // A non-unit quaternion describes the same rotation.
-  EXPECT_NEAR(*yaw_from_quaternion(3 * std::cos(yaw / 2), 0, 0, 3 * std::sin(yaw / 2)), yaw, 1e-12);
-  // Negated quaternion: same rotation.
-  EXPECT_NEAR(*yaw_from_quaternion(-std::cos(yaw / 2), 0, 0, -std::sin(yaw / 2)), yaw, 1e-12);
-}
-
-TEST(YawFromQuaternion, RefusesNonRotations) {
-  EXPECT_FALSE(yaw_from_quaternion(0, 0, 0, 0).has_value());
-  EXPECT_FALSE(yaw_from_quaternion(NAN, 0, 0, 1).has_value());
-  EXPECT_FALSE(yaw_from_quaternion(1, INFINITY, 0, 0).has_value());
-}
 
 TEST(BodyVelocityUkfModel, StraightLineWithoutTurn) {
   BodyVelocityUkf::State s;

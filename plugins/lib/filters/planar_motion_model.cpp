@@ -1,6 +1,6 @@
 #include "filters/planar_motion_model.h"
 
-#include "filters/angles.h"
+#include <pushflow/planar_pose.h>
 
 #include <cmath>
 

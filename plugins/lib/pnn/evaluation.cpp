@@ -3,6 +3,8 @@
 #include "pushflow/pnn/propagator.h"
 #include "pushflow/pnn/robot_kinematics.h"
 
+#include <pushflow/planar_pose.h>
+
 #include <algorithm>
 #include <cmath>
 

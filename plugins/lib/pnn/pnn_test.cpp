@@ -7,6 +7,8 @@
 #include "pushflow/pnn/step_log.h"
 #include "pushflow/pnn/trainer.h"
 
+#include <pushflow/planar_pose.h>
+
 #include <gtest/gtest.h>
 
 #include <cmath>

@@ -1,14 +1,10 @@
 #include "pushflow/pnn/push_features.h"
 
+#include <pushflow/planar_pose.h>
+
 #include <cmath>
 
 namespace pushflow::pnn {
-
-float wrap_angle(float a) {
-  constexpr float kPi = 3.14159265358979f;
-  a = std::remainder(a, 2.0f * kPi);
-  return a <= -kPi ? a + 2.0f * kPi : a;
-}
 
 void encode_features(const StateBatch& states, const ControlBatch& controls, Eigen::MatrixXf* features) {
   const Eigen::Index n = states.cols();

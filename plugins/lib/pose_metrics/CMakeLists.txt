@@ -10,6 +10,7 @@ add_library(pose_metrics STATIC
   bop_ground_truth.cpp
   pose_evaluation.cpp)
 target_include_directories(pose_metrics PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(pose_metrics PUBLIC pushflow::sdk Eigen3::Eigen protobuf::libprotobuf PRIVATE pushflow_warnings)
+target_link_libraries(pose_metrics PUBLIC pushflow::sdk Eigen3::Eigen protobuf::libprotobuf
+  PRIVATE pushflow_surface_codes pushflow_warnings)
 
 pushflow_add_test(NAME pose_metrics_test SOURCES pose_metrics_test.cpp LIBS pose_metrics)

@@ -87,23 +87,24 @@ TEST(PlyModel, ReportsBadFilesByName) {
   EXPECT_NE(s.message().find("/nonexistent/model.ply"), std::string::npos);
 
   const std::string path = temp_path("bad.ply");
-  write_text(path, "ply\nformat binary_little_endian 1.0\nelement vertex 1\nend_header\n");
+  write_text(path, "ply\nformat binary_big_endian 1.0\nelement vertex 1\nend_header\n");
   s = read_ply(path, &m);
   EXPECT_FALSE(s.ok());
-  EXPECT_NE(s.message().find("ASCII"), std::string::npos) << s.message();
+  EXPECT_NE(s.message().find(path), std::string::npos) << s.message();
+  EXPECT_NE(s.message().find("'binary_big_endian' is not supported"), std::string::npos) << s.message();
 
   write_text(path, "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\n"
                    "property float z\nend_header\n1 2 3\n4 5 6\n");
   s = read_ply(path, &m);
   EXPECT_FALSE(s.ok());
-  EXPECT_NE(s.message().find("2 of 3"), std::string::npos) << s.message();
+  EXPECT_NE(s.message().find("ends early in element 'vertex' #2"), std::string::npos) << s.message();
 
   write_text(path, "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\n"
                    "property float z\nelement face 1\nproperty list uchar int vertex_indices\nend_header\n"
                    "1 2 3\n4 5 6\n7 8 9\n3 0 1 7\n");
   s = read_ply(path, &m);
   EXPECT_FALSE(s.ok());
-  EXPECT_NE(s.message().find("vertex 7"), std::string::npos) << s.message();
+  EXPECT_NE(s.message().find("face index 7 out of range (3 vertices)"), std::string::npos) << s.message();
   std::remove(path.c_str());
 }
 

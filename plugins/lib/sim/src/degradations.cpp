@@ -1,5 +1,7 @@
 #include <pushflow/sim/degradations.h>
 
+#include <pushflow/planar_pose.h>
+
 #include <opencv2/imgproc.hpp>
 
 #include <cmath>
@@ -61,18 +63,18 @@ Status PoseNoiseConfig::validate() const {
 void PoseNoise::apply(RobotPlanarState* s) {
   s->x += config_.position_sigma_m * random_.normal();
   s->y += config_.position_sigma_m * random_.normal();
-  s->theta = std::remainder(s->theta + config_.yaw_sigma_rad * random_.normal(), 2 * M_PI);
+  s->theta = wrap_angle(s->theta + config_.yaw_sigma_rad * random_.normal());
 }
 
 void PoseNoise::apply(ObjectPlanarState* s) {
   s->x += config_.position_sigma_m * random_.normal();
   s->y += config_.position_sigma_m * random_.normal();
-  s->theta = std::remainder(s->theta + config_.yaw_sigma_rad * random_.normal(), 2 * M_PI);
+  s->theta = wrap_angle(s->theta + config_.yaw_sigma_rad * random_.normal());
 }
 
 Eigen::Isometry3d with_planar_pose(const Eigen::Isometry3d& reference, double x, double y, double yaw) {
   const Eigen::Matrix3d R = reference.linear();
-  const double true_yaw = std::atan2(R(1, 0), R(0, 0));
+  const double true_yaw = yaw_of(R);
   Eigen::Isometry3d T = reference;
   T.linear() = Eigen::AngleAxisd(yaw - true_yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix() * R;
   T.translation().x() = x;

@@ -23,8 +23,6 @@ namespace {
 // without overlap (so the first step sees no penetration).
 constexpr double kStartGapM = 0.0005;
 
-double wrap_angle(double a) { return std::remainder(a, 2.0 * M_PI); }
-
 // MuJoCo 2.2's box-box test sometimes reports a corner of the box meeting the bumper at an angle as a contact tens
 // of centimetres deep (0.85 m seen), and the solver then fires the box away at metres per second (on a few
 // randomized starts, and now and then while pushing). Real penetrations at 600 Hz stay within millimetres, so the
@@ -354,7 +352,7 @@ ObjectPlanarState PushWorld::object_state() const {
   ObjectPlanarState s;
   s.x = q[0];
   s.y = q[1];
-  s.theta = std::atan2(R_W_O(1, 0), R_W_O(0, 0));
+  s.theta = yaw_of(R_W_O);
   s.vx = qd[0];
   s.vy = qd[1];
   s.omega = (R_W_O * Eigen::Vector3d(qd[3], qd[4], qd[5])).z();

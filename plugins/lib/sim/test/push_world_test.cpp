@@ -424,10 +424,10 @@ TEST(PushWorldFrames, PosesMatchPlanarStatesAndTheMujocoCamera) {
   const Eigen::Isometry3d T_W_R = world->T_W_R(), T_W_O = world->T_W_O();
   EXPECT_NEAR(T_W_R.translation().x(), r.x, 1e-12);
   EXPECT_NEAR(T_W_R.translation().z(), 0.0, 1e-12);
-  EXPECT_NEAR(std::atan2(T_W_R.linear()(1, 0), T_W_R.linear()(0, 0)), r.theta, 1e-9);
+  EXPECT_NEAR(yaw_of(T_W_R.linear()), r.theta, 1e-9);
   EXPECT_NEAR(T_W_O.translation().y(), o.y, 1e-12);
   EXPECT_NEAR(T_W_O.translation().z(), 0.365 / 2, 2e-3);  // resting on the floor
-  EXPECT_NEAR(std::atan2(T_W_O.linear()(1, 0), T_W_O.linear()(0, 0)), o.theta, 1e-9);
+  EXPECT_NEAR(yaw_of(T_W_O.linear()), o.theta, 1e-9);
   // The camera MuJoCo renders from (x right, y up, z back) equals T_W_R T_R_C (x right, y down, z forward).
   const Eigen::Isometry3d T_W_C = T_W_R * world->T_R_C();
   mjData* d = world->mujoco_data();

@@ -1,6 +1,6 @@
 #pragma once
-// A small reader for ASCII PLY meshes: vertex positions (any other vertex properties are skipped) and faces
-// (polygons are split into triangle fans). Binary PLY is rejected with a message, not misread.
+// PLY meshes in the file's units: read with the project's one PLY reader (surface_codes::read_ply_mesh: ASCII and
+// binary little-endian, vertex positions of any vertex layout, polygons split into triangle fans), and a writer.
 
 #include <pushflow/status.h>
 
@@ -17,7 +17,8 @@ struct PlyModel {
   std::vector<std::array<int, 3>> triangles;     // vertex indices
 };
 
-// Reads `path`. Errors name the file and the line.
+// Reads `path` (a mesh with at least one face). Errors name the file and what is wrong (unsupported format,
+// malformed header, body ending early in element 'vertex' #n, a face index out of range, no faces).
 Status read_ply(const std::string& path, PlyModel* model);
 
 // Writes an ASCII PLY with vertices and triangles only (for tests and for tools that export sampled points).

@@ -1,6 +1,6 @@
 #pragma once
-// Conversions from the geometry messages (msg::Pose, msg::CameraInfo) to Eigen, with the checks that keep bad data
-// from turning into silent garbage. The plain conversions, and pose_to_msg, are in pushflow/pose_conversions.h.
+// The camera model of msg::CameraInfo, with the checks that keep bad data from turning into silent garbage. Poses
+// are read with the SDK's validating pushflow::pose_from_msg(pose, what, &T) (pushflow/pose_conversions.h).
 
 #include <pushflow/messages.pb.h>
 #include <pushflow/pose_conversions.h>
@@ -24,9 +24,6 @@ struct PinholeCamera {
   Eigen::Vector3d ray(const Eigen::Vector2d& uv) const { return {(uv.x() - cx) / fx, (uv.y() - cy) / fy, 1.0}; }
 };
 
-// pushflow::pose_from_msg, but an error when the position is not finite or the quaternion has no length.
-// `what` names the message in error texts, e.g. "prediction".
-pushflow::Status pose_from_msg(const pushflow::msg::Pose& pose, const std::string& what, Eigen::Isometry3d* T);
 pushflow::Status camera_from_msg(const pushflow::msg::CameraInfo& info, PinholeCamera* camera);
 
 }  // namespace surface_codes

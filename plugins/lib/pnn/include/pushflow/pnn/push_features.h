@@ -42,9 +42,6 @@ using StateBatch = Eigen::Matrix<float, kStateDim, Eigen::Dynamic>;
 using ObjectBatch = Eigen::Matrix<float, kObjectDim, Eigen::Dynamic>;
 using ControlBatch = Eigen::Matrix<float, kControlDim, Eigen::Dynamic>;
 
-// Wraps an angle to (-pi, pi].
-float wrap_angle(float a);
-
 // Inputs: states (11 x N), controls (2 x N). Output: features (11 x N), resized as needed.
 void encode_features(const StateBatch& states, const ControlBatch& controls, Eigen::MatrixXf* features);
 

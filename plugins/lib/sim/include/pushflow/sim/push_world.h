@@ -21,6 +21,7 @@
 //
 // Threading: thread-compatible (one thread at a time). Not copyable.
 
+#include <pushflow/planar_pose.h>
 #include <pushflow/sim/world_config.h>
 #include <pushflow/status.h>
 
@@ -36,15 +37,14 @@ struct mjData_;
 
 namespace pushflow::sim {
 
-// Planar robot state in W: position of the base origin, heading, forward speed and yaw rate.
-struct RobotPlanarState {
-  double x = 0, y = 0, theta = 0;
+// Planar robot state in W: the pose (position of the base origin, heading in [-pi, pi)), forward speed and yaw
+// rate.
+struct RobotPlanarState : PlanarPose {
   double v = 0, w = 0;
 };
 
-// Planar object state in W: box centre, yaw of x_O, and their rates (velocities in W).
-struct ObjectPlanarState {
-  double x = 0, y = 0, theta = 0;
+// Planar object state in W: the pose (box centre, yaw of x_O in [-pi, pi]) and its rates (velocities in W).
+struct ObjectPlanarState : PlanarPose {
   double vx = 0, vy = 0, omega = 0;
 };
 
