@@ -1,14 +1,8 @@
 # The simulated world as a source node; the simulation itself lives in plugins/lib/sim.
-# The node is a static library so that the unit test can drive it without loading the plugin.
-add_library(pushflow_sim_world_core STATIC
-  sim_world_node.cpp
-  sim_world_messages.cpp)
-target_include_directories(pushflow_sim_world_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(pushflow_sim_world_core PUBLIC pushflow::sdk pushflow_sim PRIVATE pushflow_warnings)
-
-pushflow_add_plugin(NAME sim_world SOURCES plugin.cpp LIBS pushflow_sim_world_core)
-
-pushflow_add_test(NAME sim_world_test SOURCES sim_world_test.cpp LIBS pushflow_sim_world_core)
+pushflow_add_plugin(NAME sim_world
+  NODE_SOURCES sim_world_node.cpp sim_world_messages.cpp
+  LIBS pushflow_sim
+  TEST sim_world_test.cpp)
 
 # Rendering and physics speed (prints figures; not a test).
 add_executable(sim_world_bench sim_world_bench.cpp)

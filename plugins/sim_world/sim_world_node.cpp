@@ -12,6 +12,7 @@ namespace pushflow::sim_world {
 namespace {
 
 constexpr double kDegToRad = M_PI / 180.0;
+constexpr double kLightConeMaxRad = 80 * kDegToRad;  // the renderer's largest cone
 
 // A [min, max] range parameter.
 Status read_range(const std::vector<double>& v, const char* name, double* lo, double* hi) {
@@ -25,9 +26,10 @@ Status read_range(const std::vector<double>& v, const char* name, double* lo, do
 
 SimWorldNode::SimWorldNode() {
   declare_source();
-  cmd_vel_ = declare_input<msg::Control>("cmd_vel", "velocity command [v m/s, w rad/s] in the robot frame; held "
-                                                    "until the next, zeroed after cmd_timeout_s",
-                                         /*required=*/false);
+  cmd_vel_ = declare_input<msg::Control>("cmd_vel",
+                                         "velocity command [v m/s, w rad/s] in the robot frame; held until the next, "
+                                         "zeroed after cmd_timeout_s",
+                                         InputWiring::exact().optional());
   image_ = declare_output<ImageFrame>("image", "camera image, CV_8UC3 RGB, with K and T_R_C; camera_hz");
   depth_ = declare_output<ImageFrame>("depth", "CV_32FC1 metres along z_C, 0 = no hit; with render_depth");
   mask_ = declare_output<ImageFrame>("mask", "CV_8UC1, 255 where the box is visible; with render_mask");
@@ -39,155 +41,124 @@ SimWorldNode::SimWorldNode() {
   episode_ = declare_output<msg::EpisodeEvent>("episode",
                                                "START at each trial, then SUCCESS / STOPPED / CONTACT_LOST / TIMEOUT");
 
-  camera_hz_ = declare_param<double>("camera_hz", 15.0, "image rate, Hz; 0 = no images", {0, 120});
-  pose_hz_ = declare_param<double>("pose_hz", 120.0, "pose and state rate (motion capture), Hz", {1, 1000});
-  physics_hz_ = declare_param<double>("physics_hz", 600.0,
-                                      "physics steps per second; a multiple of pose_hz and camera_hz keeps the world "
-                                      "exactly on graph time",
-                                      {100, 10000});
-  width_ = declare_param<int64_t>("width", 640, "image width, px (K scales with it)", {16, 4096});
-  height_ = declare_param<int64_t>("height", 360, "image height, px (fy = height/2 / tan(fovy/2))", {16, 4096});
-  render_depth_ = declare_param<bool>("render_depth", false, "also publish depth");
-  render_mask_ = declare_param<bool>("render_mask", false, "also publish the box mask");
-  goal_ = declare_param<std::vector<double>>("goal", {5.0, 0.0}, "goal of the box centre in W: x, y (m)", {-100, 100});
-  trial_ = declare_param<int64_t>("trial", 0, "trial index: with the graph seed it fixes the initial conditions",
-                                  {0, 1e12});
-  episodes_ = declare_param<int64_t>("episodes", 1, "trials run one after another (trial, trial + 1, ...)", {1, 1e6});
-  ground_friction_ = declare_param<std::vector<double>>("ground_friction", {0.30, 0.50},
-                                                        "box-floor friction range [min, max], drawn per trial", {0, 2});
-  box_mass_kg_ = declare_param<std::vector<double>>("box_mass_kg", {3.6, 4.4}, "box mass range [min, max], kg",
-                                                    {0.1, 100});
-  box_com_offset_m_ = declare_param<std::vector<double>>(
-      "box_com_offset_m", {0.03, 0.03}, "largest |COM offset| along x_O, y_O, m (uniform in +-)", {0, 0.16});
-  robot_yaw_deg_ = declare_param<double>("robot_yaw_deg", 5.0, "initial robot heading drawn in +-, deg", {0, 45});
-  box_yaw_deg_ = declare_param<double>("box_yaw_deg", 30.0, "initial box yaw drawn in +- (0 = face square), deg",
-                                       {0, 60});
-  lateral_offset_ratio_ = declare_param<double>(
-      "lateral_offset_ratio", 1.0, "robot offset along the pushed face drawn in +- ratio * face/2", {0, 1});
-  pushed_face_ = declare_choice("pushed_face", "long", {"long", "short"},
-                                "face the robot starts behind: the 0.49 m (long) or 0.33 m (short) one");
-  cmd_timeout_s_ = declare_param<double>("cmd_timeout_s", 0.5, "robot stops when no command arrives for this long, s",
-                                         {0.01, 60});
-  max_v_ = declare_param<double>("max_v", 1.0, "|v| limit, m/s (larger commands are clamped)", {0.01, 5});
-  max_w_ = declare_param<double>("max_w", 2.0, "|w| limit, rad/s", {0.01, 10});
-  max_accel_ = declare_param<double>("max_accel", 3.0, "|dv/dt| limit, m/s^2", {0.01, 50});
-  max_ang_accel_ = declare_param<double>("max_ang_accel", 6.0, "|dw/dt| limit, rad/s^2", {0.01, 100});
-  success_radius_m_ = declare_param<double>("success_radius_m", 1.0,
-                                            "a finished push is a SUCCESS with the box centre this near the goal, m",
-                                            {0, 100});
-  arrival_radius_m_ = declare_param<double>("arrival_radius_m", 0.0,
-                                            "the push is finished once the box centre is this near the goal, m; "
-                                            "0 = never",
-                                            {0, 100});
-  settle_s_ = declare_param<double>("settle_s", 0.0,
-                                    "the push is finished when the robot has stood still this long after moving; "
-                                    "0 = never, s",
-                                    {0, 1000});
-  contact_lost_s_ = declare_param<double>("contact_lost_s", 1.0, "CONTACT_LOST after this long without contact, s",
-                                          {0.01, 1000});
-  timeout_s_ = declare_param<double>("timeout_s", 30.0, "TIMEOUT after this long, s", {0.1, 1e5});
-  stop_on_episode_end_ = declare_param<bool>("stop_on_episode_end", true,
-                                             "after the last trial ends, ask the graph to stop (otherwise the world "
-                                             "keeps running)");
-  image_noise_sigma_ = declare_param<std::vector<double>>(
-      "image_noise_sigma", {0.0}, "Gaussian pixel noise sigma, grey levels: one value, or [min, max] drawn per image",
-      {0, 100});
-  motion_blur_exposure_s_ = declare_param<double>("motion_blur_exposure_s", 0.0,
-                                                  "shutter time for rotational motion blur, s; 0 = off", {0, 0.1});
-  image_blur_sigma_px_ = declare_param<std::vector<double>>(
-      "image_blur_sigma_px", {0.0, 0.0}, "Gaussian (defocus) blur sigma range [min, max] drawn per image, px; 0 = none",
-      {0, 10});
-  exposure_gain_ = declare_param<std::vector<double>>("exposure_gain", {1.0, 1.0},
-                                                      "per-frame brightness gain range [min, max]", {0.01, 4});
-  floor_tint_brightness_ = declare_param<std::vector<double>>(
-      "floor_tint_brightness", {1.0, 1.0},
-      "floor tint brightness (HSV value) range [min, max] drawn per image; the tint multiplies the floor texture",
-      {0, 1});
-  floor_tint_saturation_ = declare_param<std::vector<double>>(
-      "floor_tint_saturation", {0.0, 0.0},
-      "floor tint saturation range [min, max] per image (hue is uniform); 0 = grey",
-      {0, 1});
-  floor_texrepeat_scale_ = declare_param<std::vector<double>>(
-      "floor_texrepeat_scale", {1.0, 1.0},
-      "floor checker repeat scale range [min, max] per image: 2 = squares half as large", {0.05, 20});
-  light_cone_deg_ = declare_param<double>(
-      "light_cone_deg", 0.0, "sun direction drawn per image within this angle of straight down, deg; 0 = fixed",
-      {0, 80});
-  light_diffuse_ = declare_param<std::vector<double>>(
-      "light_diffuse", {}, "sun diffuse intensity range [min, max] drawn per image; unset = the model's 0.45", {0, 1});
-  ambient_light_ = declare_param<std::vector<double>>(
-      "ambient_light", {}, "ambient (headlight) intensity range [min, max] drawn per image; unset = the model's 0.35",
-      {0, 1});
-  pose_noise_m_ = declare_param<double>("pose_noise_m", 0.0, "motion-capture position noise (sigma, x and y), m",
-                                        {0, 1});
-  pose_noise_yaw_rad_ = declare_param<double>("pose_noise_yaw_rad", 0.0, "motion-capture yaw noise (sigma), rad",
-                                              {0, 1});
-  assets_dir_ = declare_param<std::string>("assets_dir", "",
-                                           "folder with box_texture.png and obj_000001.ply; empty = shipped assets");
+  SimWorldOptions& o = options_;
+  sim::PushWorldConfig& w = o.world;
+  bind_param("camera_hz", &o.camera_hz, "image rate, Hz; 0 = no images", {0, 120});
+  bind_param("pose_hz", &o.pose_hz, "pose and state rate (motion capture), Hz", {1, 1000});
+  bind_param("physics_hz", &w.physics_rate_hz,
+             "physics steps per second; a multiple of pose_hz and camera_hz keeps the world exactly on graph time",
+             {100, 10000});
+  bind_param("width", &w.camera.width_px, "image width, px (K scales with it)", {16, 4096});
+  bind_param("height", &w.camera.height_px, "image height, px (fy = height/2 / tan(fovy/2))", {16, 4096});
+  bind_param("render_depth", &o.render_depth, "also publish depth");
+  bind_param("render_mask", &o.render_mask, "also publish the box mask");
+  bind_param("goal", &o.goal, "goal of the box centre in W: x, y (m)", {-100, 100});
+  bind_param("trial", &o.trial, "trial index: with the graph seed it fixes the initial conditions", {0, 1e12});
+  bind_param("episodes", &o.episodes, "trials run one after another (trial, trial + 1, ...)", {1, 1e6});
+  bind_param("ground_friction", &o.ground_friction, "box-floor friction range [min, max], drawn per trial", {0, 2});
+  bind_param("box_mass_kg", &o.box_mass_kg, "box mass range [min, max], kg", {0.1, 100});
+  bind_param("box_com_offset_m", &o.box_com_offset_m, "largest |COM offset| along x_O, y_O, m (uniform in +-)",
+             {0, 0.16});
+  bind_param("robot_yaw_max_rad", &w.randomization.robot_yaw_max_rad, "initial robot heading drawn in +-, rad",
+             {0, M_PI / 4});
+  bind_param("box_yaw_max_rad", &w.randomization.box_yaw_max_rad,
+             "initial box yaw drawn in +- (0 = face square), rad", {0, M_PI / 3});
+  bind_param("lateral_offset_ratio", &w.randomization.lateral_offset_max_ratio,
+             "robot offset along the pushed face drawn in +- ratio * face/2", {0, 1});
+  bind_choice("pushed_face", &w.episode.pushed_face,
+              {{"long", sim::PushedFace::kLongFace}, {"short", sim::PushedFace::kShortFace}},
+              "face the robot starts behind: the 0.49 m (long) or 0.33 m (short) one");
+  bind_param("cmd_timeout_s", &w.robot.cmd_timeout_s, "robot stops when no command arrives for this long, s",
+             {0.01, 60});
+  bind_param("v_max_mps", &w.robot.max_v_mps, "|v| limit, m/s (larger commands are clamped)", {0.01, 5});
+  bind_param("w_max_radps", &w.robot.max_w_radps, "|w| limit, rad/s", {0.01, 10});
+  bind_param("a_max_mps2", &w.robot.max_accel_mps2, "|dv/dt| limit, m/s^2", {0.01, 50});
+  bind_param("alpha_max_radps2", &w.robot.max_ang_accel_radps2, "|dw/dt| limit, rad/s^2", {0.01, 100});
+  bind_param("success_radius_m", &w.episode.success_radius_m,
+             "a finished push is a SUCCESS with the box centre this near the goal, m", {0, 100});
+  bind_param("arrival_radius_m", &w.episode.arrival_radius_m,
+             "the push is finished once the box centre is this near the goal, m; 0 = never", {0, 100});
+  bind_param("settle_s", &w.episode.settle_s,
+             "the push is finished when the robot has stood still this long after moving; 0 = never, s", {0, 1000});
+  bind_param("contact_lost_s", &w.episode.contact_lost_after_s, "CONTACT_LOST after this long without contact, s",
+             {0.01, 1000});
+  bind_param("timeout_s", &w.episode.timeout_s, "TIMEOUT after this long, s", {0.1, 1e5});
+  bind_param("stop_on_episode_end", &o.stop_on_episode_end,
+             "after the last trial ends, ask the graph to stop (otherwise the world keeps running)");
+  bind_param("image_noise_sigma", &o.image_noise_sigma,
+             "Gaussian pixel noise sigma, grey levels: one value, or [min, max] drawn per image", {0, 100});
+  bind_param("motion_blur_exposure_s", &o.image.motion_blur_exposure_s,
+             "shutter time for rotational motion blur, s; 0 = off", {0, 0.1});
+  bind_param("image_blur_sigma_px", &o.image_blur_sigma_px,
+             "Gaussian (defocus) blur sigma range [min, max] drawn per image, px; 0 = none", {0, 10});
+  bind_param("exposure_gain", &o.exposure_gain, "per-frame brightness gain range [min, max]", {0.01, 4});
+  bind_param("floor_tint_brightness", &o.floor_tint_brightness,
+             "floor tint brightness (HSV value) range [min, max] drawn per image; the tint multiplies the floor "
+             "texture",
+             {0, 1});
+  bind_param("floor_tint_saturation", &o.floor_tint_saturation,
+             "floor tint saturation range [min, max] per image (hue is uniform); 0 = grey", {0, 1});
+  bind_param("floor_texrepeat_scale", &o.floor_texrepeat_scale,
+             "floor checker repeat scale range [min, max] per image: 2 = squares half as large", {0.05, 20});
+  bind_param("light_cone_rad", &o.light_cone_rad,
+             "sun direction drawn per image within this angle of straight down, rad; 0 = fixed", {0, kLightConeMaxRad});
+  bind_param("light_diffuse", &o.light_diffuse,
+             "sun diffuse intensity range [min, max] drawn per image; unset = the model's 0.45", {0, 1});
+  bind_param("ambient_light", &o.ambient_light,
+             "ambient (headlight) intensity range [min, max] drawn per image; unset = the model's 0.35", {0, 1});
+  bind_param("pose_noise_m", &o.pose_noise.position_sigma_m, "motion-capture position noise (sigma, x and y), m",
+             {0, 1});
+  bind_param("pose_noise_yaw_rad", &o.pose_noise.yaw_sigma_rad, "motion-capture yaw noise (sigma), rad", {0, 1});
+  bind_param("assets_dir", &w.assets_dir, "folder with box_texture.png and obj_000001.ply; empty = shipped assets");
 }
 
-Status SimWorldNode::build_config(Context& ctx, sim::PushWorldConfig* c) const {
-  c->physics_rate_hz = ctx.param(physics_hz_);
-  c->camera.width_px = static_cast<int>(ctx.param(width_));
-  c->camera.height_px = static_cast<int>(ctx.param(height_));
-  const std::vector<double>& goal = ctx.param(goal_);
+Status SimWorldNode::build_config(sim::PushWorldConfig* c) const {
+  *c = options_.world;
+  const std::vector<double>& goal = options_.goal;
   PF_CHECK(goal.size() == 2) << "parameter 'goal' must be two numbers x, y (m), got " << goal.size();
   c->episode.goal_xy_m = Eigen::Vector2d(goal[0], goal[1]);
   sim::RandomizationConfig& z = c->randomization;
-  PF_RETURN_IF_ERROR(read_range(ctx.param(ground_friction_), "ground_friction", &z.ground_friction_min,
-                                &z.ground_friction_max));
-  PF_RETURN_IF_ERROR(read_range(ctx.param(box_mass_kg_), "box_mass_kg", &z.box_mass_min_kg, &z.box_mass_max_kg));
-  const std::vector<double>& com = ctx.param(box_com_offset_m_);
+  PF_RETURN_IF_ERROR(
+      read_range(options_.ground_friction, "ground_friction", &z.ground_friction_min, &z.ground_friction_max));
+  PF_RETURN_IF_ERROR(read_range(options_.box_mass_kg, "box_mass_kg", &z.box_mass_min_kg, &z.box_mass_max_kg));
+  const std::vector<double>& com = options_.box_com_offset_m;
   PF_CHECK(com.size() == 2) << "parameter 'box_com_offset_m' must be two numbers (x_O, y_O), got " << com.size();
   z.box_com_offset_max_m = Eigen::Vector2d(com[0], com[1]);
-  z.robot_yaw_max_rad = ctx.param(robot_yaw_deg_) * kDegToRad;
-  z.box_yaw_max_rad = ctx.param(box_yaw_deg_) * kDegToRad;
-  z.lateral_offset_max_ratio = ctx.param(lateral_offset_ratio_);
-  c->episode.pushed_face = ctx.param(pushed_face_) == "short" ? sim::PushedFace::kShortFace : sim::PushedFace::kLongFace;
-  c->robot.cmd_timeout_s = ctx.param(cmd_timeout_s_);
-  c->robot.max_v_mps = ctx.param(max_v_);
-  c->robot.max_w_radps = ctx.param(max_w_);
-  c->robot.max_accel_mps2 = ctx.param(max_accel_);
-  c->robot.max_ang_accel_radps2 = ctx.param(max_ang_accel_);
-  c->episode.success_radius_m = ctx.param(success_radius_m_);
-  c->episode.arrival_radius_m = ctx.param(arrival_radius_m_);
-  c->episode.settle_s = ctx.param(settle_s_);
-  c->episode.contact_lost_after_s = ctx.param(contact_lost_s_);
-  c->episode.timeout_s = ctx.param(timeout_s_);
-  c->assets_dir = ctx.param(assets_dir_);
   return c->validate();
 }
 
-Status SimWorldNode::build_image_config(Context& ctx, sim::ImageDegradationConfig* image,
+Status SimWorldNode::build_image_config(sim::ImageDegradationConfig* image,
                                         sim::RenderRandomizationConfig* render) const {
-  const std::vector<double>& noise = ctx.param(image_noise_sigma_);
+  *image = options_.image;
+  const std::vector<double>& noise = options_.image_noise_sigma;
   PF_CHECK(noise.size() == 1 || noise.size() == 2)
       << "parameter 'image_noise_sigma' must be one sigma or a range [min, max], got " << noise.size() << " numbers";
   if (noise.size() == 1) image->noise_sigma_min = image->noise_sigma_max = noise[0];
   else PF_RETURN_IF_ERROR(read_range(noise, "image_noise_sigma", &image->noise_sigma_min, &image->noise_sigma_max));
-  image->motion_blur_exposure_s = ctx.param(motion_blur_exposure_s_);
-  PF_RETURN_IF_ERROR(read_range(ctx.param(image_blur_sigma_px_), "image_blur_sigma_px", &image->blur_sigma_min_px,
+  PF_RETURN_IF_ERROR(read_range(options_.image_blur_sigma_px, "image_blur_sigma_px", &image->blur_sigma_min_px,
                                 &image->blur_sigma_max_px));
-  PF_RETURN_IF_ERROR(read_range(ctx.param(exposure_gain_), "exposure_gain", &image->exposure_gain_min,
-                                &image->exposure_gain_max));
+  PF_RETURN_IF_ERROR(
+      read_range(options_.exposure_gain, "exposure_gain", &image->exposure_gain_min, &image->exposure_gain_max));
   PF_RETURN_IF_ERROR(image->validate());
 
-  const auto range = [&ctx](const Param<std::vector<double>>& p, const char* name, sim::UniformRange* r) {
-    return read_range(ctx.param(p), name, &r->min, &r->max);
+  const auto range = [](const std::vector<double>& v, const char* name, sim::UniformRange* r) {
+    return read_range(v, name, &r->min, &r->max);
   };
   // Unset (empty) keeps the model's value.
-  const auto optional_range = [&ctx](const Param<std::vector<double>>& p, const char* name,
-                                     std::optional<sim::UniformRange>* r) {
-    if (ctx.param(p).empty()) return Status::Ok();
+  const auto optional_range = [](const std::vector<double>& v, const char* name,
+                                 std::optional<sim::UniformRange>* r) {
+    if (v.empty()) return Status::Ok();
     r->emplace();
-    return read_range(ctx.param(p), name, &(*r)->min, &(*r)->max);
+    return read_range(v, name, &(*r)->min, &(*r)->max);
   };
-  PF_RETURN_IF_ERROR(range(floor_tint_brightness_, "floor_tint_brightness", &render->floor_tint_brightness));
-  PF_RETURN_IF_ERROR(range(floor_tint_saturation_, "floor_tint_saturation", &render->floor_tint_saturation));
-  PF_RETURN_IF_ERROR(range(floor_texrepeat_scale_, "floor_texrepeat_scale", &render->floor_texrepeat_scale));
-  render->light_cone_deg = ctx.param(light_cone_deg_);
-  PF_RETURN_IF_ERROR(optional_range(light_diffuse_, "light_diffuse", &render->light_diffuse));
-  PF_RETURN_IF_ERROR(optional_range(ambient_light_, "ambient_light", &render->ambient_light));
+  PF_RETURN_IF_ERROR(range(options_.floor_tint_brightness, "floor_tint_brightness", &render->floor_tint_brightness));
+  PF_RETURN_IF_ERROR(range(options_.floor_tint_saturation, "floor_tint_saturation", &render->floor_tint_saturation));
+  PF_RETURN_IF_ERROR(range(options_.floor_texrepeat_scale, "floor_texrepeat_scale", &render->floor_texrepeat_scale));
+  PF_CHECK(options_.light_cone_rad >= 0 && options_.light_cone_rad <= kLightConeMaxRad)
+      << "parameter 'light_cone_rad' must be in [0, " << kLightConeMaxRad << "] rad, got " << options_.light_cone_rad;
+  render->light_cone_deg = options_.light_cone_rad / kDegToRad;  // the renderer's unit
+  PF_RETURN_IF_ERROR(optional_range(options_.light_diffuse, "light_diffuse", &render->light_diffuse));
+  PF_RETURN_IF_ERROR(optional_range(options_.ambient_light, "ambient_light", &render->ambient_light));
   const Status valid = render->validate();
   PF_CHECK(valid.ok()) << "parameter " << valid.message();
   return Status::Ok();
@@ -195,12 +166,12 @@ Status SimWorldNode::build_image_config(Context& ctx, sim::ImageDegradationConfi
 
 Status SimWorldNode::open(Context& ctx) {
   sim::PushWorldConfig config;
-  PF_RETURN_IF_ERROR(build_config(ctx, &config));
+  PF_RETURN_IF_ERROR(build_config(&config));
   sim::ImageDegradationConfig image;
   sim::RenderRandomizationConfig render;
-  PF_RETURN_IF_ERROR(build_image_config(ctx, &image, &render));
+  PF_RETURN_IF_ERROR(build_image_config(&image, &render));
   PF_RETURN_IF_ERROR(sim::PushWorld::create(config, &world_));
-  const double camera_hz = ctx.param(camera_hz_), pose_hz = ctx.param(pose_hz_);
+  const double camera_hz = options_.camera_hz, pose_hz = options_.pose_hz;
   if (camera_hz > 0) PF_RETURN_IF_ERROR(sim::CameraRenderer::create(*world_, &renderer_));
   for (double hz : {camera_hz, pose_hz}) {
     const double steps = config.physics_rate_hz / hz;
@@ -217,13 +188,11 @@ Status SimWorldNode::open(Context& ctx) {
   render_randomizer_.reset();
   if (image.enabled()) image_degrader_.emplace(image, sim::mix_seed(graph_seed_, 0x1111));
   if (render.enabled()) render_randomizer_.emplace(render, sim::mix_seed(graph_seed_, 0x3333));
-  sim::PoseNoiseConfig pose;
-  pose.position_sigma_m = ctx.param(pose_noise_m_);
-  pose.yaw_sigma_rad = ctx.param(pose_noise_yaw_rad_);
-  PF_RETURN_IF_ERROR(pose.validate());
-  if (pose.enabled()) pose_noise_.emplace(pose, sim::mix_seed(graph_seed_, 0x2222));
+  PF_RETURN_IF_ERROR(options_.pose_noise.validate());
+  pose_noise_.reset();
+  if (options_.pose_noise.enabled()) pose_noise_.emplace(options_.pose_noise, sim::mix_seed(graph_seed_, 0x2222));
 
-  trial_index_ = ctx.param(trial_);
+  trial_index_ = options_.trial;
   episodes_done_ = 0;
   first_tick_ = true;
   trial_over_ = false;
@@ -295,10 +264,10 @@ void SimWorldNode::handle_episode_end(ProcessContext& ctx) {
   ctx.record_metric("success", status.phase == sim::EpisodePhase::kSuccess ? 1.0 : 0.0);
   ctx.record_metric("final_goal_distance_m", (Eigen::Vector2d(box.x, box.y) - world_->trial().goal_xy_m).norm());
   ctx.record_metric("episode_duration_s", (status.push_end_ns - status.start_ns) * 1e-9);
-  if (episodes_done_ < ctx.param(episodes_)) {
+  if (episodes_done_ < options_.episodes) {
     ++trial_index_;
     start_trial(ctx);
-  } else if (ctx.param(stop_on_episode_end_)) {
+  } else if (options_.stop_on_episode_end) {
     ctx.request_stop(detail);
   }
 }
@@ -324,8 +293,8 @@ Status SimWorldNode::publish_images(ProcessContext& ctx) {
   if (!renderer_) return Status::Ok();
   const int64_t now = ctx.now_ns();
   sim::RenderRequest request;
-  request.depth = ctx.param(render_depth_);
-  request.mask = ctx.param(render_mask_);
+  request.depth = options_.render_depth;
+  request.mask = options_.render_mask;
   // Drawn for every image, whichever ports are connected, so a seed gives the same looks in every graph.
   sim::SceneAppearance appearance;
   if (render_randomizer_) {

@@ -26,10 +26,46 @@
 
 #include "periodic_schedule.h"
 
+#include <cstdint>
 #include <memory>
 #include <optional>
+#include <vector>
 
 namespace pushflow::sim_world {
+
+// The node's settings. Parameters that the world's own configuration has a field for are bound straight to it
+// (plugins/lib/sim/include/pushflow/sim/world_config.h, degradations.h); the [min, max] ranges and the goal are
+// lists in the graph, copied into the configuration by open(). The ranges' defaults are the library's.
+struct SimWorldOptions {
+  // physics_hz, width, height, pushed_face, cmd_timeout_s, v_max_mps, w_max_radps, a_max_mps2, alpha_max_radps2,
+  // robot_yaw_max_rad, box_yaw_max_rad, lateral_offset_ratio, success_radius_m, arrival_radius_m, settle_s,
+  // contact_lost_s, timeout_s, assets_dir.
+  sim::PushWorldConfig world;
+  sim::ImageDegradationConfig image;  // motion_blur_exposure_s
+  sim::PoseNoiseConfig pose_noise;    // pose_noise_m, pose_noise_yaw_rad
+  double camera_hz = 15.0;            // image rate, Hz; 0 = no images (no renderer)
+  double pose_hz = 120.0;             // pose and state rate (motion capture), Hz
+  bool render_depth = false;          // also publish depth
+  bool render_mask = false;           // also publish the box mask
+  int64_t trial = 0;                  // first trial index (with the graph seed it fixes the initial conditions)
+  int64_t episodes = 1;               // trials run back to back
+  bool stop_on_episode_end = true;    // after the last trial, ask the graph to stop
+  std::vector<double> goal{world.episode.goal_xy_m.x(), world.episode.goal_xy_m.y()};  // box goal x, y in W, m
+  std::vector<double> ground_friction{world.randomization.ground_friction_min,
+                                      world.randomization.ground_friction_max};  // [min, max]
+  std::vector<double> box_mass_kg{world.randomization.box_mass_min_kg, world.randomization.box_mass_max_kg};  // kg
+  std::vector<double> box_com_offset_m{world.randomization.box_com_offset_max_m.x(),
+                                       world.randomization.box_com_offset_max_m.y()};  // largest |offset| x_O, y_O, m
+  std::vector<double> image_noise_sigma{image.noise_sigma_min};  // grey levels: one sigma or [min, max]
+  std::vector<double> image_blur_sigma_px{image.blur_sigma_min_px, image.blur_sigma_max_px};  // [min, max], px
+  std::vector<double> exposure_gain{image.exposure_gain_min, image.exposure_gain_max};        // [min, max]
+  std::vector<double> floor_tint_brightness{1.0, 1.0};  // [min, max], HSV value
+  std::vector<double> floor_tint_saturation{0.0, 0.0};  // [min, max]
+  std::vector<double> floor_texrepeat_scale{1.0, 1.0};  // [min, max], factor on the checker repeat
+  double light_cone_rad = 0.0;                          // sun direction within this angle of straight down, rad
+  std::vector<double> light_diffuse;                    // [min, max]; empty = the model's
+  std::vector<double> ambient_light;                    // [min, max]; empty = the model's
+};
 
 class SimWorldNode : public Node {
  public:
@@ -39,15 +75,15 @@ class SimWorldNode : public Node {
   Status close(Context& ctx) override;
 
  private:
-  Status build_config(Context& ctx, sim::PushWorldConfig* config) const;
-  Status build_image_config(Context& ctx, sim::ImageDegradationConfig* image,
-                            sim::RenderRandomizationConfig* render) const;
+  Status build_config(sim::PushWorldConfig* config) const;
+  Status build_image_config(sim::ImageDegradationConfig* image, sim::RenderRandomizationConfig* render) const;
   void start_trial(ProcessContext& ctx);
   void publish_poses(ProcessContext& ctx);
   Status publish_images(ProcessContext& ctx);
   void handle_episode_end(ProcessContext& ctx);
   void take_command(ProcessContext& ctx);
 
+  SimWorldOptions options_;
   // Ports.
   InputPort<msg::Control> cmd_vel_;
   OutputPort<ImageFrame> image_, depth_, mask_;
@@ -56,24 +92,6 @@ class SimWorldNode : public Node {
   OutputPort<msg::ObjectState> object_state_gt_;
   OutputPort<msg::CameraInfo> camera_info_;
   OutputPort<msg::EpisodeEvent> episode_;
-  // Parameters.
-  Param<double> camera_hz_, pose_hz_, physics_hz_;
-  Param<int64_t> width_, height_;
-  Param<bool> render_depth_, render_mask_;
-  Param<std::vector<double>> goal_;
-  Param<int64_t> trial_, episodes_;
-  Param<std::vector<double>> ground_friction_, box_mass_kg_, box_com_offset_m_, exposure_gain_;
-  Param<double> robot_yaw_deg_, box_yaw_deg_, lateral_offset_ratio_;
-  Param<std::string> pushed_face_;
-  Param<double> cmd_timeout_s_, max_v_, max_w_, max_accel_, max_ang_accel_;
-  Param<double> success_radius_m_, arrival_radius_m_, settle_s_, contact_lost_s_, timeout_s_;
-  Param<bool> stop_on_episode_end_;
-  Param<std::vector<double>> image_noise_sigma_, image_blur_sigma_px_;
-  Param<double> motion_blur_exposure_s_, pose_noise_m_, pose_noise_yaw_rad_;
-  Param<std::vector<double>> floor_tint_brightness_, floor_tint_saturation_, floor_texrepeat_scale_;
-  Param<std::vector<double>> light_diffuse_, ambient_light_;
-  Param<double> light_cone_deg_;
-  Param<std::string> assets_dir_;
 
   // Run state (from open()).
   std::unique_ptr<sim::PushWorld> world_;

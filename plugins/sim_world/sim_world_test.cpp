@@ -1,22 +1,22 @@
 // sim_world node: contract, publishing rates and stamps, world time = graph time, commands (good, malformed,
 // missing), episode events and stop requests, render randomisation (RGB only, seeded), parameter and asset errors.
-// Driven by a test-double context that plays the executor's part for a source (tick at 0, then at each scheduled
-// time).
+// Driven by the SDK's FakeProcessContext, whose run_source plays the executor's part for a source (tick at 0, then
+// at each scheduled time).
 
 #include "sim_world_node.h"
+
+#include <pushflow/testing/fake_process_context.h>
 
 #include <pushflow/sim/push_world.h>
 #include <pushflow/sim/seeded_random.h>
 
 #include <gtest/gtest.h>
 #include <opencv2/core.hpp>
-#include <spdlog/sinks/null_sink.h>
-#include <spdlog/spdlog.h>
 
 #include <cmath>
-#include <limits>
 #include <map>
 #include <memory>
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -24,89 +24,16 @@
 namespace pushflow::sim_world {
 namespace {
 
-// Plays the executor for one source node: parameters (defaults unless set), one input, recorded outputs.
-class FakeExecutorContextForTest : public ProcessContext {
- public:
-  explicit FakeExecutorContextForTest(const NodeContract& contract)
-      : contract_(contract),
-        logger_(std::make_shared<spdlog::logger>("sim_world_test", std::make_shared<spdlog::sinks::null_sink_mt>())) {
-    for (const ParamSpec& p : contract.params) params_.push_back(p.default_value);
-  }
-  void set_param(const std::string& name, ParamValue v) {
-    const ParamSpec* spec = contract_.find_param(name);
-    ASSERT_NE(spec, nullptr) << name;
-    params_[spec - contract_.params.data()] = std::move(v);
-  }
-  void set_command(double v, double w, int64_t stamp_ns, bool final = false) {
-    msg::Control c;
-    c.set_v(v);
-    c.set_w(w);
-    c.set_final(final);
-    command_ = Packet{stamp_ns, stamp_ns, std::make_shared<const msg::Control>(c)};
-    has_command_ = true;
-  }
-  // Ticks the node like the executor does, up to and including t_end_ns, or until it asks to stop.
-  void run_until(Node& node, int64_t t_end_ns) {
-    while (next_tick_ns_ <= t_end_ns && !stopped_) {
-      now_ns_ = next_tick_ns_;
-      next_tick_ns_ = std::numeric_limits<int64_t>::max();
-      const Status s = node.process(*this);
-      ASSERT_TRUE(s.ok()) << s.message();
-      ASSERT_GT(next_tick_ns_, now_ns_) << "the source must keep scheduling ticks";
-    }
-  }
-  template <class T>
-  std::vector<std::pair<int64_t, const T*>> outputs(const std::string& port) const {
-    const PortSpec* spec = contract_.find_output(port);
-    EXPECT_NE(spec, nullptr) << port;
-    std::vector<std::pair<int64_t, const T*>> found;
-    for (const auto& [index, stamp, data] : emitted_)
-      if (spec && index == spec - contract_.outputs.data()) found.emplace_back(stamp, static_cast<const T*>(data.get()));
-    return found;
-  }
-  bool stopped() const { return stopped_; }
-  const std::string& stop_reason() const { return stop_reason_; }
-  int64_t next_tick_ns() const { return next_tick_ns_; }
+using testing::FakeProcessContext;
 
-  const std::string& node_name() const override { return name_; }
-  spdlog::logger& log() override { return *logger_; }
-  int64_t now_ns() const override { return now_ns_; }
-  uint64_t seed() const override { return seed_; }
-  void set_seed(uint64_t seed) { seed_ = seed; }
-  void request_stop(const std::string& reason) override {
-    stopped_ = true;
-    stop_reason_ = reason;
-  }
-  int64_t stamp_ns() const override { return now_ns_; }
-  void schedule_tick(int64_t t_ns) override { next_tick_ns_ = t_ns; }
-
- protected:
-  const ParamValue& param_value(int index) const override { return params_[index]; }
-  const Packet* input_packet(int index) const override {
-    return index == 0 && has_command_ ? &command_ : nullptr;
-  }
-  void emit_packet(int index, int64_t stamp_ns, std::shared_ptr<const void> data) override {
-    emitted_.push_back({index, stamp_ns, std::move(data)});
-  }
-
- private:
-  struct Emitted {
-    int index;
-    int64_t stamp_ns;
-    std::shared_ptr<const void> data;
-  };
-  NodeContract contract_;
-  std::string name_ = "world";
-  uint64_t seed_ = 1234;
-  std::shared_ptr<spdlog::logger> logger_;
-  std::vector<ParamValue> params_;
-  Packet command_;
-  bool has_command_ = false;
-  std::vector<Emitted> emitted_;
-  int64_t now_ns_ = 0, next_tick_ns_ = 0;
-  bool stopped_ = false;
-  std::string stop_reason_;
-};
+// The latest velocity command, as the executor hands a source the latest packet that arrived on an input.
+void set_command(FakeProcessContext& ctx, double v, double w, int64_t stamp_ns, bool final = false) {
+  msg::Control c;
+  c.set_v(v);
+  c.set_w(w);
+  c.set_final(final);
+  ctx.set_input("cmd_vel", c, stamp_ns);
+}
 
 constexpr int64_t kSecond = 1'000'000'000;
 
@@ -132,11 +59,13 @@ TEST(SimWorldNode, ContractIsASourceWithTheSharedPorts) {
 
 TEST(SimWorldNode, PublishesAtItsRatesStampedWithGraphTime) {
   SimWorldNode node;
-  FakeExecutorContextForTest ctx(node.contract());
+  FakeProcessContext ctx(node);
   ctx.set_param("render_depth", true);
   ctx.set_param("render_mask", true);
   ASSERT_TRUE(node.open(ctx).ok());
-  ctx.run_until(node, kSecond / 2);
+  ASSERT_TRUE(ctx.run_source(node, kSecond / 2).ok());
+  ASSERT_TRUE(ctx.next_tick_ns().has_value()) << "the source must keep scheduling ticks";
+  EXPECT_EQ(*ctx.next_tick_ns(), std::llround(61 * 1e9 / 120));
   const auto poses = ctx.outputs<msg::Pose>("robot_pose");
   ASSERT_EQ(poses.size(), 61u);  // 0 .. 0.5 s at 120 Hz
   for (size_t k = 0; k < poses.size(); ++k) {
@@ -165,16 +94,16 @@ TEST(SimWorldNode, PublishesAtItsRatesStampedWithGraphTime) {
 // The node's world, fed the same commands, is the library's world at graph time: same seed mixing, same clock.
 TEST(SimWorldNode, WorldTimeEqualsGraphTime) {
   SimWorldNode node;
-  FakeExecutorContextForTest ctx(node.contract());
+  FakeProcessContext ctx(node);
   ctx.set_param("camera_hz", 0.0);
   ctx.set_param("trial", int64_t{3});
   ASSERT_TRUE(node.open(ctx).ok());
-  ctx.set_command(0.5, 0.2, 0);
-  ctx.run_until(node, kSecond);
+  set_command(ctx, 0.5, 0.2, 0);
+  ASSERT_TRUE(ctx.run_source(node, kSecond).ok());
 
   std::unique_ptr<sim::PushWorld> reference;
   ASSERT_TRUE(sim::PushWorld::create(sim::PushWorldConfig(), &reference).ok());
-  reference->reset(sim::mix_seed(1234, 3));
+  reference->reset(sim::mix_seed(ctx.seed(), 3));
   reference->set_command(0.5, 0.2);  // taken at the first tick, t = 0
   reference->advance_to(kSecond);
   const auto states = ctx.outputs<msg::ObjectState>("object_state_gt");
@@ -184,46 +113,79 @@ TEST(SimWorldNode, WorldTimeEqualsGraphTime) {
   EXPECT_EQ(ctx.outputs<msg::RobotState>("robot_state").back().second->y(), reference->robot_state().y);
 }
 
+// Parameters bound to the world's configuration reach it: limits and the initial yaw ranges (in radians).
+TEST(SimWorldNode, LimitsAndYawRangesReachTheWorld) {
+  SimWorldNode node;
+  FakeProcessContext ctx(node);
+  ctx.set_param("camera_hz", 0.0);
+  ctx.set_param("v_max_mps", 0.4);
+  ctx.set_param("a_max_mps2", 1.0);
+  ctx.set_param("robot_yaw_max_rad", 0.2);
+  ctx.set_param("box_yaw_max_rad", 0.5);
+  ctx.set_param("pushed_face", std::string("short"));
+  ASSERT_TRUE(node.open(ctx).ok());
+  set_command(ctx, 0.6, 0.0, 0);  // beyond v_max_mps: clamped
+  const int64_t t_end = kSecond * 475 / 1000;  // a pose tick within the command timeout, after the 0.4 s ramp
+  ASSERT_TRUE(ctx.run_source(node, t_end).ok());
+
+  sim::PushWorldConfig config;
+  config.robot.max_v_mps = 0.4;
+  config.robot.max_accel_mps2 = 1.0;
+  config.randomization.robot_yaw_max_rad = 0.2;
+  config.randomization.box_yaw_max_rad = 0.5;
+  config.episode.pushed_face = sim::PushedFace::kShortFace;
+  std::unique_ptr<sim::PushWorld> reference;
+  ASSERT_TRUE(sim::PushWorld::create(config, &reference).ok());
+  reference->reset(sim::mix_seed(ctx.seed(), 0));
+  reference->set_command(0.6, 0.0);
+  reference->advance_to(t_end);
+  const msg::RobotState* robot = ctx.last_output<msg::RobotState>("robot_state");
+  ASSERT_NE(robot, nullptr);
+  EXPECT_NEAR(robot->v(), 0.4, 0.02);
+  EXPECT_EQ(robot->theta(), reference->robot_state().theta);
+  EXPECT_EQ(ctx.last_output<msg::ObjectState>("object_state_gt")->theta(), reference->object_state().theta);
+}
+
 TEST(SimWorldNode, MalformedCommandsNeverReachThePhysics) {
   SimWorldNode node;
-  FakeExecutorContextForTest ctx(node.contract());
+  FakeProcessContext ctx(node);
   ctx.set_param("camera_hz", 0.0);
   ASSERT_TRUE(node.open(ctx).ok());
-  ctx.set_command(std::nan(""), 0.0, 0);
-  ctx.run_until(node, kSecond / 10);
-  ctx.set_command(0.3, INFINITY, kSecond / 10);
-  ctx.run_until(node, kSecond / 2);
+  set_command(ctx, std::nan(""), 0.0, 0);
+  ASSERT_TRUE(ctx.run_source(node, kSecond / 10).ok());
+  set_command(ctx, 0.3, INFINITY, kSecond / 10);
+  ASSERT_TRUE(ctx.run_source(node, kSecond / 2).ok());
   const msg::RobotState* s = ctx.outputs<msg::RobotState>("robot_state").back().second;
   EXPECT_TRUE(std::isfinite(s->x()) && std::isfinite(s->v()));
   EXPECT_NEAR(s->v(), 0.0, 1e-6);  // rejected: the robot still has no command
   // Out of range: clamped to the 1 m/s limit.
-  ctx.set_command(7.0, 0.0, kSecond / 2);
-  ctx.run_until(node, kSecond / 2 + kSecond * 45 / 100);  // within the command timeout
+  set_command(ctx, 7.0, 0.0, kSecond / 2);
+  ASSERT_TRUE(ctx.run_source(node, kSecond / 2 + kSecond * 45 / 100).ok());  // within the command timeout
   EXPECT_NEAR(ctx.outputs<msg::RobotState>("robot_state").back().second->v(), 1.0, 0.02);
 }
 
 TEST(SimWorldNode, RobotStopsWhenCommandsStopArriving) {
   SimWorldNode node;
-  FakeExecutorContextForTest ctx(node.contract());
+  FakeProcessContext ctx(node);
   ctx.set_param("camera_hz", 0.0);
   ctx.set_param("cmd_timeout_s", 0.3);
   ASSERT_TRUE(node.open(ctx).ok());
-  ctx.set_command(0.6, 0.0, 0);  // one command, never repeated
-  ctx.run_until(node, kSecond / 4);
+  set_command(ctx, 0.6, 0.0, 0);  // one command, never repeated
+  ASSERT_TRUE(ctx.run_source(node, kSecond / 4).ok());
   EXPECT_NEAR(ctx.outputs<msg::RobotState>("robot_state").back().second->v(), 0.6, 0.03);
-  ctx.run_until(node, kSecond);
+  ASSERT_TRUE(ctx.run_source(node, kSecond).ok());
   EXPECT_NEAR(ctx.outputs<msg::RobotState>("robot_state").back().second->v(), 0.0, 1e-3);
 }
 
 TEST(SimWorldNode, EpisodeEndIsPublishedAndStopsTheGraph) {
   SimWorldNode node;
-  FakeExecutorContextForTest ctx(node.contract());
+  FakeProcessContext ctx(node);
   ctx.set_param("camera_hz", 0.0);
   ctx.set_param("timeout_s", 0.5);
   ASSERT_TRUE(node.open(ctx).ok());
-  ctx.run_until(node, 2 * kSecond);
-  EXPECT_TRUE(ctx.stopped());
-  EXPECT_NE(ctx.stop_reason().find("timeout"), std::string::npos) << ctx.stop_reason();
+  ASSERT_TRUE(ctx.run_source(node, 2 * kSecond).ok());
+  EXPECT_TRUE(ctx.stop_reason().has_value());
+  EXPECT_NE(ctx.stop_reason()->find("timeout"), std::string::npos) << *ctx.stop_reason();
   const auto events = ctx.outputs<msg::EpisodeEvent>("episode");
   ASSERT_EQ(events.size(), 2u);
   EXPECT_EQ(events[1].second->kind(), msg::EpisodeEvent::TIMEOUT);
@@ -233,18 +195,18 @@ TEST(SimWorldNode, EpisodeEndIsPublishedAndStopsTheGraph) {
 
 TEST(SimWorldNode, AFinalCommandEndsThePushAndItIsJudgedWhereTheBoxLies) {
   SimWorldNode node;
-  FakeExecutorContextForTest ctx(node.contract());
+  FakeProcessContext ctx(node);
   ctx.set_param("camera_hz", 0.0);
   ctx.set_param("goal", std::vector<double>{1.5, 0.0});
   ASSERT_TRUE(node.open(ctx).ok());
-  ctx.set_command(0.5, 0.0, 0);
+  set_command(ctx, 0.5, 0.0, 0);
   for (int i = 1; i < 20; ++i) {  // 2 s at 0.5 m/s, commands at 10 Hz
-    ctx.run_until(node, i * kSecond / 10);
-    ctx.set_command(0.5, 0.0, i * kSecond / 10);
+    ASSERT_TRUE(ctx.run_source(node, i * kSecond / 10).ok());
+    set_command(ctx, 0.5, 0.0, i * kSecond / 10);
   }
-  ctx.set_command(0.0, 0.0, 2 * kSecond, /*final=*/true);
-  ctx.run_until(node, 3 * kSecond);
-  EXPECT_TRUE(ctx.stopped());
+  set_command(ctx, 0.0, 0.0, 2 * kSecond, /*final=*/true);
+  ASSERT_TRUE(ctx.run_source(node, 3 * kSecond).ok());
+  EXPECT_TRUE(ctx.stop_reason().has_value());
   const auto events = ctx.outputs<msg::EpisodeEvent>("episode");
   ASSERT_EQ(events.size(), 2u);
   EXPECT_EQ(events[1].second->kind(), msg::EpisodeEvent::SUCCESS) << events[1].second->detail();
@@ -254,26 +216,26 @@ TEST(SimWorldNode, AFinalCommandEndsThePushAndItIsJudgedWhereTheBoxLies) {
 
 TEST(SimWorldNode, SeveralEpisodesRunBackToBack) {
   SimWorldNode node;
-  FakeExecutorContextForTest ctx(node.contract());
+  FakeProcessContext ctx(node);
   ctx.set_param("camera_hz", 0.0);
   ctx.set_param("timeout_s", 0.2);
   ctx.set_param("episodes", int64_t{3});
   ASSERT_TRUE(node.open(ctx).ok());
-  ctx.run_until(node, 2 * kSecond);
+  ASSERT_TRUE(ctx.run_source(node, 2 * kSecond).ok());
   const auto events = ctx.outputs<msg::EpisodeEvent>("episode");
   ASSERT_EQ(events.size(), 6u);
   for (size_t i = 0; i < events.size(); ++i)
     EXPECT_EQ(events[i].second->kind(), i % 2 == 0 ? msg::EpisodeEvent::START : msg::EpisodeEvent::TIMEOUT) << i;
   EXPECT_NE(events[0].second->detail(), events[2].second->detail());  // different trials
-  EXPECT_TRUE(ctx.stopped());
+  EXPECT_TRUE(ctx.stop_reason().has_value());
 }
 
 // The randomisation the dataset graph uses (graphs/make_dataset.pbtxt).
-void set_render_randomisation(FakeExecutorContextForTest& ctx) {
+void set_render_randomisation(FakeProcessContext& ctx) {
   ctx.set_param("floor_tint_brightness", std::vector<double>{0.5, 1.0});
   ctx.set_param("floor_tint_saturation", std::vector<double>{0.0, 0.5});
   ctx.set_param("floor_texrepeat_scale", std::vector<double>{0.5, 2.0});
-  ctx.set_param("light_cone_deg", 40.0);
+  ctx.set_param("light_cone_rad", 40 * M_PI / 180);
   ctx.set_param("light_diffuse", std::vector<double>{0.3, 0.9});
   ctx.set_param("ambient_light", std::vector<double>{0.15, 0.5});
   ctx.set_param("exposure_gain", std::vector<double>{0.7, 1.3});
@@ -285,14 +247,15 @@ void set_render_randomisation(FakeExecutorContextForTest& ctx) {
 struct Frames {
   std::vector<cv::Mat> rgb, mask, depth;
 };
-Frames run_frames(FakeExecutorContextForTest& ctx, SimWorldNode& node) {
+Frames run_frames(FakeProcessContext& ctx, SimWorldNode& node) {
   Frames f;
   ctx.set_param("render_mask", true);
   ctx.set_param("render_depth", true);
   const Status s = node.open(ctx);
   EXPECT_TRUE(s.ok()) << s.message();
   if (!s.ok()) return f;
-  ctx.run_until(node, 4 * kSecond / 10);
+  const Status run = ctx.run_source(node, 4 * kSecond / 10);
+  EXPECT_TRUE(run.ok()) << run.message();
   for (const auto& [stamp, frame] : ctx.outputs<ImageFrame>("image")) f.rgb.push_back(frame->pixels);
   for (const auto& [stamp, frame] : ctx.outputs<ImageFrame>("mask")) f.mask.push_back(frame->pixels);
   for (const auto& [stamp, frame] : ctx.outputs<ImageFrame>("depth")) f.depth.push_back(frame->pixels);
@@ -303,7 +266,7 @@ double mean_abs_difference(const cv::Mat& a, const cv::Mat& b) { return cv::norm
 
 TEST(SimWorldNode, RenderRandomisationChangesEachImageButNotTheGroundTruth) {
   SimWorldNode plain_node, varied_node;
-  FakeExecutorContextForTest plain_ctx(plain_node.contract()), varied_ctx(varied_node.contract());
+  FakeProcessContext plain_ctx(plain_node), varied_ctx(varied_node);
   set_render_randomisation(varied_ctx);
   const Frames plain = run_frames(plain_ctx, plain_node), varied = run_frames(varied_ctx, varied_node);
   ASSERT_EQ(plain.rgb.size(), 7u);
@@ -324,8 +287,7 @@ TEST(SimWorldNode, RenderRandomisationChangesEachImageButNotTheGroundTruth) {
 
 TEST(SimWorldNode, RenderRandomisationIsSeededByTheGraph) {
   SimWorldNode first_node, second_node, other_seed_node;
-  FakeExecutorContextForTest first(first_node.contract()), second(second_node.contract()),
-      other_seed(other_seed_node.contract());
+  FakeProcessContext first(first_node), second(second_node), other_seed(other_seed_node);
   set_render_randomisation(first);
   set_render_randomisation(second);
   set_render_randomisation(other_seed);
@@ -343,11 +305,11 @@ TEST(SimWorldNode, RenderRandomisationIsSeededByTheGraph) {
 
 TEST(SimWorldNode, NeutralRandomisationSettingsGiveTheDefaultImages) {
   SimWorldNode default_node, neutral_node;
-  FakeExecutorContextForTest default_ctx(default_node.contract()), neutral_ctx(neutral_node.contract());
+  FakeProcessContext default_ctx(default_node), neutral_ctx(neutral_node);
   neutral_ctx.set_param("floor_tint_brightness", std::vector<double>{1.0, 1.0});
   neutral_ctx.set_param("floor_tint_saturation", std::vector<double>{0.0, 0.0});
   neutral_ctx.set_param("floor_texrepeat_scale", std::vector<double>{1.0, 1.0});
-  neutral_ctx.set_param("light_cone_deg", 0.0);
+  neutral_ctx.set_param("light_cone_rad", 0.0);
   neutral_ctx.set_param("image_noise_sigma", std::vector<double>{0.0, 0.0});
   neutral_ctx.set_param("image_blur_sigma_px", std::vector<double>{0.0, 0.0});
   const Frames a = run_frames(default_ctx, default_node), b = run_frames(neutral_ctx, neutral_node);
@@ -361,7 +323,7 @@ TEST(SimWorldNode, BadRandomisationRangesFailOpenNamingTheParameter) {
       {"floor_tint_brightness", std::vector<double>{0.9, 0.2}},  // min > max
       {"floor_tint_saturation", std::vector<double>{-0.2, 0.5}},  // negative
       {"floor_texrepeat_scale", std::vector<double>{0.0, 2.0}},
-      {"light_cone_deg", 120.0},
+      {"light_cone_rad", 120 * M_PI / 180},
       {"light_diffuse", std::vector<double>{-0.1, 0.5}},
       {"ambient_light", std::vector<double>{0.5}},  // not a range
       {"image_blur_sigma_px", std::vector<double>{2.0, 1.0}},
@@ -371,7 +333,7 @@ TEST(SimWorldNode, BadRandomisationRangesFailOpenNamingTheParameter) {
   };
   for (const auto& [name, value] : bad) {
     SimWorldNode node;
-    FakeExecutorContextForTest ctx(node.contract());
+    FakeProcessContext ctx(node);
     ctx.set_param(name, value);
     const Status s = node.open(ctx);
     ASSERT_FALSE(s.ok()) << name;
@@ -383,7 +345,7 @@ TEST(SimWorldNode, BadRandomisationRangesFailOpenNamingTheParameter) {
 TEST(SimWorldNode, BadParametersAndAssetsFailOpenWithAClearMessage) {
   {
     SimWorldNode node;
-    FakeExecutorContextForTest ctx(node.contract());
+    FakeProcessContext ctx(node);
     ctx.set_param("goal", std::vector<double>{1.0});
     const Status s = node.open(ctx);
     ASSERT_FALSE(s.ok());
@@ -391,7 +353,7 @@ TEST(SimWorldNode, BadParametersAndAssetsFailOpenWithAClearMessage) {
   }
   {
     SimWorldNode node;
-    FakeExecutorContextForTest ctx(node.contract());
+    FakeProcessContext ctx(node);
     ctx.set_param("ground_friction", std::vector<double>{0.6, 0.2});
     const Status s = node.open(ctx);
     ASSERT_FALSE(s.ok());
@@ -399,7 +361,7 @@ TEST(SimWorldNode, BadParametersAndAssetsFailOpenWithAClearMessage) {
   }
   {
     SimWorldNode node;
-    FakeExecutorContextForTest ctx(node.contract());
+    FakeProcessContext ctx(node);
     ctx.set_param("assets_dir", std::string("/nonexistent/assets"));
     const Status s = node.open(ctx);
     ASSERT_FALSE(s.ok());
