@@ -25,87 +25,66 @@ Eigen::Vector3d planar_measurement(const msg::Pose& pose) {
 
 StateEstimatorNode::StateEstimatorNode() {
   object_pose_ = declare_input<msg::Pose>("object_pose", "T_W_O pose measurements; each one fires the node");
-  robot_state_ = declare_input<msg::RobotState>(
-      "robot_state", "robot state in W; wire with policy LATEST_BEFORE (the sample at or before the measurement)");
+  robot_state_ = declare_input<msg::RobotState>("robot_state", "robot state in W: the sample at or before the measurement",
+                                                InputWiring::latest_before());
   episode_ = declare_input<msg::EpisodeEvent>(
-      "episode", "episode events (LATEST_BEFORE); a new START forgets the track and restarts the warm-up",
-      /*required=*/false);
+      "episode", "episode events; a new START forgets the track and restarts the warm-up",
+      InputWiring::latest_before().optional());
   state_ = declare_output<msg::PushState>(
       "state", "11-D pushing state in W at the measurement's time; object velocities are 0 while ready is false");
 
-  filter_ = declare_choice("filter", "kf", {"kf", "ukf"},
-                           "kf: linear constant-velocity Kalman filter in W (the thesis); ukf: unscented Kalman "
-                           "filter, constant velocity in the object's frame (follows turns)");
-  accel_std_mps2_ = declare_param<double>(
-      "accel_std_mps2", 0.3, "process noise: white linear acceleration; velocity std grows by this * sqrt(dt_s)",
-      {0.0, 100.0});
-  angular_accel_std_radps2_ = declare_param<double>(
-      "angular_accel_std_radps2", 0.6, "process noise: white angular acceleration (rad/s^2, same form)", {0.0, 100.0});
-  position_std_m_ = declare_param<double>("position_std_m", 0.01, "measurement noise of x and y (m)", {1e-6, 10.0});
-  yaw_std_rad_ = declare_param<double>("yaw_std_rad", 0.03, "measurement noise of the yaw (rad)", {1e-6, 3.2});
-  initial_velocity_std_mps_ = declare_param<double>(
-      "initial_velocity_std_mps", 0.5, "prior std of vx, vy when a track starts (mean 0)", {1e-6, 100.0});
-  initial_omega_std_radps_ = declare_param<double>(
-      "initial_omega_std_radps", 1.0, "prior std of omega when a track starts (mean 0)", {1e-6, 100.0});
-  gate_chi2_ = declare_param<double>(
-      "gate_chi2", 16.27,
-      "outlier gate on the squared Mahalanobis distance of a pose (3 dof; 16.27 = p 0.001, 11.34 = p 0.01); "
-      "a huge value turns gating off",
-      {0.1, kInf});
-  max_consecutive_rejections_ = declare_param<int64_t>(
-      "max_consecutive_rejections", 5,
-      "after this many outliers in a row a ready track restarts at the latest pose (before ready, one outlier "
-      "restarts it)",
-      {1, 1000});
-  warmup_count_ = declare_param<int64_t>(
-      "warmup_count", 6, "consistent estimates in a row needed before ready (0: ready at once)", {0, 1000});
-  settle_tolerance_ = declare_param<double>(
-      "settle_tolerance", 0.1,
-      "over a run of consistent estimates the velocity std may shrink by at most this fraction (it has converged)",
-      {1e-3, 1.0});
-  settled_velocity_std_mps_ = declare_param<double>(
-      "settled_velocity_std_mps", 0.3, "a consistent estimate has vx, vy std at most this (m/s)", {1e-6, 100.0});
-  settled_omega_std_radps_ = declare_param<double>(
-      "settled_omega_std_radps", 0.6, "a consistent estimate has omega std at most this (rad/s)", {1e-6, 100.0});
-  max_speed_mps_ = declare_param<double>(
-      "max_speed_mps", 2.0, "an estimate faster than this is implausible: the track restarts (m/s)", {1e-3, 1000.0});
-  max_omega_radps_ = declare_param<double>(
-      "max_omega_radps", 4.0, "an estimate turning faster than this is implausible: the track restarts (rad/s)",
-      {1e-3, 1000.0});
-  min_dt_s_ = declare_param<double>(
-      "min_dt_s", 1e-4, "measurements closer than this to the previous one are skipped (s)", {0.0, 1.0});
-  max_gap_s_ = declare_param<double>(
-      "max_gap_s", 1.0, "after a gap longer than this between measurements the track restarts (s)", {1e-3, 1e6});
-  max_robot_age_s_ = declare_param<double>(
-      "max_robot_age_s", 0.05,
-      "the robot state may be at most this much older than the measurement; it is extrapolated over the gap, and an "
-      "older one makes the output not ready (s)",
-      {0.0, 10.0});
+  PoseTrackerOptions& t = options_.tracker;
+  bind_choice("filter", &t.filter,
+              {{"kf", filters::FilterKind::kConstantVelocityKf}, {"ukf", filters::FilterKind::kBodyVelocityUkf}},
+              "kf: linear constant-velocity Kalman filter in W (the thesis); ukf: unscented Kalman filter, constant "
+              "velocity in the object's frame (follows turns)");
+  bind_param("accel_std_mps2", &t.noise.accel_std_mps2,
+             "process noise: white linear acceleration; velocity std grows by this * sqrt(dt_s)", {0.0, 100.0});
+  bind_param("angular_accel_std_radps2", &t.noise.angular_accel_std_radps2,
+             "process noise: white angular acceleration (rad/s^2, same form)", {0.0, 100.0});
+  bind_param("position_std_m", &t.noise.position_std_m, "measurement noise of x and y (m)", {1e-6, 10.0});
+  bind_param("yaw_std_rad", &t.noise.yaw_std_rad, "measurement noise of the yaw (rad)", {1e-6, 3.2});
+  bind_param("initial_velocity_std_mps", &t.noise.initial_velocity_std_mps,
+             "prior std of vx, vy when a track starts (mean 0)", {1e-6, 100.0});
+  bind_param("initial_omega_std_radps", &t.noise.initial_omega_std_radps,
+             "prior std of omega when a track starts (mean 0)", {1e-6, 100.0});
+  bind_param("gate_chi2", &t.gate_chi2,
+             "outlier gate on the squared Mahalanobis distance of a pose (3 dof; 16.27 = p 0.001, 11.34 = p 0.01); "
+             "a huge value turns gating off",
+             {0.1, kInf});
+  bind_param("max_consecutive_rejections", &t.max_consecutive_rejections,
+             "after this many outliers in a row a ready track restarts at the latest pose (before ready, one outlier "
+             "restarts it)",
+             {1, 1000});
+  bind_param("warmup_count", &t.warmup_count, "consistent estimates in a row needed before ready (0: ready at once)",
+             {0, 1000});
+  bind_param("settle_tolerance", &t.settle_tolerance,
+             "over a run of consistent estimates the velocity std may shrink by at most this fraction (it has "
+             "converged)",
+             {1e-3, 1.0});
+  bind_param("settled_velocity_std_mps", &t.settled_velocity_std_mps,
+             "a consistent estimate has vx, vy std at most this (m/s)", {1e-6, 100.0});
+  bind_param("settled_omega_std_radps", &t.settled_omega_std_radps,
+             "a consistent estimate has omega std at most this (rad/s)", {1e-6, 100.0});
+  bind_param("max_speed_mps", &t.max_speed_mps,
+             "an estimate faster than this is implausible: the track restarts (m/s)", {1e-3, 1000.0});
+  bind_param("max_omega_radps", &t.max_omega_radps,
+             "an estimate turning faster than this is implausible: the track restarts (rad/s)", {1e-3, 1000.0});
+  bind_param("min_dt_s", &t.min_dt_s, "measurements closer than this to the previous one are skipped (s)",
+             {0.0, 1.0});
+  bind_param("max_gap_s", &t.max_gap_s, "after a gap longer than this between measurements the track restarts (s)",
+             {1e-3, 1e6});
+  bind_param("max_robot_age_s", &options_.max_robot_age_s,
+             "the robot state may be at most this much older than the measurement; it is extrapolated over the gap, "
+             "and an older one makes the output not ready (s)",
+             {0.0, 10.0});
 }
 
-Status StateEstimatorNode::open(Context& ctx) {
-  PoseTrackerOptions options;
-  options.filter = ctx.param(filter_) == "ukf" ? filters::FilterKind::kBodyVelocityUkf
-                                               : filters::FilterKind::kConstantVelocityKf;
-  options.noise.accel_std_mps2 = ctx.param(accel_std_mps2_);
-  options.noise.angular_accel_std_radps2 = ctx.param(angular_accel_std_radps2_);
-  options.noise.position_std_m = ctx.param(position_std_m_);
-  options.noise.yaw_std_rad = ctx.param(yaw_std_rad_);
-  options.noise.initial_velocity_std_mps = ctx.param(initial_velocity_std_mps_);
-  options.noise.initial_omega_std_radps = ctx.param(initial_omega_std_radps_);
-  options.gate_chi2 = ctx.param(gate_chi2_);
-  options.max_consecutive_rejections = ctx.param(max_consecutive_rejections_);
-  options.warmup_count = ctx.param(warmup_count_);
-  options.settle_tolerance = ctx.param(settle_tolerance_);
-  options.settled_velocity_std_mps = ctx.param(settled_velocity_std_mps_);
-  options.settled_omega_std_radps = ctx.param(settled_omega_std_radps_);
-  options.max_speed_mps = ctx.param(max_speed_mps_);
-  options.max_omega_radps = ctx.param(max_omega_radps_);
-  options.min_dt_s = ctx.param(min_dt_s_);
-  options.max_gap_s = ctx.param(max_gap_s_);
-  PF_CHECK(options.max_gap_s > options.min_dt_s)
-      << "parameter max_gap_s (" << options.max_gap_s << ") must exceed min_dt_s (" << options.min_dt_s << ")";
-  tracker_ = std::make_unique<PoseTracker>(options);
+Status StateEstimatorNode::open(Context&) {
+  const PoseTrackerOptions& t = options_.tracker;
+  PF_CHECK(t.max_gap_s > t.min_dt_s)
+      << "parameter max_gap_s (" << t.max_gap_s << ") must exceed min_dt_s (" << t.min_dt_s << ")";
+  tracker_ = std::make_unique<PoseTracker>(t);
   robot_unavailable_ = 0;
   last_episode_start_ns_.reset();
   first_measurement_ns_.reset();
@@ -179,10 +158,10 @@ msg::PushState StateEstimatorNode::make_state(ProcessContext& ctx, const msg::Po
     const double age_s = 1e-9 * static_cast<double>(ctx.stamp_ns() - sample_ns);
     if (!is_finite(*robot)) {
       ctx.log().warn("robot_state at {} ns has non-finite values; state marked not ready", sample_ns);
-    } else if (age_s > ctx.param(max_robot_age_s_)) {
+    } else if (age_s > options_.max_robot_age_s) {
       ctx.log().debug("robot_state is {:.3f} s older than the object measurement; state marked not ready", age_s);
     } else {
-      *out.mutable_robot() = robot_state_at(*robot, sample_ns, ctx.stamp_ns(), ctx.param(max_robot_age_s_));
+      *out.mutable_robot() = robot_state_at(*robot, sample_ns, ctx.stamp_ns(), options_.max_robot_age_s);
       robot_ok = true;
     }
     if (!robot_ok) *out.mutable_robot() = *robot;

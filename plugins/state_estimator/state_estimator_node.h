@@ -2,7 +2,7 @@
 // state_estimator: the 11-D pushing state from timestamped object poses and the robot's state.
 //
 //   inputs:  object_pose  msg::Pose        T_W_O measurements (EXACT: each one fires the node)
-//            robot_state  msg::RobotState  the robot in W (wire with policy LATEST_BEFORE)
+//            robot_state  msg::RobotState  the robot in W (LATEST_BEFORE: the sample at or before the measurement)
 //            episode      msg::EpisodeEvent optional (LATEST_BEFORE): each new START forgets the track, so every
 //                                          trial gets its own warm-up instead of a jump rejected as outliers
 //   outputs: state        msg::PushState   robot (x, y, theta, v, w) + object (x, y, theta, vx, vy, omega), W,
@@ -24,7 +24,7 @@
 // Example config:
 //   node { name: "estimator" plugin: "state_estimator" param { key: "filter" value: "kf" }
 //          input { port: "object_pose" from: "world.object_pose_gt" }
-//          input { port: "robot_state" from: "world.robot_state" policy: LATEST_BEFORE } }
+//          input { port: "robot_state" from: "world.robot_state" } }
 
 #include "pose_tracker.h"
 
@@ -34,6 +34,13 @@
 #include <optional>
 
 namespace pushflow::estimator {
+
+// The node's settings: the tracker's options (every parameter but max_robot_age_s is bound to its field of the same
+// name, see pose_tracker.h) and the age limit of the robot state.
+struct StateEstimatorOptions {
+  PoseTrackerOptions tracker;
+  double max_robot_age_s = 0.05;  // oldest robot state that is extrapolated and used, s
+};
 
 class StateEstimatorNode : public Node {
  public:
@@ -47,21 +54,11 @@ class StateEstimatorNode : public Node {
   // The pushing state to emit for the tracker's current estimate.
   msg::PushState make_state(ProcessContext& ctx, const msg::Pose& measurement);
 
+  StateEstimatorOptions options_;
   InputPort<msg::Pose> object_pose_;
   InputPort<msg::RobotState> robot_state_;
   InputPort<msg::EpisodeEvent> episode_;
   OutputPort<msg::PushState> state_;
-
-  Param<std::string> filter_;
-  Param<double> accel_std_mps2_, angular_accel_std_radps2_;
-  Param<double> position_std_m_, yaw_std_rad_;
-  Param<double> initial_velocity_std_mps_, initial_omega_std_radps_;
-  Param<double> gate_chi2_;
-  Param<int64_t> max_consecutive_rejections_, warmup_count_;
-  Param<double> settle_tolerance_, settled_velocity_std_mps_, settled_omega_std_radps_;
-  Param<double> max_speed_mps_, max_omega_radps_;
-  Param<double> min_dt_s_, max_gap_s_;
-  Param<double> max_robot_age_s_;
 
   std::unique_ptr<PoseTracker> tracker_;
   int64_t robot_unavailable_ = 0;  // emitted states whose robot part was missing, malformed or stale

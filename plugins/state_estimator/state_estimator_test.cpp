@@ -327,7 +327,7 @@ TEST(RobotStateAt, AdvancesAlongTheUnicycleArc) {
 // so that tests can check what is logged at which level.
 class LogCapturingContext : public pushflow::testing::FakeProcessContext {
  public:
-  explicit LogCapturingContext(const Node& node) : FakeProcessContext(node.contract(), "estimator") {}
+  explicit LogCapturingContext(Node& node) : FakeProcessContext(node, "estimator") {}
   std::string logged_text() const { return log_text(); }
   std::vector<std::pair<int64_t, const msg::PushState*>> states() const { return outputs<msg::PushState>("state"); }
 };
@@ -386,6 +386,9 @@ TEST_F(StateEstimatorNodeTest, DeclaresItsPortsAndParameters) {
   EXPECT_FALSE(c.find_input("episode")->required);
   ASSERT_NE(c.find_input("robot_state"), nullptr);
   EXPECT_EQ(c.find_input("robot_state")->type.name, "pushflow.msg.RobotState");
+  EXPECT_EQ(c.find_input("robot_state")->wiring.policy, InputPolicy::kLatestBefore);
+  EXPECT_EQ(c.find_input("episode")->wiring.policy, InputPolicy::kLatestBefore);
+  EXPECT_EQ(c.find_input("object_pose")->wiring.policy, InputPolicy::kExact);
   ASSERT_NE(c.find_output("state"), nullptr);
   EXPECT_EQ(c.find_output("state")->type.name, "pushflow.msg.PushState");
   EXPECT_FALSE(c.is_source);
@@ -535,6 +538,29 @@ TEST_F(StateEstimatorNodeTest, MissingOrStaleRobotStateMeansNotReady) {
   ctx.clear_input("robot_state");
   ASSERT_TRUE(node_.process(ctx).ok());
   EXPECT_FALSE(ctx.states().back().second->ready());
+}
+
+TEST_F(StateEstimatorNodeTest, ALargerRobotAgeLimitAcceptsAnOlderSample) {
+  LogCapturingContext ctx(node_);
+  ctx.set_param("warmup_count", int64_t{0});
+  ctx.set_param("max_robot_age_s", 0.3);
+  ASSERT_TRUE(node_.open(ctx).ok());
+  ctx.set_stamp_ns(ns(0.3));
+  ctx.set_input("object_pose", pose_msg(Vector3d(0, 0, 0), ns(0.3)), ns(0.3));
+  ctx.set_input("robot_state", robot_msg(0.1, ns(0.1)), ns(0.1));
+  ASSERT_TRUE(node_.process(ctx).ok());
+  const msg::PushState* state = ctx.states().back().second;
+  EXPECT_TRUE(state->ready());
+  EXPECT_NEAR(state->robot().x(), 0.15, 1e-9) << "extrapolated over the 0.2 s gap at 0.5 m/s";
+}
+
+TEST_F(StateEstimatorNodeTest, AGapLimitBelowTheSkipLimitFailsOpen) {
+  LogCapturingContext ctx(node_);
+  ctx.set_param("min_dt_s", 0.5);
+  ctx.set_param("max_gap_s", 0.2);
+  const Status s = node_.open(ctx);
+  ASSERT_FALSE(s.ok());
+  EXPECT_NE(s.message().find("max_gap_s"), std::string::npos) << s.message();
 }
 
 }  // namespace
