@@ -10,44 +10,31 @@ namespace pushflow::push_driver {
 PushDriverNode::PushDriverNode() {
   robot_state_ = declare_input<msg::RobotState>("robot_state", "robot state in W; drives the node");
   object_state_ = declare_input<msg::ObjectState>("object_state", "box state in W at the same stamps");
-  episode_ = declare_input<msg::EpisodeEvent>(
-      "episode", "a new START event restarts the policy and the step log's episode (LATEST_BEFORE)",
-      /*required=*/false);
+  episode_ = declare_input<msg::EpisodeEvent>("episode",
+                                              "a new START event restarts the policy and the step log's episode",
+                                              InputWiring::latest_before().optional());
   cmd_vel_ = declare_output<msg::Control>("cmd_vel", "v (m/s), w (rad/s), every control_period_s");
 
-  control_period_s_ = declare_param<double>("control_period_s", 0.1, "time between commands", {0.005, 10});
-  v_min_ = declare_param<double>("v_min_mps", 0.15, "slowest forward speed of a segment", {0, 5});
-  v_max_ = declare_param<double>("v_max_mps", 0.6, "fastest forward speed of a segment", {0, 5});
-  w_explore_ = declare_param<double>("w_explore_max_radps", 0.6, "turn rates of explore segments: [-max, max]",
-                                     {0, 10});
-  segment_min_ = declare_param<double>("segment_min_s", 0.5, "shortest segment", {0.01, 1000});
-  segment_max_ = declare_param<double>("segment_max_s", 2.5, "longest segment", {0.01, 1000});
-  p_goal_ = declare_param<double>("p_goal", 0.25, "probability of a goal-directed segment", {0, 1});
-  p_straight_ = declare_param<double>("p_straight", 0.25, "probability of a straight segment", {0, 1});
-  k_goal_ = declare_param<double>("k_goal", 1.0, "goal steering gain, rad/s per rad of heading error", {0, 100});
-  k_contact_ = declare_param<double>("k_contact", 1.0, "contact steering gain, rad/s per rad of box bearing",
-                                     {0, 100});
-  reacquire_ = declare_param<double>("reacquire_bearing_rad", 0.5,
-                                     "box bearing beyond which the robot only steers back to the box", {0, 3.2});
-  w_max_ = declare_param<double>("w_max_radps", 1.0, "clamp of the commanded |w|", {0, 10});
-  step_log_ = declare_param<std::string>("step_log", "",
-                                         "step-log CSV to write (one row per command); empty: none");
-  overwrite_ = declare_param<bool>("overwrite", false, "replace an existing step log");
+  PushPolicyOptions& p = options_.policy;
+  bind_param("control_period_s", &options_.control_period_s, "time between commands", {0.005, 10});
+  bind_param("v_min_mps", &p.v_min_mps, "slowest forward speed of a segment", {0, 5});
+  bind_param("v_max_mps", &p.v_max_mps, "fastest forward speed of a segment", {0, 5});
+  bind_param("w_explore_max_radps", &p.w_explore_max_radps, "turn rates of explore segments: [-max, max]", {0, 10});
+  bind_param("segment_min_s", &p.segment_min_s, "shortest segment", {0.01, 1000});
+  bind_param("segment_max_s", &p.segment_max_s, "longest segment", {0.01, 1000});
+  bind_param("p_goal", &p.p_goal, "probability of a goal-directed segment", {0, 1});
+  bind_param("p_straight", &p.p_straight, "probability of a straight segment", {0, 1});
+  bind_param("k_goal", &p.k_goal, "goal steering gain, rad/s per rad of heading error", {0, 100});
+  bind_param("k_contact", &p.k_contact, "contact steering gain, rad/s per rad of box bearing", {0, 100});
+  bind_param("reacquire_bearing_rad", &p.reacquire_bearing_rad,
+             "box bearing beyond which the robot only steers back to the box", {0, 3.2});
+  bind_param("w_max_radps", &p.w_max_radps, "clamp of the commanded |w|", {0, 10});
+  bind_param("step_log", &options_.step_log, "step-log CSV to write (one row per command); empty: none");
+  bind_param("overwrite", &options_.overwrite, "replace an existing step log");
 }
 
 Status PushDriverNode::open(Context& ctx) {
-  PushPolicyOptions options;
-  options.v_min_mps = ctx.param(v_min_);
-  options.v_max_mps = ctx.param(v_max_);
-  options.w_explore_max_radps = ctx.param(w_explore_);
-  options.segment_min_s = ctx.param(segment_min_);
-  options.segment_max_s = ctx.param(segment_max_);
-  options.p_goal = ctx.param(p_goal_);
-  options.p_straight = ctx.param(p_straight_);
-  options.k_goal = ctx.param(k_goal_);
-  options.k_contact = ctx.param(k_contact_);
-  options.reacquire_bearing_rad = ctx.param(reacquire_);
-  options.w_max_radps = ctx.param(w_max_);
+  const PushPolicyOptions& options = options_.policy;
   PF_CHECK(options.v_min_mps <= options.v_max_mps)
       << "v_min_mps (" << options.v_min_mps << ") exceeds v_max_mps (" << options.v_max_mps << ")";
   PF_CHECK(options.segment_min_s <= options.segment_max_s)
@@ -55,13 +42,13 @@ Status PushDriverNode::open(Context& ctx) {
   PF_CHECK(options.p_goal + options.p_straight <= 1.0)
       << "p_goal + p_straight must not exceed 1, got " << options.p_goal + options.p_straight;
   policy_.emplace(options, ctx.seed());
-  period_ns_ = static_cast<int64_t>(std::llround(ctx.param(control_period_s_) * 1e9));
+  period_ns_ = static_cast<int64_t>(std::llround(options_.control_period_s * 1e9));
 
   // The file itself is created at the first command, so a graph that fails to open leaves nothing behind.
-  step_log_path_ = ctx.param(step_log_);
+  step_log_path_ = options_.step_log;
   if (!step_log_path_.empty()) {
     std::error_code error;
-    PF_CHECK(ctx.param(overwrite_) || !std::filesystem::exists(step_log_path_, error))
+    PF_CHECK(options_.overwrite || !std::filesystem::exists(step_log_path_, error))
         << "step log '" << step_log_path_ << "' already exists; choose another step_log or set overwrite: true";
   }
   return Status::Ok();

@@ -14,7 +14,7 @@
 //     param { key: "step_log" value: "./dataset/step_log.csv" }
 //     input { port: "robot_state" from: "world.robot_state" }
 //     input { port: "object_state" from: "world.object_state_gt" }
-//     input { port: "episode" from: "world.episode" policy: LATEST_BEFORE }
+//     input { port: "episode" from: "world.episode" }
 //   }
 
 #include "push_policy.h"
@@ -28,6 +28,15 @@
 
 namespace pushflow::push_driver {
 
+// The node's settings: the policy's options (parameters bound to the fields of the same name, see push_policy.h),
+// the command period and the step log.
+struct PushDriverOptions {
+  PushPolicyOptions policy;
+  double control_period_s = 0.1;  // time between commands, s
+  std::string step_log;           // step-log CSV to write; empty: none
+  bool overwrite = false;         // replace an existing step log
+};
+
 class PushDriverNode : public Node {
  public:
   PushDriverNode();
@@ -40,14 +49,11 @@ class PushDriverNode : public Node {
   // A START newer than the current episode's begins the next one: fresh segment, new episode in the step log.
   void update_episode(ProcessContext& ctx);
 
+  PushDriverOptions options_;
   InputPort<msg::RobotState> robot_state_;
   InputPort<msg::ObjectState> object_state_;
   InputPort<msg::EpisodeEvent> episode_;
   OutputPort<msg::Control> cmd_vel_;
-  Param<double> control_period_s_, v_min_, v_max_, w_explore_, segment_min_, segment_max_, p_goal_, p_straight_,
-      k_goal_, k_contact_, reacquire_, w_max_;
-  Param<std::string> step_log_;
-  Param<bool> overwrite_;
 
   std::optional<PushPolicy> policy_;
   int64_t period_ns_ = 0;

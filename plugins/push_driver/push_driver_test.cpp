@@ -162,7 +162,7 @@ TEST(PushDriverNode, CommandsOnTheControlGridAndLogsEveryCommand) {
   const fs::path log = temp_file("grid.csv");
   fs::remove(log);
   pushflow::push_driver::PushDriverNode node;
-  FakeProcessContext ctx(node.contract());
+  FakeProcessContext ctx(node);
   ctx.set_param("step_log", log.string());
   ASSERT_TRUE(node.open(ctx).ok());
   EXPECT_FALSE(fs::exists(log)) << "the log is created at the first command, not at open()";
@@ -193,7 +193,7 @@ TEST(PushDriverNode, StartEventBeginsANewEpisodeAndCommandsAtOnce) {
   const fs::path log = temp_file("episodes.csv");
   fs::remove(log);
   pushflow::push_driver::PushDriverNode node;
-  FakeProcessContext ctx(node.contract());
+  FakeProcessContext ctx(node);
   ctx.set_param("step_log", log.string());
   ASSERT_TRUE(node.open(ctx).ok());
   pushflow::msg::EpisodeEvent start;
@@ -223,7 +223,7 @@ TEST(PushDriverNode, RefusesToOverwriteAStepLogAndChecksItsRanges) {
   const fs::path log = temp_file("existing.csv");
   std::ofstream(log) << "keep me";
   pushflow::push_driver::PushDriverNode node;
-  FakeProcessContext ctx(node.contract());
+  FakeProcessContext ctx(node);
   ctx.set_param("step_log", log.string());
   const pushflow::Status refused = node.open(ctx);
   ASSERT_FALSE(refused.ok());
@@ -232,7 +232,7 @@ TEST(PushDriverNode, RefusesToOverwriteAStepLogAndChecksItsRanges) {
   EXPECT_TRUE(node.open(ctx).ok());
   fs::remove(log);
 
-  FakeProcessContext bad(node.contract());
+  FakeProcessContext bad(node);
   bad.set_param("v_min_mps", 0.8);  // above v_max_mps
   const pushflow::Status status = node.open(bad);
   ASSERT_FALSE(status.ok());
