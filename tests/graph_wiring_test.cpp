@@ -199,6 +199,10 @@ TEST_F(Overlay, MistakesAreErrorsNamingTheFile) {
   ASSERT_FALSE(s.ok());
   EXPECT_NE(s.message().find("missing.pbtxt: in the graph it extends: cannot read graph file"), std::string::npos)
       << s.message();
+  write("folder.pbtxt", R"(extends: "sub")");
+  s = load("folder.pbtxt", &g);
+  ASSERT_FALSE(s.ok());
+  EXPECT_NE(s.message().find("/sub is a directory, not a .pbtxt file"), std::string::npos) << s.message();
   s = load("cycle_a.pbtxt", &g);
   ASSERT_FALSE(s.ok());
   EXPECT_NE(s.message().find("makes a cycle of graph files"), std::string::npos) << s.message();

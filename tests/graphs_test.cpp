@@ -1,5 +1,5 @@
-// The shipped graph files: every one validates against the built plugins, and the documented one-node swaps of the
-// vision loop (graphs/push_vision.pbtxt) are exactly that.
+// The shipped graph files: every one validates against the built plugins without a warning, and the documented
+// one-node swaps of the vision loop (graphs/push_vision.pbtxt, overlays of it) are exactly that.
 
 #include <pushflow/runtime/graph_file.h>
 #include <pushflow/runtime/plugin_loader.h>
@@ -56,6 +56,7 @@ TEST(Graphs, EveryShippedGraphValidates) {
     ResolvedGraph resolved;
     if (status.ok()) status = validate_graph(file, loader, &resolved);
     EXPECT_TRUE(status.ok()) << entry.path().filename() << ": " << status.message();
+    for (const std::string& warning : resolved.warnings) ADD_FAILURE() << entry.path().filename() << ": " << warning;
     ++count;
   }
   EXPECT_GE(count, 10);
@@ -84,6 +85,15 @@ TEST(Graphs, TheDetectorBaselineSwapsTheRoiNodeAndDropsOnlyThePredictedInitialGu
     }
   }
   EXPECT_TRUE(google::protobuf::util::MessageDifferencer::Equals(pnp, nodes_by_name(detector).at("pnp")));
+}
+
+TEST(Graphs, TheWaitUntilVariantIsPushVisionWithOnePolicyChanged) {
+  const GraphFile vision = load("push_vision.pbtxt");
+  const GraphFile wait_until = load("push_vision_wait_until.pbtxt");
+  EXPECT_EQ(differing_nodes(vision, wait_until), std::set<std::string>{"roi"});
+  const graph::Node roi = nodes_by_name(wait_until).at("roi");
+  ASSERT_EQ(roi.input(0).port(), "prediction");
+  EXPECT_EQ(roi.input(0).policy(), graph::WAIT_UNTIL);
 }
 
 TEST(Graphs, TheOtherVisionLoopsRunTheCnnToo) {

@@ -203,8 +203,9 @@ Status apply_overlay(const GraphFile& overlay, GraphFile* base) {
 }
 
 Status load_graph_chain(const std::string& path, std::vector<std::string>* chain, GraphFile* out) {
+  if (fs::is_directory(path)) return StatusBuilder() << "graph file " << path << " is a directory, not a .pbtxt file";
   std::ifstream in(path);
-  if (!in || fs::is_directory(path)) return StatusBuilder() << "cannot read graph file " << path;
+  if (!in) return StatusBuilder() << "cannot read graph file " << path;
   std::stringstream text;
   text << in.rdbuf();
   GraphFile file;
