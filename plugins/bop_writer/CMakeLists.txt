@@ -1,24 +1,13 @@
-# bop_writer: BOP dataset writing (JSON, PNG, models, GT info, frame selection) and the sink node, as a static
-# library so the unit tests can drive the node without loading the plugin.
-add_library(pushflow_bop_writer_core STATIC
-  json_writer.cpp
-  model_info.cpp
-  gt_annotation.cpp
-  bop_dataset_writer.cpp
-  frame_selector.cpp
-  bop_writer_node.cpp)
-target_include_directories(pushflow_bop_writer_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(pushflow_bop_writer_core
-  PUBLIC pushflow::sdk pushflow_surface_codes Eigen3::Eigen opencv_core opencv_imgproc opencv_imgcodecs
-  PRIVATE pushflow_warnings)
+# bop_writer: BOP dataset writing (JSON, PNG, models, GT info, frame selection) and the sink node. The test also
+# reads the dataset back with the evaluation readers of plugins/lib/pose_metrics.
+pushflow_add_plugin(NAME bop_writer
+  NODE_SOURCES bop_writer_node.cpp json_writer.cpp model_info.cpp gt_annotation.cpp bop_dataset_writer.cpp
+               frame_selector.cpp
+  LIBS pushflow_surface_codes Eigen3::Eigen opencv_core opencv_imgproc opencv_imgcodecs
+  TEST bop_writer_test.cpp TEST_LIBS pose_metrics)
 # The project's box model is the default object model.
 target_compile_definitions(pushflow_bop_writer_core PRIVATE
   PUSHFLOW_BOP_DEFAULT_MODEL="${PROJECT_SOURCE_DIR}/plugins/sim_world/assets/obj_000001.ply")
-
-pushflow_add_plugin(NAME bop_writer SOURCES plugin.cpp LIBS pushflow_bop_writer_core)
-
-# The test also reads the dataset back with the evaluation readers of plugins/lib/pose_metrics.
-pushflow_add_test(NAME bop_writer_test SOURCES bop_writer_test.cpp LIBS pushflow_bop_writer_core pose_metrics)
 
 # End to end through the CLI: graphs/make_dataset.pbtxt with sim_world, push_driver and this plugin.
 pushflow_add_test(NAME make_dataset_graph_test SOURCES make_dataset_graph_test.cpp

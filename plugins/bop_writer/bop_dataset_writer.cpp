@@ -92,8 +92,8 @@ Status BopDatasetWriter::open(const BopDatasetOptions& options) {
   PF_CHECK(options_.depth_scale > 0.0) << "depth_scale must be positive, got " << options_.depth_scale;
   PF_CHECK(options_.obj_id >= 1) << "obj_id must be >= 1, got " << options_.obj_id;
   constexpr double kMetresPerMillimetre = 0.001;  // BOP models are in millimetres
-  PF_RETURN_IF_ERROR(surface_codes::read_ply_mesh(options_.model_ply_path, kMetresPerMillimetre, &mesh_));
-  PF_RETURN_IF_ERROR(read_ply_texture_file(options_.model_ply_path, &texture_file_));
+  PF_RETURN_IF_ERROR(surface_codes::read_ply_mesh(options_.model_ply, kMetresPerMillimetre, &mesh_));
+  PF_RETURN_IF_ERROR(read_ply_texture_file(options_.model_ply, &texture_file_));
   PF_RETURN_IF_ERROR(prepare_output_dir());
   PF_RETURN_IF_ERROR(write_models());
   opened_ = true;
@@ -129,11 +129,11 @@ Status BopDatasetWriter::write_models() {
                    << " (is output_dir writable?)";
 
   const std::string model_name = "obj_" + six_digits(options_.obj_id) + ".ply";
-  fs::copy_file(options_.model_ply_path, models_dir / model_name, fs::copy_options::overwrite_existing, error);
-  PF_CHECK(!error) << "cannot copy model '" << options_.model_ply_path << "': " << error.message();
+  fs::copy_file(options_.model_ply, models_dir / model_name, fs::copy_options::overwrite_existing, error);
+  PF_CHECK(!error) << "cannot copy model '" << options_.model_ply << "': " << error.message();
   if (!texture_file_.empty()) {
-    const fs::path texture = fs::path(options_.model_ply_path).parent_path() / texture_file_;
-    PF_CHECK(fs::exists(texture, error)) << "PLY model '" << options_.model_ply_path << "' names texture '"
+    const fs::path texture = fs::path(options_.model_ply).parent_path() / texture_file_;
+    PF_CHECK(fs::exists(texture, error)) << "PLY model '" << options_.model_ply << "' names texture '"
                                          << texture_file_ << "', which is not beside it";
     fs::copy_file(texture, models_dir / texture_file_, fs::copy_options::overwrite_existing, error);
     PF_CHECK(!error) << "cannot copy texture '" << texture.string() << "': " << error.message();
@@ -153,7 +153,7 @@ Status BopDatasetWriter::write_models() {
   json.key("min_x").value(info.min.x()).key("min_y").value(info.min.y()).key("min_z").value(info.min.z());
   json.key("size_x").value(info.size.x()).key("size_y").value(info.size.y()).key("size_z").value(info.size.z());
   json.end_object().end_object();
-  PF_CHECK(json.ok()) << "model '" << options_.model_ply_path << "' has non-finite coordinates";
+  PF_CHECK(json.ok()) << "model '" << options_.model_ply << "' has non-finite coordinates";
   return write_text_file_atomically((models_dir / "models_info.json").string(), json.str() + "\n");
 }
 

@@ -37,7 +37,7 @@ const char* split_folder(Split split);
 
 struct BopDatasetOptions {
   std::string output_dir = "./dataset";
-  std::string model_ply_path;  // the object's ASCII PLY, in mm
+  std::string model_ply;  // the object's ASCII PLY, in mm
   int obj_id = 1;
   double depth_scale = 0.1;  // mm per depth PNG unit (0.1: 0.1 mm steps up to 6.55 m)
   bool overwrite = false;    // replace an existing dataset in output_dir (its BOP files and folders only)

@@ -10,65 +10,49 @@ BopWriterNode::BopWriterNode() {
   image_ = declare_input<ImageFrame>("image", "RGB frame (CV_8UC3) with its camera info (K, T_R_C); drives the node");
   depth_ = declare_input<ImageFrame>("depth", "depth at the image's stamp: CV_32FC1, metres along z, 0 = no hit");
   mask_ = declare_input<ImageFrame>("mask", "visible-box mask at the image's stamp: CV_8UC1, nonzero = box");
-  object_pose_ = declare_input<msg::Pose>("object_pose_gt", "T_W_O at the image's time (LATEST_BEFORE, interpolate)");
-  robot_pose_ = declare_input<msg::Pose>("robot_pose", "T_W_R at the image's time (LATEST_BEFORE, interpolate)");
+  object_pose_ = declare_input<msg::Pose>("object_pose_gt", "T_W_O at the image's time",
+                                         InputWiring::latest_before().interpolated());
+  robot_pose_ = declare_input<msg::Pose>("robot_pose", "T_W_R at the image's time",
+                                        InputWiring::latest_before().interpolated());
   robot_state_ = declare_input<msg::RobotState>(
       "robot_state", "yaw rate w sorts frames into left/straight/right for the split; all straight if unconnected",
-      /*required=*/false);
+      InputWiring::latest_before().interpolated().optional());
   episode_ = declare_input<msg::EpisodeEvent>(
-      "episode", "each new START event begins a new BOP scene (LATEST_BEFORE); one scene if unconnected",
-      /*required=*/false);
+      "episode", "each new START event begins a new BOP scene; one scene if unconnected",
+      InputWiring::latest_before().optional());
 
-  output_dir_ = declare_param<std::string>("output_dir", "./dataset",
-                                           "dataset folder, relative to the directory the graph runs from");
-  num_images_ = declare_param<int64_t>("num_images", 200, "images to write (train + test); then the graph stops",
-                                       {1, 1e7});
-  overwrite_ = declare_param<bool>("overwrite", false,
-                                   "replace an existing dataset in output_dir (its BOP files and folders only)");
-  model_ply_ = declare_param<std::string>("model_ply", PUSHFLOW_BOP_DEFAULT_MODEL,
-                                          "object model (ASCII or binary PLY, millimetres, object frame O)");
-  obj_id_ = declare_param<int64_t>("obj_id", 1, "BOP object id of the model", {1, 999999});
-  depth_scale_ = declare_param<double>("depth_scale", 0.1, "mm per depth PNG unit (0.1: up to 6.55 m)",
-                                       {1e-3, 100});
-  min_motion_m_ = declare_param<double>("min_motion_m", 0.02,
-                                        "skip a frame unless the robot moved this far since the last written frame "
-                                        "(or turned min_rotation_rad)",
-                                        {0, 10});
-  min_rotation_rad_ = declare_param<double>("min_rotation_rad", 0.035, "see min_motion_m", {0, 3.2});
-  test_every_ = declare_param<int64_t>("test_every", 5, "every n-th image of a manoeuvre goes to test (5: 80/20)",
-                                       {2, 1000});
-  split_block_ = declare_param<int64_t>("split_block", 1,
-                                        "consecutive images of a manoeuvre that share a split (1: interleaved)",
-                                        {1, 100000});
-  min_visib_train_ = declare_param<double>("min_visib_fract_train", 0.2,
-                                           "training frames need at least this visible fraction of the box", {0, 1});
-  min_visib_test_ = declare_param<double>("min_visib_fract_test", 0.1,
-                                          "test frames need at least this visible fraction of the box", {0, 1});
-  turn_threshold_ = declare_param<double>("turn_threshold_rad_s", 0.15,
-                                          "|yaw rate| above which a frame counts as a left or right turn", {0, 10});
+  BopDatasetOptions& dataset = options_.dataset;
+  FrameSelectorOptions& selection = options_.selection;
+  dataset.model_ply = PUSHFLOW_BOP_DEFAULT_MODEL;  // the project's box
+  bind_param("output_dir", &dataset.output_dir, "dataset folder, relative to the directory the graph runs from");
+  bind_param("num_images", &options_.num_images, "images to write (train + test); then the graph stops", {1, 1e7});
+  bind_param("overwrite", &dataset.overwrite,
+             "replace an existing dataset in output_dir (its BOP files and folders only)");
+  bind_param("model_ply", &dataset.model_ply, "object model (ASCII or binary PLY, millimetres, object frame O)");
+  bind_param("obj_id", &dataset.obj_id, "BOP object id of the model", {1, 999999});
+  bind_param("depth_scale", &dataset.depth_scale, "mm per depth PNG unit (0.1: up to 6.55 m)", {1e-3, 100});
+  bind_param("min_motion_m", &selection.min_motion_m,
+             "skip a frame unless the robot moved this far since the last written frame (or turned "
+             "min_rotation_rad)",
+             {0, 10});
+  bind_param("min_rotation_rad", &selection.min_rotation_rad, "see min_motion_m", {0, 3.2});
+  bind_param("test_every", &selection.test_every, "every n-th image of a manoeuvre goes to test (5: 80/20)",
+             {2, 1000});
+  bind_param("split_block", &selection.split_block,
+             "consecutive images of a manoeuvre that share a split (1: interleaved)", {1, 100000});
+  bind_param("min_visib_fract_train", &selection.min_visib_fract_train,
+             "training frames need at least this visible fraction of the box", {0, 1});
+  bind_param("min_visib_fract_test", &selection.min_visib_fract_test,
+             "test frames need at least this visible fraction of the box", {0, 1});
+  bind_param("turn_threshold_radps", &selection.turn_threshold_radps,
+             "|yaw rate| above which a frame counts as a left or right turn, rad/s", {0, 10});
 }
 
 Status BopWriterNode::open(Context& ctx) {
-  BopDatasetOptions options;
-  options.output_dir = ctx.param(output_dir_);
-  options.model_ply_path = ctx.param(model_ply_);
-  options.obj_id = static_cast<int>(ctx.param(obj_id_));
-  options.depth_scale = ctx.param(depth_scale_);
-  options.overwrite = ctx.param(overwrite_);
-  PF_RETURN_IF_ERROR(writer_.open(options));
-
-  FrameSelectorOptions selection;
-  selection.min_motion_m = ctx.param(min_motion_m_);
-  selection.min_rotation_rad = ctx.param(min_rotation_rad_);
-  selection.test_every = static_cast<int>(ctx.param(test_every_));
-  selection.split_block = static_cast<int>(ctx.param(split_block_));
-  selection.min_visib_fract_train = ctx.param(min_visib_train_);
-  selection.min_visib_fract_test = ctx.param(min_visib_test_);
-  selection.turn_threshold_rad_s = ctx.param(turn_threshold_);
-  selector_.emplace(selection);
-  num_images_target_ = ctx.param(num_images_);
+  PF_RETURN_IF_ERROR(writer_.open(options_.dataset));
+  selector_.emplace(options_.selection);
   started_ = std::chrono::steady_clock::now();
-  ctx.log().info("writing {} images to '{}'", num_images_target_, options.output_dir);
+  ctx.log().info("writing {} images to '{}'", options_.num_images, options_.dataset.output_dir);
   return Status::Ok();
 }
 
@@ -115,8 +99,8 @@ Status BopWriterNode::process(ProcessContext& ctx) {
   selector_->record_written(T_W_R, manoeuvre);
 
   const int64_t written = writer_.images_written();
-  if (written % 100 == 0) ctx.log().info("{} / {} images", written, num_images_target_);
-  if (written >= num_images_target_) {
+  if (written % 100 == 0) ctx.log().info("{} / {} images", written, options_.num_images);
+  if (written >= options_.num_images) {
     done_ = true;
     ctx.request_stop("bop_writer: dataset complete (" + std::to_string(written) + " images)");
   }

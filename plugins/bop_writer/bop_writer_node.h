@@ -1,9 +1,9 @@
 #pragma once
 // bop_writer: a sink that turns rendered frames and ground-truth poses into a BOP dataset (see README.md).
 //
-//   image, depth, mask (EXACT: one render) ---------------+
-//   object_pose_gt, robot_pose (LATEST_BEFORE, interp.) --+--> bop_writer --> <output_dir>/ (BOP dataset)
-//   robot_state, episode (optional, LATEST_BEFORE) -------+
+//   image, depth, mask (one render) -----+
+//   object_pose_gt, robot_pose -----------+--> bop_writer --> <output_dir>/ (BOP dataset)
+//   robot_state, episode (optional) ------+
 //
 // Per frame: skip if the robot barely moved since the last written frame; annotate (full silhouette, GT info);
 // pick the split (80/20 per manoeuvre); skip if too little of the box is visible for that split; write. Stops the
@@ -16,10 +16,10 @@
 //     input { port: "image" from: "world.image" }
 //     input { port: "depth" from: "world.depth" }
 //     input { port: "mask" from: "world.mask" }
-//     input { port: "object_pose_gt" from: "world.object_pose_gt" policy: LATEST_BEFORE interpolate: true }
-//     input { port: "robot_pose" from: "world.robot_pose" policy: LATEST_BEFORE interpolate: true }
-//     input { port: "robot_state" from: "world.robot_state" policy: LATEST_BEFORE interpolate: true }
-//     input { port: "episode" from: "world.episode" policy: LATEST_BEFORE }
+//     input { port: "object_pose_gt" from: "world.object_pose_gt" }
+//     input { port: "robot_pose" from: "world.robot_pose" }
+//     input { port: "robot_state" from: "world.robot_state" }
+//     input { port: "episode" from: "world.episode" }
 //   }
 
 #include "bop_dataset_writer.h"
@@ -37,7 +37,14 @@ namespace pushflow::bop {
 
 class BopWriterNode : public Node {
  public:
+  struct Options {
+    int64_t num_images = 200;            // images to write (train + test); then the graph stops
+    BopDatasetOptions dataset;           // output_dir, model_ply, obj_id, depth_scale, overwrite
+    FrameSelectorOptions selection;      // frame skipping and the train/test split
+  };
+
   BopWriterNode();
+  const Options& options() const { return options_; }
   Status open(Context& ctx) override;
   Status process(ProcessContext& ctx) override;
   Status close(Context& ctx) override;
@@ -46,18 +53,14 @@ class BopWriterNode : public Node {
   // A START event newer than the one that began the current scene begins the next scene.
   void update_scene(ProcessContext& ctx);
 
+  Options options_;
   InputPort<ImageFrame> image_, depth_, mask_;
   InputPort<msg::Pose> object_pose_, robot_pose_;
   InputPort<msg::RobotState> robot_state_;
   InputPort<msg::EpisodeEvent> episode_;
-  Param<std::string> output_dir_, model_ply_;
-  Param<int64_t> num_images_, obj_id_, test_every_, split_block_;
-  Param<bool> overwrite_;
-  Param<double> depth_scale_, min_motion_m_, min_rotation_rad_, min_visib_train_, min_visib_test_, turn_threshold_;
 
   BopDatasetWriter writer_;
   std::optional<FrameSelector> selector_;
-  int64_t num_images_target_ = 0;
   int scene_id_ = 0;
   std::optional<int64_t> scene_start_ns_;
   bool done_ = false;

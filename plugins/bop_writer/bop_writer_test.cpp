@@ -338,7 +338,7 @@ class BopDatasetTest : public ::testing::Test {
  protected:
   BopDatasetTest() : dir_("dataset") {}
   void SetUp() override {
-    options_.model_ply_path = write_box_ply(dir_.path);
+    options_.model_ply = write_box_ply(dir_.path);
     options_.output_dir = (dir_.path / "out").string();
   }
   TempDir dir_;
@@ -450,13 +450,13 @@ TEST_F(BopDatasetTest, BadOutputFolderAndModelGiveClearErrors) {
   EXPECT_NE(status.message().find("cannot create output_dir"), std::string::npos) << status.message();
 
   options_.output_dir = (dir_.path / "out2").string();
-  options_.model_ply_path = (dir_.path / "no_such.ply").string();
+  options_.model_ply = (dir_.path / "no_such.ply").string();
   status = BopDatasetWriter().open(options_);
   ASSERT_FALSE(status.ok());
   EXPECT_NE(status.message().find("no_such.ply"), std::string::npos) << status.message();
 
   fs::remove(dir_.path / "box_texture.png");
-  options_.model_ply_path = (dir_.path / "box.ply").string();
+  options_.model_ply = (dir_.path / "box.ply").string();
   status = BopDatasetWriter().open(options_);
   ASSERT_FALSE(status.ok());
   EXPECT_NE(status.message().find("box_texture.png"), std::string::npos) << status.message();
@@ -517,13 +517,13 @@ void set_frame_inputs(pushflow::testing::FakeProcessContext& ctx, const surface_
 
 TEST_F(BopDatasetTest, NodeStartsASceneAtEachStartSkipsStillFramesAndStopsWhenFull) {
   pushflow::bop::BopWriterNode node;
-  pushflow::testing::FakeProcessContext ctx(node.contract());
+  pushflow::testing::FakeProcessContext ctx(node);
   ctx.set_param("output_dir", options_.output_dir);
-  ctx.set_param("model_ply", options_.model_ply_path);
+  ctx.set_param("model_ply", options_.model_ply);
   ctx.set_param("num_images", int64_t{6});
   ASSERT_TRUE(node.open(ctx).ok());
   surface_codes::TriangleMesh mesh;
-  ASSERT_TRUE(surface_codes::read_ply_mesh(options_.model_ply_path, 0.001, &mesh).ok());
+  ASSERT_TRUE(surface_codes::read_ply_mesh(options_.model_ply, 0.001, &mesh).ok());
 
   pushflow::msg::EpisodeEvent start;
   start.set_kind(pushflow::msg::EpisodeEvent::START);

@@ -24,8 +24,8 @@ bool FrameSelector::moved_enough(const Eigen::Isometry3d& T_W_R) const {
 }
 
 Manoeuvre FrameSelector::classify(double yaw_rate_rad_s) const {
-  if (yaw_rate_rad_s > options_.turn_threshold_rad_s) return Manoeuvre::kLeft;
-  if (yaw_rate_rad_s < -options_.turn_threshold_rad_s) return Manoeuvre::kRight;
+  if (yaw_rate_rad_s > options_.turn_threshold_radps) return Manoeuvre::kLeft;
+  if (yaw_rate_rad_s < -options_.turn_threshold_radps) return Manoeuvre::kRight;
   return Manoeuvre::kStraight;
 }
 

@@ -31,7 +31,7 @@ struct FrameSelectorOptions {
   int split_block = 1;
   double min_visib_fract_train = 0.2;
   double min_visib_fract_test = 0.1;
-  double turn_threshold_rad_s = 0.15;  // |yaw rate| above this is a turn
+  double turn_threshold_radps = 0.15;  // |yaw rate| above this is a turn
 };
 
 enum class Manoeuvre { kLeft = 0, kStraight = 1, kRight = 2 };

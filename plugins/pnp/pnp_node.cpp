@@ -9,40 +9,35 @@ namespace pushflow::pnp {
 PnpNode::PnpNode() {
   correspondences_ = declare_input<msg::Correspondences>(
       "correspondences", "image pixels (u, v) <-> object points (x, y, z) in metres; drives the node");
-  camera_info_ = declare_input<msg::CameraInfo>("camera_info", "intrinsics (pinhole, no distortion) and T_R_C");
-  robot_pose_ = declare_input<msg::Pose>(
-      "robot_pose", "T_W_R at the frame time; without it only object_pose_camera is emitted", /*required=*/false);
+  camera_info_ = declare_input<msg::CameraInfo>("camera_info", "intrinsics (pinhole, no distortion) and T_R_C",
+                                                InputWiring::latest_before());
+  robot_pose_ = declare_input<msg::Pose>("robot_pose",
+                                        "T_W_R at the frame time; without it only object_pose_camera is emitted",
+                                        InputWiring::latest_before().interpolated().optional());
   initial_guess_ = declare_input<msg::Pose>(
-      "initial_guess", "predicted T_C_O (or T_W_O with frame_id \"W\"), scored first and refined", false);
+      "initial_guess", "predicted T_C_O (or T_W_O with frame_id \"W\"), scored first and refined",
+      InputWiring::nearest(1'000'000).optional());
   object_pose_ = declare_output<msg::Pose>("object_pose", "T_W_O = T_W_R T_R_C T_C_O, stamped with the frame time");
   object_pose_camera_ = declare_output<msg::Pose>("object_pose_camera", "T_C_O");
   status_ = declare_output<msg::Scalar>("status", "inlier count of the emitted pose; 0 when no pose was found");
   reprojection_rms_px_ = declare_output<msg::Scalar>("reprojection_rms_px", "reprojection RMS over the inliers, px");
-  iterations_ = declare_param<int64_t>("iterations", 150, "RANSAC hypotheses at most (the initial guess counts)",
-                                       {1, 100000});
-  threshold_px_ = declare_param<double>("threshold_px", 2.0, "inlier reprojection threshold, px", {0.1, 100.0});
-  confidence_ = declare_param<double>(
-      "confidence", 0.99, "stop once an all-inlier sample was drawn with this probability; 1 runs every iteration",
-      {0.5, 1.0});
-  min_correspondences_ = declare_param<int64_t>("min_correspondences", 6, "fewer pairs: no pose", {6, 1000000});
-  min_inliers_ = declare_param<int64_t>("min_inliers", 6, "fewer inliers at the best hypothesis: no pose",
-                                        {4, 1000000});
-  use_initial_guess_ = declare_param<bool>("use_initial_guess", true,
-                                           "score the initial_guess input first when one arrives");
-  refine_ = declare_param<bool>("refine", true, "Levenberg-Marquardt on the inliers after RANSAC");
+  PnpOptions& solver = options_.solver;
+  bind_param("iterations", &solver.max_iterations, "RANSAC hypotheses at most (the initial guess counts)",
+             {1, 100000});
+  bind_param("threshold_px", &solver.threshold_px, "inlier reprojection threshold, px", {0.1, 100.0});
+  bind_param("confidence", &solver.confidence,
+             "stop once an all-inlier sample was drawn with this probability; 1 runs every iteration", {0.5, 1.0});
+  bind_param("min_correspondences", &solver.min_correspondences, "fewer pairs: no pose", {6, 1000000});
+  bind_param("min_inliers", &solver.min_inliers, "fewer inliers at the best hypothesis: no pose", {4, 1000000});
+  bind_param("use_initial_guess", &options_.use_initial_guess, "score the initial_guess input first when one arrives");
+  bind_param("refine", &solver.refine, "Levenberg-Marquardt on the inliers after RANSAC");
 }
 
 Status PnpNode::open(Context& ctx) {
-  options_ = PnpOptions();
-  options_.max_iterations = static_cast<int>(ctx.param(iterations_));
-  options_.threshold_px = ctx.param(threshold_px_);
-  options_.confidence = ctx.param(confidence_);
-  options_.min_correspondences = static_cast<int>(ctx.param(min_correspondences_));
-  options_.min_inliers = static_cast<int>(ctx.param(min_inliers_));
-  options_.refine = ctx.param(refine_);
-  options_.seed = ctx.seed();
+  solver_options_ = options_.solver;
+  solver_options_.seed = ctx.seed();
   std::string error;
-  PF_CHECK(options_.IsValid(&error)) << "parameters: " << error;
+  PF_CHECK(solver_options_.IsValid(&error)) << "parameters: " << error;
   return Status::Ok();
 }
 
@@ -78,7 +73,7 @@ Status PnpNode::process(ProcessContext& ctx) {
   if (!pairs) return Status::Ok();  // cannot happen for the driving input; nothing to do
   if (!camera) {
     emit_status(ctx, 0);
-    return StatusBuilder() << "no camera_info at t=" << ctx.stamp_ns() << " ns: connect it (LATEST_BEFORE) to a "
+    return StatusBuilder() << "no camera_info at t=" << ctx.stamp_ns() << " ns: connect it to a "
                            << "source that publishes it before the first frame";
   }
 
@@ -101,7 +96,7 @@ Status PnpNode::process(ProcessContext& ctx) {
 
   Eigen::Isometry3d guess;
   bool have_guess = false;
-  if (ctx.param(use_initial_guess_)) {
+  if (options_.use_initial_guess) {
     if (const msg::Pose* g = ctx.input(initial_guess_)) {
       have_guess = initial_guess_in_camera(*g, have_world ? &T_W_C : nullptr, &guess, &error);
       if (!have_guess) ctx.log().warn("initial guess ignored: {}", error);
@@ -112,7 +107,7 @@ Status PnpNode::process(ProcessContext& ctx) {
   points_.reserve(pairs->pair_size());
   for (const msg::Correspondence& c : pairs->pair()) points_.add(c.u(), c.v(), c.x(), c.y(), c.z());
   const PinholeCamera intrinsics{camera->fx(), camera->fy(), camera->cx(), camera->cy()};
-  solver_.solve(points_, intrinsics, options_, have_guess ? &guess : nullptr, &result_);
+  solver_.solve(points_, intrinsics, solver_options_, have_guess ? &guess : nullptr, &result_);
 
   if (!result_.ok()) {
     ctx.log().warn("no pose at t={} ns ({} correspondences): {}: {}", ctx.stamp_ns(), points_.size(),

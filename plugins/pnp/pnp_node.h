@@ -8,9 +8,10 @@
 //   robot_pose       msg::Pose (optional)     status               msg::Scalar  inlier count, 0 on failure
 //   initial_guess    msg::Pose (optional)     reprojection_rms_px  msg::Scalar  over the inliers
 //
-// Fires on every correspondences packet (EXACT); camera_info and robot_pose are read LATEST_BEFORE, robot_pose
-// interpolated at the frame time. The initial guess is T_C_O, or T_W_O when its header.frame_id is "W" (it is then
-// moved into the camera frame with the frame's robot pose).
+// Fires on every correspondences packet; camera_info and robot_pose are the latest before the frame, robot_pose
+// interpolated at the frame time, and the initial guess is the one nearest the frame (within 1 ms). The initial
+// guess is T_C_O, or T_W_O when its header.frame_id is "W" (it is then moved into the camera frame with the frame's
+// robot pose).
 //
 // On failure (too few or degenerate correspondences, NaNs, no consensus) no pose is emitted, the reason is logged,
 // and status carries 0. That is data, not a node error: process() still returns ok. A missing camera_info is an
@@ -22,8 +23,8 @@
 //   node {
 //     name: "pnp"  plugin: "pnp"
 //     input { port: "correspondences" from: "zebrapose.correspondences" }
-//     input { port: "camera_info" from: "world.camera_info" policy: LATEST_BEFORE }
-//     input { port: "robot_pose" from: "world.robot_pose" policy: LATEST_BEFORE interpolate: true }
+//     input { port: "camera_info" from: "world.camera_info" }
+//     input { port: "robot_pose" from: "world.robot_pose" }
 //     param { key: "iterations" value: "150" }
 //   }
 
@@ -36,7 +37,13 @@ namespace pushflow::pnp {
 
 class PnpNode : public Node {
  public:
+  struct Options {
+    PnpOptions solver;              // iterations, threshold_px, confidence, min_correspondences, min_inliers, refine
+    bool use_initial_guess = true;  // score the initial_guess input first when one arrives
+  };
+
   PnpNode();
+  const Options& options() const { return options_; }
   Status open(Context& ctx) override;
   Status process(ProcessContext& ctx) override;
 
@@ -60,15 +67,9 @@ class PnpNode : public Node {
   OutputPort<msg::Pose> object_pose_camera_;
   OutputPort<msg::Scalar> status_;
   OutputPort<msg::Scalar> reprojection_rms_px_;
-  Param<int64_t> iterations_;
-  Param<double> threshold_px_;
-  Param<double> confidence_;
-  Param<int64_t> min_correspondences_;
-  Param<int64_t> min_inliers_;
-  Param<bool> use_initial_guess_;
-  Param<bool> refine_;
 
-  PnpOptions options_;
+  Options options_;
+  PnpOptions solver_options_;  // options_.solver with the graph's seed
   PnpRansac solver_;
   PnpResult result_;
   CorrespondenceSet points_;  // reused frame after frame

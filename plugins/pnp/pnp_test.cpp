@@ -80,7 +80,7 @@ Eigen::Isometry3d perturbed(const Eigen::Isometry3d& T, double angle_rad, double
 
 class PnpNodeTest : public ::testing::Test {
  protected:
-  PnpNodeTest() : ctx_(node_.contract(), "pnp") {
+  PnpNodeTest() : ctx_(node_, "pnp") {
     ctx_.set_stamp_ns(kStamp);
     std::mt19937_64 rng(11);
     scene_ = make_box_scene(SyntheticSceneSpec(), world_.T_C_O, rng);
@@ -111,6 +111,10 @@ TEST_F(PnpNodeTest, ContractDeclaresThePortsAndParameters) {
   EXPECT_FALSE(c.inputs[2].required);
   EXPECT_EQ(c.inputs[3].name, "initial_guess");
   EXPECT_FALSE(c.inputs[3].required);
+  EXPECT_EQ(c.inputs[1].wiring.policy, InputPolicy::kLatestBefore);
+  EXPECT_TRUE(c.inputs[2].wiring.interpolate);
+  EXPECT_EQ(c.inputs[3].wiring.policy, InputPolicy::kNearest);
+  EXPECT_EQ(c.inputs[3].wiring.tolerance_ns, 1'000'000);
   for (const char* out : {"object_pose", "object_pose_camera", "status", "reprojection_rms_px"}) {
     EXPECT_NE(c.find_output(out), nullptr) << out;
   }
@@ -179,14 +183,15 @@ TEST_F(PnpNodeTest, AWorldFrameGuessIsMovedIntoTheCameraFrame) {
 TEST_F(PnpNodeTest, TheGuessIsIgnoredWhenDisabled) {
   const Eigen::Isometry3d guess = perturbed(world_.T_C_O, 0.01, 0.01);
   ctx_.set_input("initial_guess", to_pose_msg(guess, 0, "C", "O"), kStamp);
-  ctx_.set_param("iterations", int64_t{1});
   ctx_.set_param("refine", false);
   ctx_.set_param("use_initial_guess", false);
+  EXPECT_FALSE(node_.options().use_initial_guess);
   ASSERT_TRUE(open_and_process().ok());
-  // One random 4-point sample instead of the guess: whatever it gives, it is not the guess.
-  if (const msg::Pose* camera = ctx_.last_output<msg::Pose>("object_pose_camera")) {
-    EXPECT_GT(translation_error_m(pose_of(camera), guess), 1e-6);
-  }
+  // RANSAC from random samples alone (unrefined): near the truth, and not the guess returned as it came.
+  const msg::Pose* camera = ctx_.last_output<msg::Pose>("object_pose_camera");
+  ASSERT_NE(camera, nullptr) << "no pose came out: " << ctx_.log_text();
+  EXPECT_LT(translation_error_m(pose_of(camera), world_.T_C_O), 0.05);
+  EXPECT_GT(translation_error_m(pose_of(camera), guess), 1e-6);
 }
 
 void expect_no_pose(const FakeProcessContext& ctx, const std::string& reason) {

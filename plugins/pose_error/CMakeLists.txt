@@ -1,1 +1,1 @@
-pushflow_add_plugin(NAME pose_error SOURCES pose_error.cpp LIBS Eigen3::Eigen)
+pushflow_add_plugin(NAME pose_error NODE_SOURCES pose_error_node.cpp LIBS Eigen3::Eigen TEST pose_error_test.cpp)

@@ -1,0 +1,107 @@
+#include "pose_accuracy_node.h"
+
+#include <pose_metrics/bop_results.h>
+#include <pushflow/testing/fake_process_context.h>
+
+#include <gtest/gtest.h>
+
+#include <unistd.h>
+
+#include <cstdio>
+#include <string>
+#include <vector>
+
+namespace pushflow {
+namespace {
+
+using testing::FakeProcessContext;
+
+Eigen::Isometry3d translation(double x, double y, double z) {
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  T.translation() = Eigen::Vector3d(x, y, z);
+  return T;
+}
+
+// One frame: the robot at the origin, the camera at the robot (T_R_C = I), the box 1 m ahead along the optical axis;
+// the estimate is the true T_C_O moved by `error_x_m`.
+void set_frame(FakeProcessContext& ctx, double error_x_m, int64_t stamp_ns) {
+  const Eigen::Isometry3d T_W_O = translation(0, 0, 1);
+  ctx.set_stamp_ns(stamp_ns);
+  ctx.set_input("estimate_camera", pose_to_msg(translation(error_x_m, 0, 1), stamp_ns, "C", "O"), stamp_ns);
+  ctx.set_input("truth", pose_to_msg(T_W_O, stamp_ns, "W", "O"), stamp_ns);
+  ctx.set_input("robot_pose", pose_to_msg(Eigen::Isometry3d::Identity(), stamp_ns, "W", "R"), stamp_ns);
+  ctx.set_input("camera_info",
+                camera_info_to_msg(640, 360, 500, 500, 319.5, 179.5, Eigen::Isometry3d::Identity(), stamp_ns),
+                stamp_ns);
+}
+
+TEST(PoseAccuracy, DeclaresTheWiringTheGraphsUse) {
+  PoseAccuracy node;
+  const NodeContract& c = node.contract();
+  EXPECT_EQ(c.find_input("estimate_camera")->wiring.policy, InputPolicy::kExact);
+  EXPECT_EQ(c.find_input("truth")->wiring.policy, InputPolicy::kLatestBefore);
+  EXPECT_TRUE(c.find_input("truth")->wiring.interpolate);
+  EXPECT_FALSE(c.find_input("roi")->required);
+  EXPECT_EQ(c.find_input("im_id")->wiring.policy, InputPolicy::kLatestBefore);
+}
+
+TEST(PoseAccuracy, RecordsTheMeanAddOfTheEstimates) {
+  PoseAccuracy node;
+  FakeProcessContext ctx(node);
+  ASSERT_TRUE(node.open(ctx).ok());
+  set_frame(ctx, 0.0, 100);
+  ASSERT_TRUE(node.process(ctx).ok());
+  set_frame(ctx, 0.03, 200);  // a pure translation error moves every model point by 30 mm
+  ASSERT_TRUE(node.process(ctx).ok());
+  ASSERT_TRUE(node.close(ctx).ok());
+  EXPECT_NEAR(ctx.metrics().at("add_mm"), 15.0, 1e-6);
+  EXPECT_EQ(ctx.metrics().at("estimates"), 2.0);
+  EXPECT_EQ(ctx.metrics().count("roi_miou"), 0u);  // no RoI connected
+}
+
+TEST(PoseAccuracy, WritesOneResultsRowPerEstimateWithTheIdsOfTheInputs) {
+  const std::string path = ::testing::TempDir() + "/pose_accuracy_test_" + std::to_string(::getpid()) + ".csv";
+  PoseAccuracy node;
+  FakeProcessContext ctx(node);
+  ctx.set_param("results_csv", path);
+  ctx.set_param("obj_id", int64_t{5});
+  ASSERT_TRUE(node.open(ctx).ok());
+  set_frame(ctx, 0.0, 100);
+  ASSERT_TRUE(node.process(ctx).ok());  // no id inputs: the scene_id parameter and a frame counter
+  msg::Scalar id;
+  id.set_value(3);
+  ctx.set_input("scene_id", id, 150);
+  id.set_value(42);
+  ctx.set_input("im_id", id, 150);
+  set_frame(ctx, 0.01, 200);
+  ASSERT_TRUE(node.process(ctx).ok());
+  id.set_value(2.5);
+  ctx.set_input("im_id", id, 250);
+  set_frame(ctx, 0.0, 300);
+  EXPECT_FALSE(node.process(ctx).ok());  // not a BOP id
+  ASSERT_TRUE(node.close(ctx).ok());
+
+  std::vector<metrics::BopResult> rows;
+  ASSERT_TRUE(metrics::read_bop_results_file(path, &rows).ok());
+  ASSERT_EQ(rows.size(), 2u);
+  EXPECT_EQ(rows[0].scene_id, 1);
+  EXPECT_EQ(rows[0].im_id, 0);
+  EXPECT_EQ(rows[1].scene_id, 3);
+  EXPECT_EQ(rows[1].im_id, 42);
+  EXPECT_EQ(rows[1].obj_id, 5);
+  EXPECT_NEAR(rows[1].t_mm.x(), 10.0, 1e-9);
+  EXPECT_NEAR(rows[1].t_mm.z(), 1000.0, 1e-9);
+  std::remove(path.c_str());
+}
+
+TEST(PoseAccuracy, OpenNamesTheParameterOfAMissingModel) {
+  PoseAccuracy node;
+  FakeProcessContext ctx(node);
+  ctx.set_param("model", std::string("/nonexistent/model.ply"));
+  const Status s = node.open(ctx);
+  ASSERT_FALSE(s.ok());
+  EXPECT_NE(s.message().find("'model'"), std::string::npos) << s.message();
+}
+
+}  // namespace
+}  // namespace pushflow
