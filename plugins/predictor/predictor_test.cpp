@@ -1,3 +1,5 @@
+#include "predictor_node.h"
+
 #include "object_pose_prediction.h"
 
 #include <pushflow/testing/fake_process_context.h>
@@ -7,11 +9,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
-#include <memory>
 #include <random>
 #include <unistd.h>
-
-extern "C" const pushflow::PluginEntry* pushflow_plugin_entry();
 
 namespace pushflow {
 namespace {
@@ -47,21 +46,17 @@ msg::PushState test_state(int64_t stamp_ns) {
   return s;
 }
 
+// The node with its model file set, and its context.
 struct PredictorForTest {
-  std::unique_ptr<Node, void (*)(Node*)> node{nullptr, [](Node*) {}};
-  std::unique_ptr<FakeProcessContext> ctx;
-  explicit PredictorForTest(const std::string& model_path) {
-    const PluginEntry* entry = pushflow_plugin_entry();
-    node = std::unique_ptr<Node, void (*)(Node*)>(entry->create(), entry->destroy);
-    ctx = std::make_unique<FakeProcessContext>(node->contract());
-    ctx->set_param("model", model_path);
-  }
+  predictor::PredictorNode node;
+  FakeProcessContext ctx{node};
+  explicit PredictorForTest(const std::string& model_path) { ctx.set_param("model", model_path); }
 };
 
 TEST(Predictor, EmitsThePnnMeanStampedOneStepAhead) {
   pnn::Ensemble model;
   PredictorForTest t(write_random_model(&model));
-  ASSERT_TRUE(t.node->open(*t.ctx).ok());
+  ASSERT_TRUE(t.node.open(t.ctx).ok());
   const int64_t stamp = 3'000'000'000;
   msg::Control cmd;
   cmd.set_v(0.5);
@@ -69,13 +64,13 @@ TEST(Predictor, EmitsThePnnMeanStampedOneStepAhead) {
   msg::Pose estimate;
   estimate.mutable_position()->set_z(0.19);
   estimate.mutable_orientation()->set_w(1.0);
-  t.ctx->set_stamp_ns(stamp);
-  t.ctx->set_input("state", test_state(stamp), stamp);
-  t.ctx->set_input("cmd_vel", cmd, stamp);
-  t.ctx->set_input("estimate", estimate, stamp - 20'000'000);
-  ASSERT_TRUE(t.node->process(*t.ctx).ok());
+  t.ctx.set_stamp_ns(stamp);
+  t.ctx.set_input("state", test_state(stamp), stamp);
+  t.ctx.set_input("cmd_vel", cmd, stamp);
+  t.ctx.set_input("estimate", estimate, stamp - 20'000'000);
+  ASSERT_TRUE(t.node.process(t.ctx).ok());
 
-  const auto poses = t.ctx->outputs<msg::Pose>("object_pose");
+  const auto poses = t.ctx.outputs<msg::Pose>("object_pose");
   ASSERT_EQ(poses.size(), 1u);
   EXPECT_EQ(poses[0].first, stamp + 100'000'000);
   const msg::Pose& p = *poses[0].second;
@@ -106,28 +101,53 @@ TEST(Predictor, EmitsThePnnMeanStampedOneStepAhead) {
 TEST(Predictor, WithoutAnEstimateUsesTheConfiguredHeight) {
   pnn::Ensemble model;
   PredictorForTest t(write_random_model(&model));
-  t.ctx->set_param("z_m", 0.25);
-  ASSERT_TRUE(t.node->open(*t.ctx).ok());
-  t.ctx->set_input("state", test_state(0), 0);
-  t.ctx->set_input("cmd_vel", msg::Control(), 0);
-  ASSERT_TRUE(t.node->process(*t.ctx).ok());
-  const auto poses = t.ctx->outputs<msg::Pose>("object_pose");
+  t.ctx.set_param("z_m", 0.25);
+  ASSERT_TRUE(t.node.open(t.ctx).ok());
+  t.ctx.set_input("state", test_state(0), 0);
+  t.ctx.set_input("cmd_vel", msg::Control(), 0);
+  ASSERT_TRUE(t.node.process(t.ctx).ok());
+  const auto poses = t.ctx.outputs<msg::Pose>("object_pose");
   ASSERT_EQ(poses.size(), 1u);
   EXPECT_DOUBLE_EQ(poses[0].second->position().z(), 0.25);
+}
+
+TEST(Predictor, TheCommandDrivesItAndTheStateIsSampled) {
+  predictor::PredictorNode node;
+  const NodeContract& c = node.contract();
+  ASSERT_NE(c.find_input("cmd_vel"), nullptr);
+  EXPECT_EQ(c.find_input("cmd_vel")->wiring.policy, InputPolicy::kExact);
+  EXPECT_EQ(c.find_input("state")->wiring.policy, InputPolicy::kLatestBefore);
+  EXPECT_TRUE(c.find_input("state")->required);
+  EXPECT_EQ(c.find_input("estimate")->wiring.policy, InputPolicy::kLatestBefore);
+  EXPECT_FALSE(c.find_input("estimate")->required);
+}
+
+TEST(Predictor, StampsWithTheConfiguredStep) {
+  pnn::Ensemble model;
+  PredictorForTest t(write_random_model(&model));
+  t.ctx.set_param("dt_s", 0.2);
+  ASSERT_TRUE(t.node.open(t.ctx).ok());
+  t.ctx.set_stamp_ns(1'000'000'000);
+  t.ctx.set_input("state", test_state(990'000'000), 990'000'000);
+  t.ctx.set_input("cmd_vel", msg::Control(), 1'000'000'000);
+  ASSERT_TRUE(t.node.process(t.ctx).ok());
+  const auto poses = t.ctx.outputs<msg::Pose>("object_pose");
+  ASSERT_EQ(poses.size(), 1u);
+  EXPECT_EQ(poses[0].first, 1'200'000'000);
 }
 
 TEST(Predictor, RefusesBadStatesAndEmitsNothing) {
   pnn::Ensemble model;
   PredictorForTest t(write_random_model(&model));
-  ASSERT_TRUE(t.node->open(*t.ctx).ok());
+  ASSERT_TRUE(t.node.open(t.ctx).ok());
   msg::PushState bad = test_state(0);
   bad.mutable_robot()->set_theta(std::nan(""));
-  t.ctx->set_input("state", bad, 0);
-  t.ctx->set_input("cmd_vel", msg::Control(), 0);
-  const Status s = t.node->process(*t.ctx);
+  t.ctx.set_input("state", bad, 0);
+  t.ctx.set_input("cmd_vel", msg::Control(), 0);
+  const Status s = t.node.process(t.ctx);
   ASSERT_FALSE(s.ok());
   EXPECT_NE(s.message().find("robot.theta"), std::string::npos) << s.message();
-  EXPECT_TRUE(t.ctx->outputs<msg::Pose>("object_pose").empty());
+  EXPECT_TRUE(t.ctx.outputs<msg::Pose>("object_pose").empty());
 }
 
 TEST(LiftToPose, KeepsTheTiltOfTheEstimateAndTakesThePredictedYaw) {
