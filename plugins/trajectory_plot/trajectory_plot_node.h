@@ -1,0 +1,50 @@
+#pragma once
+// trajectory_plot: a sink that draws the push seen from above (robot and box paths, box outlines, the goal) into a
+// PNG at close, and saves every n-th camera frame, so a run leaves pictures a person can look at.
+//
+//   robot_pose (Pose T_W_R, EXACT: drives) --------+
+//   object_pose (Pose T_W_O, LATEST_BEFORE) --------+--> trajectory_plot --> OUT_DIR/trajectory.png, OUT_DIR/frames/
+//   image (ImageFrame, LATEST_BEFORE, optional) ----+
+//
+// Example config:
+//   node { name: "plot" plugin: "trajectory_plot" param { key: "out_dir" value: "demo_output" }
+//          input { port: "robot_pose" from: "world.robot_pose" }
+//          input { port: "object_pose" from: "world.object_pose_gt" }
+//          input { port: "image" from: "world.image" } }
+
+#include <pushflow/image.h>
+#include <pushflow/pushflow.h>
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace pushflow::trajectory_plot {
+
+struct TrajectoryPlotOptions {
+  std::string out_dir = "pushflow_output";    // folder for trajectory.png and frames/ (created)
+  std::vector<double> goal{5.0, 0.0};         // goal of the box in W: x, y, m
+  double success_radius_m = 1.0;              // circle drawn around the goal, m
+  std::vector<double> box_size_m{0.49, 0.33};  // box footprint drawn, along x_O and y_O, m
+  int64_t save_every_n_images = 5;            // save one camera frame in n; 0 = none
+  double sample_period_s = 0.1;               // path sample spacing, s
+};
+
+class TrajectoryPlotNode : public Node {
+ public:
+  TrajectoryPlotNode();
+  Status open(Context& ctx) override;
+  Status process(ProcessContext& ctx) override;
+  Status close(Context& ctx) override;
+
+ private:
+  TrajectoryPlotOptions options_;
+  InputPort<msg::Pose> robot_, object_;
+  InputPort<ImageFrame> image_;
+  std::vector<PlanarPose> robot_path_, object_path_;
+  int64_t last_sample_ns_ = 0, last_image_ns_ = -1;
+  int64_t images_seen_ = 0;
+  int frames_written_ = 0;
+};
+
+}  // namespace pushflow::trajectory_plot
