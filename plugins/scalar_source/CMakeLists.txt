@@ -1,1 +1,1 @@
-pushflow_add_plugin(NAME scalar_source SOURCES scalar_source.cpp)
+pushflow_add_plugin(NAME scalar_source NODE_SOURCES scalar_source_node.cpp TEST scalar_source_test.cpp)
