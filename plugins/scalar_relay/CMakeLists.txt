@@ -1,1 +1,1 @@
-pushflow_add_plugin(NAME scalar_relay SOURCES scalar_relay.cpp)
+pushflow_add_plugin(NAME scalar_relay NODE_SOURCES scalar_relay_node.cpp TEST scalar_relay_test.cpp)
