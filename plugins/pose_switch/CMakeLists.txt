@@ -1,1 +1,1 @@
-pushflow_add_plugin(NAME pose_switch SOURCES pose_switch.cpp)
+pushflow_add_plugin(NAME pose_switch NODE_SOURCES pose_switch_node.cpp TEST pose_switch_test.cpp)

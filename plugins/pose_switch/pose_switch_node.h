@@ -1,0 +1,36 @@
+#pragma once
+// pose_switch: the thesis' "running start". Passes the motion-capture pose stream for the first start_s seconds,
+// then the vision pose stream, so a camera loop can start before it has a prediction of its own.
+//
+//   mocap (Pose T_W_O, EXACT: drives) -----------+--> pose_switch --> object_pose (Pose T_W_O)
+//   vision (Pose T_W_O, LATEST_BEFORE, optional) -+
+//
+// Example config:
+//   node { name: "switch" plugin: "pose_switch" param { key: "start_s" value: "1.0" }
+//          input { port: "mocap" from: "world.object_pose_gt" }
+//          input { port: "vision" from: "pnp.object_pose" back_edge: true } }
+
+#include <pushflow/pushflow.h>
+
+#include <cstdint>
+
+namespace pushflow::pose_switch {
+
+struct PoseSwitchOptions {
+  double start_s = 1.0;  // graph time during which the mocap stream is passed, s
+};
+
+class PoseSwitchNode : public Node {
+ public:
+  PoseSwitchNode();
+  Status process(ProcessContext& ctx) override;
+
+ private:
+  PoseSwitchOptions options_;
+  InputPort<msg::Pose> mocap_, vision_;
+  OutputPort<msg::Pose> out_;
+  int64_t last_out_ns_ = INT64_MIN;
+  bool switched_ = false;
+};
+
+}  // namespace pushflow::pose_switch

@@ -1,0 +1,75 @@
+// pose_switch node: the mocap stream before start_s, then each vision pose once at its own timestamp.
+
+#include "pose_switch_node.h"
+
+#include <pushflow/testing/fake_process_context.h>
+
+#include <gtest/gtest.h>
+
+namespace pushflow::pose_switch {
+namespace {
+
+using testing::FakeProcessContext;
+
+msg::Pose pose_x(double x, int64_t stamp_ns) {
+  msg::Pose p;
+  p.mutable_header()->set_stamp_ns(stamp_ns);
+  p.mutable_position()->set_x(x);
+  p.mutable_orientation()->set_w(1.0);
+  return p;
+}
+
+// Fires the node at t_ns with a mocap pose at x = t_ns / 1e9 (mocap poses are told apart by x).
+void fire(PoseSwitchNode& node, FakeProcessContext& ctx, int64_t t_ns) {
+  ctx.set_stamp_ns(t_ns);
+  ctx.set_input("mocap", pose_x(t_ns * 1e-9, t_ns), t_ns);
+  ASSERT_TRUE(node.process(ctx).ok());
+}
+
+TEST(PoseSwitchNode, MocapDrivesItAndVisionIsSampled) {
+  PoseSwitchNode node;
+  const NodeContract& c = node.contract();
+  EXPECT_EQ(c.find_input("mocap")->wiring.policy, InputPolicy::kExact);
+  EXPECT_TRUE(c.find_input("mocap")->required);
+  EXPECT_EQ(c.find_input("vision")->wiring.policy, InputPolicy::kLatestBefore);
+  EXPECT_FALSE(c.find_input("vision")->required);
+}
+
+TEST(PoseSwitchNode, PassesMocapUntilStartThenEachVisionPoseOnce) {
+  PoseSwitchNode node;
+  FakeProcessContext ctx(node);
+  ctx.set_param("start_s", 0.5);
+  ASSERT_TRUE(node.open(ctx).ok());
+  fire(node, ctx, 0);
+  ctx.set_input("vision", pose_x(10.0, 300'000'000), 300'000'000);  // ignored before start_s
+  fire(node, ctx, 400'000'000);
+  fire(node, ctx, 500'000'000);  // from start_s on: the vision pose, but it is older than the last output
+  ctx.set_input("vision", pose_x(11.0, 550'000'000), 550'000'000);
+  fire(node, ctx, 600'000'000);
+  fire(node, ctx, 700'000'000);  // the same vision pose: nothing new
+  ctx.set_input("vision", pose_x(12.0, 650'000'000), 650'000'000);
+  fire(node, ctx, 800'000'000);
+
+  const auto out = ctx.outputs<msg::Pose>("object_pose");
+  ASSERT_EQ(out.size(), 4u);
+  EXPECT_EQ(out[0].first, 0);
+  EXPECT_DOUBLE_EQ(out[0].second->position().x(), 0.0);
+  EXPECT_EQ(out[1].first, 400'000'000);
+  EXPECT_DOUBLE_EQ(out[1].second->position().x(), 0.4);
+  EXPECT_EQ(out[2].first, 550'000'000);
+  EXPECT_DOUBLE_EQ(out[2].second->position().x(), 11.0);
+  EXPECT_EQ(out[3].first, 650'000'000);
+  EXPECT_DOUBLE_EQ(out[3].second->position().x(), 12.0);
+  EXPECT_NE(ctx.log_text().find("running start over at 0.50 s"), std::string::npos) << ctx.log_text();
+}
+
+TEST(PoseSwitchNode, WithoutVisionNothingFollowsTheRunningStart) {
+  PoseSwitchNode node;
+  FakeProcessContext ctx(node);
+  ASSERT_TRUE(node.open(ctx).ok());
+  for (int k = 0; k < 15; ++k) fire(node, ctx, k * 100'000'000);  // 0 .. 1.4 s, the default start_s = 1 s
+  EXPECT_EQ(ctx.outputs<msg::Pose>("object_pose").size(), 10u);
+}
+
+}  // namespace
+}  // namespace pushflow::pose_switch
