@@ -9,29 +9,33 @@ namespace pushflow {
 
 class TestBusyRelay : public Node {
  public:
+  struct Options {
+    double busy_us = 0.0;         // time to spin per call, us
+    int64_t throw_at_value = -1;  // throw when the value equals this; -1 = never
+  };
+
   TestBusyRelay() {
     in_ = declare_input<msg::Scalar>("in", "value");
     out_ = declare_output<msg::Scalar>("out", "the same value");
-    busy_us_ = declare_param<double>("busy_us", 0.0, "time to spin per call", {0, 1e7});
-    throw_at_ = declare_param<int64_t>("throw_at_value", -1, "throw when the value equals this", {-1, 1e12});
+    bind_param("busy_us", &options_.busy_us, "time to spin per call", {0, 1e7});
+    bind_param("throw_at_value", &options_.throw_at_value, "throw when the value equals this", {-1, 1e12});
   }
   Status process(ProcessContext& ctx) override {
     const auto until = std::chrono::steady_clock::now() +
-                       std::chrono::nanoseconds(static_cast<int64_t>(ctx.param(busy_us_) * 1e3));
+                       std::chrono::nanoseconds(static_cast<int64_t>(options_.busy_us * 1e3));
     while (std::chrono::steady_clock::now() < until) {
     }
     const msg::Scalar& s = *ctx.input(in_);
-    if (ctx.param(throw_at_) >= 0 && s.value() == static_cast<double>(ctx.param(throw_at_)))
+    if (options_.throw_at_value >= 0 && s.value() == static_cast<double>(options_.throw_at_value))
       throw std::runtime_error("test exception");
     ctx.emit(out_, s);
     return Status::Ok();
   }
 
  private:
+  Options options_;
   InputPort<msg::Scalar> in_;
   OutputPort<msg::Scalar> out_;
-  Param<double> busy_us_;
-  Param<int64_t> throw_at_;
 };
 
 }  // namespace pushflow

@@ -9,17 +9,22 @@ namespace pushflow {
 
 class TestRecorder : public Node {
  public:
+  struct Options {
+    int64_t fail_at_value = -1;  // return an error when input a carries this value; -1 = never
+  };
+
   TestRecorder() {
     a_ = declare_input<msg::Scalar>("a", "drives the recorder");
-    b_ = declare_input<msg::Scalar>("b", "optional second input", false);
-    c_ = declare_input<msg::Scalar>("c", "optional third input", false);
+    b_ = declare_input<msg::Scalar>("b", "optional second input", InputWiring::exact().optional());
+    c_ = declare_input<msg::Scalar>("c", "optional third input", InputWiring::exact().optional());
+    // Required (no default), so it is declared, not bound, and read once in open().
     path_ = declare_required_param<std::string>("path", "file to write");
-    fail_at_ = declare_param<int64_t>("fail_at_value", -1, "return an error when input a carries this value", {-1, 1e12});
+    bind_param("fail_at_value", &options_.fail_at_value, "return an error when input a carries this value",
+               {-1, 1e12});
   }
   Status open(Context& ctx) override {
     out_.open(ctx.param(path_));
     PF_CHECK(out_.good()) << "cannot write " << ctx.param(path_);
-    fail_value_ = ctx.param(fail_at_);
     return Status::Ok();
   }
   Status process(ProcessContext& ctx) override {
@@ -31,7 +36,7 @@ class TestRecorder : public Node {
     write(line, "c", ctx.input(c_), ctx.input_stamp_ns(c_));
     out_ << line.str() << "\n";
     ++lines_;
-    if (fail_value_ >= 0 && ctx.input(a_)->value() == static_cast<double>(fail_value_))
+    if (options_.fail_at_value >= 0 && ctx.input(a_)->value() == static_cast<double>(options_.fail_at_value))
       return Status::Error("asked to fail at this value");
     return Status::Ok();
   }
@@ -47,11 +52,10 @@ class TestRecorder : public Node {
     if (s) o << *stamp << ":" << s->value();
     else o << "-";
   }
+  Options options_;
   InputPort<msg::Scalar> a_, b_, c_;
   Param<std::string> path_;
-  Param<int64_t> fail_at_;
   std::ofstream out_;
-  int64_t fail_value_ = -1;
   int64_t lines_ = 0;
 };
 
