@@ -98,107 +98,148 @@ void InputAligner::take_latest(Firing* out) {
   }
 }
 
+void InputAligner::refuse(int index, DropReason reason) {
+  Input& in = inputs_[index];
+  ++in.stats.received;
+  count(in, reason);
+}
+
+// Stage 1, EXACT inputs. Contract: on kPass, every EXACT head has stamp *t, the largest head stamp; heads older than
+// that can never match and are dropped (kUnmatched). kRetry when dropping left the heads at different stamps; kWait
+// when an EXACT queue is empty.
+InputAligner::Stage InputAligner::align_exact(int64_t* t) {
+  *t = INT64_MIN;
+  for (int d : drivers_) {
+    if (inputs_[d].queue.empty()) return Stage::kWait;
+    *t = std::max(*t, inputs_[d].queue.front().packet.stamp_ns);
+  }
+  bool aligned = true;
+  for (int d : drivers_) {
+    Input& in = inputs_[d];
+    while (!in.queue.empty() && in.queue.front().packet.stamp_ns < *t) drop_front(in, DropReason::kUnmatched);
+    if (in.queue.empty()) return Stage::kWait;
+    aligned = aligned && in.queue.front().packet.stamp_ns == *t;
+  }
+  return aligned ? Stage::kPass : Stage::kRetry;
+}
+
+// The node's max_rate_hz. Contract: kPass unless t comes too soon after the last firing (with 5 % slack for jitter);
+// then the EXACT heads at t are dropped (kRateLimited) and the result is kRetry.
+InputAligner::Stage InputAligner::limit_rate(int64_t t) {
+  if (min_period_ns_ <= 0 || last_fired_ns_ == INT64_MIN || t + min_period_ns_ / 20 >= last_fired_ns_ + min_period_ns_)
+    return Stage::kPass;
+  drop_driver_heads(DropReason::kRateLimited);
+  return Stage::kRetry;
+}
+
+// Stage 2, WAIT_UNTIL inputs: the latest packet valid at or before t gates the firing. Contract: on kPass, each
+// WAIT_UNTIL head is the latest packet at or before t (older ones are dropped, kSuperseded), to be consumed with the
+// firing. kRetry when a head is after t: the EXACT heads are older than it and are dropped (kOlderThanWaitUntil).
+// kWait when a WAIT_UNTIL queue is empty.
+InputAligner::Stage InputAligner::gate_wait_until(int64_t t) {
+  for (int w : wait_until_) {
+    Input& in = inputs_[w];
+    if (in.queue.empty()) return Stage::kWait;
+    if (in.queue.front().packet.stamp_ns > t) {
+      drop_driver_heads(DropReason::kOlderThanWaitUntil);
+      return Stage::kRetry;
+    }
+    while (in.queue.size() >= 2 && in.queue[1].packet.stamp_ns <= t) drop_front(in, DropReason::kSuperseded);
+  }
+  return Stage::kPass;
+}
+
+// Stage 3, LATEST_BEFORE inputs: sample and hold, optionally interpolated against the first packet after t.
+// Contract: every packet at or before t moves to `held` (it stays usable by later firings); on kPass,
+// (*sampled)[input] is the held packet, or the interpolated one stamped t, or empty for an optional input with
+// nothing at or before t yet. kRetry when the stream starts after t (the EXACT heads are dropped, kNoSampleBefore);
+// kWait for the first sample, or for the one after t to interpolate against.
+InputAligner::Stage InputAligner::sample_latest_before(int64_t t, std::vector<Packet>* sampled) {
+  for (int l : latest_before_) {
+    Input& in = inputs_[l];
+    while (!in.queue.empty() && in.queue.front().packet.stamp_ns <= t) {
+      in.held = in.queue.front();
+      in.queue.pop_front();
+    }
+    if (in.held && (in.held->packet.stamp_ns == t || !in.config.interpolate)) {
+      (*sampled)[l] = in.held->packet;
+    } else if (in.held && !in.queue.empty()) {
+      const Packet& a = in.held->packet;
+      const Packet& b = in.queue.front().packet;
+      const double alpha = static_cast<double>(t - a.stamp_ns) / static_cast<double>(b.stamp_ns - a.stamp_ns);
+      (*sampled)[l] = Packet{t, a.lineage_ns, in.config.type.interpolate(a.data.get(), b.data.get(), alpha)};
+    } else if (!in.held && !in.config.required) {
+      continue;  // an optional input with nothing at or before t yet is absent from this firing
+    } else if (!in.held && !in.queue.empty()) {
+      drop_driver_heads(DropReason::kNoSampleBefore);
+      return Stage::kRetry;
+    } else {
+      return Stage::kWait;
+    }
+  }
+  return Stage::kPass;
+}
+
+// Stage 4, NEAREST inputs within tolerance, once the stream has reached t (so nothing nearer can still come).
+// Contract: packets older than t - tolerance are dropped (kSuperseded); on kPass, (*sampled)[input] is the packet
+// nearest t, which stays queued for later firings. kRetry when none is within tolerance (the EXACT heads are
+// dropped, kNoMatchWithinTolerance); kWait while the stream has not reached t.
+InputAligner::Stage InputAligner::match_nearest(int64_t t, std::vector<Packet>* sampled) {
+  for (int n : nearest_) {
+    Input& in = inputs_[n];
+    const int64_t tol = in.config.tolerance_ns;
+    while (!in.queue.empty() && in.queue.front().packet.stamp_ns < t - tol) drop_front(in, DropReason::kSuperseded);
+    if (in.queue.empty() || in.queue.back().packet.stamp_ns < t) return Stage::kWait;
+    const Queued* best = nullptr;
+    for (const Queued& q : in.queue) {
+      const int64_t err = std::llabs(q.packet.stamp_ns - t);
+      if (err <= tol && (!best || err < std::llabs(best->packet.stamp_ns - t))) best = &q;
+    }
+    if (!best) {
+      drop_driver_heads(DropReason::kNoMatchWithinTolerance);
+      return Stage::kRetry;
+    }
+    (*sampled)[n] = best->packet;
+  }
+  return Stage::kPass;
+}
+
+// The firing at t: consumes the EXACT and WAIT_UNTIL heads into `out`; sampled packets stay for later firings.
+void InputAligner::consume(int64_t t, Firing* out) {
+  out->stamp_ns = t;
+  last_fired_ns_ = t;
+  out->oldest_arrival_ns = INT64_MAX;
+  out->oldest_arrival_wall_ns = INT64_MAX;
+  auto take_head = [&](int index) {
+    Input& in = inputs_[index];
+    const Queued& q = in.queue.front();
+    out->inputs[index] = q.packet;
+    out->oldest_arrival_ns = std::min(out->oldest_arrival_ns, q.arrival_ns);
+    out->oldest_arrival_wall_ns = std::min(out->oldest_arrival_wall_ns, q.arrival_wall_ns);
+    in.queue.pop_front();
+  };
+  for (int d : drivers_) take_head(d);
+  for (int w : wait_until_) take_head(w);
+  out->lineage_ns = out->inputs[drivers_.front()].lineage_ns;
+}
+
 bool InputAligner::try_take(Firing* out) {
   if (drivers_.empty()) return false;
   for (;;) {
-    // 1. EXACT inputs: all heads at one timestamp t; older heads can never match and are dropped.
-    int64_t t = INT64_MIN;
-    for (int d : drivers_) {
-      if (inputs_[d].queue.empty()) return false;
-      t = std::max(t, inputs_[d].queue.front().packet.stamp_ns);
+    int64_t t;
+    Stage stage = align_exact(&t);
+    if (stage == Stage::kPass) stage = limit_rate(t);
+    if (stage == Stage::kPass) stage = gate_wait_until(t);
+    if (stage == Stage::kPass) {
+      out->inputs.assign(inputs_.size(), Packet{});  // reuses the caller's storage from firing to firing
+      stage = sample_latest_before(t, &out->inputs);
     }
-    bool aligned = true;
-    for (int d : drivers_) {
-      Input& in = inputs_[d];
-      while (!in.queue.empty() && in.queue.front().packet.stamp_ns < t) drop_front(in, DropReason::kUnmatched);
-      if (in.queue.empty()) return false;
-      aligned = aligned && in.queue.front().packet.stamp_ns == t;
+    if (stage == Stage::kPass) stage = match_nearest(t, &out->inputs);
+    if (stage == Stage::kWait) return false;
+    if (stage == Stage::kPass) {
+      consume(t, out);
+      return true;
     }
-    if (!aligned) continue;
-    if (min_period_ns_ > 0 && last_fired_ns_ != INT64_MIN && t + min_period_ns_ / 20 < last_fired_ns_ + min_period_ns_) {
-      drop_driver_heads(DropReason::kRateLimited);
-      continue;
-    }
-
-    // 2. WAIT_UNTIL: the latest packet valid at or before t gates the firing.
-    bool retry = false;
-    for (int w : wait_until_) {
-      Input& in = inputs_[w];
-      if (in.queue.empty()) return false;
-      if (in.queue.front().packet.stamp_ns > t) {
-        drop_driver_heads(DropReason::kOlderThanWaitUntil);
-        retry = true;
-        break;
-      }
-      while (in.queue.size() >= 2 && in.queue[1].packet.stamp_ns <= t) drop_front(in, DropReason::kSuperseded);
-    }
-    if (retry) continue;
-
-    // 3. LATEST_BEFORE: sample and hold, optionally interpolated against the first packet after t.
-    std::vector<Packet>& sampled = out->inputs;  // reuses the caller's storage from firing to firing
-    sampled.assign(inputs_.size(), Packet{});
-    for (int l : latest_before_) {
-      Input& in = inputs_[l];
-      while (!in.queue.empty() && in.queue.front().packet.stamp_ns <= t) {
-        in.held = in.queue.front();
-        in.queue.pop_front();
-      }
-      if (in.held && (in.held->packet.stamp_ns == t || !in.config.interpolate)) {
-        sampled[l] = in.held->packet;
-      } else if (in.held && !in.queue.empty()) {
-        const Packet& a = in.held->packet;
-        const Packet& b = in.queue.front().packet;
-        const double alpha = static_cast<double>(t - a.stamp_ns) / static_cast<double>(b.stamp_ns - a.stamp_ns);
-        sampled[l] = Packet{t, a.lineage_ns, in.config.type.interpolate(a.data.get(), b.data.get(), alpha)};
-      } else if (!in.held && !in.config.required) {
-        continue;  // an optional input with nothing at or before t yet is absent from this firing
-      } else if (!in.held && !in.queue.empty()) {
-        drop_driver_heads(DropReason::kNoSampleBefore);
-        retry = true;
-        break;
-      } else {
-        return false;  // waiting for the first sample, or for the one after t to interpolate
-      }
-    }
-    if (retry) continue;
-
-    // 4. NEAREST within tolerance, once the stream has reached t (so nothing nearer can still come).
-    for (int n : nearest_) {
-      Input& in = inputs_[n];
-      const int64_t tol = in.config.tolerance_ns;
-      while (!in.queue.empty() && in.queue.front().packet.stamp_ns < t - tol) drop_front(in, DropReason::kSuperseded);
-      if (in.queue.empty() || in.queue.back().packet.stamp_ns < t) return false;
-      const Queued* best = nullptr;
-      for (const Queued& q : in.queue) {
-        const int64_t err = std::llabs(q.packet.stamp_ns - t);
-        if (err <= tol && (!best || err < std::llabs(best->packet.stamp_ns - t))) best = &q;
-      }
-      if (!best) {
-        drop_driver_heads(DropReason::kNoMatchWithinTolerance);
-        retry = true;
-        break;
-      }
-      sampled[n] = best->packet;
-    }
-    if (retry) continue;
-
-    // Fire: consume the EXACT and WAIT_UNTIL packets; sampled ones stay available for later firings.
-    out->stamp_ns = t;
-    last_fired_ns_ = t;
-    out->oldest_arrival_ns = INT64_MAX;
-    out->oldest_arrival_wall_ns = INT64_MAX;
-    auto consume = [&](int index) {
-      Input& in = inputs_[index];
-      const Queued& q = in.queue.front();
-      out->inputs[index] = q.packet;
-      out->oldest_arrival_ns = std::min(out->oldest_arrival_ns, q.arrival_ns);
-      out->oldest_arrival_wall_ns = std::min(out->oldest_arrival_wall_ns, q.arrival_wall_ns);
-      in.queue.pop_front();
-    };
-    for (int d : drivers_) consume(d);
-    for (int w : wait_until_) consume(w);
-    out->lineage_ns = out->inputs[drivers_.front()].lineage_ns;
-    return true;
   }
 }
 

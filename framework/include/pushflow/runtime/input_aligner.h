@@ -65,6 +65,9 @@ class InputAligner {
 
   // Queues a packet (arrival_ns on the graph clock). Returns false when it was refused (and counted).
   bool push(int input, const Packet& packet, int64_t arrival_ns, int64_t arrival_wall_ns);
+  // Counts a packet the executor refused for this input before it reached the queue: received, and dropped for
+  // `reason` (e.g. kStampDecreased at the producer's port).
+  void refuse(int input, DropReason reason);
 
   // Non-source nodes: finds the next firing under the policies. Consumes what it uses; may drop packets that can
   // never be used (counted). Returns false while it has to wait for more input.
@@ -97,6 +100,19 @@ class InputAligner {
     int64_t last_stamp_ns = INT64_MIN;
     InputStats stats;
   };
+
+  // What each policy stage of try_take() concludes at the candidate firing time t.
+  enum class Stage {
+    kPass,   // this stage can fire at t (later stages decide the rest)
+    kWait,   // more input is needed before anything can fire
+    kRetry,  // packets were dropped; start again with a new t
+  };
+  Stage align_exact(int64_t* t);
+  Stage limit_rate(int64_t t);
+  Stage gate_wait_until(int64_t t);
+  Stage sample_latest_before(int64_t t, std::vector<Packet>* sampled);
+  Stage match_nearest(int64_t t, std::vector<Packet>* sampled);
+  void consume(int64_t t, Firing* out);
 
   void drop_front(Input& in, DropReason reason);
   void drop_driver_heads(DropReason reason);
