@@ -2,6 +2,10 @@
 // shutdown, checked deterministically through the test_recorder double.
 #include "test_util.h"
 
+#include <pushflow/pushflow.h>
+
+#include <spdlog/sinks/ostream_sink.h>
+
 #include <cmath>
 #include <map>
 
@@ -185,7 +189,7 @@ TEST(Executor, BlockThrottlesTheProducerWithoutDrops) {
 TEST(Executor, ShutdownAccountsForEveryQueuedPacket) {
   const auto report = run_text(slow_consumer_graph("DROP_OLDEST", 8, 0.5));
   const auto& e = edge(report, "slow.in");
-  EXPECT_EQ(report.end_reason, "duration");
+  EXPECT_EQ(report.end_reason, runtime::EndReason::kDuration);
   EXPECT_GT(drops(e, runtime::DropReason::kLeftAtShutdown), 0u);
   EXPECT_EQ(node(report, "slow").profile.invocations + e.stats.total_drops(), e.stats.received);
 }
@@ -219,7 +223,7 @@ node { name: "rec" plugin: "test_recorder" max_rate_hz: 10 param { key: "path" v
 TEST(Executor, EndOfStreamWhenEverySourceHasFinished) {
   const std::string path = temp_path("eos");
   const auto report = run_text(source("src", 100, 5) + recorder(path, R"(input { port: "a" from: "src.out" })"));
-  EXPECT_EQ(report.end_reason, "end_of_stream");
+  EXPECT_EQ(report.end_reason, runtime::EndReason::kEndOfStream);
   EXPECT_EQ(parse_records(path).size(), 5u);
 }
 
@@ -247,7 +251,7 @@ TEST(Executor, StallIsReportedWithWhatEachNodeWaitsFor) {
                                      input { port: "b" from: "once.out" policy: WAIT_UNTIL })"),
                &status);
   ASSERT_FALSE(status.ok());
-  EXPECT_EQ(report.end_reason, "stalled");
+  EXPECT_EQ(report.end_reason, runtime::EndReason::kStalled);
   EXPECT_NE(status.message().find("node 'rec': input 'a' (EXACT): 2/2 queued"), std::string::npos) << status.message();
   EXPECT_NE(status.message().find("(full, BLOCK)"), std::string::npos) << status.message();
   EXPECT_NE(status.message().find("input 'b' (WAIT_UNTIL): empty"), std::string::npos) << status.message();
@@ -292,11 +296,208 @@ TEST(Executor, WallClockRunsInRealTime) {
   const std::string path = temp_path("wall");
   const auto report = run_text("executor { clock: WALL duration_s: 0.3 }\n" + source("src", 100) +
                                recorder(path, R"(input { port: "a" from: "src.out" })"));
-  EXPECT_EQ(report.end_reason, "duration");
+  EXPECT_EQ(report.end_reason, runtime::EndReason::kDuration);
   EXPECT_GE(report.wall_time_ns, 300'000'000);
   const size_t n = parse_records(path).size();
   EXPECT_GE(n, 10u);  // 100 Hz for 0.3 s is 30 ticks; a loaded machine may lag behind, never run ahead
   EXPECT_LE(n, 32u);
+}
+
+// ---------------------------------------------------------------------------------------------------------------
+// Behaviour no plugin shows, through nodes defined here that take the place of a test_busy_relay ("in" -> "out").
+
+// Runs `text` with node `name` replaced by `node`; `g` keeps the graph (and its nodes) alive for the caller.
+Status run_replacing(const std::string& text, const std::string& name, Node* node, Loaded* g,
+                     runtime::RunReport* report) {
+  const Status s = load_text(text, g);
+  if (!s.ok()) return s;
+  g->graph.nodes[g->graph.node_index.at(name)].node = runtime::NodePtr(node, [](Node* n) { delete n; });
+  runtime::Executor executor(&g->graph);
+  return executor.run({}, report);
+}
+
+std::string relay_graph(const std::string& path, const std::string& executor = "") {
+  return executor + source("src", 100, 10) +
+         R"(node { name: "relay" plugin: "test_busy_relay" input { port: "in" from: "src.out" } })" +
+         recorder(path, R"(input { port: "a" from: "relay.out" })");
+}
+
+// Everything logged while it lives (node loggers are cloned from the default logger when a run starts).
+class CapturedLog {
+ public:
+  CapturedLog() : previous_(spdlog::default_logger()) {
+    spdlog::set_default_logger(
+        std::make_shared<spdlog::logger>("captured", std::make_shared<spdlog::sinks::ostream_sink_mt>(text_)));
+  }
+  ~CapturedLog() { spdlog::set_default_logger(previous_); }
+  std::string text() const { return text_.str(); }
+  size_t count(const std::string& what) const {
+    size_t n = 0;
+    const std::string t = text();
+    for (size_t at = t.find(what); at != std::string::npos; at = t.find(what, at + 1)) ++n;
+    return n;
+  }
+
+ private:
+  std::ostringstream text_;
+  std::shared_ptr<spdlog::logger> previous_;
+};
+
+// Emits each input twice: at its stamp, then 1 ns earlier, which breaks the port's timestamp order.
+class RewindingRelay : public Node {
+ public:
+  RewindingRelay() {
+    in_ = declare_input<msg::Scalar>("in", "value");
+    out_ = declare_output<msg::Scalar>("out", "the value at its stamp, then at stamp - 1 ns");
+  }
+  Status process(ProcessContext& ctx) override {
+    ctx.emit(out_, *ctx.input(in_), ctx.stamp_ns());
+    ctx.emit(out_, *ctx.input(in_), ctx.stamp_ns() - 1);
+    return Status::Ok();
+  }
+
+ private:
+  InputPort<msg::Scalar> in_;
+  OutputPort<msg::Scalar> out_;
+};
+
+TEST(Executor, DecreasingOutputStampsAreDroppedCountedAndLoggedOncePerPort) {
+  const std::string path = temp_path("rewind");
+  CapturedLog log;
+  Loaded g;
+  runtime::RunReport report;
+  const Status s = run_replacing(relay_graph(path), "relay", new RewindingRelay, &g, &report);
+  ASSERT_TRUE(s.ok()) << s.message();
+  EXPECT_EQ(parse_records(path).size(), 10u);
+  const auto& e = edge(report, "rec.a");
+  EXPECT_EQ(drops(e, runtime::DropReason::kStampDecreased), 10u);
+  EXPECT_EQ(e.stats.received, 20u);
+  EXPECT_EQ(node(report, "rec").profile.invocations + e.stats.total_drops(), e.stats.received);
+  EXPECT_EQ(log.count("is older than the previous"), 1u) << log.text();
+}
+
+// Throws something that is no std::exception from one of its lifecycle calls.
+class ThrowingRelay : public Node {
+ public:
+  enum class Where { kOpen, kProcess, kClose };
+  explicit ThrowingRelay(Where where) : where_(where) {
+    in_ = declare_input<msg::Scalar>("in", "value");
+    out_ = declare_output<msg::Scalar>("out", "the same value");
+  }
+  Status open(Context&) override {
+    if (where_ == Where::kOpen) throw 42;
+    return Status::Ok();
+  }
+  Status process(ProcessContext& ctx) override {
+    if (where_ == Where::kProcess && ctx.input(in_)->value() == 3) throw 42;
+    ctx.emit(out_, *ctx.input(in_));
+    return Status::Ok();
+  }
+  Status close(Context&) override {
+    if (where_ == Where::kClose) throw 42;
+    return Status::Ok();
+  }
+
+ private:
+  Where where_;
+  InputPort<msg::Scalar> in_;
+  OutputPort<msg::Scalar> out_;
+};
+
+TEST(Executor, OpenThrowingANonStdExceptionFailsTheRunAndNamesTheNode) {
+  Loaded g;
+  runtime::RunReport report;
+  const Status s =
+      run_replacing(relay_graph(temp_path("throw_open")), "relay", new ThrowingRelay(ThrowingRelay::Where::kOpen), &g,
+                    &report);
+  ASSERT_FALSE(s.ok());
+  EXPECT_NE(s.message().find("node 'relay' (plugin 'test_busy_relay') failed to open: unknown exception escaped open()"),
+            std::string::npos)
+      << s.message();
+  EXPECT_EQ(report.end_reason, runtime::EndReason::kNotRun);
+}
+
+TEST(Executor, CloseThrowingANonStdExceptionIsLoggedAndLaterNodesStillClose) {
+  const std::string path = temp_path("throw_close");
+  CapturedLog log;
+  Loaded g;
+  runtime::RunReport report;
+  const Status s = run_replacing(relay_graph(path), "relay", new ThrowingRelay(ThrowingRelay::Where::kClose), &g, &report);
+  ASSERT_TRUE(s.ok()) << s.message();
+  // The recorder comes after the relay and flushes its file in close(); `g` still holds it, so only its close wrote.
+  EXPECT_EQ(parse_records(path).size(), 10u);
+  EXPECT_EQ(log.count("node 'relay' (plugin 'test_busy_relay') failed to close: unknown exception escaped close()"),
+            1u)
+      << log.text();
+}
+
+TEST(Executor, ProcessThrowingANonStdExceptionIsCountedAndTheGraphGoesOn) {
+  const std::string path = temp_path("throw_process");
+  Loaded g;
+  runtime::RunReport report;
+  const Status s =
+      run_replacing(relay_graph(path), "relay", new ThrowingRelay(ThrowingRelay::Where::kProcess), &g, &report);
+  ASSERT_TRUE(s.ok()) << s.message();
+  EXPECT_EQ(node(report, "relay").profile.errors, 1u);
+  EXPECT_EQ(report.end_reason, runtime::EndReason::kEndOfStream);
+}
+
+// Asks the executor to stop when it sees the value 3.
+class StoppingRelay : public Node {
+ public:
+  StoppingRelay() {
+    in_ = declare_input<msg::Scalar>("in", "value");
+    out_ = declare_output<msg::Scalar>("out", "the same value");
+  }
+  Status process(ProcessContext& ctx) override {
+    if (ctx.input(in_)->value() == 3) ctx.request_stop("saw 3");
+    ctx.emit(out_, *ctx.input(in_));
+    return Status::Ok();
+  }
+
+ private:
+  InputPort<msg::Scalar> in_;
+  OutputPort<msg::Scalar> out_;
+};
+
+TEST(Executor, StopRequestIsTheEndReasonAndNamesTheNode) {
+  Loaded g;
+  runtime::RunReport report;
+  const std::string text = "executor { clock: SIM duration_s: 10 }\n" + source("src", 100) +
+                           R"(node { name: "relay" plugin: "test_busy_relay" input { port: "in" from: "src.out" } })" +
+                           recorder(temp_path("stop"), R"(input { port: "a" from: "relay.out" })");
+  ASSERT_TRUE(run_replacing(text, "relay", new StoppingRelay, &g, &report).ok());
+  EXPECT_EQ(report.end_reason, runtime::EndReason::kStopRequested);
+  EXPECT_EQ(report.stop_request, "relay: saw 3");
+  EXPECT_EQ(report.end_text(), "stopped by relay: saw 3");
+  EXPECT_LT(report.graph_time_ns, 1'000'000'000);  // long before the 10 s duration
+}
+
+TEST(Executor, EndReasonsHaveStableNames) {
+  using runtime::EndReason;
+  EXPECT_STREQ(runtime::to_string(EndReason::kNotRun), "not_run");
+  EXPECT_STREQ(runtime::to_string(EndReason::kDuration), "duration");
+  EXPECT_STREQ(runtime::to_string(EndReason::kEndOfStream), "end_of_stream");
+  EXPECT_STREQ(runtime::to_string(EndReason::kStopRequested), "stop_requested");
+  EXPECT_STREQ(runtime::to_string(EndReason::kInterrupted), "interrupted");
+  EXPECT_STREQ(runtime::to_string(EndReason::kStalled), "stalled");
+  runtime::RunReport report;
+  EXPECT_EQ(report.end_reason, EndReason::kNotRun);
+  report.end_reason = EndReason::kStalled;
+  EXPECT_EQ(report.end_text(), "stalled");
+}
+
+TEST(Executor, InterruptIsTheEndReason) {
+  Loaded g;
+  ASSERT_TRUE(load_text("executor { clock: SIM duration_s: 10 }\n" + source("src", 100), &g).ok());
+  const std::atomic<bool> interrupt{true};
+  runtime::RunOptions options;
+  options.interrupt = &interrupt;
+  runtime::Executor executor(&g.graph);
+  runtime::RunReport report;
+  ASSERT_TRUE(executor.run(options, &report).ok());
+  EXPECT_EQ(report.end_reason, runtime::EndReason::kInterrupted);
+  EXPECT_EQ(report.end_text(), "interrupted");
 }
 
 }  // namespace

@@ -82,7 +82,7 @@ int run_verb(const Args& args) {
     std::cerr << s.message() << "\n";
     return kRunFailed;
   }
-  if (report.end_reason == "interrupted") return kInterrupted;
+  if (report.end_reason == runtime::EndReason::kInterrupted) return kInterrupted;
   if (report.node_errors() > 0) {
     std::cerr << "pushflow run: nodes reported " << report.node_errors() << " errors (see the log and the table)\n";
     return kRunFailed;

@@ -116,7 +116,7 @@ int run_trials(const Args& args, int trials_per_combination) {
       runtime::Executor executor(&g.graph);
       runtime::RunReport report;
       const Status s = executor.run({}, &report);
-      t.end_reason = s.ok() ? report.end_reason : "failed: " + s.message();
+      t.end_reason = s.ok() ? report.end_text() : "failed: " + s.message();
       t.node_errors = report.node_errors();
       t.metrics = report.metrics;
       trials.push_back(std::move(t));

@@ -51,7 +51,7 @@ std::string drops_text(const InputStats& s) {
 }  // namespace
 
 void print_report_table(const RunReport& r, std::ostream& out) {
-  out << "\n" << r.graph_path << ": " << r.end_reason << " after " << ms(r.graph_time_ns) << " ms of " << r.clock
+  out << "\n" << r.graph_path << ": " << r.end_text() << " after " << ms(r.graph_time_ns) << " ms of " << r.clock
       << " time (" << ms(r.wall_time_ns) << " ms wall, " << r.threads << " threads)\n\n";
   if (!r.profiling) out << "(profiling disabled: only invocation counts)\n";
   out << std::left << std::setw(18) << "node" << std::setw(16) << "plugin" << std::right << std::setw(8) << "calls"
@@ -93,7 +93,7 @@ Status write_profile_json(const RunReport& r, const std::string& path) {
   if (!o) return StatusBuilder() << "cannot write profile " << path;
   o << "{\n  \"graph\": \"" << json_escape(r.graph_path) << "\",\n  \"clock\": \"" << r.clock
     << "\",\n  \"threads\": " << r.threads << ",\n  \"profiling\": " << (r.profiling ? "true" : "false")
-    << ",\n  \"end_reason\": \"" << json_escape(r.end_reason) << "\",\n  \"graph_time_ns\": " << r.graph_time_ns
+    << ",\n  \"end_reason\": \"" << json_escape(r.end_text()) << "\",\n  \"graph_time_ns\": " << r.graph_time_ns
     << ",\n  \"wall_time_ns\": " << r.wall_time_ns << ",\n  \"nodes\": [\n";
   for (size_t i = 0; i < r.nodes.size(); ++i) {
     const auto& n = r.nodes[i];

@@ -55,6 +55,18 @@ struct LatencyReport {
   Histogram latency_ns;
 };
 
+// Why a run ended.
+enum class EndReason {
+  kNotRun,         // the graph did not run (a node failed to open)
+  kDuration,       // graph time reached executor.duration_s
+  kEndOfStream,    // no source will tick again and nothing is in flight
+  kStopRequested,  // a node called request_stop(); RunReport::stop_request says which and why
+  kInterrupted,    // RunOptions::interrupt was set
+  kStalled,        // no node can make progress (a source held back by a full BLOCK queue); see stall_report
+};
+// "not_run", "duration", "end_of_stream", "stop_requested", "interrupted", "stalled".
+const char* to_string(EndReason reason);
+
 struct RunReport {
   std::string graph_path;
   std::string clock;
@@ -62,7 +74,8 @@ struct RunReport {
   bool profiling = true;
   int64_t graph_time_ns = 0;  // how far the graph clock got
   int64_t wall_time_ns = 0;
-  std::string end_reason;     // duration, end_of_stream, interrupted, stopped by NODE: reason, stalled
+  EndReason end_reason = EndReason::kNotRun;
+  std::string stop_request;   // kStopRequested: "NODE: reason", the first node that asked
   std::string stall_report;   // what each waiting node needs, when stalled or when work was left
   std::vector<NodeReport> nodes;
   std::vector<EdgeReport> edges;
@@ -70,6 +83,8 @@ struct RunReport {
   std::vector<TraceEvent> trace;
   std::map<std::string, double> metrics;  // "node.name" -> mean of what the node recorded
   uint64_t node_errors() const;
+  // The end reason for people: to_string(end_reason), or "stopped by NODE: reason".
+  std::string end_text() const;
 };
 
 struct RunOptions {

@@ -1,0 +1,36 @@
+// The contexts a node sees, and the figures nodes record through them.
+#include "executor_contexts.h"
+
+#include <algorithm>
+
+namespace pushflow::runtime::internal {
+
+void GraphRun::record_metric(const std::string& node, const std::string& name, double value) {
+  std::lock_guard<std::mutex> lock(metrics_mu);
+  auto& m = metrics[node + "." + name];
+  m.first += value;
+  ++m.second;
+}
+
+FiringContext::FiringContext(GraphRun* ex, NodeRt* node, const Firing* firing, std::vector<Packet>* outputs,
+                             std::vector<int>* ports)
+    : NodeContext(ex, node), firing_(firing), outputs_(outputs), ports_(ports) {
+  outputs_->clear();
+  ports_->clear();
+}
+
+void FiringContext::schedule_tick(int64_t t_ns) { next_tick_ = std::max(t_ns, ex_->now() + 1); }
+
+const Packet* FiringContext::input_packet(int index) const {
+  if (index < 0 || index >= static_cast<int>(firing_->inputs.size())) return nullptr;
+  const Packet& p = firing_->inputs[index];
+  return p.data ? &p : nullptr;
+}
+
+void FiringContext::emit_packet(int index, int64_t stamp_ns, std::shared_ptr<const void> data) {
+  PUSHFLOW_DEMAND(index >= 0 && index < static_cast<int>(node_->outputs.size()));
+  outputs_->push_back(Packet{stamp_ns, firing_->lineage_ns, std::move(data)});
+  ports_->push_back(index);
+}
+
+}  // namespace pushflow::runtime::internal
