@@ -131,5 +131,29 @@ node { name: "r" plugin: "scalar_relay" param { key: "gian" value: "2" } }
   EXPECT_NE(s.message().find("test.pbtxt:3: node 'r': required input 'in'"), std::string::npos) << s.message();
 }
 
+TEST(Validator, AGraphPastTheNodeLimitIsRefusedBeforeAnyNodeIsMade) {
+  std::string text;
+  for (int i = 0; i <= 10000; ++i) text += "node { name: \"n" + std::to_string(i) + "\" plugin: \"scalar_source\" }\n";
+  Loaded g;
+  const Status s = load_text(text, &g);
+  ASSERT_FALSE(s.ok());
+  EXPECT_NE(s.message().find("the graph has 10001 nodes; at most 10000 are supported"), std::string::npos)
+      << s.message().substr(0, 300);
+  EXPECT_TRUE(g.graph.nodes.empty());
+}
+
+TEST(Validator, AnOversizedGraphFileIsRefusedUnread) {
+  const std::string path = temp_path("huge_graph") + ".pbtxt";
+  {
+    std::ofstream out(path);
+    const std::string comment = "# " + std::string(1022, 'x') + "\n";
+    for (int i = 0; i < 9 * 1024; ++i) out << comment;  // 9 MiB
+  }
+  const Status s = validate_file(path);
+  ASSERT_FALSE(s.ok());
+  EXPECT_NE(s.message().find("is 9 MiB; at most 8 MiB are read"), std::string::npos) << s.message();
+  std::filesystem::remove(path);
+}
+
 }  // namespace
 }  // namespace pushflow::testing

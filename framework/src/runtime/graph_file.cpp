@@ -81,6 +81,9 @@ namespace fs = std::filesystem;
 
 // A graph file can extend another, which can extend another: a chain this long is surely a mistake.
 constexpr int kMaxExtendsDepth = 16;
+// Graph files are written by people or small scripts; one this large is a mistake, and parsing it would cost
+// gigabytes (the validator refuses more than 10000 nodes in any case).
+constexpr uintmax_t kMaxGraphFileBytes = 8u << 20;
 
 int find_node(const GraphFile& file, const std::string& name) {
   for (int i = 0; i < file.graph.node_size(); ++i)
@@ -206,6 +209,11 @@ Status load_graph_chain(const std::string& path, std::vector<std::string>* chain
   if (fs::is_directory(path)) return StatusBuilder() << "graph file " << path << " is a directory, not a .pbtxt file";
   std::ifstream in(path);
   if (!in) return StatusBuilder() << "cannot read graph file " << path;
+  std::error_code size_error;
+  if (const auto size = fs::file_size(path, size_error); !size_error && size > kMaxGraphFileBytes) {
+    return StatusBuilder() << "graph file " << path << " is " << size / (1024 * 1024) << " MiB; at most "
+                           << kMaxGraphFileBytes / (1024 * 1024) << " MiB are read";
+  }
   std::stringstream text;
   text << in.rdbuf();
   GraphFile file;

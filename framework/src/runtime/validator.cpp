@@ -3,6 +3,7 @@
 #include <pushflow/runtime/param_parse.h>
 
 #include <algorithm>
+#include <cmath>
 #include <functional>
 #include <set>
 #include <sstream>
@@ -14,6 +15,8 @@ constexpr uint32_t kDefaultQueueCapacity = 16;
 // Sampled inputs buffer high-rate streams (a 120 Hz pose read at 15 Hz frames that may wait for a prediction).
 constexpr uint32_t kDefaultSampledQueueCapacity = 64;
 constexpr uint32_t kMaxQueueCapacity = 1u << 20;
+// Each node costs its plugin instance, contexts and queues (tens of KB); a graph past this is a generated mistake.
+constexpr int kMaxNodes = 10000;
 
 std::string join_names(const std::vector<PortSpec>& ports) {
   std::string s;
@@ -170,7 +173,7 @@ void resolve_input(const graph::Input& in, const SourceLocation& where, const Gr
 }
 
 // The static part of "an input policy that can never fire".
-void check_policies(ResolvedNode* rn, Problems* problems) {
+void check_policies(int self, ResolvedNode* rn, Problems* problems) {
   const NodeContract& c = rn->contract();
   bool any_connected = false, any_exact = false;
   for (size_t i = 0; i < rn->inputs.size(); ++i) {
@@ -180,6 +183,11 @@ void check_policies(ResolvedNode* rn, Problems* problems) {
     const graph::Input& s = ri.spec;
     const std::string port = "input '" + c.inputs[i].name + "': ";
     if (s.policy() == graph::EXACT) any_exact = true;
+    if (s.policy() == graph::EXACT && self == ri.from_node) {
+      problems->add(ri.location, rn->name) << port << "comes from the node's own output " << s.from()
+                                           << " with policy EXACT: the node would need its own output to fire, so "
+                                              "it never fires";
+    }
     if (s.interpolate() && s.policy() != graph::LATEST_BEFORE)
       problems->add(ri.location, rn->name) << port << "interpolate needs policy LATEST_BEFORE";
     if (s.interpolate() && !c.inputs[i].type.interpolate)
@@ -252,11 +260,20 @@ Status validate_graph(const GraphFile& file, PluginLoader& loader, ResolvedGraph
   out->profiler = g.profiler();
 
   if (g.node_size() == 0) problems.add(file.file_location, "") << "the graph has no nodes";
+  if (g.node_size() > kMaxNodes) {
+    problems.add(file.file_location, "") << "the graph has " << g.node_size() << " nodes; at most " << kMaxNodes
+                                         << " are supported";
+    return problems.status();
+  }
   const auto& ex = g.executor();
   if (ex.threads() < 0 || ex.threads() > 256)
     problems.add(file.file_location, "") << "executor.threads " << ex.threads() << " is out of range [0, 256]";
-  if (ex.duration_s() < 0) problems.add(file.file_location, "") << "executor.duration_s must be >= 0";
-  if (ex.stall_timeout_s() < 0) problems.add(file.file_location, "") << "executor.stall_timeout_s must be >= 0";
+  if (!(std::isfinite(ex.duration_s()) && ex.duration_s() >= 0))
+    problems.add(file.file_location, "") << "executor.duration_s must be a finite number >= 0, got " << ex.duration_s();
+  if (!(std::isfinite(ex.stall_timeout_s()) && ex.stall_timeout_s() >= 0)) {
+    problems.add(file.file_location, "") << "executor.stall_timeout_s must be a finite number >= 0, got "
+                                         << ex.stall_timeout_s();
+  }
 
   // Nodes: names and plugins.
   out->nodes.resize(g.node_size());
@@ -307,7 +324,7 @@ Status validate_graph(const GraphFile& file, PluginLoader& loader, ResolvedGraph
                                            << ") is not connected";
       }
     }
-    check_policies(&rn, &problems);
+    check_policies(i, &rn, &problems);
   }
   if (problems.empty()) check_cycles(*out, &problems);
   // Bound parameters (Node::bind_param) hold the graph's values from here on, before open().
