@@ -20,7 +20,7 @@ TEST(Sdk, RelayMultipliesByItsGainAndKeepsTheStamp) {
   runtime::PluginLoader loader(test_search_path());
   auto node = load_node(loader, "scalar_relay");
   ASSERT_TRUE(node);
-  FakeProcessContext ctx(node->contract());
+  FakeProcessContext ctx(*node);  // writes parameters into the node's bound fields
   ctx.set_param("gain", 2.5);
   ASSERT_TRUE(node->open(ctx).ok());
   msg::Scalar in;
@@ -58,14 +58,14 @@ TEST(Sdk, SourceSchedulesItsNextTickAndEndsItsStream) {
   auto node = load_node(loader, "scalar_source");
   ASSERT_TRUE(node);
   EXPECT_TRUE(node->contract().is_source);
-  FakeProcessContext ctx(node->contract());
+  FakeProcessContext ctx(*node);
   ctx.set_param("count", int64_t{2});
   ctx.set_param("rate_hz", 10.0);
   ASSERT_TRUE(node->open(ctx).ok());
   ASSERT_TRUE(node->process(ctx).ok());
   ASSERT_TRUE(ctx.next_tick_ns().has_value());
   EXPECT_EQ(*ctx.next_tick_ns(), 100'000'000);
-  FakeProcessContext last(node->contract());
+  FakeProcessContext last(node->contract());  // from the contract: the node's bound parameters stay as set
   ASSERT_TRUE(node->process(last).ok());
   EXPECT_FALSE(last.next_tick_ns().has_value());  // two values emitted: the stream has ended
 }
