@@ -35,33 +35,29 @@ BopPlayerNode::BopPlayerNode() {
   scene_id_ = declare_output<msg::Scalar>("scene_id", "BOP scene id of the frame");
   im_id_ = declare_output<msg::Scalar>("im_id", "BOP image id of the frame");
   dataset_dir_ = declare_required_param<std::string>("dataset_dir", "BOP dataset folder (holds camera.json)");
-  split_ = declare_param<std::string>("split", "test", "split folder to play (test, train, ...)");
-  scenes_ = declare_param<std::vector<double>>("scenes", {}, "scene ids to play; empty = every scene", {0, 1e6});
-  obj_id_ = declare_param<int64_t>("obj_id", 1, "object whose instance each frame carries", {1, 1e6});
-  max_images_ = declare_param<int64_t>("max_images", 0, "images to play at most; 0 = all", {0, 1e9});
-  min_visib_fract_ = declare_param<double>("min_visib_fract", 0.1,
-                                           "instances less visible are skipped (scene_gt_info.json); 0 = no filter",
-                                           {0, 1});
-  rate_hz_ = declare_param<double>("rate_hz", 30.0, "frame rate of the synthetic stamps, Hz", {1e-3, 1e9});
-  stop_at_end_ = declare_param<bool>("stop_at_end", true, "ask the graph to stop after the last image");
+  BopSplitOptions& dataset = options_.dataset;
+  bind_param("split", &dataset.split, "split folder to play (test, train, ...)");
+  bind_param("scenes", &options_.scenes, "scene ids to play; empty = every scene", {0, 1e6});
+  bind_param("obj_id", &dataset.obj_id, "object whose instance each frame carries", {1, 1e6});
+  bind_param("max_images", &dataset.max_images, "images to play at most; 0 = all", {0, 1e9});
+  bind_param("min_visib_fract", &dataset.min_visib_fract,
+             "instances less visible are skipped (scene_gt_info.json); 0 = no filter", {0, 1});
+  bind_param("rate_hz", &options_.rate_hz, "frame rate of the synthetic stamps, Hz", {1e-3, 1e9});
+  bind_param("stop_at_end", &options_.stop_at_end, "ask the graph to stop after the last image");
 }
 
 Status BopPlayerNode::open(Context& ctx) {
-  BopSplitOptions options;
+  BopSplitOptions options = options_.dataset;
   options.dataset_dir = ctx.param(dataset_dir_);
-  options.split = ctx.param(split_);
   PF_CHECK(!options.dataset_dir.empty()) << "parameter 'dataset_dir' is empty";
   PF_CHECK(!options.split.empty()) << "parameter 'split' is empty";
-  for (double s : ctx.param(scenes_)) {
+  for (double s : options_.scenes) {
     PF_CHECK(s == std::floor(s)) << "parameter 'scenes': " << s << " is not a scene id";
     options.scenes.push_back(static_cast<int>(s));
   }
-  options.obj_id = static_cast<int>(ctx.param(obj_id_));
-  options.min_visib_fract = ctx.param(min_visib_fract_);
-  options.max_images = ctx.param(max_images_);
   BopSplitCounts counts;
   PF_RETURN_IF_ERROR(load_bop_split(options, &frames_, &counts));
-  period_ns_ = std::max<int64_t>(1, std::llround(1e9 / ctx.param(rate_hz_)));
+  period_ns_ = std::max<int64_t>(1, std::llround(1e9 / options_.rate_hz));
   ctx.log().info("playing {} image(s) of object {} from {} scene(s) of '{}/{}' ({} below min_visib_fract {}, {} "
                  "further instance(s) of the object left out)",
                  frames_.size(), options.obj_id, counts.scenes, options.dataset_dir, options.split,
@@ -76,8 +72,8 @@ Status BopPlayerNode::process(ProcessContext& ctx) {
   ++next_;
   if (next_ < frames_.size()) {
     ctx.schedule_tick(static_cast<int64_t>(next_) * period_ns_);
-  } else if (ctx.param(stop_at_end_)) {
-    ctx.request_stop("bop_player: split '" + ctx.param(split_) + "' done (" + std::to_string(frames_.size()) +
+  } else if (options_.stop_at_end) {
+    ctx.request_stop("bop_player: split '" + options_.dataset.split + "' done (" + std::to_string(frames_.size()) +
                      " images)");
   }
 

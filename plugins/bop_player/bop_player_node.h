@@ -31,7 +31,15 @@ namespace pushflow::bop_player {
 
 class BopPlayerNode : public Node {
  public:
+  struct Options {
+    BopSplitOptions dataset;     // split, obj_id, min_visib_fract, max_images (dataset_dir is a required parameter)
+    std::vector<double> scenes;  // scene ids to play; empty: every scene
+    double rate_hz = 30.0;       // frame rate of the synthetic stamps, Hz
+    bool stop_at_end = true;     // ask the graph to stop after the last image
+  };
+
   BopPlayerNode();
+  const Options& options() const { return options_; }
   Status open(Context& ctx) override;
   Status process(ProcessContext& ctx) override;
   Status close(Context& ctx) override;
@@ -41,11 +49,8 @@ class BopPlayerNode : public Node {
   OutputPort<msg::CameraInfo> camera_info_;
   OutputPort<msg::Pose> robot_pose_, object_pose_gt_;
   OutputPort<msg::Scalar> scene_id_, im_id_;
-  Param<std::string> dataset_dir_, split_;
-  Param<std::vector<double>> scenes_;
-  Param<int64_t> obj_id_, max_images_;
-  Param<double> min_visib_fract_, rate_hz_;
-  Param<bool> stop_at_end_;
+  Param<std::string> dataset_dir_;  // required: no default to bind to
+  Options options_;
 
   std::vector<BopFrame> frames_;
   int64_t period_ns_ = 0;

@@ -96,7 +96,7 @@ class TinyBopDataset : public ::testing::Test {
   };
   Run run(const std::map<std::string, pushflow::ParamValue>& params) {
     Run r;
-    r.ctx = std::make_unique<FakeProcessContext>(node_.contract(), "player");
+    r.ctx = std::make_unique<FakeProcessContext>(node_, "player");
     r.ctx->set_param("dataset_dir", root_.string());
     for (const auto& [k, v] : params) r.ctx->set_param(k, v);
     r.open = node_.open(*r.ctx);
@@ -241,7 +241,7 @@ TEST_F(TinyBopDataset, ScenesMaxImagesAndVisibilityFilter) {
   EXPECT_EQ(ids(*scene5.ctx), (std::vector<std::pair<int, int>>{{5, 4}, {5, 6}}));
 
   BopPlayerNode fresh_all;
-  FakeProcessContext ctx(fresh_all.contract());
+  FakeProcessContext ctx(fresh_all);
   ctx.set_param("dataset_dir", root_.string());
   ctx.set_param("min_visib_fract", 0.0);
   ctx.set_param("max_images", int64_t{3});
@@ -253,7 +253,7 @@ TEST_F(TinyBopDataset, ScenesMaxImagesAndVisibilityFilter) {
   EXPECT_EQ(ids(ctx), (std::vector<std::pair<int, int>>{{2, 0}, {2, 1}, {2, 3}}));
 
   BopPlayerNode strict;
-  FakeProcessContext strict_ctx(strict.contract());
+  FakeProcessContext strict_ctx(strict);
   strict_ctx.set_param("dataset_dir", root_.string());
   strict_ctx.set_param("min_visib_fract", 0.9);
   ASSERT_TRUE(strict.open(strict_ctx).ok());
@@ -262,7 +262,7 @@ TEST_F(TinyBopDataset, ScenesMaxImagesAndVisibilityFilter) {
   EXPECT_TRUE(strict_ctx.stop_reason());
 
   BopPlayerNode nothing;
-  FakeProcessContext nothing_ctx(nothing.contract());
+  FakeProcessContext nothing_ctx(nothing);
   nothing_ctx.set_param("dataset_dir", root_.string());
   nothing_ctx.set_param("min_visib_fract", 0.9);
   nothing_ctx.set_param("scenes", std::vector<double>{2});
@@ -273,7 +273,7 @@ TEST_F(TinyBopDataset, ScenesMaxImagesAndVisibilityFilter) {
 
 TEST_F(TinyBopDataset, WithoutStopAtEndTheStreamJustEnds) {
   BopPlayerNode node;
-  FakeProcessContext ctx(node.contract());
+  FakeProcessContext ctx(node);
   ctx.set_param("dataset_dir", root_.string());
   ctx.set_param("stop_at_end", false);
   ctx.set_param("max_images", int64_t{1});
@@ -287,7 +287,7 @@ TEST_F(TinyBopDataset, WithoutStopAtEndTheStreamJustEnds) {
 // Opens a player on the dataset and returns the error message ("" when it opened).
 std::string open_error(BopPlayerNode& node, const fs::path& root,
                        const std::map<std::string, pushflow::ParamValue>& params = {}) {
-  FakeProcessContext ctx(node.contract());
+  FakeProcessContext ctx(node);
   ctx.set_param("dataset_dir", root.string());
   for (const auto& [k, v] : params) ctx.set_param(k, v);
   const Status s = node.open(ctx);

@@ -3,7 +3,7 @@
 #include "detection_decoder.h"
 #include "letterbox.h"
 
-#include "surface_codes/asset_path.h"
+#include <pushflow/assets.h>
 
 #include <opencv2/core/utility.hpp>
 #include <spdlog/spdlog.h>
@@ -26,30 +26,31 @@ std::string with_score(const std::string& prefix, double score, const std::strin
 }  // namespace
 
 CnnDetectorNode::CnnDetectorNode() {
-  image_ = declare_input<ImageFrame>("image", "camera frame, RGB8, any size; drives the node (EXACT)");
+  image_ = declare_input<ImageFrame>("image", "camera frame, RGB8, any size; drives the node");
   roi_image_ = declare_output<ImageFrame>("roi_image", "size x size crop around the detected object; valid RoIs only");
   roi_ = declare_output<msg::Roi>("roi", "RoI geometry: image = (x0, y0) + roi * scale (pixel centres); valid flag");
   score_ = declare_output<msg::Scalar>("score", "the frame's best detection score (sigmoid of the heatmap logit)");
 
-  model_ = declare_param<std::string>("model", "plugins/cnn_detector/assets/cnn_detector.model.pbtxt",
-                                      "model card (.model.pbtxt) naming the detector's ONNX network (relative "
-                                      "paths: working directory, then the source tree)");
-  threads_ = declare_param<int64_t>("threads", 1, "OpenCV threads (cv::setNumThreads: process-wide)", {1, 64});
-  min_score_ = declare_param<double>("min_score", 0.3, "best scores below it give no RoI", {0.0, 1.0});
-  pad_ratio_ =
-      declare_param<double>("pad_ratio", 1.5, "side of the RoI over the larger side of the 2D box", {1.0, 10.0});
-  size_ = declare_param<int64_t>("size", 256, "RoI image side, pixels (the pose network's input size)", {8, 4096});
-  pad_value_ = declare_param<double>("pad_value", 0.0, "value of RoI pixels outside the image", {0.0, 65535.0});
-  warmup_runs_ = declare_param<int64_t>("warmup_runs", 2, "forward passes of a zero input at open", {1, 10});
+  bind_param("model", &options_.model,
+             "model card (.model.pbtxt) naming the detector's ONNX network (relative paths: working directory, then "
+             "the source tree)");
+  bind_param("threads", &options_.threads, "OpenCV threads (cv::setNumThreads: process-wide)", {1, 64});
+  bind_param("min_score", &options_.min_score, "best scores below it give no RoI", {0.0, 1.0});
+  bind_param("pad_ratio", &options_.roi.pad_ratio, "side of the RoI over the larger side of the 2D box", {1.0, 10.0});
+  bind_param("size", &options_.roi.size, "RoI image side, pixels (the pose network's input size)", {8, 4096});
+  bind_param("pad_value", &options_.roi.pad_value, "value of RoI pixels outside the image", {0.0, 65535.0});
+  bind_param("warmup_runs", &options_.warmup_runs, "forward passes of a zero input at open", {1, 10});
 }
 
 Status CnnDetectorNode::open(Context& ctx) {
-  PF_RETURN_IF_ERROR(model_card::read_model_card(surface_codes::resolve_asset_path(ctx.param(model_)), &card_));
+  std::string card_path;
+  PF_RETURN_IF_ERROR(resolve_path(options_.model, &card_path));
+  PF_RETURN_IF_ERROR(model_card::read_model_card(card_path, &card_));
   DetectorShape shape;
   PF_RETURN_IF_ERROR(detector_shape_from_card(card_, &shape));
   PF_RETURN_IF_ERROR(model_card::check_onnx_sha256(card_));
-  cv::setNumThreads(static_cast<int>(ctx.param(threads_)));
-  Status loaded = net_.load(card_.onnx_path, shape, static_cast<int>(ctx.param(warmup_runs_)));
+  cv::setNumThreads(options_.threads);
+  Status loaded = net_.load(card_.onnx_path, shape, options_.warmup_runs);
   if (!loaded.ok()) return loaded.prepend("model card " + card_.path + ": ");
   ctx.log().info("detector '{}' ({}): {} x {} in, {} x {} x {} out", card_.card.name(), card_.onnx_path,
                  shape.input_width, shape.input_height, kOutputChannels, shape.input_height / kOutputStride,
@@ -62,7 +63,7 @@ void CnnDetectorNode::emit_invalid(ProcessContext& ctx, Reason reason, const std
   if (count <= 3 || count % 100 == 0) {
     ctx.log().warn("frame at {} ns: no RoI, {} ({} such frames so far)", ctx.stamp_ns(), status, count);
   }
-  pose_to_bbox::emit_no_roi(ctx, {roi_image_, roi_}, static_cast<int>(ctx.param(size_)), status);
+  pose_to_bbox::emit_no_roi(ctx, {roi_image_, roi_}, options_.roi.size, status);
 }
 
 Status CnnDetectorNode::process(ProcessContext& ctx) {
@@ -90,14 +91,12 @@ Status CnnDetectorNode::process(ProcessContext& ctx) {
   }
 
   const pose_to_bbox::ImageBox box = letterbox.to_frame(detection.box);
-  if (detection.score < ctx.param(min_score_)) {
+  if (detection.score < options_.min_score) {
     emit_invalid(ctx, kLowScore, with_score("no detection (best score ", detection.score, ")"));
   } else if (!pose_to_bbox::overlaps_image(box, frame.cols, frame.rows)) {
     emit_invalid(ctx, kOutsideImage, with_score("detected box is outside the image (score ", detection.score, ")"));
   } else {
-    const pose_to_bbox::RoiOptions options{ctx.param(pad_ratio_), static_cast<int>(ctx.param(size_)),
-                                           ctx.param(pad_value_)};
-    pose_to_bbox::emit_roi(ctx, {roi_image_, roi_}, *image, box, options,
+    pose_to_bbox::emit_roi(ctx, {roi_image_, roi_}, *image, box, options_.roi,
                            with_score("ok, score ", detection.score, ""));
     score_sum_ += detection.score;
   }

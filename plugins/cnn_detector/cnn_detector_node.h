@@ -3,7 +3,7 @@
 // (CenterNet-style, one object) runs on every whole camera frame with OpenCV DNN on the CPU; its box becomes a RoI
 // made exactly as pose_to_bbox makes one, so either node can feed zebrapose with one node edit in a graph.
 //
-//   inputs:  image      pushflow::ImageFrame  the camera frame, CV_8UC3 RGB, any size (EXACT: drives the node)
+//   inputs:  image      pushflow::ImageFrame  the camera frame, CV_8UC3 RGB, any size (drives the node)
 //   outputs: roi_image  pushflow::ImageFrame  size x size crop (the frame's camera, K unchanged); only for a valid RoI
 //            roi        msg::Roi              where the crop lies (surface_codes/roi_geometry.h); valid = false with
 //                                             a status when there is no RoI
@@ -41,7 +41,18 @@ namespace pushflow::cnn_detector {
 
 class CnnDetectorNode : public Node {
  public:
+  struct Options {
+    // Model card (.model.pbtxt) naming the detector's ONNX network (relative paths: working directory, then the
+    // source tree).
+    std::string model = "plugins/cnn_detector/assets/cnn_detector.model.pbtxt";
+    int threads = 1;                  // OpenCV threads (cv::setNumThreads: process-wide)
+    double min_score = 0.3;           // best scores below it give no RoI
+    pose_to_bbox::RoiOptions roi;     // pad_ratio, size, pad_value: the RoI as pose_to_bbox makes it
+    int warmup_runs = 2;              // forward passes of a zero input at open
+  };
+
   CnnDetectorNode();
+  const Options& options() const { return options_; }
 
   Status open(Context& ctx) override;
   Status process(ProcessContext& ctx) override;
@@ -67,13 +78,7 @@ class CnnDetectorNode : public Node {
   OutputPort<msg::Roi> roi_;
   OutputPort<msg::Scalar> score_;
 
-  Param<std::string> model_;
-  Param<int64_t> threads_;
-  Param<double> min_score_;
-  Param<double> pad_ratio_;
-  Param<int64_t> size_;
-  Param<double> pad_value_;
-  Param<int64_t> warmup_runs_;
+  Options options_;
 
   model_card::ModelCardFile card_;
   DetectorNet net_;

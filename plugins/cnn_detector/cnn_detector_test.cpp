@@ -271,7 +271,7 @@ class CnnDetectorNodeTest : public ::testing::Test {
 
   static constexpr int64_t kStamp = 3'000'000'000;
   CnnDetectorNode node_;
-  OrderRecordingContext ctx_{node_.contract(), "detector"};
+  OrderRecordingContext ctx_{node_, "detector"};
   ImageFrame frame_;
 };
 
@@ -399,7 +399,7 @@ TEST_F(CnnDetectorNodeTest, OpenNamesAMissingCard) {
 
 TEST_F(CnnDetectorNodeTest, OpenWithTheDefaultCardLoadsTheShippedModel) {
   CnnDetectorNode node;
-  FakeProcessContext ctx(node.contract(), "detector");
+  FakeProcessContext ctx(node, "detector");
   const Status status = node.open(ctx);  // card, checksum, import, warm-up and output shape
   EXPECT_TRUE(status.ok()) << status.message();
 }

@@ -2,12 +2,12 @@
 
 #include "overlay_drawing.h"
 
-#include "surface_codes/asset_path.h"
 #include "surface_codes/message_geometry.h"
 #include "surface_codes/roi_geometry.h"
 #include "surface_codes/triangle_mesh.h"
 
 #include <opencv2/imgcodecs.hpp>
+#include <pushflow/assets.h>
 #include <opencv2/imgproc.hpp>
 
 #include <cmath>
@@ -21,54 +21,54 @@
 namespace pushflow::pose_overlay {
 
 PoseOverlayNode::PoseOverlayNode() {
-  image_ = declare_input<ImageFrame>("image", "the full camera frame (RGB8) with K and T_R_C; EXACT: drives");
+  image_ = declare_input<ImageFrame>("image", "the full camera frame (RGB8) with K and T_R_C; drives");
   estimate_ = declare_input<msg::Pose>(
       "estimate_camera",
-      "T_C_O estimated for the frame (pnp.object_pose_camera): EXACT to draw only frames with a pose, LATEST_BEFORE "
-      "when pnp_status drives; used only at the frame's stamp",
-      /*required=*/false);
+      "T_C_O estimated for the frame (pnp.object_pose_camera); used only at the frame's stamp (wired EXACT: only "
+      "frames with a pose are drawn)",
+      InputWiring::latest_before().optional());
   pnp_status_ = declare_input<msg::Scalar>(
-      "pnp_status", "pnp.status (one per answered frame, 0 = no pose); wire EXACT to draw frames without a pose too",
-      false);
-  roi_ = declare_input<msg::Roi>("roi", "the frame's RoI (pose_to_bbox.roi); wire LATEST_BEFORE", false);
-  truth_ = declare_input<msg::Pose>("truth", "ground-truth T_W_O; wire LATEST_BEFORE interpolate: true", false);
-  robot_pose_ = declare_input<msg::Pose>(
-      "robot_pose", "T_W_R at the frame, needed with truth; wire LATEST_BEFORE interpolate: true", false);
-  camera_info_ = declare_input<msg::CameraInfo>(
-      "camera_info", "K and T_R_C; wire LATEST_BEFORE; else the image's own camera", false);
+      "pnp_status", "pnp.status (one per answered frame, 0 = no pose); frames without a pose are drawn too",
+      InputWiring::exact().optional());
+  roi_ = declare_input<msg::Roi>("roi", "the frame's RoI (pose_to_bbox.roi)", InputWiring::latest_before().optional());
+  truth_ = declare_input<msg::Pose>("truth", "ground-truth T_W_O", InputWiring::latest_before().interpolated().optional());
+  robot_pose_ = declare_input<msg::Pose>("robot_pose", "T_W_R at the frame, needed with truth",
+                                         InputWiring::latest_before().interpolated().optional());
+  camera_info_ = declare_input<msg::CameraInfo>("camera_info", "K and T_R_C; else the image's own camera",
+                                                InputWiring::latest_before().optional());
 
-  out_dir_ = declare_param<std::string>("out_dir", "pushflow_output/overlays", "folder for overlay_NNNN.png");
-  save_every_n_ = declare_param<int64_t>("save_every_n", 5, "draw and save one frame in n; 0 = none", {0, 100000});
-  max_frames_ = declare_param<int64_t>("max_frames", 30, "overlays written at most; 0 = unlimited", {0, 1e9});
-  model_ = declare_param<std::string>("model", "plugins/sim_world/assets/obj_000001.ply",
-                                      "object model PLY whose bounding box is drawn (relative paths: working "
-                                      "directory, then the source tree)");
-  model_metres_per_unit_ = declare_param<double>("model_metres_per_unit", 0.001,
-                                                 "metres per model unit (BOP models are in millimetres)", {1e-6, 1e3});
-  inset_px_ = declare_param<int64_t>("inset_px", 160, "side of the RoI inset at the top-right corner, px; 0 = none",
-                                     {0, 4096});
+  bind_param("out_dir", &options_.out_dir, "folder for overlay_NNNN.png");
+  bind_param("save_every_n", &options_.save_every_n, "draw and save one frame in n; 0 = none", {0, 100000});
+  bind_param("max_frames", &options_.max_frames, "overlays written at most; 0 = unlimited", {0, 1e9});
+  bind_param("model", &options_.model,
+             "object model PLY whose bounding box is drawn: a path or a shared asset name (pushflow/assets.h)");
+  bind_param("model_metres_per_unit", &options_.model_metres_per_unit,
+             "metres per model unit (BOP models are in millimetres)", {1e-6, 1e3});
+  bind_param("inset_px", &options_.inset_px, "side of the RoI inset at the top-right corner, px; 0 = none",
+             {0, 4096});
 }
 
 Status PoseOverlayNode::open(Context& ctx) {
-  const std::string path = surface_codes::resolve_asset_path(ctx.param(model_));
+  std::string path;
+  PF_RETURN_IF_ERROR(resolve_path(options_.model, &path));
   surface_codes::TriangleMesh mesh;
   PF_RETURN_IF_ERROR(
-      surface_codes::read_ply_mesh(path, ctx.param(model_metres_per_unit_), &mesh).prepend("parameter 'model': "));
+      surface_codes::read_ply_mesh(path, options_.model_metres_per_unit, &mesh).prepend("parameter 'model': "));
   corners_O_ = mesh.bounding_box_corners_m();
   axis_length_m_ = 0.5 * (mesh.max_corner_m() - mesh.min_corner_m()).minCoeff();
 
-  dir_ = ctx.param(out_dir_);
-  if (ctx.param(save_every_n_) > 0) {
+  const std::string& dir = options_.out_dir;
+  if (options_.save_every_n > 0) {
     std::error_code ec;
-    std::filesystem::create_directories(dir_, ec);
-    PF_CHECK(!ec) << "parameter 'out_dir': cannot create " << dir_ << ": " << ec.message();
-    PF_CHECK(std::filesystem::is_directory(dir_, ec)) << "parameter 'out_dir': " << dir_ << " is not a folder";
+    std::filesystem::create_directories(dir, ec);
+    PF_CHECK(!ec) << "parameter 'out_dir': cannot create " << dir << ": " << ec.message();
+    PF_CHECK(std::filesystem::is_directory(dir, ec)) << "parameter 'out_dir': " << dir << " is not a folder";
   }
   return Status::Ok();
 }
 
 Status PoseOverlayNode::process(ProcessContext& ctx) {
-  const int64_t frame = frames_++, every_n = ctx.param(save_every_n_), max_frames = ctx.param(max_frames_);
+  const int64_t frame = frames_++, every_n = options_.save_every_n, max_frames = options_.max_frames;
   if (every_n == 0 || frame % every_n != 0 || (max_frames > 0 && written_ >= max_frames)) return Status::Ok();
   const ImageFrame* image = ctx.input(image_);
   if (!image) return Status::Error("fired without an image");
@@ -110,7 +110,7 @@ Status PoseOverlayNode::process(ProcessContext& ctx) {
 
   cv::Mat bgr;
   cv::cvtColor(image->pixels, bgr, cv::COLOR_RGB2BGR);
-  const int inset_px = static_cast<int>(ctx.param(inset_px_));
+  const int inset_px = options_.inset_px;
   cv::Mat inset;
   if (roi && inset_px > 0) inset = crop_square(bgr, *roi, inset_px);  // before anything is drawn over it
 
@@ -150,7 +150,7 @@ Status PoseOverlayNode::process(ProcessContext& ctx) {
 
   char name[32];
   std::snprintf(name, sizeof(name), "overlay_%04lld.png", static_cast<long long>(written_));
-  const std::string path = (std::filesystem::path(dir_) / name).string();
+  const std::string path = (std::filesystem::path(options_.out_dir) / name).string();
   bool written = false;
   std::string why;
   try {
@@ -164,7 +164,7 @@ Status PoseOverlayNode::process(ProcessContext& ctx) {
 }
 
 Status PoseOverlayNode::close(Context& ctx) {
-  ctx.log().info("wrote {} overlays in {} ({} frames seen)", written_, dir_, frames_);
+  ctx.log().info("wrote {} overlays in {} ({} frames seen)", written_, options_.out_dir, frames_);
   return Status::Ok();
 }
 

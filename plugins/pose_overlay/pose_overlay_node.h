@@ -1,15 +1,15 @@
 #pragma once
 // pose_overlay: a sink that saves camera frames with the vision pipeline drawn on them, for demos and papers.
 //
-//   inputs:  image            pushflow::ImageFrame the full camera frame (RGB8) with K and T_R_C (EXACT: drives)
-//            estimate_camera  msg::Pose            T_C_O estimated for the frame (pnp.object_pose_camera); EXACT
-//                                                  (drives with image), or LATEST_BEFORE when pnp_status drives
+//   inputs:  image            pushflow::ImageFrame the full camera frame (RGB8) with K and T_R_C (drives)
+//            estimate_camera  msg::Pose            T_C_O estimated for the frame (pnp.object_pose_camera), the
+//                                                  latest; a graph that wires it EXACT draws only frames with a pose
 //            pnp_status       msg::Scalar          optional: pnp.status (one per frame pnp answered, 0 = no pose);
-//                                                  EXACT, so frames without a pose are drawn too
-//            roi              msg::Roi             optional: the frame's RoI (LATEST_BEFORE)
-//            truth            msg::Pose            optional: T_W_O ground truth (LATEST_BEFORE, interpolate: true)
-//            robot_pose       msg::Pose            optional, needed with truth: T_W_R (LATEST_BEFORE, interpolate)
-//            camera_info      msg::CameraInfo      optional: K and T_R_C (LATEST_BEFORE); else the image's camera
+//                                                  drives with image, so frames without a pose are drawn too
+//            roi              msg::Roi             optional: the frame's RoI (the latest)
+//            truth            msg::Pose            optional: T_W_O ground truth (interpolated at the frame)
+//            robot_pose       msg::Pose            optional, needed with truth: T_W_R (interpolated at the frame)
+//            camera_info      msg::CameraInfo      optional: K and T_R_C (the latest); else the image's camera
 //   outputs: none; writes out_dir/overlay_NNNN.png
 //
 // Per drawn frame: the RoI square (yellow), the estimate as the projected wireframe of the model's bounding box
@@ -24,11 +24,11 @@
 //     param { key: "out_dir" value: "demo_output/overlays" }
 //     input { port: "image" from: "world.image" queue { capacity: 8 overflow: DROP_OLDEST } }
 //     input { port: "pnp_status" from: "pnp.status" }
-//     input { port: "estimate_camera" from: "pnp.object_pose_camera" policy: LATEST_BEFORE }
-//     input { port: "roi" from: "roi.roi" policy: LATEST_BEFORE }
-//     input { port: "truth" from: "world.object_pose_gt" policy: LATEST_BEFORE interpolate: true }
-//     input { port: "robot_pose" from: "world.robot_pose" policy: LATEST_BEFORE interpolate: true }
-//     input { port: "camera_info" from: "world.camera_info" policy: LATEST_BEFORE }
+//     input { port: "estimate_camera" from: "pnp.object_pose_camera" }
+//     input { port: "roi" from: "roi.roi" }
+//     input { port: "truth" from: "world.object_pose_gt" }
+//     input { port: "robot_pose" from: "world.robot_pose" }
+//     input { port: "camera_info" from: "world.camera_info" }
 //   }
 
 #include <pushflow/image.h>
@@ -44,7 +44,18 @@ namespace pushflow::pose_overlay {
 
 class PoseOverlayNode : public Node {
  public:
+  struct Options {
+    std::string out_dir = "pushflow_output/overlays";  // folder for overlay_NNNN.png
+    int64_t save_every_n = 5;                          // draw and save one frame in n; 0: none
+    int64_t max_frames = 30;                           // overlays written at most; 0: unlimited
+    // Object model PLY whose bounding box is drawn: a path or a shared asset name (pushflow::resolve_path).
+    std::string model = "obj_000001.ply";
+    double model_metres_per_unit = 0.001;  // metres per model unit (BOP models are in millimetres)
+    int inset_px = 160;                    // side of the RoI inset at the top-right corner, px; 0: none
+  };
+
   PoseOverlayNode();
+  const Options& options() const { return options_; }
 
   Status open(Context& ctx) override;
   Status process(ProcessContext& ctx) override;
@@ -59,16 +70,10 @@ class PoseOverlayNode : public Node {
   InputPort<msg::Pose> robot_pose_;
   InputPort<msg::CameraInfo> camera_info_;
 
-  Param<std::string> out_dir_;
-  Param<int64_t> save_every_n_;
-  Param<int64_t> max_frames_;
-  Param<std::string> model_;
-  Param<double> model_metres_per_unit_;
-  Param<int64_t> inset_px_;
+  Options options_;
 
   std::array<Eigen::Vector3d, 8> corners_O_;  // the model's bounding box, object frame, metres
   double axis_length_m_ = 0.1;
-  std::string dir_;
   int64_t frames_ = 0;   // firings seen
   int64_t written_ = 0;  // overlays written
   bool warned_truth_without_robot_ = false;

@@ -1,9 +1,9 @@
 #include "overlay_drawing.h"
 #include "pose_overlay_node.h"
 
-#include "surface_codes/asset_path.h"
 #include "surface_codes/triangle_mesh.h"
 
+#include <pushflow/assets.h>
 #include <pushflow/testing/fake_process_context.h>
 
 #include <gtest/gtest.h>
@@ -97,8 +97,7 @@ msg::Roi roi_message() {
 
 std::array<Eigen::Vector2d, 8> projected_corners(const Eigen::Isometry3d& T_C_O) {
   surface_codes::TriangleMesh mesh;
-  EXPECT_TRUE(surface_codes::read_ply_mesh(surface_codes::resolve_asset_path("plugins/sim_world/assets/obj_000001.ply"),
-                                           0.001, &mesh)
+  EXPECT_TRUE(surface_codes::read_ply_mesh(pushflow::asset_path("obj_000001.ply"), 0.001, &mesh)
                   .ok());
   std::array<Eigen::Vector2d, 8> uv;
   const auto corners = mesh.bounding_box_corners_m();
@@ -133,7 +132,7 @@ class PoseOverlayTest : public ::testing::Test {
   }
 
   PoseOverlayNode node_;
-  FakeProcessContext ctx_{node_.contract(), "overlay"};
+  FakeProcessContext ctx_{node_, "overlay"};
   fs::path dir_;
 };
 

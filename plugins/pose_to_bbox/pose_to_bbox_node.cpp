@@ -1,12 +1,11 @@
 #include "pose_to_bbox_node.h"
 
-#include "roi_output.h"
 #include "roi_projection.h"
 
-#include "surface_codes/asset_path.h"
 #include "surface_codes/message_geometry.h"
 #include "surface_codes/triangle_mesh.h"
 
+#include <pushflow/assets.h>
 #include <spdlog/spdlog.h>
 
 namespace pushflow::pose_to_bbox {
@@ -18,30 +17,30 @@ const char* const kReasonNames[] = {"no prediction", "no robot pose", "bad input
 }  // namespace
 
 PoseToBboxNode::PoseToBboxNode() {
-  prediction_ = declare_input<msg::Pose>("prediction", "T_W_O predicted for the next frame (wire WAIT_UNTIL)");
+  prediction_ = declare_input<msg::Pose>("prediction", "T_W_O predicted for the frame", InputWiring::latest_before());
   image_ = declare_input<ImageFrame>("image", "camera frame with K and T_R_C; drives the node");
-  robot_pose_ = declare_input<msg::Pose>("robot_pose", "T_W_R at the frame time (LATEST_BEFORE, interpolated)");
+  robot_pose_ = declare_input<msg::Pose>("robot_pose", "T_W_R at the frame time",
+                                         InputWiring::latest_before().interpolated());
   roi_image_ = declare_output<ImageFrame>("roi_image", "size x size crop around the predicted object; valid RoIs only");
   roi_ = declare_output<msg::Roi>("roi", "RoI geometry: image = (x0, y0) + roi * scale (pixel centres); valid flag");
   prediction_camera_ = declare_output<msg::Pose>("prediction_camera", "T_C_O predicted, at the frame time");
 
-  model_ = declare_param<std::string>("model", "plugins/sim_world/assets/obj_000001.ply",
-                                      "object model PLY whose bounding box is projected (relative paths: working "
-                                      "directory, then the source tree)");
-  model_metres_per_unit_ = declare_param<double>("model_metres_per_unit", 0.001,
-                                                 "metres per model unit (BOP models are in millimetres)", {1e-6, 1e3});
-  pad_ratio_ =
-      declare_param<double>("pad_ratio", 1.5, "side of the RoI over the larger side of the 2D box", {1.0, 10.0});
-  size_ = declare_param<int64_t>("size", 256, "RoI image side, pixels (the pose network's input size)", {8, 4096});
-  pad_value_ = declare_param<double>("pad_value", 0.0, "value of RoI pixels outside the image", {0.0, 65535.0});
-  near_plane_m_ = declare_param<double>("near_plane_m", 0.05, "box parts nearer to the camera than this are cut",
-                                        {1e-4, 10.0});
+  bind_param("model", &options_.model,
+             "object model PLY whose bounding box is projected: a path or a shared asset name (pushflow/assets.h)");
+  bind_param("model_metres_per_unit", &options_.model_metres_per_unit,
+             "metres per model unit (BOP models are in millimetres)", {1e-6, 1e3});
+  bind_param("pad_ratio", &options_.roi.pad_ratio, "side of the RoI over the larger side of the 2D box", {1.0, 10.0});
+  bind_param("size", &options_.roi.size, "RoI image side, pixels (the pose network's input size)", {8, 4096});
+  bind_param("pad_value", &options_.roi.pad_value, "value of RoI pixels outside the image", {0.0, 65535.0});
+  bind_param("near_plane_m", &options_.near_plane_m, "box parts nearer to the camera than this are cut",
+             {1e-4, 10.0});
 }
 
 Status PoseToBboxNode::open(Context& ctx) {
-  const std::string path = surface_codes::resolve_asset_path(ctx.param(model_));
+  std::string path;
+  PF_RETURN_IF_ERROR(resolve_path(options_.model, &path));
   surface_codes::TriangleMesh mesh;
-  PF_RETURN_IF_ERROR(surface_codes::read_ply_mesh(path, ctx.param(model_metres_per_unit_), &mesh));
+  PF_RETURN_IF_ERROR(surface_codes::read_ply_mesh(path, options_.model_metres_per_unit, &mesh));
   corners_O_ = mesh.bounding_box_corners_m();
   const Eigen::Vector3d extent = mesh.max_corner_m() - mesh.min_corner_m();
   ctx.log().info("object bounding box {:.3f} x {:.3f} x {:.3f} m from {}", extent.x(), extent.y(), extent.z(), path);
@@ -53,7 +52,7 @@ void PoseToBboxNode::emit_invalid(ProcessContext& ctx, Reason reason, const std:
   if (count <= 3 || count % 100 == 0) {
     ctx.log().warn("frame at {} ns: no RoI, {} ({} such frames so far)", ctx.stamp_ns(), status, count);
   }
-  emit_no_roi(ctx, {roi_image_, roi_}, static_cast<int>(ctx.param(size_)), status);
+  emit_no_roi(ctx, {roi_image_, roi_}, options_.roi.size, status);
 }
 
 Status PoseToBboxNode::process(ProcessContext& ctx) {
@@ -89,7 +88,7 @@ Status PoseToBboxNode::process(ProcessContext& ctx) {
 
   std::array<Eigen::Vector3d, 8> corners_C;
   for (int k = 0; k < 8; ++k) corners_C[k] = T_C_O * corners_O_[k];  // eqs. 4-5
-  const ProjectedBox projected = project_box(corners_C, camera, ctx.param(near_plane_m_));  // eqs. 6-7
+  const ProjectedBox projected = project_box(corners_C, camera, options_.near_plane_m);  // eqs. 6-7
   if (projected.visibility == Visibility::kBehindCamera) {
     emit_invalid(ctx, kBehindCamera, "predicted object is behind the camera");
     return Status::Ok();
@@ -100,8 +99,7 @@ Status PoseToBboxNode::process(ProcessContext& ctx) {
   }
   if (projected.visibility == Visibility::kClippedAtNearPlane) ++clipped_;
 
-  const RoiOptions options{ctx.param(pad_ratio_), static_cast<int>(ctx.param(size_)), ctx.param(pad_value_)};
-  emit_roi(ctx, {roi_image_, roi_}, *image, projected.box, options,
+  emit_roi(ctx, {roi_image_, roi_}, *image, projected.box, options_.roi,
            projected.visibility == Visibility::kInFront ? "ok" : "ok, box cut at the near plane");
   return Status::Ok();
 }

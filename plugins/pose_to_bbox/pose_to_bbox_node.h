@@ -2,9 +2,9 @@
 // pose_to_bbox: the prediction-based Region of Interest (thesis section 3.2), a >50x cheaper stand-in for a
 // full-frame 2D detector.
 //
-//   inputs:  prediction         msg::Pose            T_W_O predicted for time t+1 (wire WAIT_UNTIL)
-//            image              pushflow::ImageFrame the camera frame, with K and T_R_C (EXACT: drives the node)
-//            robot_pose         msg::Pose            T_W_R (wire LATEST_BEFORE, interpolate: true)
+//   inputs:  prediction         msg::Pose            T_W_O predicted for the frame (the latest before it)
+//            image              pushflow::ImageFrame the camera frame, with K and T_R_C (drives the node)
+//            robot_pose         msg::Pose            T_W_R, interpolated at the frame time
 //   outputs: roi_image          pushflow::ImageFrame size x size crop (same pixel type as the image; its camera is
 //                                                    the full image's, K unchanged); only for a valid RoI
 //            roi                msg::Roi             where the crop lies: image = (x0, y0) + roi * scale on
@@ -23,10 +23,12 @@
 //   node {
 //     name: "roi" plugin: "pose_to_bbox"
 //     param { key: "pad_ratio" value: "1.5" }
-//     input { port: "prediction" from: "predictor.object_pose" policy: WAIT_UNTIL }
+//     input { port: "prediction" from: "predictor.object_pose" }
 //     input { port: "image" from: "world.image" }
-//     input { port: "robot_pose" from: "world.robot_pose" policy: LATEST_BEFORE interpolate: true }
+//     input { port: "robot_pose" from: "world.robot_pose" }
 //   }
+
+#include "roi_output.h"
 
 #include <pushflow/image.h>
 #include <pushflow/pushflow.h>
@@ -41,7 +43,16 @@ namespace pushflow::pose_to_bbox {
 
 class PoseToBboxNode : public Node {
  public:
+  struct Options {
+    // Object model PLY whose bounding box is projected (relative paths: working directory, then the source tree).
+    std::string model = "obj_000001.ply";
+    double model_metres_per_unit = 0.001;  // metres per model unit (BOP models are in millimetres)
+    RoiOptions roi;                        // pad_ratio, size, pad_value
+    double near_plane_m = 0.05;            // box parts nearer to the camera than this are cut, m
+  };
+
   PoseToBboxNode();
+  const Options& options() const { return options_; }
 
   Status open(Context& ctx) override;
   Status process(ProcessContext& ctx) override;
@@ -68,12 +79,7 @@ class PoseToBboxNode : public Node {
   OutputPort<msg::Roi> roi_;
   OutputPort<msg::Pose> prediction_camera_;
 
-  Param<std::string> model_;
-  Param<double> model_metres_per_unit_;
-  Param<double> pad_ratio_;
-  Param<int64_t> size_;
-  Param<double> pad_value_;
-  Param<double> near_plane_m_;
+  Options options_;
 
   std::array<Eigen::Vector3d, 8> corners_O_;  // the model's bounding box, object frame, metres
   int64_t frames_ = 0;

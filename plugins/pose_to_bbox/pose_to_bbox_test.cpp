@@ -295,7 +295,7 @@ class PoseToBboxNodeTest : public ::testing::Test {
 
   static constexpr int64_t kStamp = 2'000'000'000;
   PoseToBboxNode node_;
-  FakeProcessContext ctx_{node_.contract(), "roi"};
+  FakeProcessContext ctx_{node_, "roi"};
   std::string model_path_;
   Eigen::Isometry3d T_R_C_, T_W_R_;
   ImageFrame frame_;
@@ -312,6 +312,9 @@ TEST_F(PoseToBboxNodeTest, DeclaresThePortsOfTheInterface) {
   EXPECT_EQ(c.find_output("prediction_camera")->type.name, "pushflow.msg.Pose");
   EXPECT_EQ(std::get<double>(c.find_param("pad_ratio")->default_value), 1.5);
   EXPECT_EQ(std::get<int64_t>(c.find_param("size")->default_value), 256);
+  EXPECT_EQ(c.find_input("prediction")->wiring.policy, InputPolicy::kLatestBefore);
+  EXPECT_FALSE(c.find_input("prediction")->wiring.interpolate);
+  EXPECT_TRUE(c.find_input("robot_pose")->wiring.interpolate);
   EXPECT_FALSE(c.is_source);
 }
 
@@ -441,7 +444,7 @@ TEST_F(PoseToBboxNodeTest, MalformedDataIsAnErrorStatusNotACrash) {
 }
 
 TEST_F(PoseToBboxNodeTest, DefaultModelIsTheShippedBox) {
-  ctx_.set_param("model", std::string("plugins/sim_world/assets/obj_000001.ply"));  // the default, found in the tree
+  ctx_.set_param("model", std::string("obj_000001.ply"));  // the default: the shared asset
   const Status status = node_.open(ctx_);
   ASSERT_TRUE(status.ok()) << status.message();
   EXPECT_NE(ctx_.log_text().find("0.490 x 0.330 x 0.365 m"), std::string::npos) << ctx_.log_text();

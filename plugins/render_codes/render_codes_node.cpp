@@ -2,7 +2,8 @@
 
 #include "code_noise.h"
 
-#include "surface_codes/asset_path.h"
+#include <pushflow/assets.h>
+
 #include "surface_codes/code_map.h"
 #include "surface_codes/code_map_decoder.h"
 #include "surface_codes/message_geometry.h"
@@ -14,34 +15,35 @@ namespace pushflow::render_codes {
 
 RenderCodesNode::RenderCodesNode() {
   roi_ = declare_input<msg::Roi>("roi", "the RoI to render the codes over; drives the node");
-  object_pose_ = declare_input<msg::Pose>("object_pose", "T_W_O ground truth (LATEST_BEFORE, interpolated)");
-  robot_pose_ = declare_input<msg::Pose>("robot_pose", "T_W_R (LATEST_BEFORE, interpolated)");
-  camera_info_ = declare_input<msg::CameraInfo>("camera_info", "K and T_R_C (LATEST_BEFORE)");
+  object_pose_ = declare_input<msg::Pose>("object_pose", "T_W_O ground truth",
+                                         InputWiring::latest_before().interpolated());
+  robot_pose_ = declare_input<msg::Pose>("robot_pose", "T_W_R", InputWiring::latest_before().interpolated());
+  camera_info_ = declare_input<msg::CameraInfo>("camera_info", "K and T_R_C", InputWiring::latest_before());
   correspondences_ = declare_output<msg::Correspondences>(
       "correspondences", "image pixels <-> object points from ground-truth codes (ablation, not an estimate)");
 
-  model_ = declare_param<std::string>("model", "plugins/sim_world/assets/obj_000001.ply",
-                                      "object model PLY the rays are cast against");
-  model_metres_per_unit_ = declare_param<double>("model_metres_per_unit", 0.001, "metres per model unit", {1e-6, 1e3});
-  codes_ = declare_param<std::string>("codes", "plugins/zebrapose/assets/obj_000001.pfcodes",
-                                      "surface code book of that model (pushflow-surface-codes)");
-  output_stride_ = declare_param<int64_t>("output_stride", 2, "RoI pixels per code map cell (ZebraPose: 2)", {1, 64});
-  bit_flip_prob_first_ = declare_param<double>("bit_flip_prob_first", 0.0,
-                                               "flip probability of the most significant bit", {0.0, 1.0});
-  bit_flip_prob_last_ = declare_param<double>("bit_flip_prob_last", 0.0,
-                                              "flip probability of the finest bit (linear ramp between)", {0.0, 1.0});
-  mask_erosion_cells_ = declare_param<int64_t>("mask_erosion_cells", 0, "mask erosion radius, code map cells", {0, 32});
+  bind_param("model", &options_.model, "object model PLY the rays are cast against (a path or a shared asset name)");
+  bind_param("model_metres_per_unit", &options_.model_metres_per_unit, "metres per model unit", {1e-6, 1e3});
+  bind_param("codes", &options_.codes,
+             "surface code book of that model (pushflow-surface-codes; a path or a shared asset name)");
+  bind_param("output_stride", &options_.output_stride, "RoI pixels per code map cell (ZebraPose: 2)", {1, 64});
+  bind_param("bit_flip_prob_first", &options_.bit_flip_prob_first, "flip probability of the most significant bit",
+             {0.0, 1.0});
+  bind_param("bit_flip_prob_last", &options_.bit_flip_prob_last,
+             "flip probability of the finest bit (linear ramp between)", {0.0, 1.0});
+  bind_param("mask_erosion_cells", &options_.mask_erosion_cells, "mask erosion radius, code map cells", {0, 32});
 }
 
 Status RenderCodesNode::open(Context& ctx) {
-  const std::string model_path = surface_codes::resolve_asset_path(ctx.param(model_));
-  const std::string codes_path = surface_codes::resolve_asset_path(ctx.param(codes_));
+  std::string model_path, codes_path;
+  PF_RETURN_IF_ERROR(resolve_path(options_.model, &model_path));
+  PF_RETURN_IF_ERROR(resolve_path(options_.codes, &codes_path));
   surface_codes::TriangleMesh mesh;
-  PF_RETURN_IF_ERROR(surface_codes::read_ply_mesh(model_path, ctx.param(model_metres_per_unit_), &mesh));
+  PF_RETURN_IF_ERROR(surface_codes::read_ply_mesh(model_path, options_.model_metres_per_unit, &mesh));
   PF_RETURN_IF_ERROR(surface_codes::CodeBook::read(codes_path, &book_));
   renderer_ = std::make_unique<surface_codes::CodeMapRenderer>(std::move(mesh), book_);
   flip_probability_ =
-      flip_probability_ramp(book_.levels(), ctx.param(bit_flip_prob_first_), ctx.param(bit_flip_prob_last_));
+      flip_probability_ramp(book_.levels(), options_.bit_flip_prob_first, options_.bit_flip_prob_last);
   rng_.seed(ctx.seed());
   ctx.log().info("ground-truth code maps (ablation): {} levels from {}, mesh {}", book_.levels(), codes_path,
                  model_path);
@@ -81,7 +83,7 @@ Status RenderCodesNode::process(ProcessContext& ctx) {
   if (status.ok()) status = pose_from_msg(*robot_pose, "robot_pose", &T_W_R);
   if (status.ok()) status = pose_from_msg(camera_info->t_r_c(), "camera_info T_R_C", &T_R_C);
   if (status.ok()) status = surface_codes::camera_from_msg(*camera_info, &camera);
-  const int64_t stride = ctx.param(output_stride_);
+  const int64_t stride = options_.output_stride;
   if (status.ok() && geometry.size % stride != 0) {
     status = StatusBuilder() << "RoI size " << geometry.size << " is not a multiple of output_stride " << stride;
   }
@@ -95,7 +97,7 @@ Status RenderCodesNode::process(ProcessContext& ctx) {
   const surface_codes::RenderedCodeMap rendered = renderer_->render(T_C_O, camera, geometry, map_size);
   std::vector<cv::Mat> channels = surface_codes::class_map_to_channels(rendered.class_map, book_.levels());
   flip_code_bits(flip_probability_, &rng_, &channels);
-  erode_mask(static_cast<int>(ctx.param(mask_erosion_cells_)), &channels[0]);
+  erode_mask(options_.mask_erosion_cells, &channels[0]);
 
   msg::Correspondences out;
   out.mutable_header()->set_stamp_ns(ctx.stamp_ns());

@@ -4,11 +4,11 @@
 // decodes it exactly as the network's output would be decoded. It answers "how good can RoI + PnP be with a perfect
 // (or a known-noisy) code network", and needs ground truth, so it runs only in simulation.
 //
-//   inputs:  roi              msg::Roi          the RoI the codes are computed over (EXACT: drives the node)
-//            object_pose      msg::Pose         T_W_O ground truth, e.g. sim_world.object_pose_gt (LATEST_BEFORE,
-//                                               interpolate: true)
-//            robot_pose       msg::Pose         T_W_R (LATEST_BEFORE, interpolate: true)
-//            camera_info      msg::CameraInfo   K and T_R_C (LATEST_BEFORE: sent once at start)
+//   inputs:  roi              msg::Roi          the RoI the codes are computed over (drives the node)
+//            object_pose      msg::Pose         T_W_O ground truth, e.g. sim_world.object_pose_gt (interpolated
+//                                               at the RoI's time)
+//            robot_pose       msg::Pose         T_W_R (interpolated at the RoI's time)
+//            camera_info      msg::CameraInfo   K and T_R_C (the latest: sent once at start)
 //   outputs: correspondences  msg::Correspondences  image pixels (u, v) <-> object points (x, y, z), stamped with the
 //                                               RoI's time; empty when the RoI is invalid or an input is missing
 //
@@ -23,9 +23,9 @@
 //     name: "codes" plugin: "render_codes"
 //     param { key: "bit_flip_prob_last" value: "0.3" }
 //     input { port: "roi" from: "roi.roi" }
-//     input { port: "object_pose" from: "world.object_pose_gt" policy: LATEST_BEFORE interpolate: true }
-//     input { port: "robot_pose" from: "world.robot_pose" policy: LATEST_BEFORE interpolate: true }
-//     input { port: "camera_info" from: "world.camera_info" policy: LATEST_BEFORE }
+//     input { port: "object_pose" from: "world.object_pose_gt" }
+//     input { port: "robot_pose" from: "world.robot_pose" }
+//     input { port: "camera_info" from: "world.camera_info" }
 //   }
 
 #include <pushflow/pushflow.h>
@@ -35,12 +35,24 @@
 
 #include <memory>
 #include <random>
+#include <string>
 
 namespace pushflow::render_codes {
 
 class RenderCodesNode : public Node {
  public:
+  struct Options {
+    std::string model = "obj_000001.ply";                                // object model PLY the rays hit
+    double model_metres_per_unit = 0.001;                                // metres per model unit
+    std::string codes = "obj_000001.pfcodes";                            // surface code book of that model
+    int output_stride = 2;                                               // RoI pixels per code map cell
+    double bit_flip_prob_first = 0.0;                                    // flip probability of the first bit
+    double bit_flip_prob_last = 0.0;                                     // ... of the finest bit (linear between)
+    int mask_erosion_cells = 0;                                          // mask erosion radius, code map cells
+  };
+
   RenderCodesNode();
+  const Options& options() const { return options_; }
 
   Status open(Context& ctx) override;
   Status process(ProcessContext& ctx) override;
@@ -62,13 +74,7 @@ class RenderCodesNode : public Node {
   InputPort<msg::CameraInfo> camera_info_;
   OutputPort<msg::Correspondences> correspondences_;
 
-  Param<std::string> model_;
-  Param<double> model_metres_per_unit_;
-  Param<std::string> codes_;
-  Param<int64_t> output_stride_;
-  Param<double> bit_flip_prob_first_;
-  Param<double> bit_flip_prob_last_;
-  Param<int64_t> mask_erosion_cells_;
+  Options options_;
 
   surface_codes::CodeBook book_;
   std::unique_ptr<surface_codes::CodeMapRenderer> renderer_;

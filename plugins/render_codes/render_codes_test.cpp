@@ -3,6 +3,7 @@
 
 #include "surface_codes/triangle_mesh.h"
 
+#include <pushflow/assets.h>
 #include <pushflow/testing/fake_process_context.h>
 
 #include <gtest/gtest.h>
@@ -53,8 +54,7 @@ TEST(CodeNoise, ErosionShrinksTheMaskByItsRadius) {
 // The shipped box: its half extents, read from the model the node uses.
 Eigen::Vector3d shipped_half_extent_m() {
   surface_codes::TriangleMesh mesh;
-  const pushflow::Status status = surface_codes::read_ply_mesh(
-      std::string(PUSHFLOW_SOURCE_DIR) + "/plugins/sim_world/assets/obj_000001.ply", 0.001, &mesh);
+  const pushflow::Status status = surface_codes::read_ply_mesh(pushflow::asset_path("obj_000001.ply"), 0.001, &mesh);
   EXPECT_TRUE(status.ok()) << status.message();
   return status.ok() ? Eigen::Vector3d(0.5 * (mesh.max_corner_m() - mesh.min_corner_m())) : Eigen::Vector3d::Zero();
 }
@@ -73,8 +73,8 @@ std::optional<Eigen::Vector3d> ray_box_hit(const Eigen::Vector3d& half_extent_m,
   return origin + t_near * direction;
 }
 
-// The node runs on its defaults: the shipped model and the shipped code book (plugins/zebrapose/assets), found
-// through the source-tree fallback since tests run from the build tree.
+// The node runs on its defaults: the shipped model and the shipped code book, shared assets (plugins/assets) found
+// by pushflow::resolve_path (tests run from the build tree).
 class RenderCodesNodeTest : public ::testing::Test {
  protected:
   void SetUp() override {
@@ -117,7 +117,7 @@ class RenderCodesNodeTest : public ::testing::Test {
 
   static constexpr int64_t kStamp = 3'000'000'000;
   RenderCodesNode node_;
-  FakeProcessContext ctx_{node_.contract(), "codes"};
+  FakeProcessContext ctx_{node_, "codes"};
   Eigen::Isometry3d T_R_C_, T_W_R_, T_C_O_;
   msg::CameraInfo camera_;
   msg::Roi roi_;
@@ -169,7 +169,7 @@ TEST_F(RenderCodesNodeTest, FineBitNoiseAndErosionDegradeButKeepTheCoarseGeometr
   const double mean_noisy_px = sum_error_px / noisy_pairs;
 
   RenderCodesNode clean_node;
-  FakeProcessContext clean_ctx(clean_node.contract(), "codes");
+  FakeProcessContext clean_ctx(clean_node, "codes");
   ASSERT_TRUE(clean_node.open(clean_ctx).ok());
   clean_ctx.set_input("roi", roi_, kStamp);
   clean_ctx.set_input("object_pose", pose_to_msg(T_W_R_ * T_R_C_ * T_C_O_, 0, "W", "O"), kStamp);

@@ -1,37 +1,36 @@
 #include "zebrapose_node.h"
 
-#include "surface_codes/asset_path.h"
 #include "surface_codes/code_map.h"
 #include "surface_codes/code_map_decoder.h"
 #include "surface_codes/roi_geometry.h"
 
 #include <opencv2/core/utility.hpp>
+#include <pushflow/assets.h>
 #include <spdlog/spdlog.h>
 
 namespace pushflow::zebrapose {
 
 ZebraPoseNode::ZebraPoseNode() {
   roi_image_ = declare_input<ImageFrame>(
-      "roi_image", "the RoI crop, RGB8, input_size a side (LATEST_BEFORE: pose_to_bbox sends it for valid RoIs only)",
-      /*required=*/false);
-  roi_ = declare_input<msg::Roi>("roi", "the RoI's geometry; drives the node (EXACT)");
+      "roi_image", "the RoI crop, RGB8, input_size a side (pose_to_bbox sends it for valid RoIs only)",
+      InputWiring::latest_before().optional());
+  roi_ = declare_input<msg::Roi>("roi", "the RoI's geometry; drives the node");
   correspondences_ = declare_output<msg::Correspondences>(
       "correspondences", "image pixels <-> object points from the network's codes; no pairs for an invalid RoI");
 
-  model_ = declare_param<std::string>("model", "plugins/zebrapose/assets/zebrapose_small.model.pbtxt",
-                                      "model card (.model.pbtxt) naming the ONNX network and its code book");
-  code_bits_ = declare_param<int64_t>(
-      "code_bits", 0, "bit channels to decode, most significant first (0 = all the model's; fewer = coarser codes)",
-      {0, 24});
-  threads_ = declare_param<int64_t>("threads", 1, "OpenCV threads (cv::setNumThreads: process-wide)", {1, 64});
-  mask_threshold_logit_ = declare_param<double>("mask_threshold_logit", 0.0,
-                                                "mask logits above it are object cells (0: probability 0.5)",
-                                                {-50.0, 50.0});
-  warmup_runs_ = declare_param<int64_t>("warmup_runs", 2, "forward passes of a zero input at open", {1, 10});
+  bind_param("model", &options_.model, "model card (.model.pbtxt) naming the ONNX network and its code book");
+  bind_param("code_bits", &options_.code_bits,
+             "bit channels to decode, most significant first (0 = all the model's; fewer = coarser codes)", {0, 24});
+  bind_param("threads", &options_.threads, "OpenCV threads (cv::setNumThreads: process-wide)", {1, 64});
+  bind_param("mask_threshold_logit", &options_.mask_threshold_logit,
+             "mask logits above it are object cells (0: probability 0.5)", {-50.0, 50.0});
+  bind_param("warmup_runs", &options_.warmup_runs, "forward passes of a zero input at open", {1, 10});
 }
 
 Status ZebraPoseNode::open(Context& ctx) {
-  PF_RETURN_IF_ERROR(model_card::read_model_card(surface_codes::resolve_asset_path(ctx.param(model_)), &card_));
+  std::string card_path;
+  PF_RETURN_IF_ERROR(resolve_path(options_.model, &card_path));
+  PF_RETURN_IF_ERROR(model_card::read_model_card(card_path, &card_));
   const model::ModelCard& card = card_.card;
   CodeNetShape shape;
   PF_RETURN_IF_ERROR(code_net_shape_from_card(card_, &shape));
@@ -42,17 +41,17 @@ Status ZebraPoseNode::open(Context& ctx) {
   PF_CHECK(card.code_bits() <= full_book.levels())
       << card_.where("code_bits") << ": code_bits " << card.code_bits() << " exceeds the " << full_book.levels()
       << " levels of the code book " << card_.codes_path;
-  const int64_t requested = ctx.param(code_bits_);
+  const int requested = options_.code_bits;
   PF_CHECK(requested <= card.code_bits())
       << "parameter code_bits " << requested << " exceeds the " << card.code_bits() << " bit channels of the model "
       << card_.where("code_bits");
-  decoded_bits_ = requested > 0 ? static_cast<int>(requested) : card.code_bits();
+  decoded_bits_ = requested > 0 ? requested : card.code_bits();
   book_ = decoded_bits_ == full_book.levels() ? std::move(full_book) : full_book.truncated(decoded_bits_);
 
   PF_RETURN_IF_ERROR(model_card::check_onnx_sha256(card_));
 
-  cv::setNumThreads(static_cast<int>(ctx.param(threads_)));
-  Status loaded = net_.load(card_.onnx_path, shape, static_cast<int>(ctx.param(warmup_runs_)));
+  cv::setNumThreads(options_.threads);
+  Status loaded = net_.load(card_.onnx_path, shape, options_.warmup_runs);
   if (!loaded.ok()) return loaded.prepend("model card " + card_.path + ": ");
   ctx.log().info("model '{}' ({}): {} x {} in, {} x {} x {} out, decoding {} of {} bits with {}", card.name(),
                  card_.onnx_path, card.input_size(), card.input_size(), 1 + card.code_bits(), card.output_size(),
@@ -107,7 +106,7 @@ Status ZebraPoseNode::process(ProcessContext& ctx) {
   out.mutable_header()->set_stamp_ns(ctx.stamp_ns());
   out.mutable_header()->set_frame_id("camera");
   surface_codes::CodeMapDecodeOptions options;
-  options.mask_threshold = static_cast<float>(ctx.param(mask_threshold_logit_));
+  options.mask_threshold = static_cast<float>(options_.mask_threshold_logit);
   options.bit_threshold = 0.0f;
   PF_RETURN_IF_ERROR(surface_codes::decode_code_map(channels, geometry, book_, options, &out));
   pairs_ += out.pair_size();

@@ -4,14 +4,14 @@
 // a non-empty class into one 2D-3D pair. A drop-in for render_codes, without ground truth.
 //
 //   inputs:  roi_image        pushflow::ImageFrame   the RoI crop, CV_8UC3 RGB, input_size x input_size
-//                                                    (pose_to_bbox.roi_image; LATEST_BEFORE, see below)
-//            roi              msg::Roi               the RoI's geometry (pose_to_bbox.roi; EXACT: drives the node)
+//                                                    (pose_to_bbox.roi_image: the latest before the RoI)
+//            roi              msg::Roi               the RoI's geometry (pose_to_bbox.roi; drives the node)
 //   outputs: correspondences  msg::Correspondences   image pixels (u, v) <-> object points (x, y, z), stamped with
 //                                                    the RoI's time, frame_id "camera"; no pairs when the RoI is
 //                                                    invalid or no roi_image of the RoI's time came
 //
 // Wiring. pose_to_bbox emits roi_image only for valid RoIs, always before the roi of the same firing. With roi EXACT
-// and roi_image LATEST_BEFORE the node fires once per roi: for a valid RoI the latest image is the RoI's own (the
+// and roi_image LATEST_BEFORE (the declared wiring) the node fires once per roi: for a valid RoI the latest image is the RoI's own (the
 // node checks the stamps match); an invalid RoI fires at once with a stale or no image and is answered with no pairs.
 // An EXACT or NEAREST roi_image would drop invalid RoIs instead (no image ever comes for their stamp), so consumers
 // would not see them answered. roi_image is declared optional, so the first RoIs do not wait for a first image.
@@ -25,7 +25,7 @@
 //     name: "codes" plugin: "zebrapose"
 //     param { key: "model" value: "plugins/zebrapose/assets/zebrapose_small.model.pbtxt" }
 //     input { port: "roi" from: "roi.roi" }
-//     input { port: "roi_image" from: "roi.roi_image" policy: LATEST_BEFORE }
+//     input { port: "roi_image" from: "roi.roi_image" }
 //   }
 
 #include "code_net.h"
@@ -43,7 +43,16 @@ using model_card::ModelCardFile;
 
 class ZebraPoseNode : public Node {
  public:
+  struct Options {
+    std::string model = "plugins/zebrapose/assets/zebrapose_small.model.pbtxt";  // model card (.model.pbtxt)
+    int code_bits = 0;                  // bit channels to decode, most significant first; 0: all the model's
+    int threads = 1;                    // OpenCV threads (cv::setNumThreads: process-wide)
+    double mask_threshold_logit = 0.0;  // mask logits above it are object cells (0: probability 0.5)
+    int warmup_runs = 2;                // forward passes of a zero input at open
+  };
+
   ZebraPoseNode();
+  const Options& options() const { return options_; }
 
   Status open(Context& ctx) override;
   Status process(ProcessContext& ctx) override;
@@ -66,11 +75,7 @@ class ZebraPoseNode : public Node {
   InputPort<msg::Roi> roi_;
   OutputPort<msg::Correspondences> correspondences_;
 
-  Param<std::string> model_;
-  Param<int64_t> code_bits_;
-  Param<int64_t> threads_;
-  Param<double> mask_threshold_logit_;
-  Param<int64_t> warmup_runs_;
+  Options options_;
 
   ModelCardFile card_;
   CodeNet net_;

@@ -138,7 +138,7 @@ TEST(ModelCard, CodeNetFieldsGiveTheirLine) {
     CodeNetShape shape;
     return code_net_shape_from_card(card, &shape);
   };
-  const std::string book = "codes_file: \"plugins/zebrapose/assets/obj_000001.pfcodes\"\n";
+  const std::string book = "codes_file: \"obj_000001.pfcodes\"\n";
   ASSERT_TRUE(check("input_size: 256\noutput_size: 64\ncode_bits: 4\n" + book).ok());
   Status status = check("\ninput_size: 256\noutput_size: 60\ncode_bits: 4\n" + book);
   EXPECT_NE(status.message().find(path + ":5: output_size"), std::string::npos) << status.message();
@@ -232,7 +232,7 @@ class ZebraPoseNodeTest : public ::testing::Test {
 
   static constexpr int64_t kStamp = 2'000'000'000;
   ZebraPoseNode node_;
-  FakeProcessContext ctx_{node_.contract(), "codes"};
+  FakeProcessContext ctx_{node_, "codes"};
   surface_codes::RoiGeometry geometry_;
   msg::Roi roi_;
   ImageFrame image_;
@@ -417,7 +417,7 @@ TEST_F(ZebraPoseNodeTest, OpenNamesAMissingCard) {
 
 TEST_F(ZebraPoseNodeTest, OpenWithTheDefaultCardLoadsTheShippedModel) {
   ZebraPoseNode node;
-  FakeProcessContext ctx(node.contract(), "codes");
+  FakeProcessContext ctx(node, "codes");
   const Status status = node.open(ctx);  // card, checksum, code book, import, warm-up and output shape
   EXPECT_TRUE(status.ok()) << status.message();
 }
