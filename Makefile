@@ -8,7 +8,7 @@ WERROR ?= $(if $(CI),ON,OFF)
 # Debian 12 packages the build, the tests and the demo need (PyTorch only for the trainers and their tests).
 PACKAGES := build-essential cmake ninja-build pkg-config \
   libeigen3-dev libopencv-dev libtbb-dev libprotobuf-dev protobuf-compiler libspdlog-dev \
-  libgtest-dev libgmock-dev libbenchmark-dev libmujoco-dev libosmesa6-dev libqhull-dev \
+  libgtest-dev libgmock-dev libbenchmark-dev libmujoco-dev libosmesa6-dev libqhull-dev libcli11-dev \
   python3-torch python3-onnx python3-opencv python3-numpy python3-matplotlib
 
 .PHONY: deps configure build test demo bench clean

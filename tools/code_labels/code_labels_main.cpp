@@ -9,19 +9,20 @@
 // The class of a pixel is the code book class of the surface point seen through the pixel's centre
 // (surface_codes::CodeMapRenderer, the labels' geometry of roi_geometry.h at one cell per pixel).
 //
-//   pushflow-code-labels --dataset DIR [--codes plugins/zebrapose/assets/obj_000001.pfcodes]
+//   pushflow-code-labels --dataset DIR [--codes obj_000001.pfcodes]
 //       [--model DIR/models/obj_000001.ply] [--splits train,test] [--overwrite]
 
 #include "pose_metrics/bop_ground_truth.h"
 #include "surface_codes/code_book.h"
 #include "surface_codes/code_map.h"
 #include "surface_codes/code_map_renderer.h"
-#include "surface_codes/asset_path.h"
 #include "surface_codes/message_geometry.h"
 #include "surface_codes/roi_geometry.h"
 #include "surface_codes/triangle_mesh.h"
 
 #include <opencv2/imgcodecs.hpp>
+#include <tool_cli.h>
+#include <pushflow/assets.h>
 
 #include <chrono>
 #include <cstdio>
@@ -37,20 +38,11 @@ namespace {
 
 struct Arguments {
   std::string dataset;
-  std::string codes = "plugins/zebrapose/assets/obj_000001.pfcodes";
+  std::string codes = "obj_000001.pfcodes";  // a path or a shared asset name (pushflow/assets.h)
   std::string model;  // default: <dataset>/models/obj_000001.ply
   std::vector<std::string> splits = {"train", "test"};
   bool overwrite = false;
 };
-
-void print_usage() {
-  std::fprintf(stderr,
-               "usage: pushflow-code-labels --dataset DIR [--codes CODES.pfcodes] [--model MODEL.ply]\n"
-               "         [--splits train,test] [--overwrite]\n"
-               "Writes <split>/<scene>/code/<im>_000000.png, the ground-truth code map of every image of the BOP\n"
-               "dataset DIR (R, G: class id high and low byte; B: 255 on the visible object). Exit codes: 0 ok,\n"
-               "1 bad command line, 2 bad dataset or files.\n");
-}
 
 std::vector<std::string> split_commas(const std::string& text) {
   std::vector<std::string> parts;
@@ -61,34 +53,32 @@ std::vector<std::string> split_commas(const std::string& text) {
   return parts;
 }
 
-bool parse_arguments(int argc, char** argv, Arguments* args, std::string* error) {
-  for (int i = 1; i < argc; ++i) {
-    const std::string flag = argv[i];
-    if (flag == "--help" || flag == "-h") return false;
-    if (flag == "--overwrite") {
-      args->overwrite = true;
-      continue;
-    }
-    if (i + 1 >= argc) {
-      *error = "flag " + flag + " needs a value";
-      return false;
-    }
-    const std::string value = argv[++i];
-    if (flag == "--dataset") {
-      args->dataset = value;
-    } else if (flag == "--codes") {
-      args->codes = value;
-    } else if (flag == "--model") {
-      args->model = value;
-    } else if (flag == "--splits") {
-      args->splits = split_commas(value);
-    } else {
-      *error = "unknown flag " + flag;
-      return false;
-    }
+// Parses the command line into args; returns -1 to go on, else the exit code (0 after --help, 1 on bad input).
+int parse_arguments(int argc, char** argv, Arguments* args) {
+  namespace cli = pushflow::tool_cli;
+  CLI::App app{"", "pushflow-code-labels"};
+  cli::configure(&app,
+                 "usage: pushflow-code-labels --dataset DIR [--codes CODES.pfcodes] [--model MODEL.ply]\n"
+                 "         [--splits train,test] [--overwrite]\n\n"
+                 "Writes <split>/<scene>/code/<im>_000000.png, the ground-truth code map of every image of the BOP\n"
+                 "dataset DIR (R, G: class id high and low byte; B: 255 on the visible object).",
+                 "exit codes: 0 ok, 1 bad command line, 2 bad dataset or files.");
+  app.add_option("--dataset", args->dataset, "the BOP dataset folder")->option_text("DIR")->required();
+  app.add_option("--codes", args->codes, "the code book: a path or a shared asset name (default obj_000001.pfcodes)")
+      ->option_text("CODES.pfcodes");
+  app.add_option("--model", args->model, "the object mesh (default DIR/models/obj_000001.ply)")
+      ->option_text("MODEL.ply");
+  app.add_option_function<std::string>(
+         "--splits", [args](const std::string& text) { args->splits = split_commas(text); },
+         "comma-separated split folders to label (default train,test)")
+      ->option_text("LIST");
+  app.add_flag("--overwrite", args->overwrite, "rewrite label images that are already there");
+  const int rc = cli::parse(&app, "pushflow-code-labels", argc, argv);
+  if (rc < 0 && args->splits.empty()) {
+    std::fprintf(stderr, "pushflow-code-labels: --splits names no split\nsee pushflow-code-labels --help\n");
+    return cli::kUsageError;
   }
-  if (args->dataset.empty()) *error = "--dataset is required";
-  return error->empty();
+  return rc;
 }
 
 std::string six_digits(int n) {
@@ -155,7 +145,9 @@ Status run(const Arguments& args) {
   surface_codes::TriangleMesh mesh;
   PF_RETURN_IF_ERROR(surface_codes::read_ply_mesh(model, 0.001, &mesh));
   surface_codes::CodeBook book;
-  PF_RETURN_IF_ERROR(surface_codes::CodeBook::read(surface_codes::resolve_asset_path(args.codes), &book));
+  std::string codes_path;
+  PF_RETURN_IF_ERROR(pushflow::resolve_path(args.codes, &codes_path));
+  PF_RETURN_IF_ERROR(surface_codes::CodeBook::read(codes_path, &book));
   PF_CHECK(book.levels() == 16) << "'" << args.codes << "' has " << book.levels()
                                 << " levels; the label images hold 16-level class ids";
   const surface_codes::CodeMapRenderer renderer(std::move(mesh), book);
@@ -186,12 +178,7 @@ Status run(const Arguments& args) {
 
 int main(int argc, char** argv) {
   Arguments args;
-  std::string error;
-  if (!parse_arguments(argc, argv, &args, &error)) {
-    if (!error.empty()) std::fprintf(stderr, "pushflow-code-labels: %s\n", error.c_str());
-    print_usage();
-    return error.empty() ? 0 : 1;
-  }
+  if (const int rc = parse_arguments(argc, argv, &args); rc >= 0) return rc;
   const Status status = run(args);
   if (!status.ok()) {
     std::fprintf(stderr, "pushflow-code-labels: %s\n", status.message().c_str());

@@ -1,6 +1,6 @@
 # pushflow-pose-metrics: ADD, AUC of ADD (thesis and BOP variants) of a BOP results CSV against BOP ground truth.
 add_executable(pushflow-pose-metrics pose_metrics_main.cpp)
-target_link_libraries(pushflow-pose-metrics PRIVATE pose_metrics pushflow_warnings)
+target_link_libraries(pushflow-pose-metrics PRIVATE pushflow::pose_metrics pushflow_tool_cli pushflow_warnings)
 
 if(PUSHFLOW_BUILD_TESTS)
   # testdata/: a 10-image scene (000002) with estimates 0, 5, ..., 40 mm off along x and image 9 not estimated, so

@@ -7,6 +7,8 @@
 #include "pose_metrics/model_points.h"
 #include "pose_metrics/pose_evaluation.h"
 
+#include <tool_cli.h>
+
 #include <algorithm>
 #include <cstdio>
 #include <cstdlib>
@@ -34,25 +36,7 @@ and prints, per object:
   recall 0.1d    BOP's ADD accuracy: fraction of instances with ADD < 0.1 d
 Instances without an estimate count as misses in both recalls. d is the object diameter.
 
-required:
-  --results FILE      BOP results CSV
-  --scene-gt FILE     the scene's scene_gt.json, or
-  --split DIR         a split folder of a BOP dataset: all its scenes together
-  --model FILE        the object model (ASCII PLY, mm); ADD is averaged over points sampled on its surface
-options:
-  --models-info FILE  models_info.json: take the diameter from it instead of the model's vertices
-  --scene-id N        the scene the ground truth belongs to (default: the name of scene_gt.json's folder, e.g.
-                      000002 -> 2, else the single scene id in the results)
-  --obj-id N          evaluate only this object (default: every object in the ground truth)
-  --points N          surface points for ADD (default 1000)
-  --auc-min F --auc-max F   AUC threshold range as fractions of d (default 0.02 and 0.10)
-  --summary FILE      write the summary as JSON (needs a single object)
-  --boxes FILE        estimated image boxes, CSV scene_id,im_id,obj_id,x0,y0,x1,y1 (e.g. the RoI boxes of a run):
-                      adds their mIoU against the ground-truth boxes of
-  --scene-gt-info FILE  the scene's scene_gt_info.json, field
-  --gt-box FIELD      bbox_obj (default: the whole object's box) or bbox_visib (its visible part)
-  --help              this text
-)";
+required: --results, --model, and one of --scene-gt and --split)";
 
 int fail(const std::string& message) {
   std::fprintf(stderr, "pushflow-pose-metrics: %s\n", message.c_str());
@@ -113,39 +97,48 @@ Status read_split_ground_truth(const std::string& split_dir,
 }  // namespace
 
 int main(int argc, char** argv) {
+  // The options given, by flag name (the names the checks below and scene_id_of() use).
   std::map<std::string, std::string> args;
-  const std::set<std::string> known = {"--results", "--scene-gt", "--split", "--model", "--models-info", "--scene-id",
-                                       "--obj-id", "--points", "--auc-min", "--auc-max", "--summary",
-                                       "--boxes", "--scene-gt-info", "--gt-box"};
-  for (int i = 1; i < argc; ++i) {
-    const std::string flag = argv[i];
-    if (flag == "--help" || flag == "-h") {
-      std::fputs(kUsage, stdout);
-      return 0;
-    }
-    if (!known.count(flag)) return fail("unknown argument '" + flag + "' (see --help)");
-    if (i + 1 >= argc) return fail(flag + " needs a value");
-    args[flag] = argv[++i];
-  }
-  for (const char* required : {"--results", "--model"}) {
-    if (!args.count(required)) return fail(std::string("missing ") + required + " (see --help)");
-  }
+  CLI::App app{"", "pushflow-pose-metrics"};
+  pushflow::tool_cli::configure(&app, kUsage);
+  auto text = [&](const char* flag, const char* value_name, const char* doc) {
+    return app.add_option_function<std::string>(flag, [&args, flag](const std::string& v) { args[flag] = v; }, doc)
+        ->option_text(value_name);
+  };
+  text("--results", "FILE", "BOP results CSV")->required();
+  text("--scene-gt", "FILE", "the scene's scene_gt.json, or");
+  text("--split", "DIR", "a split folder of a BOP dataset: all its scenes together");
+  text("--model", "FILE", "the object model (ASCII PLY, mm); ADD is averaged over points sampled on its surface")
+      ->required();
+  text("--models-info", "FILE", "models_info.json: take the diameter from it instead of the model's vertices");
+  text("--scene-id", "N",
+       "the scene the ground truth belongs to (default: the name of scene_gt.json's folder, e.g.\n"
+       "000002 -> 2, else the single scene id in the results)")
+      ->transform(tool_cli::Integer(0, 999999));
+  text("--obj-id", "N", "evaluate only this object (default: every object in the ground truth)")
+      ->transform(tool_cli::Integer(0, 999999));
+  text("--points", "N", "surface points for ADD (default 1000)")->transform(tool_cli::Integer(1, 10000000));
+  text("--auc-min", "F", "AUC threshold range as fractions of d (default 0.02 and 0.10)")
+      ->transform(tool_cli::Number(0.0, 1.0, true));
+  text("--auc-max", "F", "the range's upper end (default 0.10)")->transform(tool_cli::Number(0.0, 1.0, true));
+  text("--summary", "FILE", "write the summary as JSON (needs a single object)");
+  text("--boxes", "FILE",
+       "estimated image boxes, CSV scene_id,im_id,obj_id,x0,y0,x1,y1 (e.g. the RoI boxes of a run):\n"
+       "adds their mIoU against the ground-truth boxes of");
+  text("--scene-gt-info", "FILE", "the scene's scene_gt_info.json, field");
+  text("--gt-box", "FIELD", "bbox_obj (default: the whole object's box) or bbox_visib (its visible part)")
+      ->transform(tool_cli::OneOf({"bbox_obj", "bbox_visib"}));
+  if (const int rc = tool_cli::parse(&app, "pushflow-pose-metrics", argc, argv); rc >= 0) return rc;
   if (args.count("--scene-gt") == args.count("--split")) return fail("give one of --scene-gt and --split (see --help)");
   if (args.count("--split") && (args.count("--scene-id") || args.count("--boxes"))) {
     return fail("--scene-id and --boxes need a single scene (--scene-gt)");
   }
 
   int points = 1000;
-  if (args.count("--points") && (!parse_int(args["--points"], &points) || points < 1)) {
-    return fail("--points must be a positive integer, got '" + args["--points"] + "'");
-  }
+  if (args.count("--points")) parse_int(args["--points"], &points);  // checked whole and positive above
   AucOptions auc;
-  if (args.count("--auc-min") && !parse_double(args["--auc-min"], &auc.min_fraction)) {
-    return fail("--auc-min must be a number, got '" + args["--auc-min"] + "'");
-  }
-  if (args.count("--auc-max") && !parse_double(args["--auc-max"], &auc.max_fraction)) {
-    return fail("--auc-max must be a number, got '" + args["--auc-max"] + "'");
-  }
+  if (args.count("--auc-min")) parse_double(args["--auc-min"], &auc.min_fraction);
+  if (args.count("--auc-max")) parse_double(args["--auc-max"], &auc.max_fraction);
   if (!(auc.min_fraction > 0.0 && auc.max_fraction >= auc.min_fraction && auc.max_fraction <= 1.0)) {
     return fail("need 0 < --auc-min <= --auc-max <= 1");
   }
@@ -186,7 +179,7 @@ int main(int argc, char** argv) {
   std::set<int> objects;
   if (args.count("--obj-id")) {
     int obj_id = 0;
-    if (!parse_int(args["--obj-id"], &obj_id)) return fail("--obj-id must be an integer");
+    parse_int(args["--obj-id"], &obj_id);  // checked above
     objects.insert(obj_id);
   } else {
     for (const auto& [id, gt] : scenes) {

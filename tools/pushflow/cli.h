@@ -4,6 +4,7 @@
 #include <pushflow/runtime/plugin_loader.h>
 #include <pushflow/runtime/validator.h>
 
+#include <cstdint>
 #include <map>
 #include <memory>
 #include <string>
@@ -20,18 +21,29 @@ enum Exit : int {
   kInterrupted = 130 // SIGINT
 };
 
+// The parsed command line (main.cpp fills it with CLI11; each verb reads the fields it has).
 struct Args {
   std::string verb;
-  std::vector<std::string> positional;
+  std::string target;                     // GRAPH (run, validate, dot) or PLUGIN (inspect); "" if not given
   std::vector<std::string> sets;          // --set NODE.PARAM=VALUE
   std::vector<std::string> plugin_paths;  // --plugin-path DIR
-  std::map<std::string, std::string> options;  // --name value
-  std::vector<std::string> flags;              // --name
-  bool has_flag(const std::string& f) const;
-  std::string option(const std::string& name, const std::string& fallback = "") const;
+  std::string log_level = "info";         // --log-level
+  // run
+  std::string duration_s;                 // --duration: a finite number >= 0 (canonical text), "" if not given
+  std::string profile_path, trace_path;   // --profile, --trace
+  bool no_profile = false, quiet = false; // --no-profile, --quiet
+  int trials = 0;                         // --trials: 0 for one run
+  std::string trials_json_path;           // --trials-json
+  // dot
+  std::string out_path;                   // -o
+  // inspect
+  bool markdown = false;                  // --markdown
+  // bench
+  int64_t messages = 200000;              // --messages
+  int repeats = 3;                        // --repeats
 };
 
-// Loads GRAPH (args.positional[0]), applies --set overrides and validates it. Prints errors; returns an exit code.
+// Loads GRAPH (args.target), applies --set overrides and validates it. Prints errors; returns an exit code.
 struct LoadedGraph {
   std::unique_ptr<runtime::PluginLoader> loader;
   runtime::ResolvedGraph graph;
@@ -39,7 +51,7 @@ struct LoadedGraph {
 int load_graph(const Args& args, LoadedGraph* out);
 
 int run_verb(const Args& args);
-int run_trials(const Args& args, int trials_per_combination);
+int run_trials(const Args& args);
 int validate_verb(const Args& args);
 int inspect_verb(const Args& args);
 int dot_verb(const Args& args);

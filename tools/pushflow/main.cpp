@@ -1,12 +1,18 @@
 // pushflow: run, check, inspect and draw dataflow graphs of vision-guided pushing plugins.
 #include "cli.h"
 
+#include <tool_cli.h>
+
 #include <spdlog/spdlog.h>
 
+#include <cstring>
 #include <iostream>
-#include <set>
+#include <limits>
 
 namespace {
+
+using pushflow::tool_cli::Integer;
+using pushflow::tool_cli::Number;
 
 const char* kHelp = R"(usage: pushflow VERB [options]
 
@@ -15,49 +21,23 @@ verbs:
   validate GRAPH   check a graph against its plugins without running it
   inspect [PLUGIN] list plugins, or show one plugin's ports and parameters
   dot GRAPH        write the graph as Graphviz dot
-  bench            measure the executor's per-hop cost against raw oneTBB
+  bench            measure the executor's per-hop cost against raw oneTBB)";
 
-common options:
-  --set NODE.PARAM=VALUE   override a parameter (also NODE.plugin=NAME, executor.FIELD=VALUE); repeatable
-  --plugin-path DIR        search DIR for plugins first; repeatable (also $PUSHFLOW_PLUGIN_PATH)
-  --log-level LEVEL        trace, debug, info (default), warn, error, off
-  --help                   help for pushflow or for one verb
+const char* kExitCodes = R"(exit codes: 0 ok, 1 bad command line, 2 invalid graph or plugin, 3 run failed (open error, stall, node errors),
+            130 interrupted)";
 
-exit codes: 0 ok, 1 bad command line, 2 invalid graph or plugin, 3 run failed (open error, stall, node errors),
-            130 interrupted
-)";
+const char* kVerbFooter = "common options: --set, --plugin-path, --log-level (see pushflow --help)";
 
-const char* verb_help(const std::string& verb) {
-  if (verb == "run")
-    return R"(usage: pushflow run GRAPH [--set NODE.PARAM=VALUE]... [options]
+CLI::App* add_verb(CLI::App* app, const char* name, const std::string& description) {
+  CLI::App* verb = app->add_subcommand(name, description);
+  verb->fallthrough();  // the common options belong to the main app, and may follow the verb
+  verb->footer(kVerbFooter);
+  verb->set_help_flag("-h,--help", "this text");  // again, now in the verb's "options" group
+  return verb;
+}
 
-Runs GRAPH until its duration, the end of its streams, a node's stop request or Ctrl-C (queued work is drained).
-  --duration S       override executor.duration_s
-  --profile FILE     write the profile (per-node histograms, edges, drops, latency) as JSON
-  --trace FILE       write a Chrome trace-event file (Perfetto, chrome://tracing)
-  --no-profile       turn profiling off (invocation counts only)
-  --quiet            no table and no progress
-  --trials N         run N trials (seeds seed..seed+N-1) for every combination of the graph's experiment sweeps, and
-                     report the figures nodes record (mean, std, min, max); with a progress bar
-  --trials-json FILE also write every trial and the summaries as JSON
-)";
-  if (verb == "validate")
-    return "usage: pushflow validate GRAPH [--set NODE.PARAM=VALUE]...\n\nChecks GRAPH against the plugins' "
-           "contracts; every error names file:line, node and port or parameter.\n";
-  if (verb == "inspect")
-    return "usage: pushflow inspect [PLUGIN]\n\nWithout PLUGIN, lists the plugins on the search path. With PLUGIN, "
-           "shows its ports, types and parameters (defaults, ranges, docs).\n";
-  if (verb == "dot")
-    return "usage: pushflow dot GRAPH [-o FILE]\n\nWrites GRAPH as Graphviz dot (stdout by default); render with "
-           "`dot -Tpng`.\n";
-  if (verb == "bench")
-    return R"(usage: pushflow bench [--messages N] [--repeats R]
-
-A 5-node serial chain: throughput per message-hop and one-message latency, with profiling off and on, and the same
-chain on raw oneTBB flow graph in the same run. The last line is `ratio to raw oneTBB: X.XX` (per-hop cost,
-alignment and profiling on).
-)";
-  return nullptr;
+void add_target(CLI::App* verb, std::string* target, const char* name) {
+  verb->add_option(name, *target)->option_text(name);
 }
 
 }  // namespace
@@ -65,64 +45,98 @@ alignment and profiling on).
 int main(int argc, char** argv) {
   using namespace pushflow::cli;
   Args args;
-  const std::set<std::string> with_value = {"--duration", "--profile", "--trace", "--messages", "--repeats", "-o",
-                                             "--trials", "--trials-json"};
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    auto value = [&](const std::string& name) -> const char* {
-      if (i + 1 >= argc) {
-        std::cerr << "pushflow: " << name << " needs a value\n";
-        std::exit(kUsage);
-      }
-      return argv[++i];
-    };
-    if (a == "--help" || a == "-h") {
-      args.flags.push_back("--help");
-    } else if (a == "--set") {
-      args.sets.push_back(value(a));
-    } else if (a == "--plugin-path") {
-      args.plugin_paths.push_back(value(a));
-    } else if (a == "--log-level") {
-      args.options[a] = value(a);
-    } else if (with_value.count(a)) {
-      args.options[a] = value(a);
-    } else if (a.rfind("-", 0) == 0 && a.size() > 1) {
-      args.flags.push_back(a);
-    } else if (args.verb.empty()) {
-      args.verb = a;
-    } else {
-      args.positional.push_back(a);
-    }
-  }
-  if (args.verb.empty()) {
-    std::cout << kHelp;
-    return args.has_flag("--help") ? kOk : kUsage;
-  }
-  if (args.has_flag("--help")) {
-    const char* help = verb_help(args.verb);
-    std::cout << (help ? help : kHelp);
-    return help ? kOk : kUsage;
-  }
-  const std::string level = args.option("--log-level", "info");
-  const auto parsed = spdlog::level::from_str(level);
-  if (parsed == spdlog::level::off && level != "off") {
-    std::cerr << "pushflow: unknown --log-level '" << level << "' (trace, debug, info, warn, error, off)\n";
+  CLI::App app{"", "pushflow"};
+  pushflow::tool_cli::configure(&app, kHelp, kExitCodes);
+  app.option_defaults()->group("common options (before or after the verb)");
+  app.set_help_flag("-h,--help", "help for pushflow or for one verb (pushflow VERB --help)");
+  app.add_option("--set", args.sets,
+                 "override a parameter (also NODE.plugin=NAME, executor.FIELD=VALUE); repeatable")
+      ->option_text("NODE.PARAM=VALUE")
+      ->allow_extra_args(false)
+      ->take_all();
+  app.add_option("--plugin-path", args.plugin_paths,
+                 "search DIR for plugins first; repeatable (also $PUSHFLOW_PLUGIN_PATH)")
+      ->option_text("DIR")
+      ->allow_extra_args(false)
+      ->take_all();
+  app.add_option("--log-level", args.log_level, "trace, debug, info (default), warn, error, off")
+      ->option_text("LEVEL")
+      ->transform(pushflow::tool_cli::OneOf({"trace", "debug", "info", "warn", "error", "critical", "off"}));
+  app.option_defaults()->group("options");  // the verbs' own options
+
+  CLI::App* run = add_verb(&app, "run", R"(usage: pushflow run GRAPH [--set NODE.PARAM=VALUE]... [options]
+
+Runs GRAPH until its duration, the end of its streams, a node's stop request or Ctrl-C (queued work is drained).)");
+  add_target(run, &args.target, "GRAPH");
+  run->add_option("--duration", args.duration_s, "override executor.duration_s (0: until every source has finished)")
+      ->option_text("S")
+      ->transform(Number(0.0));
+  run->add_option("--profile", args.profile_path,
+                  "write the profile (per-node histograms, edges, drops, latency) as JSON")
+      ->option_text("FILE");
+  run->add_option("--trace", args.trace_path, "write a Chrome trace-event file (Perfetto, chrome://tracing)")
+      ->option_text("FILE");
+  run->add_flag("--no-profile", args.no_profile, "turn profiling off (invocation counts only)");
+  run->add_flag("--quiet", args.quiet, "no table and no progress");
+  run->add_option("--trials", args.trials,
+                  "run N trials (seeds seed..seed+N-1) for every combination of the graph's experiment sweeps, and\n"
+                  "report the figures nodes record (mean, std, min, max); with a progress bar")
+      ->option_text("N")
+      ->transform(Integer(1, 1000000));
+  run->add_option("--trials-json", args.trials_json_path, "also write every trial and the summaries as JSON")
+      ->option_text("FILE");
+
+  CLI::App* validate = add_verb(&app, "validate", R"(usage: pushflow validate GRAPH [--set NODE.PARAM=VALUE]...
+
+Checks GRAPH against the plugins' contracts; every error names file:line, node and port or parameter.)");
+  add_target(validate, &args.target, "GRAPH");
+
+  CLI::App* inspect = add_verb(&app, "inspect", R"(usage: pushflow inspect [PLUGIN] [--markdown]
+
+Without PLUGIN, lists the plugins on the search path. With PLUGIN, shows its ports, types and parameters (defaults,
+ranges, docs).)");
+  add_target(inspect, &args.target, "PLUGIN");
+  inspect->add_flag("--markdown", args.markdown,
+                    "print PLUGIN's port and parameter tables as Markdown (as in plugins/PLUGIN/README.md)");
+
+  CLI::App* dot = add_verb(&app, "dot", R"(usage: pushflow dot GRAPH [-o FILE]
+
+Writes GRAPH as Graphviz dot (stdout by default); render with `dot -Tpng`.)");
+  add_target(dot, &args.target, "GRAPH");
+  dot->add_option("-o", args.out_path, "write to FILE instead of stdout")->option_text("FILE");
+
+  CLI::App* bench = add_verb(&app, "bench", R"(usage: pushflow bench [--messages N] [--repeats R]
+
+A 5-node serial chain: throughput per message-hop and one-message latency, with profiling off and on, and the same
+chain on raw oneTBB flow graph in the same run. The last line is `ratio to raw oneTBB: X.XX` (per-hop cost,
+alignment and profiling on).)");
+  bench->add_option("--messages", args.messages, "messages per throughput run (default 200000)")
+      ->option_text("N")
+      ->transform(Integer<int64_t>(1, 1000000000));
+  bench->add_option("--repeats", args.repeats, "interleaved throughput runs; the medians are reported (default 3)")
+      ->option_text("R")
+      ->transform(Integer(1, 1000));
+
+  const auto is_verb = [&app](const char* name) {
+    for (const CLI::App* verb : app.get_subcommands([](const CLI::App*) { return true; }))
+      if (verb->get_name() == name) return true;
+    return false;
+  };
+  if (argc > 1 && argv[1][0] != '-' && !is_verb(argv[1])) {
+    std::cerr << "pushflow: unknown verb '" << argv[1] << "'; see pushflow --help\n";
     return kUsage;
   }
-  spdlog::set_level(parsed);
-  spdlog::set_pattern("[%H:%M:%S.%e] [%^%l%$] [%n] %v");
-  const std::set<std::string> known_flags = {"--help", "--no-profile", "--quiet"};
-  for (const auto& f : args.flags) {
-    if (!known_flags.count(f)) {
-      std::cerr << "pushflow: unknown option '" << f << "'; see pushflow " << args.verb << " --help\n";
-      return kUsage;
-    }
+  if (const int rc = pushflow::tool_cli::parse(&app, "pushflow", argc, argv); rc >= 0) return rc;
+  for (CLI::App* verb : app.get_subcommands()) args.verb = verb->get_name();
+  if (args.verb.empty()) {
+    std::cout << app.help();
+    return kUsage;
   }
+  spdlog::set_level(spdlog::level::from_str(args.log_level));
+  spdlog::set_pattern("[%H:%M:%S.%e] [%^%l%$] [%n] %v");
   if (args.verb == "run") return run_verb(args);
   if (args.verb == "validate") return validate_verb(args);
   if (args.verb == "inspect") return inspect_verb(args);
   if (args.verb == "dot") return dot_verb(args);
-  if (args.verb == "bench") return bench_verb(args);
-  std::cerr << "pushflow: unknown verb '" << args.verb << "'\n" << kHelp;
-  return kUsage;
+  return bench_verb(args);
 }

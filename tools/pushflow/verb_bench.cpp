@@ -127,12 +127,8 @@ double raw_tbb_latency_ns(int messages) {
 }  // namespace
 
 int bench_verb(const Args& args) {
-  const int64_t messages = std::stoll(args.option("--messages", "200000"));
-  const int repeats = std::stoi(args.option("--repeats", "3"));
-  if (messages <= 0 || repeats <= 0) {
-    std::cerr << "pushflow bench: --messages and --repeats must be positive\n";
-    return kUsage;
-  }
+  const int64_t messages = args.messages;  // main.cpp checked both are positive
+  const int repeats = args.repeats;
   spdlog::set_level(spdlog::level::warn);
   std::printf("pushflow bench: %d-node serial chain, %lld messages, %d threads, median of %d runs\n\n", kChainNodes,
               static_cast<long long>(messages), kThreads, repeats);

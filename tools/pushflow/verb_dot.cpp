@@ -10,7 +10,7 @@ int dot_verb(const Args& args) {
   const int rc = load_graph(args, &g);
   if (rc != kOk) return rc;
   std::ofstream file;
-  const std::string out_path = args.option("-o");
+  const std::string& out_path = args.out_path;
   if (!out_path.empty()) {
     file.open(out_path);
     if (!file) {

@@ -34,25 +34,18 @@ void print_progress(double fraction, int64_t graph_time_ns) {
 }  // namespace
 
 int run_verb(const Args& args) {
-  if (const std::string trials = args.option("--trials"); !trials.empty()) {
-    const int n = std::atoi(trials.c_str());
-    if (n <= 0) {
-      std::cerr << "pushflow run: --trials needs a positive count, got '" << trials << "'\n";
-      return kUsage;
-    }
-    return run_trials(args, n);
-  }
+  if (args.trials > 0) return run_trials(args);
   Args with_duration = args;
-  if (auto d = args.option("--duration"); !d.empty()) with_duration.sets.push_back("executor.duration_s=" + d);
+  if (!args.duration_s.empty()) with_duration.sets.push_back("executor.duration_s=" + args.duration_s);
   LoadedGraph g;
   int rc = load_graph(with_duration, &g);
   if (rc != kOk) return rc;
-  if (args.has_flag("--no-profile")) g.graph.profiler.set_disabled(true);
+  if (args.no_profile) g.graph.profiler.set_disabled(true);
 
-  const bool quiet = args.has_flag("--quiet");
+  const bool quiet = args.quiet;
   runtime::RunOptions options;
   options.interrupt = &g_interrupted;
-  options.keep_trace = !args.option("--trace").empty();
+  options.keep_trace = !args.trace_path.empty();
   const bool tty = isatty(STDERR_FILENO);
   if (!quiet) options.progress = [tty](double f, int64_t t) {
     print_progress(f, t);
@@ -66,9 +59,8 @@ int run_verb(const Args& args) {
   std::signal(SIGINT, SIG_DFL);
   if (!quiet && tty) std::fputc('\n', stderr);
   if (!report.nodes.empty() && !quiet) runtime::print_report_table(report, std::cout);
-  for (const auto& [flag, writer] : {std::pair{"--profile", &runtime::write_profile_json},
-                                     std::pair{"--trace", &runtime::write_trace_json}}) {
-    const std::string path = args.option(flag);
+  for (const auto& [path, writer] : {std::pair{args.profile_path, &runtime::write_profile_json},
+                                     std::pair{args.trace_path, &runtime::write_trace_json}}) {
     if (path.empty() || report.nodes.empty()) continue;
     const Status w = writer(report, path);
     if (!w.ok()) {

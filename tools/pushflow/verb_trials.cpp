@@ -8,6 +8,7 @@
 #include <spdlog/spdlog.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -80,13 +81,14 @@ std::map<std::string, std::vector<double>> by_metric(const std::vector<Trial>& t
 
 }  // namespace
 
-int run_trials(const Args& args, int trials_per_combination) {
+int run_trials(const Args& args) {
+  const int trials_per_combination = args.trials;
   runtime::GraphFile file;
-  if (args.positional.empty()) {
+  if (args.target.empty()) {
     std::cerr << "pushflow run: missing GRAPH\n";
     return kUsage;
   }
-  if (const Status s = runtime::load_graph_file(args.positional[0], &file); !s.ok()) {
+  if (const Status s = runtime::load_graph_file(args.target, &file); !s.ok()) {
     std::cerr << s.message() << "\n";
     return kInvalid;
   }
@@ -133,12 +135,15 @@ int run_trials(const Args& args, int trials_per_combination) {
 
   for (const auto& combo : combos) {
     const std::string name = join(combo);
-    std::cout << "\n" << args.positional[0] << ": " << trials_per_combination << " trials, " << name << "\n";
-    std::cout << std::left << std::setw(36) << "metric" << std::right << std::setw(6) << "n" << std::setw(12)
+    std::cout << "\n" << args.target << ": " << trials_per_combination << " trials, " << name << "\n";
+    const auto metrics = by_metric(trials, name);
+    int width = 36;  // the metric column: a long name still leaves a space before n
+    for (const auto& [metric, values] : metrics) width = std::max(width, static_cast<int>(metric.size()) + 1);
+    std::cout << std::left << std::setw(width) << "metric" << std::right << std::setw(6) << "n" << std::setw(12)
               << "mean" << std::setw(12) << "std" << std::setw(12) << "min" << std::setw(12) << "max" << "\n";
-    for (const auto& [metric, values] : by_metric(trials, name)) {
+    for (const auto& [metric, values] : metrics) {
       const Stats s = stats_of(values);
-      std::cout << std::left << std::setw(36) << metric << std::right << std::setw(6) << s.n << std::fixed
+      std::cout << std::left << std::setw(width) << metric << std::right << std::setw(6) << s.n << std::fixed
                 << std::setprecision(4) << std::setw(12) << s.mean << std::setw(12) << s.std << std::setw(12) << s.min
                 << std::setw(12) << s.max << "\n";
     }
@@ -150,13 +155,13 @@ int run_trials(const Args& args, int trials_per_combination) {
     std::cout << "\n";
   }
 
-  if (const std::string path = args.option("--trials-json"); !path.empty()) {
+  if (const std::string& path = args.trials_json_path; !path.empty()) {
     std::ofstream o(path);
     if (!o) {
       std::cerr << "pushflow run: cannot write " << path << "\n";
       return kRunFailed;
     }
-    o << "{\n  \"graph\": \"" << args.positional[0] << "\",\n  \"trials_per_combination\": " << trials_per_combination
+    o << "{\n  \"graph\": \"" << args.target << "\",\n  \"trials_per_combination\": " << trials_per_combination
       << ",\n  \"combinations\": [\n";
     for (size_t c = 0; c < combos.size(); ++c) {
       const std::string name = join(combos[c]);

@@ -2,8 +2,8 @@
 // 2-means, and writes the class -> 3D point dictionary (format in plugins/lib/surface_codes/include/surface_codes/
 // code_book.h).
 //
-//   pushflow-surface-codes --mesh plugins/sim_world/assets/obj_000001.ply
-//       --out plugins/zebrapose/assets/obj_000001.pfcodes [--levels 16] [--points-per-class 4] [--seed 1]
+//   pushflow-surface-codes --mesh plugins/assets/obj_000001.ply
+//       --out plugins/assets/obj_000001.pfcodes [--levels 16] [--points-per-class 4] [--seed 1]
 //       [--metres-per-unit 0.001]
 
 #include "surface_codes/code_book.h"
@@ -11,10 +11,13 @@
 #include "surface_codes/surface_sampling.h"
 #include "surface_codes/triangle_mesh.h"
 
+#include <tool_cli.h>
+
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <limits>
 #include <string>
 
 namespace {
@@ -28,61 +31,37 @@ struct Arguments {
   double metres_per_unit = 0.001;  // BOP models are in millimetres
 };
 
-void print_usage() {
-  std::fprintf(stderr,
-               "usage: pushflow-surface-codes --mesh MODEL.ply --out CODES.pfcodes [--levels 16]\n"
-               "         [--points-per-class 4] [--seed 1] [--metres-per-unit 0.001]\n"
-               "Samples levels-bit surface codes of the mesh (2^levels classes, points-per-class surface points\n"
-               "each) and writes the class -> 3D point dictionary.\n");
-}
-
-bool parse_arguments(int argc, char** argv, Arguments* args, std::string* error) {
-  for (int i = 1; i < argc; ++i) {
-    const std::string flag = argv[i];
-    if (flag == "--help" || flag == "-h") return false;
-    if (i + 1 >= argc) {
-      *error = "flag " + flag + " needs a value";
-      return false;
-    }
-    const std::string value = argv[++i];
-    char* end = nullptr;
-    if (flag == "--mesh") {
-      args->mesh_path = value;
-    } else if (flag == "--out") {
-      args->out_path = value;
-    } else if (flag == "--levels") {
-      args->levels = static_cast<int>(std::strtol(value.c_str(), &end, 10));
-      if (*end || args->levels < 1 || args->levels > 24) *error = "--levels must be an integer in 1..24";
-    } else if (flag == "--points-per-class") {
-      args->points_per_class = static_cast<int>(std::strtol(value.c_str(), &end, 10));
-      if (*end || args->points_per_class < 1 || args->points_per_class > 1000) {
-        *error = "--points-per-class must be an integer in 1..1000";
-      }
-    } else if (flag == "--seed") {
-      args->seed = std::strtoull(value.c_str(), &end, 10);
-      if (*end) *error = "--seed must be a non-negative integer";
-    } else if (flag == "--metres-per-unit") {
-      args->metres_per_unit = std::strtod(value.c_str(), &end);
-      if (*end || !(args->metres_per_unit > 0)) *error = "--metres-per-unit must be a positive number";
-    } else {
-      *error = "unknown flag " + flag;
-    }
-    if (!error->empty()) return false;
-  }
-  if (args->mesh_path.empty() || args->out_path.empty()) *error = "--mesh and --out are required";
-  return error->empty();
+// Parses the command line into args; returns -1 to go on, else the exit code (0 after --help, 1 on bad input).
+int parse_arguments(int argc, char** argv, Arguments* args) {
+  namespace cli = pushflow::tool_cli;
+  CLI::App app{"", "pushflow-surface-codes"};
+  cli::configure(&app,
+                 "usage: pushflow-surface-codes --mesh MODEL.ply --out CODES.pfcodes [--levels 16]\n"
+                 "         [--points-per-class 4] [--seed 1] [--metres-per-unit 0.001]\n\n"
+                 "Samples levels-bit surface codes of the mesh (2^levels classes, points-per-class surface points\n"
+                 "each) and writes the class -> 3D point dictionary.");
+  app.add_option("--mesh", args->mesh_path, "the object mesh (PLY)")->option_text("MODEL.ply")->required();
+  app.add_option("--out", args->out_path, "the code book to write")->option_text("CODES.pfcodes")->required();
+  app.add_option("--levels", args->levels, "code bits: 2^levels classes (default 16)")
+      ->option_text("N")
+      ->transform(cli::Integer(1, 24));
+  app.add_option("--points-per-class", args->points_per_class, "surface points sampled per class (default 4)")
+      ->option_text("N")
+      ->transform(cli::Integer(1, 1000));
+  app.add_option("--seed", args->seed, "sampling and clustering seed (default 1)")
+      ->option_text("S")
+      ->transform(cli::Integer<uint64_t>(0, std::numeric_limits<uint64_t>::max()));
+  app.add_option("--metres-per-unit", args->metres_per_unit, "the mesh's unit in metres (default 0.001: BOP's mm)")
+      ->option_text("M")
+      ->transform(cli::Number(0.0, 1e6, true));
+  return cli::parse(&app, "pushflow-surface-codes", argc, argv);
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
   Arguments args;
-  std::string error;
-  if (!parse_arguments(argc, argv, &args, &error)) {
-    if (!error.empty()) std::fprintf(stderr, "pushflow-surface-codes: %s\n", error.c_str());
-    print_usage();
-    return error.empty() ? 0 : 2;
-  }
+  if (const int rc = parse_arguments(argc, argv, &args); rc >= 0) return rc;
 
   surface_codes::TriangleMesh mesh;
   pushflow::Status status = surface_codes::read_ply_mesh(args.mesh_path, args.metres_per_unit, &mesh);

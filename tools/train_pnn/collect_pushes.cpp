@@ -7,10 +7,13 @@
 #include <pushflow/pnn/step_log.h>
 #include <pushflow/sim/push_world.h>
 
+#include <tool_cli.h>
+
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <iostream>
+#include <limits>
 #include <memory>
 #include <string>
 
@@ -19,18 +22,7 @@ namespace {
 constexpr const char* kUsage = R"(usage: pushflow-collect-pushes --out FILE.csv [options]
 
 Runs randomized in-contact pushes in the simulated world (no rendering) and writes one step-log row per control step:
-  episode,t_s,rx,ry,rtheta,rv,rw,ox,oy,otheta,ovx,ovy,oomega,u_v,u_w
-
-options:
-  --out FILE            step log to write (required)
-  --episodes N          number of trials (default 200)
-  --seed S              first trial seed; trial i uses S + i (default 1)
-  --dt S                control step in seconds (default 0.1)
-  --max-steps N         steps per trial at most (default 250)
-  --goal-fraction F     fraction of trials driven towards a goal, the rest explore (default 0.4)
-  --after-loss N        steps still logged after the world reports the contact lost (default 10)
-  -h, --help            this text
-)";
+  episode,t_s,rx,ry,rtheta,rv,rw,ox,oy,otheta,ovx,ovy,oomega,u_v,u_w)";
 
 struct Options {
   std::string out;
@@ -42,52 +34,33 @@ struct Options {
   int after_loss = 10;
 };
 
-bool parse_args(int argc, char** argv, Options* o, std::string* error) {
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    auto value = [&](const char* name) -> const char* {
-      if (i + 1 >= argc) {
-        *error = std::string(name) + " needs a value";
-        return nullptr;
-      }
-      return argv[++i];
-    };
-    const char* v = nullptr;
-    if (a == "-h" || a == "--help") {
-      std::cout << kUsage;
-      std::exit(0);
-    } else if (a == "--out") {
-      if (!(v = value("--out"))) return false;
-      o->out = v;
-    } else if (a == "--episodes") {
-      if (!(v = value("--episodes"))) return false;
-      o->episodes = std::atoi(v);
-    } else if (a == "--seed") {
-      if (!(v = value("--seed"))) return false;
-      o->seed = std::strtoull(v, nullptr, 10);
-    } else if (a == "--dt") {
-      if (!(v = value("--dt"))) return false;
-      o->dt_s = std::atof(v);
-    } else if (a == "--max-steps") {
-      if (!(v = value("--max-steps"))) return false;
-      o->max_steps = std::atoi(v);
-    } else if (a == "--goal-fraction") {
-      if (!(v = value("--goal-fraction"))) return false;
-      o->goal_fraction = std::atof(v);
-    } else if (a == "--after-loss") {
-      if (!(v = value("--after-loss"))) return false;
-      o->after_loss = std::atoi(v);
-    } else {
-      *error = "unknown argument '" + a + "'";
-      return false;
-    }
-  }
-  if (o->out.empty()) *error = "--out is required";
-  else if (o->episodes < 1) *error = "--episodes must be >= 1";
-  else if (!(o->dt_s > 0)) *error = "--dt must be positive";
-  else if (o->max_steps < 2) *error = "--max-steps must be >= 2";
-  else if (!(o->goal_fraction >= 0 && o->goal_fraction <= 1)) *error = "--goal-fraction must be in [0, 1]";
-  return error->empty();
+// Parses the command line into o; returns -1 to go on, else the exit code (0 after --help, 1 on bad input).
+int parse_args(int argc, char** argv, Options* o) {
+  namespace cli = pushflow::tool_cli;
+  CLI::App app{"", "pushflow-collect-pushes"};
+  cli::configure(&app, kUsage);
+  app.add_option("--out", o->out, "step log to write (required)")->option_text("FILE")->required();
+  app.add_option("--episodes", o->episodes, "number of trials (default 200)")
+      ->option_text("N")
+      ->transform(cli::Integer(1, 100000000));
+  app.add_option("--seed", o->seed, "first trial seed; trial i uses S + i (default 1)")
+      ->option_text("S")
+      ->transform(cli::Integer<uint64_t>(0, std::numeric_limits<uint64_t>::max()));
+  app.add_option("--dt", o->dt_s, "control step in seconds (default 0.1)")
+      ->option_text("S")
+      ->transform(cli::Number(0.0, 10.0, true));
+  app.add_option("--max-steps", o->max_steps, "steps per trial at most (default 250)")
+      ->option_text("N")
+      ->transform(cli::Integer(2, 100000000));
+  app.add_option("--goal-fraction", o->goal_fraction,
+                 "fraction of trials driven towards a goal, the rest explore (default 0.4)")
+      ->option_text("F")
+      ->transform(cli::Number(0.0, 1.0));
+  app.add_option("--after-loss", o->after_loss,
+                 "steps still logged after the world reports the contact lost (default 10)")
+      ->option_text("N")
+      ->transform(cli::Integer(0, 100000000));
+  return cli::parse(&app, "pushflow-collect-pushes", argc, argv);
 }
 
 Eigen::Matrix<float, 11, 1> state_of(const pushflow::sim::PushWorld& world) {
@@ -103,11 +76,7 @@ Eigen::Matrix<float, 11, 1> state_of(const pushflow::sim::PushWorld& world) {
 int main(int argc, char** argv) {
   using namespace pushflow;
   Options options;
-  std::string error;
-  if (!parse_args(argc, argv, &options, &error)) {
-    std::cerr << "pushflow-collect-pushes: " << error << "\n\n" << kUsage;
-    return 2;
-  }
+  if (const int rc = parse_args(argc, argv, &options); rc >= 0) return rc;
   sim::PushWorldConfig config;
   config.episode.timeout_s = options.max_steps * options.dt_s + 1.0;  // the step limit ends trials, not the world
   config.episode.arrival_radius_m = config.episode.success_radius_m;  // a trial ends when the box comes near the goal

@@ -7,6 +7,7 @@
 #include <pushflow/pnn/model_file.h>
 #include <pushflow/sim/push_world.h>
 #include <mppi/push_rollout.h>
+#include <tool_cli.h>
 
 #include <algorithm>
 #include <cmath>
@@ -16,134 +17,116 @@
 #include <map>
 #include <memory>
 #include <string>
+#include <tuple>
+#include <vector>
 
 namespace {
 
 constexpr const char* kUsage = R"(usage: pushflow-evaluate-mppi --model MODEL.pnn [options]
 
 Runs pushing trials in the simulated world: MPPI (thesis parameters) on the ground-truth state, 10 Hz.
-Prints one line per trial and the success rate, mean final distance and mean time.
-
-options:
-  --model FILE          dynamics model (required)
-  --trials N            trials per goal (default 10)
-  --seed S              first trial seed (default 5000)
-  --goal X,Y            a goal; may be repeated (default: 5,0 and 4,2)
-  --samples N           MPPI samples (default 150)
-  --temperature X       MPPI lambda (default 0.3)
-  --propagation P       mean, ts1 or tsinf (default mean)
-  --cost-goal X, --cost-terminal X, --cost-control X, --cost-contact X, --cost-alignment X,
-  --cost-disagreement X
-                        MPPI cost weights (defaults as the mppi plugin's)
-  --goal-tolerance M    the controller stops with the box this near the goal (default 0.1)
-  --give-up-radius M    ... or this near when its plan brings the box no closer (default 0.5)
-  --min-progress M      ... closer by at least this much (default 0.02)
-  --lateral-tolerance M free sideways drift of the box on the bumper (default 0.1)
-  --smoothing N         odd moving-average window over the plan (default 1: off)
-  --sigma-v X, --sigma-w X   sampling noise (defaults 0.15 m/s, 0.3 rad/s)
-  --success-radius M    a finished push within this distance is a success (default 1.0)
-  --trace FILE          write every control step as CSV (trial, t, robot x y theta, box x y theta, v, w)
-  -h, --help            this text
-)";
-
-// A whole-string number, or false.
-bool parse_number(const std::string& text, double* value) {
-  char* end = nullptr;
-  *value = std::strtod(text.c_str(), &end);
-  return !text.empty() && end == text.c_str() + text.size() && std::isfinite(*value);
-}
+Prints one line per trial and the success rate, mean final distance and mean time.)";
 
 }  // namespace
 
 int main(int argc, char** argv) {
   using namespace pushflow;
+  namespace cli = pushflow::tool_cli;
   std::string model_path;
-  double trials = 10, samples = 150, seed = 5000, smoothing = 1, temperature = 0.3;
+  int trials_per_goal = 10, samples = 150, smoothing = 1;
+  uint64_t first_seed = 5000;
+  double temperature = 0.3;
   std::string propagation = "mean";
   mppi::PushTask task;
   sim::PushWorldConfig world_config;
   std::string trace_path;
   Eigen::Vector2f sigma = mppi::MppiOptions().noise_sigma;
   std::vector<Eigen::Vector2d> goals;
-  const std::map<std::string, double*> double_options = {
-      {"--trials", &trials}, {"--samples", &samples}, {"--seed", &seed}, {"--smoothing", &smoothing},
-      {"--temperature", &temperature}, {"--success-radius", &world_config.episode.success_radius_m}};
-  const std::map<std::string, float*> float_options = {
-      {"--cost-goal", &task.weights.goal},
-      {"--cost-terminal", &task.weights.terminal_goal},
-      {"--cost-control", &task.weights.control},
-      {"--cost-contact", &task.weights.contact},
-      {"--cost-alignment", &task.weights.alignment},
-      {"--cost-disagreement", &task.weights.disagreement},
-      {"--lateral-tolerance", &task.lateral_tolerance_m},
-      {"--goal-tolerance", &task.stop.goal_tolerance_m},
-      {"--give-up-radius", &task.stop.give_up_radius_m},
-      {"--min-progress", &task.stop.min_progress_m},
-      {"--sigma-v", &sigma.x()},
-      {"--sigma-w", &sigma.y()}};
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    if (a == "-h" || a == "--help") {
-      std::cout << kUsage;
-      return 0;
-    }
-    if (i + 1 >= argc) {
-      std::cerr << "pushflow-evaluate-mppi: " << a << " needs a value (or is unknown)\n\n" << kUsage;
-      return 2;
-    }
-    const std::string v = argv[++i];
-    const auto as_double = double_options.find(a);
-    const auto as_float = float_options.find(a);
-    if (as_double != double_options.end() || as_float != float_options.end()) {
-      double x = 0;
-      if (!parse_number(v, &x)) {
-        std::cerr << "pushflow-evaluate-mppi: " << a << " needs a number, got '" << v << "'\n";
-        return 2;
-      }
-      if (as_double != double_options.end()) *as_double->second = x;
-      else *as_float->second = static_cast<float>(x);
-    } else if (a == "--model") {
-      model_path = v;
-    } else if (a == "--propagation") {
-      propagation = v;
-    } else if (a == "--trace") {
-      trace_path = v;
-    } else if (a == "--goal") {
-      double x = 0, y = 0;
-      if (std::sscanf(v.c_str(), "%lf,%lf", &x, &y) != 2) {
-        std::cerr << "pushflow-evaluate-mppi: --goal needs X,Y\n";
-        return 2;
-      }
-      goals.emplace_back(x, y);
-    } else {
-      std::cerr << "pushflow-evaluate-mppi: unknown option '" << a << "'\n\n" << kUsage;
-      return 2;
-    }
+  CLI::App app{"", "pushflow-evaluate-mppi"};
+  cli::configure(&app, kUsage);
+  app.add_option("--model", model_path, "dynamics model (required)")->option_text("FILE")->required();
+  app.add_option("--trials", trials_per_goal, "trials per goal (default 10)")
+      ->option_text("N")
+      ->transform(cli::Integer(1, 1000000));
+  app.add_option("--seed", first_seed, "first trial seed (default 5000)")
+      ->option_text("S")
+      ->transform(cli::Integer<uint64_t>(0, 1000000000000000000));
+  app.add_option_function<std::string>(
+         "--goal",
+         [&goals](const std::string& text) {
+           double x = 0, y = 0;
+           std::sscanf(text.c_str(), "%lf,%lf", &x, &y);  // checked below
+           goals.emplace_back(x, y);
+         },
+         "a goal; may be repeated (default: 5,0 and 4,2)")
+      ->option_text("X,Y")
+      ->allow_extra_args(false)
+      ->take_all()
+      ->check(CLI::Validator(
+          [](std::string& text) -> std::string {
+            const size_t comma = text.find(',');
+            std::string x = text.substr(0, comma), y = comma == std::string::npos ? "" : text.substr(comma + 1);
+            const CLI::Validator number = cli::Number();
+            return comma != std::string::npos && number(x).empty() && number(y).empty()
+                       ? ""
+                       : "needs X,Y (two numbers), got '" + text + "'";
+          },
+          "X,Y"));
+  app.add_option("--samples", samples, "MPPI samples (default 150)")
+      ->option_text("N")
+      ->transform(cli::Integer(1, 1000000));
+  app.add_option("--temperature", temperature, "MPPI lambda (default 0.3)")
+      ->option_text("X")
+      ->transform(cli::Number());
+  app.add_option("--propagation", propagation, "mean, ts1 or tsinf (default mean)")
+      ->option_text("P")
+      ->transform(cli::OneOf({"mean", "ts1", "tsinf"}));
+  // Floats: cost weights, stop rule, sampling noise.
+  const std::vector<std::tuple<const char*, float*, const char*, const char*>> floats = {
+      {"--cost-goal", &task.weights.goal, "X", "MPPI cost weights (defaults as the mppi plugin's)"},
+      {"--cost-terminal", &task.weights.terminal_goal, "X", "MPPI cost weight (default: the mppi plugin's)"},
+      {"--cost-control", &task.weights.control, "X", "MPPI cost weight (default: the mppi plugin's)"},
+      {"--cost-contact", &task.weights.contact, "X", "MPPI cost weight (default: the mppi plugin's)"},
+      {"--cost-alignment", &task.weights.alignment, "X", "MPPI cost weight (default: the mppi plugin's)"},
+      {"--cost-disagreement", &task.weights.disagreement, "X", "MPPI cost weight (default: the mppi plugin's)"},
+      {"--goal-tolerance", &task.stop.goal_tolerance_m, "M",
+       "the controller stops with the box this near the goal (default 0.1)"},
+      {"--give-up-radius", &task.stop.give_up_radius_m, "M",
+       "... or this near when its plan brings the box no closer (default 0.5)"},
+      {"--min-progress", &task.stop.min_progress_m, "M", "... closer by at least this much (default 0.02)"},
+      {"--lateral-tolerance", &task.lateral_tolerance_m, "M",
+       "free sideways drift of the box on the bumper (default 0.1)"},
+      {"--sigma-v", &sigma.x(), "X", "sampling noise of v (default 0.15 m/s)"},
+      {"--sigma-w", &sigma.y(), "X", "sampling noise of w (default 0.3 rad/s)"}};
+  for (const auto& [flag, value, value_name, doc] : floats) {
+    app.add_option(flag, *value, doc)->option_text(value_name)->transform(cli::Number());
   }
-  if (model_path.empty() || trials < 1 || trials > 1e6 || seed < 0 || seed > 1e18 || samples > 1e6 ||
-      std::abs(smoothing) > 999) {
-    std::cerr << "pushflow-evaluate-mppi: --model is required; --trials must be in [1, 1e6], --seed in [0, 1e18], "
-                 "--samples at most 1e6, --smoothing at most 999\n\n"
-              << kUsage;
-    return 2;
-  }
-  const int trials_per_goal = static_cast<int>(trials);
-  const uint64_t first_seed = static_cast<uint64_t>(seed);
+  app.add_option("--smoothing", smoothing, "odd moving-average window over the plan (default 1: off)")
+      ->option_text("N")
+      ->transform(cli::Integer(-999, 999));
+  app.add_option("--success-radius", world_config.episode.success_radius_m,
+                 "a finished push within this distance is a success (default 1.0)")
+      ->option_text("M")
+      ->transform(cli::Number());
+  app.add_option("--trace", trace_path,
+                 "write every control step as CSV (trial, t, robot x y theta, box x y theta, v, w)")
+      ->option_text("FILE");
+  if (const int rc = cli::parse(&app, "pushflow-evaluate-mppi", argc, argv); rc >= 0) return rc;
   mppi::MppiOptions options;
-  options.num_samples = static_cast<int>(samples);
+  options.num_samples = samples;
   options.temperature = temperature;
-  options.smoothing_window = static_cast<int>(smoothing);
+  options.smoothing_window = smoothing;
   options.noise_sigma = sigma;
   Status valid = options.validate();
   if (!valid.ok()) {
     std::cerr << "pushflow-evaluate-mppi: " << valid.message() << "\n";
-    return 2;
+    return pushflow::tool_cli::kUsageError;  // the MPPI options come from the command line
   }
   if (goals.empty()) goals = {{5.0, 0.0}, {4.0, 2.0}};
   pnn::Propagation mode;
   if (!pnn::parse_propagation(propagation, &mode)) {
     std::cerr << "pushflow-evaluate-mppi: --propagation must be mean, ts1 or tsinf\n";
-    return 2;
+    return pushflow::tool_cli::kUsageError;
   }
   pnn::Ensemble model;
   Status s = pnn::load_model(model_path, &model);

@@ -6,11 +6,14 @@
 #include <pushflow/pnn/step_log.h>
 #include <pushflow/pnn/trainer.h>
 
+#include <tool_cli.h>
+
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
 #include <iostream>
+#include <limits>
 #include <random>
 #include <sstream>
 #include <string>
@@ -24,26 +27,7 @@ constexpr const char* kUsage = R"(usage: pushflow-train-pnn --out MODEL.pnn [opt
 Trains a probabilistic ensemble (Gaussian NLL, Adam, one bootstrap resample per member) on step logs
 (episode,t_s,rx,ry,rtheta,rv,rw,ox,oy,otheta,ovx,ovy,oomega,u_v,u_w). Whole episodes are held out for
 validation; the model with the best validation loss is kept. At the end it prints the one-step and open-loop
-prediction errors on the held-out episodes. With --evaluate it only prints the errors of MODEL on the logs.
-
-options:
-  --out FILE            model file to write
-  --evaluate FILE       evaluate this model instead of training
-  --val-fraction F      fraction of episodes held out (default 0.15)
-  --epochs N            training epochs at most (default 60)
-  --patience N          stop after N epochs without a better validation loss (default 12)
-  --members N           ensemble size (default 3)
-  --hidden W,W,...      hidden layer widths (default 64,64,64)
-  --activation A        relu, tanh or silu (default silu)
-  --batch N             minibatch size (default 256)
-  --lr X                Adam learning rate (default 0.001)
-  --weight-decay X      L2 on weights (default 1e-5)
-  --no-bootstrap        every member trains on all training data
-  --dt S                control step of the logs in seconds (default 0.1)
-  --eval-steps N        open-loop horizon of the final report (default 20)
-  --seed S              seed of the split, the initialization and the batches (default 1)
-  -h, --help            this text
-)";
+prediction errors on the held-out episodes. With --evaluate it only prints the errors of MODEL on the logs.)";
 
 struct Options {
   std::string out, evaluate;
@@ -68,69 +52,72 @@ bool parse_widths(const std::string& text, std::vector<int>* widths) {
   return !widths->empty();
 }
 
-bool parse_args(int argc, char** argv, Options* o, std::string* error) {
+// Parses the command line into o; returns -1 to go on, else the exit code (0 after --help, 1 on bad input).
+int parse_args(int argc, char** argv, Options* o) {
+  namespace cli = pushflow::tool_cli;
   for (int i = 0; i < argc; ++i) o->command_line += (i ? " " : "") + std::string(argv[i]);
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    const bool has_value = i + 1 < argc;
-    auto next = [&]() { return std::string(argv[++i]); };
-    if (a == "-h" || a == "--help") {
-      std::cout << kUsage;
-      std::exit(0);
-    } else if (a == "--no-bootstrap") {
-      o->train.bootstrap = false;
-    } else if (a.rfind("--", 0) == 0 && !has_value) {
-      *error = a + " needs a value";
-      return false;
-    } else if (a == "--out") {
-      o->out = next();
-    } else if (a == "--evaluate") {
-      o->evaluate = next();
-    } else if (a == "--val-fraction") {
-      o->val_fraction = std::atof(next().c_str());
-    } else if (a == "--epochs") {
-      o->epochs = std::atoi(next().c_str());
-    } else if (a == "--patience") {
-      o->patience = std::atoi(next().c_str());
-    } else if (a == "--members") {
-      o->train.num_members = std::atoi(next().c_str());
-    } else if (a == "--hidden") {
-      if (!parse_widths(next(), &o->train.hidden)) {
-        *error = "--hidden needs comma-separated widths in 1..4096, e.g. 64,64,64";
-        return false;
-      }
-    } else if (a == "--activation") {
-      if (!pushflow::pnn::parse_activation(next(), &o->train.activation)) {
-        *error = "--activation must be relu, tanh or silu";
-        return false;
-      }
-    } else if (a == "--batch") {
-      o->train.batch_size = std::atoi(next().c_str());
-    } else if (a == "--lr") {
-      o->train.learning_rate = static_cast<float>(std::atof(next().c_str()));
-    } else if (a == "--weight-decay") {
-      o->train.weight_decay = static_cast<float>(std::atof(next().c_str()));
-    } else if (a == "--dt") {
-      o->dt_s = std::atof(next().c_str());
-    } else if (a == "--eval-steps") {
-      o->eval_steps = std::atoi(next().c_str());
-    } else if (a == "--seed") {
-      o->train.seed = std::strtoull(next().c_str(), nullptr, 10);
-    } else if (a.rfind("--", 0) == 0) {
-      *error = "unknown option '" + a + "'";
-      return false;
-    } else {
-      o->logs.push_back(a);
-    }
-  }
-  if (o->logs.empty()) *error = "no step logs given";
-  else if (o->out.empty() == o->evaluate.empty()) *error = "give exactly one of --out and --evaluate";
-  else if (!(o->val_fraction > 0 && o->val_fraction < 1)) *error = "--val-fraction must be in (0, 1)";
-  else if (o->epochs < 1 || o->patience < 1) *error = "--epochs and --patience must be >= 1";
-  else if (o->eval_steps < 1) *error = "--eval-steps must be >= 1";
-  else if (!(o->dt_s > 0)) *error = "--dt must be positive";
-  else *error = o->train.check();
-  return error->empty();
+  CLI::App app{"", "pushflow-train-pnn"};
+  cli::configure(&app, kUsage);
+  app.add_option("LOG.csv", o->logs)->option_text("LOG.csv");
+  app.add_option("--out", o->out, "model file to write")->option_text("FILE");
+  app.add_option("--evaluate", o->evaluate, "evaluate this model instead of training")->option_text("FILE");
+  app.add_option("--val-fraction", o->val_fraction, "fraction of episodes held out (default 0.15)")
+      ->option_text("F")
+      ->transform(cli::Number(0.0, 1.0, true));
+  app.add_option("--epochs", o->epochs, "training epochs at most (default 60)")
+      ->option_text("N")
+      ->transform(cli::Integer(1, 1000000));
+  app.add_option("--patience", o->patience, "stop after N epochs without a better validation loss (default 12)")
+      ->option_text("N")
+      ->transform(cli::Integer(1, 1000000));
+  app.add_option("--members", o->train.num_members, "ensemble size (default 3)")
+      ->option_text("N")
+      ->transform(cli::Integer(1, 1000));
+  app.add_option_function<std::string>(
+         "--hidden",
+         [o](const std::string& text) { parse_widths(text, &o->train.hidden); },
+         "hidden layer widths (default 64,64,64)")
+      ->option_text("W,W,...")
+      ->check(CLI::Validator(
+          [](std::string& text) -> std::string {
+            std::vector<int> widths;
+            return parse_widths(text, &widths) ? "" : "needs comma-separated widths in 1..4096, e.g. 64,64,64";
+          },
+          "W,W,..."));
+  app.add_option_function<std::string>(
+         "--activation", [o](const std::string& text) { pushflow::pnn::parse_activation(text, &o->train.activation); },
+         "relu, tanh or silu (default silu)")
+      ->option_text("A")
+      ->check(cli::OneOf({"relu", "tanh", "silu"}));
+  app.add_option("--batch", o->train.batch_size, "minibatch size (default 256)")
+      ->option_text("N")
+      ->transform(cli::Integer<decltype(o->train.batch_size)>(1, 1 << 24));
+  app.add_option("--lr", o->train.learning_rate, "Adam learning rate (default 0.001)")
+      ->option_text("X")
+      ->transform(cli::Number(0.0, 10.0, true));
+  app.add_option("--weight-decay", o->train.weight_decay, "L2 on weights (default 1e-5)")
+      ->option_text("X")
+      ->transform(cli::Number(0.0, 10.0));
+  app.add_flag_callback("--no-bootstrap", [o] { o->train.bootstrap = false; },
+                        "every member trains on all training data");
+  app.add_option("--dt", o->dt_s, "control step of the logs in seconds (default 0.1)")
+      ->option_text("S")
+      ->transform(cli::Number(0.0, 1e6, true));
+  app.add_option("--eval-steps", o->eval_steps, "open-loop horizon of the final report (default 20)")
+      ->option_text("N")
+      ->transform(cli::Integer(1, 1000000));
+  app.add_option("--seed", o->train.seed, "seed of the split, the initialization and the batches (default 1)")
+      ->option_text("S")
+      ->transform(cli::Integer<uint64_t>(0, std::numeric_limits<uint64_t>::max()));
+  if (const int rc = cli::parse(&app, "pushflow-train-pnn", argc, argv); rc >= 0) return rc;
+  std::string error;
+  if (o->logs.empty()) error = "no step logs given";
+  else if (o->out.empty() == o->evaluate.empty()) error = "give exactly one of --out and --evaluate";
+  else if (!(o->val_fraction < 1)) error = "--val-fraction must be in (0, 1)";
+  else error = o->train.check();
+  if (error.empty()) return -1;
+  std::cerr << "pushflow-train-pnn: " << error << "\nsee pushflow-train-pnn --help\n";
+  return cli::kUsageError;
 }
 
 std::string describe(const pushflow::pnn::PredictionError& e, int steps) {
@@ -165,11 +152,7 @@ int fail(const std::string& message) {
 int main(int argc, char** argv) {
   using namespace pushflow;
   Options options;
-  std::string error;
-  if (!parse_args(argc, argv, &options, &error)) {
-    std::cerr << "pushflow-train-pnn: " << error << "\n\n" << kUsage;
-    return 2;
-  }
+  if (const int rc = parse_args(argc, argv, &options); rc >= 0) return rc;
   std::vector<pnn::Trajectory> trajectories;
   Status s = pnn::read_step_logs(options.logs, options.dt_s, &trajectories);
   if (!s.ok()) return fail(s.message());
