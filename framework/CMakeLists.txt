@@ -2,7 +2,8 @@
 add_library(pushflow_sdk SHARED
   src/sdk/node.cpp
   src/sdk/interpolate.cpp
-  src/sdk/image_codec.cpp)
+  src/sdk/image_codec.cpp
+  src/sdk/assets.cpp)
 target_include_directories(pushflow_sdk PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(pushflow_sdk PUBLIC pushflow::proto spdlog::spdlog opencv_core Eigen3::Eigen PRIVATE pushflow_warnings)
 add_library(pushflow::sdk ALIAS pushflow_sdk)
@@ -32,3 +33,15 @@ target_link_libraries(pushflow_runtime PUBLIC pushflow::sdk TBB::tbb ${CMAKE_DL_
   PRIVATE pushflow_warnings)
 target_compile_definitions(pushflow_runtime PRIVATE PUSHFLOW_DEFAULT_PLUGIN_DIR="${PUSHFLOW_PLUGIN_OUTPUT_DIR}")
 add_library(pushflow::runtime ALIAS pushflow_runtime)
+
+# The shared assets (plugins/assets/) are installed into <datadir>/pushflow/assets; pushflow::find_asset
+# (pushflow/assets.h) looks in $PUSHFLOW_ASSETS_DIR, then there (found from libpushflow_sdk.so's folder, so an
+# installed tree can move), then in this source tree.
+include(GNUInstallDirs)
+set(PUSHFLOW_INSTALL_ASSETSDIR ${CMAKE_INSTALL_DATADIR}/pushflow/assets)
+install(DIRECTORY ${PROJECT_SOURCE_DIR}/plugins/assets/ DESTINATION ${PUSHFLOW_INSTALL_ASSETSDIR})
+file(RELATIVE_PATH assets_dir_from_libdir /${CMAKE_INSTALL_LIBDIR} /${PUSHFLOW_INSTALL_ASSETSDIR})
+target_compile_definitions(pushflow_sdk PRIVATE
+  PUSHFLOW_SDK_INSTALLED_ASSETS_DIR_FROM_LIBDIR="${assets_dir_from_libdir}"
+  PUSHFLOW_SDK_SOURCE_TREE="${PROJECT_SOURCE_DIR}")
+target_link_libraries(pushflow_sdk PRIVATE ${CMAKE_DL_LIBS})

@@ -5,9 +5,6 @@ pushflow_add_plugin(NAME bop_writer
                frame_selector.cpp
   LIBS pushflow_surface_codes Eigen3::Eigen opencv_core opencv_imgproc opencv_imgcodecs
   TEST bop_writer_test.cpp TEST_LIBS pose_metrics)
-# The project's box model is the default object model.
-target_compile_definitions(pushflow_bop_writer_core PRIVATE
-  PUSHFLOW_BOP_DEFAULT_MODEL="${PROJECT_SOURCE_DIR}/plugins/sim_world/assets/obj_000001.ply")
 
 # End to end through the CLI: graphs/make_dataset.pbtxt with sim_world, push_driver and this plugin.
 pushflow_add_test(NAME make_dataset_graph_test SOURCES make_dataset_graph_test.cpp

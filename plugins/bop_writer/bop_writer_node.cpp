@@ -1,5 +1,6 @@
 #include "bop_writer_node.h"
 
+#include <pushflow/assets.h>
 #include <surface_codes/message_geometry.h>
 
 #include <spdlog/spdlog.h>
@@ -23,12 +24,13 @@ BopWriterNode::BopWriterNode() {
 
   BopDatasetOptions& dataset = options_.dataset;
   FrameSelectorOptions& selection = options_.selection;
-  dataset.model_ply = PUSHFLOW_BOP_DEFAULT_MODEL;  // the project's box
+  dataset.model_ply = "obj_000001.ply";  // the project's box, a shared asset
   bind_param("output_dir", &dataset.output_dir, "dataset folder, relative to the directory the graph runs from");
   bind_param("num_images", &options_.num_images, "images to write (train + test); then the graph stops", {1, 1e7});
   bind_param("overwrite", &dataset.overwrite,
              "replace an existing dataset in output_dir (its BOP files and folders only)");
-  bind_param("model_ply", &dataset.model_ply, "object model (ASCII or binary PLY, millimetres, object frame O)");
+  bind_param("model_ply", &dataset.model_ply,
+             "object model (ASCII or binary PLY, millimetres, object frame O): a path or a shared asset name");
   bind_param("obj_id", &dataset.obj_id, "BOP object id of the model", {1, 999999});
   bind_param("depth_scale", &dataset.depth_scale, "mm per depth PNG unit (0.1: up to 6.55 m)", {1e-3, 100});
   bind_param("min_motion_m", &selection.min_motion_m,
@@ -49,7 +51,9 @@ BopWriterNode::BopWriterNode() {
 }
 
 Status BopWriterNode::open(Context& ctx) {
-  PF_RETURN_IF_ERROR(writer_.open(options_.dataset));
+  BopDatasetOptions dataset = options_.dataset;
+  PF_RETURN_IF_ERROR(resolve_path(options_.dataset.model_ply, &dataset.model_ply).prepend("parameter 'model_ply': "));
+  PF_RETURN_IF_ERROR(writer_.open(dataset));
   selector_.emplace(options_.selection);
   started_ = std::chrono::steady_clock::now();
   ctx.log().info("writing {} images to '{}'", options_.num_images, options_.dataset.output_dir);

@@ -2,6 +2,7 @@
 // loop), kept small (tens of frames); then the dataset and the step log are read back and checked.
 #include "bop_dataset_check_for_test.h"
 
+#include <pushflow/assets.h>
 #include <pushflow/pnn/step_log.h>
 
 #include <gtest/gtest.h>
@@ -39,8 +40,7 @@ TEST(MakeDatasetGraph, WritesASmallSelfConsistentDatasetAndStepLogThroughTheCli)
 
   const fs::path root = dir / "dataset";
   surface_codes::TriangleMesh mesh;
-  ASSERT_TRUE(surface_codes::read_ply_mesh(PUSHFLOW_SOURCE_DIR "/plugins/sim_world/assets/obj_000001.ply", 0.001, &mesh)
-                  .ok());
+  ASSERT_TRUE(surface_codes::read_ply_mesh(pushflow::asset_path("obj_000001.ply"), 0.001, &mesh).ok());
   int test_images = 0;
   const int checked = bop_test::check_bop_dataset(root, mesh, /*bbox_tolerance_px=*/2.0, [&](const bop_test::ImageEntry& e) {
     test_images += e.split == "test";

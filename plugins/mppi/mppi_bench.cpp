@@ -9,6 +9,7 @@
 #include "mppi/push_rollout.h"
 
 #include <mppi/mppi.h>
+#include <pushflow/assets.h>
 #include <pushflow/pnn/model_file.h>
 
 #include <algorithm>
@@ -83,7 +84,7 @@ double time_gemms(const pnn::Ensemble& model, int samples, int horizon, int repe
 }  // namespace
 
 int main(int argc, char** argv) {
-  std::string path = argc > 1 ? argv[1] : std::string(PUSHFLOW_MPPI_ASSETS) + "/pnn_box.pnn";
+  std::string path = argc > 1 ? argv[1] : pushflow::asset_path("pnn_box.pnn");
   pnn::Ensemble model;
   const pushflow::Status loaded = pnn::load_model(path, &model);
   if (!loaded.ok()) {

@@ -2,6 +2,8 @@
 
 #include "mppi_node.h"
 
+#include <pushflow/assets.h>
+
 #include <spdlog/spdlog.h>
 
 namespace pushflow {
@@ -13,7 +15,8 @@ MppiNode::MppiNode() {
   cmd_out_ = declare_output<msg::Control>("cmd_vel", "u_opt: the command to apply until the next state");
   rollout_out_ = declare_output<mppi::PlannedRollout>("rollout", "the optimized plan and its predicted states");
   Options& o = options_;
-  bind_param("model", &o.model, "object dynamics model file (.pnn); relative paths are from the working directory");
+  bind_param("model", &o.model,
+             "object dynamics model file (.pnn): a path, or a shared asset name (pushflow/assets.h)");
   bind_param("goal", &o.goal, "goal [x, y] of the box centre in W, metres");
   bind_param("horizon", &o.mppi.horizon_steps, "planning horizon H, steps", {1, 200});
   bind_param("samples", &o.mppi.num_samples, "sampled command sequences per iteration", {2, 100000});
@@ -53,7 +56,9 @@ MppiNode::MppiNode() {
 }
 
 Status MppiNode::open(Context& ctx) {
-  PF_RETURN_IF_ERROR(pnn::load_model(options_.model, &model_data_));
+  std::string model_path;
+  PF_RETURN_IF_ERROR(resolve_path(options_.model, &model_path));
+  PF_RETURN_IF_ERROR(pnn::load_model(model_path, &model_data_));
   mppi::MppiOptions mppi_options = options_.mppi;
   mppi_options.noise_sigma << static_cast<float>(options_.sigma_v_mps), static_cast<float>(options_.sigma_w_radps);
   mppi_options.u_min << static_cast<float>(options_.v_min_mps), -static_cast<float>(options_.w_max_radps);

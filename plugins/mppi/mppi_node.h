@@ -31,10 +31,6 @@
 #include <string>
 #include <vector>
 
-#ifndef PUSHFLOW_MPPI_ASSETS
-#error "PUSHFLOW_MPPI_ASSETS must name the plugin's assets folder"
-#endif
-
 namespace pushflow {
 
 class MppiNode : public Node {
@@ -42,7 +38,8 @@ class MppiNode : public Node {
   // The parameters. The sampling core's settings, the pushing task and the state checks bind straight to the
   // libraries' own structs; what those keep as vectors (goal, noise, limits) is kept here as numbers.
   struct Options {
-    std::string model = PUSHFLOW_MPPI_ASSETS "/pnn_box.pnn";  // object dynamics model file (.pnn)
+    std::string model = "pnn_box.pnn";                        // object dynamics model file (.pnn), found by
+                                                              // pushflow::resolve_path (the shared asset)
     std::vector<double> goal = {5.0, 0.0};                    // box goal [x, y] in W, m
     pnn::Propagation propagation = pnn::Propagation::kMean;   // how rollouts use the ensemble
     double sigma_v_mps = 0.15;                                // sampling noise of v, m/s

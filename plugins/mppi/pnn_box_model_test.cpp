@@ -1,7 +1,8 @@
-// Checks the shipped box model (assets/pnn_box.pnn) against pushes it never trained on
+// Checks the shipped box model (plugins/assets/pnn_box.pnn) against pushes it never trained on
 // (test_assets/pushes_heldout.csv: 8 simulated trials, seeds 900001-900008; the training data used seeds 1-500 and
 // 10001-10700). The bounds sit about twice above the errors measured when the model was shipped (README.md).
 
+#include <pushflow/assets.h>
 #include <pushflow/pnn/evaluation.h>
 #include <pushflow/pnn/model_file.h>
 #include <pushflow/pnn/step_log.h>
@@ -14,7 +15,7 @@ namespace {
 class ShippedBoxModel : public ::testing::Test {
  protected:
   void SetUp() override {
-    const Status loaded = load_model(PUSHFLOW_MPPI_ASSETS "/pnn_box.pnn", &model_);
+    const Status loaded = load_model(pushflow::asset_path("pnn_box.pnn"), &model_);
     ASSERT_TRUE(loaded.ok()) << loaded.message();
     const Status read = read_step_logs({PUSHFLOW_SOURCE_DIR "/plugins/mppi/test_assets/pushes_heldout.csv"}, 0.1,
                                        &held_out_);

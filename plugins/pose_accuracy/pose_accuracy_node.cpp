@@ -4,6 +4,7 @@
 #include <pose_metrics/model_points.h>
 #include <pose_metrics/pose_accuracy.h>
 #include <pose_metrics/ply_model.h>
+#include <pushflow/assets.h>
 
 #include <cmath>
 
@@ -44,10 +45,12 @@ PoseAccuracy::PoseAccuracy() {
 }
 
 Status PoseAccuracy::open(Context& ctx) {
-  PF_RETURN_IF_ERROR(metrics::load_model_points_m(options_.model, 1000, &points_m_, &diameter_m_)
+  std::string model_path;
+  PF_RETURN_IF_ERROR(resolve_path(options_.model, &model_path).prepend("parameter 'model': "));
+  PF_RETURN_IF_ERROR(metrics::load_model_points_m(model_path, 1000, &points_m_, &diameter_m_)
                          .prepend("parameter 'model': "));
   metrics::PlyModel model;
-  PF_RETURN_IF_ERROR(metrics::read_ply(options_.model, &model).prepend("parameter 'model': "));
+  PF_RETURN_IF_ERROR(metrics::read_ply(model_path, &model).prepend("parameter 'model': "));
   Eigen::AlignedBox3d box;
   for (const auto& v : model.vertices) box.extend(v * 1e-3);  // mm -> m
   for (int i = 0; i < 8; ++i) box_corners_m_.push_back(box.corner(static_cast<Eigen::AlignedBox3d::CornerType>(i)));

@@ -30,17 +30,13 @@
 #include <string>
 #include <vector>
 
-#ifndef PUSHFLOW_DEFAULT_OBJECT_MODEL
-#error "PUSHFLOW_DEFAULT_OBJECT_MODEL must name the default object model"
-#endif
-
 namespace pushflow {
 
 class PoseAccuracy : public Node {
  public:
   struct Options {
     double pad_ratio = 1.5;                             // padding of the ground-truth RoI, as pose_to_bbox's
-    std::string model = PUSHFLOW_DEFAULT_OBJECT_MODEL;  // object model PLY, mm
+    std::string model = "obj_000001.ply";              // object model PLY, mm: a path or a shared asset name
     std::string results_csv;                            // BOP results CSV to write; empty: none
     int64_t scene_id = 1;                               // scene_id of the CSV rows (unless the input says)
     int64_t obj_id = 1;                                 // obj_id of the CSV rows

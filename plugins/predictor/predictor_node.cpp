@@ -2,6 +2,7 @@
 
 #include "object_pose_prediction.h"
 
+#include <pushflow/assets.h>
 #include <pushflow/pnn/model_file.h>
 
 #include <cmath>
@@ -22,7 +23,9 @@ PredictorNode::PredictorNode() {
 }
 
 Status PredictorNode::open(Context&) {
-  PF_RETURN_IF_ERROR(pnn::load_model(options_.model, &model_data_));
+  std::string model_path;
+  PF_RETURN_IF_ERROR(resolve_path(options_.model, &model_path));
+  PF_RETURN_IF_ERROR(pnn::load_model(model_path, &model_data_));
   dt_ns_ = static_cast<int64_t>(std::llround(options_.dt_s * 1e9));
   return Status::Ok();
 }

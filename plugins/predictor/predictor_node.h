@@ -20,14 +20,10 @@
 #include <cstdint>
 #include <string>
 
-#ifndef PUSHFLOW_MPPI_ASSETS
-#error "PUSHFLOW_MPPI_ASSETS must name the mppi plugin's assets folder (the shared model file)"
-#endif
-
 namespace pushflow::predictor {
 
 struct PredictorOptions {
-  std::string model = PUSHFLOW_MPPI_ASSETS "/pnn_box.pnn";  // object dynamics model file (.pnn), the one mppi uses
+  std::string model = "pnn_box.pnn";  // object dynamics model file (.pnn), the one mppi uses (pushflow/assets.h)
   double dt_s = 0.1;    // prediction step, s; must match the model's training step
   double z_m = 0.1825;  // height of the box centre while no estimate has arrived, m (the default box)
 };

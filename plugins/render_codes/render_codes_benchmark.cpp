@@ -30,12 +30,11 @@ double median_ms(int iterations, const std::function<void()>& work) {
 }  // namespace
 
 int main() {
-  const std::string root = PUSHFLOW_RENDER_CODES_SOURCE_TREE;
   surface_codes::TriangleMesh mesh;
   surface_codes::CodeBook book;
   pushflow::Status status =
-      surface_codes::read_ply_mesh(root + "/plugins/sim_world/assets/obj_000001.ply", 0.001, &mesh);
-  if (status.ok()) status = surface_codes::CodeBook::read(root + "/plugins/zebrapose/assets/obj_000001.pfcodes", &book);
+      surface_codes::read_ply_mesh(pushflow::asset_path("obj_000001.ply"), 0.001, &mesh);
+  if (status.ok()) status = surface_codes::CodeBook::read(pushflow::asset_path("obj_000001.pfcodes"), &book);
   if (!status.ok()) {
     std::fprintf(stderr, "render_codes_benchmark: %s\n", status.message().c_str());
     return 1;

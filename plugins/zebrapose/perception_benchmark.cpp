@@ -25,11 +25,11 @@
 
 #include "model_card/model_card.h"
 #include "pnp_solver/pnp_ransac.h"
-#include "surface_codes/asset_path.h"
 #include "surface_codes/code_book.h"
 #include "surface_codes/code_map.h"
 #include "surface_codes/code_map_decoder.h"
 
+#include <pushflow/assets.h>
 #include <pushflow/sim/camera_renderer.h>
 #include <pushflow/sim/push_world.h>
 
@@ -71,7 +71,6 @@ constexpr char kUsage[] =
     "A missing default card falls back to its fixture with a message; a card named on the command line must load.\n"
     "Example: build/release/bin/perception_benchmark\n";
 
-const std::string kSource = PUSHFLOW_SOURCE_DIR;
 const std::string kZebraPoseShipped = "plugins/zebrapose/assets/zebrapose_small.model.pbtxt";
 const std::string kZebraPoseFixture = "plugins/zebrapose/test_assets/tiny.model.pbtxt";
 const std::string kDetectorShipped = "plugins/cnn_detector/assets/cnn_detector.model.pbtxt";
@@ -109,13 +108,14 @@ bool exists(const std::string& path) { return std::ifstream(path).good(); }
 // The card to load: the one named, or the shipped one, or (missing, or --fixtures) the fixture. `*note` says which.
 std::string pick_card(const std::string& named, const std::string& shipped, const std::string& fixture,
                       bool fixtures, const char* what, std::string* note) {
+  std::string path;
   if (!named.empty()) {
     *note = "as named";
-    return surface_codes::resolve_asset_path(named);
+    return resolve_path(named, &path).ok() ? path : named;
   }
-  if (!fixtures && exists(kSource + "/" + shipped)) {
+  if (!fixtures && resolve_path(shipped, &path).ok()) {
     *note = "shipped";
-    return kSource + "/" + shipped;
+    return path;
   }
   if (!fixtures) {
     std::fprintf(stderr,
@@ -124,7 +124,7 @@ std::string pick_card(const std::string& named, const std::string& shipped, cons
                  what, shipped.c_str(), fixture.c_str(), what);
   }
   *note = "FIXTURE, random weights";
-  return kSource + "/" + fixture;
+  return resolve_path(fixture, &path).ok() ? path : fixture;
 }
 
 }  // namespace

@@ -42,7 +42,7 @@ def main(argv):
          "--set", f"bop.split_block={args.split_block}", "--set", f"driver.step_log={out}/step_log.csv"]
         + (["--set", "bop.overwrite=true"] if args.overwrite else []),
         [os.path.join(bin_dir, "pushflow-code-labels"), "--dataset", out, "--codes",
-         os.path.join(ROOT, "plugins", "zebrapose", "assets", "obj_000001.pfcodes"), "--overwrite"],
+         os.path.join(ROOT, "plugins", "assets", "obj_000001.pfcodes"), "--overwrite"],
     ]
     start = time.time()
     for step in steps:

@@ -37,9 +37,9 @@ JITTER = 0.25    # scale and shift jitter of the training RoIs
 def parse_args(argv):
     p = training.make_parser("pushflow-train-zebrapose", __doc__, "zebrapose", "16,24,48,96", 3000, 16)
     p.add_argument("--out-dir", default="plugins/zebrapose/assets", help="where the model files go")
-    p.add_argument("--codes", default="plugins/zebrapose/assets/obj_000001.pfcodes",
-                   help="the 16-level code book the label images were made with; the card names it relative to "
-                   "--out-dir")
+    p.add_argument("--codes", default="plugins/assets/obj_000001.pfcodes",
+                   help="the 16-level code book the label images were made with; the card names a shared asset "
+                   "(plugins/assets/) by its name, another file relative to --out-dir")
     p.add_argument("--code-bits", type=int, default=12, help="bit channels, most significant first")
     args = p.parse_args(argv)
     if not 1 <= args.code_bits <= 16:
@@ -123,6 +123,15 @@ def evaluate(model, views, code_bits):
     return inter / max(union, 1.0), errors / max(cells, 1.0)
 
 
+def card_codes_file(codes, out_dir):
+    """How the card names the code book: a shared asset by its name (pushflow::resolve_path finds it), another file
+    relative to the card's folder."""
+    shared = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "plugins", "assets")
+    if os.path.dirname(os.path.abspath(codes)) == os.path.abspath(shared):
+        return os.path.basename(codes)
+    return os.path.relpath(os.path.abspath(codes), os.path.abspath(out_dir))
+
+
 def main(argv):
     args = parse_args(argv)
     train = BopViews(args.dataset, "train", args.max_views)
@@ -157,7 +166,7 @@ def main(argv):
     training.export_model(
         args, model, INPUT_SIZE, INPUT_SIZE,
         [("input_size", INPUT_SIZE), ("output_size", OUTPUT_SIZE), ("code_bits", args.code_bits),
-         ("codes_file", os.path.relpath(os.path.abspath(args.codes), os.path.abspath(args.out_dir)))],
+         ("codes_file", card_codes_file(args.codes, args.out_dir))],
         [("mmac", macs / 1e6, "multiply-accumulates per RoI, millions"),
          ("val_mask_iou", iou, f"ground-truth RoIs of {len(val)} test-split views"),
          ("val_bit_error_msb", error[0], "first bit, inside the true mask"),

@@ -35,7 +35,7 @@ if(PUSHFLOW_BUILD_TESTS)
   if(TARGET pushflow_evaluate_mppi)
     # Two pushes to (5, 0) with the shipped model: both succeed and end, on average, within 0.1 m of the goal.
     add_test(NAME evaluate_mppi_cli_pushes_to_the_goal
-      COMMAND pushflow_evaluate_mppi --model ${PROJECT_SOURCE_DIR}/plugins/mppi/assets/pnn_box.pnn --trials 2
+      COMMAND pushflow_evaluate_mppi --model ${PROJECT_SOURCE_DIR}/plugins/assets/pnn_box.pnn --trials 2
               --goal 5,0)
     set_tests_properties(evaluate_mppi_cli_pushes_to_the_goal PROPERTIES
       PASS_REGULAR_EXPRESSION "goal \\(5.0, 0.0\\): success 2/2 \\(100.0%\\), final distance 0\\.0")

@@ -6,6 +6,6 @@ add_library(pushflow_model_card STATIC
   onnx_network.cpp
   sha256.cpp)
 target_include_directories(pushflow_model_card PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(pushflow_model_card PUBLIC pushflow::sdk opencv_dnn PRIVATE pushflow_surface_codes pushflow_warnings)
+target_link_libraries(pushflow_model_card PUBLIC pushflow::sdk opencv_dnn PRIVATE pushflow_warnings)
 
 pushflow_add_test(NAME model_card_test SOURCES model_card_test.cpp LIBS pushflow_model_card)

@@ -2,10 +2,9 @@
 
 #include "model_card/sha256.h"
 
-#include "surface_codes/asset_path.h"
-
 #include <google/protobuf/io/tokenizer.h>
 #include <google/protobuf/text_format.h>
+#include <pushflow/assets.h>
 
 #include <algorithm>
 #include <cctype>
@@ -110,9 +109,12 @@ Status read_model_card(const std::string& path, ModelCardFile* out) {
                                    << " does not exist";
   if (!card.codes_file().empty()) {
     out->codes_path = beside_card(path, card.codes_file());
-    if (!exists(out->codes_path)) out->codes_path = surface_codes::resolve_asset_path(card.codes_file());
-    PF_CHECK(exists(out->codes_path)) << out->where("codes_file") << ": the code book " << card.codes_file()
-                                      << " does not exist (looked beside the card and as an asset path)";
+    if (!exists(out->codes_path)) {
+      const Status found = resolve_path(card.codes_file(), &out->codes_path);
+      PF_CHECK(found.ok()) << out->where("codes_file") << ": the code book " << card.codes_file()
+                           << " does not exist beside the card (" << out->codes_path << ") nor elsewhere: "
+                           << found.message();
+    }
   }
   return Status::Ok();
 }

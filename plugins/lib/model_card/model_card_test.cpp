@@ -56,7 +56,7 @@ TEST(ModelCard, ReadsACodeNetworkCardAndFindsItsCodeBookAsAnAssetPath) {
   TempDir dir("code");
   ModelCardFile card;
   const Status status = read(write_card(dir, "input_size: 256\noutput_size: 64\ncode_bits: 16\n"
-                                             "codes_file: \"plugins/zebrapose/assets/obj_000001.pfcodes\"\n"),
+                                             "codes_file: \"obj_000001.pfcodes\"\n"),
                              &card);
   ASSERT_TRUE(status.ok()) << status.message();
   EXPECT_EQ(card.onnx_path, dir.file("net.onnx"));

@@ -15,16 +15,14 @@ add_library(pushflow_sim STATIC
   src/camera_renderer.cpp
   src/render_randomization.cpp
   src/degradations.cpp)
-# Of the SDK only the header-only pushflow::Status is used, so no link to libpushflow_sdk is needed.
-target_include_directories(pushflow_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include ${CMAKE_CURRENT_SOURCE_DIR}/../../../framework/include)
+# The SDK gives pushflow::Status and pushflow::find_asset, which finds the shared box model and texture
+# (plugins/assets/) when a config leaves assets_dir empty.
+target_include_directories(pushflow_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(pushflow_sim
-  PUBLIC Eigen3::Eigen opencv_core opencv_imgproc
+  PUBLIC pushflow::sdk Eigen3::Eigen opencv_core opencv_imgproc
   PRIVATE ${MUJOCO_LIBRARY} ${OSMESA_LIBRARY} ${CMAKE_DL_LIBS} pushflow_warnings)
-# The shipped box model and texture, used when a config leaves assets_dir empty.
-target_compile_definitions(pushflow_sim PRIVATE
-  PUSHFLOW_SIM_DEFAULT_ASSETS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/../../sim_world/assets")
 
-# Regenerates plugins/sim_world/assets/{box_texture.png, obj_000001.ply}.
+# Regenerates plugins/assets/{box_texture.png, obj_000001.ply}.
 add_executable(make_box_assets tools/make_box_assets.cpp)
 target_link_libraries(make_box_assets PRIVATE pushflow_sim opencv_imgcodecs pushflow_warnings)
 

@@ -11,14 +11,11 @@ add_library(pushflow_surface_codes STATIC
   src/code_map.cpp
   src/code_map_decoder.cpp
   src/nearest_point_index.cpp
-  src/code_map_renderer.cpp
-  src/asset_path.cpp)
+  src/code_map_renderer.cpp)
 target_include_directories(pushflow_surface_codes PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(pushflow_surface_codes
   PUBLIC pushflow::sdk Eigen3::Eigen opencv_core
   PRIVATE pushflow_warnings)
-# Relative asset paths fall back to the source tree (asset_path.h).
-target_compile_definitions(pushflow_surface_codes PRIVATE PUSHFLOW_SURFACE_CODES_SOURCE_TREE="${PROJECT_SOURCE_DIR}")
 
 pushflow_add_test(NAME surface_codes_test
   SOURCES

@@ -91,7 +91,7 @@ onnx_sha256: "{digest}"
 input_size: {INPUT_SIZE}
 output_size: {OUTPUT_SIZE}
 code_bits: {CODE_BITS}
-codes_file: "plugins/zebrapose/assets/obj_000001.pfcodes"
+codes_file: "obj_000001.pfcodes"
 training_config: "none: random weights (torch.manual_seed(1)), plugins/zebrapose/test_assets/make_fixture.py"
 train_minutes: 0
 metric {{ key: "mask_positive_fraction" value: {float((y[0, 0] > 0).mean()):.4f} note: "on input_rgb8.bin" }}

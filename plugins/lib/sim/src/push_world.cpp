@@ -97,9 +97,9 @@ Eigen::Matrix3d CameraIntrinsics::K() const {
 Status PushWorld::create(const PushWorldConfig& config, std::unique_ptr<PushWorld>* world) {
   PF_RETURN_IF_ERROR(config.validate());
   install_box_box_guard();
-  const std::string assets = config.resolved_assets_dir();
-  const std::string texture_path = assets + "/box_texture.png";
-  const std::string model_path = assets + "/obj_000001.ply";
+  std::string texture_path, model_path;
+  PF_RETURN_IF_ERROR(config.find_asset("box_texture.png", &texture_path));
+  PF_RETURN_IF_ERROR(config.find_asset("obj_000001.ply", &model_path));
   PF_CHECK(std::ifstream(texture_path).good()) << "box texture '" << texture_path << "' not found or unreadable";
   BoxMesh mesh;
   PF_RETURN_IF_ERROR(read_box_ply(model_path, &mesh));

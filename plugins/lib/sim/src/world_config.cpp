@@ -1,10 +1,8 @@
 #include <pushflow/sim/world_config.h>
 
-#include <cmath>
+#include <pushflow/assets.h>
 
-#ifndef PUSHFLOW_SIM_DEFAULT_ASSETS_DIR
-#error "PUSHFLOW_SIM_DEFAULT_ASSETS_DIR must name the folder of the shipped box model and texture"
-#endif
+#include <cmath>
 
 namespace pushflow::sim {
 namespace {
@@ -66,8 +64,10 @@ Status PushWorldConfig::validate() const {
   return Status::Ok();
 }
 
-std::string PushWorldConfig::resolved_assets_dir() const {
-  return assets_dir.empty() ? std::string(PUSHFLOW_SIM_DEFAULT_ASSETS_DIR) : assets_dir;
+Status PushWorldConfig::find_asset(const std::string& name, std::string* path) const {
+  if (assets_dir.empty()) return pushflow::find_asset(name, path);
+  *path = assets_dir + "/" + name;
+  return Status::Ok();
 }
 
 }  // namespace pushflow::sim

@@ -1,5 +1,6 @@
 // The box model: texture layout, mesh geometry, PLY round trip, and the shipped assets matching the generator.
 
+#include <pushflow/assets.h>
 #include <pushflow/sim/box_model.h>
 #include <pushflow/sim/world_config.h>
 
@@ -12,7 +13,6 @@
 namespace pushflow::sim {
 namespace {
 
-const std::string kAssets = std::string(PUSHFLOW_SOURCE_DIR) + "/plugins/sim_world/assets";
 const Eigen::Vector3d kSize = BoxConfig().size_m;
 
 TEST(BoxTextureLayout, FacesAreDisjointAndInsideTheImage) {
@@ -77,7 +77,7 @@ TEST(BoxPly, RoundTripKeepsGeometryInMillimetres) {
 
 TEST(ShippedAssets, MatchTheGenerator) {
   BoxMesh shipped;
-  const Status s = read_box_ply(kAssets + "/obj_000001.ply", &shipped);
+  const Status s = read_box_ply(pushflow::asset_path("obj_000001.ply"), &shipped);
   ASSERT_TRUE(s.ok()) << s.message();
   const BoxTextureLayout layout = make_box_texture_layout(kSize);
   const BoxMesh generated = make_box_mesh(kSize, layout);
@@ -87,7 +87,7 @@ TEST(ShippedAssets, MatchTheGenerator) {
     EXPECT_TRUE(shipped.normals[i].isApprox(generated.normals[i], 1e-6)) << i;
     EXPECT_LT((shipped.uv[i] - generated.uv[i]).norm(), 1e-5) << i;
   }
-  const cv::Mat texture = cv::imread(kAssets + "/box_texture.png");
+  const cv::Mat texture = cv::imread(pushflow::asset_path("box_texture.png"));
   ASSERT_FALSE(texture.empty());
   EXPECT_EQ(texture.cols, layout.width_px);
   EXPECT_EQ(texture.rows, layout.height_px);

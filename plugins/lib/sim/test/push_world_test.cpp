@@ -1,5 +1,6 @@
 // PushWorld: base kinematics, pushing physics, trials and episodes, determinism, command checks, asset errors.
 
+#include <pushflow/assets.h>
 #include <pushflow/sim/push_world.h>
 
 #include <gtest/gtest.h>
@@ -467,8 +468,7 @@ class PushWorldAssets : public ::testing::Test {
   }
   void TearDown() override { std::filesystem::remove_all(dir_); }
   void copy_shipped(const char* name) {
-    std::filesystem::copy_file(std::filesystem::path(PUSHFLOW_SOURCE_DIR) / "plugins/sim_world/assets" / name,
-                               dir_ / name, std::filesystem::copy_options::overwrite_existing);
+    std::filesystem::copy_file(pushflow::asset_path(name), dir_ / name, std::filesystem::copy_options::overwrite_existing);
   }
   Status create() {
     PushWorldConfig config;

@@ -4,6 +4,8 @@
 
 #include "test_meshes.h"
 
+#include <pushflow/assets.h>
+
 #include <gtest/gtest.h>
 
 #include <fstream>
@@ -121,12 +123,11 @@ namespace surface_codes {
 namespace {
 
 TEST(ShippedCodeBook, CoversTheShippedBoxWithSixteenFullLevels) {
-  const std::string root = PUSHFLOW_SOURCE_DIR;
   CodeBook book;
-  const pushflow::Status read = CodeBook::read(root + "/plugins/zebrapose/assets/obj_000001.pfcodes", &book);
+  const pushflow::Status read = CodeBook::read(pushflow::asset_path("obj_000001.pfcodes"), &book);
   ASSERT_TRUE(read.ok()) << read.message();
   TriangleMesh mesh;
-  ASSERT_TRUE(read_ply_mesh(root + "/plugins/sim_world/assets/obj_000001.ply", 0.001, &mesh).ok());
+  ASSERT_TRUE(read_ply_mesh(pushflow::asset_path("obj_000001.ply"), 0.001, &mesh).ok());
   EXPECT_EQ(book.levels(), 16);
   EXPECT_EQ(book.num_empty_classes(), 0u);
   EXPECT_EQ(book.num_source_points(), 4u << 16);

@@ -85,13 +85,15 @@ struct PushWorldConfig {
   RandomizationConfig randomization;
   CameraConfig camera;
   EpisodeConfig episode;
-  // Folder holding box_texture.png and obj_000001.ply; empty means the assets shipped with the project.
+  // Folder holding box_texture.png and obj_000001.ply; empty means the project's shared assets
+  // (pushflow::find_asset, pushflow/assets.h).
   std::string assets_dir;
 
   // Ok, or an error naming the first field that is out of range.
   Status validate() const;
-  // assets_dir, or the project's own assets folder when it is empty.
-  std::string resolved_assets_dir() const;
+  // The file `name` (e.g. "obj_000001.ply"): assets_dir/name when assets_dir is set (whether it exists is the
+  // reader's to report), else the shared asset, an error when it is not found.
+  Status find_asset(const std::string& name, std::string* path) const;
 };
 
 }  // namespace pushflow::sim
