@@ -29,6 +29,8 @@ TrajectoryPlotNode::TrajectoryPlotNode() {
   bind_param("box_size_m", &options_.box_size_m, "box footprint drawn, x and y (m)", {0.01, 10});
   bind_param("save_every_n_images", &options_.save_every_n_images, "save one camera frame in n; 0 = none", {0, 1000});
   bind_param("sample_period_s", &options_.sample_period_s, "path sample spacing, s", {0.001, 10});
+  bind_param("csv", &options_.csv,
+             "also write the sampled paths to OUT_DIR/trajectory.csv: t_s, robot x, y, theta, box x, y, theta (m, rad)");
 }
 
 Status TrajectoryPlotNode::open(Context&) {
@@ -47,6 +49,7 @@ Status TrajectoryPlotNode::process(ProcessContext& ctx) {
   if (robot_path_.empty() || ctx.stamp_ns() - last_sample_ns_ >= period_ns) {
     robot_path_.push_back(planar(*ctx.input(robot_)));
     object_path_.push_back(planar(*ctx.input(object_)));
+    sample_ns_.push_back(ctx.stamp_ns());
     last_sample_ns_ = ctx.stamp_ns();
   }
   const ImageFrame* frame = ctx.input(image_);
@@ -109,6 +112,18 @@ Status TrajectoryPlotNode::close(Context& ctx) {
   cv::putText(img, "goal", cv::Point(10, 66), cv::FONT_HERSHEY_SIMPLEX, 0.6, cv::Scalar(60, 160, 60), 2);
   const std::string path = (std::filesystem::path(options_.out_dir) / "trajectory.png").string();
   PF_CHECK(cv::imwrite(path, img)) << "cannot write " << path;
+  if (options_.csv) {
+    const std::string csv_path = (std::filesystem::path(options_.out_dir) / "trajectory.csv").string();
+    std::FILE* f = std::fopen(csv_path.c_str(), "w");
+    PF_CHECK(f != nullptr) << "cannot write " << csv_path;
+    std::fprintf(f, "t_s,robot_x_m,robot_y_m,robot_theta_rad,box_x_m,box_y_m,box_theta_rad\n");
+    for (size_t i = 0; i < robot_path_.size(); ++i) {
+      const PlanarPose &r = robot_path_[i], &b = object_path_[i];
+      std::fprintf(f, "%.3f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f\n", sample_ns_[i] * 1e-9, r.x, r.y, r.theta, b.x, b.y, b.theta);
+    }
+    const bool written = std::fclose(f) == 0;
+    PF_CHECK(written) << "error writing " << csv_path;
+  }
   ctx.log().info("wrote {} (top-down trajectory) and {} camera frames in {}/frames", path, frames_written_, options_.out_dir);
   return Status::Ok();
 }

@@ -4,7 +4,7 @@
 //
 //   robot_pose (Pose T_W_R, EXACT: drives) --------+
 //   object_pose (Pose T_W_O, LATEST_BEFORE) --------+--> trajectory_plot --> OUT_DIR/trajectory.png, OUT_DIR/frames/
-//   image (ImageFrame, LATEST_BEFORE, optional) ----+
+//   image (ImageFrame, LATEST_BEFORE, optional) ----+                       OUT_DIR/trajectory.csv (csv: true)
 //
 // Example config:
 //   node { name: "plot" plugin: "trajectory_plot" param { key: "out_dir" value: "demo_output" }
@@ -28,6 +28,7 @@ struct TrajectoryPlotOptions {
   std::vector<double> box_size_m{0.49, 0.33};  // box footprint drawn, along x_O and y_O, m
   int64_t save_every_n_images = 5;            // save one camera frame in n; 0 = none
   double sample_period_s = 0.1;               // path sample spacing, s
+  bool csv = false;                           // also write the sampled paths to OUT_DIR/trajectory.csv
 };
 
 class TrajectoryPlotNode : public Node {
@@ -42,6 +43,7 @@ class TrajectoryPlotNode : public Node {
   InputPort<msg::Pose> robot_, object_;
   InputPort<ImageFrame> image_;
   std::vector<PlanarPose> robot_path_, object_path_;
+  std::vector<int64_t> sample_ns_;  // stamp of each path sample
   int64_t last_sample_ns_ = 0, last_image_ns_ = -1;
   int64_t images_seen_ = 0;
   int frames_written_ = 0;

@@ -109,6 +109,38 @@ TEST(TrajectoryPlotNode, SavesNoFramesWhenToldNot) {
   fs::remove_all(dir);
 }
 
+TEST(TrajectoryPlotNode, WritesThePathsAsCsvWhenAsked) {
+  const fs::path dir = fresh_dir("csv");
+  TrajectoryPlotNode node;
+  FakeProcessContext ctx(node);
+  ctx.set_param("out_dir", dir.string());
+  ctx.set_param("csv", true);
+  ASSERT_TRUE(node.open(ctx).ok());
+  run_push(node, ctx);
+  ASSERT_TRUE(node.close(ctx).ok());
+  std::ifstream in(dir / "trajectory.csv");
+  std::string header, line, last;
+  ASSERT_TRUE(std::getline(in, header));
+  EXPECT_EQ(header, "t_s,robot_x_m,robot_y_m,robot_theta_rad,box_x_m,box_y_m,box_theta_rad");
+  int rows = 0;
+  while (std::getline(in, line)) ++rows, last = line;
+  EXPECT_EQ(rows, 21);  // 2 s sampled every 0.1 s, both ends
+  EXPECT_EQ(last, "2.000,1.0000,0.0000,0.0000,1.6600,0.0000,0.0000");
+  fs::remove_all(dir);
+}
+
+TEST(TrajectoryPlotNode, WritesNoCsvByDefault) {
+  const fs::path dir = fresh_dir("no_csv");
+  TrajectoryPlotNode node;
+  FakeProcessContext ctx(node);
+  ctx.set_param("out_dir", dir.string());
+  ASSERT_TRUE(node.open(ctx).ok());
+  run_push(node, ctx);
+  ASSERT_TRUE(node.close(ctx).ok());
+  EXPECT_FALSE(fs::exists(dir / "trajectory.csv"));
+  fs::remove_all(dir);
+}
+
 TEST(TrajectoryPlotNode, BadParametersFailOpenNamingThem) {
   const fs::path dir = fresh_dir("bad");
   {

@@ -1,0 +1,9 @@
+# The experiment runners (tools/experiments/experiment.py: Python with numpy/matplotlib from Debian, no build step).
+# One end-to-end test runs every runner at its hidden --tiny size (1-2 runs per configuration, 2 sweep points) and
+# checks the tables, JSON and pictures they leave. Label `experiments`: `ctest -L experiments`.
+if(PUSHFLOW_BUILD_TESTS AND (NOT PUSHFLOW_ONLY OR "pushflow" IN_LIST PUSHFLOW_ONLY))
+  add_test(NAME experiments_tiny
+           COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/tests/run_tiny.py
+                   --pushflow $<TARGET_FILE:pushflow> --out ${CMAKE_CURRENT_BINARY_DIR}/tiny)
+  set_tests_properties(experiments_tiny PROPERTIES LABELS experiments TIMEOUT 420)
+endif()

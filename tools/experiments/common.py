@@ -1,0 +1,313 @@
+"""What every experiment runner shares: running pushflow once per trial, progress with an ETA, reading the profile
+JSON a run leaves (end reason, the metrics nodes record, per-node compute histograms), pooling trials, and writing
+table.md / results.json.
+
+A trial is one `pushflow run GRAPH --set executor.seed=S [--set world.goal=G --set mppi.goal=G] --profile P.json`:
+the same seeds and settings that `pushflow run GRAPH --trials N --set executor.seed=S0` uses for its trials, one
+process per trial so that each trial leaves its own profile (and pictures).
+"""
+
+import json
+import math
+import os
+import re
+import shlex
+import subprocess
+import sys
+import time
+from dataclasses import dataclass, field
+
+REPO = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+DEFAULT_PUSHFLOW = os.path.join(REPO, "build", "release", "bin", "pushflow")
+
+# Exit codes of experiment.py.
+EXIT_OK, EXIT_USAGE, EXIT_RUN_FAILED = 0, 1, 3
+
+# The thesis' goals (section 4.1).
+GOALS = ("5,0", "4,2")
+# Seeds no tuning saw (the controller was tuned on trials 1..35 of seed 1, the PnP threshold on seed 2, the CNNs'
+# accuracy reported on seed 3).
+REPORT_SEED = 10000
+
+
+class RunFailed(Exception):
+    """A pushflow run exited non-zero (an invalid graph, a plugin that failed to open, a stall...)."""
+
+
+@dataclass
+class Trial:
+    """One pushflow run: what it ran and what it left."""
+    label: str                 # for progress lines, e.g. "it=25 goal=5,0 seed=10000"
+    graph: str                 # path relative to the repository root
+    seed: int
+    goal: str = ""             # "x,y" or "" for the graph's own
+    sets: list = field(default_factory=list)   # extra --set assignments
+    extra_args: list = field(default_factory=list)
+    profile_path: str = ""
+    tags: dict = field(default_factory=dict)   # the experiment's own keys (source, iterations, ...)
+    # Filled by run():
+    end_reason: str = ""
+    end: str = ""              # success / stopped short / contact lost / timeout / unfinished
+    metrics: dict = field(default_factory=dict)
+    nodes: dict = field(default_factory=dict)  # name -> {"invocations", "compute": {...}}
+    latency: list = field(default_factory=list)
+    wall_s: float = 0.0
+    stdout: str = ""
+
+    def goal_sets(self):
+        if not self.goal:
+            return []
+        return [f"world.goal={self.goal}", f"mppi.goal={self.goal}"]
+
+    def command(self, pushflow="build/release/bin/pushflow", with_profile=True):
+        args = [pushflow, "run", self.graph, "--set", f"executor.seed={self.seed}"]
+        for s in self.goal_sets() + list(self.sets):
+            args += ["--set", s]
+        args += list(self.extra_args)
+        if with_profile and self.profile_path:
+            args += ["--profile", self.profile_path]
+        return args
+
+    def replay_command(self, extra_sets=()):
+        """The command a person types (from the repository root) to run this trial again."""
+        args = ["build/release/bin/pushflow", "run", self.graph, "--set", f"executor.seed={self.seed}"]
+        for s in self.goal_sets() + list(self.sets) + list(extra_sets):
+            args += ["--set", s]
+        return shlex.join(args)
+
+    def metric(self, name, default=float("nan")):
+        return self.metrics.get(name, default)
+
+    def compute_mean_ms(self, node):
+        n = self.nodes.get(node)
+        if not n or not n["compute"].get("count"):
+            return float("nan")
+        return n["compute"]["mean_ns"] * 1e-6
+
+    def compute_count(self, node):
+        n = self.nodes.get(node)
+        return n["compute"].get("count", 0) if n else 0
+
+    def as_json(self):
+        return {
+            "label": self.label, "graph": self.graph, "seed": self.seed, "goal": self.goal, "sets": self.sets,
+            "extra_args": self.extra_args, "tags": self.tags, "end_reason": self.end_reason, "end": self.end,
+            "metrics": self.metrics, "wall_s": round(self.wall_s, 3),
+            "compute_ms": {k: {"count": v["compute"].get("count", 0),
+                               "mean": v["compute"].get("mean_ns", 0) * 1e-6,
+                               "p50": v["compute"].get("p50_ns", 0) * 1e-6,
+                               "p99": v["compute"].get("p99_ns", 0) * 1e-6} for k, v in self.nodes.items()},
+            "command": self.replay_command(),
+        }
+
+
+_END_RE = re.compile(r"trial \d+ (success|stopped|contact lost|timeout) at")
+END_NAMES = {"success": "success", "stopped": "stopped short", "contact lost": "contact lost", "timeout": "timeout"}
+END_ORDER = ("success", "stopped short", "contact lost", "timeout", "unfinished")
+
+
+def end_category(end_reason):
+    """The world's verdict on a trial, from the run's end reason ("stopped by world: trial 0 success at ...")."""
+    m = _END_RE.search(end_reason)
+    return END_NAMES[m.group(1)] if m else "unfinished"
+
+
+class Runner:
+    """Runs trials one after another, one progress line each, with the elapsed time and an ETA."""
+
+    def __init__(self, name, pushflow, out_dir, nice=10, log=sys.stderr):
+        self.name = name
+        self.pushflow = pushflow
+        self.out_dir = out_dir
+        self.nice = nice
+        self.log = log
+        self.started = time.monotonic()
+        self.builds_at_start = builds_running()
+        os.makedirs(os.path.join(out_dir, "runs"), exist_ok=True)
+
+    def _preexec(self):
+        if self.nice:
+            os.nice(self.nice)
+
+    def run(self, trials):
+        t0 = time.monotonic()
+        for i, t in enumerate(trials):
+            if not t.profile_path:
+                t.profile_path = os.path.join(self.out_dir, "runs", f"{i:04d}.profile.json")
+            self.run_one(t)
+            done = i + 1
+            elapsed = time.monotonic() - t0
+            eta = elapsed / done * (len(trials) - done)
+            print(f"[{self.name} {done:>3}/{len(trials)}] {t.label}: {t.end}, {t.wall_s:.1f} s"
+                  f"  (elapsed {fmt_duration(elapsed)}, ETA {fmt_duration(eta)})", file=self.log, flush=True)
+        return trials
+
+    def run_one(self, t):
+        cmd = t.command(self.pushflow)
+        if "--quiet" not in t.extra_args and "--trace" not in t.extra_args and not t.tags.get("keep_stdout"):
+            cmd.append("--quiet")
+        start = time.monotonic()
+        proc = subprocess.run(cmd, cwd=REPO, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+                              preexec_fn=self._preexec)
+        t.wall_s = time.monotonic() - start
+        t.stdout = proc.stdout
+        if proc.returncode != 0:
+            tail = "\n".join((proc.stderr or proc.stdout).strip().splitlines()[-12:])
+            raise RunFailed(f"run failed (exit {proc.returncode}): {shlex.join(cmd)}\n{tail}")
+        with open(t.profile_path) as f:
+            profile = json.load(f)
+        t.end_reason = profile.get("end_reason", "")
+        t.end = end_category(t.end_reason)
+        t.metrics = profile.get("metrics", {})
+        t.nodes = {n["name"]: {"plugin": n.get("plugin"), "invocations": n.get("invocations", 0),
+                               "compute": n.get("compute", {})} for n in profile.get("nodes", [])}
+        t.latency = profile.get("latency", [])
+        t.profile = profile
+        return t
+
+
+def fmt_duration(s):
+    s = int(round(s))
+    return f"{s // 60}:{s % 60:02d}"
+
+
+def nan_mean(values):
+    v = [x for x in values if x is not None and not math.isnan(x)]
+    return sum(v) / len(v) if v else float("nan")
+
+
+def nan_std(values):
+    v = [x for x in values if x is not None and not math.isnan(x)]
+    if len(v) < 2:
+        return float("nan") if not v else 0.0
+    m = sum(v) / len(v)
+    return math.sqrt(sum((x - m) ** 2 for x in v) / (len(v) - 1))
+
+
+def weighted_mean(pairs):
+    """Mean of per-trial means, each weighted by its count: the pooled mean over the trials' samples."""
+    num = den = 0.0
+    for value, weight in pairs:
+        if weight and not math.isnan(value):
+            num += value * weight
+            den += weight
+    return num / den if den else float("nan")
+
+
+def pooled_metric(trials, metric, count_metric):
+    return weighted_mean((t.metric(metric), t.metric(count_metric, 0)) for t in trials)
+
+
+def pooled_compute_ms(trials, node):
+    """Mean compute per invocation of a node over all trials (each trial's mean weighted by its invocations)."""
+    return weighted_mean((t.compute_mean_ms(node), t.compute_count(node)) for t in trials)
+
+
+def seeds_text(trials):
+    """A compact list of the seeds (and goals) trials ran: '10000-10004 at (5,0); 10000-10004 at (4,2)'."""
+    by_goal = {}
+    for t in trials:
+        by_goal.setdefault(t.goal or "graph's goal", []).append(t.seed)
+    parts = []
+    for goal, seeds in by_goal.items():
+        parts.append(f"{ranges(sorted(set(seeds)))} at ({goal})")
+    return "; ".join(parts)
+
+
+def ranges(seeds):
+    out, start, prev = [], None, None
+    for s in seeds:
+        if start is None:
+            start = prev = s
+        elif s == prev + 1:
+            prev = s
+        else:
+            out.append(f"{start}" if start == prev else f"{start}-{prev}")
+            start = prev = s
+    if start is not None:
+        out.append(f"{start}" if start == prev else f"{start}-{prev}")
+    return ",".join(out)
+
+
+def alternating_goal_trials(n, first_seed=REPORT_SEED):
+    """n trials on seeds first_seed.., the goal alternating (5,0), (4,2), ...: the thesis' 35 recorded vision
+    trials covered both goals, so the perception experiments do too."""
+    return [(first_seed + i, GOALS[i % 2]) for i in range(n)]
+
+
+def fmt(x, digits=1):
+    if x is None or (isinstance(x, float) and math.isnan(x)):
+        return "-"
+    return f"{x:.{digits}f}"
+
+
+def markdown_table(header, rows):
+    lines = ["| " + " | ".join(header) + " |", "|" + "|".join("---" for _ in header) + "|"]
+    for r in rows:
+        lines.append("| " + " | ".join(str(c) for c in r) + " |")
+    return "\n".join(lines)
+
+
+def write_outputs(out_dir, title, notes, table, results):
+    """table.md (title, the notes, the table) and results.json; returns the markdown."""
+    md = f"# {title}\n\n" + "".join(f"{n}\n\n" for n in notes) + table + "\n"
+    with open(os.path.join(out_dir, "table.md"), "w") as f:
+        f.write(md)
+    with open(os.path.join(out_dir, "results.json"), "w") as f:
+        json.dump(results, f, indent=1, default=_json_default, allow_nan=False)
+    return md
+
+
+def _json_default(o):
+    raise TypeError(f"not JSON: {o!r}")
+
+
+def clean_nan(o):
+    """NaN is not JSON: None instead."""
+    if isinstance(o, float):
+        return None if math.isnan(o) or math.isinf(o) else o
+    if isinstance(o, dict):
+        return {k: clean_nan(v) for k, v in o.items()}
+    if isinstance(o, (list, tuple)):
+        return [clean_nan(v) for v in o]
+    return o
+
+
+def header(size, runner, extra=None):
+    """The common part of results.json."""
+    info = {
+        "experiment": runner.name, "size": size,
+        "pushflow": os.path.relpath(runner.pushflow, REPO) if runner.pushflow.startswith(REPO) else runner.pushflow,
+        "git_commit": _git_commit(), "host_cpus": os.cpu_count(),
+        "started": time.strftime("%Y-%m-%d %H:%M:%S", time.localtime(time.time() - (time.monotonic() - runner.started))),
+        "runtime_s": round(time.monotonic() - runner.started, 1),
+        "builds_running_at_start": runner.builds_at_start, "builds_running_at_end": builds_running(),
+    }
+    if extra:
+        info.update(extra)
+    return info
+
+
+def builds_running():
+    """How many `cmake --build` processes run now: timing figures measured beside a build are noisier."""
+    try:
+        r = subprocess.run(["pgrep", "-f", "cmake --build"], stdout=subprocess.PIPE, stderr=subprocess.DEVNULL,
+                           text=True)
+        return len(r.stdout.split())
+    except OSError:
+        return 0
+
+
+def _git_commit():
+    try:
+        return subprocess.run(["git", "rev-parse", "--short", "HEAD"], cwd=REPO, stdout=subprocess.PIPE,
+                              stderr=subprocess.DEVNULL, text=True).stdout.strip()
+    except OSError:
+        return ""
+
+
+def matplotlib_pyplot():
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    return plt
