@@ -72,7 +72,8 @@ StateEstimatorNode::StateEstimatorNode() {
              "an estimate turning faster than this is implausible: the track restarts (rad/s)", {1e-3, 1000.0});
   bind_param("min_dt_s", &t.min_dt_s, "measurements closer than this to the previous one are skipped (s)",
              {0.0, 1.0});
-  bind_param("max_gap_s", &t.max_gap_s, "after a gap longer than this between measurements the track restarts (s)",
+  bind_param("max_gap_s", &t.max_gap_s,
+             "after a gap longer than this between measurements the track restarts (s); must exceed min_dt_s",
              {1e-3, 1e6});
   bind_param("max_robot_age_s", &options_.max_robot_age_s,
              "the robot state may be at most this much older than the measurement; it is extrapolated over the gap, "
