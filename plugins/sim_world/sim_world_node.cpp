@@ -101,7 +101,9 @@ SimWorldNode::SimWorldNode() {
   bind_param("floor_texrepeat_scale", &o.floor_texrepeat_scale,
              "floor checker repeat scale range [min, max] per image: 2 = squares half as large", {0.05, 20});
   bind_param("light_cone_rad", &o.light_cone_rad,
-             "sun direction drawn per image within this angle of straight down, rad; 0 = fixed", {0, kLightConeMaxRad});
+             "sun direction drawn per image within this angle of straight down, rad; 0 = the model's fixed direction "
+             "(0.3, 0.2, -1)",
+             {0, kLightConeMaxRad});
   bind_param("light_diffuse", &o.light_diffuse,
              "sun diffuse intensity range [min, max] drawn per image; unset = the model's 0.45", {0, 1});
   bind_param("ambient_light", &o.ambient_light,
