@@ -51,14 +51,8 @@ int main(int argc, char** argv) {
   app.add_option("--seed", first_seed, "first trial seed (default 5000)")
       ->option_text("S")
       ->transform(cli::Integer<uint64_t>(0, 1000000000000000000));
-  app.add_option_function<std::string>(
-         "--goal",
-         [&goals](const std::string& text) {
-           double x = 0, y = 0;
-           std::sscanf(text.c_str(), "%lf,%lf", &x, &y);  // checked below
-           goals.emplace_back(x, y);
-         },
-         "a goal; may be repeated (default: 5,0 and 4,2)")
+  std::vector<std::string> goal_texts;
+  app.add_option("--goal", goal_texts, "a goal; may be repeated (default: 5,0 and 4,2)")
       ->option_text("X,Y")
       ->allow_extra_args(false)
       ->take_all()
@@ -112,6 +106,11 @@ int main(int argc, char** argv) {
                  "write every control step as CSV (trial, t, robot x y theta, box x y theta, v, w)")
       ->option_text("FILE");
   if (const int rc = cli::parse(&app, "pushflow-evaluate-mppi", argc, argv); rc >= 0) return rc;
+  for (const std::string& text : goal_texts) {  // each checked to be X,Y above
+    const size_t comma = text.find(',');
+    goals.emplace_back(std::strtod(text.substr(0, comma).c_str(), nullptr),
+                       std::strtod(text.substr(comma + 1).c_str(), nullptr));
+  }
   mppi::MppiOptions options;
   options.num_samples = samples;
   options.temperature = temperature;
