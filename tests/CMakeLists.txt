@@ -7,6 +7,7 @@ pushflow_add_test(NAME profiler_test SOURCES profiler_test.cpp LIBS ${FRAMEWORK_
 pushflow_add_test(NAME loader_test SOURCES loader_test.cpp LIBS ${FRAMEWORK_TEST_LIBS})
 pushflow_add_test(NAME sdk_test SOURCES sdk_test.cpp pose_geometry_test.cpp LIBS ${FRAMEWORK_TEST_LIBS} opencv_core)
 pushflow_add_test(NAME assets_test SOURCES assets_test.cpp LIBS pushflow::sdk)
+pushflow_add_test(NAME benchmark_helper_test SOURCES benchmark_helper_test.cpp LIBS pushflow::sdk)
 pushflow_add_test(NAME graphs_test SOURCES graphs_test.cpp LIBS ${FRAMEWORK_TEST_LIBS})
 pushflow_add_test(NAME graph_wiring_test SOURCES graph_wiring_test.cpp LIBS ${FRAMEWORK_TEST_LIBS})
 target_compile_definitions(graphs_test PRIVATE PUSHFLOW_BUILD_PLUGIN_DIR="${CMAKE_BINARY_DIR}/plugins")

@@ -12,11 +12,12 @@
 #include "roi_crop.h"
 #include "roi_projection.h"
 
+#include <pushflow/testing/benchmark.h>
+
 #include <opencv2/core/utility.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -67,19 +68,21 @@ Figures run(Path path, int width, int height, int size, double lateral_m, int it
   }
   const Eigen::Isometry3d T_R_C = Eigen::Translation3d(0.3, 0, 0.5) * Eigen::Isometry3d::Identity();
 
-  std::vector<double> times_ms;
-  for (int i = 0; i < iterations; ++i) {
+  pushflow::testing::BenchmarkOptions options;
+  options.iterations = iterations;
+  Eigen::Isometry3d T_W_R, T_W_O;
+  const auto prepare = [&](int i) {
     const double phase = 0.01 * i;
-    const Eigen::Isometry3d T_W_R = Eigen::Translation3d(0.001 * i, 0, 0) * Eigen::Isometry3d::Identity();
-    const Eigen::Isometry3d T_W_O =
-        Eigen::Translation3d(0.3 + lateral_m + 0.1 * std::sin(phase), 0.05, 0.5 + 1.25 + 0.25 * std::cos(phase)) *
-        Eigen::AngleAxisd(phase, Eigen::Vector3d::UnitY());
-    const auto start = std::chrono::steady_clock::now();
+    T_W_R = Eigen::Translation3d(0.001 * i, 0, 0) * Eigen::Isometry3d::Identity();
+    T_W_O = Eigen::Translation3d(0.3 + lateral_m + 0.1 * std::sin(phase), 0.05, 0.5 + 1.25 + 0.25 * std::cos(phase)) *
+            Eigen::AngleAxisd(phase, Eigen::Vector3d::UnitY());
+  };
+  cv::Mat crop;
+  const auto body = [&](int) {
     const Eigen::Isometry3d T_C_O = T_R_C.inverse() * T_W_R.inverse() * T_W_O;
     std::array<Eigen::Vector3d, 8> corners_C;
     for (int k = 0; k < 8; ++k) corners_C[k] = T_C_O * corners_O[k];
     const ProjectedBox projected = project_box(corners_C, camera, 0.05);
-    cv::Mat crop;
     if (path == Path::kWarp) {
       crop = crop_roi_warp(image, square_and_pad(projected.box, 1.5, size), 0.0);
     } else if (path == Path::kSnapped) {
@@ -87,12 +90,13 @@ Figures run(Path path, int width, int height, int size, double lateral_m, int it
     } else {
       crop = crop_roi(image, square_and_pad(projected.box, 1.5, size), 0.0);
     }
-    const auto stop = std::chrono::steady_clock::now();
-    *checksum += crop.at<cv::Vec3b>(size / 2, size / 2)[0];
-    times_ms.push_back(std::chrono::duration<double, std::milli>(stop - start).count());
-  }
-  std::sort(times_ms.begin(), times_ms.end());
-  return {times_ms[times_ms.size() / 2], times_ms[times_ms.size() * 99 / 100]};
+  };
+  const pushflow::testing::Timing timing = pushflow::testing::time_calls(
+      options, prepare, [&](int i) {
+        body(i);
+        *checksum += crop.at<cv::Vec3b>(size / 2, size / 2)[0];
+      });
+  return {timing.p50_ms, timing.p99_ms};
 }
 
 }  // namespace
@@ -109,8 +113,9 @@ int main(int argc, char** argv) {
   }
   const int default_threads = cv::getNumThreads();
   double checksum = 0;
-  std::printf("median / p99 per RoI, ms\n%-9s %-11s %-7s %17s %17s %17s %8s\n", "frame", "box", "threads", "warp",
-              "snapped resize", "crop", "speed-up");
+  std::printf("median / p99 per RoI, ms\n");
+  const pushflow::testing::BenchmarkTable table(
+      {"frame", "box", "threads", "warp", "snapped resize", "crop", "speed-up"});
   for (const int threads : {1, default_threads}) {
     cv::setNumThreads(threads);
     for (const auto& [width, height] : {std::pair{640, 360}, std::pair{1280, 720}}) {
@@ -127,9 +132,10 @@ int main(int argc, char** argv) {
         }
         char frame[32];
         std::snprintf(frame, sizeof frame, "%dx%d", width, height);
-        std::printf("%-9s %-11s %-7d %7.3f / %7.3f %7.3f / %7.3f %7.3f / %7.3f %7.1fx\n", frame,
-                    lateral_m == 0.0 ? "in frame" : "partly out", threads, f[0].median_ms, f[0].p99_ms,
-                    f[1].median_ms, f[1].p99_ms, f[2].median_ms, f[2].p99_ms, f[0].median_ms / f[2].median_ms);
+        using pushflow::testing::cell;
+        const auto pair = [](const Figures& g) { return cell(g.median_ms) + " / " + cell(g.p99_ms); };
+        table.row({frame, lateral_m == 0.0 ? "in frame" : "partly out", std::to_string(threads), pair(f[0]),
+                   pair(f[1]), pair(f[2]), cell(f[0].median_ms / f[2].median_ms, 1) + "x"});
       }
     }
     if (default_threads == 1) break;

@@ -7,27 +7,18 @@
 #include "surface_codes/code_map_decoder.h"
 #include "surface_codes/code_map_renderer.h"
 
-#include <algorithm>
-#include <chrono>
+#include <pushflow/assets.h>
+#include <pushflow/testing/benchmark.h>
+
 #include <cstdio>
-#include <functional>
 #include <string>
 #include <vector>
 
-namespace {
-
-double median_ms(int iterations, const std::function<void()>& work) {
-  std::vector<double> times_ms;
-  for (int i = 0; i < iterations; ++i) {
-    const auto start = std::chrono::steady_clock::now();
-    work();
-    times_ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count());
-  }
-  std::sort(times_ms.begin(), times_ms.end());
-  return times_ms[times_ms.size() / 2];
-}
-
-}  // namespace
+using pushflow::testing::BenchmarkOptions;
+using pushflow::testing::BenchmarkTable;
+using pushflow::testing::cell;
+using pushflow::testing::time_calls;
+using pushflow::testing::Timing;
 
 int main() {
   surface_codes::TriangleMesh mesh;
@@ -47,12 +38,19 @@ int main() {
   const surface_codes::RoiGeometry roi = surface_codes::RoiGeometry::from_square(200.0, 60.0, 240.0, 256);
 
   surface_codes::RenderedCodeMap rendered;
-  const double render_ms = median_ms(50, [&] { rendered = renderer.render(T_C_O, camera, roi, 128); });
+  BenchmarkOptions render_options;
+  render_options.iterations = 50;
+  const Timing render = time_calls(render_options, [&](int) { rendered = renderer.render(T_C_O, camera, roi, 128); });
   const std::vector<cv::Mat> channels = surface_codes::class_map_to_channels(rendered.class_map, book.levels());
   pushflow::msg::Correspondences out;
-  const double decode_ms =
-      median_ms(200, [&] { status = surface_codes::decode_code_map(channels, roi, book, {}, &out); });
-  std::printf("render_codes: ray-cast 128x128 code map %.2f ms, decode 17x128x128 -> %d pairs %.3f ms (median)\n",
-              render_ms, out.pair_size(), decode_ms);
+  BenchmarkOptions decode_options;
+  decode_options.iterations = 200;
+  const Timing decode = time_calls(
+      decode_options, [&](int) { status = surface_codes::decode_code_map(channels, roi, book, {}, &out); });
+  const BenchmarkTable table({"render_codes, per RoI", "mean ms", "p50 ms", "p99 ms", "calls"});
+  table.row({"ray-cast 128x128 code map", cell(render.mean_ms, 2), cell(render.p50_ms, 2), cell(render.p99_ms, 2),
+             std::to_string(render.iterations)});
+  table.row({"decode 17x128x128 -> " + std::to_string(out.pair_size()) + " pairs", cell(decode.mean_ms),
+             cell(decode.p50_ms), cell(decode.p99_ms), std::to_string(decode.iterations)});
   return status.ok() ? 0 : 1;
 }

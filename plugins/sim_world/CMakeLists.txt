@@ -5,8 +5,8 @@ pushflow_add_plugin(NAME sim_world
   TEST sim_world_test.cpp)
 
 # Rendering and physics speed (prints figures; not a test).
-add_executable(sim_world_bench sim_world_bench.cpp)
-target_link_libraries(sim_world_bench PRIVATE pushflow_sim opencv_imgcodecs pushflow_warnings)
+add_executable(sim_world_benchmark sim_world_benchmark.cpp)
+target_link_libraries(sim_world_benchmark PRIVATE pushflow_sim opencv_imgcodecs pushflow_warnings)
 
 # The plugin through the CLI: the world alone times out after 2 s of simulated time and stops the graph.
 if(PUSHFLOW_BUILD_TESTS AND EXISTS ${PROJECT_SOURCE_DIR}/tools/pushflow/CMakeLists.txt)

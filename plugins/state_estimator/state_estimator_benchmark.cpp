@@ -1,5 +1,5 @@
 // What the state estimator costs and what its warm-up gate buys. Prints:
-//   1. time per measurement (predict, gate, update) of each filter, median and 99th percentile;
+//   1. time per measurement (predict, gate, update) of each filter, mean, median and 99th percentile;
 //   2. for start-ups whose first pose estimates are off (as the thesis saw), the largest object speed that leaves
 //      the node, with the warm-up gate and without it.
 //
@@ -8,9 +8,9 @@
 #include "pose_tracker.h"
 
 #include <pushflow/planar_pose.h>
+#include <pushflow/testing/benchmark.h>
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <random>
@@ -31,29 +31,28 @@ Eigen::Vector3d true_pose(double t_s) {
   return {radius * std::sin(omega * t_s), radius * (1.0 - std::cos(omega * t_s)), omega * t_s};
 }
 
-void time_per_update(filters::FilterKind kind) {
+void time_per_update(filters::FilterKind kind, const testing::BenchmarkTable* table) {
   PoseTrackerOptions options;
   options.filter = kind;
   PoseTracker tracker(options);
   std::mt19937 rng(1);
   std::normal_distribution<double> unit(0.0, 1.0);
-  const int count = 20000;
+  testing::BenchmarkOptions timing;
+  timing.warmup = 0;  // every measurement of the run counts, the filter's first ones included
+  timing.iterations = 20000;
   const double rate_hz = 120.0;
-  std::vector<double> times_us;
-  times_us.reserve(count);
-  for (int k = 0; k < count; ++k) {
-    const double t = k / rate_hz;
-    const Eigen::Vector3d truth = true_pose(t);
-    const Eigen::Vector3d z(truth(0) + 0.01 * unit(rng), truth(1) + 0.01 * unit(rng),
-                            wrap_angle(truth(2) + 0.03 * unit(rng)));
-    const auto start = std::chrono::steady_clock::now();
-    tracker.add_measurement(static_cast<int64_t>(t * 1e9), z);
-    const auto stop = std::chrono::steady_clock::now();
-    times_us.push_back(std::chrono::duration<double, std::micro>(stop - start).count());
-  }
-  std::sort(times_us.begin(), times_us.end());
-  std::printf("%-4s per measurement: median %.2f us, p99 %.2f us (%d measurements)\n", name_of(kind),
-              times_us[times_us.size() / 2], times_us[times_us.size() * 99 / 100], count);
+  double t = 0;
+  Eigen::Vector3d z;
+  const testing::Timing update = testing::time_calls(
+      timing,
+      [&](int k) {
+        t = k / rate_hz;
+        const Eigen::Vector3d truth = true_pose(t);
+        z = {truth(0) + 0.01 * unit(rng), truth(1) + 0.01 * unit(rng), wrap_angle(truth(2) + 0.03 * unit(rng))};
+      },
+      [&](int) { tracker.add_measurement(static_cast<int64_t>(t * 1e9), z); });
+  table->row({name_of(kind), testing::cell(1e3 * update.mean_ms, 2), testing::cell(1e3 * update.p50_ms, 2),
+              testing::cell(1e3 * update.p99_ms, 2), std::to_string(update.iterations)});
 }
 
 // Largest speed (m/s) that leaves the node over the first 3 s of a start-up at 8 Hz whose first `bad` pose
@@ -107,9 +106,11 @@ void startup(filters::FilterKind kind) {
 }  // namespace
 
 int main() {
+  const testing::BenchmarkTable table({"filter", "mean us", "p50 us", "p99 us", "measurements"});
   for (auto kind : {filters::FilterKind::kConstantVelocityKf, filters::FilterKind::kBodyVelocityUkf}) {
-    time_per_update(kind);
+    time_per_update(kind, &table);
   }
+  std::printf("\n");
   for (auto kind : {filters::FilterKind::kConstantVelocityKf, filters::FilterKind::kBodyVelocityUkf}) startup(kind);
   return 0;
 }

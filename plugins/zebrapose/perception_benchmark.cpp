@@ -30,6 +30,7 @@
 #include "surface_codes/code_map_decoder.h"
 
 #include <pushflow/assets.h>
+#include <pushflow/testing/benchmark.h>
 #include <pushflow/sim/camera_renderer.h>
 #include <pushflow/sim/push_world.h>
 
@@ -38,7 +39,6 @@
 #include <opencv2/imgproc.hpp>
 
 #include <algorithm>
-#include <chrono>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -76,25 +76,15 @@ const std::string kZebraPoseFixture = "plugins/zebrapose/test_assets/tiny.model.
 const std::string kDetectorShipped = "plugins/cnn_detector/assets/cnn_detector.model.pbtxt";
 const std::string kDetectorFixture = "plugins/cnn_detector/test_assets/tiny_detector.model.pbtxt";
 
-using Clock = std::chrono::steady_clock;
-
-struct Timing {
-  double median_ms = 0, p90_ms = 0;
-  int calls = 0;
-};
-
-// Runs `work` once untimed, then `calls` times; false from `work` stops with false.
-bool time_calls(int calls, const std::function<bool()>& work, Timing* timing) {
-  if (!work()) return false;
-  std::vector<double> ms;
-  for (int i = 0; i < calls; ++i) {
-    const Clock::time_point start = Clock::now();
-    if (!work()) return false;
-    ms.push_back(std::chrono::duration<double, std::milli>(Clock::now() - start).count());
-  }
-  std::sort(ms.begin(), ms.end());
-  *timing = {ms[ms.size() / 2], ms[ms.size() * 9 / 10], calls};
-  return true;
+// Runs `work` once untimed (warm-up), then `calls` times timed (pushflow/testing/benchmark.h); false from `work`
+// stops the timing with false.
+bool time_stage(int calls, const std::function<bool()>& work, testing::Timing* timing) {
+  bool ok = true;
+  testing::BenchmarkOptions options;
+  options.warmup = 1;
+  options.iterations = calls;
+  *timing = testing::time_calls(options, [&](int) { ok = ok && work(); });
+  return ok;
 }
 
 bool fail(const Status& status, const std::string& what) {
@@ -102,8 +92,6 @@ bool fail(const Status& status, const std::string& what) {
   std::fprintf(stderr, "perception_benchmark: %s: %s\n", what.c_str(), status.message().c_str());
   return true;
 }
-
-bool exists(const std::string& path) { return std::ifstream(path).good(); }
 
 // The card to load: the one named, or the shipped one, or (missing, or --fixtures) the fixture. `*note` says which.
 std::string pick_card(const std::string& named, const std::string& shipped, const std::string& fixture,
@@ -220,8 +208,8 @@ int main(int argc, char** argv) {
   // pose_to_bbox: the node's per-frame work, from the true pose.
   cv::Mat roi_image;
   surface_codes::RoiGeometry roi;
-  Timing projection;
-  if (!time_calls(std::max(1000, 50 * iterations), [&] {
+  testing::Timing projection;
+  if (!time_stage(std::max(1000, 50 * iterations), [&] {
         const Eigen::Isometry3d T_C_O = T_R_C.inverse() * T_W_R.inverse() * T_W_O;
         std::array<Eigen::Vector3d, 8> corners_C;
         for (int c = 0; c < 8; ++c) corners_C[c] = T_C_O * corners_O[c];
@@ -244,11 +232,11 @@ int main(int argc, char** argv) {
 
   // zebrapose: forward and decode, as the node does (mask logit > 0, bit logit > 0).
   msg::Correspondences pairs;
-  Timing codes;
+  testing::Timing codes;
   surface_codes::CodeMapDecodeOptions decode_options;
   decode_options.mask_threshold = 0.0f;
   decode_options.bit_threshold = 0.0f;
-  if (!time_calls(iterations, [&] {
+  if (!time_stage(iterations, [&] {
         cv::Mat logits;
         std::vector<cv::Mat> channels;
         Status s = code_net.run(roi_image, &logits);
@@ -266,7 +254,7 @@ int main(int argc, char** argv) {
   pnp::PnpRansac solver;
   struct PnpRun {
     int hypotheses;
-    Timing timing;
+    testing::Timing timing;
     pnp::PnpResult result;
   };
   std::vector<PnpRun> pnp_runs = {{150, {}, {}}, {25, {}, {}}};
@@ -280,7 +268,7 @@ int main(int argc, char** argv) {
       std::fprintf(stderr, "perception_benchmark: pnp options: %s\n", error.c_str());
       return 2;
     }
-    time_calls(std::max(50, 5 * iterations), [&] {
+    time_stage(std::max(50, 5 * iterations), [&] {
       solver.solve(points, pnp_camera, options, nullptr, &run.result);
       return true;
     }, &run.timing);
@@ -290,8 +278,8 @@ int main(int argc, char** argv) {
   const cnn_detector::Letterbox letterbox(frame.cols, frame.rows, detector_shape.input_width,
                                           detector_shape.input_height);
   cnn_detector::Detection detection;
-  Timing detecting;
-  if (!time_calls(iterations, [&] {
+  testing::Timing detecting;
+  if (!time_stage(iterations, [&] {
         cv::Mat input, output;
         letterbox.apply(frame, &input);
         Status s = detector.run(input, &output);
@@ -314,9 +302,10 @@ int main(int argc, char** argv) {
               zebrapose_note.c_str());
   std::printf("detector model:  '%s' (%s), %s\n\n", detector_card.card.name().c_str(), detector_path.c_str(),
               detector_note.c_str());
-  std::printf("%-50s %10s %10s %7s  %s\n", "stage (per call)", "median ms", "p90 ms", "calls", "result");
-  const auto row = [](const std::string& stage, const Timing& t, const std::string& result) {
-    std::printf("%-50s %10.3f %10.3f %7d  %s\n", stage.c_str(), t.median_ms, t.p90_ms, t.calls, result.c_str());
+  const testing::BenchmarkTable table({"stage (per call)", "mean ms", "median ms", "p99 ms", "calls", "result"});
+  const auto row = [&table](const std::string& stage, const testing::Timing& t, const std::string& result) {
+    table.row({stage, testing::cell(t.mean_ms), testing::cell(t.p50_ms), testing::cell(t.p99_ms),
+               std::to_string(t.iterations), result});
   };
   row("pose_to_bbox (projection + crop)", projection, "RoI from the true pose");
   row("zebrapose (forward + decode on the RoI)", codes, std::to_string(pairs.pair_size()) + " pairs");
@@ -336,6 +325,6 @@ int main(int argc, char** argv) {
   std::snprintf(detected, sizeof detected, "score %.2f", detection.score);
   row("cnn_detector (full-frame forward + decode + crop)", detecting, detected);
   std::printf("\nratio of medians, cnn_detector / pose_to_bbox: %.0f\n",
-              detecting.median_ms / projection.median_ms);
+              detecting.p50_ms / projection.p50_ms);
   return 0;
 }

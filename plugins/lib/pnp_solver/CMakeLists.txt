@@ -11,5 +11,5 @@ target_link_libraries(pnp_solver PUBLIC Eigen3::Eigen PRIVATE pushflow_warnings)
 pushflow_add_test(NAME pnp_solver_test SOURCES pnp_solver_test.cpp LIBS pnp_solver)
 
 # Speed and accuracy against OpenCV's solvePnPRansac on identical data (prints a table; not a ctest test).
-add_executable(pnp_bench pnp_bench.cpp)
-target_link_libraries(pnp_bench PRIVATE pnp_solver pushflow_warnings opencv_core opencv_calib3d)
+add_executable(pnp_solver_benchmark pnp_solver_benchmark.cpp)
+target_link_libraries(pnp_solver_benchmark PRIVATE pnp_solver pushflow::sdk pushflow_warnings opencv_core opencv_calib3d)

@@ -1,7 +1,7 @@
-// pnp_bench: speed and accuracy of pushflow's RANSAC PnP against OpenCV's cv::solvePnPRansac on identical synthetic
+// pnp_solver_benchmark: speed and accuracy of pushflow's RANSAC PnP against OpenCV's cv::solvePnPRansac on identical synthetic
 // correspondences (a box of 0.49 x 0.33 x 0.365 m at 1-3 m, 0.5-1 px noise, 30% outliers by default).
 //
-//   pnp_bench [--trials N] [--iterations K] [--confidence C] [--outliers R] [--seed S] [--no-refine]
+//   pnp_solver_benchmark [--trials N] [--iterations K] [--confidence C] [--outliers R] [--seed S] [--no-refine]
 //             [--cv-threads N] [--wall]
 //
 // Every method gets the same points, the same iteration cap, 2 px threshold and confidence. Timing includes
@@ -12,16 +12,16 @@
 #include "pnp_solver/pose_refiner.h"
 #include "pnp_solver/synthetic_scene.h"
 
+#include <pushflow/testing/benchmark.h>
+
 #include <opencv2/calib3d.hpp>
 #include <opencv2/core.hpp>
 #include <opencv2/core/eigen.hpp>
 
 #include <algorithm>
-#include <chrono>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
-#include <ctime>
 #include <string>
 #include <vector>
 
@@ -50,12 +50,8 @@ double percentile(std::vector<double> v, double q) {
 // short one, which inflates wall-clock ratios. --wall switches to the steady clock.
 bool g_wall_clock = false;
 double now_ms() {
-  if (g_wall_clock) {
-    return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now().time_since_epoch()).count();
-  }
-  timespec ts;
-  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
-  return 1e3 * ts.tv_sec + 1e-6 * ts.tv_nsec;
+  return pushflow::testing::now_ms(g_wall_clock ? pushflow::testing::BenchmarkClock::kWall
+                                                : pushflow::testing::BenchmarkClock::kProcessCpu);
 }
 double ms_since(double t0_ms) { return now_ms() - t0_ms; }
 
@@ -93,7 +89,7 @@ Sample run_opencv(const std::vector<cv::Point3f>& object, const std::vector<cv::
 
 // Speed-up two ways: the ratio of median times, and the median over trials of the per-trial ratio (the two solvers
 // ran back to back on the same data, so a loaded machine slows both alike).
-void print_row(const Method& m, const Method* reference) {
+void print_row(const pushflow::testing::BenchmarkTable& table, const Method& m, const Method* reference) {
   std::vector<double> t, r, d;
   int failures = 0;
   for (const Sample& s : m.samples) {
@@ -105,7 +101,8 @@ void print_row(const Method& m, const Method* reference) {
     r.push_back(s.rot_deg);
     d.push_back(s.trans_mm);
   }
-  const double med_ms = percentile(t, 0.5);
+  const pushflow::testing::Timing timing = pushflow::testing::summarize(t);
+  const double med_ms = timing.p50_ms;
   double ratio_of_medians = 0.0, median_ratio = 0.0;
   if (reference) {
     std::vector<double> ref_t, ratios;
@@ -113,11 +110,13 @@ void print_row(const Method& m, const Method* reference) {
       ref_t.push_back(reference->samples[i].time_ms);
       ratios.push_back(reference->samples[i].time_ms / m.samples[i].time_ms);
     }
-    ratio_of_medians = percentile(ref_t, 0.5) / med_ms;
+    ratio_of_medians = pushflow::testing::summarize(ref_t).p50_ms / med_ms;
     median_ratio = percentile(ratios, 0.5);
   }
-  std::printf("  %-26s %9.3f %8.1fx %8.1fx %9.3f %9.3f %8.1f %8.1f %5d\n", m.name.c_str(), med_ms, ratio_of_medians,
-              median_ratio, percentile(r, 0.5), percentile(r, 0.9), percentile(d, 0.5), percentile(d, 0.9), failures);
+  using pushflow::testing::cell;
+  table.row({m.name, cell(timing.mean_ms), cell(med_ms), cell(timing.p99_ms), cell(ratio_of_medians, 1) + "x",
+             cell(median_ratio, 1) + "x", cell(percentile(r, 0.5)), cell(percentile(r, 0.9)), cell(percentile(d, 0.5), 1),
+             cell(percentile(d, 0.9), 1), std::to_string(failures)});
 }
 
 }  // namespace
@@ -131,7 +130,7 @@ int main(int argc, char** argv) {
   for (int i = 1; i < argc; ++i) {
     auto value = [&](const char* flag) -> const char* {
       if (i + 1 >= argc) {
-        std::fprintf(stderr, "pnp_bench: %s needs a value\n", flag);
+        std::fprintf(stderr, "pnp_solver_benchmark: %s needs a value\n", flag);
         std::exit(2);
       }
       return argv[++i];
@@ -146,17 +145,17 @@ int main(int argc, char** argv) {
     else if (!std::strcmp(argv[i], "--wall")) g_wall_clock = true;
     else {
       std::fprintf(stderr,
-                   "usage: pnp_bench [--trials N] [--iterations K] [--confidence C] [--outliers R] [--seed S] [--no-refine]\n"
+                   "usage: pnp_solver_benchmark [--trials N] [--iterations K] [--confidence C] [--outliers R] [--seed S] [--no-refine]\n"
                    "                 [--cv-threads N] [--wall]\n");
       return std::strcmp(argv[i], "--help") ? 2 : 0;
     }
   }
   if (trials < 1 || iterations < 1 || !(confidence > 0 && confidence <= 1) || !(outliers >= 0 && outliers < 1)) {
-    std::fprintf(stderr, "pnp_bench: trials, iterations >= 1, confidence in (0, 1], outliers in [0, 1)\n");
+    std::fprintf(stderr, "pnp_solver_benchmark: trials, iterations >= 1, confidence in (0, 1], outliers in [0, 1)\n");
     return 2;
   }
 
-  std::printf("pnp_bench: %d trials, %d iterations, threshold 2 px, confidence %.3g, %.0f%% outliers, noise 0.5-1 px\n",
+  std::printf("pnp_solver_benchmark: %d trials, %d iterations, threshold 2 px, confidence %.3g, %.0f%% outliers, noise 0.5-1 px\n",
               trials, iterations, confidence, 100 * outliers);
   if (cv_threads >= 0) cv::setNumThreads(cv_threads);
   std::printf("OpenCV %s, %d threads; pushflow single-threaded; times are %s\n", CV_VERSION, cv::getNumThreads(),
@@ -221,13 +220,13 @@ int main(int argc, char** argv) {
       oracle.samples.push_back(evaluate(true, T, scene.T_C_O, 0.0));
     }
     std::printf("\n%d correspondences (speed-up vs OpenCV EPnP: ratio of medians, median of per-trial ratios)\n", n);
-    std::printf("  %-26s %9s %9s %9s %9s %9s %8s %8s %5s\n", "method", "median ms", "x medians", "x paired",
-                "rot50 deg", "rot90 deg", "t50 mm", "t90 mm", "fail");
-    print_row(ours, &epnp);
-    print_row(ours_all, &epnp);
-    print_row(epnp, &epnp);
-    print_row(p3p, &epnp);
-    print_row(oracle, nullptr);
+    const pushflow::testing::BenchmarkTable table({"method", "mean ms", "median ms", "p99 ms", "x medians", "x paired",
+                                                   "rot50 deg", "rot90 deg", "t50 mm", "t90 mm", "fail"});
+    print_row(table, ours, &epnp);
+    print_row(table, ours_all, &epnp);
+    print_row(table, epnp, &epnp);
+    print_row(table, p3p, &epnp);
+    print_row(table, oracle, nullptr);
   }
   return 0;
 }

@@ -1,14 +1,14 @@
 // Measures the simulated world: milliseconds per rendered camera frame (RGB alone; RGB + depth + mask) at 640x360
 // and 1280x720, and physics steps per second while pushing. Prints a table; not a test.
-//   sim_world_bench [--frames N] [--save-frame path.png]
+//   sim_world_benchmark [--frames N] [--save-frame path.png]
 
 #include <pushflow/sim/camera_renderer.h>
 #include <pushflow/sim/push_world.h>
+#include <pushflow/testing/benchmark.h>
 
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
-#include <chrono>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -17,14 +17,12 @@
 
 namespace {
 
-using Clock = std::chrono::steady_clock;
 using pushflow::sim::CameraRenderer;
 using pushflow::sim::PushWorld;
 using pushflow::sim::PushWorldConfig;
 using pushflow::sim::RenderedFrame;
 using pushflow::sim::RenderRequest;
-
-double ms_since(Clock::time_point t0) { return std::chrono::duration<double, std::milli>(Clock::now() - t0).count(); }
+namespace bench = pushflow::testing;
 
 bool make_world(int width, int height, std::unique_ptr<PushWorld>* world) {
   PushWorldConfig config;
@@ -35,20 +33,22 @@ bool make_world(int width, int height, std::unique_ptr<PushWorld>* world) {
   return s.ok();
 }
 
-// Renders `frames` frames while the robot pushes (so every frame shows a new state) and returns ms per frame.
-double time_render(PushWorld& world, CameraRenderer& renderer, const RenderRequest& request, int frames) {
+// Renders `frames` frames while the robot pushes (so every frame shows a new state; the physics is not timed) after
+// one warm-up frame (it uploads the textures).
+bench::Timing time_render(PushWorld& world, CameraRenderer& renderer, const RenderRequest& request, int frames) {
   RenderedFrame frame;
-  (void)renderer.render(world, request, &frame);  // warm-up: first frame uploads textures
-  double total_ms = 0;
-  for (int i = 0; i < frames; ++i) {
-    world.set_command(0.5, 0.2);
-    world.advance_by(1.0 / 15);
-    const auto t0 = Clock::now();
-    const pushflow::Status s = renderer.render(world, request, &frame);
-    total_ms += ms_since(t0);
-    if (!s.ok()) std::fprintf(stderr, "%s\n", s.message().c_str());
-  }
-  return total_ms / frames;
+  bench::BenchmarkOptions options;
+  options.warmup = 1;
+  options.iterations = frames;
+  pushflow::Status s;
+  return bench::time_calls(
+      options,
+      [&](int) {
+        if (!s.ok()) std::fprintf(stderr, "%s\n", s.message().c_str());
+        world.set_command(0.5, 0.2);
+        world.advance_by(1.0 / 15);
+      },
+      [&](int) { s = renderer.render(world, request, &frame); });
 }
 
 }  // namespace
@@ -60,7 +60,8 @@ int main(int argc, char** argv) {
     if (!std::strcmp(argv[i], "--frames") && i + 1 < argc) frames = std::atoi(argv[++i]);
     else if (!std::strcmp(argv[i], "--save-frame") && i + 1 < argc) save_path = argv[++i];
   }
-  std::printf("%-10s %14s %22s\n", "size", "RGB ms/frame", "RGB+depth+mask ms/frame");
+  std::printf("ms per frame, mean / p50 / p99 over %d frames\n", frames);
+  const bench::BenchmarkTable table({"size", "RGB", "RGB+depth+mask"});
   for (auto [w, h] : {std::pair{640, 360}, std::pair{1280, 720}}) {
     std::unique_ptr<PushWorld> world;
     if (!make_world(w, h, &world)) return 1;
@@ -71,9 +72,9 @@ int main(int argc, char** argv) {
       std::fprintf(stderr, "%s\n", s.message().c_str());
       return 1;
     }
-    const double rgb_ms = time_render(*world, *renderer, {true, false, false}, frames);
-    const double all_ms = time_render(*world, *renderer, {true, true, true}, frames);
-    std::printf("%4dx%-5d %14.2f %22.2f\n", w, h, rgb_ms, all_ms);
+    const bench::Timing rgb = time_render(*world, *renderer, {true, false, false}, frames);
+    const bench::Timing all = time_render(*world, *renderer, {true, true, true}, frames);
+    table.row({std::to_string(w) + "x" + std::to_string(h), bench::timing_cell(rgb, 2), bench::timing_cell(all, 2)});
     if (!save_path.empty() && w == 640) {
       world->reset(1);
       world->advance_by(0.2);
@@ -94,12 +95,15 @@ int main(int argc, char** argv) {
   if (!make_world(640, 360, &world)) return 1;
   world->reset(7);
   const int steps = 60000;
-  const auto t0 = Clock::now();
-  for (int i = 0; i < steps; ++i) {
-    if (i % 60 == 0) world->set_command(0.6, 0.1);
-    world->step();
-  }
-  const double seconds = ms_since(t0) / 1000.0;
+  bench::BenchmarkOptions once;
+  once.warmup = 0;
+  once.iterations = 1;
+  const double seconds = bench::time_calls(once, [&](int) {
+                           for (int i = 0; i < steps; ++i) {
+                             if (i % 60 == 0) world->set_command(0.6, 0.1);
+                             world->step();
+                           }
+                         }).mean_ms / 1000.0;
   const double sim_seconds = steps / world->physics_rate_hz();
   std::printf("physics: %.0f steps/s at %.0f Hz (real-time factor %.1f), %d steps, box in contact: %s\n",
               steps / seconds, world->physics_rate_hz(), sim_seconds / seconds, steps,
