@@ -94,3 +94,20 @@ node { name: "busy" plugin: "test_busy_relay" input { port: "in" from: "src.out"
 
 }  // namespace
 }  // namespace pushflow::testing
+
+namespace pushflow::runtime {
+namespace {
+
+TEST(RunReportTable, AMetricNameNeverRunsIntoItsValue) {
+  RunReport report;
+  report.metrics["prediction_error.max_translation_error_m"] = 0.0361739;
+  report.metrics["world.success"] = 1;
+  std::ostringstream out;
+  print_report_table(report, out);
+  EXPECT_NE(out.str().find("prediction_error.max_translation_error_m  0.0361739"), std::string::npos) << out.str();
+  // Names line up: the shorter one is padded to the longer one's width.
+  EXPECT_NE(out.str().find("  world.success" + std::string(40 - 13 + 2, ' ') + "1\n"), std::string::npos) << out.str();
+}
+
+}  // namespace
+}  // namespace pushflow::runtime

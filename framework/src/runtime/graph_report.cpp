@@ -1,5 +1,6 @@
 #include <pushflow/runtime/graph_report.h>
 
+#include <algorithm>
 #include <fstream>
 #include <iomanip>
 #include <sstream>
@@ -83,7 +84,11 @@ void print_report_table(const RunReport& r, std::ostream& out) {
   }
   if (!r.metrics.empty()) {
     out << "\nmetrics recorded by nodes\n";
-    for (const auto& [name, value] : r.metrics) out << "  " << std::left << std::setw(40) << name << value << "\n";
+    size_t width = 0;
+    for (const auto& entry : r.metrics) width = std::max(width, entry.first.size());
+    // The widest name sets the column, and a space always follows it, so the columns can be split on blanks.
+    for (const auto& [name, value] : r.metrics)
+      out << "  " << std::left << std::setw(static_cast<int>(width)) << name << "  " << value << "\n";
   }
   if (!r.stall_report.empty()) out << "\nwork left when the graph stopped:\n" << r.stall_report;
 }
