@@ -5,8 +5,9 @@ add_library(pushflow_filters STATIC
   planar_pose_filter.cpp
   constant_velocity_kf.cpp
   body_velocity_ukf.cpp)
-# Included as "filters/<header>.h".
-target_include_directories(pushflow_filters PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
+# Included as "filters/<header>.h" (include/filters/).
+add_library(pushflow::filters ALIAS pushflow_filters)
+target_include_directories(pushflow_filters PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(pushflow_filters PUBLIC Eigen3::Eigen pushflow::sdk PRIVATE pushflow_warnings)
 
 pushflow_add_test(NAME filters_test SOURCES filters_test.cpp LIBS pushflow_filters)

@@ -5,6 +5,7 @@ add_library(pushflow_model_card STATIC
   model_card.cpp
   onnx_network.cpp
   sha256.cpp)
+add_library(pushflow::model_card ALIAS pushflow_model_card)
 target_include_directories(pushflow_model_card PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(pushflow_model_card PUBLIC pushflow::sdk opencv_dnn PRIVATE pushflow_warnings)
 

@@ -1,5 +1,5 @@
 # Pose and detection metrics: ADD, AUC of ADD (thesis and BOP variants), mIoU, BOP results and ground-truth files.
-add_library(pose_metrics STATIC
+add_library(pushflow_pose_metrics STATIC
   ply_model.cpp
   model_points.cpp
   pose_accuracy.cpp
@@ -9,8 +9,9 @@ add_library(pose_metrics STATIC
   bop_results.cpp
   bop_ground_truth.cpp
   pose_evaluation.cpp)
-target_include_directories(pose_metrics PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(pose_metrics PUBLIC pushflow::sdk Eigen3::Eigen protobuf::libprotobuf
+add_library(pushflow::pose_metrics ALIAS pushflow_pose_metrics)
+target_include_directories(pushflow_pose_metrics PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(pushflow_pose_metrics PUBLIC pushflow::sdk Eigen3::Eigen protobuf::libprotobuf
   PRIVATE pushflow_surface_codes pushflow_warnings)
 
-pushflow_add_test(NAME pose_metrics_test SOURCES pose_metrics_test.cpp LIBS pose_metrics)
+pushflow_add_test(NAME pose_metrics_test SOURCES pose_metrics_test.cpp LIBS pushflow_pose_metrics)

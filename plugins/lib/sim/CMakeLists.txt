@@ -17,6 +17,7 @@ add_library(pushflow_sim STATIC
   src/degradations.cpp)
 # The SDK gives pushflow::Status and pushflow::find_asset, which finds the shared box model and texture
 # (plugins/assets/) when a config leaves assets_dir empty.
+add_library(pushflow::sim ALIAS pushflow_sim)
 target_include_directories(pushflow_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(pushflow_sim
   PUBLIC pushflow::sdk Eigen3::Eigen opencv_core opencv_imgproc

@@ -12,6 +12,7 @@ add_library(pushflow_surface_codes STATIC
   src/code_map_decoder.cpp
   src/nearest_point_index.cpp
   src/code_map_renderer.cpp)
+add_library(pushflow::surface_codes ALIAS pushflow_surface_codes)
 target_include_directories(pushflow_surface_codes PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(pushflow_surface_codes
   PUBLIC pushflow::sdk Eigen3::Eigen opencv_core
