@@ -55,3 +55,6 @@ add_subdirectory(tools)
 if(PUSHFLOW_BUILD_TESTS)
   add_subdirectory(tests)
 endif()
+
+# Install rules, pushflowConfig.cmake and pushflow.pc (plugins outside the tree build against an installed pushflow).
+include(cmake/pushflow_install.cmake)

@@ -1,38 +1,8 @@
 # Helpers shared by every folder.
 
-# pushflow_add_plugin(NAME name [NODE_SOURCES ...] [SOURCES ...] [LIBS ...] [TEST test.cpp ...] [TEST_LIBS ...]
-#                     [OUTPUT_DIR dir])
-# The one layout of a plugin folder plugins/<name>/: the node's code (NODE_SOURCES: <name>_node.cpp and helpers)
-# becomes the static library pushflow_<name>_core; plugin.cpp (SOURCES, by default plugin.cpp when NODE_SOURCES is
-# given), which holds only the PUSHFLOW_PLUGIN entry, links it into build/plugins/libpushflow_<name>.so, the file
-# the loader looks for (target pushflow_plugin_<name>); TEST sources make the unit test <name>_test, which links the
-# core and so never goes through the extern "C" entry point. LIBS are what the node's code needs. Test doubles in tests/plugins give only SOURCES
-# and OUTPUT_DIR (build/tests/plugins).
-function(pushflow_add_plugin)
-  cmake_parse_arguments(P "" "NAME;OUTPUT_DIR" "NODE_SOURCES;SOURCES;LIBS;TEST;TEST_LIBS" ${ARGN})
-  if(NOT P_OUTPUT_DIR)
-    set(P_OUTPUT_DIR ${PUSHFLOW_PLUGIN_OUTPUT_DIR})
-  endif()
-  set(module_libs ${P_LIBS})
-  if(P_NODE_SOURCES)
-    if(NOT P_SOURCES)
-      set(P_SOURCES plugin.cpp)
-    endif()
-    add_library(pushflow_${P_NAME}_core STATIC ${P_NODE_SOURCES})
-    target_include_directories(pushflow_${P_NAME}_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-    target_link_libraries(pushflow_${P_NAME}_core PUBLIC pushflow::sdk ${P_LIBS} PRIVATE pushflow_warnings)
-    set(module_libs pushflow_${P_NAME}_core)
-  endif()
-  # Targets are pushflow_plugin_<name> (libraries are pushflow_<lib>); the file is libpushflow_<name>.so.
-  add_library(pushflow_plugin_${P_NAME} MODULE ${P_SOURCES})
-  target_link_libraries(pushflow_plugin_${P_NAME} PRIVATE pushflow::sdk pushflow_warnings ${module_libs})
-  set_target_properties(pushflow_plugin_${P_NAME} PROPERTIES
-    PREFIX "lib" OUTPUT_NAME pushflow_${P_NAME} LIBRARY_OUTPUT_DIRECTORY ${P_OUTPUT_DIR})
-  add_dependencies(pushflow_plugins pushflow_plugin_${P_NAME})
-  if(P_TEST)
-    pushflow_add_test(NAME ${P_NAME}_test SOURCES ${P_TEST} LIBS pushflow_${P_NAME}_core ${P_TEST_LIBS})
-  endif()
-endfunction()
+# pushflow_add_plugin(NAME name [NODE_SOURCES ...] [SOURCES ...] [LIBS ...] [TEST ...] [TEST_LIBS ...] [OUTPUT_DIR dir])
+# lives in pushflow_plugin.cmake, which is installed too: plugins outside the tree use the same definition.
+include(${CMAKE_CURRENT_LIST_DIR}/pushflow_plugin.cmake)
 
 # pushflow_add_test(NAME name SOURCES ... [LIBS ...] [LABELS ...])
 # One GoogleTest binary, registered with ctest. Tests run from the build tree and find plugins there.

@@ -4,9 +4,11 @@ add_library(pushflow_sdk SHARED
   src/sdk/interpolate.cpp
   src/sdk/image_codec.cpp
   src/sdk/assets.cpp)
-target_include_directories(pushflow_sdk PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_include_directories(pushflow_sdk PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(pushflow_sdk PUBLIC pushflow::proto spdlog::spdlog opencv_core Eigen3::Eigen PRIVATE pushflow_warnings)
 add_library(pushflow::sdk ALIAS pushflow_sdk)
+set_target_properties(pushflow_sdk PROPERTIES EXPORT_NAME sdk)
 
 # pushflow::runtime — what hosts link: plugin loader, graph files and validator, executor, profiler.
 add_library(pushflow_runtime SHARED
@@ -31,7 +33,10 @@ add_library(pushflow_runtime SHARED
   src/runtime/graph_report.cpp)
 target_link_libraries(pushflow_runtime PUBLIC pushflow::sdk TBB::tbb ${CMAKE_DL_LIBS} Threads::Threads
   PRIVATE pushflow_warnings)
-target_compile_definitions(pushflow_runtime PRIVATE PUSHFLOW_DEFAULT_PLUGIN_DIR="${PUSHFLOW_PLUGIN_OUTPUT_DIR}")
+# Plugins are looked for in the build tree; an installed runtime looks beside itself, in <libdir>/pushflow/plugins.
+file(RELATIVE_PATH plugin_dir_from_libdir /${CMAKE_INSTALL_LIBDIR} /${PUSHFLOW_INSTALL_PLUGINDIR})
+target_compile_definitions(pushflow_runtime PRIVATE PUSHFLOW_DEFAULT_PLUGIN_DIR="${PUSHFLOW_PLUGIN_OUTPUT_DIR}"
+  PUSHFLOW_INSTALLED_PLUGIN_DIR_FROM_LIBDIR="${plugin_dir_from_libdir}")
 add_library(pushflow::runtime ALIAS pushflow_runtime)
 
 # The shared assets (plugins/assets/) are installed into <datadir>/pushflow/assets; pushflow::find_asset

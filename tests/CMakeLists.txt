@@ -29,3 +29,12 @@ if(TARGET pushflow)
   target_compile_definitions(plugin_readme_test PRIVATE PUSHFLOW_BIN="$<TARGET_FILE:pushflow>")
   add_dependencies(plugin_readme_test pushflow)
 endif()
+
+# Install the build into a temporary prefix, build tests/out_of_tree_plugin against it and run it with the installed
+# CLI (needs the whole build: `cmake --install` installs every shipped plugin).
+if(TARGET pushflow AND NOT PUSHFLOW_ONLY)
+  add_test(NAME install_out_of_tree_plugin
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/out_of_tree_plugin/install_test.sh ${CMAKE_BINARY_DIR} ${CMAKE_COMMAND}
+            ${CMAKE_GENERATOR} ${CMAKE_CXX_COMPILER})
+  set_tests_properties(install_out_of_tree_plugin PROPERTIES LABELS install TIMEOUT 300)
+endif()

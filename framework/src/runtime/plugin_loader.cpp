@@ -16,6 +16,19 @@ constexpr const char* kSuffix = ".so";
 
 std::string library_file_name(const std::string& plugin) { return kPrefix + plugin + kSuffix; }
 
+// An installed runtime (<libdir>/libpushflow_runtime.so) finds the shipped plugins beside itself, wherever the
+// prefix was moved; the runtime in the build tree has none there and uses the build tree's plugin folder.
+std::string default_plugin_dir() {
+  Dl_info info;
+  if (dladdr(reinterpret_cast<const void*>(&default_plugin_dir), &info) != 0 && info.dli_fname != nullptr) {
+    const fs::path installed =
+        fs::path(info.dli_fname).parent_path() / PUSHFLOW_INSTALLED_PLUGIN_DIR_FROM_LIBDIR;
+    std::error_code ec;
+    if (fs::is_directory(installed, ec)) return installed.lexically_normal().string();
+  }
+  return PUSHFLOW_DEFAULT_PLUGIN_DIR;
+}
+
 std::vector<std::string> split_path_list(const std::string& list) {
   std::vector<std::string> out;
   std::stringstream ss(list);
@@ -37,7 +50,7 @@ std::vector<std::string> PluginLoader::default_search_path(const std::vector<std
   if (const char* env = std::getenv("PUSHFLOW_PLUGIN_PATH")) {
     for (auto& p : split_path_list(env)) path.push_back(p);
   }
-  path.push_back(PUSHFLOW_DEFAULT_PLUGIN_DIR);
+  path.push_back(default_plugin_dir());
   return path;
 }
 
