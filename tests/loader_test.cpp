@@ -33,8 +33,9 @@ TEST(PluginLoader, AbiMismatchNamesTheFileAndBothVersions) {
   const runtime::LoadedPlugin* p = nullptr;
   const Status s = loader.load("test_wrong_abi", &p);
   ASSERT_FALSE(s.ok());
-  EXPECT_NE(s.message().find("libpushflow_test_wrong_abi.so) was built for plugin ABI version 999, but this pushflow "
-                             "has ABI version 1"),
+  EXPECT_NE(s.message().find("libpushflow_test_wrong_abi.so) was built for plugin ABI version " +
+                             std::to_string(kAbiVersion + 998) + ", but this pushflow has ABI version " +
+                             std::to_string(kAbiVersion)),
             std::string::npos)
       << s.message();
 }
