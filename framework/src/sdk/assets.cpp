@@ -94,16 +94,22 @@ Status resolve_path(const std::string& path, std::string* resolved) {
       return Status::Ok();
     }
   }
-  const fs::path in_tree = fs::path(PUSHFLOW_SDK_SOURCE_TREE) / p;
-  if (is_file(in_tree)) {
-    *resolved = in_tree.string();
-    return Status::Ok();
+  // Plugin-private files keep their source-tree layout, installed under share/pushflow and in the source tree.
+  std::vector<std::pair<fs::path, std::string>> roots;
+  const fs::path installed = installed_assets_dir();
+  if (!installed.empty()) roots.emplace_back(installed.parent_path(), "installed share folder");
+  roots.emplace_back(PUSHFLOW_SDK_SOURCE_TREE, "source tree");
+  for (const auto& [root, what] : roots) {
+    if (is_file(root / p)) {
+      *resolved = (root / p).string();
+      return Status::Ok();
+    }
   }
   std::error_code error;
   const fs::path cwd = fs::current_path(error);
   return StatusBuilder() << "the file " << path << " was not found; looked in the working directory "
                          << (error ? std::string("(unknown)") : cwd.string()) << ", the assets folders "
-                         << describe(folders) << " and the source tree " << PUSHFLOW_SDK_SOURCE_TREE;
+                         << describe(folders) << " and under " << describe(roots);
 }
 
 }  // namespace pushflow
