@@ -30,6 +30,12 @@ GOALS = ("5,0", "4,2")
 REPORT_SEED = 10000
 
 
+# A build relinking a library under a running experiment (several people share this tree) fails the load; the run
+# is tried again a few times before it counts as failed.
+RELINK_MARKS = ("file too short", "error while loading shared libraries", "invalid ELF header")
+RELINK_RETRIES, RELINK_WAIT_S = 3, 20
+
+
 class RunFailed(Exception):
     """A pushflow run exited non-zero (an invalid graph, a plugin that failed to open, a stall...)."""
 
@@ -146,10 +152,17 @@ class Runner:
         cmd = t.command(self.pushflow)
         if "--quiet" not in t.extra_args and "--trace" not in t.extra_args and not t.tags.get("keep_stdout"):
             cmd.append("--quiet")
-        start = time.monotonic()
-        proc = subprocess.run(cmd, cwd=REPO, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
-                              preexec_fn=self._preexec)
-        t.wall_s = time.monotonic() - start
+        for attempt in range(RELINK_RETRIES + 1):
+            start = time.monotonic()
+            proc = subprocess.run(cmd, cwd=REPO, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+                                  preexec_fn=self._preexec)
+            t.wall_s = time.monotonic() - start
+            half_linked = any(m in proc.stderr for m in RELINK_MARKS)
+            if proc.returncode == 0 or not half_linked or attempt == RELINK_RETRIES:
+                break
+            print(f"[{self.name}] {t.label}: a library was being rebuilt ({proc.stderr.strip().splitlines()[-1]}); "
+                  f"trying again in {RELINK_WAIT_S} s", file=self.log, flush=True)
+            time.sleep(RELINK_WAIT_S)
         t.stdout = proc.stdout
         if proc.returncode != 0:
             tail = "\n".join((proc.stderr or proc.stdout).strip().splitlines()[-12:])

@@ -75,7 +75,9 @@ def figure9(out_dir, points, its):
         ax.set_title(f"Figure {what}", fontsize=10)
         ax.grid(alpha=0.3)
         ax.legend(fontsize=8)
-    axes[0].set_ylabel("mean ADD (mm)")
+    axes[0].set_ylabel("mean ADD (mm), log scale")
+    for ax in axes:
+        ax.set_yscale("log")
     fig.tight_layout()
     path = os.path.join(out_dir, "figure9_init_guess.png")
     fig.savefig(path, dpi=90)

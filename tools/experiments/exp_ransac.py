@@ -37,7 +37,10 @@ def run(runner, size, tiny=False):
         "an initial guess, confidence 1 (every iteration runs). Estimate ADD: pnp's poses against the truth at "
         "the frame; prediction ADD: the PNN prediction that made the frame's RoI (pose_to_bbox's predicted T_C_O), "
         "against the truth at the frame; prediction t+1 error: the predictor's pose against the truth at the time "
-        "it is valid for (planar). Times: mean compute per frame on this CPU.",
+        "it is valid for (planar). Estimator time: the RoI, CNN and PnP compute of a run over the frames that "
+        "reached PnP, on this CPU (a lost track's RoIs outside the image cost almost nothing and are not counted "
+        "as fast frames). The prediction at the frame is the latest one valid at or before the frame (sample and "
+        "hold, as push_vision wires the RoI): up to one 10 Hz control step old, which dominates its ADD.",
         "Thesis (Figure 8, real robot, GPU CNN): estimate ADD falls with iterations up to 25 and is flat past 100; "
         "150 iterations took 34 ms of RANSAC/PnP; the prediction is worst below 25 iterations and degrades again "
         "as the estimator slows.",
@@ -63,7 +66,8 @@ def figure8(out_dir, points):
         if not (math.isnan(xi) or math.isnan(yi)):
             ax.annotate(str(it), (xi, yi), textcoords="offset points", xytext=(3, 5), fontsize=8)
     ax.set_xlabel("estimator time per frame (ms): RoI + CNN + RANSAC/PnP, this CPU")
-    ax.set_ylabel("mean ADD (mm)")
+    ax.set_ylabel("mean ADD (mm), log scale")
+    ax.set_yscale("log")
     ax.set_title("Figure 8: accuracy against estimator time", fontsize=10)
     ax.legend(fontsize=8)
     ax.grid(alpha=0.3)
@@ -76,7 +80,8 @@ def figure8(out_dir, points):
     ax.set_xticks(its)
     ax.set_xticklabels([str(i) for i in its], fontsize=8)
     ax.set_xlabel("RANSAC/PnP iterations")
-    ax.set_ylabel("mean ADD (mm)")
+    ax.set_ylabel("mean ADD (mm), log scale")
+    ax.set_yscale("log")
     ax.set_title("the same against the iteration count", fontsize=10)
     ax.grid(alpha=0.3)
     ax.legend(fontsize=8)

@@ -105,7 +105,9 @@ def run(runner, size, tiny=False):
 
 
 def figure7(out_dir):
-    """Sample frames per source, side by side: the RoI (yellow), the estimated box (green), the true box (red)."""
+    """Sample frames per source, side by side: the RoI (yellow), the estimated box (green), the true box (red).
+    The k-th overlay of each source is its k-th posed frame: a source that poses later (the prediction's RoI waits
+    for the first prediction) is a few frames behind, as each caption's time shows."""
     plt = c.matplotlib_pyplot()
     import matplotlib.image as mpimg
     frames = {}
@@ -128,8 +130,8 @@ def figure7(out_dir):
                 ax.set_ylabel(source, fontsize=11)
             if r == 0:
                 ax.set_title(name.replace(".png", ""), fontsize=9)
-    fig.suptitle("RoI sources on the same frames (first trial): RoI yellow, estimated box green, true box red",
-                 fontsize=11)
+    fig.suptitle("RoI sources, first trial, one overlay a second of the frames each source posed (the caption gives "
+                 "the frame's time):\nRoI yellow, estimated box green, true box red, RoI crop top right", fontsize=10)
     fig.tight_layout()
     path = os.path.join(out_dir, "figure7_overlays.png")
     fig.savefig(path, dpi=80)
@@ -148,9 +150,10 @@ def summary_figure(out_dir, summary):
             ax.bar(names, [0 if math.isnan(v) else v for v in vals], color=["#888", "#4a7", "#c54"])
         else:
             bottom = [0.0] * len(names)
-            for part, colour in (("roi_ms", "#e9b"), ("codes_ms", "#69c"), ("pnp_ms", "#fc6")):
+            for part, colour, name in (("roi_ms", "#e9b", "RoI (detector / projection)"), ("codes_ms", "#69c", "CNN"),
+                                       ("pnp_ms", "#fc6", "RANSAC/PnP")):
                 vals = [0 if math.isnan(summary[n][part]) else summary[n][part] for n in names]
-                ax.bar(names, vals, bottom=bottom, color=colour, label=part.replace("_ms", "").replace("codes", "CNN"))
+                ax.bar(names, vals, bottom=bottom, color=colour, label=name)
                 bottom = [b + v for b, v in zip(bottom, vals)]
             ax.legend(fontsize=8)
         ax.set_title(label, fontsize=10)

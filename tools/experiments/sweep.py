@@ -24,7 +24,12 @@ def trials(graph, size, n_trials, tags, sets=(), tiny=False):
 
 def summarise(ts):
     """One sweep point over its trials."""
-    est_ms = (c.pooled_compute_ms(ts, "roi") + c.pooled_compute_ms(ts, "codes") + c.pooled_compute_ms(ts, "pnp"))
+    # Estimator time: the RoI, CNN and PnP compute of all frames over the frames that reached PnP. Frames whose RoI
+    # left the image (a lost track) cost the CNN almost nothing; a mean per call would count them as fast frames.
+    total_ms = sum(t.compute_mean_ms(n) * t.compute_count(n) for t in ts for n in ("roi", "codes", "pnp")
+                   if t.compute_count(n))
+    pnp_frames = sum(t.compute_count("pnp") for t in ts)
+    est_ms = total_ms / pnp_frames if pnp_frames else float("nan")
     frames = sum(t.compute_count("roi") for t in ts)
     estimates = sum(t.metric("accuracy.estimates", 0) for t in ts)
     successes = [t.metric("world.success") for t in ts]
@@ -53,5 +58,5 @@ def row(it, s):
 
 
 HEADER = ["PnP iterations", "estimate mean ADD (mm)", "prediction mean ADD (mm)",
-          "prediction t+1 error (mm, planar)", "estimator time (ms): RoI + CNN + PnP", "PnP time (ms)",
+          "prediction t+1 error (mm, planar)", "estimator time per frame (ms): RoI + CNN + PnP", "PnP time (ms)",
           "poses / frames", "pushes succeeded", "seeds (goal)"]
