@@ -74,10 +74,11 @@ class Trial:
             args += ["--profile", self.profile_path]
         return args
 
-    def replay_command(self, extra_sets=()):
-        """The command a person types (from the repository root) to run this trial again."""
+    def replay_command(self, extra_sets=(), own_sets=True):
+        """The command a person types (from the repository root) to run this trial again; own_sets=False leaves out
+        the trial's own --set list (e.g. output folders of the experiment's) for extra_sets to replace."""
         args = ["build/release/bin/pushflow", "run", self.graph, "--set", f"executor.seed={self.seed}"]
-        for s in self.goal_sets() + list(self.sets) + list(extra_sets):
+        for s in self.goal_sets() + (list(self.sets) if own_sets else []) + list(extra_sets):
             args += ["--set", s]
         return shlex.join(args)
 

@@ -32,7 +32,7 @@ def replay_command(t):
     config = t.tags["config"]
     return t.replay_command([f"plot.goal={t.goal}",
                              f"plot.out_dir=experiments_output/pushing/replay_{config}_{t.goal.replace(',', '_')}"
-                             f"_{t.seed}"])
+                             f"_{t.seed}"], own_sets=False)
 
 
 def run(runner, size, tiny=False):
