@@ -131,6 +131,22 @@ TEST(GraphWiring, TheFakeContextWritesParametersIntoTheBoundFields) {
   EXPECT_EQ(out[0].second->header().stamp_ns(), 50);
 }
 
+// A node with a float field, as library options structs often have.
+class FloatOptionNode : public Node {
+ public:
+  FloatOptionNode() { bind_param("dt_s", &dt_s_, "a float option", {0.0, 1.0}); }
+  Status process(ProcessContext&) override { return Status::Ok(); }
+  float dt_s_ = 0.1f;
+};
+
+TEST(GraphWiring, AFloatFieldsDefaultIsTheDecimalItWasWrittenAs) {
+  FloatOptionNode node;
+  EXPECT_EQ(std::get<double>(node.contract().params[0].default_value), 0.1);  // not 0.10000000149
+  FakeProcessContext ctx(node);
+  ctx.set_param("dt_s", 0.25);
+  EXPECT_EQ(node.dt_s_, 0.25f);
+}
+
 // Overlays: files in a per-test folder.
 class Overlay : public ::testing::Test {
  protected:

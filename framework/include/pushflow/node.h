@@ -338,7 +338,9 @@ class Node {
   template <class Field>
   void bind_param(std::string name, Field* field, std::string doc, ParamRange range = {}) {
     using T = param_value_type_of<Field>;
-    declare_param<T>(std::move(name), static_cast<T>(*field), std::move(doc), range);
+    T default_value = static_cast<T>(*field);
+    if constexpr (std::is_same_v<Field, float>) default_value = as_written(*field);  // 0.1f is 0.1, not 0.100000001
+    declare_param<T>(std::move(name), std::move(default_value), std::move(doc), range);
     binders_.resize(contract_.params.size());
     binders_.back() = [field](const ParamValue& v) { *field = static_cast<Field>(std::get<T>(v)); };
   }
@@ -398,6 +400,8 @@ class Node {
   void declare_source() { contract_.is_source = true; }
 
  private:
+  // The double nearest the shortest decimal that reads back as `f`.
+  static double as_written(float f);
   // The parameter type that holds a field of type F.
   template <class F>
   using param_value_type_of = std::conditional_t<

@@ -1,5 +1,8 @@
 #include <pushflow/node.h>
 
+#include <charconv>
+#include <cstdlib>
+
 namespace pushflow {
 
 const char* to_string(ParamType type) {
@@ -41,6 +44,13 @@ Param<std::string> Node::declare_choice(std::string name, std::string default_va
   Param<std::string> p = declare_param<std::string>(std::move(name), std::move(default_value), std::move(doc));
   contract_.params.back().choices = std::move(choices);
   return p;
+}
+
+double Node::as_written(float f) {
+  char text[32];
+  const auto end = std::to_chars(text, text + sizeof(text) - 1, f).ptr;
+  *end = '\0';
+  return std::strtod(text, nullptr);
 }
 
 void Node::bind_choice(std::string name, std::string* field, std::vector<std::string> choices, std::string doc) {
