@@ -263,8 +263,12 @@ def markdown_table(header, rows):
 
 
 def write_outputs(out_dir, title, notes, table, results):
-    """table.md (title, the notes, the table) and results.json; returns the markdown."""
-    md = f"# {title}\n\n" + "".join(f"{n}\n\n" for n in notes) + table + "\n"
+    """table.md (title, the notes, the table, when and how long it ran) and results.json; returns the markdown."""
+    ran = (f"Ran {results.get('started', '?')} at commit {results.get('git_commit', '?')}: "
+           f"{fmt_duration(results.get('runtime_s', 0))} (min:s) for {len(results.get('trials', [])) or 1} pushflow "
+           f"run(s); `cmake --build` processes running at the start / end: {results.get('builds_running_at_start')} / "
+           f"{results.get('builds_running_at_end')}.")
+    md = f"# {title}\n\n" + "".join(f"{n}\n\n" for n in notes) + table + "\n\n" + ran + "\n"
     with open(os.path.join(out_dir, "table.md"), "w") as f:
         f.write(md)
     with open(os.path.join(out_dir, "results.json"), "w") as f:
