@@ -17,9 +17,8 @@ msg::CameraInfo camera_info_of(const BopFrame& frame, int64_t stamp_ns) {
                             Eigen::Isometry3d::Identity(), stamp_ns);
 }
 
-msg::Scalar scalar(double value, int64_t stamp_ns) {
+msg::Scalar scalar(double value) {
   msg::Scalar s;
-  s.mutable_header()->set_stamp_ns(stamp_ns);
   s.set_value(value);
   return s;
 }
@@ -34,8 +33,8 @@ BopPlayerNode::BopPlayerNode() {
   object_pose_gt_ = declare_output<msg::Pose>("object_pose_gt", "T_W_O = T_W_C * T_C_O, ground truth");
   scene_id_ = declare_output<msg::Scalar>("scene_id", "BOP scene id of the frame");
   im_id_ = declare_output<msg::Scalar>("im_id", "BOP image id of the frame");
-  dataset_dir_ = declare_required_param<std::string>("dataset_dir", "BOP dataset folder (holds camera.json)");
   BopSplitOptions& dataset = options_.dataset;
+  bind_required_param("dataset_dir", &dataset.dataset_dir, "BOP dataset folder (holds camera.json)");
   bind_param("split", &dataset.split, "split folder to play (test, train, ...)");
   bind_param("scenes", &options_.scenes, "scene ids to play; empty = every scene", {0, 1e6});
   bind_param("obj_id", &dataset.obj_id, "object whose instance each frame carries", {1, 1e6});
@@ -48,7 +47,6 @@ BopPlayerNode::BopPlayerNode() {
 
 Status BopPlayerNode::open(Context& ctx) {
   BopSplitOptions options = options_.dataset;
-  options.dataset_dir = ctx.param(dataset_dir_);
   PF_CHECK(!options.dataset_dir.empty()) << "parameter 'dataset_dir' is empty";
   PF_CHECK(!options.split.empty()) << "parameter 'split' is empty";
   for (double s : options_.scenes) {
@@ -94,8 +92,8 @@ Status BopPlayerNode::process(ProcessContext& ctx) {
   ctx.emit(image_, std::move(image), t);
   ctx.emit(robot_pose_, pose_to_msg(frame.T_W_C, t, "W", "R"), t);
   ctx.emit(object_pose_gt_, pose_to_msg(frame.T_W_C * frame.T_C_O, t, "W", "O"), t);
-  ctx.emit(scene_id_, scalar(frame.scene_id, t), t);
-  ctx.emit(im_id_, scalar(frame.im_id, t), t);
+  ctx.emit(scene_id_, scalar(frame.scene_id), t);
+  ctx.emit(im_id_, scalar(frame.im_id), t);
   ++played_;
   return Status::Ok();
 }

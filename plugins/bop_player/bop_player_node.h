@@ -32,7 +32,7 @@ namespace pushflow::bop_player {
 class BopPlayerNode : public Node {
  public:
   struct Options {
-    BopSplitOptions dataset;     // split, obj_id, min_visib_fract, max_images (dataset_dir is a required parameter)
+    BopSplitOptions dataset;     // dataset_dir (required), split, obj_id, min_visib_fract, max_images
     std::vector<double> scenes;  // scene ids to play; empty: every scene
     double rate_hz = 30.0;       // frame rate of the synthetic stamps, Hz
     bool stop_at_end = true;     // ask the graph to stop after the last image
@@ -49,7 +49,6 @@ class BopPlayerNode : public Node {
   OutputPort<msg::CameraInfo> camera_info_;
   OutputPort<msg::Pose> robot_pose_, object_pose_gt_;
   OutputPort<msg::Scalar> scene_id_, im_id_;
-  Param<std::string> dataset_dir_;  // required: no default to bind to
   Options options_;
 
   std::vector<BopFrame> frames_;

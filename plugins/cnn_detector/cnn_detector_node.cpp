@@ -102,7 +102,6 @@ Status CnnDetectorNode::process(ProcessContext& ctx) {
   }
 
   msg::Scalar score;
-  score.mutable_header()->set_stamp_ns(ctx.stamp_ns());
   score.set_value(detection.score);
   ctx.emit(score_, std::move(score));
   return Status::Ok();

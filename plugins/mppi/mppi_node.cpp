@@ -130,7 +130,6 @@ Status MppiNode::process(ProcessContext& ctx) {
   }
   const Eigen::Vector2f u = controller_->first_control();
   msg::Control cmd;
-  cmd.mutable_header()->set_stamp_ns(ctx.stamp_ns());
   cmd.set_v(u(0));
   cmd.set_w(u(1));
   ctx.emit(cmd_out_, std::move(cmd));
@@ -142,7 +141,6 @@ void MppiNode::stop(ProcessContext& ctx, bool final) {
   controller_->reset();
   plan_stamp_ns_ = -1;
   msg::Control cmd;
-  cmd.mutable_header()->set_stamp_ns(ctx.stamp_ns());
   cmd.set_final(final);
   ctx.emit(cmd_out_, std::move(cmd));
 }

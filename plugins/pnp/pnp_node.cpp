@@ -62,7 +62,6 @@ bool PnpNode::initial_guess_in_camera(const msg::Pose& guess, const Eigen::Isome
 
 void PnpNode::emit_status(ProcessContext& ctx, int inliers) {
   msg::Scalar s;
-  s.mutable_header()->set_stamp_ns(ctx.stamp_ns());
   s.set_value(inliers);
   ctx.emit(status_, std::move(s));
 }
@@ -119,7 +118,6 @@ Status PnpNode::process(ProcessContext& ctx) {
   if (have_world) ctx.emit(object_pose_, to_pose_msg(T_W_C * result_.T_C_O, ctx.stamp_ns(), "W", "O"));
   emit_status(ctx, result_.num_inliers());
   msg::Scalar rms;
-  rms.mutable_header()->set_stamp_ns(ctx.stamp_ns());
   rms.set_value(result_.rms_px);
   ctx.emit(reprojection_rms_px_, std::move(rms));
   return Status::Ok();

@@ -43,7 +43,6 @@ Status PoseError::process(ProcessContext& ctx) {
   max_rotation_ = std::max(max_rotation_, rotation);
   ++count_;
   msg::Scalar out;
-  out.mutable_header()->set_stamp_ns(ctx.stamp_ns());
   out.set_value(translation);
   ctx.emit(error_, std::move(out));
   return Status::Ok();

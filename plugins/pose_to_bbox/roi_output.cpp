@@ -13,7 +13,6 @@ surface_codes::RoiGeometry emit_roi(ProcessContext& ctx, const RoiPorts& ports, 
   ctx.emit(ports.roi_image, std::move(roi_image));
 
   msg::Roi roi;
-  roi.mutable_header()->set_stamp_ns(ctx.stamp_ns());
   geometry.to_msg(&roi);
   roi.set_status(status);
   ctx.emit(ports.roi, std::move(roi));
@@ -22,7 +21,6 @@ surface_codes::RoiGeometry emit_roi(ProcessContext& ctx, const RoiPorts& ports, 
 
 void emit_no_roi(ProcessContext& ctx, const RoiPorts& ports, int size, const std::string& status) {
   msg::Roi roi;
-  roi.mutable_header()->set_stamp_ns(ctx.stamp_ns());
   roi.set_size(static_cast<uint32_t>(size));
   roi.set_valid(false);
   roi.set_status(status);

@@ -73,7 +73,6 @@ Status PushDriverNode::process(ProcessContext& ctx) {
   const PushCommand command =
       policy_->step(t_s, {robot->x(), robot->y(), robot->theta()}, {object->x(), object->y(), object->theta()});
   msg::Control control;
-  control.mutable_header()->set_stamp_ns(t_ns);
   control.set_v(command.v_mps);
   control.set_w(command.w_radps);
   ctx.emit(cmd_vel_, std::move(control));

@@ -55,7 +55,6 @@ void RenderCodesNode::emit_empty(ProcessContext& ctx, const std::string& why) {
     ctx.log().warn("RoI at {} ns: no correspondences, {} ({} such RoIs so far)", ctx.stamp_ns(), why, empty_);
   }
   msg::Correspondences none;
-  none.mutable_header()->set_stamp_ns(ctx.stamp_ns());
   ctx.emit(correspondences_, std::move(none));
 }
 
@@ -100,7 +99,6 @@ Status RenderCodesNode::process(ProcessContext& ctx) {
   erode_mask(options_.mask_erosion_cells, &channels[0]);
 
   msg::Correspondences out;
-  out.mutable_header()->set_stamp_ns(ctx.stamp_ns());
   out.mutable_header()->set_frame_id("camera");
   PF_RETURN_IF_ERROR(surface_codes::decode_code_map(channels, geometry, book_, {}, &out));
   pairs_ += out.pair_size();

@@ -20,7 +20,6 @@ Status ScalarSourceNode::process(ProcessContext& ctx) {
   const int64_t count = options_.count;
   for (int64_t i = 0; i < options_.burst && (count == 0 || next_ < count); ++i) {
     msg::Scalar s;
-    s.mutable_header()->set_stamp_ns(ctx.stamp_ns());
     s.set_value(static_cast<double>(next_++));
     ctx.emit(out_, std::move(s));
   }

@@ -104,9 +104,9 @@ int main(int argc, char** argv) {
                              world->step();
                            }
                          }).mean_ms / 1000.0;
-  const double sim_seconds = steps / world->physics_rate_hz();
+  const double sim_seconds = steps / world->physics_hz();
   std::printf("physics: %.0f steps/s at %.0f Hz (real-time factor %.1f), %d steps, box in contact: %s\n",
-              steps / seconds, world->physics_rate_hz(), sim_seconds / seconds, steps,
+              steps / seconds, world->physics_hz(), sim_seconds / seconds, steps,
               world->in_contact() ? "yes" : "no");
   return 0;
 }

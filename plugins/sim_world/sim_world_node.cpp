@@ -45,7 +45,7 @@ SimWorldNode::SimWorldNode() {
   sim::PushWorldConfig& w = o.world;
   bind_param("camera_hz", &o.camera_hz, "image rate, Hz; 0 = no images", {0, 120});
   bind_param("pose_hz", &o.pose_hz, "pose and state rate (motion capture), Hz", {1, 1000});
-  bind_param("physics_hz", &w.physics_rate_hz,
+  bind_param("physics_hz", &w.physics_hz,
              "physics steps per second; a multiple of pose_hz and camera_hz keeps the world exactly on graph time",
              {100, 10000});
   bind_param("width", &w.camera.width_px, "image width, px (K scales with it)", {16, 4096});
@@ -63,24 +63,24 @@ SimWorldNode::SimWorldNode() {
              {0, M_PI / 4});
   bind_param("box_yaw_max_rad", &w.randomization.box_yaw_max_rad,
              "initial box yaw drawn in +- (0 = face square), rad", {0, M_PI / 3});
-  bind_param("lateral_offset_ratio", &w.randomization.lateral_offset_max_ratio,
+  bind_param("lateral_offset_max_ratio", &w.randomization.lateral_offset_max_ratio,
              "robot offset along the pushed face drawn in +- ratio * face/2", {0, 1});
   bind_choice("pushed_face", &w.episode.pushed_face,
               {{"long", sim::PushedFace::kLongFace}, {"short", sim::PushedFace::kShortFace}},
               "face the robot starts behind: the 0.49 m (long) or 0.33 m (short) one");
   bind_param("cmd_timeout_s", &w.robot.cmd_timeout_s, "robot stops when no command arrives for this long, s",
              {0.01, 60});
-  bind_param("v_max_mps", &w.robot.max_v_mps, "|v| limit, m/s (larger commands are clamped)", {0.01, 5});
-  bind_param("w_max_radps", &w.robot.max_w_radps, "|w| limit, rad/s", {0.01, 10});
-  bind_param("a_max_mps2", &w.robot.max_accel_mps2, "|dv/dt| limit, m/s^2", {0.01, 50});
-  bind_param("alpha_max_radps2", &w.robot.max_ang_accel_radps2, "|dw/dt| limit, rad/s^2", {0.01, 100});
+  bind_param("v_max_mps", &w.robot.v_max_mps, "|v| limit, m/s (larger commands are clamped)", {0.01, 5});
+  bind_param("w_max_radps", &w.robot.w_max_radps, "|w| limit, rad/s", {0.01, 10});
+  bind_param("a_max_mps2", &w.robot.a_max_mps2, "|dv/dt| limit, m/s^2", {0.01, 50});
+  bind_param("alpha_max_radps2", &w.robot.alpha_max_radps2, "|dw/dt| limit, rad/s^2", {0.01, 100});
   bind_param("success_radius_m", &w.episode.success_radius_m,
              "a finished push is a SUCCESS with the box centre this near the goal, m", {0, 100});
   bind_param("arrival_radius_m", &w.episode.arrival_radius_m,
              "the push is finished once the box centre is this near the goal, m; 0 = never", {0, 100});
   bind_param("settle_s", &w.episode.settle_s,
              "the push is finished when the robot has stood still this long after moving; 0 = never, s", {0, 1000});
-  bind_param("contact_lost_s", &w.episode.contact_lost_after_s, "CONTACT_LOST after this long without contact, s",
+  bind_param("contact_lost_s", &w.episode.contact_lost_s, "CONTACT_LOST after this long without contact, s",
              {0.01, 1000});
   bind_param("timeout_s", &w.episode.timeout_s, "TIMEOUT after this long, s", {0.1, 1e5});
   bind_param("stop_on_episode_end", &o.stop_on_episode_end,
@@ -176,11 +176,11 @@ Status SimWorldNode::open(Context& ctx) {
   const double camera_hz = options_.camera_hz, pose_hz = options_.pose_hz;
   if (camera_hz > 0) PF_RETURN_IF_ERROR(sim::CameraRenderer::create(*world_, &renderer_));
   for (double hz : {camera_hz, pose_hz}) {
-    const double steps = config.physics_rate_hz / hz;
+    const double steps = config.physics_hz / hz;
     if (hz > 0 && std::abs(steps - std::round(steps)) > 1e-9)
       ctx.log().warn("{} Hz is not a whole number of physics steps at {} Hz: the world lags graph time by up to half "
                      "a step",
-                     hz, config.physics_rate_hz);
+                     hz, config.physics_hz);
   }
   pose_schedule_.emplace(pose_hz);
   camera_schedule_.emplace(camera_hz);
@@ -210,7 +210,6 @@ void SimWorldNode::start_trial(ProcessContext& ctx) {
   trial_over_ = false;
   const sim::TrialParameters& t = world_->trial();
   msg::EpisodeEvent e;
-  e.mutable_header()->set_stamp_ns(ctx.now_ns());
   e.set_kind(msg::EpisodeEvent::START);
   char detail[256];
   std::snprintf(detail, sizeof(detail),
@@ -247,7 +246,6 @@ void SimWorldNode::handle_episode_end(ProcessContext& ctx) {
   ++episodes_done_;
   const sim::EpisodeStatus& status = world_->episode();
   msg::EpisodeEvent e;
-  e.mutable_header()->set_stamp_ns(ctx.now_ns());
   switch (status.phase) {
     case sim::EpisodePhase::kSuccess: e.set_kind(msg::EpisodeEvent::SUCCESS); break;
     case sim::EpisodePhase::kStopped: e.set_kind(msg::EpisodeEvent::STOPPED); break;

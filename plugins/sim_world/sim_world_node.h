@@ -38,7 +38,7 @@ namespace pushflow::sim_world {
 // lists in the graph, copied into the configuration by open(). The ranges' defaults are the library's.
 struct SimWorldOptions {
   // physics_hz, width, height, pushed_face, cmd_timeout_s, v_max_mps, w_max_radps, a_max_mps2, alpha_max_radps2,
-  // robot_yaw_max_rad, box_yaw_max_rad, lateral_offset_ratio, success_radius_m, arrival_radius_m, settle_s,
+  // robot_yaw_max_rad, box_yaw_max_rad, lateral_offset_max_ratio, success_radius_m, arrival_radius_m, settle_s,
   // contact_lost_s, timeout_s, assets_dir.
   sim::PushWorldConfig world;
   sim::ImageDegradationConfig image;  // motion_blur_exposure_s

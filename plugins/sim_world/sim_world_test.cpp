@@ -129,8 +129,8 @@ TEST(SimWorldNode, LimitsAndYawRangesReachTheWorld) {
   ASSERT_TRUE(ctx.run_source(node, t_end).ok());
 
   sim::PushWorldConfig config;
-  config.robot.max_v_mps = 0.4;
-  config.robot.max_accel_mps2 = 1.0;
+  config.robot.v_max_mps = 0.4;
+  config.robot.a_max_mps2 = 1.0;
   config.randomization.robot_yaw_max_rad = 0.2;
   config.randomization.box_yaw_max_rad = 0.5;
   config.episode.pushed_face = sim::PushedFace::kShortFace;

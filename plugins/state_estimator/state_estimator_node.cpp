@@ -139,7 +139,6 @@ Status StateEstimatorNode::process(ProcessContext& ctx) {
 msg::PushState StateEstimatorNode::make_state(ProcessContext& ctx, const msg::Pose& measurement) {
   const filters::PlanarMotion m = tracker_->estimate();
   msg::PushState out;
-  out.mutable_header()->set_stamp_ns(ctx.stamp_ns());
   out.mutable_header()->set_frame_id(measurement.header().frame_id());
 
   msg::ObjectState* object = out.mutable_object();

@@ -64,7 +64,6 @@ void ZebraPoseNode::emit_empty(ProcessContext& ctx, const std::string& why) {
     ctx.log().warn("RoI at {} ns: no correspondences, {} ({} such RoIs so far)", ctx.stamp_ns(), why, empty_);
   }
   msg::Correspondences none;
-  none.mutable_header()->set_stamp_ns(ctx.stamp_ns());
   none.mutable_header()->set_frame_id("camera");
   ctx.emit(correspondences_, std::move(none));
 }
@@ -103,7 +102,6 @@ Status ZebraPoseNode::process(ProcessContext& ctx) {
   channels.resize(1 + decoded_bits_);  // the mask and the first (most significant) decoded_bits_ bits
 
   msg::Correspondences out;
-  out.mutable_header()->set_stamp_ns(ctx.stamp_ns());
   out.mutable_header()->set_frame_id("camera");
   surface_codes::CodeMapDecodeOptions options;
   options.mask_threshold = static_cast<float>(options_.mask_threshold_logit);

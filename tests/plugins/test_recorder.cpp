@@ -10,6 +10,7 @@ namespace pushflow {
 class TestRecorder : public Node {
  public:
   struct Options {
+    std::string path;            // file to write (required)
     int64_t fail_at_value = -1;  // return an error when input a carries this value; -1 = never
   };
 
@@ -17,14 +18,13 @@ class TestRecorder : public Node {
     a_ = declare_input<msg::Scalar>("a", "drives the recorder");
     b_ = declare_input<msg::Scalar>("b", "optional second input", InputWiring::exact().optional());
     c_ = declare_input<msg::Scalar>("c", "optional third input", InputWiring::exact().optional());
-    // Required (no default), so it is declared, not bound, and read once in open().
-    path_ = declare_required_param<std::string>("path", "file to write");
+    bind_required_param("path", &options_.path, "file to write");
     bind_param("fail_at_value", &options_.fail_at_value, "return an error when input a carries this value",
                {-1, 1e12});
   }
   Status open(Context& ctx) override {
-    out_.open(ctx.param(path_));
-    PF_CHECK(out_.good()) << "cannot write " << ctx.param(path_);
+    out_.open(options_.path);
+    PF_CHECK(out_.good()) << "cannot write " << options_.path;
     return Status::Ok();
   }
   Status process(ProcessContext& ctx) override {
@@ -54,7 +54,6 @@ class TestRecorder : public Node {
   }
   Options options_;
   InputPort<msg::Scalar> a_, b_, c_;
-  Param<std::string> path_;
   std::ofstream out_;
   int64_t lines_ = 0;
 };

@@ -126,7 +126,7 @@ std::string build_mjcf(const PushWorldConfig& c, const BoxMesh& box_mesh, const 
   std::ostringstream x;
   x << "<mujoco model=\"pushflow_push_world\">\n"
     << " <compiler angle=\"radian\" inertiafromgeom=\"false\"/>\n"
-    << " <option timestep=\"" << num(1.0 / c.physics_rate_hz) << "\" integrator=\"Euler\" cone=\"elliptic\"/>\n"
+    << " <option timestep=\"" << num(1.0 / c.physics_hz) << "\" integrator=\"Euler\" cone=\"elliptic\"/>\n"
     // A fixed extent makes the depth planes (znear, zfar are multiples of it) independent of the scene.
     << " <statistic extent=\"1\" center=\"0 0 0.3\"/>\n"
     << " <visual>\n"
@@ -162,8 +162,8 @@ std::string build_mjcf(const PushWorldConfig& c, const BoxMesh& box_mesh, const 
   const double izz = r.mass_kg * (r.length_m * r.length_m + r.width_m * r.width_m) / 12.0;
   const double kv_linear = r.mass_kg / r.velocity_time_constant_s, kv_yaw = izz / r.velocity_time_constant_s;
   // Force limits: enough to accelerate the base at several times its ramp while pushing the box.
-  const double force_limit = 4 * r.mass_kg * r.max_accel_mps2 + 200.0;
-  const double torque_limit = 4 * izz * r.max_ang_accel_radps2 + 100.0;
+  const double force_limit = 4 * r.mass_kg * r.a_max_mps2 + 200.0;
+  const double torque_limit = 4 * izz * r.alpha_max_radps2 + 100.0;
   x << " </worldbody>\n"
     << " <actuator>\n"
     << "  <velocity name=\"" << mjcf_names::kDriveX << "\" joint=\"" << mjcf_names::kRobotX << "\" kv=\""

@@ -222,15 +222,15 @@ void PushWorld::teleport(const RobotPlanarState& robot, const ObjectPlanarState&
   for (int i = 0; i < model_->nv; ++i) data_->qvel[i] = 0;
   for (int i = 0; i < model_->nv; ++i) data_->qacc_warmstart[i] = 0;
   setpoint_v_ = setpoint_w_ = 0;
-  data_->time = static_cast<double>(step_count_) / config_.physics_rate_hz;
+  data_->time = static_cast<double>(step_count_) / config_.physics_hz;
   mj_forward(model_, data_);
 }
 
 CommandResult PushWorld::set_command(double v_mps, double w_radps) {
   if (!std::isfinite(v_mps) || !std::isfinite(w_radps)) return CommandResult::kRejected;
   const RobotConfig& r = config_.robot;
-  const double v = std::clamp(v_mps, -r.max_v_mps, r.max_v_mps);
-  const double w = std::clamp(w_radps, -r.max_w_radps, r.max_w_radps);
+  const double v = std::clamp(v_mps, -r.v_max_mps, r.v_max_mps);
+  const double w = std::clamp(w_radps, -r.w_max_radps, r.w_max_radps);
   command_v_ = v;
   command_w_ = w;
   command_time_ns_ = time_ns();
@@ -246,7 +246,7 @@ void PushWorld::update_setpoint(double dt_s) {
   const RobotConfig& r = config_.robot;
   const bool stale = static_cast<double>(time_ns() - command_time_ns_) * 1e-9 > r.cmd_timeout_s;
   const double target_v = stale ? 0.0 : command_v_, target_w = stale ? 0.0 : command_w_;
-  const double dv = r.max_accel_mps2 * dt_s, dw = r.max_ang_accel_radps2 * dt_s;
+  const double dv = r.a_max_mps2 * dt_s, dw = r.alpha_max_radps2 * dt_s;
   setpoint_v_ += std::clamp(target_v - setpoint_v_, -dv, dv);
   setpoint_w_ += std::clamp(target_w - setpoint_w_, -dw, dw);
 }
@@ -263,7 +263,7 @@ void PushWorld::write_actuator_controls() {
 }
 
 void PushWorld::step() {
-  const double dt_s = 1.0 / config_.physics_rate_hz;
+  const double dt_s = 1.0 / config_.physics_hz;
   update_setpoint(dt_s);
   write_actuator_controls();
   mj_step(model_, data_);
@@ -276,17 +276,17 @@ void PushWorld::step() {
 }
 
 void PushWorld::advance_to(int64_t t_ns) {
-  const int64_t target_steps = std::llround(static_cast<double>(t_ns) * 1e-9 * config_.physics_rate_hz);
+  const int64_t target_steps = std::llround(static_cast<double>(t_ns) * 1e-9 * config_.physics_hz);
   while (step_count_ < target_steps) step();
 }
 
 void PushWorld::advance_by(double dt_s) {
-  const int64_t steps = std::llround(dt_s * config_.physics_rate_hz);
+  const int64_t steps = std::llround(dt_s * config_.physics_hz);
   for (int64_t i = 0; i < steps; ++i) step();
 }
 
 int64_t PushWorld::time_ns() const {
-  return std::llround(static_cast<double>(step_count_) * 1e9 / config_.physics_rate_hz);
+  return std::llround(static_cast<double>(step_count_) * 1e9 / config_.physics_hz);
 }
 
 void PushWorld::update_episode() {
@@ -308,10 +308,10 @@ void PushWorld::update_episode() {
     const char* why = ended_by_controller ? "the controller ended the push" : arrived ? "box arrived" : "robot stopped";
     std::snprintf(detail, sizeof(detail), "%s; box %.3f m from the goal (success radius %.3f m)", why, goal_distance,
                   e.success_radius_m);
-  } else if (static_cast<double>(now - last_contact_ns_) * 1e-9 > e.contact_lost_after_s) {
+  } else if (static_cast<double>(now - last_contact_ns_) * 1e-9 > e.contact_lost_s) {
     episode_.phase = EpisodePhase::kContactLost;
     std::snprintf(detail, sizeof(detail), "no robot-box contact for %.2f s; box %.3f m from the goal",
-                  e.contact_lost_after_s, goal_distance);
+                  e.contact_lost_s, goal_distance);
   } else if (static_cast<double>(now - episode_.start_ns) * 1e-9 >= e.timeout_s) {
     episode_.phase = EpisodePhase::kTimeout;
     std::snprintf(detail, sizeof(detail), "%.1f s elapsed; box %.3f m from the goal", e.timeout_s, goal_distance);

@@ -13,16 +13,16 @@ bool non_negative(double v) { return std::isfinite(v) && v >= 0; }
 }  // namespace
 
 Status PushWorldConfig::validate() const {
-  PF_CHECK(positive(physics_rate_hz) && physics_rate_hz >= 100 && physics_rate_hz <= 10000)
-      << "physics_rate_hz must be in [100, 10000], got " << physics_rate_hz;
+  PF_CHECK(positive(physics_hz) && physics_hz >= 100 && physics_hz <= 10000)
+      << "physics_hz must be in [100, 10000], got " << physics_hz;
   const RobotConfig& r = robot;
   PF_CHECK(positive(r.length_m) && positive(r.width_m)) << "robot length_m and width_m must be positive";
   PF_CHECK(r.length_m > 0.2 && r.width_m > 0.3) << "robot footprint too small for its wheels (length > 0.2 m, width > 0.3 m)";
   PF_CHECK(positive(r.mass_kg)) << "robot mass_kg must be positive, got " << r.mass_kg;
-  PF_CHECK(positive(r.max_v_mps) && positive(r.max_w_radps)) << "robot velocity limits must be positive";
-  PF_CHECK(positive(r.max_accel_mps2) && positive(r.max_ang_accel_radps2))
+  PF_CHECK(positive(r.v_max_mps) && positive(r.w_max_radps)) << "robot velocity limits must be positive";
+  PF_CHECK(positive(r.a_max_mps2) && positive(r.alpha_max_radps2))
       << "robot acceleration limits must be positive";
-  PF_CHECK(r.velocity_time_constant_s >= 5.0 / physics_rate_hz && r.velocity_time_constant_s <= 1.0)
+  PF_CHECK(r.velocity_time_constant_s >= 5.0 / physics_hz && r.velocity_time_constant_s <= 1.0)
       << "robot velocity_time_constant_s must be in [5 physics steps, 1 s] for a stable servo, got "
       << r.velocity_time_constant_s;
   PF_CHECK(non_negative(r.bumper_friction)) << "robot bumper_friction must be >= 0";
@@ -56,7 +56,7 @@ Status PushWorldConfig::validate() const {
   PF_CHECK(non_negative(e.success_radius_m)) << "episode success_radius_m must be >= 0";
   PF_CHECK(non_negative(e.arrival_radius_m)) << "episode arrival_radius_m must be >= 0";
   PF_CHECK(non_negative(e.settle_s)) << "episode settle_s must be >= 0";
-  PF_CHECK(positive(e.contact_lost_after_s)) << "episode contact_lost_after_s must be positive";
+  PF_CHECK(positive(e.contact_lost_s)) << "episode contact_lost_s must be positive";
   PF_CHECK(positive(e.contact_distance_m) && e.contact_distance_m <= 0.1)
       << "episode contact_distance_m must be in (0, 0.1]";
   PF_CHECK(positive(e.timeout_s)) << "episode timeout_s must be positive";

@@ -242,7 +242,7 @@ TEST(PushWorldEpisodes, ContactLostWhenTheRobotBacksAway) {
     world->advance_by(0.1);
   }
   EXPECT_EQ(world->episode().phase, EpisodePhase::kContactLost) << world->episode().detail;
-  // Contact ends within the first ~0.1 s of backing off; the episode ends contact_lost_after_s (1 s) later.
+  // Contact ends within the first ~0.1 s of backing off; the episode ends contact_lost_s (1 s) later.
   const double t_s = (world->episode().end_ns - world->episode().start_ns) * 1e-9;
   EXPECT_GT(t_s, 1.0);
   EXPECT_LT(t_s, 1.3);

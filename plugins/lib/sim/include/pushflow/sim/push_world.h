@@ -15,7 +15,7 @@
 // moves like a differential drive. It touches only the box, through a flat front bumper. The box is a free body
 // sliding on the floor with Coulomb friction, so it slides and turns on the bumper and can be lost.
 //
-// Time. The world advances in fixed physics steps (config.physics_rate_hz). time_ns() is the simulated time since
+// Time. The world advances in fixed physics steps (config.physics_hz). time_ns() is the simulated time since
 // create(); it keeps running across reset(), so a graph clock can follow it. A seed fixes the trial; the same
 // seed and the same command sequence give bit-identical states.
 //
@@ -121,7 +121,7 @@ class PushWorld {
 
   int64_t time_ns() const;
   int64_t step_count() const { return step_count_; }
-  double physics_rate_hz() const { return config_.physics_rate_hz; }
+  double physics_hz() const { return config_.physics_hz; }
 
   RobotPlanarState robot_state() const;
   ObjectPlanarState object_state() const;

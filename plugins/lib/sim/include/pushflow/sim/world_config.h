@@ -18,10 +18,10 @@ struct RobotConfig {
   double length_m = 0.99;  // footprint along x_R, bumper included
   double width_m = 0.67;   // footprint along y_R; also the width of the flat front bumper
   double mass_kg = 50.0;
-  double max_v_mps = 1.0;              // |v| limit; commands beyond it are clamped
-  double max_w_radps = 2.0;            // |w| limit
-  double max_accel_mps2 = 3.0;         // ramp of the velocity set-point (Husky controller default)
-  double max_ang_accel_radps2 = 6.0;   // ramp of the yaw-rate set-point
+  double v_max_mps = 1.0;              // |v| limit; commands beyond it are clamped
+  double w_max_radps = 2.0;            // |w| limit
+  double a_max_mps2 = 3.0;         // ramp of the velocity set-point (Husky controller default)
+  double alpha_max_radps2 = 6.0;   // ramp of the yaw-rate set-point
   double velocity_time_constant_s = 0.02;  // how fast the base tracks its set-point (servo gain = mass / tau)
   double bumper_friction = 0.4;        // Coulomb friction between bumper and box
   double cmd_timeout_s = 0.5;          // no command for this long -> the set-point goes to zero
@@ -71,7 +71,7 @@ struct EpisodeConfig {
   double success_radius_m = 1.0;         // a finished push is a SUCCESS when the box centre is this close to the goal
   double arrival_radius_m = 0.0;         // the push is over as soon as the box centre is this close (0: never)
   double settle_s = 0.0;                 // the push is over when the robot has stood still this long (0: never)
-  double contact_lost_after_s = 1.0;     // CONTACT_LOST when robot and box have not touched for longer than this
+  double contact_lost_s = 1.0;     // CONTACT_LOST when robot and box have not touched for longer than this
   double contact_distance_m = 0.01;      // robot and box count as touching below this gap
   double timeout_s = 30.0;               // TIMEOUT after this long
   Eigen::Vector2d box_start_xy_m{0.0, 0.0};  // box centre at the start of every trial
@@ -79,7 +79,7 @@ struct EpisodeConfig {
 };
 
 struct PushWorldConfig {
-  double physics_rate_hz = 600.0;  // steps per simulated second; 600 divides 120 Hz poses and 15 Hz images
+  double physics_hz = 600.0;  // steps per simulated second; 600 divides 120 Hz poses and 15 Hz images
   RobotConfig robot;
   BoxConfig box;
   RandomizationConfig randomization;
