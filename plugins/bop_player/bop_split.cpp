@@ -45,21 +45,21 @@ std::string image_path(const fs::path& scene_dir, int im_id) {
 }
 
 // Appends the frames of one scene.
-Status load_scene(const BopSplitOptions& options, const metrics::BopCamera& camera, int scene_id,
+Status load_scene(const BopSplitOptions& options, const pose_metrics::BopCamera& camera, int scene_id,
                   const fs::path& scene_dir, std::vector<BopFrame>* frames, BopSplitCounts* counts) {
-  std::vector<metrics::GtPose> gt;
-  PF_RETURN_IF_ERROR(metrics::read_scene_gt((scene_dir / "scene_gt.json").string(), &gt));
-  std::vector<metrics::SceneCamera> cameras;
+  std::vector<pose_metrics::GtPose> gt;
+  PF_RETURN_IF_ERROR(pose_metrics::read_scene_gt((scene_dir / "scene_gt.json").string(), &gt));
+  std::vector<pose_metrics::SceneCamera> cameras;
   const std::string camera_path = (scene_dir / "scene_camera.json").string();
-  PF_RETURN_IF_ERROR(metrics::read_scene_camera(camera_path, &cameras));
-  std::map<int, const metrics::SceneCamera*> camera_of;
+  PF_RETURN_IF_ERROR(pose_metrics::read_scene_camera(camera_path, &cameras));
+  std::map<int, const pose_metrics::SceneCamera*> camera_of;
   for (const auto& c : cameras) camera_of[c.im_id] = &c;
   std::map<int, std::vector<double>> visib;
   const std::string info_path = (scene_dir / "scene_gt_info.json").string();
   if (options.min_visib_fract > 0.0) {
     PF_CHECK(fs::exists(info_path)) << "'" << info_path << "' does not exist; it gives the visible fractions that "
                                     << "min_visib_fract filters on (set min_visib_fract: 0 to play every instance)";
-    PF_RETURN_IF_ERROR(metrics::read_scene_gt_visib_fract(info_path, &visib));
+    PF_RETURN_IF_ERROR(pose_metrics::read_scene_gt_visib_fract(info_path, &visib));
   }
 
   // scene_gt.json lists the instances ordered by image; the k-th of an image pairs with the k-th of scene_gt_info.
@@ -137,8 +137,8 @@ Status load_bop_split(const BopSplitOptions& options, std::vector<BopFrame>* fra
   const fs::path split_dir = root / options.split;
   PF_CHECK(fs::is_directory(split_dir)) << "'" << split_dir.string() << "' is not a directory (no split '"
                                         << options.split << "' in the dataset)";
-  metrics::BopCamera camera;
-  PF_RETURN_IF_ERROR(metrics::read_bop_camera((root / "camera.json").string(), &camera));
+  pose_metrics::BopCamera camera;
+  PF_RETURN_IF_ERROR(pose_metrics::read_bop_camera((root / "camera.json").string(), &camera));
 
   std::map<int, fs::path> scene_dirs;
   for (const auto& entry : fs::directory_iterator(split_dir)) {

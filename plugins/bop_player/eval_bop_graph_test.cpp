@@ -18,7 +18,7 @@
 #include <sstream>
 
 namespace fs = std::filesystem;
-using namespace pushflow::metrics;
+using namespace pushflow::pose_metrics;
 
 namespace {
 

@@ -194,7 +194,7 @@ inline Eigen::Vector2d project(const Intrinsics& K, const Eigen::Vector3d& p) {
 //   the pose against the masks (the model's vertices projected with cam_R_m2c, cam_t_m2c and K span bbox_obj within
 //   bbox_tolerance_px), cam_R_m2c and cam_R_w2c are rotations, depth is uint16 of the image size.
 // Calls extra(entry) for each image. Returns the number of images checked.
-inline int check_bop_dataset(const fs::path& root, const surface_codes::TriangleMesh& mesh, double bbox_tolerance_px,
+inline int check_bop_dataset(const fs::path& root, const pushflow::surface_codes::TriangleMesh& mesh, double bbox_tolerance_px,
                              const std::function<void(const ImageEntry&)>& extra = {}) {
   const JsonValue camera_json = read_json(root / "camera.json");
   Intrinsics K;

@@ -98,7 +98,7 @@ Eigen::Isometry3d box_at(double x_m, double y_m, double yaw_rad) {
 
 // A synthetic render: the box's silhouette as the visible mask, minus an occluding bar over the bottom rows (like a
 // bumper); depth = the camera-frame depth of the box centre on the box, 3 m elsewhere.
-BopFrame render_frame_for_test(const surface_codes::TriangleMesh& mesh, const Eigen::Isometry3d& T_W_C, const Eigen::Isometry3d& T_W_O,
+BopFrame render_frame_for_test(const pushflow::surface_codes::TriangleMesh& mesh, const Eigen::Isometry3d& T_W_C, const Eigen::Isometry3d& T_W_O,
                                int occluded_rows) {
   BopFrame frame;
   frame.K = test_camera();
@@ -159,9 +159,9 @@ TEST(JsonWriter, NonFiniteNumbersAndBrokenNestingMarkFailure) {
 }
 
 // Reads the test box through the project's PLY reader, in metres.
-surface_codes::TriangleMesh read_box_mesh(const fs::path& dir) {
-  surface_codes::TriangleMesh mesh;
-  EXPECT_TRUE(surface_codes::read_ply_mesh(write_box_ply(dir), 0.001, &mesh).ok());
+pushflow::surface_codes::TriangleMesh read_box_mesh(const fs::path& dir) {
+  pushflow::surface_codes::TriangleMesh mesh;
+  EXPECT_TRUE(pushflow::surface_codes::read_ply_mesh(write_box_ply(dir), 0.001, &mesh).ok());
   return mesh;
 }
 
@@ -190,7 +190,7 @@ TEST(ModelInfo, TextureFileComesFromThePlyHeader) {
 
 TEST(Silhouette, FrontFacingBoxCoversItsProjectedRectangle) {
   TempDir dir("silhouette");
-  const surface_codes::TriangleMesh mesh = read_box_mesh(dir.path);
+  const pushflow::surface_codes::TriangleMesh mesh = read_box_mesh(dir.path);
   const Intrinsics K = test_camera();
   // Box 1 m straight ahead, seen face-on: its near face (y-z extent, at z = 1000 - 245 mm) bounds the silhouette.
   const Eigen::Isometry3d T_C_O = camera_at(0, 0, 0).inverse() * box_at(1.0, 0.0, 0.0);
@@ -215,7 +215,7 @@ TEST(Silhouette, FrontFacingBoxCoversItsProjectedRectangle) {
 
 TEST(Silhouette, ModelBehindTheCameraRendersNothingAndOneStraddlingItStaysBounded) {
   TempDir dir("behind");
-  const surface_codes::TriangleMesh mesh = read_box_mesh(dir.path);
+  const pushflow::surface_codes::TriangleMesh mesh = read_box_mesh(dir.path);
   const Intrinsics K = test_camera();
   const Eigen::Isometry3d behind = camera_at(0, 0, 0).inverse() * box_at(-2.0, 0.0, 0.0);
   EXPECT_EQ(cv::countNonZero(rasterize_silhouette(mesh, behind, K)), 0);
@@ -403,12 +403,12 @@ TEST_F(BopDatasetTest, WrittenDatasetReadsBackSelfConsistent) {
   EXPECT_EQ(targets[0]["inst_count"].number, 1);
 
   // The project's own evaluation readers accept the files and see the same poses.
-  std::vector<pushflow::metrics::GtPose> poses;
-  ASSERT_TRUE(pushflow::metrics::read_scene_gt((root / "train" / "000000" / "scene_gt.json").string(), &poses).ok());
+  std::vector<pushflow::pose_metrics::GtPose> poses;
+  ASSERT_TRUE(pushflow::pose_metrics::read_scene_gt((root / "train" / "000000" / "scene_gt.json").string(), &poses).ok());
   EXPECT_EQ(poses.size(), 4u);
   std::map<int, double> diameters_mm;
   ASSERT_TRUE(
-      pushflow::metrics::read_models_info_diameters((root / "models" / "models_info.json").string(), &diameters_mm)
+      pushflow::pose_metrics::read_models_info_diameters((root / "models" / "models_info.json").string(), &diameters_mm)
           .ok());
   EXPECT_NEAR(diameters_mm[1], std::sqrt(kBoxX * kBoxX + kBoxY * kBoxY + kBoxZ * kBoxZ), 1e-3);
 
@@ -491,7 +491,7 @@ TEST_F(BopDatasetTest, RejectsFramesThatDoNotMatchTheCamera) {
 namespace {
 
 // Sets the node's inputs to one synthetic frame with the robot at (x, 0, 0) and the box 1.4 m ahead of it.
-void set_frame_inputs(pushflow::testing::FakeProcessContext& ctx, const surface_codes::TriangleMesh& mesh, double x_m,
+void set_frame_inputs(pushflow::testing::FakeProcessContext& ctx, const pushflow::surface_codes::TriangleMesh& mesh, double x_m,
                       int64_t stamp_ns) {
   Eigen::Isometry3d T_W_R = Eigen::Isometry3d::Identity();
   T_W_R.translation().x() = x_m;
@@ -522,8 +522,8 @@ TEST_F(BopDatasetTest, NodeStartsASceneAtEachStartSkipsStillFramesAndStopsWhenFu
   ctx.set_param("model_ply", options_.model_ply);
   ctx.set_param("num_images", int64_t{6});
   ASSERT_TRUE(node.open(ctx).ok());
-  surface_codes::TriangleMesh mesh;
-  ASSERT_TRUE(surface_codes::read_ply_mesh(options_.model_ply, 0.001, &mesh).ok());
+  pushflow::surface_codes::TriangleMesh mesh;
+  ASSERT_TRUE(pushflow::surface_codes::read_ply_mesh(options_.model_ply, 0.001, &mesh).ok());
 
   pushflow::msg::EpisodeEvent start;
   start.set_kind(pushflow::msg::EpisodeEvent::START);

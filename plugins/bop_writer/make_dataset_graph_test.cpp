@@ -3,7 +3,7 @@
 #include "bop_dataset_check_for_test.h"
 
 #include <pushflow/assets.h>
-#include <pushflow/pnn/step_log.h>
+#include <pnn/step_log.h>
 
 #include <gtest/gtest.h>
 #include <opencv2/imgproc.hpp>
@@ -39,8 +39,8 @@ TEST(MakeDatasetGraph, WritesASmallSelfConsistentDatasetAndStepLogThroughTheCli)
   ASSERT_EQ(rc, 0) << command << "\n" << read_text(dir / "run.log");
 
   const fs::path root = dir / "dataset";
-  surface_codes::TriangleMesh mesh;
-  ASSERT_TRUE(surface_codes::read_ply_mesh(pushflow::asset_path("obj_000001.ply"), 0.001, &mesh).ok());
+  pushflow::surface_codes::TriangleMesh mesh;
+  ASSERT_TRUE(pushflow::surface_codes::read_ply_mesh(pushflow::asset_path("obj_000001.ply"), 0.001, &mesh).ok());
   int test_images = 0;
   const int checked = bop_test::check_bop_dataset(root, mesh, /*bbox_tolerance_px=*/2.0, [&](const bop_test::ImageEntry& e) {
     test_images += e.split == "test";

@@ -10,7 +10,7 @@
 
 #include <mppi/mppi.h>
 #include <pushflow/assets.h>
-#include <pushflow/pnn/model_file.h>
+#include <pnn/model_file.h>
 #include <pushflow/testing/benchmark.h>
 
 #include <cstdio>

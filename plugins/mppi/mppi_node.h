@@ -22,9 +22,9 @@
 #include "mppi/planned_rollout.h"
 #include "mppi/push_rollout.h"
 
-#include <pushflow/pnn/model_file.h>
-#include <pushflow/pnn/propagator.h>
-#include <pushflow/pnn/push_state_msg.h>
+#include <pnn/model_file.h>
+#include <pnn/propagator.h>
+#include <pnn/push_state_msg.h>
 #include <pushflow/pushflow.h>
 
 #include <memory>

@@ -1,7 +1,7 @@
 #include "mppi_node.h"
 
 #include <pushflow/testing/fake_process_context.h>
-#include <pushflow/pnn/model_file.h>
+#include <pnn/model_file.h>
 #include <pushflow/pushflow.h>
 
 #include <gtest/gtest.h>

@@ -3,9 +3,9 @@
 // 10001-10700). The bounds sit about twice above the errors measured when the model was shipped (README.md).
 
 #include <pushflow/assets.h>
-#include <pushflow/pnn/evaluation.h>
-#include <pushflow/pnn/model_file.h>
-#include <pushflow/pnn/step_log.h>
+#include <pnn/evaluation.h>
+#include <pnn/model_file.h>
+#include <pnn/step_log.h>
 
 #include <gtest/gtest.h>
 

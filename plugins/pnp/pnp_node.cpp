@@ -21,7 +21,7 @@ PnpNode::PnpNode() {
   object_pose_camera_ = declare_output<msg::Pose>("object_pose_camera", "T_C_O");
   status_ = declare_output<msg::Scalar>("status", "inlier count of the emitted pose; 0 when no pose was found");
   reprojection_rms_px_ = declare_output<msg::Scalar>("reprojection_rms_px", "reprojection RMS over the inliers, px");
-  PnpOptions& solver = options_.solver;
+  pnp_solver::PnpOptions& solver = options_.solver;
   bind_param("iterations", &solver.max_iterations, "RANSAC hypotheses at most (the initial guess counts)",
              {1, 100000});
   bind_param("threshold_px", &solver.threshold_px, "inlier reprojection threshold, px", {0.1, 100.0});
@@ -105,7 +105,7 @@ Status PnpNode::process(ProcessContext& ctx) {
   points_.clear();
   points_.reserve(pairs->pair_size());
   for (const msg::Correspondence& c : pairs->pair()) points_.add(c.u(), c.v(), c.x(), c.y(), c.z());
-  const PinholeCamera intrinsics{camera->fx(), camera->fy(), camera->cx(), camera->cy()};
+  const pnp_solver::PinholeCamera intrinsics{camera->fx(), camera->fy(), camera->cx(), camera->cy()};
   solver_.solve(points_, intrinsics, solver_options_, have_guess ? &guess : nullptr, &result_);
 
   if (!result_.ok()) {

@@ -38,7 +38,7 @@ namespace pushflow::pnp {
 class PnpNode : public Node {
  public:
   struct Options {
-    PnpOptions solver;              // iterations, threshold_px, confidence, min_correspondences, min_inliers, refine
+    pnp_solver::PnpOptions solver;  // iterations, threshold_px, confidence, min_correspondences, min_inliers, refine
     bool use_initial_guess = true;  // score the initial_guess input first when one arrives
   };
 
@@ -69,10 +69,10 @@ class PnpNode : public Node {
   OutputPort<msg::Scalar> reprojection_rms_px_;
 
   Options options_;
-  PnpOptions solver_options_;  // options_.solver with the graph's seed
-  PnpRansac solver_;
-  PnpResult result_;
-  CorrespondenceSet points_;  // reused frame after frame
+  pnp_solver::PnpOptions solver_options_;  // options_.solver with the graph's seed
+  pnp_solver::PnpRansac solver_;
+  pnp_solver::PnpResult result_;
+  pnp_solver::CorrespondenceSet points_;  // reused frame after frame
 };
 
 }  // namespace pushflow::pnp

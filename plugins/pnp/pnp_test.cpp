@@ -13,6 +13,7 @@ namespace pushflow::pnp {
 namespace {
 
 using testing::FakeProcessContext;
+using namespace pnp_solver;  // the solver the node wraps, and its synthetic scenes
 
 // Frames fire at 1 s; every input carries the frame's time.
 constexpr int64_t kStamp = 1'000'000'000;

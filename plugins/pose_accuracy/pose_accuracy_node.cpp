@@ -20,7 +20,7 @@ Status read_id(const msg::Scalar* in, const char* port, int* id) {
   return Status::Ok();
 }
 // The image area a RoI covers: image = (x0, y0) + roi pixel * scale, integer coordinates at pixel centres.
-metrics::Box2d roi_box(const msg::Roi& r) {
+pose_metrics::Box2d roi_box(const msg::Roi& r) {
   const double half = 0.5 * r.scale();
   return {r.x0() - half, r.y0() - half, r.x0() + (r.size() - 0.5) * r.scale(), r.y0() + (r.size() - 0.5) * r.scale()};
 }
@@ -47,10 +47,10 @@ PoseAccuracy::PoseAccuracy() {
 Status PoseAccuracy::open(Context& ctx) {
   std::string model_path;
   PF_RETURN_IF_ERROR(resolve_path(options_.model, &model_path).prepend("parameter 'model': "));
-  PF_RETURN_IF_ERROR(metrics::load_model_points_m(model_path, 1000, &points_m_, &diameter_m_)
+  PF_RETURN_IF_ERROR(pose_metrics::load_model_points_m(model_path, 1000, &points_m_, &diameter_m_)
                          .prepend("parameter 'model': "));
-  metrics::PlyModel model;
-  PF_RETURN_IF_ERROR(metrics::read_ply(model_path, &model).prepend("parameter 'model': "));
+  pose_metrics::PlyModel model;
+  PF_RETURN_IF_ERROR(pose_metrics::read_ply(model_path, &model).prepend("parameter 'model': "));
   Eigen::AlignedBox3d box;
   for (const auto& v : model.vertices) box.extend(v * 1e-3);  // mm -> m
   for (int i = 0; i < 8; ++i) box_corners_m_.push_back(box.corner(static_cast<Eigen::AlignedBox3d::CornerType>(i)));
@@ -66,11 +66,11 @@ Status PoseAccuracy::process(ProcessContext& ctx) {
   PF_RETURN_IF_ERROR(pose_from_msg(*ctx.input(robot_), "robot_pose", &T_W_R));
   PF_RETURN_IF_ERROR(pose_from_msg(ctx.input(camera_)->t_r_c(), "camera_info.T_R_C", &T_R_C));
   const Eigen::Isometry3d T_C_O_truth = (T_W_R * T_R_C).inverse() * T_W_O;
-  errors_m_.push_back(metrics::add_error(T_C_O, T_C_O_truth, points_m_));
+  errors_m_.push_back(pose_metrics::add_error(T_C_O, T_C_O_truth, points_m_));
   if (const msg::Roi* roi = ctx.input(roi_); roi && roi->valid()) {
     surface_codes::PinholeCamera camera;
     PF_RETURN_IF_ERROR(surface_codes::camera_from_msg(*ctx.input(camera_), &camera));
-    ious_.push_back(metrics::box_iou(roi_box(*roi), truth_roi_box(T_C_O_truth, camera, options_.pad_ratio)));
+    ious_.push_back(pose_metrics::box_iou(roi_box(*roi), truth_roi_box(T_C_O_truth, camera, options_.pad_ratio)));
   }
   if (!options_.results_csv.empty()) {
     int scene_id = static_cast<int>(options_.scene_id), im_id = frame_;
@@ -78,7 +78,7 @@ Status PoseAccuracy::process(ProcessContext& ctx) {
     PF_RETURN_IF_ERROR(read_id(ctx.input(im_id_in_), "im_id", &im_id));
     ++frame_;
     PF_RETURN_IF_ERROR(writer_.write(
-        metrics::BopResult::from_pose(scene_id, im_id, static_cast<int>(options_.obj_id), 1.0, T_C_O, -1.0)));
+        pose_metrics::BopResult::from_pose(scene_id, im_id, static_cast<int>(options_.obj_id), 1.0, T_C_O, -1.0)));
   }
   return Status::Ok();
 }
@@ -89,8 +89,8 @@ Status PoseAccuracy::close(Context& ctx) {
   double sum = 0;
   for (double e : errors_m_) sum += e;
   ctx.record_metric("add_mm", 1000.0 * sum / static_cast<double>(errors_m_.size()));
-  ctx.record_metric("auc_add_thesis", metrics::auc_of_add(errors_m_, diameter_m_));
-  ctx.record_metric("bop_add_recall", metrics::bop_add_recall(errors_m_, diameter_m_));
+  ctx.record_metric("auc_add_thesis", pose_metrics::auc_of_add(errors_m_, diameter_m_));
+  ctx.record_metric("bop_add_recall", pose_metrics::bop_add_recall(errors_m_, diameter_m_));
   ctx.record_metric("estimates", static_cast<double>(errors_m_.size()));
   if (!ious_.empty()) {
     double iou_sum = 0;
@@ -102,7 +102,7 @@ Status PoseAccuracy::close(Context& ctx) {
 
 // The square, padded box around the projected corners of the object at its true pose (corners behind the camera
 // are left out).
-metrics::Box2d PoseAccuracy::truth_roi_box(const Eigen::Isometry3d& T_C_O, const surface_codes::PinholeCamera& camera,
+pose_metrics::Box2d PoseAccuracy::truth_roi_box(const Eigen::Isometry3d& T_C_O, const surface_codes::PinholeCamera& camera,
                                            double pad_ratio) const {
   Eigen::AlignedBox2d box;
   for (const auto& c : box_corners_m_) {

@@ -50,7 +50,7 @@ class PoseAccuracy : public Node {
  private:
   // The square, padded box around the projected corners of the object at its true pose (corners behind the camera
   // are left out).
-  metrics::Box2d truth_roi_box(const Eigen::Isometry3d& T_C_O, const surface_codes::PinholeCamera& camera,
+  pose_metrics::Box2d truth_roi_box(const Eigen::Isometry3d& T_C_O, const surface_codes::PinholeCamera& camera,
                                double pad_ratio) const;
 
   Options options_;
@@ -62,7 +62,7 @@ class PoseAccuracy : public Node {
   double diameter_m_ = 0;
   std::vector<Eigen::Vector3d> box_corners_m_;
   std::vector<double> errors_m_, ious_;
-  metrics::BopResultsWriter writer_;
+  pose_metrics::BopResultsWriter writer_;
   int frame_ = 0;
 };
 

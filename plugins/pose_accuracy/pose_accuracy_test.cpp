@@ -81,8 +81,8 @@ TEST(PoseAccuracy, WritesOneResultsRowPerEstimateWithTheIdsOfTheInputs) {
   EXPECT_FALSE(node.process(ctx).ok());  // not a BOP id
   ASSERT_TRUE(node.close(ctx).ok());
 
-  std::vector<metrics::BopResult> rows;
-  ASSERT_TRUE(metrics::read_bop_results_file(path, &rows).ok());
+  std::vector<pose_metrics::BopResult> rows;
+  ASSERT_TRUE(pose_metrics::read_bop_results_file(path, &rows).ok());
   ASSERT_EQ(rows.size(), 2u);
   EXPECT_EQ(rows[0].scene_id, 1);
   EXPECT_EQ(rows[0].im_id, 0);

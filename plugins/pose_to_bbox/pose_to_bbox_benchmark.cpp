@@ -59,7 +59,7 @@ struct Figures {
 // moves it sideways (1.3 m at 1.25 m puts the RoI partly past the left edge of the frame).
 Figures run(Path path, int width, int height, int size, double lateral_m, int iterations, double* checksum) {
   const double fx = 260.8335 * width / 640.0;
-  const surface_codes::PinholeCamera camera{fx, fx, width / 2.0, height / 2.0, width, height};
+  const pushflow::surface_codes::PinholeCamera camera{fx, fx, width / 2.0, height / 2.0, width, height};
   cv::Mat image(height, width, CV_8UC3);
   cv::randu(image, 0, 255);
   std::array<Eigen::Vector3d, 8> corners_O;

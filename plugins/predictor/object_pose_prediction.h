@@ -2,8 +2,8 @@
 // The prediction the predictor node emits (thesis eq. 1-2): the ensemble-mean object state one step ahead, lifted
 // to a 6-DoF pose with the height (and the tilt) of the last estimate.
 
-#include <pushflow/pnn/ensemble.h>
-#include <pushflow/pnn/propagator.h>
+#include <pnn/ensemble.h>
+#include <pnn/propagator.h>
 
 #include <Eigen/Geometry>
 

@@ -3,7 +3,7 @@
 #include "object_pose_prediction.h"
 
 #include <pushflow/assets.h>
-#include <pushflow/pnn/model_file.h>
+#include <pnn/model_file.h>
 
 #include <cmath>
 

@@ -13,8 +13,8 @@
 //          input { port: "state" from: "estimator.state" }
 //          input { port: "estimate" from: "pnp.object_pose" } }
 
-#include <pushflow/pnn/ensemble.h>
-#include <pushflow/pnn/push_state_msg.h>
+#include <pnn/ensemble.h>
+#include <pnn/push_state_msg.h>
 #include <pushflow/pushflow.h>
 
 #include <cstdint>

@@ -3,7 +3,7 @@
 #include "object_pose_prediction.h"
 
 #include <pushflow/testing/fake_process_context.h>
-#include <pushflow/pnn/model_file.h>
+#include <pnn/model_file.h>
 #include <pushflow/pushflow.h>
 
 #include <gtest/gtest.h>

@@ -19,7 +19,7 @@
 
 #include "push_policy.h"
 
-#include <pushflow/pnn/step_log.h>
+#include <pnn/step_log.h>
 #include <pushflow/pushflow.h>
 
 #include <cstdint>

@@ -21,32 +21,32 @@ using pushflow::testing::time_calls;
 using pushflow::testing::Timing;
 
 int main() {
-  surface_codes::TriangleMesh mesh;
-  surface_codes::CodeBook book;
+  pushflow::surface_codes::TriangleMesh mesh;
+  pushflow::surface_codes::CodeBook book;
   pushflow::Status status =
-      surface_codes::read_ply_mesh(pushflow::asset_path("obj_000001.ply"), 0.001, &mesh);
-  if (status.ok()) status = surface_codes::CodeBook::read(pushflow::asset_path("obj_000001.pfcodes"), &book);
+      pushflow::surface_codes::read_ply_mesh(pushflow::asset_path("obj_000001.ply"), 0.001, &mesh);
+  if (status.ok()) status = pushflow::surface_codes::CodeBook::read(pushflow::asset_path("obj_000001.pfcodes"), &book);
   if (!status.ok()) {
     std::fprintf(stderr, "render_codes_benchmark: %s\n", status.message().c_str());
     return 1;
   }
-  const surface_codes::CodeMapRenderer renderer(mesh, book);
-  const surface_codes::PinholeCamera camera{260.8335, 260.8335, 320.0, 180.0, 640, 360};
+  const pushflow::surface_codes::CodeMapRenderer renderer(mesh, book);
+  const pushflow::surface_codes::PinholeCamera camera{260.8335, 260.8335, 320.0, 180.0, 640, 360};
   const Eigen::Isometry3d T_C_O = Eigen::Translation3d(0.05, 0.12, 1.25) *
                                   Eigen::AngleAxisd(0.6, Eigen::Vector3d::UnitY()) *
                                   Eigen::AngleAxisd(-1.3, Eigen::Vector3d::UnitX());
-  const surface_codes::RoiGeometry roi = surface_codes::RoiGeometry::from_square(200.0, 60.0, 240.0, 256);
+  const pushflow::surface_codes::RoiGeometry roi = pushflow::surface_codes::RoiGeometry::from_square(200.0, 60.0, 240.0, 256);
 
-  surface_codes::RenderedCodeMap rendered;
+  pushflow::surface_codes::RenderedCodeMap rendered;
   BenchmarkOptions render_options;
   render_options.iterations = 50;
   const Timing render = time_calls(render_options, [&](int) { rendered = renderer.render(T_C_O, camera, roi, 128); });
-  const std::vector<cv::Mat> channels = surface_codes::class_map_to_channels(rendered.class_map, book.levels());
+  const std::vector<cv::Mat> channels = pushflow::surface_codes::class_map_to_channels(rendered.class_map, book.levels());
   pushflow::msg::Correspondences out;
   BenchmarkOptions decode_options;
   decode_options.iterations = 200;
   const Timing decode = time_calls(
-      decode_options, [&](int) { status = surface_codes::decode_code_map(channels, roi, book, {}, &out); });
+      decode_options, [&](int) { status = pushflow::surface_codes::decode_code_map(channels, roi, book, {}, &out); });
   const BenchmarkTable table({"render_codes, per RoI", "mean ms", "p50 ms", "p99 ms", "calls"});
   table.row({"ray-cast 128x128 code map", cell(render.mean_ms, 2), cell(render.p50_ms, 2), cell(render.p99_ms, 2),
              std::to_string(render.iterations)});

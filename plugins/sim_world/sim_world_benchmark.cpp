@@ -2,8 +2,8 @@
 // and 1280x720, and physics steps per second while pushing. Prints a table; not a test.
 //   sim_world_benchmark [--frames N] [--save-frame path.png]
 
-#include <pushflow/sim/camera_renderer.h>
-#include <pushflow/sim/push_world.h>
+#include <sim/camera_renderer.h>
+#include <sim/push_world.h>
 #include <pushflow/testing/benchmark.h>
 
 #include <opencv2/imgcodecs.hpp>

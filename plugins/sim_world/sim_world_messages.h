@@ -2,7 +2,7 @@
 // Conversions from the simulated world's states to the port messages (poses: pose_to_msg of the SDK).
 
 #include <pushflow/pushflow.h>
-#include <pushflow/sim/push_world.h>
+#include <sim/push_world.h>
 
 #include <Eigen/Geometry>
 

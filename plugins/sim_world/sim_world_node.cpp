@@ -2,7 +2,7 @@
 
 #include "sim_world_messages.h"
 
-#include <pushflow/sim/seeded_random.h>
+#include <sim/seeded_random.h>
 
 #include <spdlog/spdlog.h>
 

@@ -19,10 +19,10 @@
 
 #include <pushflow/image.h>
 #include <pushflow/pushflow.h>
-#include <pushflow/sim/camera_renderer.h>
-#include <pushflow/sim/degradations.h>
-#include <pushflow/sim/push_world.h>
-#include <pushflow/sim/render_randomization.h>
+#include <sim/camera_renderer.h>
+#include <sim/degradations.h>
+#include <sim/push_world.h>
+#include <sim/render_randomization.h>
 
 #include "periodic_schedule.h"
 
@@ -34,7 +34,7 @@
 namespace pushflow::sim_world {
 
 // The node's settings. Parameters that the world's own configuration has a field for are bound straight to it
-// (plugins/lib/sim/include/pushflow/sim/world_config.h, degradations.h); the [min, max] ranges and the goal are
+// (plugins/lib/sim/include/sim/world_config.h, degradations.h); the [min, max] ranges and the goal are
 // lists in the graph, copied into the configuration by open(). The ranges' defaults are the library's.
 struct SimWorldOptions {
   // physics_hz, width, height, pushed_face, cmd_timeout_s, v_max_mps, w_max_radps, a_max_mps2, alpha_max_radps2,

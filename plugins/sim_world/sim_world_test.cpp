@@ -7,8 +7,8 @@
 
 #include <pushflow/testing/fake_process_context.h>
 
-#include <pushflow/sim/push_world.h>
-#include <pushflow/sim/seeded_random.h>
+#include <sim/push_world.h>
+#include <sim/seeded_random.h>
 
 #include <gtest/gtest.h>
 #include <opencv2/core.hpp>

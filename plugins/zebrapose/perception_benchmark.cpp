@@ -31,8 +31,8 @@
 
 #include <pushflow/assets.h>
 #include <pushflow/testing/benchmark.h>
-#include <pushflow/sim/camera_renderer.h>
-#include <pushflow/sim/push_world.h>
+#include <sim/camera_renderer.h>
+#include <sim/push_world.h>
 
 #include <opencv2/core/utility.hpp>
 #include <opencv2/imgcodecs.hpp>
@@ -248,18 +248,18 @@ int main(int argc, char** argv) {
   }
 
   // pnp on those pairs, no initial guess.
-  pnp::CorrespondenceSet points;
+  pnp_solver::CorrespondenceSet points;
   for (const msg::Correspondence& c : pairs.pair()) points.add(c.u(), c.v(), c.x(), c.y(), c.z());
-  const pnp::PinholeCamera pnp_camera{k.fx, k.fy, k.cx, k.cy};
-  pnp::PnpRansac solver;
+  const pnp_solver::PinholeCamera pnp_camera{k.fx, k.fy, k.cx, k.cy};
+  pnp_solver::PnpRansac solver;
   struct PnpRun {
     int hypotheses;
     testing::Timing timing;
-    pnp::PnpResult result;
+    pnp_solver::PnpResult result;
   };
   std::vector<PnpRun> pnp_runs = {{150, {}, {}}, {25, {}, {}}};
   for (PnpRun& run : pnp_runs) {
-    pnp::PnpOptions options;
+    pnp_solver::PnpOptions options;
     options.max_iterations = run.hypotheses;
     options.confidence = confidence;
     options.threshold_px = threshold_px;
@@ -317,7 +317,7 @@ int main(int argc, char** argv) {
                     run.result.iterations, run.result.num_inliers(), 1000 * dt.norm());
     } else {
       std::snprintf(result, sizeof result, "%d hypotheses run, no pose: %s", run.result.iterations,
-                    pnp::to_string(run.result.status));
+                    pnp_solver::to_string(run.result.status));
     }
     row("pnp (RANSAC " + std::to_string(run.hypotheses) + " hypotheses + LM)", run.timing, result);
   }

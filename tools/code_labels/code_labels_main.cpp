@@ -7,7 +7,7 @@
 //                      mask_visib marks it visible), 0 elsewhere (the class bytes are 0 there)
 //
 // The class of a pixel is the code book class of the surface point seen through the pixel's centre
-// (surface_codes::CodeMapRenderer, the labels' geometry of roi_geometry.h at one cell per pixel).
+// (pushflow::surface_codes::CodeMapRenderer, the labels' geometry of roi_geometry.h at one cell per pixel).
 //
 //   pushflow-code-labels --dataset DIR [--codes obj_000001.pfcodes]
 //       [--model DIR/models/obj_000001.ply] [--splits train,test] [--overwrite]
@@ -88,20 +88,20 @@ std::string six_digits(int n) {
 }
 
 // The label image of one view: one ray per pixel centre over the whole frame.
-cv::Mat label_image(const surface_codes::CodeMapRenderer& renderer, const pushflow::metrics::GtPose& gt,
-                    const surface_codes::PinholeCamera& camera, const cv::Mat& visible) {
+cv::Mat label_image(const pushflow::surface_codes::CodeMapRenderer& renderer, const pushflow::pose_metrics::GtPose& gt,
+                    const pushflow::surface_codes::PinholeCamera& camera, const cv::Mat& visible) {
   Eigen::Isometry3d T_C_O = Eigen::Isometry3d::Identity();
   T_C_O.linear() = gt.R;
   T_C_O.translation() = 0.001 * gt.t_mm;
   const int side = std::max(camera.width, camera.height);
   // A square "RoI" at one image pixel per cell whose cell (c, r) is image pixel (c, r).
-  const auto whole = surface_codes::RoiGeometry::from_square(-0.5, -0.5, side, side);
+  const auto whole = pushflow::surface_codes::RoiGeometry::from_square(-0.5, -0.5, side, side);
   const cv::Mat classes = renderer.render(T_C_O, camera, whole, side).class_map;
   cv::Mat label(camera.height, camera.width, CV_8UC3, cv::Scalar::all(0));
   for (int r = 0; r < camera.height; ++r) {
     for (int c = 0; c < camera.width; ++c) {
       const int id = classes.at<int>(r, c);
-      if (id == surface_codes::kNoClass || visible.at<uint8_t>(r, c) == 0) continue;
+      if (id == pushflow::surface_codes::kNoClass || visible.at<uint8_t>(r, c) == 0) continue;
       // OpenCV writes BGR: store B, G, R so the PNG reads R = high byte, G = low byte, B = mask.
       label.at<cv::Vec3b>(r, c) = cv::Vec3b(255, static_cast<uint8_t>(id & 255), static_cast<uint8_t>(id >> 8));
     }
@@ -109,10 +109,10 @@ cv::Mat label_image(const surface_codes::CodeMapRenderer& renderer, const pushfl
   return label;
 }
 
-Status label_scene(const fs::path& scene_dir, const surface_codes::CodeMapRenderer& renderer,
-                   const surface_codes::PinholeCamera& camera, bool overwrite, int* written, int* skipped) {
-  std::vector<pushflow::metrics::GtPose> poses;
-  PF_RETURN_IF_ERROR(pushflow::metrics::read_scene_gt((scene_dir / "scene_gt.json").string(), &poses));
+Status label_scene(const fs::path& scene_dir, const pushflow::surface_codes::CodeMapRenderer& renderer,
+                   const pushflow::surface_codes::PinholeCamera& camera, bool overwrite, int* written, int* skipped) {
+  std::vector<pushflow::pose_metrics::GtPose> poses;
+  PF_RETURN_IF_ERROR(pushflow::pose_metrics::read_scene_gt((scene_dir / "scene_gt.json").string(), &poses));
   fs::create_directories(scene_dir / "code");
   for (const auto& gt : poses) {
     const std::string name = six_digits(gt.im_id) + "_000000.png";
@@ -136,21 +136,21 @@ Status label_scene(const fs::path& scene_dir, const surface_codes::CodeMapRender
 
 Status run(const Arguments& args) {
   const fs::path dataset(args.dataset);
-  pushflow::metrics::BopCamera bop_camera;
-  PF_RETURN_IF_ERROR(pushflow::metrics::read_bop_camera((dataset / "camera.json").string(), &bop_camera));
-  const surface_codes::PinholeCamera camera{bop_camera.fx, bop_camera.fy, bop_camera.cx,
+  pushflow::pose_metrics::BopCamera bop_camera;
+  PF_RETURN_IF_ERROR(pushflow::pose_metrics::read_bop_camera((dataset / "camera.json").string(), &bop_camera));
+  const pushflow::surface_codes::PinholeCamera camera{bop_camera.fx, bop_camera.fy, bop_camera.cx,
                                             bop_camera.cy, bop_camera.width, bop_camera.height};
   PF_CHECK(camera.fx > 0 && camera.fy > 0) << "'" << (dataset / "camera.json").string() << "': bad focal lengths";
   const std::string model = args.model.empty() ? (dataset / "models" / "obj_000001.ply").string() : args.model;
-  surface_codes::TriangleMesh mesh;
-  PF_RETURN_IF_ERROR(surface_codes::read_ply_mesh(model, 0.001, &mesh));
-  surface_codes::CodeBook book;
+  pushflow::surface_codes::TriangleMesh mesh;
+  PF_RETURN_IF_ERROR(pushflow::surface_codes::read_ply_mesh(model, 0.001, &mesh));
+  pushflow::surface_codes::CodeBook book;
   std::string codes_path;
   PF_RETURN_IF_ERROR(pushflow::resolve_path(args.codes, &codes_path));
-  PF_RETURN_IF_ERROR(surface_codes::CodeBook::read(codes_path, &book));
+  PF_RETURN_IF_ERROR(pushflow::surface_codes::CodeBook::read(codes_path, &book));
   PF_CHECK(book.levels() == 16) << "'" << args.codes << "' has " << book.levels()
                                 << " levels; the label images hold 16-level class ids";
-  const surface_codes::CodeMapRenderer renderer(std::move(mesh), book);
+  const pushflow::surface_codes::CodeMapRenderer renderer(std::move(mesh), book);
 
   const auto start = std::chrono::steady_clock::now();
   int written = 0, skipped = 0, scenes = 0;

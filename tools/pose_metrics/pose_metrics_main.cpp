@@ -22,7 +22,7 @@
 namespace {
 
 using namespace pushflow;
-using namespace pushflow::metrics;
+using namespace pushflow::pose_metrics;
 
 constexpr const char* kUsage = R"(usage: pushflow-pose-metrics --results RESULTS.csv --scene-gt scene_gt.json --model obj.ply [options]
        pushflow-pose-metrics --results RESULTS.csv --split DATASET/test --model obj.ply [options]

@@ -63,8 +63,8 @@ int main(int argc, char** argv) {
   Arguments args;
   if (const int rc = parse_arguments(argc, argv, &args); rc >= 0) return rc;
 
-  surface_codes::TriangleMesh mesh;
-  pushflow::Status status = surface_codes::read_ply_mesh(args.mesh_path, args.metres_per_unit, &mesh);
+  pushflow::surface_codes::TriangleMesh mesh;
+  pushflow::Status status = pushflow::surface_codes::read_ply_mesh(args.mesh_path, args.metres_per_unit, &mesh);
   if (!status.ok()) {
     std::fprintf(stderr, "pushflow-surface-codes: %s\n", status.message().c_str());
     return 1;
@@ -72,13 +72,13 @@ int main(int argc, char** argv) {
 
   const auto start = std::chrono::steady_clock::now();
   const int64_t num_points = (int64_t{1} << args.levels) * args.points_per_class;
-  const auto points = surface_codes::sample_surface_points(mesh, num_points, args.seed);
+  const auto points = pushflow::surface_codes::sample_surface_points(mesh, num_points, args.seed);
   if (points.empty()) {
     std::fprintf(stderr, "pushflow-surface-codes: mesh '%s' has no surface area\n", args.mesh_path.c_str());
     return 1;
   }
-  const auto classes = surface_codes::assign_surface_codes(points, {args.levels, 20});
-  const auto book = surface_codes::CodeBook::from_assignment(args.levels, points, classes, args.seed);
+  const auto classes = pushflow::surface_codes::assign_surface_codes(points, {args.levels, 20});
+  const auto book = pushflow::surface_codes::CodeBook::from_assignment(args.levels, points, classes, args.seed);
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 
   status = book.write(args.out_path);

@@ -4,8 +4,8 @@
 
 #include "push_policies.h"
 
-#include <pushflow/pnn/step_log.h>
-#include <pushflow/sim/push_world.h>
+#include <pnn/step_log.h>
+#include <sim/push_world.h>
 
 #include <tool_cli.h>
 

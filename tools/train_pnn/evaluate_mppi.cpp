@@ -4,8 +4,8 @@
 // the world's success radius (1 m) of the goal, contact kept, within the time limit (30 s).
 
 #include <mppi/mppi.h>
-#include <pushflow/pnn/model_file.h>
-#include <pushflow/sim/push_world.h>
+#include <pnn/model_file.h>
+#include <sim/push_world.h>
 #include <mppi/push_rollout.h>
 #include <tool_cli.h>
 

@@ -1,10 +1,10 @@
 // pushflow-train-pnn: trains the box dynamics ensemble on step logs and reports its one-step and open-loop
 // prediction errors on held-out episodes.
 
-#include <pushflow/pnn/evaluation.h>
-#include <pushflow/pnn/model_file.h>
-#include <pushflow/pnn/step_log.h>
-#include <pushflow/pnn/trainer.h>
+#include <pnn/evaluation.h>
+#include <pnn/model_file.h>
+#include <pnn/step_log.h>
+#include <pnn/trainer.h>
 
 #include <tool_cli.h>
 

@@ -1,6 +1,6 @@
-#include "pushflow/pnn/ensemble.h"
+#include "pnn/ensemble.h"
 
-#include "pushflow/pnn/push_features.h"
+#include "pnn/push_features.h"
 
 #include <sstream>
 

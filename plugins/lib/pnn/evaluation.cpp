@@ -1,7 +1,7 @@
-#include "pushflow/pnn/evaluation.h"
+#include "pnn/evaluation.h"
 
-#include "pushflow/pnn/propagator.h"
-#include "pushflow/pnn/robot_kinematics.h"
+#include "pnn/propagator.h"
+#include "pnn/robot_kinematics.h"
 
 #include <pushflow/planar_pose.h>
 

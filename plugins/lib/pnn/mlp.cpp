@@ -1,4 +1,4 @@
-#include "pushflow/pnn/mlp.h"
+#include "pnn/mlp.h"
 
 namespace pushflow::pnn {
 

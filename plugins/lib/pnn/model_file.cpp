@@ -1,4 +1,4 @@
-#include "pushflow/pnn/model_file.h"
+#include "pnn/model_file.h"
 
 #include <cmath>
 #include <cstring>

@@ -1,4 +1,4 @@
-#include "pushflow/pnn/normal_sampler.h"
+#include "pnn/normal_sampler.h"
 
 namespace pushflow::pnn {
 namespace {

@@ -1,11 +1,11 @@
-#include "pushflow/pnn/ensemble.h"
-#include "pushflow/pnn/evaluation.h"
-#include "pushflow/pnn/model_file.h"
-#include "pushflow/pnn/normal_sampler.h"
-#include "pushflow/pnn/propagator.h"
-#include "pushflow/pnn/push_features.h"
-#include "pushflow/pnn/step_log.h"
-#include "pushflow/pnn/trainer.h"
+#include "pnn/ensemble.h"
+#include "pnn/evaluation.h"
+#include "pnn/model_file.h"
+#include "pnn/normal_sampler.h"
+#include "pnn/propagator.h"
+#include "pnn/push_features.h"
+#include "pnn/step_log.h"
+#include "pnn/trainer.h"
 
 #include <pushflow/planar_pose.h>
 

@@ -1,4 +1,4 @@
-#include "pushflow/pnn/propagator.h"
+#include "pnn/propagator.h"
 
 #include <numeric>
 

@@ -1,4 +1,4 @@
-#include "pushflow/pnn/push_features.h"
+#include "pnn/push_features.h"
 
 #include <pushflow/planar_pose.h>
 

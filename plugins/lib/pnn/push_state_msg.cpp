@@ -1,4 +1,4 @@
-#include "pushflow/pnn/push_state_msg.h"
+#include "pnn/push_state_msg.h"
 
 #include <cmath>
 

@@ -1,4 +1,4 @@
-#include "pushflow/pnn/robot_kinematics.h"
+#include "pnn/robot_kinematics.h"
 
 namespace pushflow::pnn {
 

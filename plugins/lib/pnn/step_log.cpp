@@ -1,4 +1,4 @@
-#include "pushflow/pnn/step_log.h"
+#include "pnn/step_log.h"
 
 #include <cmath>
 #include <cstdlib>

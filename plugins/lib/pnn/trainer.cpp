@@ -1,6 +1,6 @@
-#include "pushflow/pnn/trainer.h"
+#include "pnn/trainer.h"
 
-#include "pushflow/pnn/push_features.h"
+#include "pnn/push_features.h"
 
 #include <algorithm>
 #include <cmath>

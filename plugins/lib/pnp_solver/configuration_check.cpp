@@ -5,7 +5,7 @@
 #include <cmath>
 #include <sstream>
 
-namespace pushflow::pnp {
+namespace pushflow::pnp_solver {
 
 bool all_finite(const CorrespondenceSet& points, std::string* reason) {
   for (std::size_t i = 0; i < points.size(); ++i) {
@@ -73,4 +73,4 @@ bool is_well_conditioned(const CorrespondenceSet& points, std::string* reason) {
   return true;
 }
 
-}  // namespace pushflow::pnp
+}  // namespace pushflow::pnp_solver

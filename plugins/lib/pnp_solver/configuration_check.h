@@ -5,7 +5,7 @@
 
 #include <string>
 
-namespace pushflow::pnp {
+namespace pushflow::pnp_solver {
 
 // True when every coordinate is finite; otherwise false and *reason names the first bad pair.
 bool all_finite(const CorrespondenceSet& points, std::string* reason);
@@ -14,4 +14,4 @@ bool all_finite(const CorrespondenceSet& points, std::string* reason);
 // one line (which happens when the camera centre is in the plane of coplanar object points): no unique pose exists.
 bool is_well_conditioned(const CorrespondenceSet& points, std::string* reason);
 
-}  // namespace pushflow::pnp
+}  // namespace pushflow::pnp_solver

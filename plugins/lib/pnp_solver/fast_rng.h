@@ -4,7 +4,7 @@
 
 #include <cstdint>
 
-namespace pushflow::pnp {
+namespace pushflow::pnp_solver {
 
 class FastRng {
  public:
@@ -37,4 +37,4 @@ class FastRng {
   uint32_t state_[4];
 };
 
-}  // namespace pushflow::pnp
+}  // namespace pushflow::pnp_solver

@@ -2,7 +2,7 @@
 
 #include <algorithm>
 
-namespace pushflow::pnp {
+namespace pushflow::pnp_solver {
 namespace {
 
 // Points per early-termination check: large enough to keep the vector loop busy, small enough to stop soon.
@@ -56,4 +56,4 @@ void collect_inliers(const ScoringPoints& points, const ScoringPose& pose, float
   inliers->resize(count);
 }
 
-}  // namespace pushflow::pnp
+}  // namespace pushflow::pnp_solver

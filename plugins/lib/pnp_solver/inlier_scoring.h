@@ -11,7 +11,7 @@
 #include <cstddef>
 #include <vector>
 
-namespace pushflow::pnp {
+namespace pushflow::pnp_solver {
 
 struct ScoringPoints {
   const float* x;
@@ -36,4 +36,4 @@ int count_inliers(const ScoringPoints& points, const ScoringPose& pose, float th
 void collect_inliers(const ScoringPoints& points, const ScoringPose& pose, float threshold_sq,
                      std::vector<int>* inliers);
 
-}  // namespace pushflow::pnp
+}  // namespace pushflow::pnp_solver

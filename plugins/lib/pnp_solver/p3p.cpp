@@ -6,7 +6,7 @@
 #include <algorithm>
 #include <cmath>
 
-namespace pushflow::pnp {
+namespace pushflow::pnp_solver {
 namespace {
 
 // The adjugate of a 3x3 matrix (transposed cofactors): adj(A) A = det(A) I.
@@ -177,4 +177,4 @@ int solve_p3p(const std::array<Eigen::Vector3d, 3>& bearings, const std::array<E
   return count;
 }
 
-}  // namespace pushflow::pnp
+}  // namespace pushflow::pnp_solver

@@ -11,7 +11,7 @@
 #include <limits>
 #include <sstream>
 
-namespace pushflow::pnp {
+namespace pushflow::pnp_solver {
 namespace {
 
 constexpr int kSampleSize = 4;  // 3 for P3P + 1 to choose among its solutions
@@ -277,4 +277,4 @@ void PnpRansac::refine_and_regate(const CorrespondenceSet& points, const Pinhole
   }
 }
 
-}  // namespace pushflow::pnp
+}  // namespace pushflow::pnp_solver

@@ -25,7 +25,7 @@
 #include <string>
 #include <vector>
 
-using namespace pushflow::pnp;
+using namespace pushflow::pnp_solver;
 
 namespace {
 

@@ -9,7 +9,7 @@
 #include <limits>
 #include <random>
 
-namespace pushflow::pnp {
+namespace pushflow::pnp_solver {
 namespace {
 
 Eigen::Isometry3d perturbed(const Eigen::Isometry3d& T, double angle_rad, double offset_m) {
@@ -322,4 +322,4 @@ TEST(PnpRansacFailure, MalformedInitialGuess) {
 }
 
 }  // namespace
-}  // namespace pushflow::pnp
+}  // namespace pushflow::pnp_solver

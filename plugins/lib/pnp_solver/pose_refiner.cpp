@@ -7,7 +7,7 @@
 #include <cmath>
 #include <limits>
 
-namespace pushflow::pnp {
+namespace pushflow::pnp_solver {
 namespace {
 
 using Matrix6d = Eigen::Matrix<double, 6, 6>;
@@ -153,4 +153,4 @@ RefineStats refine_pose_lm(const PinholeCamera& camera, const double* u, const d
   return stats;
 }
 
-}  // namespace pushflow::pnp
+}  // namespace pushflow::pnp_solver

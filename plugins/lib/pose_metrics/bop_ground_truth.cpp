@@ -8,7 +8,7 @@
 #include <fstream>
 #include <sstream>
 
-namespace pushflow::metrics {
+namespace pushflow::pose_metrics {
 namespace {
 
 using google::protobuf::Struct;
@@ -179,4 +179,4 @@ Status read_scene_gt_visib_fract(const std::string& path, std::map<int, std::vec
   return Status::Ok();
 }
 
-}  // namespace pushflow::metrics
+}  // namespace pushflow::pose_metrics

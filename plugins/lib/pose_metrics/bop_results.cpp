@@ -7,7 +7,7 @@
 #include <limits>
 #include <sstream>
 
-namespace pushflow::metrics {
+namespace pushflow::pose_metrics {
 
 const char kBopResultsHeader[] = "scene_id,im_id,obj_id,score,R,t,time";
 
@@ -111,4 +111,4 @@ Status read_bop_results_file(const std::string& path, std::vector<BopResult>* re
   return read_bop_results(in, "'" + path + "'", results);
 }
 
-}  // namespace pushflow::metrics
+}  // namespace pushflow::pose_metrics

@@ -2,7 +2,7 @@
 
 #include <algorithm>
 
-namespace pushflow::metrics {
+namespace pushflow::pose_metrics {
 
 double box_iou(const Box2d& a, const Box2d& b) {
   const double w = std::max(0.0, std::min(a.x1, b.x1) - std::max(a.x0, b.x0));
@@ -22,4 +22,4 @@ double mean_iou(const std::vector<Box2d>& a, const std::vector<Box2d>& b) {
   return sum / static_cast<double>(n);
 }
 
-}  // namespace pushflow::metrics
+}  // namespace pushflow::pose_metrics

@@ -14,7 +14,7 @@
 #include <map>
 #include <sstream>
 
-namespace pushflow::metrics {
+namespace pushflow::pose_metrics {
 
 const char kBoxRecordsHeader[] = "scene_id,im_id,obj_id,x0,y0,x1,y1";
 
@@ -121,4 +121,4 @@ double mean_iou_of_records(const std::vector<BoxRecord>& estimates, const std::v
   return mean_iou(a, b);
 }
 
-}  // namespace pushflow::metrics
+}  // namespace pushflow::pose_metrics

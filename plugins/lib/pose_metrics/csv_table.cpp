@@ -2,7 +2,7 @@
 
 #include <sstream>
 
-namespace pushflow::metrics {
+namespace pushflow::pose_metrics {
 
 Status read_csv_table(std::istream& in, const std::string& source, const std::string& header,
                       const std::function<Status(int line_no, const std::vector<std::string>& fields)>& row) {
@@ -30,4 +30,4 @@ Status read_csv_table(std::istream& in, const std::string& source, const std::st
   return Status::Ok();
 }
 
-}  // namespace pushflow::metrics
+}  // namespace pushflow::pose_metrics

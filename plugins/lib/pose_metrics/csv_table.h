@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-namespace pushflow::metrics {
+namespace pushflow::pose_metrics {
 
 // Reads a table whose first non-blank line must be exactly `header`. Every later non-blank line is split at commas
 // and handed to `row` with its 1-based line number; a trailing '\r' is dropped first. Returns the first error: a
@@ -16,4 +16,4 @@ namespace pushflow::metrics {
 Status read_csv_table(std::istream& in, const std::string& source, const std::string& header,
                       const std::function<Status(int line_no, const std::vector<std::string>& fields)>& row);
 
-}  // namespace pushflow::metrics
+}  // namespace pushflow::pose_metrics

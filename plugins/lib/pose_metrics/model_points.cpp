@@ -6,7 +6,7 @@
 #include <cmath>
 #include <random>
 
-namespace pushflow::metrics {
+namespace pushflow::pose_metrics {
 
 std::vector<Eigen::Vector3d> sample_surface_points(const PlyModel& model, int count, uint64_t seed) {
   if (model.triangles.empty() || count <= 0) return model.vertices;
@@ -61,4 +61,4 @@ Status load_model_points_m(const std::string& ply_path, int count, std::vector<E
   return Status::Ok();
 }
 
-}  // namespace pushflow::metrics
+}  // namespace pushflow::pose_metrics

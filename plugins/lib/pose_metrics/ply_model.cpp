@@ -5,7 +5,7 @@
 #include <fstream>
 #include <utility>
 
-namespace pushflow::metrics {
+namespace pushflow::pose_metrics {
 
 Status read_ply(const std::string& path, PlyModel* model) {
   surface_codes::TriangleMesh mesh;
@@ -28,4 +28,4 @@ Status write_ply(const std::string& path, const PlyModel& model) {
   return Status::Ok();
 }
 
-}  // namespace pushflow::metrics
+}  // namespace pushflow::pose_metrics

@@ -2,7 +2,7 @@
 
 #include <cmath>
 
-namespace pushflow::metrics {
+namespace pushflow::pose_metrics {
 
 double add_error(const Eigen::Isometry3d& T_estimate, const Eigen::Isometry3d& T_truth,
                  const std::vector<Eigen::Vector3d>& model_points) {
@@ -30,4 +30,4 @@ double auc_of_add(const std::vector<double>& errors, double diameter, const AucO
   return sum / (steps + 1);
 }
 
-}  // namespace pushflow::metrics
+}  // namespace pushflow::pose_metrics

@@ -7,7 +7,7 @@
 #include <limits>
 #include <sstream>
 
-namespace pushflow::metrics {
+namespace pushflow::pose_metrics {
 
 std::vector<InstanceEvaluation> evaluate_instances(const std::vector<BopResult>& results,
                                                    const std::vector<GtPose>& ground_truth, int scene_id, int obj_id,
@@ -114,4 +114,4 @@ Status write_summary_json(const std::string& path, const PoseSummary& summary) {
   return Status::Ok();
 }
 
-}  // namespace pushflow::metrics
+}  // namespace pushflow::pose_metrics

@@ -17,7 +17,7 @@
 #include <limits>
 #include <sstream>
 
-namespace pushflow::metrics {
+namespace pushflow::pose_metrics {
 namespace {
 
 namespace fs = std::filesystem;
@@ -428,4 +428,4 @@ TEST(CsvTable, AWrongHeaderAnEmptyFileAndARowErrorNameTheSource) {
 }
 
 }  // namespace
-}  // namespace pushflow::metrics
+}  // namespace pushflow::pose_metrics

@@ -1,4 +1,4 @@
-#include <pushflow/sim/box_model.h>
+#include <sim/box_model.h>
 
 #include <cmath>
 #include <cstdio>

@@ -1,6 +1,6 @@
-#include <pushflow/sim/box_texture.h>
+#include <sim/box_texture.h>
 
-#include <pushflow/sim/seeded_random.h>
+#include <sim/seeded_random.h>
 
 #include <opencv2/imgproc.hpp>
 

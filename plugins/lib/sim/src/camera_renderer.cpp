@@ -1,4 +1,4 @@
-#include <pushflow/sim/camera_renderer.h>
+#include <sim/camera_renderer.h>
 
 #include <GL/osmesa.h>
 #include <dlfcn.h>

@@ -1,4 +1,4 @@
-#include <pushflow/sim/degradations.h>
+#include <sim/degradations.h>
 
 #include <pushflow/planar_pose.h>
 

@@ -1,7 +1,7 @@
 #pragma once
 // Where robot and box start a trial: the box at the start point, the robot behind the pushed face, touching it.
 
-#include <pushflow/sim/world_config.h>
+#include <sim/world_config.h>
 
 #include <Eigen/Core>
 

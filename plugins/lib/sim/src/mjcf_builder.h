@@ -1,8 +1,8 @@
 #pragma once
 // Writes the MJCF (MuJoCo XML) of the pushing world from a config. Internal to the sim library.
 
-#include <pushflow/sim/box_model.h>
-#include <pushflow/sim/world_config.h>
+#include <sim/box_model.h>
+#include <sim/world_config.h>
 
 #include <string>
 

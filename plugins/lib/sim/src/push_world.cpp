@@ -1,7 +1,7 @@
-#include <pushflow/sim/push_world.h>
+#include <sim/push_world.h>
 
-#include <pushflow/sim/box_model.h>
-#include <pushflow/sim/seeded_random.h>
+#include <sim/box_model.h>
+#include <sim/seeded_random.h>
 
 #include "initial_placement.h"
 #include "mjcf_builder.h"

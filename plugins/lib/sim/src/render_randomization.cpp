@@ -1,4 +1,4 @@
-#include <pushflow/sim/render_randomization.h>
+#include <sim/render_randomization.h>
 
 #include <algorithm>
 #include <cmath>

@@ -1,4 +1,4 @@
-#include <pushflow/sim/world_config.h>
+#include <sim/world_config.h>
 
 #include <pushflow/assets.h>
 

@@ -1,8 +1,8 @@
 // The box model: texture layout, mesh geometry, PLY round trip, and the shipped assets matching the generator.
 
 #include <pushflow/assets.h>
-#include <pushflow/sim/box_model.h>
-#include <pushflow/sim/world_config.h>
+#include <sim/box_model.h>
+#include <sim/world_config.h>
 
 #include <gtest/gtest.h>
 #include <opencv2/imgcodecs.hpp>

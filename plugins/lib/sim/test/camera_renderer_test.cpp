@@ -2,11 +2,11 @@
 // order, renders are repeatable, a scene appearance changes the RGB only; the seeded appearance randomizer and the
 // seeded image degradations.
 
-#include <pushflow/sim/camera_renderer.h>
-#include <pushflow/sim/degradations.h>
-#include <pushflow/sim/push_world.h>
-#include <pushflow/sim/render_randomization.h>
-#include <pushflow/sim/seeded_random.h>
+#include <sim/camera_renderer.h>
+#include <sim/degradations.h>
+#include <sim/push_world.h>
+#include <sim/render_randomization.h>
+#include <sim/seeded_random.h>
 
 #include <gtest/gtest.h>
 #include <opencv2/core.hpp>

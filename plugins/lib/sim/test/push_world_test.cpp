@@ -1,7 +1,7 @@
 // PushWorld: base kinematics, pushing physics, trials and episodes, determinism, command checks, asset errors.
 
 #include <pushflow/assets.h>
-#include <pushflow/sim/push_world.h>
+#include <sim/push_world.h>
 
 #include <gtest/gtest.h>
 #include <mujoco/mujoco.h>

@@ -2,9 +2,9 @@
 //   make_box_assets <output folder>
 // The texture is drawn with a fixed seed, so running it again reproduces the shipped files.
 
-#include <pushflow/sim/box_model.h>
-#include <pushflow/sim/box_texture.h>
-#include <pushflow/sim/world_config.h>
+#include <sim/box_model.h>
+#include <sim/box_texture.h>
+#include <sim/world_config.h>
 
 #include <opencv2/imgcodecs.hpp>
 

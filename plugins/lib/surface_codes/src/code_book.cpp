@@ -3,7 +3,7 @@
 #include <cstring>
 #include <fstream>
 
-namespace surface_codes {
+namespace pushflow::surface_codes {
 namespace {
 
 using pushflow::Status;
@@ -131,4 +131,4 @@ Status CodeBook::read(const std::string& path, CodeBook* book) {
   return Status::Ok();
 }
 
-}  // namespace surface_codes
+}  // namespace pushflow::surface_codes

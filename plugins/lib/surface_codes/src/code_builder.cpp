@@ -5,7 +5,7 @@
 #include <algorithm>
 #include <numeric>
 
-namespace surface_codes {
+namespace pushflow::surface_codes {
 namespace {
 
 Eigen::Vector3d mean_of(const std::vector<Eigen::Vector3f>& points, const uint32_t* indices, size_t count) {
@@ -90,4 +90,4 @@ std::vector<uint32_t> assign_surface_codes(const std::vector<Eigen::Vector3f>& p
   return class_of_point;
 }
 
-}  // namespace surface_codes
+}  // namespace pushflow::surface_codes

@@ -1,6 +1,6 @@
 #include "surface_codes/code_map.h"
 
-namespace surface_codes {
+namespace pushflow::surface_codes {
 
 std::vector<cv::Mat> class_map_to_channels(const cv::Mat& class_map, int levels) {
   std::vector<cv::Mat> channels;
@@ -35,4 +35,4 @@ pushflow::Status split_blob_channels(const cv::Mat& blob, std::vector<cv::Mat>* 
   return pushflow::Status::Ok();
 }
 
-}  // namespace surface_codes
+}  // namespace pushflow::surface_codes

@@ -1,6 +1,6 @@
 #include "surface_codes/code_map_decoder.h"
 
-namespace surface_codes {
+namespace pushflow::surface_codes {
 
 pushflow::Status decode_code_map(const std::vector<cv::Mat>& channels, const RoiGeometry& roi, const CodeBook& book,
                                  const CodeMapDecodeOptions& options, pushflow::msg::Correspondences* out,
@@ -49,4 +49,4 @@ pushflow::Status decode_code_map(const std::vector<cv::Mat>& channels, const Roi
   return pushflow::Status::Ok();
 }
 
-}  // namespace surface_codes
+}  // namespace pushflow::surface_codes

@@ -4,7 +4,7 @@
 
 #include <limits>
 
-namespace surface_codes {
+namespace pushflow::surface_codes {
 namespace {
 
 NearestPointIndex index_of_class_points(const CodeBook& book) {
@@ -90,4 +90,4 @@ RenderedCodeMap CodeMapRenderer::render(const Eigen::Isometry3d& T_C_O, const Pi
   return out;
 }
 
-}  // namespace surface_codes
+}  // namespace pushflow::surface_codes

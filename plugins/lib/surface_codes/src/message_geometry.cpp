@@ -2,7 +2,7 @@
 
 #include <cmath>
 
-namespace surface_codes {
+namespace pushflow::surface_codes {
 
 using pushflow::Status;
 
@@ -19,4 +19,4 @@ Status camera_from_msg(const pushflow::msg::CameraInfo& info, PinholeCamera* cam
   return Status::Ok();
 }
 
-}  // namespace surface_codes
+}  // namespace pushflow::surface_codes

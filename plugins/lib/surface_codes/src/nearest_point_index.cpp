@@ -4,7 +4,7 @@
 #include <limits>
 #include <numeric>
 
-namespace surface_codes {
+namespace pushflow::surface_codes {
 
 NearestPointIndex::NearestPointIndex(std::vector<Eigen::Vector3f> points, std::vector<int> ids)
     : points_(std::move(points)), ids_(std::move(ids)), split_axis_(points_.size(), 0) {
@@ -71,4 +71,4 @@ int NearestPointIndex::nearest(const Eigen::Vector3f& query) const {
   return ids_[best];
 }
 
-}  // namespace surface_codes
+}  // namespace pushflow::surface_codes

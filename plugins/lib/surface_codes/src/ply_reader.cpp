@@ -8,7 +8,7 @@
 #include <fstream>
 #include <sstream>
 
-namespace surface_codes {
+namespace pushflow::surface_codes {
 namespace {
 
 using pushflow::Status;
@@ -221,4 +221,4 @@ Status read_ply_mesh(const std::string& path, double metres_per_unit, TriangleMe
   return Status::Ok();
 }
 
-}  // namespace surface_codes
+}  // namespace pushflow::surface_codes

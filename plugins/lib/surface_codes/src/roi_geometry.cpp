@@ -2,7 +2,7 @@
 
 #include <cmath>
 
-namespace surface_codes {
+namespace pushflow::surface_codes {
 
 RoiGeometry RoiGeometry::from_square(double left, double top, double side_px, int size) {
   RoiGeometry g;
@@ -39,4 +39,4 @@ Eigen::Vector2d RoiGeometry::map_cell_centre_in_image(int col, int row, int map_
   return to_image({stride * col + offset, stride * row + offset});
 }
 
-}  // namespace surface_codes
+}  // namespace pushflow::surface_codes

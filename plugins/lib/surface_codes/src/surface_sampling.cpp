@@ -5,7 +5,7 @@
 #include <algorithm>
 #include <random>
 
-namespace surface_codes {
+namespace pushflow::surface_codes {
 
 std::vector<Eigen::Vector3f> sample_surface_points(const TriangleMesh& mesh, int64_t count, uint64_t seed) {
   std::vector<double> cumulative_area;
@@ -41,4 +41,4 @@ std::vector<Eigen::Vector3f> sample_surface_points(const TriangleMesh& mesh, int
   return points;
 }
 
-}  // namespace surface_codes
+}  // namespace pushflow::surface_codes

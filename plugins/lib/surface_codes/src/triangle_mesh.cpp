@@ -2,7 +2,7 @@
 
 #include <Eigen/Geometry>
 
-namespace surface_codes {
+namespace pushflow::surface_codes {
 
 Eigen::Vector3d TriangleMesh::min_corner_m() const {
   Eigen::Vector3d lo = vertices_m.front();
@@ -33,4 +33,4 @@ double TriangleMesh::surface_area_m2() const {
   return area;
 }
 
-}  // namespace surface_codes
+}  // namespace pushflow::surface_codes

@@ -10,7 +10,7 @@
 
 #include <fstream>
 
-namespace surface_codes {
+namespace pushflow::surface_codes {
 namespace {
 
 struct BuiltCodes {
@@ -117,9 +117,9 @@ TEST(CodeBook, TruncatedBookIsTheBookOfTheCoarseCodes) {
 }
 
 }  // namespace
-}  // namespace surface_codes
+}  // namespace pushflow::surface_codes
 
-namespace surface_codes {
+namespace pushflow::surface_codes {
 namespace {
 
 TEST(ShippedCodeBook, CoversTheShippedBoxWithSixteenFullLevels) {
@@ -142,4 +142,4 @@ TEST(ShippedCodeBook, CoversTheShippedBoxWithSixteenFullLevels) {
 }
 
 }  // namespace
-}  // namespace surface_codes
+}  // namespace pushflow::surface_codes

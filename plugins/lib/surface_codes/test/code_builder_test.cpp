@@ -9,7 +9,7 @@
 #include <map>
 #include <random>
 
-namespace surface_codes {
+namespace pushflow::surface_codes {
 namespace {
 
 std::vector<Eigen::Vector3f> random_points(size_t n, uint64_t seed) {
@@ -97,4 +97,4 @@ TEST(SurfaceSampling, IsAreaWeighted) {
 }
 
 }  // namespace
-}  // namespace surface_codes
+}  // namespace pushflow::surface_codes

@@ -4,7 +4,7 @@
 
 #include <gtest/gtest.h>
 
-namespace surface_codes {
+namespace pushflow::surface_codes {
 namespace {
 
 // A 4-level book whose class c sits at (c, 2c, 3c) mm; class 5 is empty.
@@ -116,4 +116,4 @@ TEST(CodeMap, ClassMapToChannelsPutsTheMostSignificantBitFirst) {
 }
 
 }  // namespace
-}  // namespace surface_codes
+}  // namespace pushflow::surface_codes

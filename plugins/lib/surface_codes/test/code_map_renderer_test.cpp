@@ -8,7 +8,7 @@
 
 #include <gtest/gtest.h>
 
-namespace surface_codes {
+namespace pushflow::surface_codes {
 namespace {
 
 class CodeMapRendererTest : public ::testing::Test {
@@ -76,4 +76,4 @@ TEST_F(CodeMapRendererTest, BoxBehindTheCameraIsNotSeen) {
 }
 
 }  // namespace
-}  // namespace surface_codes
+}  // namespace pushflow::surface_codes

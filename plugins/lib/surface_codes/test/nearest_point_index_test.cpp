@@ -4,7 +4,7 @@
 
 #include <random>
 
-namespace surface_codes {
+namespace pushflow::surface_codes {
 namespace {
 
 TEST(NearestPointIndex, AgreesWithBruteForce) {
@@ -33,4 +33,4 @@ TEST(NearestPointIndex, EmptyIndexAnswersMinusOne) {
 }
 
 }  // namespace
-}  // namespace surface_codes
+}  // namespace pushflow::surface_codes

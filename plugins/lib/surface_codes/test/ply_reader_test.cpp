@@ -8,7 +8,7 @@
 #include <cstring>
 #include <fstream>
 
-namespace surface_codes {
+namespace pushflow::surface_codes {
 namespace {
 
 std::string temp_path(const std::string& name) { return ::testing::TempDir() + "/" + name; }
@@ -92,4 +92,4 @@ TEST(PlyReader, ErrorsNameTheFileAndTheProblem) {
 }
 
 }  // namespace
-}  // namespace surface_codes
+}  // namespace pushflow::surface_codes

@@ -2,7 +2,7 @@
 
 #include <gtest/gtest.h>
 
-namespace surface_codes {
+namespace pushflow::surface_codes {
 namespace {
 
 TEST(RoiGeometry, SquareEdgesMapToTheOuterEdgesOfTheRoiPixels) {
@@ -59,4 +59,4 @@ TEST(RoiGeometry, MessageRoundTripAndChecks) {
 }
 
 }  // namespace
-}  // namespace surface_codes
+}  // namespace pushflow::surface_codes

@@ -7,7 +7,7 @@
 #include <sstream>
 #include <string>
 
-namespace surface_codes::testing {
+namespace pushflow::surface_codes::testing {
 
 // 8 corners (corner k takes +half in axis a where bit a of k is set) and 12 outward triangles.
 inline TriangleMesh make_box_mesh(double dx_m, double dy_m, double dz_m) {
@@ -33,4 +33,4 @@ inline void write_box_ply_mm(const std::string& path, double dx_mm, double dy_mm
   out << "4 0 2 3 1\n4 4 5 7 6\n4 0 1 5 4\n4 2 6 7 3\n4 0 4 6 2\n4 1 3 7 5\n";
 }
 
-}  // namespace surface_codes::testing
+}  // namespace pushflow::surface_codes::testing

@@ -3,7 +3,7 @@
 // Travels as a C++ struct; its codec (for recording) is a flat little-endian float dump:
 //   u32 H, f32 dt_s, f32 cost, f32[2 * H] controls (column by column), f32[11 * (H + 1)] states (column by column).
 
-#include <pushflow/pnn/push_features.h>
+#include <pnn/push_features.h>
 #include <pushflow/port_type.h>
 
 #include <Eigen/Core>

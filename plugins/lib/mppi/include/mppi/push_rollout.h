@@ -15,9 +15,9 @@
 //   disagreement  * ensemble position variance (m^2)  every step: avoids pushes the model does not know
 
 #include <mppi/mppi.h>
-#include <pushflow/pnn/ensemble.h>
-#include <pushflow/pnn/propagator.h>
-#include <pushflow/pnn/robot_kinematics.h>
+#include <pnn/ensemble.h>
+#include <pnn/propagator.h>
+#include <pnn/robot_kinematics.h>
 
 #include <Eigen/Core>
 

@@ -5,7 +5,7 @@
 #include <cstddef>
 #include <vector>
 
-namespace pushflow::pnp {
+namespace pushflow::pnp_solver {
 
 // An ideal pinhole camera (no distortion): pixel = (fx X/Z + cx, fy Y/Z + cy) for a point (X, Y, Z) in the camera
 // frame (OpenCV convention: x right, y down, z forward).
@@ -47,4 +47,4 @@ class CorrespondenceSet {
   std::vector<double> x_m, y_m, z_m;  // object-frame coordinates, metres
 };
 
-}  // namespace pushflow::pnp
+}  // namespace pushflow::pnp_solver

@@ -11,7 +11,7 @@
 
 #include <array>
 
-namespace pushflow::pnp {
+namespace pushflow::pnp_solver {
 
 struct P3pPose {
   Eigen::Matrix3d R_C_O;  // rotation object -> camera
@@ -27,4 +27,4 @@ struct P3pPose {
 int solve_p3p(const std::array<Eigen::Vector3d, 3>& bearings, const std::array<Eigen::Vector3d, 3>& points,
               std::array<P3pPose, 4>* poses);
 
-}  // namespace pushflow::pnp
+}  // namespace pushflow::pnp_solver

@@ -23,7 +23,7 @@
 #include <string>
 #include <vector>
 
-namespace pushflow::pnp {
+namespace pushflow::pnp_solver {
 
 struct ScoringPoints;  // inlier_scoring.h
 
@@ -96,4 +96,4 @@ class PnpRansac {
   std::vector<int> previous_inliers_;
 };
 
-}  // namespace pushflow::pnp
+}  // namespace pushflow::pnp_solver

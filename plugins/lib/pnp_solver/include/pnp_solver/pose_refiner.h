@@ -9,7 +9,7 @@
 
 #include <Eigen/Core>
 
-namespace pushflow::pnp {
+namespace pushflow::pnp_solver {
 
 struct RefineStats {
   int iterations = 0;     // accepted and rejected LM steps taken
@@ -28,4 +28,4 @@ RefineStats refine_pose_lm(const PinholeCamera& camera, const double* u, const d
                            const double* y, const double* z, int n, int max_iterations, Eigen::Matrix3d* R_C_O,
                            Eigen::Vector3d* t_C_O);
 
-}  // namespace pushflow::pnp
+}  // namespace pushflow::pnp_solver

@@ -13,7 +13,7 @@
 #include <random>
 #include <vector>
 
-namespace pushflow::pnp {
+namespace pushflow::pnp_solver {
 
 struct SyntheticSceneSpec {
   int num_points = 2000;
@@ -121,4 +121,4 @@ inline double translation_error_m(const Eigen::Isometry3d& a, const Eigen::Isome
   return (a.translation() - b.translation()).norm();
 }
 
-}  // namespace pushflow::pnp
+}  // namespace pushflow::pnp_solver

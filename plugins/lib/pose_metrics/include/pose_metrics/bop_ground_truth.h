@@ -17,7 +17,7 @@
 #include <string>
 #include <vector>
 
-namespace pushflow::metrics {
+namespace pushflow::pose_metrics {
 
 struct GtPose {
   int im_id = 0;
@@ -56,4 +56,4 @@ Status read_scene_camera(const std::string& path, std::vector<SceneCamera>* came
 // im_id -> visib_fract of each annotated instance, in scene_gt.json's order.
 Status read_scene_gt_visib_fract(const std::string& path, std::map<int, std::vector<double>>* visib_fract);
 
-}  // namespace pushflow::metrics
+}  // namespace pushflow::pose_metrics

@@ -18,7 +18,7 @@
 #include <string>
 #include <vector>
 
-namespace pushflow::metrics {
+namespace pushflow::pose_metrics {
 
 struct BopResult {
   int scene_id = 0;
@@ -56,4 +56,4 @@ class BopResultsWriter {
 Status read_bop_results(std::istream& in, const std::string& source, std::vector<BopResult>* results);
 Status read_bop_results_file(const std::string& path, std::vector<BopResult>* results);
 
-}  // namespace pushflow::metrics
+}  // namespace pushflow::pose_metrics

@@ -3,7 +3,7 @@
 
 #include <vector>
 
-namespace pushflow::metrics {
+namespace pushflow::pose_metrics {
 
 struct Box2d {
   double x0 = 0.0, y0 = 0.0;  // top-left corner, pixels
@@ -17,4 +17,4 @@ double box_iou(const Box2d& a, const Box2d& b);
 // Mean IoU over pairs (a[i], b[i]); 0 for empty lists. Sizes must match (the shorter one is used).
 double mean_iou(const std::vector<Box2d>& a, const std::vector<Box2d>& b);
 
-}  // namespace pushflow::metrics
+}  // namespace pushflow::pose_metrics

@@ -14,7 +14,7 @@
 #include <string>
 #include <vector>
 
-namespace pushflow::metrics {
+namespace pushflow::pose_metrics {
 
 struct BoxRecord {
   int scene_id = 0;
@@ -39,4 +39,4 @@ Status read_scene_gt_boxes(const std::string& scene_gt_path, const std::string& 
 double mean_iou_of_records(const std::vector<BoxRecord>& estimates, const std::vector<BoxRecord>& ground_truth,
                            int scene_id, int obj_id, int* matched);
 
-}  // namespace pushflow::metrics
+}  // namespace pushflow::pose_metrics

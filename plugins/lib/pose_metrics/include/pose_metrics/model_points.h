@@ -11,7 +11,7 @@
 #include <string>
 #include <vector>
 
-namespace pushflow::metrics {
+namespace pushflow::pose_metrics {
 
 // `count` points spread uniformly over the mesh surface (area-weighted triangles, fixed seed: the same points on
 // every run). A coarse CAD model such as a box has only its corners as vertices, and an average over corners alone
@@ -27,4 +27,4 @@ double model_diameter(const PlyModel& model);
 Status load_model_points_m(const std::string& ply_path, int count, std::vector<Eigen::Vector3d>* points_m,
                            double* diameter_m);
 
-}  // namespace pushflow::metrics
+}  // namespace pushflow::pose_metrics

@@ -10,7 +10,7 @@
 #include <string>
 #include <vector>
 
-namespace pushflow::metrics {
+namespace pushflow::pose_metrics {
 
 struct PlyModel {
   std::vector<Eigen::Vector3d> vertices;         // in the file's units (millimetres for BOP models)
@@ -24,4 +24,4 @@ Status read_ply(const std::string& path, PlyModel* model);
 // Writes an ASCII PLY with vertices and triangles only (for tests and for tools that export sampled points).
 Status write_ply(const std::string& path, const PlyModel& model);
 
-}  // namespace pushflow::metrics
+}  // namespace pushflow::pose_metrics

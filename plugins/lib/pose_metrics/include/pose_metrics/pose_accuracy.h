@@ -13,7 +13,7 @@
 
 #include <vector>
 
-namespace pushflow::metrics {
+namespace pushflow::pose_metrics {
 
 // ADD in the units of the points and translations.
 double add_error(const Eigen::Isometry3d& T_estimate, const Eigen::Isometry3d& T_truth,
@@ -36,4 +36,4 @@ inline double bop_add_recall(const std::vector<double>& errors, double diameter)
   return recall_below(errors, 0.1 * diameter);
 }
 
-}  // namespace pushflow::metrics
+}  // namespace pushflow::pose_metrics

@@ -14,7 +14,7 @@
 #include <string>
 #include <vector>
 
-namespace pushflow::metrics {
+namespace pushflow::pose_metrics {
 
 struct InstanceEvaluation {
   int im_id = 0;
@@ -52,4 +52,4 @@ PoseSummary summarize(const std::vector<InstanceEvaluation>& instances, int scen
 std::string summary_to_json(const PoseSummary& summary);
 Status write_summary_json(const std::string& path, const PoseSummary& summary);
 
-}  // namespace pushflow::metrics
+}  // namespace pushflow::pose_metrics

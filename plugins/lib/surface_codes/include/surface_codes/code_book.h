@@ -21,7 +21,7 @@
 #include <string>
 #include <vector>
 
-namespace surface_codes {
+namespace pushflow::surface_codes {
 
 class CodeBook {
  public:
@@ -58,4 +58,4 @@ class CodeBook {
   uint64_t sampling_seed_ = 0;
 };
 
-}  // namespace surface_codes
+}  // namespace pushflow::surface_codes

@@ -8,7 +8,7 @@
 #include <cstdint>
 #include <vector>
 
-namespace surface_codes {
+namespace pushflow::surface_codes {
 
 struct CodeBuildOptions {
   int levels = 16;          // bits per code; 2^levels classes
@@ -27,4 +27,4 @@ void split_balanced_two_means(const std::vector<Eigen::Vector3f>& points, uint32
 std::vector<uint32_t> assign_surface_codes(const std::vector<Eigen::Vector3f>& points,
                                            const CodeBuildOptions& options);
 
-}  // namespace surface_codes
+}  // namespace pushflow::surface_codes

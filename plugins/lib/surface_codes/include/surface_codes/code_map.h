@@ -12,7 +12,7 @@
 
 #include <vector>
 
-namespace surface_codes {
+namespace pushflow::surface_codes {
 
 // Sentinel of a class map cell that shows no object.
 inline constexpr int kNoClass = -1;
@@ -24,4 +24,4 @@ std::vector<cv::Mat> class_map_to_channels(const cv::Mat& class_map, int levels)
 // cv::dnn::Net::forward returns). The views share the blob's memory, so the blob must outlive them.
 pushflow::Status split_blob_channels(const cv::Mat& blob, std::vector<cv::Mat>* channels);
 
-}  // namespace surface_codes
+}  // namespace pushflow::surface_codes

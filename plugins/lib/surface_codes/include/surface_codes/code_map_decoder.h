@@ -12,7 +12,7 @@
 
 #include <vector>
 
-namespace surface_codes {
+namespace pushflow::surface_codes {
 
 struct CodeMapDecodeOptions {
   float mask_threshold = 0.5f;  // mask values above it are object cells
@@ -34,4 +34,4 @@ pushflow::Status decode_code_map(const std::vector<cv::Mat>& channels, const Roi
                                  const CodeMapDecodeOptions& options, pushflow::msg::Correspondences* out,
                                  CodeMapDecodeStats* stats = nullptr);
 
-}  // namespace surface_codes
+}  // namespace pushflow::surface_codes

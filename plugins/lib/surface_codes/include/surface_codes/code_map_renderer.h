@@ -12,7 +12,7 @@
 #include <Eigen/Geometry>
 #include <opencv2/core.hpp>
 
-namespace surface_codes {
+namespace pushflow::surface_codes {
 
 struct RenderedCodeMap {
   cv::Mat class_map;        // CV_32SC1, the class of the surface seen by each cell, kNoClass where none
@@ -40,4 +40,4 @@ class CodeMapRenderer {
   NearestPointIndex index_;
 };
 
-}  // namespace surface_codes
+}  // namespace pushflow::surface_codes

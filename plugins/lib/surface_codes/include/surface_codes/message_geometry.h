@@ -10,7 +10,7 @@
 
 #include <string>
 
-namespace surface_codes {
+namespace pushflow::surface_codes {
 
 // Ideal pinhole intrinsics (no distortion), pixel-centre convention of roi_geometry.h.
 struct PinholeCamera {
@@ -26,4 +26,4 @@ struct PinholeCamera {
 
 pushflow::Status camera_from_msg(const pushflow::msg::CameraInfo& info, PinholeCamera* camera);
 
-}  // namespace surface_codes
+}  // namespace pushflow::surface_codes

@@ -6,7 +6,7 @@
 #include <cstdint>
 #include <vector>
 
-namespace surface_codes {
+namespace pushflow::surface_codes {
 
 class NearestPointIndex {
  public:
@@ -27,4 +27,4 @@ class NearestPointIndex {
   std::vector<uint8_t> split_axis_;
 };
 
-}  // namespace surface_codes
+}  // namespace pushflow::surface_codes

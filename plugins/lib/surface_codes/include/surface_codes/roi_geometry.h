@@ -18,7 +18,7 @@
 
 #include <Eigen/Core>
 
-namespace surface_codes {
+namespace pushflow::surface_codes {
 
 struct RoiGeometry {
   double x0 = 0;     // image x of the centre of RoI pixel (0, 0)
@@ -48,4 +48,4 @@ struct RoiGeometry {
   double side_px() const { return size * scale; }
 };
 
-}  // namespace surface_codes
+}  // namespace pushflow::surface_codes

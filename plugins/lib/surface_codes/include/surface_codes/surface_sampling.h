@@ -8,10 +8,10 @@
 #include <cstdint>
 #include <vector>
 
-namespace surface_codes {
+namespace pushflow::surface_codes {
 
 // Draws `count` points uniformly over the surface area (a triangle is picked with probability proportional to its
 // area, then a point uniformly inside it). The same seed gives the same points. Degenerate triangles get none.
 std::vector<Eigen::Vector3f> sample_surface_points(const TriangleMesh& mesh, int64_t count, uint64_t seed);
 
-}  // namespace surface_codes
+}  // namespace pushflow::surface_codes

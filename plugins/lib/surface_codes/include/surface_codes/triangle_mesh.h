@@ -9,7 +9,7 @@
 #include <string>
 #include <vector>
 
-namespace surface_codes {
+namespace pushflow::surface_codes {
 
 struct TriangleMesh {
   std::vector<Eigen::Vector3d> vertices_m;            // object frame O, metres
@@ -32,4 +32,4 @@ struct TriangleMesh {
 // file and the problem.
 pushflow::Status read_ply_mesh(const std::string& path, double metres_per_unit, TriangleMesh* mesh);
 
-}  // namespace surface_codes
+}  // namespace pushflow::surface_codes

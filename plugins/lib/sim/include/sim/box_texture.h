@@ -3,7 +3,7 @@
 // differ on every face (so a pose estimator can tell the faces apart), handle holes on the short faces and a band of
 // packing tape over the top seam. Deterministic for a given seed.
 
-#include <pushflow/sim/box_model.h>
+#include <sim/box_model.h>
 
 #include <opencv2/core.hpp>
 

@@ -17,7 +17,7 @@
 // Loading checks every count against sane limits, every value for finiteness, and that nothing is missing or left
 // over, and says what is wrong and where.
 
-#include "pushflow/pnn/ensemble.h"
+#include "pnn/ensemble.h"
 
 #include <pushflow/status.h>
 

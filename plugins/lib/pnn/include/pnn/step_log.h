@@ -6,7 +6,7 @@
 // robot and object state at t_s (W frame; object velocities in W) and the command applied during [t_s, t_s + dt).
 // Reading splits the rows into trajectories: runs of one episode whose consecutive stamps are dt apart.
 
-#include "pushflow/pnn/push_features.h"
+#include "pnn/push_features.h"
 
 #include <pushflow/status.h>
 

@@ -1,7 +1,7 @@
 #pragma once
 // The robot side of a rollout: a differential-drive base moves as a unicycle and tracks its command.
 
-#include "pushflow/pnn/push_features.h"
+#include "pnn/push_features.h"
 
 namespace pushflow::pnn {
 

@@ -11,9 +11,9 @@
 // Particles are the columns of a StateBatch: particle (slot k, sample s) is column k * num_samples + s, so every
 // member's batch is a block of num_samples columns and goes through one GEMM per layer.
 
-#include "pushflow/pnn/ensemble.h"
-#include "pushflow/pnn/normal_sampler.h"
-#include "pushflow/pnn/push_features.h"
+#include "pnn/ensemble.h"
+#include "pnn/normal_sampler.h"
+#include "pnn/push_features.h"
 
 #include <string>
 #include <vector>

@@ -2,8 +2,8 @@
 // Optional, seeded imperfections for the simulated sensors: camera noise, motion blur, defocus blur and exposure
 // changes for the images; Gaussian noise for the motion-capture pose streams. All are off by default (zero settings).
 
-#include <pushflow/sim/push_world.h>
-#include <pushflow/sim/seeded_random.h>
+#include <sim/push_world.h>
+#include <sim/seeded_random.h>
 #include <pushflow/status.h>
 
 #include <opencv2/core.hpp>

@@ -1,7 +1,7 @@
 #pragma once
 // Turning a msg::PushState into the model's state column, refusing states no controller should act on.
 
-#include "pushflow/pnn/push_features.h"
+#include "pnn/push_features.h"
 
 #include <pushflow/pushflow.h>
 

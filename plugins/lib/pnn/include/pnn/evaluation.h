@@ -6,8 +6,8 @@
 // logged one. steps = 1 is the one-step error. The robot either replays its logged states (the model alone is
 // judged) or is rolled out with unicycle kinematics from the start state, as the controller's rollouts do.
 
-#include "pushflow/pnn/ensemble.h"
-#include "pushflow/pnn/step_log.h"
+#include "pnn/ensemble.h"
+#include "pnn/step_log.h"
 
 #include <vector>
 

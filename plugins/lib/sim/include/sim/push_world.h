@@ -22,7 +22,7 @@
 // Threading: thread-compatible (one thread at a time). Not copyable.
 
 #include <pushflow/planar_pose.h>
-#include <pushflow/sim/world_config.h>
+#include <sim/world_config.h>
 #include <pushflow/status.h>
 
 #include <Eigen/Core>

@@ -9,8 +9,8 @@
 //   logvar = min_logvar + softplus(logvar - min_logvar)
 // Inputs and targets are standardized with normalizers stored in the model.
 
-#include "pushflow/pnn/mlp.h"
-#include "pushflow/pnn/push_features.h"
+#include "pnn/mlp.h"
+#include "pnn/push_features.h"
 
 #include <Eigen/Core>
 

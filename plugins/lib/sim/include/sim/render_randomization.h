@@ -11,7 +11,7 @@
 //
 // Every part is off by default (neutral settings give the model's own look, bit for bit).
 
-#include <pushflow/sim/seeded_random.h>
+#include <sim/seeded_random.h>
 #include <pushflow/status.h>
 
 #include <Eigen/Core>

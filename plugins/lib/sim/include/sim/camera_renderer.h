@@ -19,8 +19,8 @@
 // Threading: an OpenGL context is used by one thread at a time; render() makes it current on the calling thread,
 // so calls may come from different threads as long as they do not overlap.
 
-#include <pushflow/sim/push_world.h>
-#include <pushflow/sim/render_randomization.h>
+#include <sim/push_world.h>
+#include <sim/render_randomization.h>
 #include <pushflow/status.h>
 
 #include <opencv2/core.hpp>

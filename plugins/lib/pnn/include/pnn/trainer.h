@@ -4,8 +4,8 @@
 // (logvar_bound_weight * (sum max_logvar - sum min_logvar)). Each member sees its own bootstrap resample of the
 // training set, which is what makes the members disagree where data is thin.
 
-#include "pushflow/pnn/ensemble.h"
-#include "pushflow/pnn/step_log.h"
+#include "pnn/ensemble.h"
+#include "pnn/step_log.h"
 
 #include <cstdint>
 #include <random>
