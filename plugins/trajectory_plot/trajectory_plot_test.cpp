@@ -14,6 +14,7 @@
 #include <filesystem>
 #include <fstream>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace pushflow::trajectory_plot {
@@ -51,6 +52,17 @@ void run_push(TrajectoryPlotNode& node, FakeProcessContext& ctx) {
   }
 }
 
+// One whole push through a node writing into `dir`, with these parameters set.
+void push_into(const fs::path& dir, const std::vector<std::pair<std::string, ParamValue>>& params = {}) {
+  TrajectoryPlotNode node;
+  FakeProcessContext ctx(node);
+  ctx.set_param("out_dir", dir.string());
+  for (const auto& [name, value] : params) ctx.set_param(name, value);
+  ASSERT_TRUE(node.open(ctx).ok());
+  run_push(node, ctx);
+  ASSERT_TRUE(node.close(ctx).ok());
+}
+
 TEST(TrajectoryPlotNode, TheRobotDrivesItAndTheRestIsSampled) {
   TrajectoryPlotNode node;
   const NodeContract& c = node.contract();
@@ -63,12 +75,7 @@ TEST(TrajectoryPlotNode, TheRobotDrivesItAndTheRestIsSampled) {
 
 TEST(TrajectoryPlotNode, DrawsThePushFromAboveAndSavesOneFrameInN) {
   const fs::path dir = fresh_dir("draws");
-  TrajectoryPlotNode node;
-  FakeProcessContext ctx(node);
-  ctx.set_param("out_dir", dir.string());
-  ASSERT_TRUE(node.open(ctx).ok());
-  run_push(node, ctx);
-  ASSERT_TRUE(node.close(ctx).ok());
+  push_into(dir);
 
   // 20 images, one in 5 saved.
   for (int i = 0; i < 4; ++i) {
@@ -97,13 +104,7 @@ TEST(TrajectoryPlotNode, DrawsThePushFromAboveAndSavesOneFrameInN) {
 
 TEST(TrajectoryPlotNode, SavesNoFramesWhenToldNot) {
   const fs::path dir = fresh_dir("no_frames");
-  TrajectoryPlotNode node;
-  FakeProcessContext ctx(node);
-  ctx.set_param("out_dir", dir.string());
-  ctx.set_param("save_every_n_images", int64_t{0});
-  ASSERT_TRUE(node.open(ctx).ok());
-  run_push(node, ctx);
-  ASSERT_TRUE(node.close(ctx).ok());
+  push_into(dir, {{"save_every_n_images", int64_t{0}}});
   EXPECT_TRUE(fs::is_empty(dir / "frames"));
   EXPECT_TRUE(fs::exists(dir / "trajectory.png"));
   fs::remove_all(dir);
@@ -111,13 +112,7 @@ TEST(TrajectoryPlotNode, SavesNoFramesWhenToldNot) {
 
 TEST(TrajectoryPlotNode, WritesThePathsAsCsvWhenAsked) {
   const fs::path dir = fresh_dir("csv");
-  TrajectoryPlotNode node;
-  FakeProcessContext ctx(node);
-  ctx.set_param("out_dir", dir.string());
-  ctx.set_param("csv", true);
-  ASSERT_TRUE(node.open(ctx).ok());
-  run_push(node, ctx);
-  ASSERT_TRUE(node.close(ctx).ok());
+  push_into(dir, {{"csv", true}});
   std::ifstream in(dir / "trajectory.csv");
   std::string header, line, last;
   ASSERT_TRUE(std::getline(in, header));
@@ -131,12 +126,7 @@ TEST(TrajectoryPlotNode, WritesThePathsAsCsvWhenAsked) {
 
 TEST(TrajectoryPlotNode, WritesNoCsvByDefault) {
   const fs::path dir = fresh_dir("no_csv");
-  TrajectoryPlotNode node;
-  FakeProcessContext ctx(node);
-  ctx.set_param("out_dir", dir.string());
-  ASSERT_TRUE(node.open(ctx).ok());
-  run_push(node, ctx);
-  ASSERT_TRUE(node.close(ctx).ok());
+  push_into(dir);
   EXPECT_FALSE(fs::exists(dir / "trajectory.csv"));
   fs::remove_all(dir);
 }
