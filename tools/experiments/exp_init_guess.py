@@ -53,7 +53,9 @@ def run(runner, size, tiny=False):
         "Thesis (Figure 9, real robot): no gain from the vision loop's predictions (9a); with the MoCap baseline's "
         "predictions the estimate improves at every iteration count (9b).",
     ]
-    return c.write_outputs(runner.out_dir, "Experiment 3: the prediction as PnP's initial guess (thesis Figure 9)",
+    title = ("Experiment 3: the prediction as PnP's initial guess (thesis Figure 9); SIM clock, estimator compute "
+             "charged (MEASURED)")
+    return c.write_outputs(runner.out_dir, title,
                            notes, c.markdown_table(["loop", "initial guess"] + sweep.HEADER, rows),
                            c.clean_nan({**c.header(size, runner), "points": points, "figures": [fig],
                                         "trials": [t.as_json() for t in trials]}))

@@ -45,7 +45,8 @@ def run(runner, size, tiny=False):
         "150 iterations took 34 ms of RANSAC/PnP; the prediction is worst below 25 iterations and degrades again "
         "as the estimator slows.",
     ]
-    return c.write_outputs(runner.out_dir, "Experiment 2: RANSAC/PnP iterations (thesis Figure 8)", notes,
+    title = "Experiment 2: RANSAC/PnP iterations (thesis Figure 8); SIM clock, estimator compute charged (MEASURED)"
+    return c.write_outputs(runner.out_dir, title, notes,
                            c.markdown_table(sweep.HEADER, rows),
                            c.clean_nan({**c.header(size, runner, {"graph": GRAPH}),
                                         "points": {str(k): v for k, v in points.items()},
