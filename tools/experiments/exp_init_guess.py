@@ -7,7 +7,6 @@ The iteration sweep of experiment 2, with and without the guess (pnp.use_initial
 Both charge the estimator's compute to the SIM clock.
 """
 
-import math
 import os
 
 import common as c

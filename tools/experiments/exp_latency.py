@@ -3,9 +3,7 @@
 every node's compute time (p50 and p99) and of the end-to-end latencies the graph's profiler section names.
 """
 
-import math
 import os
-import shutil
 
 import common as c
 
