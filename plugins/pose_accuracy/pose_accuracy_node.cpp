@@ -44,7 +44,7 @@ PoseAccuracy::PoseAccuracy() {
   bind_param("obj_id", &options_.obj_id, "obj_id of the CSV rows", {0, 1e9});
 }
 
-Status PoseAccuracy::open(Context& ctx) {
+Status PoseAccuracy::open(Context&) {
   std::string model_path;
   PF_RETURN_IF_ERROR(resolve_path(options_.model, &model_path).prepend("parameter 'model': "));
   PF_RETURN_IF_ERROR(pose_metrics::load_model_points_m(model_path, 1000, &points_m_, &diameter_m_)

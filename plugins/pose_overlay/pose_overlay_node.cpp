@@ -48,7 +48,7 @@ PoseOverlayNode::PoseOverlayNode() {
              {0, 4096});
 }
 
-Status PoseOverlayNode::open(Context& ctx) {
+Status PoseOverlayNode::open(Context&) {
   std::string path;
   PF_RETURN_IF_ERROR(resolve_path(options_.model, &path));
   surface_codes::TriangleMesh mesh;

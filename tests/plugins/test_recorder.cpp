@@ -22,7 +22,7 @@ class TestRecorder : public Node {
     bind_param("fail_at_value", &options_.fail_at_value, "return an error when input a carries this value",
                {-1, 1e12});
   }
-  Status open(Context& ctx) override {
+  Status open(Context&) override {
     out_.open(options_.path);
     PF_CHECK(out_.good()) << "cannot write " << options_.path;
     return Status::Ok();
