@@ -229,17 +229,20 @@ def seeds_text(trials):
 
 
 def ranges(seeds):
-    out, start, prev = [], None, None
-    for s in seeds:
-        if start is None:
-            start = prev = s
-        elif s == prev + 1:
-            prev = s
+    """Sorted seeds as runs: '10000-10009', '10000-10034 every 2nd' (the goals alternate), '10000,10005'."""
+    out, i = [], 0
+    while i < len(seeds):
+        j = i
+        step = seeds[i + 1] - seeds[i] if i + 1 < len(seeds) else 0
+        if step in (1, 2):
+            while j + 1 < len(seeds) and seeds[j + 1] - seeds[j] == step:
+                j += 1
+        if j - i >= 2 or (step == 1 and j > i):
+            out.append(f"{seeds[i]}-{seeds[j]}" + (" every 2nd" if step == 2 else ""))
         else:
-            out.append(f"{start}" if start == prev else f"{start}-{prev}")
-            start = prev = s
-    if start is not None:
-        out.append(f"{start}" if start == prev else f"{start}-{prev}")
+            j = i
+            out.append(str(seeds[i]))
+        i = j + 1
     return ",".join(out)
 
 
