@@ -119,42 +119,51 @@ void amend_input(const graph::Input& patch, graph::Input* in) {
   if (patch.back_edge()) in->set_back_edge(true);
 }
 
+// Sets parameter `p` of node `index`: the value of the same key is replaced, or the parameter is added.
+void set_param(const graph::Param& p, const SourceLocation& where, int index, GraphFile* file) {
+  graph::Node* node = file->graph.mutable_node(index);
+  for (int j = 0; j < node->param_size(); ++j) {
+    if (node->param(j).key() != p.key()) continue;
+    node->mutable_param(j)->set_value(p.value());
+    file->param_locations[index][j] = where;
+    return;
+  }
+  *node->add_param() = p;
+  file->param_locations[index].push_back(where);
+}
+
+// Applies `patch` to the input of node `index` on the patch's port: amended (amend_input) when wired, added when not,
+// removed with `disconnect: true`.
+Status patch_input(const graph::Input& patch, const SourceLocation& where, int index, GraphFile* file) {
+  graph::Node* node = file->graph.mutable_node(index);
+  std::vector<SourceLocation>& locations = file->input_locations[index];
+  for (int j = 0; j < node->input_size(); ++j) {
+    if (node->input(j).port() != patch.port()) continue;
+    if (patch.disconnect()) {
+      node->mutable_input()->DeleteSubrange(j, 1);
+      locations.erase(locations.begin() + j);
+    } else {
+      amend_input(patch, node->mutable_input(j));
+      locations[j] = where;
+    }
+    return Status::Ok();
+  }
+  if (patch.disconnect()) {
+    return StatusBuilder() << where.str() << ": node '" << node->name() << "': input '" << patch.port()
+                           << "': disconnect: true, but it is not wired in " << file->path;
+  }
+  *node->add_input() = patch;
+  locations.push_back(where);
+  return Status::Ok();
+}
+
 // Amends base node `b` with overlay node `o` (which names no plugin).
 Status amend_node(const GraphFile& overlay, int o, GraphFile* base, int b) {
   const graph::Node& patch = overlay.graph.node(o);
+  for (int k = 0; k < patch.param_size(); ++k) set_param(patch.param(k), overlay.param_locations[o][k], b, base);
+  for (int k = 0; k < patch.input_size(); ++k)
+    PF_RETURN_IF_ERROR(patch_input(patch.input(k), overlay.input_locations[o][k], b, base));
   graph::Node* node = base->graph.mutable_node(b);
-  for (int k = 0; k < patch.param_size(); ++k) {
-    int found = -1;
-    for (int j = 0; j < node->param_size(); ++j)
-      if (node->param(j).key() == patch.param(k).key()) found = j;
-    if (found < 0) {
-      *node->add_param() = patch.param(k);
-      base->param_locations[b].push_back(overlay.param_locations[o][k]);
-    } else {
-      node->mutable_param(found)->set_value(patch.param(k).value());
-      base->param_locations[b][found] = overlay.param_locations[o][k];
-    }
-  }
-  for (int k = 0; k < patch.input_size(); ++k) {
-    int found = -1;
-    for (int j = 0; j < node->input_size(); ++j)
-      if (node->input(j).port() == patch.input(k).port()) found = j;
-    if (patch.input(k).disconnect()) {
-      if (found < 0) {
-        return StatusBuilder() << overlay.input_locations[o][k].str() << ": node '" << patch.name() << "': input '"
-                               << patch.input(k).port() << "': disconnect: true, but it is not wired in "
-                               << base->path;
-      }
-      node->mutable_input()->DeleteSubrange(found, 1);
-      base->input_locations[b].erase(base->input_locations[b].begin() + found);
-    } else if (found < 0) {
-      *node->add_input() = patch.input(k);
-      base->input_locations[b].push_back(overlay.input_locations[o][k]);
-    } else {
-      amend_input(patch.input(k), node->mutable_input(found));
-      base->input_locations[b][found] = overlay.input_locations[o][k];
-    }
-  }
   if (patch.max_concurrency() != 0) node->set_max_concurrency(patch.max_concurrency());
   if (patch.max_rate_hz() != 0) node->set_max_rate_hz(patch.max_rate_hz());
   if (patch.has_charge()) *node->mutable_charge() = patch.charge();
@@ -261,24 +270,8 @@ Status override_input(const std::string& port, const std::string& field, const s
                               "back_edge, queue.capacity, queue.overflow, disconnect): "
                            << errors.text();
   }
-  graph::Node* n = file->graph.mutable_node(node_index);
-  for (int j = 0; j < n->input_size(); ++j) {
-    if (n->input(j).port() != port) continue;
-    if (patch.disconnect()) {
-      n->mutable_input()->DeleteSubrange(j, 1);
-      file->input_locations[node_index].erase(file->input_locations[node_index].begin() + j);
-      return Status::Ok();
-    }
-    amend_input(patch, n->mutable_input(j));
-    file->input_locations[node_index][j] = where;
-    return Status::Ok();
-  }
-  if (patch.disconnect())
-    return StatusBuilder() << where.str() << ": node '" << n->name() << "' has no wired input '" << port << "'";
   patch.set_port(port);
-  *n->add_input() = patch;
-  file->input_locations[node_index].push_back(where);
-  return Status::Ok();
+  return patch_input(patch, where, node_index, file);
 }
 
 }  // namespace
@@ -326,17 +319,10 @@ Status apply_override(const std::string& assignment, GraphFile* file) {
     }
     if (const size_t field_dot = key.find('.'); field_dot != std::string::npos)
       return override_input(key.substr(0, field_dot), key.substr(field_dot + 1), value, where, i, file);
-    for (int k = 0; k < n->param_size(); ++k) {
-      if (n->param(k).key() == key) {
-        n->mutable_param(k)->set_value(value);
-        file->param_locations[i][k] = where;
-        return Status::Ok();
-      }
-    }
-    graph::Param* p = n->add_param();
-    p->set_key(key);
-    p->set_value(value);
-    file->param_locations[i].push_back(where);
+    graph::Param p;
+    p.set_key(key);
+    p.set_value(value);
+    set_param(p, where, i, file);
     return Status::Ok();
   }
   std::ostringstream names;
