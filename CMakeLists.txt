@@ -14,6 +14,29 @@ option(PUSHFLOW_WERROR "Treat compiler warnings as errors" OFF)
 option(PUSHFLOW_BUILD_TESTS "Build the test suite" ON)
 # For quick partial builds: a list of plugin, library and tool folder names to build (empty = all).
 set(PUSHFLOW_ONLY "" CACHE STRING "Build only these plugin/lib/tool folders (semicolon list; empty = all)")
+# Sanitizer builds (`make sanitize`): every target of the project, tests and plugins included, is compiled and linked
+# with -fsanitize=<list>, e.g. address,undefined or thread. The runtime options and suppressions are in
+# tools/sanitizers/ (the Makefile passes them through ASAN_OPTIONS, UBSAN_OPTIONS and TSAN_OPTIONS).
+set(PUSHFLOW_SANITIZE "" CACHE STRING "Build with these sanitizers (-fsanitize= list: address,undefined or thread)")
+# Fuzz harnesses (tests/fuzz, `make fuzz`): libFuzzer needs clang; everything is instrumented for coverage and built
+# with PUSHFLOW_SANITIZE (address,undefined unless set otherwise).
+option(PUSHFLOW_FUZZ "Build the libFuzzer harnesses in tests/fuzz (needs clang)" OFF)
+if(PUSHFLOW_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "PUSHFLOW_FUZZ needs clang (libFuzzer): configure with -DCMAKE_CXX_COMPILER=clang++ "
+      "-DCMAKE_C_COMPILER=clang")
+  endif()
+  if(NOT PUSHFLOW_SANITIZE)
+    set(PUSHFLOW_SANITIZE address,undefined)
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link)
+endif()
+if(PUSHFLOW_SANITIZE)
+  # Frame pointers and debug info keep the reports' stacks readable; UBSan reports stay recoverable so that its suppression file applies
+  # (UBSAN_OPTIONS=halt_on_error=1 makes every report that is not suppressed fatal).
+  add_compile_options(-fsanitize=${PUSHFLOW_SANITIZE} -fno-omit-frame-pointer -g)
+  add_link_options(-fsanitize=${PUSHFLOW_SANITIZE})
+endif()
 
 # Everything the project builds lands in one tree so plugins are found next to the CLI.
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
@@ -26,6 +49,8 @@ find_package(Protobuf REQUIRED)
 find_package(spdlog REQUIRED)
 find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs calib3d dnn)
 find_package(Threads REQUIRED)
+# ROS 1, optional: PUSHFLOW_HAVE_ROS and pushflow::ros (the ROS plugins build only where it is found).
+include(cmake/pushflow_ros.cmake)
 
 # Warnings apply to project code only (targets opt in through pushflow_warnings).
 add_library(pushflow_warnings INTERFACE)
@@ -54,6 +79,9 @@ add_subdirectory(plugins)
 add_subdirectory(tools)
 if(PUSHFLOW_BUILD_TESTS)
   add_subdirectory(tests)
+endif()
+if(PUSHFLOW_FUZZ)
+  add_subdirectory(tests/fuzz)
 endif()
 
 # Install rules, pushflowConfig.cmake and pushflow.pc (plugins outside the tree build against an installed pushflow).
