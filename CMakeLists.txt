@@ -32,8 +32,8 @@ if(PUSHFLOW_FUZZ)
   add_compile_options(-fsanitize=fuzzer-no-link)
 endif()
 if(PUSHFLOW_SANITIZE)
-  # Frame pointers and debug info keep the reports' stacks readable; UBSan reports stay recoverable so that its suppression file applies
-  # (UBSAN_OPTIONS=halt_on_error=1 makes every report that is not suppressed fatal).
+  # Frame pointers and debug info keep the reports' stacks readable. UBSan reports stay recoverable so that its
+  # suppression file applies (UBSAN_OPTIONS=halt_on_error=1 makes every report that is not suppressed fatal).
   add_compile_options(-fsanitize=${PUSHFLOW_SANITIZE} -fno-omit-frame-pointer -g)
   add_link_options(-fsanitize=${PUSHFLOW_SANITIZE})
 endif()
@@ -55,8 +55,8 @@ include(cmake/pushflow_ros.cmake)
 # Warnings apply to project code only (targets opt in through pushflow_warnings).
 add_library(pushflow_warnings INTERFACE)
 # -Wno-maybe-uninitialized: GCC 12 reports false positives inside its own AVX-512 headers under Eigen with
-# -march=native (GCC bug 105593).
-target_compile_options(pushflow_warnings INTERFACE -Wall -Wextra -Wno-maybe-uninitialized
+# -march=native (GCC bug 105593); clang (the fuzz build) has no such option.
+target_compile_options(pushflow_warnings INTERFACE -Wall -Wextra $<$<CXX_COMPILER_ID:GNU>:-Wno-maybe-uninitialized>
   $<$<BOOL:${PUSHFLOW_WERROR}>:-Werror>)
 if(PUSHFLOW_NATIVE AND CMAKE_BUILD_TYPE STREQUAL "Release")
   target_compile_options(pushflow_warnings INTERFACE -march=native)
