@@ -1,0 +1,1 @@
+pushflow_add_plugin(NAME blind_motion NODE_SOURCES blind_motion_node.cpp TEST blind_motion_test.cpp)

@@ -1,0 +1,374 @@
+#!/usr/bin/python3
+"""The fault soak: many randomised trials of the pushing loops with a fault_injector on one edge, each checked, and
+a table of how each fault kind went.
+
+The graphs are graphs/soak_vision.pbtxt (camera edge, the zebrapose CNN reads the pixels) and
+graphs/soak_mocap.pbtxt (motion-capture edge into the state estimator). Each graph's experiment sweeps (goal x
+`fault.fault` preset) give its combinations; trial i runs combination i mod (number of combinations, both graphs
+interleaved) on seed SEED + i, so every trial has its own initial conditions and its own fault pattern. A trial is
+one `pushflow run GRAPH --set executor.seed=S --set world.goal=G --set mppi.goal=G --set fault.fault=K --profile P`
+in its own process group, and it passes when:
+
+  finished   exit code 0 within --timeout-s of wall time (else: crash, a signal or an error exit; or hang, killed)
+  clean      nothing of its process group is left running afterwards
+  not blind  blind.blind_motion_max_s (the longest the robot kept moving after its last valid estimate) is at most
+             the world's cmd_timeout_s + braking time (max(v_max/a_max, w_max/alpha_max)) + 5 servo time constants
+             + two pose periods, with the world's parameters as `pushflow inspect sim_world` reports them
+  counted    every packet the fault node received is accounted for: received = dropped_random + dropped_burst +
+             (emitted + held_at_close - duplicated); the edge out of it carries exactly `emitted` packets and refuses
+             exactly `emitted_out_of_order` of them as stamp_decreased; the edge into it carries `received`
+
+The table adds, per fault kind, the success rate (world.success; trials cut short by --duration have none), what
+was dropped or corrupted and why, the queue drops on the faulty edge, and the downstream rejections: the estimator's
+malformed poses, outliers and restarts, and frames PnP turned into no pose (pnp invocations minus poses out).
+
+  tools/soak/soak.py                       1000 trials, experiments_output/soak/
+  tools/soak/soak.py --trials 10 --duration 6 --jobs 2 --out /tmp/soak_tiny     the ctest's size
+
+exit codes: 0 every trial passed, 1 bad command line, 3 a trial failed a check (listed), 4 a graph did not validate
+"""
+
+import argparse
+import json
+import os
+import re
+import shutil
+import signal
+import subprocess
+import sys
+import time
+from concurrent.futures import ThreadPoolExecutor
+
+REPO = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+sys.path.insert(0, os.path.join(REPO, "tools", "experiments"))
+import common as c  # noqa: E402
+
+DEFAULT_GRAPHS = ("graphs/soak_vision.pbtxt", "graphs/soak_mocap.pbtxt")
+EXIT_OK, EXIT_USAGE, EXIT_CHECK_FAILED, EXIT_INVALID = 0, 1, 3, 4
+FAULT_EDGES = {"image": "image_out", "pose": "pose_out"}
+
+
+class Parser(argparse.ArgumentParser):
+    def error(self, message):
+        self.print_usage(sys.stderr)
+        print(f"{self.prog}: error: {message}", file=sys.stderr)
+        sys.exit(EXIT_USAGE)
+
+
+def sweep_values(graph_path, key):
+    """The values of the experiment sweep that sets `key` in a graph file (protobuf text, read by pattern)."""
+    text = open(os.path.join(REPO, graph_path)).read()
+    for block in re.findall(r"sweep\s*\{([^}]*)\}", text):
+        if re.search(r'key:\s*"' + re.escape(key) + '"', block):
+            return re.findall(r'values:\s*"([^"]*)"', block)
+    return []
+
+
+def world_defaults(pushflow, env):
+    """The world's parameters that bound how long a robot may move without commands, from `pushflow inspect`."""
+    out = subprocess.run([pushflow, "inspect", "sim_world", "--markdown"], cwd=REPO, env=env, text=True,
+                         stdout=subprocess.PIPE, stderr=subprocess.PIPE, check=True).stdout
+    p = {}
+    for name in ("cmd_timeout_s", "v_max_mps", "a_max_mps2", "w_max_radps", "alpha_max_radps2", "pose_hz"):
+        m = re.search(r"\| `" + name + r"` \| \w+ \| `([^`]*)` \|", out)
+        if not m:
+            raise SystemExit(f"soak.py: `pushflow inspect sim_world` lists no default for {name}")
+        p[name] = float(m.group(1))
+    return p
+
+
+def blind_bound_s(w, servo_time_constant_s=0.02):
+    braking = max(w["v_max_mps"] / w["a_max_mps2"], w["w_max_radps"] / w["alpha_max_radps2"])
+    return w["cmd_timeout_s"] + braking + 5 * servo_time_constant_s + 2.0 / w["pose_hz"]
+
+
+def edge(profile, frm=None, to=None):
+    for e in profile.get("edges", []):
+        if (frm is None or e["from"] == frm) and (to is None or e["to"] == to):
+            return e
+    return None
+
+
+def fault_edges(profile):
+    """The edge into the fault node and the edges out of it."""
+    into = [e for e in profile.get("edges", []) if e["to"].startswith("fault.")]
+    out = [e for e in profile.get("edges", []) if e["from"].startswith("fault.")]
+    return into, out
+
+
+def run_trial(t, args, env, bound_s):
+    cmd = [args.pushflow, "run", t["graph"], "--quiet", "--set", f"executor.seed={t['seed']}",
+           "--set", f"world.goal={t['goal']}", "--set", f"mppi.goal={t['goal']}", "--set", f"fault.fault={t['fault']}",
+           "--profile", t["profile"]]
+    if args.duration:
+        cmd += ["--duration", str(args.duration)]
+    for p in args.plugin_path:
+        cmd += ["--plugin-path", p]
+    t["command"] = " ".join(cmd)
+    start = time.monotonic()
+    proc = subprocess.Popen(cmd, cwd=REPO, env=env, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+                            start_new_session=True, preexec_fn=(lambda: os.nice(args.nice)) if args.nice else None)
+    try:
+        _, stderr = proc.communicate(timeout=args.timeout_s)
+        t["hang"] = False
+    except subprocess.TimeoutExpired:
+        os.killpg(proc.pid, signal.SIGKILL)
+        _, stderr = proc.communicate()
+        t["hang"] = True
+    t["wall_s"] = round(time.monotonic() - start, 2)
+    t["exit"] = proc.returncode
+    t["crash"] = not t["hang"] and proc.returncode != 0
+    try:  # the process group must be gone: no thread or child of the run outlives it
+        os.killpg(proc.pid, 0)
+        t["left_running"] = True
+        os.killpg(proc.pid, signal.SIGKILL)
+    except ProcessLookupError:
+        t["left_running"] = False
+    t["stderr_tail"] = "\n".join(stderr.strip().splitlines()[-5:]) if (t["crash"] or t["hang"]) else ""
+    t["problems"] = []
+    if t["hang"]:
+        t["problems"].append(f"hang: killed after {args.timeout_s} s")
+    if t["crash"]:
+        t["problems"].append(f"crash: exit {proc.returncode}")
+    if t["left_running"]:
+        t["problems"].append("left processes running")
+    if t["hang"] or t["crash"] or not os.path.exists(t["profile"]):
+        t["metrics"], t["end"] = {}, "failed"
+        return t
+    profile = json.load(open(t["profile"]))
+    m = profile.get("metrics", {})
+    t["metrics"] = m
+    t["end_reason"] = profile.get("end_reason", "")
+    t["end"] = c.end_category(t["end_reason"]) if "trial" in t["end_reason"] else "cut short"
+    blind = m.get("blind.blind_motion_max_s")
+    if blind is None:
+        t["problems"].append("no blind_motion_max_s recorded")
+    elif blind > bound_s:
+        t["problems"].append(f"drove blind: moved {blind:.3f} s after the last valid estimate (bound {bound_s:.3f} s)")
+    t["problems"] += accounting_problems(profile, m)
+    into, out = fault_edges(profile)
+    t["fault_edge_queue_drops"] = sum(v for e in out for k, v in e["drops"].items() if k != "stamp_decreased")
+    t["fault_edge_queue_drop_reasons"] = {k: v for e in out for k, v in e["drops"].items() if k != "stamp_decreased"}
+    pnp = next((n for n in profile.get("nodes", []) if n["name"] == "pnp"), None)
+    pnp_out = edge(profile, "pnp.object_pose", "switch.vision")
+    t["pnp_no_pose"] = pnp["invocations"] - pnp_out["packets"] if pnp and pnp_out else None
+    return t
+
+
+def accounting_problems(profile, m):
+    f = {k[len("fault."):]: int(v) for k, v in m.items() if k.startswith("fault.")}
+    if "received" not in f:
+        return ["the fault node recorded no counters"]
+    problems = []
+    kept = f["emitted"] + f["held_at_close"] - f["duplicated"]
+    if f["received"] != f["dropped_random"] + f["dropped_burst"] + kept:
+        problems.append(f"fault counters do not add up: received {f['received']} != dropped {f['dropped_random']} + "
+                        f"{f['dropped_burst']} + kept {kept}")
+    into, out = fault_edges(profile)
+    if len(into) != 1 or not out:
+        return problems + [f"expected one edge into the fault node and at least one out, got {len(into)} / {len(out)}"]
+    taken = into[0]["packets"] - sum(into[0]["drops"].values())
+    if taken != f["received"]:
+        problems.append(f"edge {into[0]['from']} -> {into[0]['to']} delivered {taken} packets, the fault node "
+                        f"received {f['received']}")
+    for e in out:
+        if e["packets"] != f["emitted"]:
+            problems.append(f"edge {e['from']} -> {e['to']} carried {e['packets']} packets, the fault node emitted "
+                            f"{f['emitted']}")
+        refused = e["drops"].get("stamp_decreased", 0)
+        if refused != f["emitted_out_of_order"]:
+            problems.append(f"edge {e['from']} -> {e['to']} refused {refused} packets as stamp_decreased, the fault "
+                            f"node emitted {f['emitted_out_of_order']} out of order")
+    return problems
+
+
+def plan(args):
+    combos = []
+    per_graph = []
+    for g in args.graphs:
+        goals = sweep_values(g, "world.goal") or ["5,0"]
+        faults = sweep_values(g, "fault.fault")
+        if not faults:
+            raise SystemExit(f"soak.py: {g} has no experiment sweep over fault.fault")
+        per_graph.append([(g, k, goal) for k in faults for goal in goals])
+    # Interleave the graphs so that a short soak still covers both.
+    for i in range(max(len(p) for p in per_graph)):
+        for p in per_graph:
+            if i < len(p):
+                combos.append(p[i])
+    trials = []
+    for i in range(args.trials):
+        g, k, goal = combos[i % len(combos)]
+        trials.append({"index": i, "graph": g, "fault": k, "goal": goal, "seed": args.seed + i,
+                       "profile": os.path.join(args.out, "runs", f"{i:04d}.profile.json")})
+    return trials
+
+
+def snapshot_build(args):
+    """Copies the CLI, its libraries and the plugins into OUT/build, so that a rebuild of the tree during a long soak
+    cannot change (or half-link) what runs. Returns the environment to run them with (and sets args.pushflow and
+    args.plugin_path to the copies)."""
+    src = os.path.dirname(os.path.dirname(os.path.abspath(args.pushflow)))
+    dst = os.path.join(args.out, "build")
+    for sub in ("bin", "lib", "plugins"):
+        os.makedirs(os.path.join(dst, sub), exist_ok=True)
+    shutil.copy2(args.pushflow, os.path.join(dst, "bin", "pushflow"))
+    for sub in ("lib", "plugins"):
+        for name in os.listdir(os.path.join(src, sub)):
+            if name.endswith(".so"):
+                shutil.copy2(os.path.join(src, sub, name), os.path.join(dst, sub, name))
+    for extra in args.plugin_path:  # plugins built elsewhere go beside the tree's, and win
+        for name in os.listdir(extra):
+            if name.endswith(".so"):
+                shutil.copy2(os.path.join(extra, name), os.path.join(dst, "plugins", name))
+    # The shared assets (box model, code book, PNN model) as committed, for the same reason.
+    assets = os.path.join(dst, "assets")
+    shutil.rmtree(assets, ignore_errors=True)
+    os.makedirs(assets)
+    archive = subprocess.run(["git", "archive", "HEAD", "plugins/assets"], cwd=REPO, stdout=subprocess.PIPE,
+                             check=True).stdout
+    subprocess.run(["tar", "-x", "-C", assets, "--strip-components=2"], input=archive, check=True)
+    args.pushflow = os.path.join(dst, "bin", "pushflow")
+    args.plugin_path = [os.path.join(dst, "plugins")]
+    env = dict(os.environ)
+    env["PUSHFLOW_ASSETS_DIR"] = assets
+    env["LD_LIBRARY_PATH"] = os.path.join(dst, "lib") + (":" + env["LD_LIBRARY_PATH"] if env.get("LD_LIBRARY_PATH")
+                                                         else "")
+    return env
+
+
+def fmt_counts(d):
+    return ", ".join(f"{k} {v}" for k, v in d.items() if v) or "-"
+
+
+def summarize(trials, bound_s):
+    groups = {}
+    for t in trials:
+        groups.setdefault((os.path.basename(t["graph"]).replace(".pbtxt", ""), t["fault"]), []).append(t)
+    rows, summary = [], []
+    fault_keys = ("dropped_random", "dropped_burst", "delayed", "duplicated", "reordered", "stamp_backwards",
+                  "black_frames", "noise_block_frames", "nan_poses", "non_unit_quaternions")
+    for (graph, fault), ts in sorted(groups.items()):
+        ok = [t for t in ts if not t["problems"]]
+        judged = [t for t in ts if "world.success" in t["metrics"]]
+        succ = sum(t["metrics"]["world.success"] for t in judged)
+
+        def total(key):
+            return int(sum(t["metrics"].get(key, 0) for t in ts))
+        faults = {k: total("fault." + k) for k in fault_keys}
+        refused = total("fault.emitted_out_of_order")
+        queue = {}
+        for t in ts:
+            for k, v in t.get("fault_edge_queue_drop_reasons", {}).items():
+                queue[k] = queue.get(k, 0) + v
+        rejected = {"malformed": total("estimator.malformed_poses"), "outliers": total("estimator.outliers_rejected"),
+                    "restarts": total("estimator.restarts")}
+        no_pose = [t["pnp_no_pose"] for t in ts if t.get("pnp_no_pose") is not None]
+        if no_pose:
+            rejected["pnp no pose"] = sum(no_pose)
+        blind = [t["metrics"]["blind.blind_motion_max_s"] for t in ts if "blind.blind_motion_max_s" in t["metrics"]]
+        gaps = [t["metrics"]["blind.estimate_gap_max_s"] for t in ts if "blind.estimate_gap_max_s" in t["metrics"]]
+        seeds = c.ranges(sorted(t["seed"] for t in ts))
+        row = [graph, fault, len(ts), f"{len(ok)}/{len(ts)}",
+               f"{int(succ)}/{len(judged)} ({100.0 * succ / len(judged):.0f}%)" if judged else "-",
+               sum(t.get("crash", False) for t in ts), sum(t.get("hang", False) for t in ts),
+               sum(t.get("left_running", False) for t in ts),
+               f"{max(blind):.3f}" if blind else "-", f"{max(gaps):.2f}" if gaps else "-",
+               total("fault.received"), fmt_counts(faults), refused, fmt_counts(queue), fmt_counts(rejected),
+               f"{max(t['wall_s'] for t in ts):.1f}", seeds]
+        rows.append(row)
+        summary.append({"graph": graph, "fault": fault, "trials": len(ts), "passed": len(ok), "judged": len(judged),
+                        "successes": int(succ), "crashes": row[5], "hangs": row[6], "left_running": row[7],
+                        "blind_motion_max_s": max(blind) if blind else None,
+                        "estimate_gap_max_s": max(gaps) if gaps else None, "received": total("fault.received"),
+                        "faults": faults, "refused_out_of_order": refused, "queue_drops": queue,
+                        "downstream_rejections": rejected, "seeds": seeds})
+    header = ["graph", "fault", "trials", "checks passed", "success", "crash", "hang", "left running",
+              f"max blind motion (s, bound {bound_s:.3f})", "max estimate gap (s)", "packets into the fault",
+              "dropped / changed by the fault, by kind", "refused by the runtime: stamp_decreased",
+              "queue drops after the fault", "rejected downstream", "max wall (s)", "seeds"]
+    return c.markdown_table(header, rows), summary
+
+
+def main(argv=None):
+    p = Parser(prog="soak.py", description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    p.add_argument("--trials", type=int, default=1000, help="trials in all, over both graphs (default 1000)")
+    p.add_argument("--out", metavar="DIR", default=os.path.join(REPO, "experiments_output", "soak"),
+                   help="output folder (default experiments_output/soak)")
+    p.add_argument("--graphs", nargs="+", default=list(DEFAULT_GRAPHS), metavar="GRAPH",
+                   help="soak graphs, relative to the repository root (default: both)")
+    p.add_argument("--seed", type=int, default=c.REPORT_SEED, help="seed of trial 0 (default 10000)")
+    p.add_argument("--duration", type=float, default=0, help="override executor.duration_s (0: the graph's)")
+    p.add_argument("--timeout-s", type=float, default=120, help="wall-time bound of one trial (default 120 s)")
+    p.add_argument("--jobs", type=int, default=1, help="trials run at once (default 1)")
+    p.add_argument("--nice", type=int, default=10, help="niceness of the runs (default 10)")
+    p.add_argument("--pushflow", metavar="BIN", default=c.DEFAULT_PUSHFLOW)
+    p.add_argument("--plugin-path", action="append", default=[], metavar="DIR",
+                   help="also load plugins from DIR (they replace the tree's of the same name)")
+    p.add_argument("--no-snapshot", action="store_true",
+                   help="run the build tree's binaries in place instead of a copy in OUT/build")
+    args = p.parse_args(argv)
+    if args.trials < 1 or args.jobs < 1 or args.timeout_s <= 0:
+        p.error("--trials, --jobs and --timeout-s must be positive")
+    args.out = os.path.abspath(args.out)
+    os.makedirs(os.path.join(args.out, "runs"), exist_ok=True)
+    env = dict(os.environ) if args.no_snapshot else snapshot_build(args)
+
+    for g in args.graphs:
+        cmd = [args.pushflow, "validate", g] + [x for d in args.plugin_path for x in ("--plugin-path", d)]
+        v = subprocess.run(cmd, cwd=REPO, env=env, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+        if v.returncode != 0:
+            print(f"soak.py: {g} does not validate:\n{v.stdout}", file=sys.stderr)
+            return EXIT_INVALID
+    world = world_defaults(args.pushflow, env)
+    bound_s = blind_bound_s(world)
+    trials = plan(args)
+    started = time.strftime("%Y-%m-%d %H:%M:%S")
+    t0 = time.monotonic()
+    done = 0
+
+    def one(t):
+        return run_trial(t, args, env, bound_s)
+
+    with ThreadPoolExecutor(max_workers=args.jobs) as pool:
+        for t in pool.map(one, trials):
+            done += 1
+            elapsed = time.monotonic() - t0
+            status = "ok" if not t["problems"] else "FAILED: " + "; ".join(t["problems"])
+            print(f"[soak {done:>4}/{len(trials)}] {os.path.basename(t['graph'])} fault={t['fault']} goal={t['goal']} "
+                  f"seed={t['seed']}: {t['end']}, {t['wall_s']:.1f} s, {status}  (elapsed "
+                  f"{c.fmt_duration(elapsed)}, ETA {c.fmt_duration(elapsed / done * (len(trials) - done))})",
+                  file=sys.stderr, flush=True)
+    runtime_s = time.monotonic() - t0
+
+    table, summary = summarize(trials, bound_s)
+    failed = [t for t in trials if t["problems"]]
+    command = "tools/soak/soak.py " + " ".join(argv if argv is not None else sys.argv[1:])
+    notes = [f"`{command.strip()}`: {len(trials)} trials over {', '.join(args.graphs)}, seeds {args.seed}.."
+             f"{args.seed + len(trials) - 1} (trial i on seed {args.seed} + i), "
+             + (f"duration cut to {args.duration} s, " if args.duration else "")
+             + f"{args.jobs} at a time, wall-time bound {args.timeout_s:.0f} s per trial.",
+             f"Blind-motion bound {bound_s:.3f} s = cmd_timeout_s {world['cmd_timeout_s']} + braking "
+             f"{max(world['v_max_mps'] / world['a_max_mps2'], world['w_max_radps'] / world['alpha_max_radps2']):.3f}"
+             f" + 5 x 0.02 s servo lag + 2 pose periods (1/{world['pose_hz']:.0f} s), from `pushflow inspect "
+             f"sim_world`.",
+             f"{len(trials) - len(failed)} of {len(trials)} trials passed every check."]
+    if failed:
+        notes.append("Failed: " + "; ".join(f"trial {t['index']} ({os.path.basename(t['graph'])} {t['fault']} seed "
+                                            f"{t['seed']}): {', '.join(t['problems'])}" for t in failed[:20]))
+    results = {"command": command.strip(), "graphs": args.graphs, "trials_total": len(trials), "seed": args.seed,
+               "duration_s": args.duration, "timeout_s": args.timeout_s, "jobs": args.jobs, "world": world,
+               "blind_bound_s": bound_s, "started": started, "runtime_s": round(runtime_s, 1),
+               "git_commit": c._git_commit(), "builds_running_at_end": c.builds_running(), "summary": summary,
+               "trials": [{k: v for k, v in t.items() if k != "stderr_tail" or v} for t in trials]}
+    md = (f"# Fault soak\n\n" + "".join(f"{n}\n\n" for n in notes) + table + "\n\n"
+          f"Ran {started} at commit {results['git_commit']}: {c.fmt_duration(runtime_s)} (min:s).\n")
+    open(os.path.join(args.out, "table.md"), "w").write(md)
+    json.dump(c.clean_nan(results), open(os.path.join(args.out, "results.json"), "w"), indent=1)
+    print(md)
+    print(f"wrote {os.path.join(args.out, 'table.md')} and results.json", file=sys.stderr)
+    return EXIT_CHECK_FAILED if failed else EXIT_OK
+
+
+if __name__ == "__main__":
+    sys.exit(main())
