@@ -34,6 +34,8 @@ PnpNode::PnpNode() {
 }
 
 Status PnpNode::open(Context& ctx) {
+  frames_ = 0;
+  no_pose_.clear();
   solver_options_ = options_.solver;
   solver_options_.seed = ctx.seed();
   std::string error;
@@ -108,7 +110,9 @@ Status PnpNode::process(ProcessContext& ctx) {
   const pnp_solver::PinholeCamera intrinsics{camera->fx(), camera->fy(), camera->cx(), camera->cy()};
   solver_.solve(points_, intrinsics, solver_options_, have_guess ? &guess : nullptr, &result_);
 
+  ++frames_;
   if (!result_.ok()) {
+    ++no_pose_[to_string(result_.status)];
     ctx.log().warn("no pose at t={} ns ({} correspondences): {}: {}", ctx.stamp_ns(), points_.size(),
                    to_string(result_.status), result_.message);
     emit_status(ctx, 0);
@@ -120,6 +124,20 @@ Status PnpNode::process(ProcessContext& ctx) {
   msg::Scalar rms;
   rms.set_value(result_.rms_px);
   ctx.emit(reprojection_rms_px_, std::move(rms));
+  return Status::Ok();
+}
+
+Status PnpNode::close(Context& ctx) {
+  int64_t no_pose = 0;
+  for (const auto& [reason, n] : no_pose_) {
+    no_pose += n;
+    std::string name = "no_pose_" + reason;
+    for (char& ch : name)
+      if (ch == ' ' || ch == '-') ch = '_';
+    ctx.record_metric(name, static_cast<double>(n));
+  }
+  ctx.record_metric("frames", static_cast<double>(frames_));
+  ctx.record_metric("no_pose", static_cast<double>(no_pose));
   return Status::Ok();
 }
 

@@ -15,7 +15,8 @@
 //
 // On failure (too few or degenerate correspondences, NaNs, no consensus) no pose is emitted, the reason is logged,
 // and status carries 0. That is data, not a node error: process() still returns ok. A missing camera_info is an
-// error, since nothing can be solved without intrinsics.
+// error, since nothing can be solved without intrinsics. Metrics recorded at close: frames, no_pose (frames without
+// a pose) and no_pose_<reason> per failure reason (too_few_correspondences, non_finite_input, no_consensus, ...).
 //
 // Threading: the node reuses its solver's scratch buffers across frames, so keep max_concurrency at 1.
 //
@@ -33,6 +34,9 @@
 
 #include <pushflow/pushflow.h>
 
+#include <map>
+#include <string>
+
 namespace pushflow::pnp {
 
 class PnpNode : public Node {
@@ -46,6 +50,7 @@ class PnpNode : public Node {
   const Options& options() const { return options_; }
   Status open(Context& ctx) override;
   Status process(ProcessContext& ctx) override;
+  Status close(Context& ctx) override;
 
   // Typed handles, for tests that drive the node through a test double of the context.
   InputPort<msg::Correspondences> correspondences_port() const { return correspondences_; }
@@ -73,6 +78,8 @@ class PnpNode : public Node {
   pnp_solver::PnpRansac solver_;
   pnp_solver::PnpResult result_;
   pnp_solver::CorrespondenceSet points_;  // reused frame after frame
+  int64_t frames_ = 0;
+  std::map<std::string, int64_t> no_pose_;  // frames without a pose, by the solver's reason
 };
 
 }  // namespace pushflow::pnp

@@ -223,6 +223,22 @@ TEST_F(PnpNodeTest, NaNsGiveNoPose) {
   expect_no_pose(ctx_, "non-finite");
 }
 
+TEST_F(PnpNodeTest, FramesWithoutAPoseAreCountedByReasonAtClose) {
+  msg::Correspondences nan_pairs = to_message(scene_.points);
+  nan_pairs.mutable_pair(7)->set_u(std::numeric_limits<double>::quiet_NaN());
+  ctx_.set_input("correspondences", nan_pairs, kStamp);
+  ASSERT_TRUE(open_and_process().ok());
+  ctx_.set_input("correspondences", msg::Correspondences(), kStamp + 1);
+  ASSERT_TRUE(node_.process(ctx_).ok());
+  ctx_.set_input("correspondences", to_message(scene_.points), kStamp + 2);
+  ASSERT_TRUE(node_.process(ctx_).ok());
+  ASSERT_TRUE(node_.close(ctx_).ok());
+  EXPECT_EQ(ctx_.metrics().at("frames"), 3);
+  EXPECT_EQ(ctx_.metrics().at("no_pose"), 2);
+  EXPECT_EQ(ctx_.metrics().at("no_pose_non_finite_input"), 1);
+  EXPECT_EQ(ctx_.metrics().at("no_pose_too_few_correspondences"), 1);
+}
+
 TEST_F(PnpNodeTest, DegenerateSetsGiveNoPose) {
   msg::Correspondences pairs;
   for (int i = 0; i < 100; ++i) {

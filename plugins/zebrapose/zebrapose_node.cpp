@@ -115,6 +115,8 @@ Status ZebraPoseNode::process(ProcessContext& ctx) {
 Status ZebraPoseNode::close(Context& ctx) {
   ctx.log().info("{} RoIs, {} without correspondences, {:.1f} pairs per RoI on average", rois_, empty_,
                  rois_ > empty_ ? static_cast<double>(pairs_) / (rois_ - empty_) : 0.0);
+  ctx.record_metric("rois", static_cast<double>(rois_));
+  ctx.record_metric("rois_without_correspondences", static_cast<double>(empty_));
   return Status::Ok();
 }
 
