@@ -1,0 +1,9 @@
+# The fault soak (tools/soak/soak.py: Python from Debian, no build step). soak_tiny runs ten trials of the soak
+# graphs, cut to 6 s each, two at a time, and fails when a trial crashes, hangs, leaves processes behind, drives
+# blind or loses count of a packet (about 20 s on two cores). Label `soak`: `ctest -L soak`.
+if(PUSHFLOW_BUILD_TESTS AND (NOT PUSHFLOW_ONLY OR "pushflow" IN_LIST PUSHFLOW_ONLY))
+  add_test(NAME soak_tiny
+           COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/soak.py --trials 10 --duration 6 --jobs 2
+                   --timeout-s 60 --pushflow $<TARGET_FILE:pushflow> --out ${CMAKE_CURRENT_BINARY_DIR}/tiny)
+  set_tests_properties(soak_tiny PROPERTIES LABELS soak TIMEOUT 150)
+endif()
