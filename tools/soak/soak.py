@@ -20,7 +20,8 @@ in its own process group, and it passes when:
 
 The table adds, per fault kind, the success rate (world.success; trials cut short by --duration have none), what
 was dropped or corrupted and why, the queue drops on the faulty edge, and the downstream rejections: the estimator's
-malformed poses, outliers and restarts, and frames PnP turned into no pose (pnp invocations minus poses out).
+malformed poses, outliers and restarts, the RoIs the CNN found no correspondences in, and the frames PnP turned
+into no pose.
 
   tools/soak/soak.py                       1000 trials, experiments_output/soak/
   tools/soak/soak.py --trials 10 --duration 6 --jobs 2 --out /tmp/soak_tiny     the ctest's size
@@ -149,9 +150,11 @@ def run_trial(t, args, env, bound_s):
     into, out = fault_edges(profile)
     t["fault_edge_queue_drops"] = sum(v for e in out for k, v in e["drops"].items() if k != "stamp_decreased")
     t["fault_edge_queue_drop_reasons"] = {k: v for e in out for k, v in e["drops"].items() if k != "stamp_decreased"}
+    # Frames PnP turned into no pose: its own count, or (from a build whose pnp records none) its invocations
+    # minus the poses it sent on.
     pnp = next((n for n in profile.get("nodes", []) if n["name"] == "pnp"), None)
     pnp_out = edge(profile, "pnp.object_pose", "switch.vision")
-    t["pnp_no_pose"] = pnp["invocations"] - pnp_out["packets"] if pnp and pnp_out else None
+    t["pnp_no_pose"] = m.get("pnp.no_pose", pnp["invocations"] - pnp_out["packets"] if pnp and pnp_out else None)
     return t
 
 
@@ -266,6 +269,8 @@ def summarize(trials, bound_s):
         no_pose = [t["pnp_no_pose"] for t in ts if t.get("pnp_no_pose") is not None]
         if no_pose:
             rejected["pnp no pose"] = sum(no_pose)
+        if any("codes.rois_without_correspondences" in t["metrics"] for t in ts):
+            rejected["CNN empty RoIs"] = total("codes.rois_without_correspondences")
         blind = [t["metrics"]["blind.blind_motion_max_s"] for t in ts if "blind.blind_motion_max_s" in t["metrics"]]
         gaps = [t["metrics"]["blind.estimate_gap_max_s"] for t in ts if "blind.estimate_gap_max_s" in t["metrics"]]
         seeds = c.ranges(sorted(t["seed"] for t in ts))
