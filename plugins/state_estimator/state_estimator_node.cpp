@@ -13,12 +13,13 @@ namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
-// The planar measurement (x, y, yaw) of a pose; NaN where the pose has non-finite numbers or a quaternion that is
-// no rotation (is_rotation), which the tracker rejects as malformed.
+// The planar measurement (x, y, yaw) of a pose; NaN where the pose has non-finite numbers (its height too, which the
+// plane ignores) or a quaternion that is no rotation (is_rotation), which the tracker rejects as malformed.
 Eigen::Vector3d planar_measurement(const msg::Pose& pose) {
   const auto& q = pose.orientation();
   const double yaw = is_rotation(q) ? yaw_of(Eigen::Quaterniond(q.w(), q.x(), q.y(), q.z())) : NAN;
-  return Eigen::Vector3d(pose.position().x(), pose.position().y(), yaw);
+  const double x = std::isfinite(pose.position().z()) ? pose.position().x() : NAN;
+  return Eigen::Vector3d(x, pose.position().y(), yaw);
 }
 
 }  // namespace
@@ -180,6 +181,8 @@ Status StateEstimatorNode::close(Context& ctx) {
     ctx.record_metric("outliers_rejected", static_cast<double>(c.rejected_outliers));
     ctx.record_metric("restarts", static_cast<double>(c.restarts));
     ctx.record_metric("malformed_poses", static_cast<double>(c.malformed));
+    ctx.record_metric("skipped_poses", static_cast<double>(c.skipped));
+    ctx.record_metric("states_without_robot", static_cast<double>(robot_unavailable_));
     ctx.record_metric("time_to_ready_s", first_ready_ns_ && first_measurement_ns_
                                              ? 1e-9 * static_cast<double>(*first_ready_ns_ - *first_measurement_ns_)
                                              : -1.0);

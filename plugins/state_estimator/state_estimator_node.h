@@ -19,6 +19,8 @@
 // the previous one produce no output; outliers produce the prediction at their time.
 //
 // Metrics recorded at close (for `pushflow run --trials`): outliers_rejected, restarts, malformed_poses,
+// skipped_poses (out of order, or too close to the previous one), states_without_robot (not ready for want of a
+// usable robot state),
 // time_to_ready_s (graph time from the first measurement to the first ready state; -1 if never ready).
 //
 // Example config:

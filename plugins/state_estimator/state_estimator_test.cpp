@@ -502,6 +502,32 @@ TEST_F(StateEstimatorNodeTest, MalformedPoseIsDroppedWithAWarning) {
   EXPECT_EQ(ctx.metrics().at("malformed_poses"), 2.0);
 }
 
+TEST_F(StateEstimatorNodeTest, ANonFiniteHeightIsMalformedToo) {
+  LogCapturingContext ctx(node_);
+  ASSERT_TRUE(node_.open(ctx).ok());
+  ASSERT_NE(fire(ctx, pose_msg(Vector3d(0, 0, 0), 0), 0.0), nullptr);
+  msg::Pose nan_height = pose_msg(Vector3d(0, 0, 0), ns(0.1));
+  nan_height.mutable_position()->set_z(NAN);
+  EXPECT_EQ(fire(ctx, nan_height, 0.1), nullptr);
+  ASSERT_TRUE(node_.close(ctx).ok());
+  EXPECT_EQ(ctx.metrics().at("malformed_poses"), 1.0);
+}
+
+TEST_F(StateEstimatorNodeTest, SkippedPosesAndStatesWithoutARobotStateAreCounted) {
+  LogCapturingContext ctx(node_);
+  ASSERT_TRUE(node_.open(ctx).ok());
+  ASSERT_NE(fire(ctx, pose_msg(Vector3d(0, 0, 0), ns(1.0)), 1.0), nullptr);
+  EXPECT_EQ(fire(ctx, pose_msg(Vector3d(0, 0, 0), ns(0.9)), 0.9), nullptr);  // out of order
+  EXPECT_EQ(fire(ctx, pose_msg(Vector3d(0, 0, 0), ns(1.0)), 1.0), nullptr);  // a duplicate
+  ctx.set_stamp_ns(ns(1.1));
+  ctx.set_input("object_pose", pose_msg(Vector3d(0, 0, 0), ns(1.1)), ns(1.1));
+  ctx.clear_input("robot_state");
+  ASSERT_TRUE(node_.process(ctx).ok());
+  ASSERT_TRUE(node_.close(ctx).ok());
+  EXPECT_EQ(ctx.metrics().at("skipped_poses"), 2.0);
+  EXPECT_EQ(ctx.metrics().at("states_without_robot"), 1.0);
+}
+
 TEST_F(StateEstimatorNodeTest, OutOfOrderPoseProducesNothingAndOutliersAreLoggedAtDebug) {
   LogCapturingContext ctx(node_);
   ctx.set_param("warmup_count", int64_t{0});  // a ready track keeps its prediction over an outlier
