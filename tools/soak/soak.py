@@ -20,7 +20,8 @@ in its own process group, and it passes when:
 
 The table adds, per fault kind, the success rate (world.success; trials cut short by --duration have none), what
 was dropped or corrupted and why, the queue drops on the faulty edge, and the downstream rejections: the estimator's
-malformed poses, outliers and restarts, the RoIs the CNN found no correspondences in, and the frames PnP turned
+malformed poses, outliers, restarts, skipped poses (out of order, duplicates) and states it could not make ready for
+want of a robot state of the measurement's time, the RoIs the CNN found no correspondences in, and the frames PnP turned
 into no pose.
 
   tools/soak/soak.py                       1000 trials, experiments_output/soak/
@@ -265,7 +266,8 @@ def summarize(trials, bound_s):
             for k, v in t.get("fault_edge_queue_drop_reasons", {}).items():
                 queue[k] = queue.get(k, 0) + v
         rejected = {"malformed": total("estimator.malformed_poses"), "outliers": total("estimator.outliers_rejected"),
-                    "restarts": total("estimator.restarts")}
+                    "restarts": total("estimator.restarts"), "skipped": total("estimator.skipped_poses"),
+                    "not ready, no robot state": total("estimator.states_without_robot")}
         no_pose = [t["pnp_no_pose"] for t in ts if t.get("pnp_no_pose") is not None]
         if no_pose:
             rejected["pnp no pose"] = sum(no_pose)
@@ -295,6 +297,51 @@ def summarize(trials, bound_s):
     return c.markdown_table(header, rows), summary
 
 
+def write_outputs(out_dir, results, trials, notes, table):
+    md = ("# Fault soak\n\n" + "".join(f"{n}\n\n" for n in notes) + table + "\n\n"
+          f"Ran {results['started']} at commit {results['git_commit']}: {c.fmt_duration(results['runtime_s'])} "
+          f"(min:s).\n")
+    open(os.path.join(out_dir, "table.md"), "w").write(md)
+    # The same without the per-trial metrics and profiles: small enough to keep beside the README.
+    compact = dict(results, trials=[{k: t.get(k) for k in ("index", "graph", "fault", "goal", "seed", "end", "exit",
+                                                            "wall_s", "problems")}
+                                    | {"success": t["metrics"].get("world.success"),
+                                       "blind_motion_max_s": t["metrics"].get("blind.blind_motion_max_s")}
+                                    for t in trials])
+    json.dump(c.clean_nan(compact), open(os.path.join(out_dir, "summary.json"), "w"), indent=1)
+    return md
+
+
+def retable(results_path, out_dir):
+    results = json.load(open(results_path))
+    trials = results["trials"]
+    for t in trials:
+        t.setdefault("metrics", {})
+        t.setdefault("problems", [])
+    table, results["summary"] = summarize(trials, results["blind_bound_s"])
+    os.makedirs(out_dir, exist_ok=True)
+    md = write_outputs(out_dir, results, trials, notes_of(results, trials), table)
+    print(md)
+    return EXIT_OK
+
+
+def notes_of(results, trials):
+    w, failed = results["world"], [t for t in trials if t["problems"]]
+    first = results["seed"]
+    notes = [f"`{results['command']}`: {len(trials)} trials over {', '.join(results['graphs'])}, seeds {first}.."
+             f"{first + len(trials) - 1} (trial i on seed {first} + i), "
+             + (f"duration cut to {results['duration_s']} s, " if results["duration_s"] else "")
+             + f"{results['jobs']} at a time, wall-time bound {results['timeout_s']:.0f} s per trial.",
+             f"Blind-motion bound {results['blind_bound_s']:.3f} s = cmd_timeout_s {w['cmd_timeout_s']} + braking "
+             f"{max(w['v_max_mps'] / w['a_max_mps2'], w['w_max_radps'] / w['alpha_max_radps2']):.3f}"
+             f" + 5 x 0.02 s servo lag + 2 pose periods (1/{w['pose_hz']:.0f} s), from `pushflow inspect sim_world`.",
+             f"{len(trials) - len(failed)} of {len(trials)} trials passed every check."]
+    if failed:
+        notes.append("Failed: " + "; ".join(f"trial {t['index']} ({os.path.basename(t['graph'])} {t['fault']} seed "
+                                            f"{t['seed']}): {', '.join(t['problems'])}" for t in failed[:20]))
+    return notes
+
+
 def main(argv=None):
     p = Parser(prog="soak.py", description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("--trials", type=int, default=1000, help="trials in all, over both graphs (default 1000)")
@@ -312,7 +359,11 @@ def main(argv=None):
                    help="also load plugins from DIR (they replace the tree's of the same name)")
     p.add_argument("--no-snapshot", action="store_true",
                    help="run the build tree's binaries in place instead of a copy in OUT/build")
+    p.add_argument("--retable", metavar="RESULTS_JSON",
+                   help="run nothing: write table.md and summary.json again from an earlier results.json")
     args = p.parse_args(argv)
+    if args.retable:
+        return retable(args.retable, args.out)
     if args.trials < 1 or args.jobs < 1 or args.timeout_s <= 0:
         p.error("--trials, --jobs and --timeout-s must be positive")
     args.out = os.path.abspath(args.out)
@@ -349,29 +400,15 @@ def main(argv=None):
     table, summary = summarize(trials, bound_s)
     failed = [t for t in trials if t["problems"]]
     command = "tools/soak/soak.py " + " ".join(argv if argv is not None else sys.argv[1:])
-    notes = [f"`{command.strip()}`: {len(trials)} trials over {', '.join(args.graphs)}, seeds {args.seed}.."
-             f"{args.seed + len(trials) - 1} (trial i on seed {args.seed} + i), "
-             + (f"duration cut to {args.duration} s, " if args.duration else "")
-             + f"{args.jobs} at a time, wall-time bound {args.timeout_s:.0f} s per trial.",
-             f"Blind-motion bound {bound_s:.3f} s = cmd_timeout_s {world['cmd_timeout_s']} + braking "
-             f"{max(world['v_max_mps'] / world['a_max_mps2'], world['w_max_radps'] / world['alpha_max_radps2']):.3f}"
-             f" + 5 x 0.02 s servo lag + 2 pose periods (1/{world['pose_hz']:.0f} s), from `pushflow inspect "
-             f"sim_world`.",
-             f"{len(trials) - len(failed)} of {len(trials)} trials passed every check."]
-    if failed:
-        notes.append("Failed: " + "; ".join(f"trial {t['index']} ({os.path.basename(t['graph'])} {t['fault']} seed "
-                                            f"{t['seed']}): {', '.join(t['problems'])}" for t in failed[:20]))
     results = {"command": command.strip(), "graphs": args.graphs, "trials_total": len(trials), "seed": args.seed,
                "duration_s": args.duration, "timeout_s": args.timeout_s, "jobs": args.jobs, "world": world,
                "blind_bound_s": bound_s, "started": started, "runtime_s": round(runtime_s, 1),
                "git_commit": c._git_commit(), "builds_running_at_end": c.builds_running(), "summary": summary,
                "trials": [{k: v for k, v in t.items() if k != "stderr_tail" or v} for t in trials]}
-    md = (f"# Fault soak\n\n" + "".join(f"{n}\n\n" for n in notes) + table + "\n\n"
-          f"Ran {started} at commit {results['git_commit']}: {c.fmt_duration(runtime_s)} (min:s).\n")
-    open(os.path.join(args.out, "table.md"), "w").write(md)
     json.dump(c.clean_nan(results), open(os.path.join(args.out, "results.json"), "w"), indent=1)
+    md = write_outputs(args.out, results, trials, notes_of(results, trials), table)
     print(md)
-    print(f"wrote {os.path.join(args.out, 'table.md')} and results.json", file=sys.stderr)
+    print(f"wrote {os.path.join(args.out, 'table.md')}, results.json and summary.json", file=sys.stderr)
     return EXIT_CHECK_FAILED if failed else EXIT_OK
 
 
