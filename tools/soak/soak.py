@@ -275,7 +275,8 @@ def summarize(trials, bound_s):
             rejected["CNN empty RoIs"] = total("codes.rois_without_correspondences")
         blind = [t["metrics"]["blind.blind_motion_max_s"] for t in ts if "blind.blind_motion_max_s" in t["metrics"]]
         gaps = [t["metrics"]["blind.estimate_gap_max_s"] for t in ts if "blind.estimate_gap_max_s" in t["metrics"]]
-        seeds = c.ranges(sorted(t["seed"] for t in ts))
+        seed_list = sorted(t["seed"] for t in ts)
+        seeds = c.ranges(seed_list) if len(seed_list) <= 4 else f"{len(seed_list)} in {seed_list[0]}..{seed_list[-1]}"
         row = [graph, fault, len(ts), f"{len(ok)}/{len(ts)}",
                f"{int(succ)}/{len(judged)} ({100.0 * succ / len(judged):.0f}%)" if judged else "-",
                sum(t.get("crash", False) for t in ts), sum(t.get("hang", False) for t in ts),
@@ -308,7 +309,11 @@ def write_outputs(out_dir, results, trials, notes, table):
                                     | {"success": t["metrics"].get("world.success"),
                                        "blind_motion_max_s": t["metrics"].get("blind.blind_motion_max_s")}
                                     for t in trials])
-    json.dump(c.clean_nan(compact), open(os.path.join(out_dir, "summary.json"), "w"), indent=1)
+    compact = c.clean_nan(compact)
+    with open(os.path.join(out_dir, "summary.json"), "w") as f:  # one line per trial
+        head = json.dumps({k: v for k, v in compact.items() if k != "trials"}, indent=1)
+        f.write(head[:-2] + ',\n "trials": [\n  ' + ",\n  ".join(json.dumps(t) for t in compact["trials"])
+                + "\n ]\n}\n")
     return md
 
 
@@ -380,6 +385,7 @@ def main(argv=None):
     bound_s = blind_bound_s(world)
     trials = plan(args)
     started = time.strftime("%Y-%m-%d %H:%M:%S")
+    commit = c._git_commit()  # what ran is the tree at the start (the binaries are copied then, too)
     t0 = time.monotonic()
     done = 0
 
@@ -403,7 +409,7 @@ def main(argv=None):
     results = {"command": command.strip(), "graphs": args.graphs, "trials_total": len(trials), "seed": args.seed,
                "duration_s": args.duration, "timeout_s": args.timeout_s, "jobs": args.jobs, "world": world,
                "blind_bound_s": bound_s, "started": started, "runtime_s": round(runtime_s, 1),
-               "git_commit": c._git_commit(), "builds_running_at_end": c.builds_running(), "summary": summary,
+               "git_commit": commit, "builds_running_at_end": c.builds_running(), "summary": summary,
                "trials": [{k: v for k, v in t.items() if k != "stderr_tail" or v} for t in trials]}
     json.dump(c.clean_nan(results), open(os.path.join(args.out, "results.json"), "w"), indent=1)
     md = write_outputs(args.out, results, trials, notes_of(results, trials), table)
