@@ -32,9 +32,10 @@ if(PUSHFLOW_FUZZ)
   add_compile_options(-fsanitize=fuzzer-no-link)
 endif()
 if(PUSHFLOW_SANITIZE)
-  # Frame pointers and debug info keep the reports' stacks readable. UBSan reports stay recoverable so that its
-  # suppression file applies (UBSAN_OPTIONS=halt_on_error=1 makes every report that is not suppressed fatal).
-  add_compile_options(-fsanitize=${PUSHFLOW_SANITIZE} -fno-omit-frame-pointer -g)
+  # Frame pointers and debug info keep the reports' stacks readable (the fuzz build's line tables come from its build
+  # type's flags). UBSan reports stay recoverable so that its suppression file applies (UBSAN_OPTIONS=halt_on_error=1
+  # makes every report that is not suppressed fatal).
+  add_compile_options(-fsanitize=${PUSHFLOW_SANITIZE} -fno-omit-frame-pointer $<$<NOT:$<BOOL:${PUSHFLOW_FUZZ}>>:-g>)
   add_link_options(-fsanitize=${PUSHFLOW_SANITIZE})
 endif()
 
