@@ -67,6 +67,12 @@ bool read_vector(Reader* r, int size, const std::string& what, Eigen::VectorXf* 
   return r->floats(v->data(), static_cast<size_t>(size), what);
 }
 
+std::string describe_sizes(const std::vector<int>& sizes) {
+  std::string s;
+  for (int size : sizes) s += (s.empty() ? "" : "-") + std::to_string(size);
+  return s;
+}
+
 Status parse(Reader* r, Ensemble* model) {
   char magic[8];
   if (!r->raw(magic, sizeof magic, "the magic bytes")) return Status::Error(r->error());
@@ -111,6 +117,20 @@ Status parse(Reader* r, Ensemble* model) {
   read_vector(r, kTargetDim, "the target mean", &model->target.mean);
   read_vector(r, kTargetDim, "the target std", &model->target.std);
   if (!r->error().empty()) return Status::Error(r->error());
+  // The layer sizes fix the length of the rest of the file: check it before allocating the networks, so that a short
+  // file claiming 64 members of 16 layers of 4096 is refused at once instead of after gigabytes of zeros.
+  uint64_t floats_per_member = 2 * kTargetDim;
+  for (size_t l = 0; l + 1 < sizes.size(); ++l)
+    floats_per_member += static_cast<uint64_t>(sizes[l] + 1) * static_cast<uint64_t>(sizes[l + 1]);
+  const uint64_t member_bytes = floats_per_member * sizeof(float);
+  const uint64_t expected_bytes = members * member_bytes + sizeof kEndMarker;
+  if (r->remaining() < expected_bytes) {
+    const uint64_t ends_in = r->remaining() / member_bytes;
+    return StatusBuilder() << "file ends in "
+                           << (ends_in < members ? "member " + std::to_string(ends_in) : std::string("the end marker"))
+                           << ": " << members << " members of layers " << describe_sizes(sizes) << " need "
+                           << expected_bytes << " more bytes, the file has " << r->remaining();
+  }
   model->members.assign(members, EnsembleMember{});
   for (uint32_t m = 0; m < members; ++m) {
     EnsembleMember& member = model->members[m];

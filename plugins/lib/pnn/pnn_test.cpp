@@ -156,6 +156,27 @@ void write_bytes(const std::string& path, const std::string& bytes) {
   std::ofstream(path, std::ios::binary | std::ios::trunc) << bytes;
 }
 
+// A header that claims more than the file holds is refused by its sizes, before the networks are allocated
+// (tests/fuzz/corpus/pnn_model/regression_claims_1GB.pnn: 236 bytes claiming 64 members of 16 layers of 4096 took
+// 1 GB and 24 s to be refused).
+TEST(ModelFile, AHeaderClaimingMoreThanTheFileHoldsIsRefusedByItsSizes) {
+  std::mt19937 rng(9);
+  const Ensemble model = Ensemble::random(1, {8}, Activation::kTanh, rng);
+  const std::string path = temp_path("claims_more.pnn");
+  ASSERT_TRUE(save_model(model, path).ok());
+  std::string bytes = read_bytes(path);
+  const uint32_t members = 64, width = 4096;  // u32 members at byte 20, the one hidden width at byte 28
+  bytes.replace(20, 4, reinterpret_cast<const char*>(&members), 4);
+  bytes.replace(28, 4, reinterpret_cast<const char*>(&width), 4);
+  write_bytes(path, bytes);
+  Ensemble loaded;
+  const Status s = load_model(path, &loaded);
+  ASSERT_FALSE(s.ok());
+  EXPECT_NE(s.message().find("file ends in member 0: 64 members of layers 11-4096-12 need"), std::string::npos)
+      << s.message();
+  EXPECT_EQ(loaded.num_members(), 0);
+}
+
 TEST(ModelFile, MalformedFilesAreRefusedWithTheFileAndTheReason) {
   std::mt19937 rng(8);
   const Ensemble model = Ensemble::random(2, {8}, Activation::kSilu, rng);

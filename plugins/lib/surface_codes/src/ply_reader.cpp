@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <cstring>
 #include <fstream>
+#include <limits>
 #include <sstream>
 
 namespace pushflow::surface_codes {
@@ -176,6 +177,9 @@ Status read_ply_mesh(const std::string& path, double metres_per_unit, TriangleMe
     PF_CHECK(!is_face || (iface >= 0 && e.properties[iface].is_list))
         << "PLY file '" << path << "': face element lacks a vertex_indices list";
 
+    // An element without properties has nothing in the body, however large its count: skip it rather than count
+    // to 2^63 reading nothing.
+    if (e.properties.empty()) continue;
     values.assign(e.properties.size(), 0.0);
     for (int64_t n = 0; n < e.count; ++n) {
       for (size_t p = 0; p < e.properties.size(); ++p) {
@@ -195,6 +199,11 @@ Status read_ply_mesh(const std::string& path, double metres_per_unit, TriangleMe
         }
         if (is_face && static_cast<int>(p) == iface) {
           PF_CHECK(list.size() >= 3) << "PLY file '" << path << "': face #" << n << " has fewer than 3 vertices";
+          for (double index : list) {  // checked before the cast to int, which is undefined outside int's range
+            PF_CHECK(index >= 0 && index <= std::numeric_limits<int>::max())
+                << "PLY file '" << path << "': face #" << n << " has vertex index " << index
+                << ", not an index";
+          }
           for (size_t k = 1; k + 1 < list.size(); ++k) {  // fan triangulation of a convex polygon
             result.triangles.push_back(
                 {static_cast<int>(list[0]), static_cast<int>(list[k]), static_cast<int>(list[k + 1])});

@@ -91,5 +91,25 @@ TEST(PlyReader, ErrorsNameTheFileAndTheProblem) {
   EXPECT_FALSE(read_ply_mesh(truncated, 0.001, &mesh).ok());
 }
 
+// An element without properties and a huge count made the reader count to 10^11 reading nothing, and a face index
+// beyond int's range was cast to int (undefined); both inputs are kept in tests/fuzz/corpus/ply_mesh/regression_*.
+TEST(PlyReader, ElementsWithoutPropertiesAreSkippedAndHugeFaceIndicesRefused) {
+  const std::string header = "ply\nformat ascii 1.0\nelement padding 100000000000\nelement vertex 3\n"
+                             "property float x\nproperty float y\nproperty float z\nelement face 1\n"
+                             "property list uchar int vertex_indices\nend_header\n0 0 0\n1 0 0\n0 1 0\n";
+  const std::string skipped = temp_path("no_properties.ply");
+  std::ofstream(skipped) << header << "3 0 1 2\n";
+  TriangleMesh mesh;
+  const Status s = read_ply_mesh(skipped, 0.001, &mesh);
+  ASSERT_TRUE(s.ok()) << s.message();
+  EXPECT_EQ(mesh.triangles.size(), 1u);
+
+  const std::string huge = temp_path("huge_index.ply");
+  std::ofstream(huge) << header << "3 0 1 1e300\n";
+  const Status h = read_ply_mesh(huge, 0.001, &mesh);
+  ASSERT_FALSE(h.ok());
+  EXPECT_NE(h.message().find("face #0 has vertex index 1e+300, not an index"), std::string::npos) << h.message();
+}
+
 }  // namespace
 }  // namespace pushflow::surface_codes
