@@ -129,6 +129,31 @@ TEST(Sdk, ImageFramesRoundTripThroughTheirCodec) {
   EXPECT_FALSE(PortTraits<ImageFrame>::decode("not an image", &g));
 }
 
+// A header whose size or type does not match its data is refused before any pixels are allocated (inputs kept in
+// tests/fuzz/corpus/image_codec/regression_*: 100000 x 100000 RGB in 10 bytes made OpenCV try to allocate 30 GB and
+// throw).
+TEST(Sdk, ImageCodecRefusesAHeaderThatDoesNotMatchItsData) {
+  auto encoded = [](uint32_t width, uint32_t height, int cv_type, size_t data_bytes) {
+    msg::Image m;
+    m.set_width(width);
+    m.set_height(height);
+    m.set_cv_type(cv_type);
+    m.set_data(std::string(data_bytes, '\x07'));
+    return m.SerializeAsString();
+  };
+  ImageFrame g;
+  EXPECT_FALSE(PortTraits<ImageFrame>::decode(encoded(100000, 100000, CV_8UC3, 0), &g));
+  EXPECT_FALSE(PortTraits<ImageFrame>::decode(encoded(0x7fffffff, 0x7fffffff, CV_64FC(512), 16), &g));
+  EXPECT_FALSE(PortTraits<ImageFrame>::decode(encoded(2, 2, CV_8UC3, 11), &g));
+  EXPECT_FALSE(PortTraits<ImageFrame>::decode(encoded(2, 2, 0x10000 + CV_8UC3, 12), &g));  // bits above the type
+  EXPECT_FALSE(PortTraits<ImageFrame>::decode(encoded(2, 2, -1, 12), &g));
+  ASSERT_TRUE(PortTraits<ImageFrame>::decode(encoded(2, 2, CV_8UC3, 12), &g));
+  EXPECT_EQ(g.pixels.type(), CV_8UC3);
+  EXPECT_EQ(g.pixels.at<cv::Vec3b>(1, 1)[2], 7);
+  ASSERT_TRUE(PortTraits<ImageFrame>::decode(encoded(0, 0, CV_8UC3, 0), &g));
+  EXPECT_TRUE(g.pixels.empty());
+}
+
 TEST(Sdk, EveryMessageTypeRoundTripsThroughItsPortCodec) {
   msg::Control c;
   c.set_v(0.4);

@@ -1,6 +1,9 @@
 // ImageFrame <-> msg::Image bytes, for recording and replay.
 #include <pushflow/image.h>
 
+#include <cstdint>
+#include <cstring>
+
 namespace pushflow {
 
 bool PortTraits<ImageFrame>::encode(const ImageFrame& v, std::string* bytes) {
@@ -18,10 +21,15 @@ bool PortTraits<ImageFrame>::decode(const std::string& bytes, ImageFrame* v) {
   msg::Image m;
   if (!m.ParseFromString(bytes)) return false;
   const int rows = static_cast<int>(m.height()), cols = static_cast<int>(m.width());
-  if (rows < 0 || cols < 0 || CV_MAT_DEPTH(m.cv_type()) > CV_16F) return false;
-  cv::Mat pixels(rows, cols, m.cv_type());
-  if (m.data().size() != pixels.total() * pixels.elemSize()) return false;
-  std::memcpy(pixels.data, m.data().data(), m.data().size());
+  const int type = m.cv_type();
+  if (rows < 0 || cols < 0 || type < 0 || type != CV_MAT_TYPE(type) || CV_MAT_DEPTH(type) > CV_16F) return false;
+  // The size the header claims must be the size of the data before anything is allocated: a few corrupt bytes must
+  // not ask for gigabytes.
+  const uint64_t pixels_claimed = static_cast<uint64_t>(rows) * static_cast<uint64_t>(cols);  // < 2^62
+  const uint64_t pixel_bytes = static_cast<uint64_t>(CV_ELEM_SIZE(type));
+  if (pixels_claimed > m.data().size() / pixel_bytes || pixels_claimed * pixel_bytes != m.data().size()) return false;
+  cv::Mat pixels(rows, cols, type);
+  if (!m.data().empty()) std::memcpy(pixels.data, m.data().data(), m.data().size());
   v->pixels = pixels;
   v->camera = m.camera();
   return true;
