@@ -79,14 +79,16 @@ struct TbbArena::Rep {
 TbbArena::TbbArena(int threads, bool caller_joins) : rep_(std::make_unique<Rep>(threads, caller_joins)) {}
 TbbArena::~TbbArena() = default;
 
-// The arena may run `f` on one of its workers (WALL: the caller takes no slot), so the same order applies.
+// The arena may run `f` on one of its workers (WALL: the caller takes no slot), so the same order applies. The
+// functor is built before the release: the worker reads it (its capture of `f`) too.
 void TbbArena::execute(const std::function<void()>& f) {
-  order_release(&g_put_order);
-  rep_->arena.execute([&f] {
+  const auto body = [&f] {
     order_acquire(&g_put_order);
     f();
     order_release(&g_done_order);
-  });
+  };
+  order_release(&g_put_order);
+  rep_->arena.execute(body);
   order_acquire(&g_done_order);
 }
 
