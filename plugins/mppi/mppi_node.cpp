@@ -6,6 +6,9 @@
 
 #include <spdlog/spdlog.h>
 
+#include <algorithm>
+#include <cmath>
+
 namespace pushflow {
 
 MppiNode::MppiNode() {
@@ -38,6 +41,10 @@ MppiNode::MppiNode() {
   bind_param("cost_terminal", &o.task.weights.terminal_goal, "terminal cost per metre box-to-goal", {0, 1e6});
   bind_param("cost_control", &o.task.weights.control, "cost per (v^2 + w^2), per step", {0, 1e6});
   bind_param("cost_contact", &o.task.weights.contact, "cost per m^2 of box offset from the contact pose", {0, 1e6});
+  bind_param("cost_separation", &o.task.weights.separation,
+             "cost per m^2 the box sits farther ahead than the contact offset (a gap opening at the bumper), per step, "
+             "on top of cost_contact",
+             {0, 1e6});
   bind_param("cost_alignment", &o.task.weights.alignment,
              "cost per (1 - cos) of the angle between the push line and the box-to-goal line, per step", {0, 1e6});
   bind_param("cost_disagreement", &o.task.weights.disagreement,
@@ -53,12 +60,43 @@ MppiNode::MppiNode() {
   bind_param("min_progress_m", &o.task.stop.min_progress_m, "see give_up_radius_m", {0, 100});
   bind_param("max_robot_object_distance_m", &o.limits.max_robot_object_distance_m,
              "states with the box farther from the robot are refused", {0.1, 1000});
+  bind_param("box_size_m", &o.box_size_m, "box footprint [x_O, y_O], m: for the bumper-box gap");
+  bind_param("bumper_x_m", &o.bumper_x_m, "the flat front bumper's distance ahead of the robot's centre, m", {0, 10});
+  bind_param("bumper_width_m", &o.bumper_width_m, "the bumper's width, m", {0.01, 10});
+  bind_param("separation_gap_m", &o.supervisor.separation_gap_m,
+             "a bumper-box gap wider than this puts the contact at risk: recovery, or inside finish_radius_m the end "
+             "of the push, m",
+             {0.001, 1});
+  bind_param("rejoin_gap_m", &o.supervisor.rejoin_gap_m, "recovery ends once the gap is this small, m", {0, 1});
+  bind_param("finish_radius_m", &o.supervisor.finish_radius_m,
+             "inside this box-to-goal distance a gap or a stall ends the push instead of a recovery; 0 = never, m",
+             {0, 100});
+  bind_param("stall_s", &o.supervisor.stall_s,
+             "inside finish_radius_m, the push ends after the box has come no stall_progress_m closer for this long, s",
+             {0.1, 1000});
+  bind_param("stall_progress_m", &o.supervisor.stall_progress_m, "see stall_s, m", {0, 10});
+  bind_param("recovery_speed_mps", &o.supervisor.recovery_speed_mps,
+             "forward speed while driving back onto the box, m/s", {0, 10});
+  bind_param("recovery_gain", &o.supervisor.recovery_gain,
+             "yaw rate per rad of the box's bearing while driving back onto it, 1/s", {0, 100});
+  bind_param("recovery_max_s", &o.supervisor.recovery_max_s,
+             "a recovery that has not closed the gap after this long hands back to MPPI, s", {0.01, 100});
 }
 
 Status MppiNode::open(Context& ctx) {
   std::string model_path;
-  PF_RETURN_IF_ERROR(resolve_path(options_.model, &model_path));
-  PF_RETURN_IF_ERROR(pnn::load_model(model_path, &model_data_));
+  Status loaded = resolve_path(options_.model, &model_path);
+  if (loaded.ok()) loaded = pnn::load_model(model_path, &model_data_);
+  if (!loaded.ok()) return loaded.prepend("parameter model: ");
+  // Rollouts step the model at dt_s: another step than the one it learnt would predict the wrong motion.
+  const float dt_s = options_.task.dt_s;
+  const double trained_s = model_data_.step_s;
+  PF_CHECK(trained_s == 0 || std::abs(dt_s - trained_s) <= 1e-6)
+      << "parameter dt_s is " << dt_s << " s, but the model " << model_path << " was trained at a step of "
+      << trained_s << " s";
+  if (trained_s == 0)
+    ctx.log().warn("the model {} does not record its training step (a version 1 file): dt_s = {} s is not checked",
+                   model_path, dt_s);
   mppi::MppiOptions mppi_options = options_.mppi;
   mppi_options.noise_sigma << static_cast<float>(options_.sigma_v_mps), static_cast<float>(options_.sigma_w_radps);
   mppi_options.u_min << static_cast<float>(options_.v_min_mps), -static_cast<float>(options_.w_max_radps);
@@ -72,8 +110,19 @@ Status MppiNode::open(Context& ctx) {
   PF_CHECK(contact.empty() || contact.size() == 2)
       << "parameter contact_offset_m needs 0 or 2 values, got " << contact.size();
 
+  PF_CHECK(options_.box_size_m.size() == 2 && options_.box_size_m[0] > 0 && options_.box_size_m[1] > 0)
+      << "parameter box_size_m needs 2 positive values [x_O, y_O], got " << options_.box_size_m.size() << " values";
+  PF_CHECK(options_.supervisor.rejoin_gap_m < options_.supervisor.separation_gap_m)
+      << "parameter rejoin_gap_m (" << options_.supervisor.rejoin_gap_m << ") must be below separation_gap_m ("
+      << options_.supervisor.separation_gap_m << ")";
+
   evaluator_ = std::make_unique<mppi::PushRolloutEvaluator>(&model_data_, options_.propagation, ctx.seed() + 1);
   mppi::PushTask task = options_.task;
+  task.geometry.bumper_x_m = static_cast<float>(options_.bumper_x_m);
+  task.geometry.bumper_half_width_m = static_cast<float>(options_.bumper_width_m / 2);
+  task.geometry.box_half_size_m << static_cast<float>(options_.box_size_m[0] / 2),
+      static_cast<float>(options_.box_size_m[1] / 2);
+  supervisor_ = mppi::ContactSupervisor(options_.supervisor);
   task.goal_xy_m << static_cast<float>(goal[0]), static_cast<float>(goal[1]);
   contact_known_ = !contact.empty();
   if (contact_known_) task.contact_offset_m << static_cast<float>(contact[0]), static_cast<float>(contact[1]);
@@ -87,7 +136,10 @@ Status MppiNode::process(ProcessContext& ctx) {
   if (const msg::Pose* goal = ctx.input(goal_in_)) {
     mppi::PushTask task = evaluator_->task();
     const Eigen::Vector2f goal_xy(static_cast<float>(goal->position().x()), static_cast<float>(goal->position().y()));
-    if (goal_xy != task.goal_xy_m) finished_ = false;  // a new goal: a new push
+    if (goal_xy != task.goal_xy_m) {  // a new goal: a new push
+      finished_ = false;
+      supervisor_.reset();
+    }
     task.goal_xy_m = goal_xy;
     evaluator_->set_task(task);
   }
@@ -107,6 +159,7 @@ Status MppiNode::process(ProcessContext& ctx) {
     stop(ctx, /*final=*/true);
     return Status::Ok();
   }
+  if (supervise(ctx, state)) return Status::Ok();
   // Warm start: the previous plan, moved on by the time since it was made (iterations need not be dt apart).
   if (plan_stamp_ns_ >= 0) {
     controller_->shift(static_cast<float>(static_cast<double>(ctx.stamp_ns() - plan_stamp_ns_) * 1e-9 /
@@ -137,12 +190,49 @@ Status MppiNode::process(ProcessContext& ctx) {
   return Status::Ok();
 }
 
+Status MppiNode::close(Context& ctx) {
+  ctx.record_metric("recoveries", recoveries_);  // how often the supervisor drove back onto the box
+  return Status::Ok();
+}
+
 void MppiNode::stop(ProcessContext& ctx, bool final) {
   controller_->reset();
   plan_stamp_ns_ = -1;
   msg::Control cmd;
   cmd.set_final(final);
   ctx.emit(cmd_out_, std::move(cmd));
+}
+
+bool MppiNode::supervise(ProcessContext& ctx, const mppi::PushState& s) {
+  const float c = std::cos(s(pnn::kRobotTheta)), sn = std::sin(s(pnn::kRobotTheta));
+  const float dx = s(pnn::kObjectX) - s(pnn::kRobotX), dy = s(pnn::kObjectY) - s(pnn::kRobotY);
+  const float forward = c * dx + sn * dy, lateral = -sn * dx + c * dy;
+  const mppi::PushTask& task = evaluator_->task();
+  const float gap = mppi::bumper_gap_m(task.geometry, forward, lateral, s(pnn::kObjectTheta) - s(pnn::kRobotTheta));
+  const float to_goal = (Eigen::Vector2f(s(pnn::kObjectX), s(pnn::kObjectY)) - task.goal_xy_m).norm();
+  const mppi::PushMode before = supervisor_.mode();
+  const mppi::PushMode mode = supervisor_.update(static_cast<double>(ctx.stamp_ns()) * 1e-9, gap, to_goal);
+  if (mode == mppi::PushMode::kFinish) {
+    finished_ = true;
+    ctx.log().info("push finished with the box {:.3f} m from the goal: {} (gap {:.3f} m): stopping", to_goal,
+                   supervisor_.reason(), gap);
+    stop(ctx, /*final=*/true);
+    return true;
+  }
+  if (mode != mppi::PushMode::kRecover) return false;
+  if (before != mppi::PushMode::kRecover) {
+    ++recoveries_;
+    ctx.log().info("{} (gap {:.3f} m, box {:.3f} m from the goal): driving back onto the box", supervisor_.reason(),
+                   gap, to_goal);
+  }
+  controller_->reset();  // MPPI starts from a fresh plan once the bumper is back on the box
+  plan_stamp_ns_ = -1;
+  const Eigen::Vector2f u = supervisor_.recovery_command(forward, lateral, static_cast<float>(options_.w_max_radps));
+  msg::Control cmd;
+  cmd.set_v(std::clamp(u(0), static_cast<float>(options_.v_min_mps), static_cast<float>(options_.v_max_mps)));
+  cmd.set_w(u(1));
+  ctx.emit(cmd_out_, std::move(cmd));
+  return true;
 }
 
 // The robot starts in contact, so the first accepted state shows how far ahead the box sits on the bumper.

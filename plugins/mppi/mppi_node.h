@@ -11,13 +11,16 @@
 //
 // The push ends when the box is within goal_tolerance_m of the goal, or within give_up_radius_m while the plan no
 // longer brings it closer: the node then sends its final command (a stop, marked `final`) and holds the robot still
-// until the goal changes.
+// until the goal changes. Between iterations a contact supervisor (mppi/contact.h) watches the gap between bumper
+// and box: a gap outside finish_radius_m makes the robot drive straight back onto the box; inside it, a gap or a
+// stall ends the push.
 //
 // Example graph snippet:
 //   node { name: "mppi" plugin: "mppi"
 //          param { key: "goal" value: "5.0, 0.0" }
 //          input { port: "state" from: "estimator.state" } }
 
+#include <mppi/contact.h>
 #include <mppi/mppi.h>
 #include "mppi/planned_rollout.h"
 #include "mppi/push_rollout.h"
@@ -51,16 +54,23 @@ class MppiNode : public Node {
     mppi::MppiOptions mppi;                                   // horizon, samples, temperature, smoothing
     mppi::PushTask task;                                      // dt_s, costs, lateral tolerance, stop rule
     pnn::StateLimits limits;                                  // max_robot_object_distance_m
+    std::vector<double> box_size_m = {0.49, 0.33};            // box footprint along x_O, y_O, m
+    double bumper_x_m = 0.495;                                // bumper line ahead of the robot's centre, m
+    double bumper_width_m = 0.67;                             // width of the robot's flat front bumper, m
+    mppi::ContactSupervisorOptions supervisor;                // recovery and finish rules
   };
 
   MppiNode();
   Status open(Context& ctx) override;
   Status process(ProcessContext& ctx) override;
+  Status close(Context& ctx) override;
   const Options& options() const { return options_; }
 
  private:
   void stop(ProcessContext& ctx, bool final = false);
   void latch_contact_offset(ProcessContext& ctx, const mppi::PushState& s);
+  // The supervisor's call on this state; true when it has sent the command itself (recovery or the final stop).
+  bool supervise(ProcessContext& ctx, const mppi::PushState& s);
 
   Options options_;
   InputPort<msg::PushState> state_in_;
@@ -71,8 +81,10 @@ class MppiNode : public Node {
   pnn::Ensemble model_data_;
   std::unique_ptr<mppi::PushRolloutEvaluator> evaluator_;
   std::unique_ptr<mppi::Mppi> controller_;
+  mppi::ContactSupervisor supervisor_;
   bool contact_known_ = false;
   bool finished_ = false;       // the push is over: hold still
+  int recoveries_ = 0;          // times the supervisor drove back onto the box
   int64_t plan_stamp_ns_ = -1;  // when the current plan was made; -1: no plan
 };
 

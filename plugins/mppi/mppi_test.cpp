@@ -92,7 +92,33 @@ TEST(MppiNode, OpenFailsWithTheModelPathWhenTheFileIsMissing) {
   EXPECT_NE(s.message().find("/nonexistent/model.pnn"), std::string::npos) << s.message();
 }
 
+// A model file that records its training step refuses another dt_s, naming both; one that names a folder says so.
+TEST(MppiNode, OpenRefusesAStepOtherThanTheModelsAndAFolderAsModel) {
+  pnn::Ensemble model = carried_box_model_for_test(0.1f);
+  model.step_s = 0.1;
+  const std::string path = ::testing::TempDir() + "/mppi_test_step_" + std::to_string(::getpid()) + ".pnn";
+  ASSERT_TRUE(pnn::save_model(model, path).ok());
+  NodeForTest other(path);
+  other.ctx->set_param("dt_s", 0.05);
+  const Status s = other.open();
+  ASSERT_FALSE(s.ok());
+  EXPECT_NE(s.message().find("parameter dt_s is 0.05 s, but the model " + path + " was trained at a step of 0.1 s"),
+            std::string::npos)
+      << s.message();
+  NodeForTest same(path);
+  same.ctx->set_param("dt_s", 0.1);
+  EXPECT_TRUE(same.open().ok());
+
+  const std::string folder = ::testing::TempDir();
+  NodeForTest not_a_file(folder);
+  const Status f = not_a_file.open();
+  ASSERT_FALSE(f.ok());
+  EXPECT_NE(f.message().find("parameter model: " + folder + ": is a folder, not a file"), std::string::npos)
+      << f.message();
+}
+
 TEST(MppiNode, NanStateIsRefusedAndTheRobotIsStopped) {
+
   NodeForTest t(write_test_model());
   ASSERT_TRUE(t.open().ok());
   ASSERT_TRUE(t.step(push_state(0.0, 0.5, 100)).ok());
@@ -225,6 +251,90 @@ TEST(PushRollout, UnicycleStepFollowsTheHeading) {
   EXPECT_NEAR(s(pnn::kRobotX, 0), 0.0f, 1e-6f);
   EXPECT_NEAR(s(pnn::kRobotY, 0), 0.5f, 1e-6f);
   EXPECT_FLOAT_EQ(s(pnn::kRobotV, 0), 1.0f);
+}
+
+}  // namespace
+}  // namespace pushflow
+
+namespace pushflow {
+namespace {
+
+// The carried-box model with its output layer zeroed: the box never moves, whatever the robot does.
+pnn::Ensemble still_box_model_for_test() {
+  pnn::Ensemble model = carried_box_model_for_test(0.1f);
+  for (auto& member : model.members) {
+    auto& layers = *member.net.mutable_layers();
+    layers[1].weight.setZero();
+  }
+  return model;
+}
+
+// Geometry for boxes square to the robot (both yaws 0): 0.33 m deep, so flat on the bumper at x_R = 0.66 m.
+void set_square_box(NodeForTest* t) { t->ctx->set_param("box_size_m", std::vector<double>{0.33, 0.49}); }
+
+TEST(MppiNode, DrivesBackOntoABoxThatLeftTheBumperFarFromTheGoal) {
+  NodeForTest t(write_test_model());
+  set_square_box(&t);
+  ASSERT_TRUE(t.open().ok());
+  ASSERT_TRUE(t.step(push_state(0.0, 0.66, 0)).ok());  // in contact
+  ASSERT_TRUE(t.step(push_state(0.0, 0.76, 100000000LL)).ok());  // a 0.1 m gap, 4.2 m from the goal
+  const msg::Control u = t.last_command();
+  EXPECT_NEAR(u.v(), 0.3, 1e-6);  // recovery_speed_mps, straight at the box
+  EXPECT_NEAR(u.w(), 0.0, 1e-6);
+  EXPECT_FALSE(u.final());
+  EXPECT_NE(t.ctx->log_text().find("driving back onto the box"), std::string::npos);
+  // Back on the bumper: MPPI plans again (a rollout goes out with the command).
+  ASSERT_TRUE(t.step(push_state(0.05, 0.71, 200000000LL)).ok());
+  EXPECT_EQ(t.ctx->outputs<mppi::PlannedRollout>("rollout").size(), 1u);
+}
+
+TEST(MppiNode, AGapInsideTheFinishRadiusEndsThePush) {
+  NodeForTest t(write_test_model());
+  set_square_box(&t);
+  t.ctx->set_param("goal", std::vector<double>{1.4, 0.0});
+  ASSERT_TRUE(t.open().ok());
+  ASSERT_TRUE(t.step(push_state(0.0, 0.66, 0)).ok());
+  ASSERT_TRUE(t.step(push_state(0.0, 0.76, 100000000LL)).ok());  // 0.64 m from the goal, inside 0.9 m
+  EXPECT_TRUE(t.last_command().final());
+  EXPECT_NE(t.ctx->log_text().find("a gap opened at the bumper inside the finish radius"), std::string::npos);
+  ASSERT_TRUE(t.step(push_state(0.0, 0.66, 200000000LL)).ok());  // and it stays over
+  EXPECT_EQ(t.last_command().v(), 0.0);
+  EXPECT_TRUE(t.last_command().final());
+}
+
+TEST(MppiNode, RefusesARejoinGapAboveTheSeparationGap) {
+  NodeForTest t(write_test_model());
+  t.ctx->set_param("rejoin_gap_m", 0.05);
+  t.ctx->set_param("separation_gap_m", 0.03);
+  const Status s = t.open();
+  ASSERT_FALSE(s.ok());
+  EXPECT_NE(s.message().find("rejoin_gap_m"), std::string::npos) << s.message();
+}
+
+TEST(PushRollout, SeparationCostChargesTheBumperLeavingTheBox) {
+  const pnn::Ensemble model = still_box_model_for_test();
+  mppi::PushTask task;
+  task.geometry.box_half_size_m << 0.165f, 0.245f;  // square to the robot, flat on the bumper at 0.66 m
+  task.contact_offset_m << 0.66f, 0.0f;
+  mppi::PushState state = mppi::PushState::Zero();
+  state(pnn::kObjectX) = 0.66f;
+  // Sample 0 stands still, sample 1 backs away at 0.2 m/s for the whole horizon (gap 0.02 m more every step).
+  std::vector<Eigen::Matrix2Xf> controls(20, Eigen::Matrix2Xf::Zero(2, 2));
+  for (auto& u : controls) u(0, 1) = -0.2f;
+  auto cost_of = [&](float separation) {
+    mppi::PushTask t = task;
+    t.weights.separation = separation;
+    mppi::PushRolloutEvaluator evaluator(&model, pnn::Propagation::kMean, 1);
+    evaluator.set_task(t);
+    evaluator.set_state(state);
+    Eigen::VectorXf costs;
+    evaluator.evaluate(controls, &costs);
+    return costs;
+  };
+  const Eigen::VectorXf without = cost_of(0.0f), with = cost_of(100.0f);
+  EXPECT_FLOAT_EQ(with(0), without(0));  // in contact all along: no charge
+  // sum over t = 1..20 of (0.02 t)^2 = 1.148 m^2, times 100.
+  EXPECT_NEAR(with(1) - without(1), 114.8f, 1.0f);
 }
 
 }  // namespace

@@ -5,6 +5,7 @@
 namespace pushflow::mppi {
 
 using pnn::kObjectX;
+using pnn::kObjectTheta;
 using pnn::kObjectY;
 using pnn::kRobotTheta;
 using pnn::kRobotX;
@@ -56,6 +57,14 @@ void PushRolloutEvaluator::evaluate(const std::vector<Eigen::Matrix2Xf>& control
         ((-s * dx + c * dy - task_.contact_offset_m.y()).abs() - task_.lateral_tolerance_m).max(0.0f);
     const Eigen::ArrayXf effort = particle_controls_.colwise().squaredNorm().transpose().array();
     particle_costs_.array() += w.goal * to_goal + w.contact * (forward.square() + lateral.square()) + w.control * effort;
+    if (w.separation > 0) {
+      const auto box_theta = particles_.row(kObjectTheta).array();
+      for (int p = 0; p < particles; ++p) {
+        const float along = c(p) * dx(p) + s(p) * dy(p), across = -s(p) * dx(p) + c(p) * dy(p);
+        const float gap = bumper_gap_m(task_.geometry, along, across, box_theta(p) - theta(p));
+        if (gap > 0) particle_costs_(p) += w.separation * gap * gap;
+      }
+    }
     if (w.alignment > 0) {
       // cos of the angle between robot->box and box->goal.
       const Eigen::ArrayXf gx = (task_.goal_xy_m.x() - box_x).transpose();

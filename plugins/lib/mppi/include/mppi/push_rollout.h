@@ -9,11 +9,16 @@
 //   contact       * ((x_R - x_c)^2 + max(0, |y_R - y_c| - lateral_tolerance)^2)
 //                 where (x_R, y_R) is the box centre in the robot frame and (x_c, y_c) the contact offset: keeps
 //                 the robot behind the box, where the bumper touches it
+//   separation    * max(0, gap)^2                      every step, where gap is the distance between the bumper
+//                 and the box footprint (mppi/contact.h, task.geometry): the bumper leaving the box. The contact
+//                 term alone charges a box that sits off-centre on the bumper more than a gap in front of it, so
+//                 without this term the cheapest way to centre the box is often to turn away from it
 //   alignment     * (1 - cos a) * min(1, |p_box - goal| / alignment_fade_m)    every step, where a is the angle between
 //                 the push line (robot to box) and the line from the box to the goal: pushes aim at the goal before
 //                 the box drifts where it can no longer be steered; it fades out near the goal
 //   disagreement  * ensemble position variance (m^2)  every step: avoids pushes the model does not know
 
+#include <mppi/contact.h>
 #include <mppi/mppi.h>
 #include <pnn/ensemble.h>
 #include <pnn/propagator.h>
@@ -28,6 +33,7 @@ struct PushCostWeights {
   float terminal_goal = 10.0f;
   float control = 0.1f;
   float contact = 20.0f;
+  float separation = 0.0f;
   float alignment = 3.0f;
   float disagreement = 50.0f;
 };
@@ -47,6 +53,7 @@ struct PushTask {
   PushStopRule stop;
   Eigen::Vector2f contact_offset_m{0.5f, 0.0f};  // box centre in the robot frame when pushing
   float lateral_tolerance_m = 0.1f;
+  ContactGeometry geometry;                     // bumper and box footprint, for the separation cost
   float alignment_fade_m = 0.5f;
   PushCostWeights weights;
 };

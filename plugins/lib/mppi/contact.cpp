@@ -1,0 +1,93 @@
+#include "mppi/contact.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace pushflow::mppi {
+namespace {
+
+float point_segment_distance(const Eigen::Vector2f& p, const Eigen::Vector2f& a, const Eigen::Vector2f& b) {
+  const Eigen::Vector2f ab = b - a;
+  const float t = std::clamp((p - a).dot(ab) / std::max(ab.squaredNorm(), 1e-12f), 0.0f, 1.0f);
+  return (p - (a + t * ab)).norm();
+}
+
+}  // namespace
+
+float bumper_gap_m(const ContactGeometry& g, float forward_m, float lateral_m, float relative_yaw_rad) {
+  const float c = std::cos(relative_yaw_rad), s = std::sin(relative_yaw_rad);
+  const Eigen::Vector2f centre(forward_m, lateral_m);
+  const Eigen::Vector2f ax(c * g.box_half_size_m.x(), s * g.box_half_size_m.x());
+  const Eigen::Vector2f ay(-s * g.box_half_size_m.y(), c * g.box_half_size_m.y());
+  const Eigen::Vector2f corners[4] = {centre + ax + ay, centre - ax + ay, centre - ax - ay, centre + ax - ay};
+  const Eigen::Vector2f left(g.bumper_x_m, g.bumper_half_width_m), right(g.bumper_x_m, -g.bumper_half_width_m);
+  // A corner behind the bumper line, within its width: the box overlaps the bumper by that much.
+  float deepest = std::numeric_limits<float>::infinity();
+  for (const Eigen::Vector2f& p : corners)
+    if (std::abs(p.y()) <= g.bumper_half_width_m) deepest = std::min(deepest, p.x() - g.bumper_x_m);
+  if (deepest < 0) return deepest;
+  float gap = std::numeric_limits<float>::infinity();
+  for (int i = 0; i < 4; ++i) {
+    const Eigen::Vector2f& a = corners[i];
+    const Eigen::Vector2f& b = corners[(i + 1) % 4];
+    gap = std::min({gap, point_segment_distance(a, left, right), point_segment_distance(left, a, b),
+                    point_segment_distance(right, a, b)});
+  }
+  return gap;
+}
+
+const char* to_string(PushMode mode) {
+  switch (mode) {
+    case PushMode::kPush: return "push";
+    case PushMode::kRecover: return "recover";
+    case PushMode::kFinish: return "finish";
+  }
+  return "?";
+}
+
+void ContactSupervisor::reset() {
+  mode_ = PushMode::kPush;
+  reason_ = "";
+  best_time_s_ = -1;
+  best_distance_m_ = 0;
+}
+
+PushMode ContactSupervisor::update(double t_s, float gap_m, float goal_distance_m) {
+  if (mode_ == PushMode::kFinish) return mode_;
+  const ContactSupervisorOptions& o = options_;
+  reason_ = "";
+  if (best_time_s_ < 0 || goal_distance_m <= best_distance_m_ - o.stall_progress_m) {
+    best_time_s_ = t_s;
+    best_distance_m_ = goal_distance_m;
+  }
+  const bool open = gap_m > o.separation_gap_m;
+  const bool inside = goal_distance_m <= o.finish_radius_m;
+  if (inside && open) {
+    reason_ = "a gap opened at the bumper inside the finish radius";
+    return mode_ = PushMode::kFinish;
+  }
+  if (inside && t_s - best_time_s_ >= o.stall_s) {
+    reason_ = "no progress towards the goal inside the finish radius";
+    return mode_ = PushMode::kFinish;
+  }
+  if (mode_ == PushMode::kRecover) {
+    if (gap_m <= o.rejoin_gap_m || t_s - recovery_start_s_ >= o.recovery_max_s) mode_ = PushMode::kPush;
+    return mode_;
+  }
+  if (open) {
+    reason_ = "a gap opened at the bumper";
+    recovery_start_s_ = t_s;
+    return mode_ = PushMode::kRecover;
+  }
+  return mode_;
+}
+
+Eigen::Vector2f ContactSupervisor::recovery_command(float forward_m, float lateral_m, float w_max_radps) const {
+  const float bearing = std::atan2(lateral_m, std::max(forward_m, 1e-3f));
+  const float v = options_.recovery_speed_mps * std::max(0.0f, std::cos(bearing));
+  const float w = std::clamp(options_.recovery_gain * bearing, -w_max_radps, w_max_radps);
+  return {v, w};
+}
+
+}  // namespace pushflow::mppi

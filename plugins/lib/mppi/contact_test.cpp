@@ -1,0 +1,124 @@
+#include "mppi/contact.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+namespace pushflow::mppi {
+namespace {
+
+// The default geometry: bumper 0.495 m ahead, 0.67 m wide; box 0.49 x 0.33 m. A box pushed on its long face sits
+// with its y_O axis along the robot's heading (relative yaw -pi/2), so its centre is 0.165 m beyond the bumper.
+constexpr float kLongFace = -static_cast<float>(M_PI) / 2;
+
+TEST(BumperGap, IsZeroForABoxFlatOnTheBumperAndGrowsAsItMovesAway) {
+  const ContactGeometry g;
+  EXPECT_NEAR(bumper_gap_m(g, 0.66f, 0.0f, kLongFace), 0.0f, 1e-5f);
+  EXPECT_NEAR(bumper_gap_m(g, 0.70f, 0.0f, kLongFace), 0.04f, 1e-5f);
+  EXPECT_NEAR(bumper_gap_m(g, 0.70f, 0.2f, kLongFace), 0.04f, 1e-5f);  // still in front of the bumper
+  // Pushed on the short face the box reaches 0.245 m back.
+  EXPECT_NEAR(bumper_gap_m(g, 0.76f, 0.0f, 0.0f), 0.02f, 1e-5f);
+}
+
+TEST(BumperGap, IsNegativeForABoxPressedIntoTheBumper) {
+  EXPECT_NEAR(bumper_gap_m(ContactGeometry(), 0.65f, 0.0f, kLongFace), -0.01f, 1e-5f);
+}
+
+TEST(BumperGap, MeasuresFromTheBumperCornerForABoxBesideIt) {
+  const ContactGeometry g;
+  // Box centre 0.7 m to the left: its near edge (y = 0.455) is 0.12 m beyond the bumper's corner (y = 0.335),
+  // level with it along x.
+  EXPECT_NEAR(bumper_gap_m(g, 0.60f, 0.70f, kLongFace), 0.12f, 1e-4f);
+}
+
+TEST(BumperGap, ARotatedBoxTouchesWithItsCorner) {
+  const ContactGeometry g;
+  const float yaw = kLongFace + 0.5f;
+  // The corner nearest the robot lies hx |sin 0.5| + hy |cos 0.5| behind the centre.
+  const float reach = 0.245f * std::sin(0.5f) + 0.165f * std::cos(0.5f);
+  EXPECT_NEAR(bumper_gap_m(g, 0.495f + reach + 0.03f, 0.0f, yaw), 0.03f, 1e-4f);
+}
+
+ContactSupervisorOptions options_for_test() {
+  ContactSupervisorOptions o;
+  o.separation_gap_m = 0.03f;
+  o.rejoin_gap_m = 0.005f;
+  o.finish_radius_m = 0.9f;
+  o.stall_s = 1.5f;
+  o.stall_progress_m = 0.02f;
+  o.recovery_max_s = 1.5f;
+  return o;
+}
+
+TEST(ContactSupervisor, PushesWhileTheBumperTouchesTheBox) {
+  ContactSupervisor s(options_for_test());
+  for (int i = 0; i < 50; ++i) EXPECT_EQ(s.update(0.1 * i, 0.0f, 4.0f - 0.05f * i), PushMode::kPush) << i;
+}
+
+TEST(ContactSupervisor, RecoversFromAGapFarFromTheGoalUntilTheGapCloses) {
+  ContactSupervisor s(options_for_test());
+  EXPECT_EQ(s.update(0.0, 0.0f, 2.0f), PushMode::kPush);
+  EXPECT_EQ(s.update(0.1, 0.02f, 2.0f), PushMode::kPush);  // below separation_gap_m
+  EXPECT_EQ(s.update(0.2, 0.05f, 2.0f), PushMode::kRecover);
+  EXPECT_STREQ(s.reason(), "a gap opened at the bumper");
+  EXPECT_EQ(s.update(0.3, 0.02f, 2.0f), PushMode::kRecover);  // closing, not closed
+  EXPECT_EQ(s.update(0.4, 0.004f, 2.0f), PushMode::kPush);
+}
+
+TEST(ContactSupervisor, ARecoveryThatCannotCloseTheGapHandsBackToMppi) {
+  ContactSupervisor s(options_for_test());
+  EXPECT_EQ(s.update(0.0, 0.1f, 2.0f), PushMode::kRecover);
+  EXPECT_EQ(s.update(1.4, 0.1f, 2.0f), PushMode::kRecover);
+  EXPECT_EQ(s.update(1.5, 0.1f, 2.0f), PushMode::kPush);
+}
+
+TEST(ContactSupervisor, AGapInsideTheFinishRadiusEndsThePushForGood) {
+  ContactSupervisor s(options_for_test());
+  EXPECT_EQ(s.update(0.0, 0.0f, 0.95f), PushMode::kPush);
+  EXPECT_EQ(s.update(0.1, 0.04f, 0.85f), PushMode::kFinish);
+  EXPECT_EQ(s.update(0.2, 0.0f, 0.85f), PushMode::kFinish);  // terminal
+  s.reset();
+  EXPECT_EQ(s.update(0.3, 0.0f, 0.85f), PushMode::kPush);
+}
+
+TEST(ContactSupervisor, AStallInsideTheFinishRadiusEndsThePush) {
+  ContactSupervisor s(options_for_test());
+  // Progress at 1 cm per 0.1 s until 0.5 m, then the box stands still.
+  double t = 0;
+  for (float d = 0.8f; d > 0.5f; d -= 0.01f, t += 0.1) ASSERT_EQ(s.update(t, 0.0f, d), PushMode::kPush) << d;
+  const double still_from = t;
+  PushMode mode = PushMode::kPush;
+  for (; mode == PushMode::kPush && t < still_from + 5; t += 0.1) mode = s.update(t, 0.0f, 0.5f);
+  EXPECT_EQ(mode, PushMode::kFinish);
+  EXPECT_NEAR(t - still_from, 1.5, 0.25);
+  EXPECT_STREQ(s.reason(), "no progress towards the goal inside the finish radius");
+}
+
+TEST(ContactSupervisor, NoStallOrFinishOutsideTheRadius) {
+  ContactSupervisor s(options_for_test());
+  for (int i = 0; i < 100; ++i) ASSERT_EQ(s.update(0.1 * i, 0.0f, 1.2f), PushMode::kPush) << i;
+}
+
+TEST(ContactSupervisor, FinishRadiusZeroNeverFinishes) {
+  ContactSupervisorOptions o = options_for_test();
+  o.finish_radius_m = 0;
+  ContactSupervisor s(o);
+  for (int i = 0; i < 40; ++i) ASSERT_EQ(s.update(0.1 * i, 0.0f, 0.3f), PushMode::kPush) << i;
+  EXPECT_EQ(s.update(5.0, 0.1f, 0.3f), PushMode::kRecover);
+}
+
+TEST(ContactSupervisor, RecoveryDrivesTowardsTheBoxAndTurnsToItsSide) {
+  ContactSupervisor s(options_for_test());
+  const Eigen::Vector2f ahead = s.recovery_command(0.7f, 0.0f, 1.0f);
+  EXPECT_NEAR(ahead(0), 0.3f, 1e-6f);
+  EXPECT_NEAR(ahead(1), 0.0f, 1e-6f);
+  const Eigen::Vector2f right = s.recovery_command(0.7f, -0.3f, 1.0f);
+  EXPECT_GT(right(0), 0.0f);
+  EXPECT_LT(right(0), 0.3f);
+  EXPECT_LT(right(1), 0.0f);
+  EXPECT_GE(right(1), -1.0f);
+  EXPECT_NEAR(s.recovery_command(0.0f, 0.7f, 0.4f)(1), 0.4f, 1e-6f);  // clamped
+}
+
+}  // namespace
+}  // namespace pushflow::mppi
