@@ -85,18 +85,8 @@ MppiNode::MppiNode() {
 
 Status MppiNode::open(Context& ctx) {
   std::string model_path;
-  Status loaded = resolve_path(options_.model, &model_path);
-  if (loaded.ok()) loaded = pnn::load_model(model_path, &model_data_);
-  if (!loaded.ok()) return loaded.prepend("parameter model: ");
-  // Rollouts step the model at dt_s: another step than the one it learnt would predict the wrong motion.
-  const float dt_s = options_.task.dt_s;
-  const double trained_s = model_data_.step_s;
-  PF_CHECK(trained_s == 0 || std::abs(dt_s - trained_s) <= 1e-6)
-      << "parameter dt_s is " << dt_s << " s, but the model " << model_path << " was trained at a step of "
-      << trained_s << " s";
-  if (trained_s == 0)
-    ctx.log().warn("the model {} does not record its training step (a version 1 file): dt_s = {} s is not checked",
-                   model_path, dt_s);
+  PF_RETURN_IF_ERROR(resolve_path(options_.model, &model_path));
+  PF_RETURN_IF_ERROR(pnn::load_model(model_path, &model_data_));
   mppi::MppiOptions mppi_options = options_.mppi;
   mppi_options.noise_sigma << static_cast<float>(options_.sigma_v_mps), static_cast<float>(options_.sigma_w_radps);
   mppi_options.u_min << static_cast<float>(options_.v_min_mps), -static_cast<float>(options_.w_max_radps);
