@@ -3,6 +3,7 @@
 #include "mppi_node.h"
 
 #include <pushflow/assets.h>
+#include <surface_codes/triangle_mesh.h>
 
 #include <spdlog/spdlog.h>
 
@@ -60,7 +61,11 @@ MppiNode::MppiNode() {
   bind_param("min_progress_m", &o.task.stop.min_progress_m, "see give_up_radius_m", {0, 100});
   bind_param("max_robot_object_distance_m", &o.limits.max_robot_object_distance_m,
              "states with the box farther from the robot are refused", {0.1, 1000});
-  bind_param("box_size_m", &o.box_size_m, "box footprint [x_O, y_O], m: for the bumper-box gap");
+  bind_param("object_model", &o.object_model,
+             "PLY model of the pushed box (a path or a shared asset, as the estimators read it): its footprint");
+  bind_param("object_metres_per_unit", &o.object_metres_per_unit, "PLY units to metres", {1e-6, 1e3});
+  bind_param("box_size_m", &o.box_size_m,
+             "box footprint [x_O, y_O], m, for the bumper-box gap; empty = object_model's extent");
   bind_param("bumper_x_m", &o.bumper_x_m, "the flat front bumper's distance ahead of the robot's centre, m", {0, 10});
   bind_param("bumper_width_m", &o.bumper_width_m, "the bumper's width, m", {0.01, 10});
   bind_param("separation_gap_m", &o.supervisor.separation_gap_m,
@@ -84,9 +89,12 @@ MppiNode::MppiNode() {
 }
 
 Status MppiNode::open(Context& ctx) {
+  // Rollouts step the model at dt_s: another step than the one it learnt would predict the wrong motion.
   std::string model_path;
-  PF_RETURN_IF_ERROR(resolve_path(options_.model, &model_path));
-  PF_RETURN_IF_ERROR(pnn::load_model(model_path, &model_data_));
+  PF_RETURN_IF_ERROR(pnn::load_model_for_step(options_.model, options_.task.dt_s, &model_data_, &model_path));
+  if (model_data_.step_s == 0)
+    ctx.log().warn("the model {} does not record its training step (a version 1 file): dt_s = {} s is not checked",
+                   model_path, options_.task.dt_s);
   mppi::MppiOptions mppi_options = options_.mppi;
   mppi_options.noise_sigma << static_cast<float>(options_.sigma_v_mps), static_cast<float>(options_.sigma_w_radps);
   mppi_options.u_min << static_cast<float>(options_.v_min_mps), -static_cast<float>(options_.w_max_radps);
@@ -100,8 +108,18 @@ Status MppiNode::open(Context& ctx) {
   PF_CHECK(contact.empty() || contact.size() == 2)
       << "parameter contact_offset_m needs 0 or 2 values, got " << contact.size();
 
-  PF_CHECK(options_.box_size_m.size() == 2 && options_.box_size_m[0] > 0 && options_.box_size_m[1] > 0)
-      << "parameter box_size_m needs 2 positive values [x_O, y_O], got " << options_.box_size_m.size() << " values";
+  Eigen::Vector2d box_size_m;
+  if (options_.box_size_m.empty()) {
+    surface_codes::TriangleMesh mesh;
+    PF_RETURN_IF_ERROR(surface_codes::read_object_model(options_.object_model, options_.object_metres_per_unit,
+                                                        "object_model", &mesh));
+    box_size_m = (mesh.max_corner_m() - mesh.min_corner_m()).head<2>();
+  } else {
+    PF_CHECK(options_.box_size_m.size() == 2 && options_.box_size_m[0] > 0 && options_.box_size_m[1] > 0)
+        << "parameter box_size_m needs 0 or 2 positive values [x_O, y_O], got " << options_.box_size_m.size()
+        << " values";
+    box_size_m << options_.box_size_m[0], options_.box_size_m[1];
+  }
   PF_CHECK(options_.supervisor.rejoin_gap_m < options_.supervisor.separation_gap_m)
       << "parameter rejoin_gap_m (" << options_.supervisor.rejoin_gap_m << ") must be below separation_gap_m ("
       << options_.supervisor.separation_gap_m << ")";
@@ -110,8 +128,7 @@ Status MppiNode::open(Context& ctx) {
   mppi::PushTask task = options_.task;
   task.geometry.bumper_x_m = static_cast<float>(options_.bumper_x_m);
   task.geometry.bumper_half_width_m = static_cast<float>(options_.bumper_width_m / 2);
-  task.geometry.box_half_size_m << static_cast<float>(options_.box_size_m[0] / 2),
-      static_cast<float>(options_.box_size_m[1] / 2);
+  task.geometry.box_half_size_m = (box_size_m / 2).cast<float>();
   supervisor_ = mppi::ContactSupervisor(options_.supervisor);
   task.goal_xy_m << static_cast<float>(goal[0]), static_cast<float>(goal[1]);
   contact_known_ = !contact.empty();

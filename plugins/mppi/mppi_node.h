@@ -54,7 +54,9 @@ class MppiNode : public Node {
     mppi::MppiOptions mppi;                                   // horizon, samples, temperature, smoothing
     mppi::PushTask task;                                      // dt_s, costs, lateral tolerance, stop rule
     pnn::StateLimits limits;                                  // max_robot_object_distance_m
-    std::vector<double> box_size_m = {0.49, 0.33};            // box footprint along x_O, y_O, m
+    std::string object_model = "obj_000001.ply";              // the box's PLY model: its footprint
+    double object_metres_per_unit = 0.001;                    // PLY units to metres
+    std::vector<double> box_size_m;                           // footprint along x_O, y_O, m; empty: the model's
     double bumper_x_m = 0.495;                                // bumper line ahead of the robot's centre, m
     double bumper_width_m = 0.67;                             // width of the robot's flat front bumper, m
     mppi::ContactSupervisorOptions supervisor;                // recovery and finish rules

@@ -92,7 +92,33 @@ TEST(MppiNode, OpenFailsWithTheModelPathWhenTheFileIsMissing) {
   EXPECT_NE(s.message().find("/nonexistent/model.pnn"), std::string::npos) << s.message();
 }
 
+// A model file that records its training step refuses another dt_s, naming both; one that names a folder says so.
+TEST(MppiNode, OpenRefusesAStepOtherThanTheModelsAndAFolderAsModel) {
+  pnn::Ensemble model = carried_box_model_for_test(0.1f);
+  model.step_s = 0.1;
+  const std::string path = ::testing::TempDir() + "/mppi_test_step_" + std::to_string(::getpid()) + ".pnn";
+  ASSERT_TRUE(pnn::save_model(model, path).ok());
+  NodeForTest other(path);
+  other.ctx->set_param("dt_s", 0.05);
+  const Status s = other.open();
+  ASSERT_FALSE(s.ok());
+  EXPECT_NE(s.message().find("parameter dt_s is 0.05 s, but the model " + path + " was trained at a step of 0.1 s"),
+            std::string::npos)
+      << s.message();
+  NodeForTest same(path);
+  same.ctx->set_param("dt_s", 0.1);
+  EXPECT_TRUE(same.open().ok());
+
+  const std::string folder = ::testing::TempDir();
+  NodeForTest not_a_file(folder);
+  const Status f = not_a_file.open();
+  ASSERT_FALSE(f.ok());
+  EXPECT_NE(f.message().find("parameter model: " + folder + ": is a folder, not a file"), std::string::npos)
+      << f.message();
+}
+
 TEST(MppiNode, NanStateIsRefusedAndTheRobotIsStopped) {
+
   NodeForTest t(write_test_model());
   ASSERT_TRUE(t.open().ok());
   ASSERT_TRUE(t.step(push_state(0.0, 0.5, 100)).ok());

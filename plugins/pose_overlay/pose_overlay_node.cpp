@@ -7,7 +7,6 @@
 #include "surface_codes/triangle_mesh.h"
 
 #include <opencv2/imgcodecs.hpp>
-#include <pushflow/assets.h>
 #include <opencv2/imgproc.hpp>
 
 #include <cmath>
@@ -49,11 +48,8 @@ PoseOverlayNode::PoseOverlayNode() {
 }
 
 Status PoseOverlayNode::open(Context&) {
-  std::string path;
-  PF_RETURN_IF_ERROR(resolve_path(options_.model, &path));
   surface_codes::TriangleMesh mesh;
-  PF_RETURN_IF_ERROR(
-      surface_codes::read_ply_mesh(path, options_.model_metres_per_unit, &mesh).prepend("parameter 'model': "));
+  PF_RETURN_IF_ERROR(surface_codes::read_object_model(options_.model, options_.model_metres_per_unit, "model", &mesh));
   corners_O_ = mesh.bounding_box_corners_m();
   axis_length_m_ = 0.5 * (mesh.max_corner_m() - mesh.min_corner_m()).minCoeff();
 

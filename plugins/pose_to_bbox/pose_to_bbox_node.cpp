@@ -5,7 +5,6 @@
 #include "surface_codes/message_geometry.h"
 #include "surface_codes/triangle_mesh.h"
 
-#include <pushflow/assets.h>
 #include <spdlog/spdlog.h>
 
 namespace pushflow::pose_to_bbox {
@@ -38,9 +37,9 @@ PoseToBboxNode::PoseToBboxNode() {
 
 Status PoseToBboxNode::open(Context& ctx) {
   std::string path;
-  PF_RETURN_IF_ERROR(resolve_path(options_.model, &path));
   surface_codes::TriangleMesh mesh;
-  PF_RETURN_IF_ERROR(surface_codes::read_ply_mesh(path, options_.model_metres_per_unit, &mesh));
+  PF_RETURN_IF_ERROR(
+      surface_codes::read_object_model(options_.model, options_.model_metres_per_unit, "model", &mesh, &path));
   corners_O_ = mesh.bounding_box_corners_m();
   const Eigen::Vector3d extent = mesh.max_corner_m() - mesh.min_corner_m();
   ctx.log().info("object bounding box {:.3f} x {:.3f} x {:.3f} m from {}", extent.x(), extent.y(), extent.z(), path);

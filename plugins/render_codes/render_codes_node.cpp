@@ -36,10 +36,10 @@ RenderCodesNode::RenderCodesNode() {
 
 Status RenderCodesNode::open(Context& ctx) {
   std::string model_path, codes_path;
-  PF_RETURN_IF_ERROR(resolve_path(options_.model, &model_path));
-  PF_RETURN_IF_ERROR(resolve_path(options_.codes, &codes_path));
   surface_codes::TriangleMesh mesh;
-  PF_RETURN_IF_ERROR(surface_codes::read_ply_mesh(model_path, options_.model_metres_per_unit, &mesh));
+  PF_RETURN_IF_ERROR(surface_codes::read_object_model(options_.model, options_.model_metres_per_unit, "model", &mesh,
+                                                      &model_path));
+  PF_RETURN_IF_ERROR(resolve_path(options_.codes, &codes_path));
   PF_RETURN_IF_ERROR(surface_codes::CodeBook::read(codes_path, &book_));
   renderer_ = std::make_unique<surface_codes::CodeMapRenderer>(std::move(mesh), book_);
   flip_probability_ =

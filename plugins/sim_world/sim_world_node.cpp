@@ -45,11 +45,19 @@ SimWorldNode::SimWorldNode() {
   sim::PushWorldConfig& w = o.world;
   bind_param("camera_hz", &o.camera_hz, "image rate, Hz; 0 = no images", {0, 120});
   bind_param("pose_hz", &o.pose_hz, "pose and state rate (motion capture), Hz", {1, 1000});
+  // The base's velocity servo needs 5 steps per time constant (sim::PushWorldConfig::validate): that is the least.
   bind_param("physics_hz", &w.physics_hz,
              "physics steps per second; a multiple of pose_hz and camera_hz keeps the world exactly on graph time",
-             {100, 10000});
-  bind_param("width", &w.camera.width_px, "image width, px (K scales with it)", {16, 4096});
-  bind_param("height", &w.camera.height_px, "image height, px (fy = height/2 / tan(fovy/2))", {16, 4096});
+             {5.0 / w.robot.velocity_time_constant_s, 10000});
+  bind_param("width", &w.camera.width_px, "image width, px", {16, 4096});
+  bind_param("height", &w.camera.height_px, "image height, px (unless fy_px is set, fy = height/2 / tan(fovy/2))",
+             {16, 4096});
+  bind_param("fx_px", &w.camera.fx_px, "focal length along x, px; 0 = fy", {0, 100000});
+  bind_param("fy_px", &w.camera.fy_px, "focal length along y, px; 0 = from the ZED's field of view and height",
+             {0, 100000});
+  bind_param("cx_px", &w.camera.cx_px, "principal point x, px, pixel (c, r) covering [c, c+1); 0 = width/2",
+             {0, 4096});
+  bind_param("cy_px", &w.camera.cy_px, "principal point y, px (as cx_px); 0 = height/2", {0, 4096});
   bind_param("render_depth", &o.render_depth, "also publish depth");
   bind_param("render_mask", &o.render_mask, "also publish the box mask");
   bind_param("goal", &o.goal, "goal of the box centre in W: x, y (m)", {-100, 100});
@@ -67,7 +75,7 @@ SimWorldNode::SimWorldNode() {
              "robot offset along the pushed face drawn in +- ratio * face/2", {0, 1});
   bind_choice("pushed_face", &w.episode.pushed_face,
               {{"long", sim::PushedFace::kLongFace}, {"short", sim::PushedFace::kShortFace}},
-              "face the robot starts behind: the 0.49 m (long) or 0.33 m (short) one");
+              "face the robot starts behind: the one along x_O (long: 0.49 m on the shipped box) or y_O (short)");
   bind_param("cmd_timeout_s", &w.robot.cmd_timeout_s, "robot stops when no command arrives for this long, s",
              {0.01, 60});
   bind_param("v_max_mps", &w.robot.v_max_mps, "|v| limit, m/s (larger commands are clamped)", {0.01, 5});
@@ -111,7 +119,9 @@ SimWorldNode::SimWorldNode() {
   bind_param("pose_noise_m", &o.pose_noise.position_sigma_m, "motion-capture position noise (sigma, x and y), m",
              {0, 1});
   bind_param("pose_noise_yaw_rad", &o.pose_noise.yaw_sigma_rad, "motion-capture yaw noise (sigma), rad", {0, 1});
-  bind_param("assets_dir", &w.assets_dir, "folder with box_texture.png and obj_000001.ply; empty = shipped assets");
+  bind_param("assets_dir", &w.assets_dir,
+             "folder with box_texture.png and obj_000001.ply for the simulated box only; empty = the shared assets "
+             "($PUSHFLOW_ASSETS_DIR first), which the estimators read too");
 }
 
 Status SimWorldNode::build_config(sim::PushWorldConfig* c) const {

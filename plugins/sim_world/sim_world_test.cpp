@@ -5,6 +5,7 @@
 
 #include "sim_world_node.h"
 
+#include <pushflow/assets.h>
 #include <pushflow/testing/fake_process_context.h>
 
 #include <sim/push_world.h>
@@ -13,7 +14,11 @@
 #include <gtest/gtest.h>
 #include <opencv2/core.hpp>
 
+#include <unistd.h>
+
 #include <cmath>
+#include <filesystem>
+#include <fstream>
 #include <map>
 #include <memory>
 #include <optional>
@@ -113,7 +118,52 @@ TEST(SimWorldNode, WorldTimeEqualsGraphTime) {
   EXPECT_EQ(ctx.outputs<msg::RobotState>("robot_state").back().second->y(), reference->robot_state().y);
 }
 
+// The declared range of physics_hz is the one the world opens with, both ends (not one the world refuses later).
+TEST(SimWorldNode, PhysicsRateOpensAtBothEndsOfItsDeclaredRange) {
+  const SimWorldNode contract_of;
+  const ParamSpec* spec = nullptr;
+  for (const ParamSpec& p : contract_of.contract().params)
+    if (p.name == "physics_hz") spec = &p;
+  ASSERT_NE(spec, nullptr);
+  for (const double hz : {spec->range.min, spec->range.max}) {
+    SimWorldNode node;
+    FakeProcessContext ctx(node);
+    ctx.set_param("camera_hz", 0.0);
+    ctx.set_param("pose_hz", 50.0);
+    ctx.set_param("physics_hz", hz);
+    const Status s = node.open(ctx);
+    EXPECT_TRUE(s.ok()) << hz << " Hz: " << s.message();
+  }
+}
+
+// A box texture that is no PNG, or a folder, is refused at open naming the file, before MuJoCo sees it.
+TEST(SimWorldNode, AnUnreadableTextureIsRefusedNamingTheFile) {
+  const std::string dir = ::testing::TempDir() + "/sim_world_bad_texture_" + std::to_string(::getpid());
+  std::filesystem::create_directories(dir);
+  std::filesystem::copy_file(pushflow::asset_path("obj_000001.ply"), dir + "/obj_000001.ply",
+                             std::filesystem::copy_options::overwrite_existing);
+  const std::string texture = dir + "/box_texture.png";
+  std::filesystem::remove_all(texture);
+  std::ofstream(texture, std::ios::binary) << "\x89PNG\r\n\x1a\n but the rest is not an image";
+  for (const bool folder : {false, true}) {
+    if (folder) {
+      std::filesystem::remove(texture);
+      std::filesystem::create_directories(texture);
+    }
+    SimWorldNode node;
+    FakeProcessContext ctx(node);
+    ctx.set_param("camera_hz", 0.0);
+    ctx.set_param("assets_dir", dir);
+    const Status s = node.open(ctx);
+    ASSERT_FALSE(s.ok());
+    const std::string why = folder ? ": is a folder, not a PNG image" : ": not a readable PNG image";
+    EXPECT_NE(s.message().find(texture + why + " (box_texture.png of parameter assets_dir)"), std::string::npos)
+        << s.message();
+  }
+}
+
 // Parameters bound to the world's configuration reach it: limits and the initial yaw ranges (in radians).
+
 TEST(SimWorldNode, LimitsAndYawRangesReachTheWorld) {
   SimWorldNode node;
   FakeProcessContext ctx(node);

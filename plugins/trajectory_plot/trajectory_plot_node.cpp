@@ -1,5 +1,7 @@
 #include "trajectory_plot_node.h"
 
+#include <surface_codes/triangle_mesh.h>
+
 #include <Eigen/Geometry>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
@@ -26,7 +28,9 @@ TrajectoryPlotNode::TrajectoryPlotNode() {
   bind_param("out_dir", &options_.out_dir, "folder for trajectory.png and frames/");
   bind_param("goal", &options_.goal, "goal of the box in W: x, y (m)");
   bind_param("success_radius_m", &options_.success_radius_m, "drawn around the goal, m", {0, 100});
-  bind_param("box_size_m", &options_.box_size_m, "box footprint drawn, x and y (m)", {0.01, 10});
+  bind_param("model", &options_.model,
+             "object model PLY whose footprint is drawn: a path or a shared asset name (pushflow/assets.h)");
+  bind_param("model_metres_per_unit", &options_.model_metres_per_unit, "metres per model unit", {1e-6, 1e3});
   bind_param("save_every_n_images", &options_.save_every_n_images, "save one camera frame in n; 0 = none", {0, 1000});
   bind_param("sample_period_s", &options_.sample_period_s, "path sample spacing, s", {0.001, 10});
   bind_param("csv", &options_.csv,
@@ -35,8 +39,9 @@ TrajectoryPlotNode::TrajectoryPlotNode() {
 
 Status TrajectoryPlotNode::open(Context&) {
   PF_CHECK(options_.goal.size() == 2) << "parameter 'goal' must be two numbers x, y (m), got " << options_.goal.size();
-  PF_CHECK(options_.box_size_m.size() == 2)
-      << "parameter 'box_size_m' must be two numbers (x, y, m), got " << options_.box_size_m.size();
+  surface_codes::TriangleMesh mesh;
+  PF_RETURN_IF_ERROR(surface_codes::read_object_model(options_.model, options_.model_metres_per_unit, "model", &mesh));
+  box_size_m_ = (mesh.max_corner_m() - mesh.min_corner_m()).head<2>();
   const std::string& dir = options_.out_dir;
   std::error_code ec;
   std::filesystem::create_directories(std::filesystem::path(dir) / "frames", ec);
@@ -92,7 +97,7 @@ Status TrajectoryPlotNode::close(Context& ctx) {
   cv::circle(img, to_px(goal[0], goal[1]), static_cast<int>(options_.success_radius_m * px_per_m),
              cv::Scalar(60, 160, 60), 2, cv::LINE_AA);
   cv::drawMarker(img, to_px(goal[0], goal[1]), cv::Scalar(60, 160, 60), cv::MARKER_CROSS, 20, 2);
-  const std::vector<double>& size = options_.box_size_m;
+  const Eigen::Vector2d& size = box_size_m_;
   for (size_t i = 0; i < object_path_.size(); i += 10) {  // box outline every second (at the 0.1 s default)
     const PlanarPose& p = object_path_[i];
     const cv::RotatedRect r(to_px(p.x, p.y), cv::Size2f(size[0] * px_per_m, size[1] * px_per_m),

@@ -12,6 +12,7 @@
 //          input { port: "object_pose" from: "world.object_pose_gt" }
 //          input { port: "image" from: "world.image" } }
 
+#include <Eigen/Core>
 #include <pushflow/image.h>
 #include <pushflow/pushflow.h>
 
@@ -25,7 +26,8 @@ struct TrajectoryPlotOptions {
   std::string out_dir = "pushflow_output";    // folder for trajectory.png and frames/ (created)
   std::vector<double> goal{5.0, 0.0};         // goal of the box in W: x, y, m
   double success_radius_m = 1.0;              // circle drawn around the goal, m
-  std::vector<double> box_size_m{0.49, 0.33};  // box footprint drawn, along x_O and y_O, m
+  std::string model = "obj_000001.ply";       // object model whose footprint is drawn (path or shared asset)
+  double model_metres_per_unit = 0.001;       // the model's unit (BOP models are in millimetres)
   int64_t save_every_n_images = 5;            // save one camera frame in n; 0 = none
   double sample_period_s = 0.1;               // path sample spacing, s
   bool csv = false;                           // also write the sampled paths to OUT_DIR/trajectory.csv
@@ -42,6 +44,7 @@ class TrajectoryPlotNode : public Node {
   TrajectoryPlotOptions options_;
   InputPort<msg::Pose> robot_, object_;
   InputPort<ImageFrame> image_;
+  Eigen::Vector2d box_size_m_ = Eigen::Vector2d::Zero();  // the model's footprint along x_O, y_O, m
   std::vector<PlanarPose> robot_path_, object_path_;
   std::vector<int64_t> sample_ns_;  // stamp of each path sample
   int64_t last_sample_ns_ = 0, last_image_ns_ = -1;

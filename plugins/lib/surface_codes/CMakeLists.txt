@@ -2,6 +2,7 @@
 # geometry, code map decoding and ground-truth code map rendering.
 add_library(pushflow_surface_codes STATIC
   src/ply_reader.cpp
+  src/object_model.cpp
   src/triangle_mesh.cpp
   src/surface_sampling.cpp
   src/code_builder.cpp

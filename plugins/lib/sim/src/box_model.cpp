@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 
@@ -108,6 +109,9 @@ Status write_box_ply(const BoxMesh& mesh, const std::string& path, const std::st
 }
 
 Status read_box_ply(const std::string& path, BoxMesh* mesh) {
+  std::error_code no_status;
+  PF_CHECK(!std::filesystem::is_directory(path, no_status))
+      << "object model file '" << path << "': is a folder, not a file";
   std::ifstream in(path);
   PF_CHECK(in.good()) << "object model file '" << path << "' not found or unreadable";
   std::string line;

@@ -5,6 +5,7 @@
 #include <mujoco/mujoco.h>
 
 #include <opencv2/core.hpp>
+#include <opencv2/imgproc.hpp>
 
 #include <vector>
 
@@ -13,7 +14,9 @@ namespace pushflow::sim {
 struct CameraRenderer::Impl {
   OSMesaContext gl = nullptr;
   std::vector<unsigned char> gl_buffer;  // OSMesa's window-system buffer; MuJoCo draws into its own offscreen FBO
-  int width = 0, height = 0;
+  int width = 0, height = 0;  // the image delivered
+  int render_height = 0;      // the rows drawn: height, or more or fewer when fx != fy (square pixels)
+  CameraIntrinsics k;
   const mjModel* model = nullptr;
   int box_geom = -1, floor_geom = -1;
   mjvScene scene;
@@ -34,7 +37,7 @@ struct CameraRenderer::Impl {
     }
   }
   bool make_current() {
-    return OSMesaMakeCurrent(gl, gl_buffer.data(), GL_UNSIGNED_BYTE, width, height) == GL_TRUE;
+    return OSMesaMakeCurrent(gl, gl_buffer.data(), GL_UNSIGNED_BYTE, width, render_height) == GL_TRUE;
   }
   // Releases the context from this thread, so that the next render() may run on another one.
   static void release_current() { OSMesaMakeCurrent(nullptr, nullptr, 0, 0, 0); }
@@ -44,9 +47,25 @@ struct CameraRenderer::Impl {
     scene.flags[mjRND_SEGMENT] = segmentation;
     scene.flags[mjRND_IDCOLOR] = segmentation;
     mjv_updateScene(model, data, &option, nullptr, &camera, mjCAT_ALL, &scene);
+    set_frustum_from_K();
     if (appearance) apply(*appearance);
-    const mjrRect viewport{0, 0, width, height};
+    const mjrRect viewport{0, 0, width, render_height};
     mjr_render(viewport, &scene, &context);
+  }
+  // MuJoCo 2.2 makes a symmetric frustum from the camera's fovy. Replace it with the one K asks for, so the
+  // principal point may lie anywhere: the top and bottom planes give fy and cy, frustum_center gives cx, and
+  // mjr_render derives the half width from the viewport's aspect ratio, which makes the horizontal focal length
+  // equal the vertical one of the drawn rows. Drawn at render_height rows, that focal length is fx; resampling to
+  // height rows then gives fy. Pixel (c, r) covers [c, c + 1) x [r, r + 1).
+  void set_frustum_from_K() {
+    const double f = k.fx;                                    // of the drawn rows
+    const double cy_drawn = k.cy * render_height / height;    // cy in drawn rows
+    for (mjvGLCamera& cam : scene.camera) {
+      const double n = cam.frustum_near;
+      cam.frustum_top = static_cast<float>(n * cy_drawn / f);
+      cam.frustum_bottom = static_cast<float>(-n * (render_height - cy_drawn) / f);
+      cam.frustum_center = static_cast<float>(n * (0.5 * width - k.cx) / f);
+    }
   }
   // mjv_updateScene copies the floor material's rgba and texrepeat into its mjvGeom, the lights' colours from the
   // model (the headlight's from vis.headlight) and the sun's direction from mjData light_xdir into scene.lights;
@@ -74,7 +93,7 @@ struct CameraRenderer::Impl {
     }
   }
   void read(bool want_rgb, bool want_depth) {
-    const mjrRect viewport{0, 0, width, height};
+    const mjrRect viewport{0, 0, width, render_height};
     mjr_readPixels(want_rgb ? read_rgb.data : nullptr, want_depth ? reinterpret_cast<float*>(read_depth.data) : nullptr,
                    viewport, &context);
   }
@@ -99,17 +118,18 @@ Status CameraRenderer::create(const PushWorld& world, std::unique_ptr<CameraRend
            dlopen("libOSMesa.so", RTLD_NOW | RTLD_GLOBAL) != nullptr)
       << "cannot load OSMesa (libOSMesa.so.8) into the global symbol scope: " << dlerror();
   auto impl = std::make_unique<Impl>();
-  const CameraIntrinsics k = world.intrinsics();
-  impl->width = k.width_px;
-  impl->height = k.height_px;
+  impl->k = world.intrinsics();
+  impl->width = impl->k.width_px;
+  impl->height = impl->k.height_px;
+  impl->render_height = world.config().camera.render_height_px();
   impl->model = world.mujoco_model();
   impl->box_geom = world.box_visual_geom_id();
   impl->floor_geom = world.floor_geom_id();
   impl->gl = OSMesaCreateContextExt(OSMESA_RGBA, 24, 0, 0, nullptr);
   PF_CHECK(impl->gl != nullptr) << "cannot create an OSMesa (software OpenGL) context";
-  impl->gl_buffer.resize(static_cast<size_t>(impl->width) * impl->height * 4);
+  impl->gl_buffer.resize(static_cast<size_t>(impl->width) * impl->render_height * 4);
   PF_CHECK(impl->make_current()) << "cannot make the OSMesa context current at " << impl->width << "x"
-                                 << impl->height;
+                                 << impl->render_height;
 
   mjv_defaultScene(&impl->scene);
   mjv_defaultCamera(&impl->camera);
@@ -121,9 +141,9 @@ Status CameraRenderer::create(const PushWorld& world, std::unique_ptr<CameraRend
   impl->context_made = true;
   mjr_setBuffer(mjFB_OFFSCREEN, &impl->context);
   PF_CHECK(impl->context.currentBuffer == mjFB_OFFSCREEN) << "the OpenGL context has no offscreen framebuffer";
-  PF_CHECK(impl->context.offWidth >= impl->width && impl->context.offHeight >= impl->height)
+  PF_CHECK(impl->context.offWidth >= impl->width && impl->context.offHeight >= impl->render_height)
       << "offscreen framebuffer " << impl->context.offWidth << "x" << impl->context.offHeight << " is smaller than "
-      << impl->width << "x" << impl->height;
+      << impl->width << "x" << impl->render_height;
 
   // Bilinear filtering within one mipmap level instead of MuJoCo's trilinear: the software rasterizer spends most
   // of a frame sampling the floor texture.
@@ -136,8 +156,8 @@ Status CameraRenderer::create(const PushWorld& world, std::unique_ptr<CameraRend
   impl->camera.type = mjCAMERA_FIXED;
   impl->camera.fixedcamid = world.camera_id();
   for (int f : {mjRND_SHADOW, mjRND_REFLECTION, mjRND_SKYBOX, mjRND_FOG, mjRND_WIREFRAME}) impl->scene.flags[f] = 0;
-  impl->read_rgb.create(impl->height, impl->width, CV_8UC3);
-  impl->read_depth.create(impl->height, impl->width, CV_32FC1);
+  impl->read_rgb.create(impl->render_height, impl->width, CV_8UC3);
+  impl->read_depth.create(impl->render_height, impl->width, CV_32FC1);
   impl->znear_m = impl->model->vis.map.znear * impl->model->stat.extent;
   impl->zfar_m = impl->model->vis.map.zfar * impl->model->stat.extent;
   renderer->reset(new CameraRenderer(std::move(impl)));
@@ -164,9 +184,9 @@ Status CameraRenderer::render(PushWorld& world, const RenderRequest& request, Re
     r.read(/*want_rgb=*/true, request.depth && !depth_read);
     depth_read = depth_read || request.depth;
     const int box_colour = r.box_segment_colour();
-    frame->mask.create(r.height, r.width, CV_8UC1);
-    for (int row = 0; row < r.height; ++row) {
-      const unsigned char* src = r.read_rgb.ptr<unsigned char>(r.height - 1 - row);
+    frame->mask.create(r.render_height, r.width, CV_8UC1);
+    for (int row = 0; row < r.render_height; ++row) {
+      const unsigned char* src = r.read_rgb.ptr<unsigned char>(r.render_height - 1 - row);
       unsigned char* dst = frame->mask.ptr<unsigned char>(row);
       for (int col = 0; col < r.width; ++col, src += 3)
         dst[col] = (src[0] + 256 * src[1] + 65536 * src[2]) == box_colour ? 255 : 0;
@@ -179,15 +199,21 @@ Status CameraRenderer::render(PushWorld& world, const RenderRequest& request, Re
     }
     // OpenGL depth is non-linear in [0, 1]; invert the perspective mapping to metres along z_C.
     const double zn = r.znear_m, zf = r.zfar_m;
-    frame->depth.create(r.height, r.width, CV_32FC1);
-    for (int row = 0; row < r.height; ++row) {
-      const float* src = r.read_depth.ptr<float>(r.height - 1 - row);
+    frame->depth.create(r.render_height, r.width, CV_32FC1);
+    for (int row = 0; row < r.render_height; ++row) {
+      const float* src = r.read_depth.ptr<float>(r.render_height - 1 - row);
       float* dst = frame->depth.ptr<float>(row);
       for (int col = 0; col < r.width; ++col) {
         const double d = src[col];
         dst[col] = d >= 1.0 ? 0.0f : static_cast<float>(zn / (1.0 - d * (1.0 - zn / zf)));
       }
     }
+  }
+  if (r.render_height != r.height) {
+    const cv::Size size(r.width, r.height);
+    if (!frame->rgb.empty()) cv::resize(frame->rgb, frame->rgb, size, 0, 0, cv::INTER_AREA);
+    if (!frame->mask.empty()) cv::resize(frame->mask, frame->mask, size, 0, 0, cv::INTER_NEAREST);
+    if (!frame->depth.empty()) cv::resize(frame->depth, frame->depth, size, 0, 0, cv::INTER_NEAREST);
   }
   return Status::Ok();
 }

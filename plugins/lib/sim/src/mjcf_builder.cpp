@@ -130,7 +130,7 @@ std::string build_mjcf(const PushWorldConfig& c, const BoxMesh& box_mesh, const 
     // A fixed extent makes the depth planes (znear, zfar are multiples of it) independent of the scene.
     << " <statistic extent=\"1\" center=\"0 0 0.3\"/>\n"
     << " <visual>\n"
-    << "  <global offwidth=\"" << c.camera.width_px << "\" offheight=\"" << c.camera.height_px << "\"/>\n"
+    << "  <global offwidth=\"" << c.camera.width_px << "\" offheight=\"" << c.camera.render_height_px() << "\"/>\n"
     // Speed: no shadow map, no multisampling, no reflections (materials have reflectance 0).
     << "  <quality shadowsize=\"0\" offsamples=\"0\"/>\n"
     << "  <map znear=\"0.05\" zfar=\"50\"/>\n"

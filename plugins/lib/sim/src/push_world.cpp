@@ -8,10 +8,13 @@
 #include "planar_geometry.h"
 
 #include <mujoco/mujoco.h>
+#include <opencv2/imgcodecs.hpp>
 
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
+#include <filesystem>
 #include <fstream>
 #include <mutex>
 #include <unistd.h>
@@ -94,23 +97,44 @@ Eigen::Matrix3d CameraIntrinsics::K() const {
   return K;
 }
 
+namespace {
+
+// MuJoCo reports a texture it cannot decode by a line of the XML it was given; this names the file and why.
+Status check_texture_png(const std::string& path, const std::string& assets_dir) {
+  const std::string whose =
+      assets_dir.empty() ? "the shared assets' box texture" : "box_texture.png of parameter assets_dir";
+  std::error_code no_status;
+  PF_CHECK(!std::filesystem::is_directory(path, no_status)) << path << ": is a folder, not a PNG image (" << whose
+                                                            << ")";
+  std::ifstream in(path, std::ios::binary);
+  PF_CHECK(in.good()) << path << ": not found or unreadable (" << whose << ")";
+  constexpr char kPngSignature[8] = {'\x89', 'P', 'N', 'G', '\r', '\n', '\x1a', '\n'};
+  char signature[sizeof kPngSignature] = {};
+  in.read(signature, sizeof signature);
+  PF_CHECK(in.gcount() == sizeof signature && std::memcmp(signature, kPngSignature, sizeof signature) == 0 &&
+           !cv::imread(path, cv::IMREAD_UNCHANGED).empty())
+      << path << ": not a readable PNG image (" << whose << ")";
+  return Status::Ok();
+}
+
+}  // namespace
+
 Status PushWorld::create(const PushWorldConfig& config, std::unique_ptr<PushWorld>* world) {
-  PF_RETURN_IF_ERROR(config.validate());
   install_box_box_guard();
   std::string texture_path, model_path;
   PF_RETURN_IF_ERROR(config.find_asset("box_texture.png", &texture_path));
   PF_RETURN_IF_ERROR(config.find_asset("obj_000001.ply", &model_path));
-  PF_CHECK(std::ifstream(texture_path).good()) << "box texture '" << texture_path << "' not found or unreadable";
+  PF_RETURN_IF_ERROR(check_texture_png(texture_path, config.assets_dir));
   BoxMesh mesh;
   PF_RETURN_IF_ERROR(read_box_ply(model_path, &mesh));
-  const Eigen::Vector3d extent = mesh.extent_m();
-  PF_CHECK((extent - config.box.size_m).cwiseAbs().maxCoeff() < 1e-3)
-      << "object model '" << model_path << "' measures " << extent.transpose() << " m but the box is configured as "
-      << config.box.size_m.transpose() << " m";
+  // The object model is the one place that says how large the box is.
+  PushWorldConfig sized = config;
+  sized.box.size_m = mesh.extent_m();
+  PF_RETURN_IF_ERROR(sized.validate());
 
   std::unique_ptr<PushWorld> w(new PushWorld());
-  w->config_ = config;
-  PF_RETURN_IF_ERROR(load_model(build_mjcf(config, mesh, texture_path), &w->model_));
+  w->config_ = sized;
+  PF_RETURN_IF_ERROR(load_model(build_mjcf(sized, mesh, texture_path), &w->model_));
   w->data_ = mj_makeData(w->model_);
   PF_CHECK(w->data_ != nullptr) << "MuJoCo could not allocate the world's data";
 
@@ -373,10 +397,11 @@ CameraIntrinsics PushWorld::intrinsics() const {
   CameraIntrinsics k;
   k.width_px = config_.camera.width_px;
   k.height_px = config_.camera.height_px;
-  k.fy = 0.5 * k.height_px / std::tan(config_.camera.fovy_rad / 2);
-  k.fx = k.fy;
-  k.cx = 0.5 * k.width_px;
-  k.cy = 0.5 * k.height_px;
+  const Eigen::Vector4d f = config_.camera.intrinsics_px();
+  k.fx = f[0];
+  k.fy = f[1];
+  k.cx = f[2];
+  k.cy = f[3];
   return k;
 }
 

@@ -48,6 +48,17 @@ Status PushWorldConfig::validate() const {
   PF_CHECK(c.width_px >= 16 && c.width_px <= 4096 && c.height_px >= 16 && c.height_px <= 4096)
       << "camera size must be in [16, 4096] px, got " << c.width_px << "x" << c.height_px;
   PF_CHECK(std::isfinite(c.fovy_rad) && c.fovy_rad > 0.1 && c.fovy_rad < 3.0) << "camera fovy_rad must be in (0.1, 3)";
+  for (const double f : {c.fx_px, c.fy_px})
+    PF_CHECK(f == 0 || (std::isfinite(f) && f >= 1 && f <= 100000))
+        << "camera fx_px and fy_px must be 0 (from fovy_rad) or in [1, 100000] px, got " << f;
+  PF_CHECK(c.cx_px == 0 || (std::isfinite(c.cx_px) && c.cx_px > 0 && c.cx_px < c.width_px))
+      << "camera cx_px must be 0 (the centre) or inside the image width (0, " << c.width_px << ") px, got " << c.cx_px;
+  PF_CHECK(c.cy_px == 0 || (std::isfinite(c.cy_px) && c.cy_px > 0 && c.cy_px < c.height_px))
+      << "camera cy_px must be 0 (the centre) or inside the image height (0, " << c.height_px << ") px, got "
+      << c.cy_px;
+  const double fx = c.intrinsics_px()[0], fy = c.intrinsics_px()[1];
+  PF_CHECK(fx / fy >= 0.25 && fx / fy <= 4 && c.render_height_px() <= 4096 && c.render_height_px() >= 16)
+      << "camera fx/fy = " << fx / fy << " is outside [0.25, 4] or draws the image outside 16..4096 rows";
   PF_CHECK(c.position_R_m.allFinite()) << "camera position_R_m must be finite";
   PF_CHECK(std::isfinite(c.pitch_down_rad) && std::abs(c.pitch_down_rad) < M_PI / 2)
       << "camera pitch_down_rad must be in (-pi/2, pi/2)";
@@ -62,6 +73,16 @@ Status PushWorldConfig::validate() const {
   PF_CHECK(positive(e.timeout_s)) << "episode timeout_s must be positive";
   PF_CHECK(e.box_start_xy_m.allFinite()) << "episode box_start_xy_m must be finite";
   return Status::Ok();
+}
+
+Eigen::Vector4d CameraConfig::intrinsics_px() const {
+  const double fy = fy_px > 0 ? fy_px : 0.5 * height_px / std::tan(fovy_rad / 2);
+  return {fx_px > 0 ? fx_px : fy, fy, cx_px > 0 ? cx_px : 0.5 * width_px, cy_px > 0 ? cy_px : 0.5 * height_px};
+}
+
+int CameraConfig::render_height_px() const {
+  const Eigen::Vector4d k = intrinsics_px();
+  return k[0] == k[1] ? height_px : static_cast<int>(std::lround(height_px * k[0] / k[1]));
 }
 
 Status PushWorldConfig::find_asset(const std::string& name, std::string* path) const {

@@ -100,7 +100,16 @@ TEST(BoxPly, MissingFileIsAnErrorNamingThePath) {
   EXPECT_NE(s.message().find("/nonexistent/obj_000001.ply"), std::string::npos) << s.message();
 }
 
+TEST(BoxPly, AFolderIsAnErrorSayingSo) {
+  BoxMesh mesh;
+  const std::string folder = ::testing::TempDir();
+  const Status s = read_box_ply(folder, &mesh);
+  ASSERT_FALSE(s.ok());
+  EXPECT_EQ(s.message(), "object model file '" + folder + "': is a folder, not a file");
+}
+
 TEST(BoxPly, RejectsAMeshWithoutTextureCoordinates) {
+
   const std::string path = ::testing::TempDir() + "/box_no_uv.ply";
   FILE* f = std::fopen(path.c_str(), "w");
   std::fputs("ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\n"

@@ -22,8 +22,11 @@ namespace {
 
 class CameraRendererTest : public ::testing::Test {
  protected:
+  // The world rendered; fixtures below change its camera.
+  virtual PushWorldConfig config() const { return PushWorldConfig(); }
+
   void SetUp() override {
-    Status s = PushWorld::create(PushWorldConfig(), &world_);
+    Status s = PushWorld::create(config(), &world_);
     ASSERT_TRUE(s.ok()) << s.message();
     world_->reset(1);
     s = CameraRenderer::create(*world_, &renderer_);
@@ -38,16 +41,71 @@ class CameraRendererTest : public ::testing::Test {
     return {uvw.x() / uvw.z(), uvw.y() / uvw.z(), p_C.z()};
   }
 
-  std::unique_ptr<PushWorld> world_;
-  std::unique_ptr<CameraRenderer> renderer_;
-};
 
 double iou(const cv::Rect2d& a, const cv::Rect2d& b) {
   const double inter = (a & b).area();
   return inter / (a.area() + b.area() - inter);
 }
 
-TEST_F(CameraRendererTest, BoxMaskMatchesProjectedCornersOverRandomPoses) {
+  // Over random poses with the box in view, the mask's bounding box agrees with the box corners projected through
+  // world_->intrinsics() to the pixel, with at least `min_iou`.
+  void expect_mask_matches_projected_corners(double min_iou = 0.95);
+  // Depth at pixels below the horizon is the z_C of the floor point seen through the pixel's centre by K.
+  void expect_depth_metric_through_K();
+
+  std::unique_ptr<PushWorld> world_;
+  std::unique_ptr<CameraRenderer> renderer_;
+};
+
+// The thesis camera's principal point, off the centre, at 640x360: cx 315.6, cy 181.6.
+class OffCentreCameraRendererTest : public CameraRendererTest {
+ protected:
+  PushWorldConfig config() const override {
+    PushWorldConfig c;
+    c.camera.fx_px = c.camera.fy_px = 260.8335;
+    // The ZED's K counts from pixel centres; here pixel (c, r) covers [c, c + 1): add half a pixel, then halve.
+    c.camera.cx_px = (631.222 + 0.5) / 2;
+    c.camera.cy_px = (363.208 + 0.5) / 2;
+    return c;
+  }
+};
+
+// Non-square pixels (fx != fy) and a principal point far from the centre.
+class NonSquarePixelCameraRendererTest : public CameraRendererTest {
+ protected:
+  PushWorldConfig config() const override {
+    PushWorldConfig c;
+    c.camera.fx_px = 300.0;
+    c.camera.fy_px = 250.0;
+    c.camera.cx_px = 340.0;
+    c.camera.cy_px = 160.0;
+    return c;
+  }
+};
+
+TEST_F(CameraRendererTest, BoxMaskMatchesProjectedCornersOverRandomPoses) { expect_mask_matches_projected_corners(); }
+
+TEST_F(OffCentreCameraRendererTest, BoxMaskMatchesProjectedCornersThroughFullK) {
+  const CameraIntrinsics k = world_->intrinsics();
+  EXPECT_NEAR(k.cx, 315.861, 1e-9);
+  EXPECT_NEAR(k.cy, 181.854, 1e-9);
+  expect_mask_matches_projected_corners();
+}
+
+TEST_F(NonSquarePixelCameraRendererTest, BoxMaskMatchesProjectedCornersThroughFullK) {
+  const CameraIntrinsics k = world_->intrinsics();
+  EXPECT_DOUBLE_EQ(k.fx, 300.0);
+  EXPECT_DOUBLE_EQ(k.fy, 250.0);
+  RenderedFrame frame;
+  ASSERT_TRUE(renderer_->render(*world_, {true, true, true}, &frame).ok());
+  EXPECT_EQ(frame.rgb.size(), cv::Size(640, 360));
+  EXPECT_EQ(frame.depth.size(), cv::Size(640, 360));
+  EXPECT_EQ(frame.mask.size(), cv::Size(640, 360));
+  // The rows are resampled (nearest for the mask): a small box may gain or lose a row at each edge.
+  expect_mask_matches_projected_corners(/*min_iou=*/0.93);
+}
+
+void CameraRendererTest::expect_mask_matches_projected_corners(double min_iou) {
   const CameraIntrinsics k = world_->intrinsics();
   const Eigen::Vector3d half = world_->config().box.size_m / 2;
   // The bumper's top front edge: the box must be seen above it, i.e. not occluded.
@@ -84,7 +142,7 @@ TEST_F(CameraRendererTest, BoxMaskMatchesProjectedCornersOverRandomPoses) {
     ASSERT_GT(mask_box.area(), 0) << "box not rendered at attempt " << attempt;
     const double score = iou(cv::Rect2d(u0, v0, u1 - u0, v1 - v0),
                              cv::Rect2d(mask_box.x, mask_box.y, mask_box.width, mask_box.height));
-    EXPECT_GE(score, 0.95) << "attempt " << attempt << ": projected [" << u0 << ", " << v0 << ", " << u1 << ", " << v1
+    EXPECT_GE(score, min_iou) << "attempt " << attempt << ": projected [" << u0 << ", " << v0 << ", " << u1 << ", " << v1
                            << "] vs mask " << mask_box;
     // Corner-level agreement, in pixels.
     EXPECT_NEAR(mask_box.x, u0, 1.5);
@@ -95,10 +153,13 @@ TEST_F(CameraRendererTest, BoxMaskMatchesProjectedCornersOverRandomPoses) {
     ++checked;
   }
   EXPECT_GE(checked, 20) << "too few random poses had the box fully in view";
-  RecordProperty("worst_iou", std::to_string(worst));
+  ::testing::Test::RecordProperty("worst_iou", std::to_string(worst));
 }
 
-TEST_F(CameraRendererTest, DepthIsMetricAlongTheOpticalAxis) {
+TEST_F(CameraRendererTest, DepthIsMetricAlongTheOpticalAxis) { expect_depth_metric_through_K(); }
+TEST_F(NonSquarePixelCameraRendererTest, DepthIsMetricThroughFullK) { expect_depth_metric_through_K(); }
+
+void CameraRendererTest::expect_depth_metric_through_K() {
   RobotPlanarState robot;
   ObjectPlanarState far_box;
   far_box.x = -30;  // behind the robot: the view shows only floor and bumper

@@ -1,6 +1,7 @@
 // PushWorld: base kinematics, pushing physics, trials and episodes, determinism, command checks, asset errors.
 
 #include <pushflow/assets.h>
+#include <sim/box_model.h>
 #include <sim/push_world.h>
 
 #include <gtest/gtest.h>
@@ -493,16 +494,20 @@ TEST_F(PushWorldAssets, MissingModelNamesThePath) {
   EXPECT_NE(s.message().find((dir_ / "obj_000001.ply").string()), std::string::npos) << s.message();
 }
 
-TEST_F(PushWorldAssets, ModelOfTheWrongSizeIsRejected) {
+TEST_F(PushWorldAssets, TheModelFileSaysHowLargeTheBoxIs) {
   copy_shipped("box_texture.png");
-  copy_shipped("obj_000001.ply");
+  const Eigen::Vector3d size(0.40, 0.30, 0.25);
+  const BoxMesh mesh = make_box_mesh(size, make_box_texture_layout(size));
+  ASSERT_TRUE(write_box_ply(mesh, (dir_ / "obj_000001.ply").string(), "box_texture.png").ok());
   PushWorldConfig config;
-  config.assets_dir = dir_.string();
-  config.box.size_m.x() = 0.6;
+  config.assets_dir = dir_.string();  // config.box.size_m still says 0.49 x 0.33 x 0.365: the model wins
   std::unique_ptr<PushWorld> world;
   const Status s = PushWorld::create(config, &world);
-  ASSERT_FALSE(s.ok());
-  EXPECT_NE(s.message().find("measures"), std::string::npos) << s.message();
+  ASSERT_TRUE(s.ok()) << s.message();
+  EXPECT_TRUE(world->config().box.size_m.isApprox(size, 1e-6)) << world->config().box.size_m.transpose();
+  world->reset(1);
+  for (int i = 0; i < 600; ++i) world->step();  // one second at rest: it settles on its own height
+  EXPECT_NEAR(world->T_W_O().translation().z(), size.z() / 2, 2e-3);
 }
 
 TEST_F(PushWorldAssets, ShippedAssetsLoad) {

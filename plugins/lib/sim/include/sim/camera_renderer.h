@@ -11,7 +11,9 @@
 //   rgb   CV_8UC3, RGB order
 //   depth CV_32FC1, metres along the camera's optical axis (z_C), 0 where nothing was hit
 //   mask  CV_8UC1, 255 where the box is visible, 0 elsewhere (occlusion by the robot's bumper included)
-// The camera is world.T_R_C() with intrinsics world.intrinsics().
+// The camera is world.T_R_C() with intrinsics world.intrinsics(), principal point and non-square pixels included
+// (MuJoCo draws square pixels: an fx != fy is drawn at height * fx / fy rows and resampled, area for RGB, nearest
+// for depth and mask).
 //
 // A request may carry a SceneAppearance (render_randomization.h): the floor tint and checker scale and the lights
 // it sets apply to the RGB pass only, so mask and depth are those of the unchanged scene.

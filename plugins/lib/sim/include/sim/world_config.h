@@ -27,16 +27,17 @@ struct RobotConfig {
   double cmd_timeout_s = 0.5;          // no command for this long -> the set-point goes to zero
 };
 
-// The pushed object: a uniform box sliding on the floor.
+// The pushed object: a uniform box sliding on the floor. Its model file (obj_000001.ply, found with the texture in
+// assets_dir or the shared assets) says how large it is: PushWorld::create() sets size_m to the model's extent.
 struct BoxConfig {
-  Eigen::Vector3d size_m{0.49, 0.33, 0.365};  // along x_O, y_O, z_O; must match the object model file
+  Eigen::Vector3d size_m{0.49, 0.33, 0.365};  // along x_O, y_O, z_O; the shipped model's, replaced by the model's
   double nominal_mass_kg = 4.0;               // used when the mass range is empty (min == max == 0)
 };
 
 // Which face of the box the robot starts behind.
 enum class PushedFace {
-  kLongFace,   // the 0.49 x 0.365 face (normal -y_O): the box is pushed along +y_O
-  kShortFace,  // the 0.33 x 0.365 face (normal -x_O): the box is pushed along +x_O
+  kLongFace,   // the x_O-z_O face (normal -y_O; 0.49 x 0.365 m on the shipped box): pushed along +y_O
+  kShortFace,  // the y_O-z_O face (normal -x_O; 0.33 x 0.365 m on the shipped box): pushed along +x_O
 };
 
 // Per-trial randomization. Each trial draws uniformly inside these ranges; min == max fixes a value.
@@ -51,12 +52,21 @@ struct RandomizationConfig {
   double lateral_offset_max_ratio = 1.0;  // robot centre offset along the face, as a fraction of half the face
 };
 
-// The on-board camera: an ideal pinhole (MuJoCo renders with a centred principal point and square pixels).
+// The on-board camera: an ideal pinhole. Its intrinsics are fovy_rad with a centred principal point, or a full K
+// given in pixels (fx_px, fy_px, cx_px, cy_px), e.g. the ZED's 1280x720 K = [521.667, 0, 631.222; 0, 521.667, 363.208].
+// Image coordinates put pixel (col c, row r) over [c, c + 1) x [r, r + 1), so the image centre is (W/2, H/2).
 struct CameraConfig {
   int width_px = 640;
   int height_px = 360;
   // Vertical field of view; the default gives fx = fy = 260.8335 px at 360 rows (the ZED's K scaled to 640x360).
   double fovy_rad = 2.0 * std::atan(180.0 / 260.8335);
+  // Each 0 takes the default: fy from fovy_rad and height_px, fx = fy, cx = width_px / 2, cy = height_px / 2.
+  double fx_px = 0, fy_px = 0, cx_px = 0, cy_px = 0;
+  // fx, fy, cx, cy in px with the defaults applied.
+  Eigen::Vector4d intrinsics_px() const;
+  // MuJoCo draws square pixels: an fx != fy is drawn this many rows high (height_px * fx / fy, rounded), then
+  // resampled to height_px.
+  int render_height_px() const;
   // Mounting in the robot frame R: optical centre position and downward pitch of the optical axis.
   Eigen::Vector3d position_R_m{0.20, 0.0, 0.75};
   double pitch_down_rad = 30.0 * M_PI / 180.0;

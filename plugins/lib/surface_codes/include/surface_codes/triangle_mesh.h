@@ -32,4 +32,11 @@ struct TriangleMesh {
 // file and the problem.
 pushflow::Status read_ply_mesh(const std::string& path, double metres_per_unit, TriangleMesh* mesh);
 
+// The object model that a node's parameter `param` names: `model` is a path or a shared asset name
+// ("obj_000001.ply", found through pushflow::resolve_path, so $PUSHFLOW_ASSETS_DIR describes the object to every
+// node), read as read_ply_mesh does. Errors start with "parameter '<param>': ". *path, when not null, is the file
+// read.
+pushflow::Status read_object_model(const std::string& model, double metres_per_unit, const std::string& param,
+                                   TriangleMesh* mesh, std::string* path = nullptr);
+
 }  // namespace pushflow::surface_codes
