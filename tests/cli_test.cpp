@@ -2,11 +2,16 @@
 #include "test_util.h"
 
 #include <sys/wait.h>
+#include <unistd.h>
 
+#include <chrono>
 #include <cmath>
+#include <csignal>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <map>
+#include <thread>
 #include <utility>
 #include <vector>
 
@@ -370,6 +375,322 @@ TEST(Integration, VisionLoopWithRenderCodesReachesTheGoal) {
   EXPECT_LT(metric(m, "accuracy.add_mm"), 40.0);
   EXPECT_GT(metric(m, "accuracy.auc_add_thesis"), 0.5);
   EXPECT_GT(metric(m, "accuracy.roi_miou"), 0.5);  // the predicted RoI against the one the true pose gives
+}
+
+// The thesis robot's camera: 1280x720 with the ZED's off-centre K (graphs/push_vision_thesis_camera.pbtxt), the CNN
+// and PnP reading that K from camera_info.
+TEST(Integration, VisionLoopAtTheThesisCameraReachesTheGoal) {
+  auto m = run_and_read_metrics("push_vision_thesis_camera.pbtxt");
+  EXPECT_EQ(metric(m, "world.success"), 1.0);
+  EXPECT_LT(metric(m, "vision_error.translation_error_m"), 0.05);
+  EXPECT_GT(metric(m, "accuracy.estimates"), 30.0);
+  EXPECT_LT(metric(m, "accuracy.add_mm"), 40.0);
+  EXPECT_GT(metric(m, "accuracy.roi_miou"), 0.5);
+}
+
+}  // namespace
+}  // namespace pushflow::testing
+
+namespace pushflow::testing {
+namespace {
+
+const std::string kTrialsGraph = std::string(PUSHFLOW_SOURCE_DIR) + "/tests/graphs/trials.pbtxt";
+
+std::string read_text(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+}
+
+// Writes graph text to a temporary file; returns its path.
+std::string write_graph(const std::string& name, const std::string& text) {
+  const std::string path = temp_path(name);
+  std::ofstream(path) << text;
+  return path;
+}
+
+// The python3 exit status of `expression` evaluated on the JSON file at path as d (0 when it is true).
+int check_json(const std::string& path, const std::string& expression) {
+  const std::string cmd = "python3 -c \"import json,sys; d=json.load(open('" + path + "')); sys.exit(0 if " +
+                          expression + " else 1)\"";
+  return std::system(cmd.c_str());
+}
+
+// Starts `pushflow args` (stdout and stderr into one file) with SIGINT ignored, as a background job of a shell
+// script inherits it; once ready(output) is true, sends sig and waits for the exit. A process that does not exit
+// within a minute of the signal is killed and reported with exit code -1, as one a signal ended is.
+Result signal_when_ready(const std::string& args, const std::function<bool(const std::string&)>& ready, int sig) {
+  const std::string out = temp_path("cli_signal_out");
+  std::filesystem::remove(out);
+  const std::string cmd = "exec " + std::string(PUSHFLOW_BIN) + " " + args + " > " + out + " 2>&1";
+  const pid_t pid = fork();
+  if (pid == 0) {
+    std::signal(SIGINT, SIG_IGN);
+    execl("/bin/sh", "sh", "-c", cmd.c_str(), static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  int status = 0;
+  const auto wait_exit = [&](std::chrono::seconds limit) {
+    const auto until = std::chrono::steady_clock::now() + limit;
+    while (std::chrono::steady_clock::now() < until) {
+      if (waitpid(pid, &status, WNOHANG) == pid) return true;
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    }
+    return false;
+  };
+  const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+  while (!ready(read_text(out)) && std::chrono::steady_clock::now() < until)
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  kill(pid, sig);
+  if (!wait_exit(std::chrono::seconds(60))) {
+    kill(pid, SIGKILL);
+    waitpid(pid, &status, 0);
+    return {-1, read_text(out) + "(did not exit after the signal)\n"};
+  }
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, read_text(out)};
+}
+
+// A source that never ends (WALL clock, 100 Hz, 2 minutes) into a recorder: the recorder's file exists once the
+// run has opened its nodes.
+std::string endless_graph(const std::string& recorder_file) {
+  return write_graph("cli_endless.pbtxt", "executor { clock: WALL duration_s: 120 }\n"
+                     "node { name: \"src\" plugin: \"scalar_source\" param { key: \"rate_hz\" value: \"100\" } "
+                     "param { key: \"count\" value: \"0\" } }\n"
+                     "node { name: \"rec\" plugin: \"test_recorder\" param { key: \"path\" value: \"" + recorder_file +
+                     "\" } input { port: \"a\" from: \"src.out\" } }\n");
+}
+
+TEST(Cli, TrialsApplyDurationNoProfileAndQuietToEveryTrial) {
+  // 100 Hz for the file's 1 s is 101 lines; --duration 0.5 makes it 51 in every trial.
+  const std::string graph = write_graph("trials_duration.pbtxt",
+                                        "executor { clock: SIM seed: 3 duration_s: 1 }\n"
+                                        "node { name: \"src\" plugin: \"scalar_source\" param { key: \"rate_hz\" "
+                                        "value: \"100\" } param { key: \"count\" value: \"0\" } }\n"
+                                        "node { name: \"rec\" plugin: \"test_recorder\" param { key: \"path\" value: "
+                                        "\"/dev/null\" } input { port: \"a\" from: \"src.out\" } }\n");
+  const Result r = pushflow("run " + graph + " --trials 2 --duration 0.5 --no-profile --quiet");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_TRUE(contains(r.output, "rec.lines                                2     51.0000")) << r.output;
+  EXPECT_FALSE(contains(r.output, "2/2 trials")) << "--quiet leaves the per-trial progress out\n" << r.output;
+  EXPECT_TRUE(contains(r.output, "2 trials, (no sweep)")) << "the summary stays\n" << r.output;
+}
+
+TEST(Cli, TrialsWithADifferentSeedGiveDifferentFigures) {
+  const std::string graph = std::string(PUSHFLOW_SOURCE_DIR) + "/graphs/push_mocap.pbtxt";
+  const std::string a = temp_path("trials_seed_a.json"), b = temp_path("trials_seed_b.json");
+  ASSERT_EQ(pushflow("run " + graph + " --trials 1 --quiet --trials-json " + a).exit_code, 0);
+  ASSERT_EQ(pushflow("run " + graph + " --trials 1 --quiet --set executor.seed=4242 --trials-json " + b).exit_code, 0);
+  const std::string cmd = "python3 -c \"import json,sys; a=json.load(open('" + a + "')); b=json.load(open('" + b +
+                          "')); f=lambda d: d['combinations'][0]['trials'][0]; sys.exit(0 if f(b)['seed']==4242 and "
+                          "f(a)['world.episode_duration_s']!=f(b)['world.episode_duration_s'] else 1)\"";
+  EXPECT_EQ(std::system(cmd.c_str()), 0) << read_text(a) << read_text(b);
+}
+
+TEST(Cli, TrialsRefuseProfileAndTraceNamingTheFlag) {
+  for (const std::string flag : {"--profile", "--trace"}) {
+    const Result r = pushflow("run " + kTrialsGraph + " --trials 2 " + flag + " " + temp_path("trials_profile.json"));
+    EXPECT_EQ(r.exit_code, 1) << flag << "\n" << r.output;
+    EXPECT_TRUE(contains(r.output, "pushflow run: " + flag + " is for one run, not --trials")) << r.output;
+    EXPECT_FALSE(contains(r.output, "trials, src.count=")) << "nothing ran\n" << r.output;
+  }
+}
+
+TEST(Cli, TrialsSetOfASweptParameterFixesTheSweepOrIsRefused) {
+  const Result one = pushflow("run " + kTrialsGraph + " --trials 2 --set src.count=6");
+  ASSERT_EQ(one.exit_code, 0) << one.output;
+  EXPECT_TRUE(contains(one.output, "pushflow run: --set fixes the sweep of src.count (5 | 7) to src.count=6"))
+      << one.output;
+  EXPECT_TRUE(contains(one.output, "2 trials, src.count=6\n")) << one.output;
+  EXPECT_TRUE(contains(one.output, "rec.lines                                2      6.0000")) << one.output;
+  EXPECT_FALSE(contains(one.output, "src.count=5")) << one.output;
+  EXPECT_FALSE(contains(one.output, "src.count=7")) << one.output;
+
+  // Two keys swept together: a value of the sweep picks that value for both; any other value is refused.
+  const std::string graph = write_graph("trials_two_keys.pbtxt",
+                                        "executor { clock: SIM seed: 1 }\n"
+                                        "experiment { sweep { key: \"a.count\" key: \"b.count\" values: \"3\" "
+                                        "values: \"4\" } }\n"
+                                        "node { name: \"a\" plugin: \"scalar_source\" }\n"
+                                        "node { name: \"b\" plugin: \"scalar_source\" }\n"
+                                        "node { name: \"rec\" plugin: \"test_recorder\" param { key: \"path\" value: "
+                                        "\"/dev/null\" } input { port: \"a\" from: \"a.out\" } "
+                                        "input { port: \"b\" from: \"b.out\" } }\n");
+  const Result picked = pushflow("run " + graph + " --trials 1 --set a.count=4");
+  ASSERT_EQ(picked.exit_code, 0) << picked.output;
+  EXPECT_TRUE(contains(picked.output, "1 trials, a.count=4 b.count=4\n")) << picked.output;
+  const Result refused = pushflow("run " + graph + " --trials 1 --set a.count=9");
+  EXPECT_EQ(refused.exit_code, 1) << refused.output;
+  EXPECT_TRUE(contains(refused.output, "--set a.count=9: the graph's experiment sweeps a.count, b.count together "
+                                       "over 3 | 4"))
+      << refused.output;
+  const Result both = pushflow("run " + graph + " --trials 1 --set a.count=9 --set b.count=2");
+  ASSERT_EQ(both.exit_code, 0) << both.output;
+  EXPECT_TRUE(contains(both.output, "1 trials, a.count=9 b.count=2\n")) << both.output;
+}
+
+// A figure a trial did not record (the estimator never became ready, so there is no time to ready) is counted as
+// missing, and the mean, min and max are over the trials that have it.
+TEST(Cli, TrialsCountAMissingFigureApartFromTheMean) {
+  const Result r = pushflow("run " + std::string(PUSHFLOW_SOURCE_DIR) + "/graphs/push_mocap.pbtxt --trials 5 "
+                            "--quiet --set executor.duration_s=6 --set world.pose_noise_m=0.022");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_TRUE(contains(r.output, "metric                                        n        mean         std         "
+                                 "min         max  missing\n"))
+      << r.output;
+  std::istringstream lines(r.output);
+  int rows = 0;
+  for (std::string line; std::getline(lines, line);) {
+    if (line.rfind("estimator.time_to_ready_s", 0) != 0) continue;
+    ++rows;
+    std::istringstream row(line.substr(std::string("estimator.time_to_ready_s").size()));
+    int n = -1, missing = -1;
+    std::string mean, sd, min, max;
+    row >> n >> mean >> sd >> min >> max >> missing;
+    EXPECT_EQ(n + missing, 5) << line;
+    if (n > 0) {
+      EXPECT_GE(std::stod(min), 0.0) << "a marker was averaged in: " << line;
+    }
+  }
+  EXPECT_EQ(rows, 2) << r.output;  // one per goal
+  EXPECT_TRUE(contains(r.output, "5 trials, world.goal=5,0")) << r.output;
+  // This noise leaves the estimator unready in some of these trials: the case the column is for.
+  EXPECT_FALSE(contains(r.output, "estimator.time_to_ready_s                     5")) << r.output;
+}
+
+TEST(Cli, OutputPathsAreCheckedBeforeTheRun) {
+  const std::string graph = std::string(PUSHFLOW_SOURCE_DIR) + "/graphs/sample_chain.pbtxt --duration 1";
+  const std::string folder = std::filesystem::temp_directory_path().string();
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"run " + graph + " --profile /nonexistent_folder/p.json",
+       "pushflow run: --profile /nonexistent_folder/p.json: folder /nonexistent_folder does not exist"},
+      {"run " + graph + " --trace /nonexistent_folder/t.json",
+       "pushflow run: --trace /nonexistent_folder/t.json: folder /nonexistent_folder does not exist"},
+      {"run " + graph + " --trace " + folder, "pushflow run: --trace " + folder + ": is a folder, not a file"},
+      {"run " + kTrialsGraph + " --trials 2 --trials-json /nonexistent_folder/j.json",
+       "pushflow run: --trials-json /nonexistent_folder/j.json: folder /nonexistent_folder does not exist"},
+      {"run " + graph + " --trials-json " + temp_path("j.json"), "pushflow run: --trials-json needs --trials N"},
+  };
+  for (const auto& [args, message] : cases) {
+    const Result r = pushflow(args);
+    EXPECT_EQ(r.exit_code, 1) << args << "\n" << r.output;
+    EXPECT_TRUE(contains(r.output, message)) << args << "\n" << r.output;
+    EXPECT_FALSE(contains(r.output, "counter -> double")) << "the graph ran\n" << r.output;
+    EXPECT_FALSE(contains(r.output, "trials, src.count")) << "the trials ran\n" << r.output;
+  }
+}
+
+// Into a file (not a terminal) the progress is no carriage-return bar redrawn twice a second.
+TEST(Cli, ProgressIntoAFileHasNoCarriageReturns) {
+  const Result r = pushflow("run " + std::string(PUSHFLOW_SOURCE_DIR) + "/graphs/sample_chain.pbtxt "
+                            "--set executor.clock=WALL --duration 1.5");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_TRUE(contains(r.output, "counter -> double")) << r.output;
+  EXPECT_FALSE(contains(r.output, "\r")) << r.output;
+}
+
+// Off a terminal, --trials reports the first trial, then a line at most every 10 s, and the last: 300 short trials
+// give a handful of lines, not 300.
+TEST(Cli, TrialsProgressIntoAFileIsRare) {
+  const Result r = pushflow("run " + kTrialsGraph + " --trials 150");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  size_t lines = 0;
+  for (size_t at = r.output.find("/300 trials,"); at != std::string::npos; at = r.output.find("/300 trials,", at + 1))
+    ++lines;
+  EXPECT_TRUE(contains(r.output, "300/300 trials,")) << r.output;
+  EXPECT_GE(lines, 2u) << r.output;
+  EXPECT_LE(lines, 6u) << r.output;
+  EXPECT_FALSE(contains(r.output, "\r")) << r.output;
+}
+
+TEST(Cli, SigtermAndSigintStopARunThatStillWritesItsFiles) {
+  for (const auto& [sig, code, name] : {std::tuple{SIGTERM, 143, "SIGTERM"}, std::tuple{SIGINT, 130, "SIGINT"}}) {
+    const std::string recorded = temp_path("cli_signal_rec.txt"), profile = temp_path("cli_signal_profile.json"),
+                      trace = temp_path("cli_signal_trace.json");
+    for (const auto& f : {recorded, profile, trace}) std::filesystem::remove(f);
+    const Result r = signal_when_ready(
+        "run " + endless_graph(recorded) + " --profile " + profile + " --trace " + trace,
+        [&recorded](const std::string&) { return std::filesystem::exists(recorded); }, sig);
+    EXPECT_EQ(r.exit_code, code) << name << "\n" << r.output;
+    EXPECT_TRUE(contains(r.output, std::string("pushflow run: stopped by ") + name)) << r.output;
+    EXPECT_TRUE(contains(r.output, "src.out -> rec.a")) << "the table\n" << r.output;
+    EXPECT_FALSE(read_lines(profile).empty()) << name;
+    EXPECT_FALSE(read_lines(trace).empty()) << name;
+  }
+}
+
+TEST(Cli, SignalsStopTrialsKeepingTheFinishedOnes) {
+  for (const auto& [sig, code, name] : {std::tuple{SIGINT, 130, "SIGINT"}, std::tuple{SIGTERM, 143, "SIGTERM"}}) {
+    const std::string json = temp_path("trials_signal.json");
+    std::filesystem::remove(json);
+    const Result r = signal_when_ready(
+        "run " + kTrialsGraph + " --trials 1000000 --trials-json " + json,
+        [](const std::string& out) { return contains(out, "/2000000 trials"); }, sig);
+    EXPECT_EQ(r.exit_code, code) << name << "\n" << r.output;
+    EXPECT_TRUE(contains(r.output, std::string("pushflow run: stopped by ") + name + " after ")) << r.output;
+    EXPECT_TRUE(contains(r.output, "trials, src.count=5\n")) << "the table\n" << r.output;
+    EXPECT_TRUE(contains(r.output, "\nrec.lines ")) << r.output;
+    EXPECT_EQ(check_json(json, "d['stopped_by']=='" + std::string(name) + "' and d['trials_finished']>=1 and "
+                               "d['trials_finished']==sum(len(c['trials']) for c in d['combinations']) and "
+                               "all(t['end']=='end_of_stream' for c in d['combinations'] for t in c['trials'])"),
+              0)
+        << read_text(json);
+  }
+}
+
+// Memory running out (here under a virtual memory limit a little above what a small graph needs) ends the verb
+// with exit 3 and "out of memory", not an abort. The graph is under the node and file size limits.
+TEST(Cli, OutOfMemoryExitsThreeWithAMessage) {
+#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
+  GTEST_SKIP() << "sanitizers reserve far more address space than any limit this test sets";
+#endif
+  const std::string small = std::string(PUSHFLOW_SOURCE_DIR) + "/graphs/sample_chain.pbtxt";
+  const auto validate_under = [](int64_t limit_kb, const std::string& graph) {
+    return run_tool("sh -c 'ulimit -v " + std::to_string(limit_kb) + "; exec " + PUSHFLOW_BIN + " validate " + graph +
+                        "'",
+                    "");
+  };
+  // The smallest limit (to 1 MiB) under which this build validates a small graph.
+  int64_t fails = 4 * 1024, works = 4 * 1024 * 1024;
+  if (validate_under(works, small).exit_code != 0) GTEST_SKIP() << "this build does not start under 4 GiB";
+  while (works - fails > 1024) {
+    const int64_t mid = (works + fails) / 2;
+    (validate_under(mid, small).exit_code == 0 ? works : fails) = mid;
+  }
+  // 9991 nodes with long names in a 7 MB file: tens of MiB more than the small graph.
+  std::ofstream big(temp_path("cli_big.pbtxt"));
+  big << "node { name: \"src\" plugin: \"scalar_source\" }\n";
+  const std::string pad(600, 'x');
+  for (int i = 0; i < 9990; ++i)
+    big << "node { name: \"r" << i << "_" << pad << "\" plugin: \"scalar_relay\" input { port: \"in\" from: "
+        << "\"src.out\" } }\n";
+  big.close();
+  const Result r = validate_under(works + 12 * 1024, temp_path("cli_big.pbtxt"));
+  EXPECT_EQ(r.exit_code, 3) << r.output;
+  EXPECT_TRUE(contains(r.output, "pushflow: out of memory")) << r.output;
+  EXPECT_EQ(pushflow("validate " + temp_path("cli_big.pbtxt")).exit_code, 0) << "valid without the limit";
+}
+
+// Files named by parameters: a folder is named as one, with the parameter; the shipped dynamics model records the
+// step it was trained at, and mppi refuses another.
+TEST(Cli, ModelParametersNamingAFolderOrAnotherStepAreRefusedAtOpen) {
+  const std::string graph = std::string(PUSHFLOW_SOURCE_DIR) + "/graphs/push_mocap.pbtxt --duration 0.1 --quiet";
+  const std::string folder = std::filesystem::temp_directory_path().string();
+  const Result model = pushflow("run " + graph + " --set mppi.model=" + folder);
+  EXPECT_EQ(model.exit_code, 3) << model.output;
+  EXPECT_TRUE(contains(model.output, "node 'mppi' (plugin 'mppi') failed to open: parameter model: " + folder +
+                                         ": is a folder, not a file"))
+      << model.output;
+  const Result step = pushflow("run " + graph + " --set mppi.dt_s=0.05");
+  EXPECT_EQ(step.exit_code, 3) << step.output;
+  EXPECT_TRUE(contains(step.output, "parameter dt_s is 0.05 s, but the model ")) << step.output;
+  EXPECT_TRUE(contains(step.output, "pnn_box.pnn was trained at a step of 0.1 s")) << step.output;
+}
+
+TEST(Cli, HelpDocumentsSignalsAndExitCodes) {
+  const Result r = pushflow("--help");
+  EXPECT_TRUE(contains(r.output, "out of memory")) << r.output;
+  EXPECT_TRUE(contains(r.output, "143 stopped by SIGTERM")) << r.output;
+  const Result run = pushflow("run --help");
+  EXPECT_TRUE(contains(run.output, "--profile and --trace are refused")) << run.output;
 }
 
 }  // namespace

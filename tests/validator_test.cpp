@@ -77,6 +77,20 @@ TEST(Validator, OverrideOutOfRangeIsRefusedNamingTheOverride) {
       << s.message();
 }
 
+// An executor option that is out of range is reported where it was set: the --set that set it, or its line.
+TEST(Validator, ExecutorErrorsNameTheOverrideOrTheLine) {
+  Loaded g;
+  Status s = load_text(kChain, &g, {"executor.duration_s=nan"});
+  ASSERT_FALSE(s.ok());
+  EXPECT_NE(s.message().find("--set executor.duration_s=nan: executor.duration_s must be a finite number >= 0"),
+            std::string::npos)
+      << s.message();
+  s = load_text("node { name: \"src\" plugin: \"scalar_source\" }\nexecutor {\n  clock: SIM\n  threads: 999\n}\n", &g);
+  ASSERT_FALSE(s.ok());
+  EXPECT_NE(s.message().find("test.pbtxt:4: executor.threads 999 is out of range [0, 256]"), std::string::npos)
+      << s.message();
+}
+
 TEST(Validator, OverrideOfAnUnknownNodeListsTheNodes) {
   Loaded g;
   const Status s = load_text(kChain, &g, {"mppi.samples=300"});

@@ -22,10 +22,13 @@ PredictorNode::PredictorNode() {
              {-10, 10});
 }
 
-Status PredictorNode::open(Context&) {
+Status PredictorNode::open(Context& ctx) {
+  // One prediction is one model step: dt_s must be the step the model was trained at.
   std::string model_path;
-  PF_RETURN_IF_ERROR(resolve_path(options_.model, &model_path));
-  PF_RETURN_IF_ERROR(pnn::load_model(model_path, &model_data_));
+  PF_RETURN_IF_ERROR(pnn::load_model_for_step(options_.model, options_.dt_s, &model_data_, &model_path));
+  if (model_data_.step_s == 0)
+    ctx.log().warn("the model {} does not record its training step (a version 1 file): dt_s = {} s is not checked",
+                   model_path, options_.dt_s);
   dt_ns_ = static_cast<int64_t>(std::llround(options_.dt_s * 1e9));
   return Status::Ok();
 }

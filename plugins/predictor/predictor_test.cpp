@@ -122,6 +122,25 @@ TEST(Predictor, TheCommandDrivesItAndTheStateIsSampled) {
   EXPECT_FALSE(c.find_input("estimate")->required);
 }
 
+// A model that records its training step refuses another prediction step, naming both.
+TEST(Predictor, OpenRefusesAStepOtherThanTheModels) {
+  pnn::Ensemble model;
+  write_random_model(&model);
+  model.step_s = 0.1;
+  const std::string path = ::testing::TempDir() + "/predictor_test_step_" + std::to_string(::getpid()) + ".pnn";
+  ASSERT_TRUE(pnn::save_model(model, path).ok());
+  PredictorForTest other(path);
+  other.ctx.set_param("dt_s", 0.2);
+  const Status s = other.node.open(other.ctx);
+  ASSERT_FALSE(s.ok());
+  EXPECT_NE(s.message().find("parameter dt_s is 0.2 s, but the model " + path + " was trained at a step of 0.1 s"),
+            std::string::npos)
+      << s.message();
+  PredictorForTest same(path);
+  same.ctx.set_param("dt_s", 0.1);
+  EXPECT_TRUE(same.node.open(same.ctx).ok());
+}
+
 TEST(Predictor, StampsWithTheConfiguredStep) {
   pnn::Ensemble model;
   PredictorForTest t(write_random_model(&model));

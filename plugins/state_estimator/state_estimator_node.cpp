@@ -183,9 +183,8 @@ Status StateEstimatorNode::close(Context& ctx) {
     ctx.record_metric("malformed_poses", static_cast<double>(c.malformed));
     ctx.record_metric("skipped_poses", static_cast<double>(c.skipped));
     ctx.record_metric("states_without_robot", static_cast<double>(robot_unavailable_));
-    ctx.record_metric("time_to_ready_s", first_ready_ns_ && first_measurement_ns_
-                                             ? 1e-9 * static_cast<double>(*first_ready_ns_ - *first_measurement_ns_)
-                                             : -1.0);
+    if (first_ready_ns_ && first_measurement_ns_)  // never ready: no figure, rather than a marker that averages in
+      ctx.record_metric("time_to_ready_s", 1e-9 * static_cast<double>(*first_ready_ns_ - *first_measurement_ns_));
   }
   return Status::Ok();
 }

@@ -21,7 +21,8 @@
 // Metrics recorded at close (for `pushflow run --trials`): outliers_rejected, restarts, malformed_poses,
 // skipped_poses (out of order, or too close to the previous one), states_without_robot (not ready for want of a
 // usable robot state),
-// time_to_ready_s (graph time from the first measurement to the first ready state; -1 if never ready).
+// time_to_ready_s (graph time from the first measurement to the first ready state; not recorded if never ready, and
+// counted as missing by --trials).
 //
 // Example config:
 //   node { name: "estimator" plugin: "state_estimator" param { key: "filter" value: "kf" }

@@ -7,7 +7,7 @@
 
 namespace pushflow::cli {
 
-int load_graph(const Args& args, LoadedGraph* out) {
+int load_graph(const Args& args, LoadedGraph* out, bool print_warnings) {
   if (args.target.empty()) {
     std::cerr << "pushflow " << args.verb << ": missing GRAPH (a .pbtxt file); see pushflow " << args.verb
               << " --help\n";
@@ -35,7 +35,8 @@ int load_graph(const Args& args, LoadedGraph* out) {
     std::cerr << s.message() << "\n";
     return kInvalid;
   }
-  for (const std::string& warning : out->graph.warnings) std::cerr << "warning: " << warning << "\n";
+  if (print_warnings)
+    for (const std::string& warning : out->graph.warnings) std::cerr << "warning: " << warning << "\n";
   return kOk;
 }
 

@@ -5,9 +5,11 @@
 
 #include <spdlog/spdlog.h>
 
+#include <cstdio>
 #include <cstring>
 #include <iostream>
 #include <limits>
+#include <new>
 
 namespace {
 
@@ -23,8 +25,9 @@ verbs:
   dot GRAPH        write the graph as Graphviz dot
   bench            measure the executor's per-hop cost against raw oneTBB)";
 
-const char* kExitCodes = R"(exit codes: 0 ok, 1 bad command line, 2 invalid graph or plugin, 3 run failed (open error, stall, node errors),
-            130 interrupted)";
+const char* kExitCodes = R"(exit codes: 0 ok, 1 bad command line (also an output file that cannot be written),
+            2 invalid graph or plugin, 3 run failed (open error, stall, node errors) or out of memory,
+            130 stopped by SIGINT (Ctrl-C), 143 stopped by SIGTERM)";
 
 const char* kVerbFooter = "common options: --set, --plugin-path, --log-level (see pushflow --help)";
 
@@ -38,6 +41,26 @@ CLI::App* add_verb(CLI::App* app, const char* name, const std::string& descripti
 
 void add_target(CLI::App* verb, std::string* target, const char* name) {
   verb->add_option(name, *target)->option_text(name);
+}
+
+int run_verb_named(const pushflow::cli::Args& args) {
+  using namespace pushflow::cli;
+  if (args.verb == "run") return run_verb(args);
+  if (args.verb == "validate") return validate_verb(args);
+  if (args.verb == "inspect") return inspect_verb(args);
+  if (args.verb == "dot") return dot_verb(args);
+  return bench_verb(args);
+}
+
+// Memory running out anywhere outside a node's calls (the executor turns those into node errors) ends the verb with
+// a message and exit 3, not an abort. Nothing is allocated on the way out.
+int run_guarded(const pushflow::cli::Args& args) {
+  try {
+    return run_verb_named(args);
+  } catch (const std::bad_alloc&) {
+    std::fputs("pushflow: out of memory\n", stderr);
+    return pushflow::cli::kRunFailed;
+  }
 }
 
 }  // namespace
@@ -66,7 +89,17 @@ int main(int argc, char** argv) {
 
   CLI::App* run = add_verb(&app, "run", R"(usage: pushflow run GRAPH [--set NODE.PARAM=VALUE]... [options]
 
-Runs GRAPH until its duration, the end of its streams, a node's stop request or Ctrl-C (queued work is drained).)");
+Runs GRAPH until its duration, the end of its streams, a node's stop request, Ctrl-C (SIGINT) or SIGTERM. On a
+signal, queued work is drained and the table, --profile and --trace are still written (exit 130 for SIGINT, 143 for
+SIGTERM); a second signal exits at once. Output files are checked before the run: a folder that does not exist or
+cannot be written is a command-line error (exit 1).
+
+With --trials N: trial k of every combination runs with seed executor.seed + k (the graph's, or --set
+executor.seed=S); --duration, --no-profile and --set apply to every trial. A --set of a swept parameter fixes that
+sweep to the value given (said on stderr); one that names only some keys of a sweep must give one of its values.
+--quiet drops the per-trial progress lines, not the summary tables. --profile and --trace are refused: run one trial
+alone for them. A metric a trial did not record counts under "missing", not in the mean. On SIGINT or SIGTERM the
+finished trials are kept, the tables and --trials-json written, then the exit code is 130 or 143.)");
   add_target(run, &args.target, "GRAPH");
   run->add_option("--duration", args.duration_s, "override executor.duration_s (0: until every source has finished)")
       ->option_text("S")
@@ -77,7 +110,7 @@ Runs GRAPH until its duration, the end of its streams, a node's stop request or 
   run->add_option("--trace", args.trace_path, "write a Chrome trace-event file (Perfetto, chrome://tracing)")
       ->option_text("FILE");
   run->add_flag("--no-profile", args.no_profile, "turn profiling off (invocation counts only)");
-  run->add_flag("--quiet", args.quiet, "no table and no progress");
+  run->add_flag("--quiet", args.quiet, "no table and no progress (with --trials: no progress, still the tables)");
   run->add_option("--trials", args.trials,
                   "run N trials (seeds seed..seed+N-1) for every combination of the graph's experiment sweeps, and\n"
                   "report the figures nodes record (mean, std, min, max); with a progress bar")
@@ -134,9 +167,5 @@ alignment and profiling on).)");
   }
   spdlog::set_level(spdlog::level::from_str(args.log_level));
   spdlog::set_pattern("[%H:%M:%S.%e] [%^%l%$] [%n] %v");
-  if (args.verb == "run") return run_verb(args);
-  if (args.verb == "validate") return validate_verb(args);
-  if (args.verb == "inspect") return inspect_verb(args);
-  if (args.verb == "dot") return dot_verb(args);
-  return bench_verb(args);
+  return run_guarded(args);
 }

@@ -203,6 +203,7 @@ int main(int argc, char** argv) {
   }
   std::printf("held-out episodes, model of epoch %d:\n", best_epoch);
   const std::string errors = report(best, validation, options.eval_steps);
+  best.step_s = options.dt_s;
   best.note = "trained by: " + options.command_line + "\nbest epoch " + std::to_string(best_epoch) +
               ", validation NLL " + std::to_string(best_val) + "\nheld-out episodes:\n" + errors;
   s = pnn::save_model(best, options.out);

@@ -39,7 +39,7 @@ std::string asset_path(const std::string& relative);
 // keep their source layout, e.g. "plugins/zebrapose/assets/zebrapose_small.model.pbtxt").
 // Untouched on error.
 // Returns an error naming the path and every place looked in when the file exists in none of them (an absolute path
-// that does not exist is an error too).
+// that does not exist is an error too); a path that names a folder is "PATH: is a folder, not a file".
 Status resolve_path(const std::string& path, std::string* resolved);
 
 }  // namespace pushflow

@@ -69,6 +69,11 @@ Status parse_graph_text(const std::string& text, const std::string& name, GraphF
     out->input_locations.push_back(std::move(inputs));
     out->param_locations.push_back(std::move(params));
   }
+  const auto* executor_tree = nested(&tree, g, "executor", -1);
+  std::vector<const pb::FieldDescriptor*> executor_fields;
+  g.executor().GetReflection()->ListFields(g.executor(), &executor_fields);
+  for (const pb::FieldDescriptor* fd : executor_fields)
+    out->executor_locations[fd->name()] = location_of(executor_tree, g.executor(), fd->name().c_str(), -1, name);
   const auto* profiler_tree = nested(&tree, g, "profiler", -1);
   for (int i = 0; i < g.profiler().latency_size(); ++i)
     out->latency_locations.push_back(location_of(profiler_tree, g.profiler(), "latency", i, name));
@@ -196,6 +201,7 @@ Status apply_overlay(const GraphFile& overlay, GraphFile* base) {
     }
   }
   g.mutable_executor()->MergeFrom(o.executor());
+  for (const auto& [field, where] : overlay.executor_locations) base->executor_locations[field] = where;
   if (o.profiler().latency_size() > 0) {
     g.mutable_profiler()->clear_latency();
     base->latency_locations.clear();
@@ -307,6 +313,9 @@ Status apply_override(const std::string& assignment, GraphFile* file) {
                              << errors.text();
     }
     ex->MergeFrom(patch);
+    std::vector<const pb::FieldDescriptor*> fields;
+    patch.GetReflection()->ListFields(patch, &fields);
+    for (const pb::FieldDescriptor* fd : fields) file->executor_locations[fd->name()] = where;
     return Status::Ok();
   }
   for (int i = 0; i < g.node_size(); ++i) {

@@ -266,13 +266,20 @@ Status validate_graph(const GraphFile& file, PluginLoader& loader, ResolvedGraph
     return problems.status();
   }
   const auto& ex = g.executor();
+  // Where an executor field was set: its line, the --set that set it, or the file.
+  const auto executor_field = [&file](const std::string& field) {
+    const auto it = file.executor_locations.find(field);
+    return it != file.executor_locations.end() ? it->second : file.file_location;
+  };
   if (ex.threads() < 0 || ex.threads() > 256)
-    problems.add(file.file_location, "") << "executor.threads " << ex.threads() << " is out of range [0, 256]";
-  if (!(std::isfinite(ex.duration_s()) && ex.duration_s() >= 0))
-    problems.add(file.file_location, "") << "executor.duration_s must be a finite number >= 0, got " << ex.duration_s();
+    problems.add(executor_field("threads"), "") << "executor.threads " << ex.threads() << " is out of range [0, 256]";
+  if (!(std::isfinite(ex.duration_s()) && ex.duration_s() >= 0)) {
+    problems.add(executor_field("duration_s"), "") << "executor.duration_s must be a finite number >= 0, got "
+                                                   << ex.duration_s();
+  }
   if (!(std::isfinite(ex.stall_timeout_s()) && ex.stall_timeout_s() >= 0)) {
-    problems.add(file.file_location, "") << "executor.stall_timeout_s must be a finite number >= 0, got "
-                                         << ex.stall_timeout_s();
+    problems.add(executor_field("stall_timeout_s"), "") << "executor.stall_timeout_s must be a finite number >= 0, got "
+                                                        << ex.stall_timeout_s();
   }
 
   // Nodes: names and plugins.

@@ -25,6 +25,11 @@ bool is_file(const fs::path& p) {
   return fs::is_regular_file(p, error);
 }
 
+bool is_folder(const fs::path& p) {
+  std::error_code error;
+  return fs::is_directory(p, error);
+}
+
 // <folder of libpushflow_sdk.so>/<libdir to datadir>/pushflow/assets: where `cmake --install` puts the assets.
 fs::path installed_assets_dir() {
   Dl_info info;
@@ -79,6 +84,7 @@ Status resolve_path(const std::string& path, std::string* resolved) {
   PF_CHECK(!path.empty()) << "a file path is empty";
   const fs::path p(path);
   if (p.is_absolute()) {
+    PF_CHECK(!is_folder(p)) << path << ": is a folder, not a file";
     PF_CHECK(is_file(p)) << "the file " << path << " does not exist";
     *resolved = path;
     return Status::Ok();
@@ -105,6 +111,7 @@ Status resolve_path(const std::string& path, std::string* resolved) {
       return Status::Ok();
     }
   }
+  PF_CHECK(!is_folder(p)) << path << ": is a folder, not a file";
   std::error_code error;
   const fs::path cwd = fs::current_path(error);
   return StatusBuilder() << "the file " << path << " was not found; looked in the working directory "

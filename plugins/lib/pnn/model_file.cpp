@@ -1,7 +1,10 @@
 #include "pnn/model_file.h"
 
+#include <pushflow/assets.h>
+
 #include <cmath>
 #include <cstring>
+#include <filesystem>
 #include <fstream>
 #include <iterator>
 #include <sstream>
@@ -79,7 +82,7 @@ Status parse(Reader* r, Ensemble* model) {
   if (std::memcmp(magic, kMagic, sizeof magic) != 0) return Status::Error("not a PNN model file (bad magic bytes)");
   uint32_t version = 0, features = 0, targets = 0, members = 0, hidden_layers = 0, activation = 0, note_bytes = 0;
   r->u32(&version, "the format version");
-  if (r->error().empty() && version != kModelFileVersion) {
+  if (r->error().empty() && version != 1 && version != kModelFileVersion) {
     return StatusBuilder() << "format version " << version << " is not supported (this build reads "
                            << kModelFileVersion << ")";
   }
@@ -112,6 +115,10 @@ Status parse(Reader* r, Ensemble* model) {
     return StatusBuilder() << "note length " << note_bytes << " exceeds " << kMaxNoteBytes;
   model->note.assign(note_bytes, '\0');
   if (note_bytes > 0) r->raw(model->note.data(), note_bytes, "the note");
+  model->step_s = 0;
+  if (version >= 2 && r->raw(&model->step_s, sizeof model->step_s, "the training step") &&
+      !(std::isfinite(model->step_s) && model->step_s >= 0 && model->step_s <= 10))
+    return StatusBuilder() << "training step " << model->step_s << " s is outside [0, 10] (0 = not recorded)";
   read_vector(r, kFeatureDim, "the input mean", &model->input.mean);
   read_vector(r, kFeatureDim, "the input std", &model->input.std);
   read_vector(r, kTargetDim, "the target mean", &model->target.mean);
@@ -176,6 +183,7 @@ Status save_model(const Ensemble& model, const std::string& path) {
   w.u32(static_cast<uint32_t>(model.members.front().net.activation()));
   w.u32(static_cast<uint32_t>(model.note.size()));
   w.raw(model.note.data(), model.note.size());
+  w.raw(&model.step_s, sizeof model.step_s);
   write_vector(&w, model.input.mean);
   write_vector(&w, model.input.std);
   write_vector(&w, model.target.mean);
@@ -200,6 +208,9 @@ Status save_model(const Ensemble& model, const std::string& path) {
 }
 
 Status load_model(const std::string& path, Ensemble* model) {
+  std::error_code no_status;
+  if (std::filesystem::is_directory(path, no_status))
+    return Status::Error("model file '" + path + "': is a folder, not a file");
   std::ifstream in(path, std::ios::binary);
   if (!in) return Status::Error("cannot open model file '" + path + "'");
   std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
@@ -208,6 +219,16 @@ Status load_model(const std::string& path, Ensemble* model) {
   Status status = parse(&reader, &parsed);
   if (!status.ok()) return status.prepend("model file '" + path + "': ");
   *model = std::move(parsed);
+  return Status::Ok();
+}
+
+Status load_model_for_step(const std::string& model_param, double dt_s, Ensemble* model, std::string* resolved_path) {
+  Status loaded = resolve_path(model_param, resolved_path);
+  if (loaded.ok()) loaded = load_model(*resolved_path, model);
+  if (!loaded.ok()) return loaded.prepend("parameter model: ");
+  PF_CHECK(model->step_s == 0 || std::abs(dt_s - model->step_s) <= 1e-6)
+      << "parameter dt_s is " << dt_s << " s, but the model " << *resolved_path << " was trained at a step of "
+      << model->step_s << " s";
   return Status::Ok();
 }
 

@@ -13,6 +13,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <random>
 
@@ -222,7 +223,39 @@ TEST(ModelFile, MalformedFilesAreRefusedWithTheFileAndTheReason) {
   EXPECT_NE(s.message().find("cannot open"), std::string::npos);
 }
 
+TEST(ModelFile, RecordsTheTrainingStepAndStillReadsVersionOneFiles) {
+  std::mt19937 rng(9);
+  Ensemble model = Ensemble::random(2, {8}, Activation::kSilu, rng);
+  model.note = "a note before the step";
+  model.step_s = 0.1;
+  const std::string path = temp_path("step.pnn");
+  ASSERT_TRUE(save_model(model, path).ok());
+  Ensemble loaded;
+  ASSERT_TRUE(load_model(path, &loaded).ok());
+  EXPECT_EQ(loaded.step_s, 0.1);
+  // The same model as version 1 wrote it: no step after the note.
+  std::string bytes = read_bytes(path);
+  const size_t after_note = bytes.find("a note before the step") + 22;
+  bytes.erase(after_note, sizeof(double));
+  bytes[8] = 1;
+  write_bytes(temp_path("version1.pnn"), bytes);
+  const Status s = load_model(temp_path("version1.pnn"), &loaded);
+  ASSERT_TRUE(s.ok()) << s.message();
+  EXPECT_EQ(loaded.step_s, 0.0);
+  EXPECT_EQ(loaded.members[1].net.layers()[0].weight, model.members[1].net.layers()[0].weight);
+}
+
+TEST(ModelFile, AFolderIsRefusedByName) {
+  const std::string folder = temp_path("a_folder.pnn");
+  std::filesystem::create_directories(folder);
+  Ensemble loaded;
+  const Status s = load_model(folder, &loaded);
+  ASSERT_FALSE(s.ok());
+  EXPECT_EQ(s.message(), "model file '" + folder + "': is a folder, not a file");
+}
+
 TEST(NormalSampler, ProducesStandardNormalSamples) {
+
   NormalSampler sampler(42);
   Eigen::MatrixXf x(7, 3001);
   sampler.fill(x);

@@ -1,9 +1,12 @@
 #include "pose_metrics/bop_ground_truth.h"
 
+#include "csv_table.h"  // integer_id
+
 #include <google/protobuf/struct.pb.h>
 #include <google/protobuf/util/json_util.h>
 
 #include <algorithm>
+#include <cerrno>
 #include <cmath>
 #include <fstream>
 #include <sstream>
@@ -27,8 +30,11 @@ Status read_json_object(const std::string& path, Struct* object) {
 
 bool parse_int_key(const std::string& key, int* value) {
   char* end = nullptr;
+  errno = 0;
   const long v = std::strtol(key.c_str(), &end, 10);
-  if (key.empty() || *end != '\0') return false;
+  if (key.empty() || *end != '\0' || errno != 0 || v < std::numeric_limits<int>::min() ||
+      v > std::numeric_limits<int>::max())
+    return false;
   *value = static_cast<int>(v);
   return true;
 }
@@ -81,7 +87,7 @@ Status read_scene_gt(const std::string& path, std::vector<GtPose>* poses) {
       obj_id = id->second.number_value();
       for (int i = 0; i < 9; ++i) pose.R(i / 3, i % 3) = rot[i];
       pose.t_mm = Eigen::Vector3d(t[0], t[1], t[2]);
-      pose.obj_id = static_cast<int>(obj_id);
+      PF_CHECK(integer_id(obj_id, &pose.obj_id)) << where << ": 'obj_id' " << obj_id << " is not an integer";
       poses->push_back(pose);
     }
   }

@@ -92,9 +92,8 @@ Status read_bop_results(std::istream& in, const std::string& source, std::vector
                     parse_numbers(fields[6], 1, &time);
     PF_CHECK(ok) << source << " line " << line_no
                  << ": malformed row (ids and score are numbers, R has 9 and t 3 space-separated numbers)";
-    r.scene_id = static_cast<int>(ids[0]);
-    r.im_id = static_cast<int>(ids[1]);
-    r.obj_id = static_cast<int>(ids[2]);
+    PF_CHECK(integer_id(ids[0], &r.scene_id) && integer_id(ids[1], &r.im_id) && integer_id(ids[2], &r.obj_id))
+        << source << " line " << line_no << ": scene_id, im_id and obj_id must be integers";
     r.score = ids[3];
     for (int i = 0; i < 9; ++i) r.R(i / 3, i % 3) = rot[i];
     r.t_mm = Eigen::Vector3d(t[0], t[1], t[2]);

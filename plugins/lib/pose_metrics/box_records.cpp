@@ -38,9 +38,8 @@ Status read_box_records(std::istream& in, const std::string& source, std::vector
     }
     PF_CHECK(ok) << source << " line " << line_no << ": expected 7 numbers (" << kBoxRecordsHeader << ")";
     BoxRecord r;
-    r.scene_id = static_cast<int>(v[0]);
-    r.im_id = static_cast<int>(v[1]);
-    r.obj_id = static_cast<int>(v[2]);
+    PF_CHECK(integer_id(v[0], &r.scene_id) && integer_id(v[1], &r.im_id) && integer_id(v[2], &r.obj_id))
+        << source << " line " << line_no << ": scene_id, im_id and obj_id must be integers";
     r.box = Box2d{v[3], v[4], v[5], v[6]};
     records->push_back(r);
     return Status::Ok();

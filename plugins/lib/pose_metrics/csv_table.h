@@ -3,8 +3,10 @@
 
 #include <pushflow/status.h>
 
+#include <cmath>
 #include <functional>
 #include <istream>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -15,5 +17,14 @@ namespace pushflow::pose_metrics {
 // wrong or missing header, or what `row` returned. Errors name `source` (e.g. the quoted file path) and the line.
 Status read_csv_table(std::istream& in, const std::string& source, const std::string& header,
                       const std::function<Status(int line_no, const std::vector<std::string>& fields)>& row);
+
+// An id read as a number (scene, image, object): true and `id` set when `v` is a whole number in int's range (the
+// cast of any other double to int is undefined).
+inline bool integer_id(double v, int* id) {
+  if (!(v == std::floor(v) && v >= std::numeric_limits<int>::min() && v <= std::numeric_limits<int>::max()))
+    return false;
+  *id = static_cast<int>(v);
+  return true;
+}
 
 }  // namespace pushflow::pose_metrics

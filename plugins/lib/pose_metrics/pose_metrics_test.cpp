@@ -274,6 +274,35 @@ TEST(BopResults, MalformedRowsNameTheLine) {
   EXPECT_NE(s.message().find("x.csv line 3"), std::string::npos) << s.message();
 }
 
+// Ids are whole numbers in int's range; anything else is refused by name rather than cast to int (undefined for
+// 7.8e65, which tests/fuzz/corpus/bop_csv/regression_id_beyond_int.csv and bop_json/regression_* keep).
+TEST(BopResults, IdsThatAreNoIntegersAreRefusedInEveryReader) {
+  std::vector<BopResult> r;
+  std::istringstream results("scene_id,im_id,obj_id,score,R,t,time\n1,7.8e65,1,1,1 0 0 0 1 0 0 0 1,0 0 1000,0.1\n");
+  Status s = read_bop_results(results, "x.csv", &r);
+  ASSERT_FALSE(s.ok());
+  EXPECT_NE(s.message().find("x.csv line 2: scene_id, im_id and obj_id must be integers"), std::string::npos)
+      << s.message();
+  std::vector<BoxRecord> boxes;
+  std::istringstream records("scene_id,im_id,obj_id,x0,y0,x1,y1\n2,0,1,0,0,1,1\n2,1,1.5,0,0,1,1\n");
+  s = read_box_records(records, "b.csv", &boxes);
+  ASSERT_FALSE(s.ok());
+  EXPECT_NE(s.message().find("b.csv line 3: scene_id, im_id and obj_id must be integers"), std::string::npos)
+      << s.message();
+  const std::string gt_path = temp_path("scene_gt_ids.json");
+  write_text(gt_path, R"({"0": [{"cam_R_m2c": [1, 0, 0, 0, 1, 0, 0, 0, 1], "cam_t_m2c": [0, 0, 1], "obj_id": 1e32}]})");
+  std::vector<GtPose> gt;
+  s = read_scene_gt(gt_path, &gt);
+  ASSERT_FALSE(s.ok());
+  EXPECT_NE(s.message().find("image 0 entry 0: 'obj_id' 1e+32 is not an integer"), std::string::npos) << s.message();
+  write_text(gt_path, R"({"99999999999": [{"cam_R_m2c": [1, 0, 0, 0, 1, 0, 0, 0, 1], "cam_t_m2c": [0, 0, 1],
+                          "obj_id": 1}]})");
+  s = read_scene_gt(gt_path, &gt);
+  ASSERT_FALSE(s.ok());
+  EXPECT_NE(s.message().find("key '99999999999' is not an image id"), std::string::npos) << s.message();
+  std::remove(gt_path.c_str());
+}
+
 TEST(BopGroundTruth, ReadsSceneGtAndModelsInfo) {
   const std::string gt_path = temp_path("scene_gt.json");
   write_text(gt_path,

@@ -5,6 +5,7 @@
 #include <pushflow/graph.pb.h>
 #include <pushflow/status.h>
 
+#include <map>
 #include <string>
 #include <vector>
 
@@ -24,6 +25,7 @@ struct GraphFile {
   std::vector<std::vector<SourceLocation>> input_locations;  // [node][input]
   std::vector<std::vector<SourceLocation>> param_locations;  // [node][param]
   std::vector<SourceLocation> latency_locations;     // [profiler.latency]
+  std::map<std::string, SourceLocation> executor_locations;  // [executor field name], e.g. "duration_s"
 };
 
 // Reads and parses `path`. A syntax error reports file:line:column. A file with `extends: "base.pbtxt"` is applied

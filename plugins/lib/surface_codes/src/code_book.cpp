@@ -1,6 +1,7 @@
 #include "surface_codes/code_book.h"
 
 #include <cstring>
+#include <filesystem>
 #include <fstream>
 
 namespace pushflow::surface_codes {
@@ -101,6 +102,9 @@ Status CodeBook::write(const std::string& path) const {
 }
 
 Status CodeBook::read(const std::string& path, CodeBook* book) {
+  std::error_code no_status;
+  PF_CHECK(!std::filesystem::is_directory(path, no_status))
+      << "code book '" << path << "': is a folder, not a file";
   std::ifstream in(path, std::ios::binary);
   PF_CHECK(in.good()) << "code book '" << path << "': cannot open it";
   const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());

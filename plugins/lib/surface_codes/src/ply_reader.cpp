@@ -5,6 +5,7 @@
 
 #include <cstdint>
 #include <cstring>
+#include <filesystem>
 #include <fstream>
 #include <limits>
 #include <sstream>
@@ -155,6 +156,8 @@ int find_property(const Element& e, const std::string& name) {
 Status read_ply_mesh(const std::string& path, double metres_per_unit, TriangleMesh* mesh) {
   PF_CHECK(metres_per_unit > 0) << "PLY file '" << path << "': metres_per_unit must be positive, got "
                                 << metres_per_unit;
+  std::error_code no_status;
+  PF_CHECK(!std::filesystem::is_directory(path, no_status)) << "PLY file '" << path << "': is a folder, not a file";
   std::ifstream in(path, std::ios::binary);
   PF_CHECK(in.good()) << "PLY file '" << path << "': cannot open it";
 

@@ -103,7 +103,16 @@ TEST(CodeBook, ReadRejectsForeignAndTruncatedFiles) {
   EXPECT_NE(status.message().find("expected"), std::string::npos);
 }
 
+TEST(CodeBook, ReadRefusesAFolderByName) {
+  CodeBook book;
+  const std::string folder = ::testing::TempDir();
+  const pushflow::Status status = CodeBook::read(folder, &book);
+  ASSERT_FALSE(status.ok());
+  EXPECT_EQ(status.message(), "code book '" + folder + "': is a folder, not a file");
+}
+
 TEST(CodeBook, TruncatedBookIsTheBookOfTheCoarseCodes) {
+
   const BuiltCodes b = build_box_codes(10, 3000);
   const CodeBook coarse = b.book.truncated(6);
   std::vector<uint32_t> coarse_classes;

@@ -26,7 +26,16 @@ TEST(PlyReader, ReadsAsciiQuadsInMillimetresAsMetreTriangles) {
   EXPECT_NEAR(mesh.surface_area_m2(), 2 * (0.49 * 0.33 + 0.49 * 0.365 + 0.33 * 0.365), 1e-9);
 }
 
+TEST(PlyReader, RefusesAFolderByName) {
+  const std::string folder = ::testing::TempDir();
+  TriangleMesh mesh;
+  const Status s = read_ply_mesh(folder, 0.001, &mesh);
+  ASSERT_FALSE(s.ok());
+  EXPECT_EQ(s.message(), "PLY file '" + folder + "': is a folder, not a file");
+}
+
 TEST(PlyReader, BoundingBoxCornersFollowTheBitOrder) {
+
   const TriangleMesh mesh = testing::make_box_mesh(2, 4, 6);
   const auto corners = mesh.bounding_box_corners_m();
   EXPECT_EQ(corners[0], Eigen::Vector3d(-1, -2, -3));

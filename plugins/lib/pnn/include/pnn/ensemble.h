@@ -51,6 +51,7 @@ class Ensemble {
   Normalizer target;  // kTargetDim
   std::vector<EnsembleMember> members;
   std::string note;   // free text kept in the model file: how it was trained
+  double step_s = 0;  // the control step it was trained at, s; 0 = not recorded (a version 1 model file)
 
   // A randomly initialized ensemble with the given hidden layer widths (the normalizers are identities).
   template <class Rng>
