@@ -10,7 +10,9 @@ pushflow_add_test(NAME assets_test SOURCES assets_test.cpp LIBS pushflow::sdk)
 pushflow_add_test(NAME benchmark_helper_test SOURCES benchmark_helper_test.cpp LIBS pushflow::sdk)
 pushflow_add_test(NAME graphs_test SOURCES graphs_test.cpp LIBS ${FRAMEWORK_TEST_LIBS})
 pushflow_add_test(NAME graph_wiring_test SOURCES graph_wiring_test.cpp LIBS ${FRAMEWORK_TEST_LIBS})
-target_compile_definitions(graphs_test PRIVATE PUSHFLOW_BUILD_PLUGIN_DIR="${CMAKE_BINARY_DIR}/plugins")
+# Graphs that use the ROS plugins are validated only where they are built (PUSHFLOW_HAVE_ROS).
+target_compile_definitions(graphs_test PRIVATE PUSHFLOW_BUILD_PLUGIN_DIR="${CMAKE_BINARY_DIR}/plugins"
+  PUSHFLOW_HAVE_ROS=$<BOOL:${PUSHFLOW_HAVE_ROS}>)
 if(TARGET pushflow)
   pushflow_add_test(NAME cli_test SOURCES cli_test.cpp LIBS ${FRAMEWORK_TEST_LIBS})
   target_compile_definitions(cli_test PRIVATE PUSHFLOW_BIN="$<TARGET_FILE:pushflow>")
@@ -37,4 +39,12 @@ if(TARGET pushflow AND NOT PUSHFLOW_ONLY)
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/out_of_tree_plugin/install_test.sh ${CMAKE_BINARY_DIR} ${CMAKE_COMMAND}
             ${CMAKE_GENERATOR} ${CMAKE_CXX_COMPILER})
   set_tests_properties(install_out_of_tree_plugin PROPERTIES LABELS install TIMEOUT 300)
+endif()
+
+# A box of another size (0.40 x 0.30 x 0.25 m), end to end: assets made by the project's tools, one assets folder
+# for every plugin, pushed and estimated in the vision loop (tests/other_box/other_box_test.sh).
+if(TARGET pushflow AND TARGET make_box_assets AND TARGET pushflow-surface-codes AND NOT PUSHFLOW_ONLY)
+  add_test(NAME other_box_end_to_end
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/other_box/other_box_test.sh ${CMAKE_BINARY_DIR} ${PROJECT_SOURCE_DIR})
+  set_tests_properties(other_box_end_to_end PROPERTIES TIMEOUT 300)
 endif()

@@ -9,6 +9,7 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <iostream>
 #include <map>
 #include <set>
 #include <string>
@@ -46,6 +47,16 @@ std::set<std::string> differing_nodes(const GraphFile& a, const GraphFile& b) {
   return names;
 }
 
+// The ROS plugins (rosbag_*, ros_*) are built only where ROS 1 is found (cmake/pushflow_ros.cmake).
+bool is_ros_plugin(const std::string& plugin) { return plugin.rfind("ros_", 0) == 0 || plugin.rfind("rosbag_", 0) == 0; }
+
+// The first ROS plugin a graph names, or empty.
+std::string ros_plugin_of(const GraphFile& file) {
+  for (const auto& node : file.graph.node())
+    if (is_ros_plugin(node.plugin())) return node.plugin();
+  return "";
+}
+
 TEST(Graphs, EveryShippedGraphValidates) {
   PluginLoader loader({PUSHFLOW_BUILD_PLUGIN_DIR});
   int count = 0;
@@ -53,6 +64,11 @@ TEST(Graphs, EveryShippedGraphValidates) {
     if (entry.path().extension() != ".pbtxt") continue;
     GraphFile file;
     Status status = load_graph_file(entry.path().string(), &file);
+    if (status.ok() && !PUSHFLOW_HAVE_ROS && !ros_plugin_of(file).empty()) {
+      std::cout << entry.path().filename() << ": not validated, it needs the ROS plugin " << ros_plugin_of(file)
+                << " and this build has no ROS\n";
+      continue;
+    }
     ResolvedGraph resolved;
     if (status.ok()) status = validate_graph(file, loader, &resolved);
     EXPECT_TRUE(status.ok()) << entry.path().filename() << ": " << status.message();

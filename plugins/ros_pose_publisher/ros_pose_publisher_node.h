@@ -1,0 +1,48 @@
+#pragma once
+// ros_pose_publisher: a pose stream of the graph (a robot, a box estimate, a prediction) to ROS, as
+// geometry_msgs/PoseStamped, nav_msgs/Odometry (pose only) or one transform of a tf2_msgs/TFMessage.
+//
+//   pose (Pose, T_parent_child) --> [ ros_pose_publisher ] --> topic (PoseStamped | Odometry | TFMessage)
+//
+// Stamps: the pose's graph stamp plus the ROS time at graph time 0 (ros_bridge/ros_session.h); a prediction's
+// stamp (the time it is valid at) travels as it is. Frame ids are the pose's (header.frame_id is the parent; the
+// child frame goes into Odometry and TF, and is dropped by PoseStamped, which has none).
+//
+// Example config:
+//   node { name: "pose_out" plugin: "ros_pose_publisher" param { key: "topic" value: "/pushflow/object_pose" }
+//          input { port: "pose" from: "pnp.object_pose" } }
+
+#include <pushflow/pushflow.h>
+#include <ros_bridge/ros_session.h>
+
+#include <ros/publisher.h>
+
+#include <memory>
+#include <string>
+
+namespace pushflow::ros_pose_publisher {
+
+enum class PoseMessage { kPoseStamped, kOdometry, kTf };
+
+struct RosPosePublisherOptions {
+  ros_bridge::SessionOptions session;  // master_uri, master_timeout_s
+  std::string topic;                   // required
+  PoseMessage message = PoseMessage::kPoseStamped;
+};
+
+class RosPosePublisherNode : public Node {
+ public:
+  RosPosePublisherNode();
+  Status open(Context& ctx) override;
+  Status process(ProcessContext& ctx) override;
+  Status close(Context& ctx) override;
+
+ private:
+  RosPosePublisherOptions options_;
+  InputPort<msg::Pose> pose_;
+  std::shared_ptr<ros_bridge::RosSession> session_;
+  ros::Publisher publisher_;
+  int64_t published_ = 0;
+};
+
+}  // namespace pushflow::ros_pose_publisher
