@@ -48,3 +48,15 @@ if(TARGET pushflow AND TARGET make_box_assets AND TARGET pushflow-surface-codes 
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/other_box/other_box_test.sh ${CMAKE_BINARY_DIR} ${PROJECT_SOURCE_DIR})
   set_tests_properties(other_box_end_to_end PROPERTIES TIMEOUT 300)
 endif()
+
+# push_vision split across two processes joined by ROS topics (tools/ros/run_split.sh: its own rosmaster on a free
+# port, the perception and the robot process, all stopped afterwards): the poses come back over ROS, the push ends,
+# nothing is left running. WALL clock, a push of at most 15 s.
+if(TARGET pushflow AND PUSHFLOW_HAVE_ROS AND NOT PUSHFLOW_ONLY)
+  add_test(NAME ros_split_push
+    COMMAND ${CMAKE_COMMAND} -E env PUSHFLOW=$<TARGET_FILE:pushflow>
+            bash ${PROJECT_SOURCE_DIR}/tools/ros/run_split.sh ${CMAKE_CURRENT_BINARY_DIR}/ros_split -- --duration 15)
+  set_tests_properties(ros_split_push PROPERTIES LABELS "ros;integration" TIMEOUT 120 RUN_SERIAL ON
+    PASS_REGULAR_EXPRESSION "leftover processes: none"
+    FAIL_REGULAR_EXPRESSION "vision poses over ROS: (-|[0-9]) received|run_split: the|run_split: no")
+endif()

@@ -474,6 +474,24 @@ TEST(Cli, TrialsApplyDurationNoProfileAndQuietToEveryTrial) {
   EXPECT_TRUE(contains(r.output, "2 trials, (no sweep)")) << "the summary stays\n" << r.output;
 }
 
+// A trial that cannot start after others have finished (here a sweep value the parameter refuses; in use, a file
+// edited during the run) ends the run there, and the finished trials are still tabled and written.
+TEST(Cli, ATrialThatCannotStartKeepsTheFinishedOnes) {
+  const std::string graph = write_graph("trials_bad_value.pbtxt",
+                                        "executor { clock: SIM seed: 3 duration_s: 0.1 }\n"
+                                        "experiment { sweep { key: \"src.count\" values: \"5\" values: \"-3\" } }\n"
+                                        "node { name: \"src\" plugin: \"scalar_source\" }\n"
+                                        "node { name: \"rec\" plugin: \"test_recorder\" param { key: \"path\" value: "
+                                        "\"/dev/null\" } input { port: \"a\" from: \"src.out\" } }\n");
+  const std::string json = temp_path("trials_bad_value.json");
+  std::filesystem::remove(json);
+  const Result r = pushflow("run " + graph + " --trials 2 --quiet --trials-json " + json);
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_TRUE(contains(r.output, "trial 3 of 4 could not start")) << r.output;
+  EXPECT_TRUE(contains(r.output, "2 trials, src.count=5")) << r.output;
+  EXPECT_TRUE(contains(read_text(json), "\"seed\": 4")) << read_text(json);
+}
+
 TEST(Cli, TrialsWithADifferentSeedGiveDifferentFigures) {
   const std::string graph = std::string(PUSHFLOW_SOURCE_DIR) + "/graphs/push_mocap.pbtxt";
   const std::string a = temp_path("trials_seed_a.json"), b = temp_path("trials_seed_b.json");

@@ -253,8 +253,9 @@ int run_trials(const Args& args) {
   const bool tty = isatty(STDERR_FILENO);
   // Off a terminal: the first trial's line, then one at most every kPlainProgressPeriod, and the last.
   auto last_line = t0 - kPlainProgressPeriod;
+  int load_failed = kOk;  // a later trial's graph no longer loads (e.g. a file it reads was edited): stop there
   for (const auto& combo : combos) {
-    for (int i = 0; i < trials_per_combination && !stop.received(); ++i) {
+    for (int i = 0; i < trials_per_combination && !stop.received() && load_failed == kOk; ++i) {
       Trial t;
       t.combination = join(combo);
       t.seed = base_seed + static_cast<uint64_t>(i);
@@ -263,7 +264,13 @@ int run_trials(const Args& args) {
       for (const auto& c : combo) trial_args.sets.push_back(c);
       trial_args.sets.push_back("executor.seed=" + std::to_string(t.seed));
       LoadedGraph g;
-      if (const int rc = load_graph(trial_args, &g, /*print_warnings=*/trials.empty()); rc != kOk) return rc;
+      if (const int rc = load_graph(trial_args, &g, /*print_warnings=*/trials.empty()); rc != kOk) {
+        if (trials.empty()) return rc;
+        std::cerr << "pushflow run: trial " << trials.size() + 1 << " of " << total
+                  << " could not start (the files it reads changed?); the tables and JSON hold the finished ones\n";
+        load_failed = rc;
+        break;
+      }
       if (args.no_profile) g.graph.profiler.set_disabled(true);
       runtime::Executor executor(&g.graph);
       runtime::RunReport report;
@@ -293,7 +300,7 @@ int run_trials(const Args& args) {
 
   for (const auto& combo : combos) print_table(args.target, join(combo), trials);
 
-  int rc = stop.received() ? stop.exit_code() : kOk;
+  int rc = stop.received() ? stop.exit_code() : load_failed;
   if (const std::string& path = args.trials_json_path; !path.empty()) {
     if (const Status s = write_json(path, args, combos, trials, stop.signal_name()); !s.ok()) {
       std::cerr << "pushflow run: " << s.message() << "\n";

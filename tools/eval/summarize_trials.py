@@ -1,0 +1,83 @@
+#!/usr/bin/env python3
+"""Tables the pushing trials of `pushflow run GRAPH --trials N --trials-json FILE` runs, one row per goal.
+
+    tools/eval/summarize_trials.py FILE.json [FILE.json ...] [--failures]
+
+A row gives the graph, the goal, the seeds, the success rate with its 95% Wilson interval (so two rows can be told
+apart or not), how the failures ended (contact lost, timeout, other) and how many contacts were lost inside the
+success radius, read from each trial's end text, then the mean final box-to-goal distance. --failures lists every
+failed trial: its seed, the box's final distance and how it ended. Exit code 1 when a file cannot be read.
+"""
+import argparse
+import json
+import math
+import re
+import sys
+
+
+def wilson(successes, n, z=1.96):
+    """The 95% Wilson score interval of a success rate, in percent."""
+    if n == 0:
+        return 0.0, 0.0
+    p = successes / n
+    centre = (p + z * z / (2 * n)) / (1 + z * z / n)
+    half = z * math.sqrt(p * (1 - p) / n + z * z / (4 * n * n)) / (1 + z * z / n)
+    return 100 * (centre - half), 100 * (centre + half)
+
+
+def ending(trial):
+    """How a trial ended, from its end text: 'success', 'contact lost', 'timeout' or 'other'."""
+    end = trial.get("end", "")
+    for kind in ("success", "contact lost", "timeout"):
+        if f"trial 0 {kind}" in end or f": {kind}" in end:
+            return kind
+    return "other"
+
+
+def radius_of(trial):
+    """The success radius the world printed in its end text, m (1 m when it did not say)."""
+    found = re.search(r"success radius ([0-9.]+) m", trial.get("end", ""))
+    return float(found.group(1)) if found else 1.0
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    parser.add_argument("files", nargs="+", help="--trials-json files of pushflow run")
+    parser.add_argument("--failures", action="store_true", help="list every failed trial")
+    args = parser.parse_args()
+    print("| graph | goal | seeds | trials | success | 95% interval | contact lost | timeout | other "
+          "| lost inside the radius | mean final distance |")
+    print("|---|---|---|---|---|---|---|---|---|---|---|")
+    failures = []
+    for path in args.files:
+        try:
+            with open(path) as f:
+                run = json.load(f)
+        except (OSError, ValueError) as e:
+            print(f"summarize_trials: {path}: {e}", file=sys.stderr)
+            return 1
+        for combo in run["combinations"]:
+            trials = combo["trials"]
+            seeds = [t["seed"] for t in trials]
+            goal = re.search(r"world\.goal=([^ ]+)", combo["sweep"])
+            goal = f"({goal.group(1).replace(',', ', ')})" if goal else combo["sweep"]
+            ends = [ending(t) for t in trials]
+            ok = sum(t.get("world.success", 0) == 1 for t in trials)
+            low, high = wilson(ok, len(trials))
+            lost_inside = sum(e == "contact lost" and t.get("world.final_goal_distance_m", 1e9) <= radius_of(t)
+                              for t, e in zip(trials, ends))
+            distances = [t["world.final_goal_distance_m"] for t in trials if "world.final_goal_distance_m" in t]
+            mean = sum(distances) / len(distances) if distances else float("nan")
+            print(f"| `{run['graph'].split('/')[-1]}` | {goal} | {min(seeds)}..{max(seeds)} | {len(trials)} "
+                  f"| {100 * ok / len(trials):.1f}% | {low:.1f}-{high:.1f}% | {ends.count('contact lost')} "
+                  f"| {ends.count('timeout')} | {ends.count('other')} | {lost_inside} | {mean:.3f} m |")
+            failures += [(goal, t) for t in trials if t.get("world.success", 0) != 1]
+    if args.failures:
+        for goal, t in failures:
+            print(f"  {goal} seed {t['seed']}: {t.get('world.final_goal_distance_m', float('nan')):.3f} m, "
+                  f"{t.get('end', '')}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
