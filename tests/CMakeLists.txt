@@ -15,7 +15,8 @@ target_compile_definitions(graphs_test PRIVATE PUSHFLOW_BUILD_PLUGIN_DIR="${CMAK
   PUSHFLOW_HAVE_ROS=$<BOOL:${PUSHFLOW_HAVE_ROS}>)
 if(TARGET pushflow)
   pushflow_add_test(NAME cli_test SOURCES cli_test.cpp LIBS ${FRAMEWORK_TEST_LIBS})
-  target_compile_definitions(cli_test PRIVATE PUSHFLOW_BIN="$<TARGET_FILE:pushflow>")
+  target_compile_definitions(cli_test PRIVATE PUSHFLOW_BIN="$<TARGET_FILE:pushflow>"
+    PUSHFLOW_BUILD_PLUGIN_DIR="${CMAKE_BINARY_DIR}/plugins")
   add_dependencies(cli_test pushflow)
   # The other tools' command lines (each test skips a tool this build leaves out).
   foreach(tool pushflow-pose-metrics pushflow-surface-codes pushflow-code-labels pushflow_train_pnn

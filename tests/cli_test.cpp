@@ -37,6 +37,17 @@ Result pushflow(const std::string& args) { return run_tool(PUSHFLOW_BIN, args); 
 
 bool contains(const std::string& text, const std::string& part) { return text.find(part) != std::string::npos; }
 
+// Whether the shipped plugins of push_mocap are built (a framework-only build, e.g. make sanitize-framework, has
+// only the test plugins): tests of the CLI on the shipped graphs skip without them.
+bool shipped_plugins_built() {
+  for (const char* plugin : {"sim_world", "state_estimator", "mppi", "predictor"})
+    if (!std::filesystem::exists(std::string(PUSHFLOW_BUILD_PLUGIN_DIR) + "/libpushflow_" + plugin + ".so"))
+      return false;
+  return true;
+}
+#define SKIP_WITHOUT_SHIPPED_PLUGINS() \
+  if (!shipped_plugins_built()) GTEST_SKIP() << "needs the shipped plugins, which this build leaves out"
+
 const std::string kGraphs = std::string(PUSHFLOW_SOURCE_DIR) + "/tests/graphs/invalid/";
 
 TEST(Cli, HelpExitsZeroForEveryVerb) {
@@ -247,6 +258,7 @@ TEST(Tools, EveryToolRefusesABadNumberNamingTheFlag) {
 
 // The text columns stay apart however long a name: a type longer than its column still has a space before the doc.
 TEST(Cli, InspectSeparatesTypeAndDoc) {
+  SKIP_WITHOUT_SHIPPED_PLUGINS();
   const Result r = pushflow("inspect mppi");
   ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_TRUE(contains(r.output, "pushflow.mppi.PlannedRollout the optimized plan")) << r.output;
@@ -493,6 +505,7 @@ TEST(Cli, ATrialThatCannotStartKeepsTheFinishedOnes) {
 }
 
 TEST(Cli, TrialsWithADifferentSeedGiveDifferentFigures) {
+  SKIP_WITHOUT_SHIPPED_PLUGINS();
   const std::string graph = std::string(PUSHFLOW_SOURCE_DIR) + "/graphs/push_mocap.pbtxt";
   const std::string a = temp_path("trials_seed_a.json"), b = temp_path("trials_seed_b.json");
   ASSERT_EQ(pushflow("run " + graph + " --trials 1 --quiet --trials-json " + a).exit_code, 0);
@@ -548,6 +561,7 @@ TEST(Cli, TrialsSetOfASweptParameterFixesTheSweepOrIsRefused) {
 // A figure a trial did not record (the estimator never became ready, so there is no time to ready) is counted as
 // missing, and the mean, min and max are over the trials that have it.
 TEST(Cli, TrialsCountAMissingFigureApartFromTheMean) {
+  SKIP_WITHOUT_SHIPPED_PLUGINS();
   const Result r = pushflow("run " + std::string(PUSHFLOW_SOURCE_DIR) + "/graphs/push_mocap.pbtxt --trials 5 "
                             "--quiet --set executor.duration_s=6 --set world.pose_noise_m=0.022");
   ASSERT_EQ(r.exit_code, 0) << r.output;
@@ -690,6 +704,7 @@ TEST(Cli, OutOfMemoryExitsThreeWithAMessage) {
 // Files named by parameters: a folder is named as one, with the parameter; the shipped dynamics model records the
 // step it was trained at, and mppi refuses another.
 TEST(Cli, ModelParametersNamingAFolderOrAnotherStepAreRefusedAtOpen) {
+  SKIP_WITHOUT_SHIPPED_PLUGINS();
   const std::string graph = std::string(PUSHFLOW_SOURCE_DIR) + "/graphs/push_mocap.pbtxt --duration 0.1 --quiet";
   const std::string folder = std::filesystem::temp_directory_path().string();
   const Result model = pushflow("run " + graph + " --set mppi.model=" + folder);
