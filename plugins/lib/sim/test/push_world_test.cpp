@@ -10,6 +10,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <unistd.h>
 #include <fstream>
 #include <memory>
 
@@ -464,7 +465,8 @@ TEST(PushWorldTime, AdvanceToLandsOnGraphTimes) {
 class PushWorldAssets : public ::testing::Test {
  protected:
   void SetUp() override {
-    dir_ = std::filesystem::path(::testing::TempDir()) / "pushflow_sim_assets_test";
+    // One folder per test process: ctest runs these tests in parallel, each writing its own assets.
+    dir_ = std::filesystem::path(::testing::TempDir()) / ("pushflow_sim_assets_test_" + std::to_string(::getpid()));
     std::filesystem::create_directories(dir_);
   }
   void TearDown() override { std::filesystem::remove_all(dir_); }
