@@ -390,13 +390,15 @@ TEST(Integration, VisionLoopWithRenderCodesReachesTheGoal) {
 }
 
 // The thesis robot's camera: 1280x720 with the ZED's off-centre K (graphs/push_vision_thesis_camera.pbtxt), the CNN
-// and PnP reading that K from camera_info.
+// and PnP reading that K from camera_info, PnP's threshold in code-map cells. With push_vision's 8 px instead
+// (threshold_cells 0) this run's ADD was 7.9 mm; in cells, about 16 px here, 4.3 mm.
 TEST(Integration, VisionLoopAtTheThesisCameraReachesTheGoal) {
   auto m = run_and_read_metrics("push_vision_thesis_camera.pbtxt");
   EXPECT_EQ(metric(m, "world.success"), 1.0);
   EXPECT_LT(metric(m, "vision_error.translation_error_m"), 0.05);
   EXPECT_GT(metric(m, "accuracy.estimates"), 30.0);
-  EXPECT_LT(metric(m, "accuracy.add_mm"), 40.0);
+  EXPECT_GT(metric(m, "pnp.threshold_px_mean"), 12.0);  // cells of ~14.6 px, not push_vision's 8 px
+  EXPECT_LT(metric(m, "accuracy.add_mm"), 6.0);
   EXPECT_GT(metric(m, "accuracy.roi_miou"), 0.5);
 }
 

@@ -4,6 +4,9 @@
 
 #include <spdlog/spdlog.h>
 
+#include <algorithm>
+#include <cmath>
+
 namespace pushflow::pnp {
 
 PnpNode::PnpNode() {
@@ -25,6 +28,10 @@ PnpNode::PnpNode() {
   bind_param("iterations", &solver.max_iterations, "RANSAC hypotheses at most (the initial guess counts)",
              {1, 100000});
   bind_param("threshold_px", &solver.threshold_px, "inlier reprojection threshold, px", {0.1, 100.0});
+  bind_param("threshold_cells", &options_.threshold_cells,
+             "> 0: the inlier threshold is this many code-map cells (correspondences.cell_px) instead of threshold_px, "
+             "so it follows the camera's resolution",
+             {0.0, 100.0});
   bind_param("confidence", &solver.confidence,
              "stop once an all-inlier sample was drawn with this probability; 1 runs every iteration", {0.5, 1.0});
   bind_param("min_correspondences", &solver.min_correspondences, "fewer pairs: no pose", {6, 1000000});
@@ -35,6 +42,8 @@ PnpNode::PnpNode() {
 
 Status PnpNode::open(Context& ctx) {
   frames_ = 0;
+  frames_without_cell_px_ = 0;
+  threshold_px_sum_ = 0.0;
   no_pose_.clear();
   solver_options_ = options_.solver;
   solver_options_.seed = ctx.seed();
@@ -66,6 +75,18 @@ void PnpNode::emit_status(ProcessContext& ctx, int inliers) {
   msg::Scalar s;
   s.set_value(inliers);
   ctx.emit(status_, std::move(s));
+}
+
+double PnpNode::inlier_threshold_px(ProcessContext& ctx, const msg::Correspondences& pairs) {
+  if (options_.threshold_cells <= 0.0) return options_.solver.threshold_px;
+  const double cell_px = pairs.cell_px();
+  if (cell_px > 0.0 && std::isfinite(cell_px)) return std::max(options_.threshold_cells * cell_px, 1e-3);
+  if (++frames_without_cell_px_ == 1) {
+    ctx.log().warn("threshold_cells is set but the correspondences at t={} ns do not say their cell size "
+                   "(cell_px {}): using threshold_px {} for such frames",
+                   ctx.stamp_ns(), cell_px, options_.solver.threshold_px);
+  }
+  return options_.solver.threshold_px;
 }
 
 Status PnpNode::process(ProcessContext& ctx) {
@@ -107,6 +128,8 @@ Status PnpNode::process(ProcessContext& ctx) {
   points_.clear();
   points_.reserve(pairs->pair_size());
   for (const msg::Correspondence& c : pairs->pair()) points_.add(c.u(), c.v(), c.x(), c.y(), c.z());
+  solver_options_.threshold_px = inlier_threshold_px(ctx, *pairs);
+  threshold_px_sum_ += solver_options_.threshold_px;
   const pnp_solver::PinholeCamera intrinsics{camera->fx(), camera->fy(), camera->cx(), camera->cy()};
   solver_.solve(points_, intrinsics, solver_options_, have_guess ? &guess : nullptr, &result_);
 
@@ -137,6 +160,10 @@ Status PnpNode::close(Context& ctx) {
     ctx.record_metric(name, static_cast<double>(n));
   }
   ctx.record_metric("frames", static_cast<double>(frames_));
+  if (frames_ > 0) ctx.record_metric("threshold_px_mean", threshold_px_sum_ / static_cast<double>(frames_));
+  if (frames_without_cell_px_ > 0) {
+    ctx.record_metric("frames_without_cell_px", static_cast<double>(frames_without_cell_px_));
+  }
   ctx.record_metric("no_pose", static_cast<double>(no_pose));
   return Status::Ok();
 }

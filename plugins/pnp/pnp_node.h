@@ -16,7 +16,13 @@
 // On failure (too few or degenerate correspondences, NaNs, no consensus) no pose is emitted, the reason is logged,
 // and status carries 0. That is data, not a node error: process() still returns ok. A missing camera_info is an
 // error, since nothing can be solved without intrinsics. Metrics recorded at close: frames, no_pose (frames without
-// a pose) and no_pose_<reason> per failure reason (too_few_correspondences, non_finite_input, no_consensus, ...).
+// a pose) and no_pose_<reason> per failure reason (too_few_correspondences, non_finite_input, no_consensus, ...),
+// and threshold_px_mean, the inlier threshold the frames were solved with.
+//
+// The inlier threshold is threshold_px, or with threshold_cells > 0 that many cells of the code map the pairs were
+// decoded from (correspondences.cell_px): the pairs' error is a fraction of a cell, and a cell covers more pixels
+// the finer the camera and the nearer the object, so a threshold in cells holds at any resolution. Pairs that do
+// not say their cell size (cell_px 0) fall back to threshold_px.
 //
 // Threading: the node reuses its solver's scratch buffers across frames, so keep max_concurrency at 1.
 //
@@ -44,6 +50,7 @@ class PnpNode : public Node {
   struct Options {
     pnp_solver::PnpOptions solver;  // iterations, threshold_px, confidence, min_correspondences, min_inliers, refine
     bool use_initial_guess = true;  // score the initial_guess input first when one arrives
+    double threshold_cells = 0.0;   // > 0: the threshold is this many code-map cells (correspondences.cell_px)
   };
 
   PnpNode();
@@ -63,6 +70,8 @@ class PnpNode : public Node {
   bool initial_guess_in_camera(const msg::Pose& guess, const Eigen::Isometry3d* T_W_C, Eigen::Isometry3d* T_C_O,
                                std::string* error) const;
   void emit_status(ProcessContext& ctx, int inliers);
+  // threshold_px, or threshold_cells cells of the pairs' code map when both are known.
+  double inlier_threshold_px(ProcessContext& ctx, const msg::Correspondences& pairs);
 
   InputPort<msg::Correspondences> correspondences_;
   InputPort<msg::CameraInfo> camera_info_;
@@ -79,6 +88,8 @@ class PnpNode : public Node {
   pnp_solver::PnpResult result_;
   pnp_solver::CorrespondenceSet points_;  // reused frame after frame
   int64_t frames_ = 0;
+  int64_t frames_without_cell_px_ = 0;  // threshold_cells set, but the pairs did not say their cell size
+  double threshold_px_sum_ = 0.0;       // over the frames solved
   std::map<std::string, int64_t> no_pose_;  // frames without a pose, by the solver's reason
 };
 

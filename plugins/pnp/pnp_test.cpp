@@ -120,7 +120,7 @@ TEST_F(PnpNodeTest, ContractDeclaresThePortsAndParameters) {
     EXPECT_NE(c.find_output(out), nullptr) << out;
   }
   for (const char* p : {"iterations", "threshold_px", "confidence", "min_correspondences", "min_inliers",
-                        "use_initial_guess", "refine"}) {
+                        "use_initial_guess", "refine", "threshold_cells"}) {
     EXPECT_NE(c.find_param(p), nullptr) << p;
   }
   EXPECT_EQ(std::get<int64_t>(c.find_param("iterations")->default_value), 150);
@@ -237,6 +237,38 @@ TEST_F(PnpNodeTest, FramesWithoutAPoseAreCountedByReasonAtClose) {
   EXPECT_EQ(ctx_.metrics().at("no_pose"), 2);
   EXPECT_EQ(ctx_.metrics().at("no_pose_non_finite_input"), 1);
   EXPECT_EQ(ctx_.metrics().at("no_pose_too_few_correspondences"), 1);
+}
+
+// With 1 px of noise on every pair, 0.1 px explains too few of them; 1 cell of 3 px explains most.
+TEST_F(PnpNodeTest, AThresholdInCellsFollowsTheCellSizeThePairsCarry) {
+  ctx_.set_param("threshold_px", 0.1);
+  ctx_.set_param("min_inliers", int64_t{200});
+  ASSERT_TRUE(open_and_process().ok());
+  expect_no_pose(ctx_, "no consensus");
+
+  msg::Correspondences pairs = to_message(scene_.points);
+  pairs.set_cell_px(3.0);
+  ctx_.set_input("correspondences", pairs, kStamp);
+  ctx_.set_param("threshold_cells", 1.0);
+  ASSERT_TRUE(open_and_process().ok());
+  const msg::Pose* camera = ctx_.last_output<msg::Pose>("object_pose_camera");
+  ASSERT_NE(camera, nullptr) << ctx_.log_text();
+  EXPECT_LT(translation_error_m(pose_of(camera), world_.T_C_O), 0.01);
+  EXPECT_GT(ctx_.last_output<msg::Scalar>("status")->value(), 0.6 * scene_.points.size());
+  ASSERT_TRUE(node_.close(ctx_).ok());
+  EXPECT_DOUBLE_EQ(ctx_.metrics().at("threshold_px_mean"), 3.0);
+  EXPECT_EQ(ctx_.metrics().count("frames_without_cell_px"), 0u);
+}
+
+TEST_F(PnpNodeTest, PairsWithoutACellSizeFallBackToThresholdPx) {
+  ctx_.set_param("threshold_px", 0.1);
+  ctx_.set_param("min_inliers", int64_t{200});
+  ctx_.set_param("threshold_cells", 1.0);  // the pairs say no cell_px
+  ASSERT_TRUE(open_and_process().ok());
+  expect_no_pose(ctx_, "do not say their cell size");
+  ASSERT_TRUE(node_.close(ctx_).ok());
+  EXPECT_DOUBLE_EQ(ctx_.metrics().at("threshold_px_mean"), 0.1);
+  EXPECT_EQ(ctx_.metrics().at("frames_without_cell_px"), 1);
 }
 
 TEST_F(PnpNodeTest, DegenerateSetsGiveNoPose) {

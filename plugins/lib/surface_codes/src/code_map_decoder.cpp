@@ -20,6 +20,7 @@ pushflow::Status decode_code_map(const std::vector<cv::Mat>& channels, const Roi
 
   CodeMapDecodeStats counted;
   out->clear_pair();
+  out->set_cell_px(roi.scale * roi.size / map_size.width);
   std::vector<const float*> rows(channels.size());
   for (int row = 0; row < map_size.height; ++row) {
     for (size_t c = 0; c < channels.size(); ++c) rows[c] = channels[c].ptr<float>(row);

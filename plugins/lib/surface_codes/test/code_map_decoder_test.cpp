@@ -36,6 +36,7 @@ TEST(CodeMapDecoder, SyntheticCodeMapDecodesToExactPointsAndPixels) {
   EXPECT_EQ(stats.mask_cells, 4);
   EXPECT_EQ(stats.empty_class_cells, 1);
   ASSERT_EQ(out.pair_size(), 3);
+  EXPECT_DOUBLE_EQ(out.cell_px(), 4.0);  // 2 image pixels per RoI pixel, 2 RoI pixels per cell
 
   // Cell (col j, row i) covers 4 x 4 image pixels starting at (100 + 4 j, 200 + 4 i): centre +1.5.
   const auto& first = out.pair(0);

@@ -28,7 +28,8 @@ struct CodeMapDecodeStats {
 // Inputs: `channels` as in code_map.h, with 1 + book.levels() maps of one square size; `roi` the geometry the map
 // was computed over; `book` the dictionary of the codes the network was trained on.
 // Outputs: `out->pair` is replaced by the pairs in row-major cell order (u, v in image pixels, pixel-centre
-// convention; x, y, z in metres, object frame); the header is left alone. `stats` may be null.
+// convention; x, y, z in metres, object frame) and `out->cell_px` by the image pixels one cell spans
+// (roi.scale * roi.size / map side); the header is left alone. `stats` may be null.
 // Errors: channel count, sizes or types that do not fit.
 pushflow::Status decode_code_map(const std::vector<cv::Mat>& channels, const RoiGeometry& roi, const CodeBook& book,
                                  const CodeMapDecodeOptions& options, pushflow::msg::Correspondences* out,
