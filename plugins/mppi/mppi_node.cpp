@@ -72,6 +72,11 @@ MppiNode::MppiNode() {
              "a bumper-box gap wider than this puts the contact at risk: recovery, or inside finish_radius_m the end "
              "of the push, m",
              {0.001, 1});
+  bind_param("touch_gap_m", &o.supervisor.touch_gap_m,
+             "a bumper-box gap wider than this is no contact (sim_world ends a trial after 1 s of a gap >= 1 cm), m",
+             {0.0, 1});
+  bind_param("separation_s", &o.supervisor.separation_s,
+             "no contact (touch_gap_m) for this long puts it at risk as a wide gap does; 0 = off, s", {0, 100});
   bind_param("rejoin_gap_m", &o.supervisor.rejoin_gap_m, "recovery ends once the gap is this small, m", {0, 1});
   bind_param("finish_radius_m", &o.supervisor.finish_radius_m,
              "inside this box-to-goal distance a gap or a stall ends the push instead of a recovery; 0 = never, m",
@@ -86,6 +91,15 @@ MppiNode::MppiNode() {
              "yaw rate per rad of the box's bearing while driving back onto it, 1/s", {0, 100});
   bind_param("recovery_max_s", &o.supervisor.recovery_max_s,
              "a recovery that has not closed the gap after this long hands back to MPPI, s", {0.01, 100});
+  bind_param("approach_radius_m", &o.supervisor.approach_radius_m,
+             "a stall outside finish_radius_m but within this distance of the goal ends MPPI's part: the robot "
+             "pushes straight on, turning towards the goal, until the box is inside finish_radius_m; 0 = off, m",
+             {0, 100});
+  bind_param("approach_speed_mps", &o.supervisor.approach_speed_mps, "forward speed of that approach, m/s", {0, 10});
+  bind_param("approach_gain", &o.supervisor.approach_gain,
+             "yaw rate per rad of the goal's bearing from the box during the approach, 1/s", {0, 100});
+  bind_param("approach_w_radps", &o.supervisor.approach_w_radps, "largest |yaw rate| of the approach, rad/s",
+             {0, 20});
 }
 
 Status MppiNode::open(Context& ctx) {
@@ -226,20 +240,37 @@ bool MppiNode::supervise(ProcessContext& ctx, const mppi::PushState& s) {
     stop(ctx, /*final=*/true);
     return true;
   }
-  if (mode != mppi::PushMode::kRecover) return false;
-  if (before != mppi::PushMode::kRecover) {
-    ++recoveries_;
-    ctx.log().info("{} (gap {:.3f} m, box {:.3f} m from the goal): driving back onto the box", supervisor_.reason(),
-                   gap, to_goal);
-  }
-  controller_->reset();  // MPPI starts from a fresh plan once the bumper is back on the box
+  if (mode == mppi::PushMode::kPush) return false;
+  controller_->reset();  // MPPI starts from a fresh plan once it is back in charge
   plan_stamp_ns_ = -1;
-  const Eigen::Vector2f u = supervisor_.recovery_command(forward, lateral, static_cast<float>(options_.w_max_radps));
+  Eigen::Vector2f u;
+  if (mode == mppi::PushMode::kApproach) {
+    if (before != mppi::PushMode::kApproach && before != mppi::PushMode::kRecover) {
+      ctx.log().info("{} (box {:.3f} m from the goal): pushing straight for the goal", supervisor_.reason(), to_goal);
+    }
+    const Eigen::Vector2f goal_from_box = task.goal_xy_m - Eigen::Vector2f(s(pnn::kObjectX), s(pnn::kObjectY));
+    u = supervisor_.approach_command(Eigen::Vector2f(c * goal_from_box.x() + sn * goal_from_box.y(),
+                                                     -sn * goal_from_box.x() + c * goal_from_box.y()));
+  } else {
+    u = recovery(ctx, before, s, forward, lateral, gap, to_goal);
+  }
   msg::Control cmd;
   cmd.set_v(std::clamp(u(0), static_cast<float>(options_.v_min_mps), static_cast<float>(options_.v_max_mps)));
   cmd.set_w(u(1));
   ctx.emit(cmd_out_, std::move(cmd));
   return true;
+}
+
+Eigen::Vector2f MppiNode::recovery(ProcessContext& ctx, mppi::PushMode before, const mppi::PushState& s,
+                                   float forward, float lateral, float gap, float to_goal) {
+  if (before != mppi::PushMode::kRecover) {
+    ++recoveries_;
+    ctx.log().info("{} (gap {:.3f} m, box {:.3f} m from the goal, at ({:.3f}, {:.3f}) m in the robot frame, "
+                   "turned {:.1f} deg): driving back onto the box",
+                   supervisor_.reason(), gap, to_goal, forward, lateral,
+                   (s(pnn::kObjectTheta) - s(pnn::kRobotTheta)) * 180.0 / M_PI);
+  }
+  return supervisor_.recovery_command(forward, lateral, static_cast<float>(options_.w_max_radps));
 }
 
 // The robot starts in contact, so the first accepted state shows how far ahead the box sits on the bumper.

@@ -71,8 +71,12 @@ class MppiNode : public Node {
  private:
   void stop(ProcessContext& ctx, bool final = false);
   void latch_contact_offset(ProcessContext& ctx, const mppi::PushState& s);
-  // The supervisor's call on this state; true when it has sent the command itself (recovery or the final stop).
+  // The supervisor's call on this state; true when it has sent the command itself (recovery, the approach or the
+  // final stop).
   bool supervise(ProcessContext& ctx, const mppi::PushState& s);
+  // The recovery command for the box at (forward, lateral) in the robot frame; counts and logs a new recovery.
+  Eigen::Vector2f recovery(ProcessContext& ctx, mppi::PushMode before, const mppi::PushState& s, float forward,
+                           float lateral, float gap, float to_goal);
 
   Options options_;
   InputPort<msg::PushState> state_in_;

@@ -41,6 +41,7 @@ const char* to_string(PushMode mode) {
   switch (mode) {
     case PushMode::kPush: return "push";
     case PushMode::kRecover: return "recover";
+    case PushMode::kApproach: return "approach";
     case PushMode::kFinish: return "finish";
   }
   return "?";
@@ -49,6 +50,8 @@ const char* to_string(PushMode mode) {
 void ContactSupervisor::reset() {
   mode_ = PushMode::kPush;
   reason_ = "";
+  approaching_ = false;
+  apart_since_s_ = -1;
   best_time_s_ = -1;
   best_distance_m_ = 0;
 }
@@ -61,26 +64,46 @@ PushMode ContactSupervisor::update(double t_s, float gap_m, float goal_distance_
     best_time_s_ = t_s;
     best_distance_m_ = goal_distance_m;
   }
-  const bool open = gap_m > o.separation_gap_m;
+  if (!(gap_m > o.touch_gap_m)) {
+    apart_since_s_ = -1;
+  } else if (apart_since_s_ < 0) {
+    apart_since_s_ = t_s;
+  }
+  const bool wide = gap_m > o.separation_gap_m;
+  const bool apart_too_long = o.separation_s > 0 && apart_since_s_ >= 0 && t_s - apart_since_s_ >= o.separation_s;
+  const bool open = wide || apart_too_long;
   const bool inside = goal_distance_m <= o.finish_radius_m;
   if (inside && open) {
-    reason_ = "a gap opened at the bumper inside the finish radius";
+    reason_ = wide ? "a gap opened at the bumper inside the finish radius"
+                   : "the bumper has been off the box for separation_s inside the finish radius";
     return mode_ = PushMode::kFinish;
   }
-  if (inside && t_s - best_time_s_ >= o.stall_s) {
+  const bool stalled = t_s - best_time_s_ >= o.stall_s;
+  if (inside && stalled) {
     reason_ = "no progress towards the goal inside the finish radius";
     return mode_ = PushMode::kFinish;
   }
+  if (inside && approaching_) {
+    reason_ = "the approach brought the box inside the finish radius";
+    return mode_ = PushMode::kFinish;
+  }
   if (mode_ == PushMode::kRecover) {
-    if (gap_m <= o.rejoin_gap_m || t_s - recovery_start_s_ >= o.recovery_max_s) mode_ = PushMode::kPush;
+    if (gap_m <= o.rejoin_gap_m || t_s - recovery_start_s_ >= o.recovery_max_s) {
+      mode_ = approaching_ ? PushMode::kApproach : PushMode::kPush;
+    }
     return mode_;
   }
+  if (!approaching_ && stalled && goal_distance_m <= o.approach_radius_m) {
+    reason_ = "no progress towards the goal outside the finish radius";
+    approaching_ = true;
+    mode_ = PushMode::kApproach;
+  }
   if (open) {
-    reason_ = "a gap opened at the bumper";
+    reason_ = wide ? "a gap opened at the bumper" : "the bumper has been off the box for separation_s";
     recovery_start_s_ = t_s;
     return mode_ = PushMode::kRecover;
   }
-  return mode_;
+  return mode_ = approaching_ ? PushMode::kApproach : PushMode::kPush;
 }
 
 Eigen::Vector2f ContactSupervisor::recovery_command(float forward_m, float lateral_m, float w_max_radps) const {
@@ -88,6 +111,12 @@ Eigen::Vector2f ContactSupervisor::recovery_command(float forward_m, float later
   const float v = options_.recovery_speed_mps * std::max(0.0f, std::cos(bearing));
   const float w = std::clamp(options_.recovery_gain * bearing, -w_max_radps, w_max_radps);
   return {v, w};
+}
+
+Eigen::Vector2f ContactSupervisor::approach_command(const Eigen::Vector2f& goal_from_box) const {
+  const float bearing = std::atan2(goal_from_box.y(), goal_from_box.x());
+  const float w = std::clamp(options_.approach_gain * bearing, -options_.approach_w_radps, options_.approach_w_radps);
+  return {options_.approach_speed_mps, w};
 }
 
 }  // namespace pushflow::mppi

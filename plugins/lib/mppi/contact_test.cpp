@@ -47,6 +47,12 @@ ContactSupervisorOptions options_for_test() {
   o.stall_s = 1.5f;
   o.stall_progress_m = 0.02f;
   o.recovery_max_s = 1.5f;
+  o.touch_gap_m = 0.01f;
+  o.separation_s = 0.5f;
+  o.approach_radius_m = 2.0f;
+  o.approach_speed_mps = 0.3f;
+  o.approach_gain = 1.0f;
+  o.approach_w_radps = 0.3f;
   return o;
 }
 
@@ -94,14 +100,69 @@ TEST(ContactSupervisor, AStallInsideTheFinishRadiusEndsThePush) {
   EXPECT_STREQ(s.reason(), "no progress towards the goal inside the finish radius");
 }
 
-TEST(ContactSupervisor, NoStallOrFinishOutsideTheRadius) {
+TEST(ContactSupervisor, NoStallOrFinishBeyondTheApproachRadius) {
   ContactSupervisor s(options_for_test());
+  for (int i = 0; i < 100; ++i) ASSERT_EQ(s.update(0.1 * i, 0.0f, 2.5f), PushMode::kPush) << i;
+}
+
+// Below separation_gap_m but off the box (wider than touch_gap_m): a recovery after separation_s, before the world's
+// 1 s without contact runs out.
+TEST(ContactSupervisor, ANarrowGapThatLastsSeparationSStartsARecovery) {
+  ContactSupervisor s(options_for_test());
+  double t = 0;
+  for (; t < 0.45; t += 0.1) ASSERT_EQ(s.update(t, 0.015f, 3.0f), PushMode::kPush) << t;
+  EXPECT_EQ(s.update(t, 0.015f, 3.0f), PushMode::kRecover);
+  EXPECT_STREQ(s.reason(), "the bumper has been off the box for separation_s");
+  EXPECT_EQ(s.update(t + 0.1, 0.004f, 3.0f), PushMode::kPush);
+  // Touching in between restarts the clock.
+  ContactSupervisor touching(options_for_test());
+  for (int i = 0; i < 30; ++i) ASSERT_EQ(touching.update(0.1 * i, i % 4 == 0 ? 0.0f : 0.015f, 3.0f), PushMode::kPush);
+  ContactSupervisorOptions off = options_for_test();
+  off.separation_s = 0;
+  ContactSupervisor never(off);
+  for (int i = 0; i < 30; ++i) ASSERT_EQ(never.update(0.1 * i, 0.015f, 3.0f), PushMode::kPush) << i;
+}
+
+TEST(ContactSupervisor, AStallOutsideTheFinishRadiusStartsTheApproachUntilTheBoxIsInside) {
+  ContactSupervisor s(options_for_test());
+  double t = 0;
+  PushMode mode = PushMode::kPush;
+  for (; mode == PushMode::kPush && t < 5; t += 0.1) mode = s.update(t, 0.0f, 1.3f);
+  EXPECT_EQ(mode, PushMode::kApproach);
+  EXPECT_NEAR(t, 1.6, 0.15);  // stall_s after the first state, plus the step that saw it
+  EXPECT_STREQ(s.reason(), "no progress towards the goal outside the finish radius");
+  // A gap during the approach is recovered, and the approach goes on; MPPI does not come back.
+  EXPECT_EQ(s.update(t, 0.05f, 1.2f), PushMode::kRecover);
+  EXPECT_EQ(s.update(t + 0.1, 0.0f, 1.1f), PushMode::kApproach);
+  EXPECT_EQ(s.update(t + 0.2, 0.0f, 1.0f), PushMode::kApproach);
+  EXPECT_EQ(s.update(t + 0.3, 0.0f, 0.89f), PushMode::kFinish);
+  EXPECT_STREQ(s.reason(), "the approach brought the box inside the finish radius");
+  s.reset();
+  EXPECT_EQ(s.update(10.0, 0.0f, 1.3f), PushMode::kPush);
+}
+
+TEST(ContactSupervisor, ApproachRadiusZeroNeverApproaches) {
+  ContactSupervisorOptions o = options_for_test();
+  o.approach_radius_m = 0;
+  ContactSupervisor s(o);
   for (int i = 0; i < 100; ++i) ASSERT_EQ(s.update(0.1 * i, 0.0f, 1.2f), PushMode::kPush) << i;
+}
+
+TEST(ContactSupervisor, TheApproachPushesOnAndTurnsTowardsTheGoal) {
+  ContactSupervisor s(options_for_test());
+  const Eigen::Vector2f straight = s.approach_command({2.0f, 0.0f});
+  EXPECT_FLOAT_EQ(straight(0), 0.3f);
+  EXPECT_FLOAT_EQ(straight(1), 0.0f);
+  const Eigen::Vector2f slightly_left = s.approach_command({2.0f, 0.2f});
+  EXPECT_NEAR(slightly_left(1), std::atan2(0.2f, 2.0f), 1e-6f);
+  EXPECT_FLOAT_EQ(s.approach_command({0.5f, -1.0f})(1), -0.3f);  // clamped to approach_w_radps
+  EXPECT_FLOAT_EQ(s.approach_command({0.5f, -1.0f})(0), 0.3f);
 }
 
 TEST(ContactSupervisor, FinishRadiusZeroNeverFinishes) {
   ContactSupervisorOptions o = options_for_test();
   o.finish_radius_m = 0;
+  o.approach_radius_m = 0;
   ContactSupervisor s(o);
   for (int i = 0; i < 40; ++i) ASSERT_EQ(s.update(0.1 * i, 0.0f, 0.3f), PushMode::kPush) << i;
   EXPECT_EQ(s.update(5.0, 0.1f, 0.3f), PushMode::kRecover);

@@ -11,9 +11,15 @@
 // distance to the goal. It answers what the node does next:
 //
 //   kPush     MPPI plans and its first command goes out (the normal case).
-//   kRecover  a gap has opened outside the finish radius: the robot drives straight back onto the box (recovery_
+//   kRecover  a gap has opened outside the finish radius (wider than separation_gap_m, or wider than touch_gap_m
+//             for separation_s: the world ends a trial once the gap has stayed >= 1 cm for 1 s): the robot drives straight back onto the box (recovery_
 //             command) until the gap closes below rejoin_gap_m, then MPPI starts again from a fresh plan. Contact
 //             must come back within the world's grace time (1 s in sim_world), so this is a short, direct move.
+//   kApproach the box has come no stall_progress_m closer for stall_s outside the finish radius but within
+//             approach_radius_m (MPPI is stuck in a plan that only corrects): the robot pushes on at
+//             approach_speed_mps, turning at most approach_w_radps towards the line from the box to the goal
+//             (approach_command), until the box is inside the finish radius. A gap during it is recovered as in
+//             kPush, then the approach goes on. MPPI does not plan again in this push.
 //   kFinish   the push is over: inside finish_radius_m either a gap has opened (pushing on would chase a box that
 //             is no longer on the bumper) or the box has not come stall_progress_m closer to the goal for stall_s
 //             (the controller is only correcting, and each correction risks the contact). The node then sends its
@@ -36,6 +42,8 @@ float bumper_gap_m(const ContactGeometry& geometry, float forward_m, float later
 
 struct ContactSupervisorOptions {
   float separation_gap_m = 0.03f;   // a gap wider than this means contact is at risk
+  float touch_gap_m = 0.01f;        // a gap wider than this is no contact (sim_world's test) ...
+  float separation_s = 0.5f;        // ... and no contact for this long is a risk too; 0 = off
   float rejoin_gap_m = 0.005f;      // recovery ends once the gap is this small
   float finish_radius_m = 0.9f;     // inside this box-to-goal distance, risk or a stall ends the push; 0 = never
   float stall_s = 1.5f;             // no progress for this long inside finish_radius_m ends the push
@@ -43,9 +51,13 @@ struct ContactSupervisorOptions {
   float recovery_speed_mps = 0.3f;  // forward speed while driving back onto the box
   float recovery_gain = 1.5f;       // yaw rate per rad of the box's bearing while recovering, 1/s
   float recovery_max_s = 1.5f;      // a recovery that has not closed the gap by then gives way to MPPI again
+  float approach_radius_m = 2.0f;   // a stall within this distance, outside finish_radius_m, starts kApproach; 0 = off
+  float approach_speed_mps = 0.3f;  // forward speed of the approach
+  float approach_gain = 1.0f;       // yaw rate per rad of the goal's bearing from the box, 1/s
+  float approach_w_radps = 0.3f;    // largest |yaw rate| of the approach
 };
 
-enum class PushMode { kPush, kRecover, kFinish };
+enum class PushMode { kPush, kRecover, kApproach, kFinish };
 
 const char* to_string(PushMode mode);
 
@@ -63,12 +75,17 @@ class ContactSupervisor {
 
   // The command [v, w] that drives back onto a box whose centre is at (forward, lateral) in the robot frame.
   Eigen::Vector2f recovery_command(float forward_m, float lateral_m, float w_max_radps) const;
+  // The approach's command [v, w]: forward, turning towards `goal_from_box` (the goal minus the box centre, in the
+  // robot frame: +x ahead, +y to the left).
+  Eigen::Vector2f approach_command(const Eigen::Vector2f& goal_from_box) const;
 
  private:
   ContactSupervisorOptions options_;
   PushMode mode_ = PushMode::kPush;
   const char* reason_ = "";
   double recovery_start_s_ = 0;
+  bool approaching_ = false;   // kApproach started: recoveries hand back to it, not to MPPI
+  double apart_since_s_ = -1;  // since when the gap has been wider than touch_gap_m; -1 while touching
   double best_time_s_ = -1;   // when the box last came stall_progress_m closer than best_distance_m_
   float best_distance_m_ = 0;
 };
