@@ -56,6 +56,14 @@ ContactSupervisorOptions options_for_test() {
   return o;
 }
 
+// Feeds n states 0.1 s apart with one gap and goal distance; true when the supervisor answered kPush to all.
+bool pushes_throughout(ContactSupervisor& s, int n, float gap_m, float goal_distance_m) {
+  for (int i = 0; i < n; ++i) {
+    if (s.update(0.1 * i, gap_m, goal_distance_m) != PushMode::kPush) return false;
+  }
+  return true;
+}
+
 TEST(ContactSupervisor, PushesWhileTheBumperTouchesTheBox) {
   ContactSupervisor s(options_for_test());
   for (int i = 0; i < 50; ++i) EXPECT_EQ(s.update(0.1 * i, 0.0f, 4.0f - 0.05f * i), PushMode::kPush) << i;
@@ -102,7 +110,7 @@ TEST(ContactSupervisor, AStallInsideTheFinishRadiusEndsThePush) {
 
 TEST(ContactSupervisor, NoStallOrFinishBeyondTheApproachRadius) {
   ContactSupervisor s(options_for_test());
-  for (int i = 0; i < 100; ++i) ASSERT_EQ(s.update(0.1 * i, 0.0f, 2.5f), PushMode::kPush) << i;
+  EXPECT_TRUE(pushes_throughout(s, 100, 0.0f, 2.5f));
 }
 
 // Below separation_gap_m but off the box (wider than touch_gap_m): a recovery after separation_s, before the world's
@@ -120,7 +128,7 @@ TEST(ContactSupervisor, ANarrowGapThatLastsSeparationSStartsARecovery) {
   ContactSupervisorOptions off = options_for_test();
   off.separation_s = 0;
   ContactSupervisor never(off);
-  for (int i = 0; i < 30; ++i) ASSERT_EQ(never.update(0.1 * i, 0.015f, 3.0f), PushMode::kPush) << i;
+  EXPECT_TRUE(pushes_throughout(never, 30, 0.015f, 3.0f));
 }
 
 TEST(ContactSupervisor, AStallOutsideTheFinishRadiusStartsTheApproachUntilTheBoxIsInside) {
@@ -145,7 +153,7 @@ TEST(ContactSupervisor, ApproachRadiusZeroNeverApproaches) {
   ContactSupervisorOptions o = options_for_test();
   o.approach_radius_m = 0;
   ContactSupervisor s(o);
-  for (int i = 0; i < 100; ++i) ASSERT_EQ(s.update(0.1 * i, 0.0f, 1.2f), PushMode::kPush) << i;
+  EXPECT_TRUE(pushes_throughout(s, 100, 0.0f, 1.2f));
 }
 
 TEST(ContactSupervisor, TheApproachPushesOnAndTurnsTowardsTheGoal) {
@@ -164,7 +172,7 @@ TEST(ContactSupervisor, FinishRadiusZeroNeverFinishes) {
   o.finish_radius_m = 0;
   o.approach_radius_m = 0;
   ContactSupervisor s(o);
-  for (int i = 0; i < 40; ++i) ASSERT_EQ(s.update(0.1 * i, 0.0f, 0.3f), PushMode::kPush) << i;
+  EXPECT_TRUE(pushes_throughout(s, 40, 0.0f, 0.3f));
   EXPECT_EQ(s.update(5.0, 0.1f, 0.3f), PushMode::kRecover);
 }
 
