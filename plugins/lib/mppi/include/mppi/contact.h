@@ -12,9 +12,10 @@
 //
 //   kPush     MPPI plans and its first command goes out (the normal case).
 //   kRecover  a gap has opened outside the finish radius (wider than separation_gap_m, or wider than touch_gap_m
-//             for separation_s: the world ends a trial once the gap has stayed >= 1 cm for 1 s): the robot drives straight back onto the box (recovery_
-//             command) until the gap closes below rejoin_gap_m, then MPPI starts again from a fresh plan. Contact
-//             must come back within the world's grace time (1 s in sim_world), so this is a short, direct move.
+//             for separation_s): the robot drives straight back onto the box (recovery_command) until the gap
+//             closes below rejoin_gap_m, then MPPI starts again from a fresh plan. Contact must come back within
+//             the world's grace time (sim_world ends a trial once the gap has stayed >= 1 cm for 1 s), so this is a
+//             short, direct move.
 //   kApproach the box has come no stall_progress_m closer for stall_s outside the finish radius but within
 //             approach_radius_m (MPPI is stuck in a plan that only corrects): the robot pushes on at
 //             approach_speed_mps, turning at most approach_w_radps towards the line from the box to the goal
@@ -22,8 +23,8 @@
 //             kPush, then the approach goes on. MPPI does not plan again in this push.
 //   kFinish   the push is over: inside finish_radius_m either a gap has opened (pushing on would chase a box that
 //             is no longer on the bumper) or the box has not come stall_progress_m closer to the goal for stall_s
-//             (the controller is only correcting, and each correction risks the contact). The node then sends its
-//             final stop. Terminal until reset().
+//             (the controller is only correcting, and each correction risks the contact), or the approach has
+//             brought the box inside. The node then sends its final stop. Terminal until reset().
 //
 // Threading: thread-compatible.
 
