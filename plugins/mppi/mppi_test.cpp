@@ -302,6 +302,32 @@ TEST(MppiNode, AGapInsideTheFinishRadiusEndsThePush) {
   EXPECT_TRUE(t.last_command().final());
 }
 
+// The box on the bumper, 1.4 m from a goal ahead and to the left, and no progress for stall_s: MPPI hands over to
+// the straight approach, which pushes on and turns left, and ends the push once the box is inside the radius.
+TEST(MppiNode, AStalledPushOutsideTheFinishRadiusIsDrivenStraightOnToTheGoal) {
+  NodeForTest t(write_test_model());
+  set_square_box(&t);
+  t.ctx->set_param("goal", std::vector<double>{2.0, 0.5});
+  ASSERT_TRUE(t.open().ok());
+  int64_t stamp = 0;
+  for (; stamp <= 1'400'000'000LL; stamp += 100'000'000LL) {
+    ASSERT_TRUE(t.step(push_state(0.0, 0.66, stamp)).ok());
+    ASSERT_EQ(t.ctx->outputs<mppi::PlannedRollout>("rollout").size(), 1u) << "MPPI plans until the stall, " << stamp;
+  }
+  ASSERT_TRUE(t.step(push_state(0.0, 0.66, stamp)).ok());  // 1.5 s without progress
+  const msg::Control u = t.last_command();
+  EXPECT_FLOAT_EQ(u.v(), 0.3f);  // approach_speed_mps
+  EXPECT_FLOAT_EQ(u.w(), 0.3f);  // towards the goal's bearing (0.36 rad), clamped to approach_w_radps
+  EXPECT_TRUE(t.ctx->outputs<mppi::PlannedRollout>("rollout").empty());
+  EXPECT_NE(t.ctx->log_text().find("pushing straight for the goal"), std::string::npos) << t.ctx->log_text();
+  ASSERT_TRUE(t.step(push_state(0.4, 1.06, stamp + 100'000'000LL)).ok());  // still 1.07 m out: on with the approach
+  EXPECT_FALSE(t.last_command().final());
+  EXPECT_TRUE(t.ctx->outputs<mppi::PlannedRollout>("rollout").empty());
+  ASSERT_TRUE(t.step(push_state(1.0, 1.66, stamp + 200'000'000LL)).ok());  // 0.60 m: inside the 0.9 m radius
+  EXPECT_TRUE(t.last_command().final());
+  EXPECT_NE(t.ctx->log_text().find("the approach brought the box inside the finish radius"), std::string::npos);
+}
+
 TEST(MppiNode, RefusesARejoinGapAboveTheSeparationGap) {
   NodeForTest t(write_test_model());
   t.ctx->set_param("rejoin_gap_m", 0.05);
