@@ -78,7 +78,8 @@ void PnpNode::emit_status(ProcessContext& ctx, int inliers) {
 }
 
 double PnpNode::inlier_threshold_px(ProcessContext& ctx, const msg::Correspondences& pairs) {
-  if (options_.threshold_cells <= 0.0) return options_.solver.threshold_px;
+  // No pairs (an empty RoI) need no threshold: the solver refuses them for their number.
+  if (options_.threshold_cells <= 0.0 || pairs.pair_size() == 0) return options_.solver.threshold_px;
   const double cell_px = pairs.cell_px();
   if (cell_px > 0.0 && std::isfinite(cell_px)) return std::max(options_.threshold_cells * cell_px, 1e-3);
   if (++frames_without_cell_px_ == 1) {

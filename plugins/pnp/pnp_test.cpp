@@ -266,6 +266,8 @@ TEST_F(PnpNodeTest, PairsWithoutACellSizeFallBackToThresholdPx) {
   ctx_.set_param("threshold_cells", 1.0);  // the pairs say no cell_px
   ASSERT_TRUE(open_and_process().ok());
   expect_no_pose(ctx_, "do not say their cell size");
+  ctx_.set_input("correspondences", msg::Correspondences(), kStamp + 1);  // empty: not counted as lacking cell_px
+  ASSERT_TRUE(node_.process(ctx_).ok());
   ASSERT_TRUE(node_.close(ctx_).ok());
   EXPECT_DOUBLE_EQ(ctx_.metrics().at("threshold_px_mean"), 0.1);
   EXPECT_EQ(ctx_.metrics().at("frames_without_cell_px"), 1);
