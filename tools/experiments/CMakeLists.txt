@@ -5,5 +5,11 @@ if(PUSHFLOW_BUILD_TESTS AND (NOT PUSHFLOW_ONLY OR "pushflow" IN_LIST PUSHFLOW_ON
   add_test(NAME experiments_tiny
            COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/tests/run_tiny.py
                    --pushflow $<TARGET_FILE:pushflow> --out ${CMAKE_CURRENT_BINARY_DIR}/tiny)
-  set_tests_properties(experiments_tiny PROPERTIES LABELS experiments TIMEOUT 420)
+  # About 3 minutes in a release build; several times that under the sanitizers.
+  if(PUSHFLOW_SANITIZE)
+    set(experiments_tiny_timeout 2400)
+  else()
+    set(experiments_tiny_timeout 420)
+  endif()
+  set_tests_properties(experiments_tiny PROPERTIES LABELS experiments TIMEOUT ${experiments_tiny_timeout})
 endif()
