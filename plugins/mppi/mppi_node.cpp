@@ -226,8 +226,11 @@ void MppiNode::stop(ProcessContext& ctx, bool final) {
 
 bool MppiNode::supervise(ProcessContext& ctx, const mppi::PushState& s) {
   const float c = std::cos(s(pnn::kRobotTheta)), sn = std::sin(s(pnn::kRobotTheta));
-  const float dx = s(pnn::kObjectX) - s(pnn::kRobotX), dy = s(pnn::kObjectY) - s(pnn::kRobotY);
-  const float forward = c * dx + sn * dy, lateral = -sn * dx + c * dy;
+  const auto in_robot_frame = [c, sn](float dx, float dy) {  // a world vector in the robot frame
+    return Eigen::Vector2f(c * dx + sn * dy, -sn * dx + c * dy);
+  };
+  const Eigen::Vector2f box_R = in_robot_frame(s(pnn::kObjectX) - s(pnn::kRobotX), s(pnn::kObjectY) - s(pnn::kRobotY));
+  const float forward = box_R.x(), lateral = box_R.y();
   const mppi::PushTask& task = evaluator_->task();
   const float gap = mppi::bumper_gap_m(task.geometry, forward, lateral, s(pnn::kObjectTheta) - s(pnn::kRobotTheta));
   const float to_goal = (Eigen::Vector2f(s(pnn::kObjectX), s(pnn::kObjectY)) - task.goal_xy_m).norm();
@@ -249,8 +252,7 @@ bool MppiNode::supervise(ProcessContext& ctx, const mppi::PushState& s) {
       ctx.log().info("{} (box {:.3f} m from the goal): pushing straight for the goal", supervisor_.reason(), to_goal);
     }
     const Eigen::Vector2f goal_from_box = task.goal_xy_m - Eigen::Vector2f(s(pnn::kObjectX), s(pnn::kObjectY));
-    u = supervisor_.approach_command(Eigen::Vector2f(c * goal_from_box.x() + sn * goal_from_box.y(),
-                                                     -sn * goal_from_box.x() + c * goal_from_box.y()));
+    u = supervisor_.approach_command(in_robot_frame(goal_from_box.x(), goal_from_box.y()));
   } else {
     u = recovery(ctx, before, s, forward, lateral, gap, to_goal);
   }
