@@ -42,7 +42,9 @@ function(pushflow_add_plugin)
     endif()
     add_library(pushflow_${P_NAME}_core STATIC ${P_NODE_SOURCES})
     set_target_properties(pushflow_${P_NAME}_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
-    target_include_directories(pushflow_${P_NAME}_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+    # The folder's headers are the plugin's own: PRIVATE, so that no other plugin can include them (shared stage code
+    # goes in a library of plugins/lib). The plugin's own files and its test find them beside themselves.
+    target_include_directories(pushflow_${P_NAME}_core PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
     target_link_libraries(pushflow_${P_NAME}_core PUBLIC pushflow::sdk ${P_LIBS} PRIVATE ${warnings})
     set(module_libs pushflow_${P_NAME}_core)
   endif()

@@ -10,6 +10,15 @@ pushflow_add_test(NAME assets_test SOURCES assets_test.cpp LIBS pushflow::sdk)
 pushflow_add_test(NAME benchmark_helper_test SOURCES benchmark_helper_test.cpp LIBS pushflow::sdk)
 pushflow_add_test(NAME graphs_test SOURCES graphs_test.cpp LIBS ${FRAMEWORK_TEST_LIBS})
 pushflow_add_test(NAME graph_wiring_test SOURCES graph_wiring_test.cpp LIBS ${FRAMEWORK_TEST_LIBS})
+# No plugin includes another plugin's headers (cmake/check_plugin_includes.cmake); the fixture in plugin_isolation/
+# holds one breach, which the check must report.
+add_test(NAME plugin_includes_stay_in_their_plugin
+  COMMAND ${CMAKE_COMMAND} -DPLUGINS_DIR=${PROJECT_SOURCE_DIR}/plugins -P ${PROJECT_SOURCE_DIR}/cmake/check_plugin_includes.cmake)
+add_test(NAME plugin_includes_check_reports_a_breach
+  COMMAND ${CMAKE_COMMAND} -DPLUGINS_DIR=${CMAKE_CURRENT_SOURCE_DIR}/plugin_isolation/breach
+          -P ${PROJECT_SOURCE_DIR}/cmake/check_plugin_includes.cmake)
+set_tests_properties(plugin_includes_check_reports_a_breach PROPERTIES
+  PASS_REGULAR_EXPRESSION "vision_stage_node.cpp:2: includes [.][.]/camera_stage/camera_stage_node.h, a header of plugin camera_stage")
 # Graphs that use the ROS plugins are validated only where they are built (PUSHFLOW_HAVE_ROS).
 target_compile_definitions(graphs_test PRIVATE PUSHFLOW_BUILD_PLUGIN_DIR="${CMAKE_BINARY_DIR}/plugins"
   PUSHFLOW_HAVE_ROS=$<BOOL:${PUSHFLOW_HAVE_ROS}>)

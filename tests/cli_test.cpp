@@ -390,7 +390,7 @@ TEST(Integration, VisionLoopWithRenderCodesReachesTheGoal) {
 }
 
 // The thesis robot's camera: 1280x720 with the ZED's off-centre K (graphs/push_vision_thesis_camera.pbtxt), the CNN
-// and PnP reading that K from camera_info, PnP's threshold in code-map cells. With push_vision's 8 px instead
+// and PnP reading that K from the frame's camera, PnP's threshold in code-map cells. With push_vision's 8 px instead
 // (threshold_cells 0) this run's ADD was 7.9 mm; in cells, about 16 px here, 4.3 mm.
 TEST(Integration, VisionLoopAtTheThesisCameraReachesTheGoal) {
   auto m = run_and_read_metrics("push_vision_thesis_camera.pbtxt");

@@ -14,7 +14,7 @@ namespace {
 
 struct Record {
   int64_t stamp;
-  bool has_b = false, has_c = false;
+  bool has_a = false, has_b = false, has_c = false;
   int64_t a_stamp = 0, b_stamp = 0, c_stamp = 0;
   double a = 0, b = 0, c = 0;
 };
@@ -33,7 +33,7 @@ std::vector<Record> parse_records(const std::string& path) {
       *value = std::stod(f.substr(colon + 1));
       return true;
     };
-    field(a, &r.a_stamp, &r.a);
+    r.has_a = field(a, &r.a_stamp, &r.a);
     r.has_b = field(b, &r.b_stamp, &r.b);
     r.has_c = field(c, &r.c_stamp, &r.c);
     out.push_back(r);
@@ -65,6 +65,28 @@ TEST(Executor, ExactFiresOnlyAtCommonTimestamps) {
     EXPECT_EQ(r.stamp, r.a_stamp);
   }
   EXPECT_EQ(drops(edge(report, "rec.a"), runtime::DropReason::kUnmatched), 10u);  // 0.1, 0.3, ... 1.9 s
+}
+
+TEST(Executor, AnyFiresOncePerPacketOfEitherInputOldestFirst) {
+  const std::string path = temp_path("any");
+  const auto report = run_text("executor { clock: SIM duration_s: 1 }\n" + source("fast", 10) + source("slow", 5) +
+                               recorder(path, R"(input { port: "a" from: "fast.out" policy: ANY }
+                                                 input { port: "b" from: "slow.out" policy: ANY })"));
+  const auto records = parse_records(path);
+  ASSERT_EQ(records.size(), 17u);  // 11 fast (0, 0.1, ..., 1.0 s) and 6 slow (0, 0.2, ..., 1.0 s) packets
+  int64_t last = INT64_MIN;
+  int with_a = 0, with_b = 0;
+  for (const auto& r : records) {
+    EXPECT_NE(r.has_a, r.has_b) << "one input per firing, at " << r.stamp;
+    EXPECT_GE(r.stamp, last);  // the oldest queued stamp first
+    last = r.stamp;
+    with_a += r.has_a;
+    with_b += r.has_b;
+    EXPECT_EQ(r.has_a ? r.a_stamp : r.b_stamp, r.stamp);
+  }
+  EXPECT_EQ(with_a, 11);
+  EXPECT_EQ(with_b, 6);
+  EXPECT_EQ(edge(report, "rec.a").stats.total_drops() + edge(report, "rec.b").stats.total_drops(), 0u);
 }
 
 TEST(Executor, LatestBeforeSamplesAndHolds) {

@@ -11,10 +11,12 @@
 namespace pushflow::bop_player {
 namespace {
 
+// The frame's camera: K, and T_W_C from the dataset. The published "robot" is the camera itself (T_R_C = I).
 msg::CameraInfo camera_info_of(const BopFrame& frame, int64_t stamp_ns) {
-  // The published "robot" is the camera itself.
-  return camera_info_to_msg(frame.width, frame.height, frame.fx, frame.fy, frame.cx, frame.cy,
-                            Eigen::Isometry3d::Identity(), stamp_ns);
+  msg::CameraInfo info = camera_info_to_msg(frame.width, frame.height, frame.fx, frame.fy, frame.cx, frame.cy,
+                                            Eigen::Isometry3d::Identity(), stamp_ns);
+  *info.mutable_t_w_c() = pose_to_msg(frame.T_W_C, stamp_ns, frames::kWorld, frames::kCamera);
+  return info;
 }
 
 msg::Scalar scalar(double value) {
@@ -27,7 +29,7 @@ msg::Scalar scalar(double value) {
 
 BopPlayerNode::BopPlayerNode() {
   declare_source();
-  image_ = declare_output<ImageFrame>("image", "the image, CV_8UC3 RGB; camera = camera_info");
+  image_ = declare_output<ImageFrame>("image", "the image, CV_8UC3 RGB; camera = camera_info, with T_W_C");
   camera_info_ = declare_output<msg::CameraInfo>("camera_info", "K from scene_camera.json cam_K; T_R_C = identity");
   robot_pose_ = declare_output<msg::Pose>("robot_pose", "T_W_C (W -> R, the camera is the robot), metres");
   object_pose_gt_ = declare_output<msg::Pose>("object_pose_gt", "T_W_O = T_W_C * T_C_O, ground truth");
@@ -90,8 +92,8 @@ Status BopPlayerNode::process(ProcessContext& ctx) {
   image.camera = camera_info_of(frame, t);
   ctx.emit(camera_info_, image.camera, t);
   ctx.emit(image_, std::move(image), t);
-  ctx.emit(robot_pose_, pose_to_msg(frame.T_W_C, t, "W", "R"), t);
-  ctx.emit(object_pose_gt_, pose_to_msg(frame.T_W_C * frame.T_C_O, t, "W", "O"), t);
+  ctx.emit(robot_pose_, pose_to_msg(frame.T_W_C, t, frames::kWorld, frames::kRobot), t);
+  ctx.emit(object_pose_gt_, pose_to_msg(frame.T_W_C * frame.T_C_O, t, frames::kWorld, frames::kObject), t);
   ctx.emit(scene_id_, scalar(frame.scene_id), t);
   ctx.emit(im_id_, scalar(frame.im_id), t);
   ++played_;

@@ -6,8 +6,8 @@
 //                  --> robot_pose (T_W_C), object_pose_gt (T_W_O)               all with the frame's stamp
 //                  --> scene_id, im_id (Scalar): which BOP image the frame is
 //
-// The camera is the "robot": robot_pose is the camera pose T_W_C and every CameraInfo has T_R_C = identity, so the
-// stages that chain T_W_R * T_R_C get the camera pose back. Frame k is stamped k / rate_hz on the graph clock; on the
+// The camera is the "robot": robot_pose is the camera pose T_W_C and every CameraInfo has T_R_C = identity; each
+// frame's camera also carries T_W_C itself, as a frame from sim_world does. Frame k is stamped k / rate_hz on the graph clock; on the
 // SIM clock the executor runs each frame through the graph before it ticks the next, so the dataset plays as fast
 // as the graph allows. After the last image the stream ends and (stop_at_end) the graph is asked to stop.
 // open() reads every JSON file and checks every image file exists (load_bop_split), so a broken dataset fails before

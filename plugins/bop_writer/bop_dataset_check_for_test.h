@@ -5,7 +5,7 @@
 
 #include <gtest/gtest.h>
 #include <opencv2/imgcodecs.hpp>
-#include <surface_codes/triangle_mesh.h>
+#include <object_model/triangle_mesh.h>
 
 #include <cctype>
 #include <cstdio>
@@ -22,7 +22,7 @@
 namespace bop_test {
 
 namespace fs = std::filesystem;
-using pushflow::bop::Intrinsics;
+using pushflow::camera::PinholeCamera;
 
 // A minimal JSON reader for reading the files back (strict enough to catch malformed output).
 struct JsonValue {
@@ -185,7 +185,7 @@ struct ImageEntry {
   Eigen::Vector3d t_m2c_mm = Eigen::Vector3d::Zero();
 };
 
-inline Eigen::Vector2d project(const Intrinsics& K, const Eigen::Vector3d& p) {
+inline Eigen::Vector2d project(const PinholeCamera& K, const Eigen::Vector3d& p) {
   return {K.fx * p.x() / p.z() + K.cx, K.fy * p.y() / p.z() + K.cy};
 }
 
@@ -194,10 +194,10 @@ inline Eigen::Vector2d project(const Intrinsics& K, const Eigen::Vector3d& p) {
 //   the pose against the masks (the model's vertices projected with cam_R_m2c, cam_t_m2c and K span bbox_obj within
 //   bbox_tolerance_px), cam_R_m2c and cam_R_w2c are rotations, depth is uint16 of the image size.
 // Calls extra(entry) for each image. Returns the number of images checked.
-inline int check_bop_dataset(const fs::path& root, const pushflow::surface_codes::TriangleMesh& mesh, double bbox_tolerance_px,
+inline int check_bop_dataset(const fs::path& root, const pushflow::object_model::TriangleMesh& mesh, double bbox_tolerance_px,
                              const std::function<void(const ImageEntry&)>& extra = {}) {
   const JsonValue camera_json = read_json(root / "camera.json");
-  Intrinsics K;
+  PinholeCamera K;
   K.width = static_cast<int>(camera_json["width"].number);
   K.height = static_cast<int>(camera_json["height"].number);
   K.fx = camera_json["fx"].number;

@@ -92,7 +92,7 @@ Status BopDatasetWriter::open(const BopDatasetOptions& options) {
   PF_CHECK(options_.depth_scale > 0.0) << "depth_scale must be positive, got " << options_.depth_scale;
   PF_CHECK(options_.obj_id >= 1) << "obj_id must be >= 1, got " << options_.obj_id;
   constexpr double kMetresPerMillimetre = 0.001;  // BOP models are in millimetres
-  PF_RETURN_IF_ERROR(surface_codes::read_ply_mesh(options_.model_ply, kMetresPerMillimetre, &mesh_));
+  PF_RETURN_IF_ERROR(object_model::read_ply_mesh(options_.model_ply, kMetresPerMillimetre, &mesh_));
   PF_RETURN_IF_ERROR(read_ply_texture_file(options_.model_ply, &texture_file_));
   PF_RETURN_IF_ERROR(prepare_output_dir());
   PF_RETURN_IF_ERROR(write_models());
@@ -157,7 +157,7 @@ Status BopDatasetWriter::write_models() {
   return write_text_file_atomically((models_dir / "models_info.json").string(), json.str() + "\n");
 }
 
-Status BopDatasetWriter::write_camera(const Intrinsics& K) {
+Status BopDatasetWriter::write_camera(const camera::PinholeCamera& K) {
   JsonWriter json;
   json.begin_object();
   json.key("cx").value(K.cx).key("cy").value(K.cy).key("depth_scale").value(options_.depth_scale);
@@ -169,7 +169,7 @@ Status BopDatasetWriter::write_camera(const Intrinsics& K) {
 
 Status BopDatasetWriter::annotate(const BopFrame& frame, Annotation* annotation) const {
   PF_CHECK(opened_) << "the dataset writer is not open";
-  const Intrinsics& K = frame.K;
+  const camera::PinholeCamera& K = frame.K;
   PF_CHECK(K.width > 0 && K.height > 0 && K.fx > 0 && K.fy > 0)
       << "bad camera intrinsics (" << K.width << "x" << K.height << ", fx " << K.fx << ", fy " << K.fy << ")";
   const cv::Size size(K.width, K.height);
@@ -250,7 +250,7 @@ Status BopDatasetWriter::write(Split split, int scene_id, const BopFrame& frame,
 }
 
 Status BopDatasetWriter::write_scene_json(const SceneKey& key, const SceneRecord& scene) const {
-  const Intrinsics& K = camera_;
+  const camera::PinholeCamera& K = camera_;
   JsonWriter scene_camera, scene_gt, scene_gt_info;
   scene_camera.begin_object();
   scene_gt.begin_object();

@@ -17,7 +17,7 @@
 
 #include "gt_annotation.h"
 
-#include <surface_codes/triangle_mesh.h>
+#include <object_model/triangle_mesh.h>
 
 #include <pushflow/status.h>
 
@@ -49,7 +49,7 @@ struct BopFrame {
   cv::Mat rgb;           // CV_8UC3, RGB order
   cv::Mat depth_m;       // CV_32FC1, metres along the camera z axis, 0 = no hit
   cv::Mat visible_mask;  // CV_8UC1, nonzero where the object is visible
-  Intrinsics K;
+  camera::PinholeCamera K;
   Eigen::Isometry3d T_W_C = Eigen::Isometry3d::Identity();
   Eigen::Isometry3d T_W_O = Eigen::Isometry3d::Identity();
 };
@@ -85,7 +85,7 @@ class BopDatasetWriter {
   // Depth pixels beyond the uint16 range at depth_scale, written as 0 (reported so a bad depth_scale shows).
   int64_t depth_pixels_out_of_range() const { return depth_out_of_range_; }
   // The object model, in metres.
-  const surface_codes::TriangleMesh& mesh() const { return mesh_; }
+  const object_model::TriangleMesh& mesh() const { return mesh_; }
   const BopDatasetOptions& options() const { return options_; }
 
  private:
@@ -105,16 +105,16 @@ class BopDatasetWriter {
 
   Status prepare_output_dir();
   Status write_models();
-  Status write_camera(const Intrinsics& K);
+  Status write_camera(const camera::PinholeCamera& K);
   Status write_scene_json(const SceneKey& key, const SceneRecord& scene) const;
   std::string scene_dir(const SceneKey& key) const;
 
   BopDatasetOptions options_;
-  surface_codes::TriangleMesh mesh_;
+  object_model::TriangleMesh mesh_;
   std::string texture_file_;  // named by the PLY header, empty when none
   bool opened_ = false;
   bool camera_written_ = false;
-  Intrinsics camera_;
+  camera::PinholeCamera camera_;
   std::map<SceneKey, SceneRecord> scenes_;
   std::map<int, int> next_im_id_;  // per scene id
   int64_t n_train_ = 0, n_test_ = 0;

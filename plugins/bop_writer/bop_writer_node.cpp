@@ -1,7 +1,7 @@
 #include "bop_writer_node.h"
 
 #include <pushflow/assets.h>
-#include <surface_codes/message_geometry.h>
+#include <camera/pinhole_camera.h>
 
 #include <spdlog/spdlog.h>
 
@@ -79,13 +79,13 @@ Status BopWriterNode::process(ProcessContext& ctx) {
     return Status::Ok();
   }
 
-  surface_codes::PinholeCamera camera;
-  PF_RETURN_IF_ERROR(surface_codes::camera_from_msg(image->camera, &camera));
+  camera::PinholeCamera camera;
+  PF_RETURN_IF_ERROR(camera::camera_from_msg(image->camera, &camera));
   BopFrame frame;
   frame.rgb = image->pixels;
   frame.depth_m = depth->pixels;
   frame.visible_mask = mask->pixels;
-  frame.K = {camera.width, camera.height, camera.fx, camera.fy, camera.cx, camera.cy};
+  frame.K = camera;
   frame.T_W_C = T_W_R * T_R_C;
   frame.T_W_O = T_W_O;
   Annotation annotation;

@@ -11,8 +11,8 @@
 #include <gtest/gtest.h>
 #include <pose_metrics/bop_ground_truth.h>
 #include <pushflow/testing/fake_process_context.h>
-#include <surface_codes/message_geometry.h>
-#include <surface_codes/triangle_mesh.h>
+#include <camera/pinhole_camera.h>
+#include <object_model/triangle_mesh.h>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
@@ -69,8 +69,8 @@ std::string write_box_ply(const fs::path& dir, bool with_texture = true) {
   return (dir / "box.ply").string();
 }
 
-Intrinsics test_camera() {
-  Intrinsics K;
+pushflow::camera::PinholeCamera test_camera() {
+  pushflow::camera::PinholeCamera K;
   K.width = 160;
   K.height = 90;
   K.fx = K.fy = 65.2;
@@ -98,7 +98,7 @@ Eigen::Isometry3d box_at(double x_m, double y_m, double yaw_rad) {
 
 // A synthetic render: the box's silhouette as the visible mask, minus an occluding bar over the bottom rows (like a
 // bumper); depth = the camera-frame depth of the box centre on the box, 3 m elsewhere.
-BopFrame render_frame_for_test(const pushflow::surface_codes::TriangleMesh& mesh, const Eigen::Isometry3d& T_W_C, const Eigen::Isometry3d& T_W_O,
+BopFrame render_frame_for_test(const pushflow::object_model::TriangleMesh& mesh, const Eigen::Isometry3d& T_W_C, const Eigen::Isometry3d& T_W_O,
                                int occluded_rows) {
   BopFrame frame;
   frame.K = test_camera();
@@ -159,9 +159,9 @@ TEST(JsonWriter, NonFiniteNumbersAndBrokenNestingMarkFailure) {
 }
 
 // Reads the test box through the project's PLY reader, in metres.
-pushflow::surface_codes::TriangleMesh read_box_mesh(const fs::path& dir) {
-  pushflow::surface_codes::TriangleMesh mesh;
-  EXPECT_TRUE(pushflow::surface_codes::read_ply_mesh(write_box_ply(dir), 0.001, &mesh).ok());
+pushflow::object_model::TriangleMesh read_box_mesh(const fs::path& dir) {
+  pushflow::object_model::TriangleMesh mesh;
+  EXPECT_TRUE(pushflow::object_model::read_ply_mesh(write_box_ply(dir), 0.001, &mesh).ok());
   return mesh;
 }
 
@@ -190,8 +190,8 @@ TEST(ModelInfo, TextureFileComesFromThePlyHeader) {
 
 TEST(Silhouette, FrontFacingBoxCoversItsProjectedRectangle) {
   TempDir dir("silhouette");
-  const pushflow::surface_codes::TriangleMesh mesh = read_box_mesh(dir.path);
-  const Intrinsics K = test_camera();
+  const pushflow::object_model::TriangleMesh mesh = read_box_mesh(dir.path);
+  const pushflow::camera::PinholeCamera K = test_camera();
   // Box 1 m straight ahead, seen face-on: its near face (y-z extent, at z = 1000 - 245 mm) bounds the silhouette.
   const Eigen::Isometry3d T_C_O = camera_at(0, 0, 0).inverse() * box_at(1.0, 0.0, 0.0);
   const cv::Mat canvas = rasterize_silhouette(mesh, T_C_O, K);
@@ -215,8 +215,8 @@ TEST(Silhouette, FrontFacingBoxCoversItsProjectedRectangle) {
 
 TEST(Silhouette, ModelBehindTheCameraRendersNothingAndOneStraddlingItStaysBounded) {
   TempDir dir("behind");
-  const pushflow::surface_codes::TriangleMesh mesh = read_box_mesh(dir.path);
-  const Intrinsics K = test_camera();
+  const pushflow::object_model::TriangleMesh mesh = read_box_mesh(dir.path);
+  const pushflow::camera::PinholeCamera K = test_camera();
   const Eigen::Isometry3d behind = camera_at(0, 0, 0).inverse() * box_at(-2.0, 0.0, 0.0);
   EXPECT_EQ(cv::countNonZero(rasterize_silhouette(mesh, behind, K)), 0);
   // The camera inside the box: every direction through the lower half sees it; no crash, the canvas stays sane.
@@ -226,7 +226,7 @@ TEST(Silhouette, ModelBehindTheCameraRendersNothingAndOneStraddlingItStaysBounde
 }
 
 TEST(GtInfo, OcclusionAndTruncationFollowBopDefinitions) {
-  const Intrinsics K = test_camera();
+  const pushflow::camera::PinholeCamera K = test_camera();
   // A 40 x 20 px silhouette whose left 10 columns lie outside the image (x from -10 to 29).
   cv::Mat canvas = cv::Mat::zeros(3 * K.height, 3 * K.width, CV_8UC1);
   canvas(cv::Rect(K.width - 10, K.height + 30, 40, 20)).setTo(255);
@@ -254,7 +254,7 @@ TEST(GtInfo, OcclusionAndTruncationFollowBopDefinitions) {
 }
 
 TEST(GtInfo, VisiblePixelsOutsideTheRasterizedSilhouetteJoinIt) {
-  const Intrinsics K = test_camera();
+  const pushflow::camera::PinholeCamera K = test_camera();
   cv::Mat canvas = cv::Mat::zeros(3 * K.height, 3 * K.width, CV_8UC1);
   canvas(cv::Rect(K.width + 10, K.height + 10, 10, 10)).setTo(255);
   cv::Mat visible = cv::Mat::zeros(K.height, K.width, CV_8UC1);
@@ -372,7 +372,7 @@ TEST_F(BopDatasetTest, WrittenDatasetReadsBackSelfConsistent) {
 
   const fs::path root(options_.output_dir);
   const JsonValue camera = read_json(root / "camera.json");
-  const Intrinsics K = test_camera();
+  const pushflow::camera::PinholeCamera K = test_camera();
   EXPECT_EQ(camera["width"].number, K.width);
   EXPECT_EQ(camera["fx"].number, K.fx);
   EXPECT_EQ(camera["depth_scale"].number, 0.1);
@@ -491,7 +491,7 @@ TEST_F(BopDatasetTest, RejectsFramesThatDoNotMatchTheCamera) {
 namespace {
 
 // Sets the node's inputs to one synthetic frame with the robot at (x, 0, 0) and the box 1.4 m ahead of it.
-void set_frame_inputs(pushflow::testing::FakeProcessContext& ctx, const pushflow::surface_codes::TriangleMesh& mesh, double x_m,
+void set_frame_inputs(pushflow::testing::FakeProcessContext& ctx, const pushflow::object_model::TriangleMesh& mesh, double x_m,
                       int64_t stamp_ns) {
   Eigen::Isometry3d T_W_R = Eigen::Isometry3d::Identity();
   T_W_R.translation().x() = x_m;
@@ -522,8 +522,8 @@ TEST_F(BopDatasetTest, NodeStartsASceneAtEachStartSkipsStillFramesAndStopsWhenFu
   ctx.set_param("model_ply", options_.model_ply);
   ctx.set_param("num_images", int64_t{6});
   ASSERT_TRUE(node.open(ctx).ok());
-  pushflow::surface_codes::TriangleMesh mesh;
-  ASSERT_TRUE(pushflow::surface_codes::read_ply_mesh(options_.model_ply, 0.001, &mesh).ok());
+  pushflow::object_model::TriangleMesh mesh;
+  ASSERT_TRUE(pushflow::object_model::read_ply_mesh(options_.model_ply, 0.001, &mesh).ok());
 
   pushflow::msg::EpisodeEvent start;
   start.set_kind(pushflow::msg::EpisodeEvent::START);

@@ -25,8 +25,8 @@ std::vector<Point> clip_polygon(const std::vector<Point>& polygon, Distance sign
 
 }  // namespace
 
-cv::Mat rasterize_silhouette(const surface_codes::TriangleMesh& mesh, const Eigen::Isometry3d& T_C_O,
-                             const Intrinsics& K) {
+cv::Mat rasterize_silhouette(const object_model::TriangleMesh& mesh, const Eigen::Isometry3d& T_C_O,
+                             const camera::PinholeCamera& K) {
   const int canvas_w = 3 * K.width, canvas_h = 3 * K.height;
   cv::Mat canvas = cv::Mat::zeros(canvas_h, canvas_w, CV_8UC1);
 

@@ -14,22 +14,17 @@
 // a pixel. A visible pixel is by definition part of the silhouette, so the in-image silhouette is the union of both:
 // the visible mask is then always inside the full mask, and visib_fract never exceeds 1.
 
-#include <surface_codes/triangle_mesh.h>
+#include <camera/pinhole_camera.h>
+#include <object_model/triangle_mesh.h>
 
 #include <Eigen/Geometry>
+
 #include <opencv2/core.hpp>
 
 #include <array>
 #include <cstdint>
 
 namespace pushflow::bop {
-
-// Pinhole intrinsics (OpenCV convention, pixel centres at integer coordinates).
-struct Intrinsics {
-  int width = 0;
-  int height = 0;
-  double fx = 0.0, fy = 0.0, cx = 0.0, cy = 0.0;
-};
 
 struct GtInfo {
   std::array<int, 4> bbox_obj{-1, -1, -1, -1};
@@ -43,8 +38,8 @@ struct GtInfo {
 // The model's silhouette at pose T_C_O (metres) on the 3x canvas: CV_8UC1, 255 inside, size (3 width) x (3 height),
 // image pixel (u, v) at canvas pixel (u + width, v + height). Triangles are clipped at a near plane just in front of
 // the camera, so a model partly behind it still renders.
-cv::Mat rasterize_silhouette(const surface_codes::TriangleMesh& mesh, const Eigen::Isometry3d& T_C_O,
-                             const Intrinsics& K);
+cv::Mat rasterize_silhouette(const object_model::TriangleMesh& mesh, const Eigen::Isometry3d& T_C_O,
+                             const camera::PinholeCamera& K);
 
 // Inputs: the 3x-canvas silhouette (from rasterize_silhouette), the visible mask (CV_8UC1, nonzero = visible,
 // image size) and the depth image (CV_32FC1 or CV_16UC1, image size, 0 = no measurement; may be empty, which counts

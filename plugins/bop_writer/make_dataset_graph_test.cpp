@@ -39,8 +39,8 @@ TEST(MakeDatasetGraph, WritesASmallSelfConsistentDatasetAndStepLogThroughTheCli)
   ASSERT_EQ(rc, 0) << command << "\n" << read_text(dir / "run.log");
 
   const fs::path root = dir / "dataset";
-  pushflow::surface_codes::TriangleMesh mesh;
-  ASSERT_TRUE(pushflow::surface_codes::read_ply_mesh(pushflow::asset_path("obj_000001.ply"), 0.001, &mesh).ok());
+  pushflow::object_model::TriangleMesh mesh;
+  ASSERT_TRUE(pushflow::object_model::read_ply_mesh(pushflow::asset_path("obj_000001.ply"), 0.001, &mesh).ok());
   int test_images = 0;
   const int checked = bop_test::check_bop_dataset(root, mesh, /*bbox_tolerance_px=*/2.0, [&](const bop_test::ImageEntry& e) {
     test_images += e.split == "test";
@@ -51,7 +51,7 @@ TEST(MakeDatasetGraph, WritesASmallSelfConsistentDatasetAndStepLogThroughTheCli)
     Eigen::Isometry3d T_C_O = Eigen::Isometry3d::Identity();
     T_C_O.linear() = e.R_m2c;
     T_C_O.translation() = e.t_m2c_mm / 1000.0;
-    pushflow::bop::Intrinsics K;
+    pushflow::camera::PinholeCamera K;
     const std::vector<double> k = (*e.camera)["cam_K"].numbers();
     K.width = e.mask.cols;
     K.height = e.mask.rows;

@@ -27,8 +27,9 @@ std::string with_score(const std::string& prefix, double score, const std::strin
 
 CnnDetectorNode::CnnDetectorNode() {
   image_ = declare_input<ImageFrame>("image", "camera frame, RGB8, any size; drives the node");
-  roi_image_ = declare_output<ImageFrame>("roi_image", "size x size crop around the detected object; valid RoIs only");
-  roi_ = declare_output<msg::Roi>("roi", "RoI geometry: image = (x0, y0) + roi * scale (pixel centres); valid flag");
+  roi_ = declare_output<RoiFrame>("roi", "the RoI: geometry (image = (x0, y0) + roi * scale, pixel centres), the "
+                                         "size x size crop around the detected object and the frame's camera; or "
+                                         "valid = false with the reason");
   score_ = declare_output<msg::Scalar>("score", "the frame's best detection score (sigmoid of the heatmap logit)");
 
   bind_param("model", &options_.model,
@@ -58,23 +59,23 @@ Status CnnDetectorNode::open(Context& ctx) {
   return Status::Ok();
 }
 
-void CnnDetectorNode::emit_invalid(ProcessContext& ctx, Reason reason, const std::string& status) {
+void CnnDetectorNode::emit_invalid(ProcessContext& ctx, const ImageFrame& image, Reason reason,
+                                   const std::string& status) {
   const int64_t count = ++invalid_[reason];
   if (count <= 3 || count % 100 == 0) {
     ctx.log().warn("frame at {} ns: no RoI, {} ({} such frames so far)", ctx.stamp_ns(), status, count);
   }
-  pose_to_bbox::emit_no_roi(ctx, {roi_image_, roi_}, options_.roi.size, status);
+  ctx.emit(roi_, roi::make_no_roi(image.camera, options_.roi.size, status, ctx.stamp_ns()));
 }
 
 Status CnnDetectorNode::process(ProcessContext& ctx) {
   ++frames_;
-  const ImageFrame* image = ctx.input(image_);
-  if (!image) return Status::Error("fired without an image");
-  const cv::Mat& frame = image->pixels;
+  const ImageFrame& image = *ctx.input(image_);
+  const cv::Mat& frame = image.pixels;
   if (frame.empty() || frame.type() != CV_8UC3) {
     const std::string why = frame.empty() ? "image has no pixels"
                                           : "image must be CV_8UC3 (RGB8), is of type " + std::to_string(frame.type());
-    emit_invalid(ctx, kBadInput, why);
+    emit_invalid(ctx, image, kBadInput, why);
     return Status::Error(why);
   }
 
@@ -86,18 +87,18 @@ Status CnnDetectorNode::process(ProcessContext& ctx) {
   Status status = net_.run(input_, &output);
   if (status.ok()) status = decode_detection(output, &detection);
   if (!status.ok()) {
-    emit_invalid(ctx, kBadInput, status.message());
+    emit_invalid(ctx, image, kBadInput, status.message());
     return status;
   }
 
-  const pose_to_bbox::ImageBox box = letterbox.to_frame(detection.box);
+  const roi::ImageBox box = letterbox.to_frame(detection.box);
   if (detection.score < options_.min_score) {
-    emit_invalid(ctx, kLowScore, with_score("no detection (best score ", detection.score, ")"));
-  } else if (!pose_to_bbox::overlaps_image(box, frame.cols, frame.rows)) {
-    emit_invalid(ctx, kOutsideImage, with_score("detected box is outside the image (score ", detection.score, ")"));
+    emit_invalid(ctx, image, kLowScore, with_score("no detection (best score ", detection.score, ")"));
+  } else if (!roi::overlaps_image(box, frame.cols, frame.rows)) {
+    emit_invalid(ctx, image, kOutsideImage, with_score("detected box is outside the image (score ", detection.score, ")"));
   } else {
-    pose_to_bbox::emit_roi(ctx, {roi_image_, roi_}, *image, box, options_.roi,
-                           with_score("ok, score ", detection.score, ""));
+    ctx.emit(roi_, roi::make_roi(image, box, options_.roi, with_score("ok, score ", detection.score, ""),
+                                 ctx.stamp_ns()));
     score_sum_ += detection.score;
   }
 

@@ -4,11 +4,11 @@
 // made exactly as pose_to_bbox makes one, so either node can feed zebrapose with one node edit in a graph.
 //
 //   inputs:  image      pushflow::ImageFrame  the camera frame, CV_8UC3 RGB, any size (drives the node)
-//   outputs: roi_image  pushflow::ImageFrame  size x size crop (the frame's camera, K unchanged); only for a valid RoI
-//            roi        msg::Roi              where the crop lies (surface_codes/roi_geometry.h); valid = false with
-//                                             a status when there is no RoI
+//   outputs: roi        pushflow::RoiFrame    the RoI as one message: where the size x size crop lies
+//                                             (roi/roi_geometry.h), the crop and the frame's camera; valid = false
+//                                             with a status, no crop, when there is no RoI
 //            score      msg::Scalar           the best heatmap score of the frame (sigmoid), every frame
-// Every output is stamped with the frame's timestamp; roi_image comes before roi (pose_to_bbox/roi_output.h).
+// Every output is stamped with the frame's timestamp; the RoI is made as pose_to_bbox makes it (roi/roi_frame.h).
 //
 // Per frame: letterbox the frame into the card's W x H input (letterbox.h), one forward pass (detector_net.h), the
 // best heatmap cell's box (detection_decoder.h) back to frame pixels, then pose_to_bbox's square, pad and crop. A
@@ -26,9 +26,9 @@
 //   }
 
 #include "detector_net.h"
-#include "roi_output.h"
 
 #include "model_card/model_card.h"
+#include "roi/roi_frame.h"
 
 #include <pushflow/image.h>
 #include <pushflow/pushflow.h>
@@ -47,7 +47,7 @@ class CnnDetectorNode : public Node {
     std::string model = "plugins/cnn_detector/assets/cnn_detector.model.pbtxt";
     int threads = 1;                  // OpenCV threads (cv::setNumThreads: process-wide)
     double min_score = 0.3;           // best scores below it give no RoI
-    pose_to_bbox::RoiOptions roi;     // pad_ratio, size, pad_value: the RoI as pose_to_bbox makes it
+    roi::RoiOptions roi;              // pad_ratio, size, pad_value: the RoI as pose_to_bbox makes it
     int warmup_runs = 2;              // forward passes of a zero input at open
   };
 
@@ -59,8 +59,7 @@ class CnnDetectorNode : public Node {
   Status close(Context& ctx) override;
 
   InputPort<ImageFrame> image_port() const { return image_; }
-  OutputPort<ImageFrame> roi_image_port() const { return roi_image_; }
-  OutputPort<msg::Roi> roi_port() const { return roi_; }
+  OutputPort<RoiFrame> roi_port() const { return roi_; }
   OutputPort<msg::Scalar> score_port() const { return score_; }
 
   // After open(): the card.
@@ -71,11 +70,10 @@ class CnnDetectorNode : public Node {
   enum Reason { kBadInput, kLowScore, kOutsideImage, kNumReasons };
 
   // Emits roi.valid = false with `status`, counts and logs it (the first few of each reason, then every 100th).
-  void emit_invalid(ProcessContext& ctx, Reason reason, const std::string& status);
+  void emit_invalid(ProcessContext& ctx, const ImageFrame& image, Reason reason, const std::string& status);
 
   InputPort<ImageFrame> image_;
-  OutputPort<ImageFrame> roi_image_;
-  OutputPort<msg::Roi> roi_;
+  OutputPort<RoiFrame> roi_;
   OutputPort<msg::Scalar> score_;
 
   Options options_;

@@ -2,8 +2,8 @@
 #include "detection_decoder.h"
 #include "detector_net.h"
 #include "letterbox.h"
-#include "roi_crop.h"
-#include "roi_projection.h"
+#include "roi/roi_crop.h"
+#include "roi/roi_projection.h"
 
 #include "model_card/sha256.h"
 #include "model_card/testing/model_card_test_util.h"
@@ -25,8 +25,8 @@ namespace {
 using model_card::testing::read_bytes;
 using model_card::testing::TempDir;
 using model_card::testing::write_bytes;
-using pose_to_bbox::ImageBox;
-using surface_codes::RoiGeometry;
+using roi::ImageBox;
+using roi::RoiGeometry;
 using testing::FakeProcessContext;
 
 // The fixture of test_assets/ (make_fixture.py): a random-weights detector 1 x 3 x 192 x 320 -> 1 x 5 x 48 x 80 and
@@ -280,9 +280,8 @@ TEST_F(CnnDetectorNodeTest, DeclaresOnlyAnImageInputAndPoseToBboxsRoiOutputs) {
   ASSERT_EQ(c.inputs.size(), 1u);
   EXPECT_EQ(c.find_input("image")->type.name, "pushflow.ImageFrame");
   EXPECT_TRUE(c.find_input("image")->required);
-  ASSERT_EQ(c.outputs.size(), 3u);
-  EXPECT_EQ(c.find_output("roi_image")->type.name, "pushflow.ImageFrame");
-  EXPECT_EQ(c.find_output("roi")->type.name, "pushflow.msg.Roi");
+  ASSERT_EQ(c.outputs.size(), 2u);
+  EXPECT_EQ(c.find_output("roi")->type.name, "pushflow.RoiFrame");
   EXPECT_EQ(c.find_output("score")->type.name, "pushflow.msg.Scalar");
   for (const char* p : {"model", "threads", "min_score", "pad_ratio", "size", "pad_value", "warmup_runs"}) {
     EXPECT_NE(c.find_param(p), nullptr) << p;
@@ -299,24 +298,23 @@ TEST_F(CnnDetectorNodeTest, RoiIsPoseToBboxsSquareAndPadOfTheDetectedBox) {
   const ImageBox box = torch_box(&score);
   EXPECT_NEAR(score, 1.0 / (1.0 + std::exp(-1.0)), 1e-4);  // the fixture's best logit is 1
 
-  const msg::Roi* roi = ctx_.last_output<msg::Roi>("roi");
+  const msg::Roi* roi = &ctx_.last_output<RoiFrame>("roi")->geometry;
   ASSERT_NE(roi, nullptr);
   ASSERT_TRUE(roi->valid()) << roi->status();
   EXPECT_EQ(roi->status(), "ok, score 0.73");
   EXPECT_EQ(roi->header().stamp_ns(), kStamp);
   // pose_to_bbox's own squaring and padding of the same box (OpenCV's box within the torch tolerance of torch's).
-  const RoiGeometry want = pose_to_bbox::square_and_pad(box, 1.5, 256);
+  const RoiGeometry want = roi::square_and_pad(box, 1.5, 256);
   EXPECT_EQ(roi->size(), 256u);
   EXPECT_NEAR(roi->x0(), want.x0, 1e-2);
   EXPECT_NEAR(roi->y0(), want.y0, 1e-2);
   EXPECT_NEAR(roi->scale(), want.scale, 1e-4);
 
   // The crop is pose_to_bbox's crop of the frame at the emitted geometry.
-  const ImageFrame* crop = ctx_.last_output<ImageFrame>("roi_image");
-  ASSERT_NE(crop, nullptr);
+  const ImageFrame* crop = &ctx_.last_output<RoiFrame>("roi")->crop;
   RoiGeometry emitted;
   ASSERT_TRUE(RoiGeometry::from_msg(*roi, &emitted).ok());
-  const cv::Mat expected = pose_to_bbox::crop_roi(frame_.pixels, emitted, 0.0);
+  const cv::Mat expected = roi::crop_roi(frame_.pixels, emitted, 0.0);
   ASSERT_EQ(crop->pixels.size(), cv::Size(256, 256));
   EXPECT_EQ(cv::norm(crop->pixels, expected, cv::NORM_INF), 0.0);
   EXPECT_EQ(crop->camera.fx(), 100.0);  // the frame's camera, K unchanged
@@ -326,11 +324,10 @@ TEST_F(CnnDetectorNodeTest, RoiIsPoseToBboxsSquareAndPadOfTheDetectedBox) {
   EXPECT_NEAR(score_out->value(), score, 1e-4);
 }
 
-TEST_F(CnnDetectorNodeTest, EmitsRoiImageThenRoiThenScoreAtTheFrameStamp) {
+TEST_F(CnnDetectorNodeTest, EmitsRoiThenScoreAtTheFrameStamp) {
   ASSERT_TRUE(node_.open(ctx_).ok());
   ASSERT_TRUE(fire().ok());
-  const std::vector<std::pair<int, int64_t>> expected = {{node_.roi_image_port().index(), kStamp},
-                                                         {node_.roi_port().index(), kStamp},
+  const std::vector<std::pair<int, int64_t>> expected = {{node_.roi_port().index(), kStamp},
                                                          {node_.score_port().index(), kStamp}};
   EXPECT_EQ(ctx_.emitted, expected);
 }
@@ -341,27 +338,28 @@ TEST_F(CnnDetectorNodeTest, TheSameBoxInALargerFrameGivesTheSameRoiScaledUp) {
   ASSERT_TRUE(node_.open(ctx_).ok());
   cv::resize(fixture_image(), frame_.pixels, cv::Size(2 * kWidth, 2 * kHeight), 0, 0, cv::INTER_NEAREST);
   ASSERT_TRUE(fire().ok());
-  const msg::Roi* roi = ctx_.last_output<msg::Roi>("roi");
+  const msg::Roi* roi = &ctx_.last_output<RoiFrame>("roi")->geometry;
   ASSERT_NE(roi, nullptr);
   ASSERT_TRUE(roi->valid()) << roi->status();
   double score = 0;
   const ImageBox box = Letterbox(2 * kWidth, 2 * kHeight, kWidth, kHeight).to_frame(torch_box(&score));
-  const RoiGeometry want = pose_to_bbox::square_and_pad(box, 1.5, 256);
+  const RoiGeometry want = roi::square_and_pad(box, 1.5, 256);
   EXPECT_NEAR(roi->x0(), want.x0, 1e-2);
   EXPECT_NEAR(roi->y0(), want.y0, 1e-2);
   EXPECT_NEAR(roi->scale(), want.scale, 1e-4);
 }
 
-TEST_F(CnnDetectorNodeTest, ALowScoreGivesAnInvalidRoiAndNoImage) {
+TEST_F(CnnDetectorNodeTest, ALowScoreGivesAnInvalidRoiWithoutACrop) {
   ASSERT_TRUE(open_with("min_score", 0.9).ok());
   ASSERT_TRUE(fire().ok());
-  const msg::Roi* roi = ctx_.last_output<msg::Roi>("roi");
+  const msg::Roi* roi = &ctx_.last_output<RoiFrame>("roi")->geometry;
   ASSERT_NE(roi, nullptr);
   EXPECT_FALSE(roi->valid());
   EXPECT_EQ(roi->status(), "no detection (best score 0.73)");
   EXPECT_EQ(roi->size(), 256u);
   EXPECT_EQ(roi->header().stamp_ns(), kStamp);
-  EXPECT_EQ(ctx_.last_output<ImageFrame>("roi_image"), nullptr);
+  EXPECT_TRUE(ctx_.last_output<RoiFrame>("roi")->crop.pixels.empty());
+  EXPECT_EQ(ctx_.last_output<RoiFrame>("roi")->crop.camera.fx(), 100.0);  // the frame's camera all the same
   ASSERT_NE(ctx_.last_output<msg::Scalar>("score"), nullptr);  // the score still goes out
   ASSERT_TRUE(node_.close(ctx_).ok());
   EXPECT_NE(ctx_.log_text().find("1 frames, 0 RoIs (mean score 0.00), 1 without: 0 bad input, 1 no detection"),
@@ -375,7 +373,7 @@ TEST_F(CnnDetectorNodeTest, ABadFrameIsAnErrorAndAnInvalidRoi) {
   const Status status = fire();
   EXPECT_FALSE(status.ok());
   EXPECT_NE(status.message().find("CV_8UC3"), std::string::npos) << status.message();
-  const msg::Roi* roi = ctx_.last_output<msg::Roi>("roi");
+  const msg::Roi* roi = &ctx_.last_output<RoiFrame>("roi")->geometry;
   ASSERT_NE(roi, nullptr);  // the frame is still answered
   EXPECT_FALSE(roi->valid());
 }

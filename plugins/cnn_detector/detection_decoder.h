@@ -6,7 +6,7 @@
 // pixels. Cell (col j, row i) is centred at input pixel (4 j + 1.5, 4 i + 1.5), so the box centre is at
 // (4 (j + dx) + 1.5, 4 (i + dy) + 1.5) and its size (exp(c3), exp(c4)).
 
-#include "roi_projection.h"
+#include "roi/roi_projection.h"
 
 #include <pushflow/status.h>
 
@@ -21,7 +21,7 @@ struct Detection {
   double score = 0;            // sigmoid of the best heatmap logit
   double logit = 0;            // the best heatmap logit
   int row = 0, col = 0;        // its cell
-  pose_to_bbox::ImageBox box;  // in input pixels (pixel-centre coordinates)
+  roi::ImageBox box;  // in input pixels (pixel-centre coordinates)
 };
 
 // Inputs: `blob` 1 x 5 x h x w CV_32F.

@@ -35,12 +35,12 @@ void Letterbox::apply(const cv::Mat& frame, cv::Mat* input) const {
   }
 }
 
-pose_to_bbox::ImageBox Letterbox::to_frame(const pose_to_bbox::ImageBox& b) const {
+roi::ImageBox Letterbox::to_frame(const roi::ImageBox& b) const {
   return {(b.u_min + 0.5) / scale_x_ - 0.5, (b.v_min + 0.5) / scale_y_ - 0.5, (b.u_max + 0.5) / scale_x_ - 0.5,
           (b.v_max + 0.5) / scale_y_ - 0.5};
 }
 
-pose_to_bbox::ImageBox Letterbox::to_input(const pose_to_bbox::ImageBox& b) const {
+roi::ImageBox Letterbox::to_input(const roi::ImageBox& b) const {
   return {(b.u_min + 0.5) * scale_x_ - 0.5, (b.v_min + 0.5) * scale_y_ - 0.5, (b.u_max + 0.5) * scale_x_ - 0.5,
           (b.v_max + 0.5) * scale_y_ - 0.5};
 }

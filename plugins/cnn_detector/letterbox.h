@@ -3,11 +3,11 @@
 //
 // The frame is resized by s = min(W / frame_w, H / frame_h) to (round(frame_w s), round(frame_h s)) with
 // cv::resize INTER_LINEAR and placed at the top-left corner of a zero image. With pixel-centre coordinates
-// (surface_codes/roi_geometry.h) input and frame pixels relate per axis as
+// (roi/roi_geometry.h) input and frame pixels relate per axis as
 //     p_in = (p_frame + 0.5) * s_axis - 0.5,   s_axis = resized size / frame size (exact after rounding),
 // which is the map cv::resize samples with.
 
-#include "roi_projection.h"
+#include "roi/roi_projection.h"
 
 #include <opencv2/core.hpp>
 
@@ -31,8 +31,8 @@ class Letterbox {
   void apply(const cv::Mat& frame, cv::Mat* input) const;
 
   // A box in input pixels to frame pixels, and back (pixel-centre coordinates).
-  pose_to_bbox::ImageBox to_frame(const pose_to_bbox::ImageBox& input_box) const;
-  pose_to_bbox::ImageBox to_input(const pose_to_bbox::ImageBox& frame_box) const;
+  roi::ImageBox to_frame(const roi::ImageBox& input_box) const;
+  roi::ImageBox to_input(const roi::ImageBox& frame_box) const;
 
  private:
   int frame_width_, frame_height_, input_width_, input_height_;

@@ -84,7 +84,7 @@ class FaultInjectorNode : public Node {
   std::optional<FaultPlan> plan_;
   uint64_t arrivals_ = 0;
   std::tuple<Lane<ImageFrame>, Lane<msg::Pose>, Lane<msg::RobotState>, Lane<msg::ObjectState>, Lane<msg::PushState>,
-             Lane<msg::Control>, Lane<msg::Correspondences>, Lane<msg::Roi>, Lane<msg::CameraInfo>,
+             Lane<msg::Control>, Lane<msg::Correspondences>, Lane<RoiFrame>, Lane<msg::CameraInfo>,
              Lane<msg::Scalar>, Lane<msg::EpisodeEvent>>
       lanes_;
 };

@@ -1,7 +1,7 @@
 # The pushing controller: MPPI over unicycle robot kinematics and the learned box dynamics ensemble (the pushing
 # problem itself is in plugins/lib/mppi).
 
-pushflow_add_plugin(NAME mppi NODE_SOURCES mppi_node.cpp LIBS pushflow::mppi pushflow::surface_codes TEST mppi_test.cpp)
+pushflow_add_plugin(NAME mppi NODE_SOURCES mppi_node.cpp LIBS pushflow::mppi pushflow::object_model TEST mppi_test.cpp)
 
 # Benchmark of one controller iteration (not a test): prints timings and GFLOP/s, see README.md.
 add_executable(mppi_benchmark mppi_benchmark.cpp)

@@ -3,7 +3,7 @@
 #include "mppi_node.h"
 
 #include <pushflow/assets.h>
-#include <surface_codes/triangle_mesh.h>
+#include <object_model/triangle_mesh.h>
 
 #include <spdlog/spdlog.h>
 
@@ -14,8 +14,9 @@ namespace pushflow {
 
 MppiNode::MppiNode() {
   state_in_ = declare_input<msg::PushState>("state", "11-D pushing state (W); drives the node");
-  goal_in_ = declare_input<msg::Pose>("goal_pose", "goal for the box (W, x and y used); overrides `goal`",
-                                      InputWiring::exact().optional());
+  goal_in_ = declare_input<msg::Pose>("goal_pose", "goal for the box (W, x and y used; e.g. sim_world.goal); "
+                                      "overrides `goal` from its first packet on",
+                                      InputWiring::latest_before().optional());
   cmd_out_ = declare_output<msg::Control>("cmd_vel", "u_opt: the command to apply until the next state");
   rollout_out_ = declare_output<mppi::PlannedRollout>("rollout", "the optimized plan and its predicted states");
   Options& o = options_;
@@ -124,8 +125,8 @@ Status MppiNode::open(Context& ctx) {
 
   Eigen::Vector2d box_size_m;
   if (options_.box_size_m.empty()) {
-    surface_codes::TriangleMesh mesh;
-    PF_RETURN_IF_ERROR(surface_codes::read_object_model(options_.object_model, options_.object_metres_per_unit,
+    object_model::TriangleMesh mesh;
+    PF_RETURN_IF_ERROR(object_model::read_object_model(options_.object_model, options_.object_metres_per_unit,
                                                         "object_model", &mesh));
     box_size_m = (mesh.max_corner_m() - mesh.min_corner_m()).head<2>();
   } else {

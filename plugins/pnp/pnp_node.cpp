@@ -2,6 +2,8 @@
 
 #include "pose_conversion.h"
 
+#include "camera/pinhole_camera.h"
+
 #include <spdlog/spdlog.h>
 
 #include <algorithm>
@@ -11,16 +13,15 @@ namespace pushflow::pnp {
 
 PnpNode::PnpNode() {
   correspondences_ = declare_input<msg::Correspondences>(
-      "correspondences", "image pixels (u, v) <-> object points (x, y, z) in metres; drives the node");
-  camera_info_ = declare_input<msg::CameraInfo>("camera_info", "intrinsics (pinhole, no distortion) and T_R_C",
-                                                InputWiring::latest_before());
-  robot_pose_ = declare_input<msg::Pose>("robot_pose",
-                                        "T_W_R at the frame time; without it only object_pose_camera is emitted",
-                                        InputWiring::latest_before().interpolated().optional());
+      "correspondences",
+      "image pixels (u, v) <-> object points (x, y, z) in metres, with the frame's camera (K; T_W_C for the world "
+      "pose); drives the node");
   initial_guess_ = declare_input<msg::Pose>(
-      "initial_guess", "predicted T_C_O (or T_W_O with frame_id \"W\"), scored first and refined",
+      "initial_guess", "predicted T_C_O (frame_id \"C\") or T_W_O (frame_id \"W\"), scored first and refined",
       InputWiring::nearest(1'000'000).optional());
-  object_pose_ = declare_output<msg::Pose>("object_pose", "T_W_O = T_W_R T_R_C T_C_O, stamped with the frame time");
+  object_pose_ = declare_output<msg::Pose>("object_pose",
+                                           "T_W_O = T_W_C T_C_O, stamped with the frame time; only for frames that "
+                                           "carry T_W_C");
   object_pose_camera_ = declare_output<msg::Pose>("object_pose_camera", "T_C_O");
   status_ = declare_output<msg::Scalar>("status", "inlier count of the emitted pose; 0 when no pose was found");
   reprojection_rms_px_ = declare_output<msg::Scalar>("reprojection_rms_px", "reprojection RMS over the inliers, px");
@@ -59,12 +60,18 @@ bool PnpNode::initial_guess_in_camera(const msg::Pose& guess, const Eigen::Isome
     *error = status.message();
     return false;
   }
-  if (guess.header().frame_id() != "W") {
+  const std::string& frame = guess.header().frame_id();
+  if (frame == frames::kCamera) {
     *T_C_O = T;
     return true;
   }
+  if (frame != frames::kWorld) {
+    *error = "its frame_id is '" + frame + "': an initial guess is T_C_O (\"" + frames::kCamera + "\") or T_W_O (\"" +
+             frames::kWorld + "\")";
+    return false;
+  }
   if (!T_W_C) {
-    *error = "the initial guess is in the world frame but no robot_pose is available to move it to the camera";
+    *error = "the initial guess is in the world frame but the frame has no camera pose T_W_C to move it to the camera";
     return false;
   }
   *T_C_O = T_W_C->inverse() * T;
@@ -91,28 +98,22 @@ double PnpNode::inlier_threshold_px(ProcessContext& ctx, const msg::Corresponden
 }
 
 Status PnpNode::process(ProcessContext& ctx) {
-  const msg::Correspondences* pairs = ctx.input(correspondences_);
-  const msg::CameraInfo* camera = ctx.input(camera_info_);
-  if (!pairs) return Status::Ok();  // cannot happen for the driving input; nothing to do
-  if (!camera) {
+  const msg::Correspondences& pairs = *ctx.input(correspondences_);
+  camera::PinholeCamera intrinsics;
+  if (Status camera_ok = camera::camera_from_msg(pairs.camera(), &intrinsics); !camera_ok.ok()) {
     emit_status(ctx, 0);
-    return StatusBuilder() << "no camera_info at t=" << ctx.stamp_ns() << " ns: connect it to a "
-                           << "source that publishes it before the first frame";
+    return camera_ok.prepend("correspondences at t=" + std::to_string(ctx.stamp_ns()) +
+                             " ns carry no usable camera (set by the correspondence source from its RoI): ");
   }
 
-  // The camera in the world at the frame time (eq. 8), when the robot pose is there.
+  // The camera in the world at the frame time (eq. 8), when the frame carried it.
   std::string error;
   Eigen::Isometry3d T_W_C;
   bool have_world = false;
-  if (const msg::Pose* robot = ctx.input(robot_pose_)) {
-    Eigen::Isometry3d T_W_R, T_R_C;
-    if (const Status robot_ok = pose_from_msg(*robot, "robot_pose", &T_W_R); !robot_ok.ok()) {
-      ctx.log().warn("robot_pose unusable, emitting the camera-frame pose only: {}", robot_ok.message());
-    } else if (const Status camera_ok = pose_from_msg(camera->t_r_c(), "camera_info.T_R_C", &T_R_C);
-               !camera_ok.ok()) {
-      ctx.log().warn("camera_info.T_R_C unusable, emitting the camera-frame pose only: {}", camera_ok.message());
+  if (pairs.camera().has_t_w_c()) {
+    if (const Status pose_ok = camera_pose_from_msg(pairs.camera(), &T_W_C); !pose_ok.ok()) {
+      ctx.log().warn("camera pose unusable, emitting the camera-frame pose only: {}", pose_ok.message());
     } else {
-      T_W_C = T_W_R * T_R_C;
       have_world = true;
     }
   }
@@ -127,11 +128,10 @@ Status PnpNode::process(ProcessContext& ctx) {
   }
 
   points_.clear();
-  points_.reserve(pairs->pair_size());
-  for (const msg::Correspondence& c : pairs->pair()) points_.add(c.u(), c.v(), c.x(), c.y(), c.z());
-  solver_options_.threshold_px = inlier_threshold_px(ctx, *pairs);
+  points_.reserve(pairs.pair_size());
+  for (const msg::Correspondence& c : pairs.pair()) points_.add(c.u(), c.v(), c.x(), c.y(), c.z());
+  solver_options_.threshold_px = inlier_threshold_px(ctx, pairs);
   threshold_px_sum_ += solver_options_.threshold_px;
-  const pnp_solver::PinholeCamera intrinsics{camera->fx(), camera->fy(), camera->cx(), camera->cy()};
   solver_.solve(points_, intrinsics, solver_options_, have_guess ? &guess : nullptr, &result_);
 
   ++frames_;
@@ -142,8 +142,10 @@ Status PnpNode::process(ProcessContext& ctx) {
     emit_status(ctx, 0);
     return Status::Ok();
   }
-  ctx.emit(object_pose_camera_, to_pose_msg(result_.T_C_O, ctx.stamp_ns(), "C", "O"));
-  if (have_world) ctx.emit(object_pose_, to_pose_msg(T_W_C * result_.T_C_O, ctx.stamp_ns(), "W", "O"));
+  ctx.emit(object_pose_camera_, to_pose_msg(result_.T_C_O, ctx.stamp_ns(), frames::kCamera, frames::kObject));
+  if (have_world) {
+    ctx.emit(object_pose_, to_pose_msg(T_W_C * result_.T_C_O, ctx.stamp_ns(), frames::kWorld, frames::kObject));
+  }
   emit_status(ctx, result_.num_inliers());
   msg::Scalar rms;
   rms.set_value(result_.rms_px);

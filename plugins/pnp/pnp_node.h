@@ -1,21 +1,21 @@
 #pragma once
 // pnp: the object pose from 2D-3D correspondences (RANSAC + P3P + Levenberg-Marquardt), in the camera and the
-// world frame (thesis eq. 8: T_W_O = T_W_R * T_R_C * T_C_O).
+// world frame (thesis eq. 8: T_W_O = T_W_R * T_R_C * T_C_O = T_W_C * T_C_O).
 //
 //   inputs                                    outputs
-//   correspondences  msg::Correspondences  ->  object_pose          msg::Pose    T_W_O (needs robot_pose)
-//   camera_info      msg::CameraInfo          object_pose_camera   msg::Pose    T_C_O
-//   robot_pose       msg::Pose (optional)     status               msg::Scalar  inlier count, 0 on failure
-//   initial_guess    msg::Pose (optional)     reprojection_rms_px  msg::Scalar  over the inliers
+//   correspondences  msg::Correspondences  ->  object_pose          msg::Pose    T_W_O (frames with T_W_C only)
+//   initial_guess    msg::Pose (optional)     object_pose_camera   msg::Pose    T_C_O
+//                                             status               msg::Scalar  inlier count, 0 on failure
+//                                             reprojection_rms_px  msg::Scalar  over the inliers
 //
-// Fires on every correspondences packet; camera_info and robot_pose are the latest before the frame, robot_pose
-// interpolated at the frame time, and the initial guess is the one nearest the frame (within 1 ms). The initial
-// guess is T_C_O, or T_W_O when its header.frame_id is "W" (it is then moved into the camera frame with the frame's
-// robot pose).
+// Fires on every correspondences packet. The pairs carry the camera of their frame (correspondences.camera: K, and
+// T_W_C stamped at capture), so no camera_info or robot pose is wired. The initial guess is the one nearest the
+// frame (within 1 ms): T_C_O (header.frame_id "C"), or T_W_O ("W", moved into the camera frame with the frame's
+// T_W_C); another frame name is refused with a warning.
 //
 // On failure (too few or degenerate correspondences, NaNs, no consensus) no pose is emitted, the reason is logged,
-// and status carries 0. That is data, not a node error: process() still returns ok. A missing camera_info is an
-// error, since nothing can be solved without intrinsics. Metrics recorded at close: frames, no_pose (frames without
+// and status carries 0. That is data, not a node error: process() still returns ok. Pairs without a usable camera
+// are an error, since nothing can be solved without intrinsics. Metrics recorded at close: frames, no_pose (frames without
 // a pose) and no_pose_<reason> per failure reason (too_few_correspondences, non_finite_input, no_consensus, ...),
 // and threshold_px_mean, the inlier threshold the frames were solved with.
 //
@@ -30,8 +30,6 @@
 //   node {
 //     name: "pnp"  plugin: "pnp"
 //     input { port: "correspondences" from: "zebrapose.correspondences" }
-//     input { port: "camera_info" from: "world.camera_info" }
-//     input { port: "robot_pose" from: "world.robot_pose" }
 //     param { key: "iterations" value: "150" }
 //   }
 
@@ -61,8 +59,6 @@ class PnpNode : public Node {
 
   // Typed handles, for tests that drive the node through a test double of the context.
   InputPort<msg::Correspondences> correspondences_port() const { return correspondences_; }
-  InputPort<msg::CameraInfo> camera_info_port() const { return camera_info_; }
-  InputPort<msg::Pose> robot_pose_port() const { return robot_pose_; }
   InputPort<msg::Pose> initial_guess_port() const { return initial_guess_; }
 
  private:
@@ -74,8 +70,6 @@ class PnpNode : public Node {
   double inlier_threshold_px(ProcessContext& ctx, const msg::Correspondences& pairs);
 
   InputPort<msg::Correspondences> correspondences_;
-  InputPort<msg::CameraInfo> camera_info_;
-  InputPort<msg::Pose> robot_pose_;
   InputPort<msg::Pose> initial_guess_;
   OutputPort<msg::Pose> object_pose_;
   OutputPort<msg::Pose> object_pose_camera_;

@@ -39,8 +39,11 @@ struct World {
   }
 };
 
-msg::Correspondences to_message(const CorrespondenceSet& points) {
+// The pairs of `points` with the camera of their frame (K, T_R_C and T_W_C at the frame's time), as a correspondence
+// source sends them.
+msg::Correspondences to_message(const CorrespondenceSet& points, const msg::CameraInfo& camera) {
   msg::Correspondences m;
+  *m.mutable_camera() = camera;
   for (std::size_t i = 0; i < points.size(); ++i) {
     msg::Correspondence* c = m.add_pair();
     c->set_u(points.u_px[i]);
@@ -62,6 +65,7 @@ msg::CameraInfo camera_info(const World& world) {
   info.set_cx(k.cx);
   info.set_cy(k.cy);
   *info.mutable_t_r_c() = to_pose_msg(world.T_R_C, 0, "R", "C");
+  EXPECT_TRUE(stamp_camera_pose(world.T_W_R, kStamp, &info).ok());
   return info;
 }
 
@@ -85,10 +89,14 @@ class PnpNodeTest : public ::testing::Test {
     ctx_.set_stamp_ns(kStamp);
     std::mt19937_64 rng(11);
     scene_ = make_box_scene(SyntheticSceneSpec(), world_.T_C_O, rng);
-    ctx_.set_input("correspondences", to_message(scene_.points), kStamp);
-    ctx_.set_input("camera_info", camera_info(world_), kStamp);
-    ctx_.set_input("robot_pose", to_pose_msg(world_.T_W_R, 0, "W", "R"), kStamp);
+    ctx_.set_input("correspondences", pairs_of(scene_.points), kStamp);
   }
+
+  msg::Correspondences pairs_of(const CorrespondenceSet& points) const {
+    return to_message(points, camera_info(world_));
+  }
+  // A frame's correspondences without a pair (an empty RoI).
+  msg::Correspondences no_pairs() const { return pairs_of(CorrespondenceSet()); }
 
   Status open_and_process() {
     Status s = node_.open(ctx_);
@@ -104,18 +112,13 @@ class PnpNodeTest : public ::testing::Test {
 
 TEST_F(PnpNodeTest, ContractDeclaresThePortsAndParameters) {
   const NodeContract& c = node_.contract();
-  ASSERT_EQ(c.inputs.size(), 4u);
+  ASSERT_EQ(c.inputs.size(), 2u);  // the camera travels with the pairs: no camera_info, no robot_pose
   EXPECT_EQ(c.inputs[0].name, "correspondences");
   EXPECT_EQ(c.inputs[0].type.name, "pushflow.msg.Correspondences");
-  EXPECT_EQ(c.inputs[1].name, "camera_info");
-  EXPECT_EQ(c.inputs[2].name, "robot_pose");
-  EXPECT_FALSE(c.inputs[2].required);
-  EXPECT_EQ(c.inputs[3].name, "initial_guess");
-  EXPECT_FALSE(c.inputs[3].required);
-  EXPECT_EQ(c.inputs[1].wiring.policy, InputPolicy::kLatestBefore);
-  EXPECT_TRUE(c.inputs[2].wiring.interpolate);
-  EXPECT_EQ(c.inputs[3].wiring.policy, InputPolicy::kNearest);
-  EXPECT_EQ(c.inputs[3].wiring.tolerance_ns, 1'000'000);
+  EXPECT_EQ(c.inputs[1].name, "initial_guess");
+  EXPECT_FALSE(c.inputs[1].required);
+  EXPECT_EQ(c.inputs[1].wiring.policy, InputPolicy::kNearest);
+  EXPECT_EQ(c.inputs[1].wiring.tolerance_ns, 1'000'000);
   for (const char* out : {"object_pose", "object_pose_camera", "status", "reprojection_rms_px"}) {
     EXPECT_NE(c.find_output(out), nullptr) << out;
   }
@@ -127,7 +130,7 @@ TEST_F(PnpNodeTest, ContractDeclaresThePortsAndParameters) {
   EXPECT_EQ(std::get<double>(c.find_param("threshold_px")->default_value), 2.0);
 }
 
-TEST_F(PnpNodeTest, RecoversTheWorldPoseThroughTheRobotAndCameraTransforms) {
+TEST_F(PnpNodeTest, RecoversTheWorldPoseThroughTheFramesCameraPose) {
   ASSERT_TRUE(open_and_process().ok());
   const msg::Pose* world = ctx_.last_output<msg::Pose>("object_pose");
   const msg::Pose* camera = ctx_.last_output<msg::Pose>("object_pose_camera");
@@ -143,8 +146,10 @@ TEST_F(PnpNodeTest, RecoversTheWorldPoseThroughTheRobotAndCameraTransforms) {
   EXPECT_LT(ctx_.last_output<msg::Scalar>("reprojection_rms_px")->value(), 1.6);
 }
 
-TEST_F(PnpNodeTest, WithoutARobotPoseOnlyTheCameraFramePoseIsEmitted) {
-  ctx_.clear_input("robot_pose");
+TEST_F(PnpNodeTest, WithoutACameraPoseOnlyTheCameraFramePoseIsEmitted) {
+  msg::Correspondences pairs = pairs_of(scene_.points);
+  pairs.mutable_camera()->clear_t_w_c();
+  ctx_.set_input("correspondences", pairs, kStamp);
   ASSERT_TRUE(open_and_process().ok());
   EXPECT_EQ(ctx_.last_output<msg::Pose>("object_pose"), nullptr);
   ASSERT_NE(ctx_.last_output<msg::Pose>("object_pose_camera"), nullptr);
@@ -181,6 +186,14 @@ TEST_F(PnpNodeTest, AWorldFrameGuessIsMovedIntoTheCameraFrame) {
   EXPECT_LT(translation_error_m(pose_of(camera), world_.T_C_O), 1e-9);
 }
 
+TEST_F(PnpNodeTest, AGuessInAnotherFrameIsRefusedByName) {
+  ctx_.set_input("initial_guess", to_pose_msg(world_.T_C_O, 0, "camera", "O"), kStamp);
+  ASSERT_TRUE(open_and_process().ok());
+  EXPECT_NE(ctx_.log_text().find("initial guess ignored: its frame_id is 'camera'"), std::string::npos)
+      << ctx_.log_text();
+  EXPECT_NE(ctx_.last_output<msg::Pose>("object_pose_camera"), nullptr);  // solved without it
+}
+
 TEST_F(PnpNodeTest, TheGuessIsIgnoredWhenDisabled) {
   const Eigen::Isometry3d guess = perturbed(world_.T_C_O, 0.01, 0.01);
   ctx_.set_input("initial_guess", to_pose_msg(guess, 0, "C", "O"), kStamp);
@@ -210,13 +223,13 @@ TEST_F(PnpNodeTest, FewerThanSixCorrespondencesGiveNoPose) {
     five.add(scene_.points.u_px[i], scene_.points.v_px[i], scene_.points.x_m[i], scene_.points.y_m[i],
              scene_.points.z_m[i]);
   }
-  ctx_.set_input("correspondences", to_message(five), kStamp);
+  ctx_.set_input("correspondences", pairs_of(five), kStamp);
   ASSERT_TRUE(open_and_process().ok());
   expect_no_pose(ctx_, "too few correspondences");
 }
 
 TEST_F(PnpNodeTest, NaNsGiveNoPose) {
-  msg::Correspondences pairs = to_message(scene_.points);
+  msg::Correspondences pairs = pairs_of(scene_.points);
   pairs.mutable_pair(42)->set_v(std::numeric_limits<double>::quiet_NaN());
   ctx_.set_input("correspondences", pairs, kStamp);
   ASSERT_TRUE(open_and_process().ok());
@@ -224,13 +237,13 @@ TEST_F(PnpNodeTest, NaNsGiveNoPose) {
 }
 
 TEST_F(PnpNodeTest, FramesWithoutAPoseAreCountedByReasonAtClose) {
-  msg::Correspondences nan_pairs = to_message(scene_.points);
+  msg::Correspondences nan_pairs = pairs_of(scene_.points);
   nan_pairs.mutable_pair(7)->set_u(std::numeric_limits<double>::quiet_NaN());
   ctx_.set_input("correspondences", nan_pairs, kStamp);
   ASSERT_TRUE(open_and_process().ok());
-  ctx_.set_input("correspondences", msg::Correspondences(), kStamp + 1);
+  ctx_.set_input("correspondences", no_pairs(), kStamp + 1);
   ASSERT_TRUE(node_.process(ctx_).ok());
-  ctx_.set_input("correspondences", to_message(scene_.points), kStamp + 2);
+  ctx_.set_input("correspondences", pairs_of(scene_.points), kStamp + 2);
   ASSERT_TRUE(node_.process(ctx_).ok());
   ASSERT_TRUE(node_.close(ctx_).ok());
   EXPECT_EQ(ctx_.metrics().at("frames"), 3);
@@ -246,7 +259,7 @@ TEST_F(PnpNodeTest, AThresholdInCellsFollowsTheCellSizeThePairsCarry) {
   ASSERT_TRUE(open_and_process().ok());
   expect_no_pose(ctx_, "no consensus");
 
-  msg::Correspondences pairs = to_message(scene_.points);
+  msg::Correspondences pairs = pairs_of(scene_.points);
   pairs.set_cell_px(3.0);
   ctx_.set_input("correspondences", pairs, kStamp);
   ctx_.set_param("threshold_cells", 1.0);
@@ -266,7 +279,7 @@ TEST_F(PnpNodeTest, PairsWithoutACellSizeFallBackToThresholdPx) {
   ctx_.set_param("threshold_cells", 1.0);  // the pairs say no cell_px
   ASSERT_TRUE(open_and_process().ok());
   expect_no_pose(ctx_, "do not say their cell size");
-  ctx_.set_input("correspondences", msg::Correspondences(), kStamp + 1);  // empty: not counted as lacking cell_px
+  ctx_.set_input("correspondences", no_pairs(), kStamp + 1);  // empty: not counted as lacking cell_px
   ASSERT_TRUE(node_.process(ctx_).ok());
   ASSERT_TRUE(node_.close(ctx_).ok());
   EXPECT_DOUBLE_EQ(ctx_.metrics().at("threshold_px_mean"), 0.1);
@@ -274,7 +287,7 @@ TEST_F(PnpNodeTest, PairsWithoutACellSizeFallBackToThresholdPx) {
 }
 
 TEST_F(PnpNodeTest, DegenerateSetsGiveNoPose) {
-  msg::Correspondences pairs;
+  msg::Correspondences pairs = no_pairs();
   for (int i = 0; i < 100; ++i) {
     msg::Correspondence* c = pairs.add_pair();
     c->set_u(100 + i);
@@ -288,12 +301,13 @@ TEST_F(PnpNodeTest, DegenerateSetsGiveNoPose) {
   expect_no_pose(ctx_, "degenerate configuration");
 }
 
-TEST_F(PnpNodeTest, MissingCameraInfoIsAnError) {
-  ctx_.clear_input("camera_info");
+TEST_F(PnpNodeTest, PairsWithoutACameraAreAnError) {
+  ctx_.set_input("correspondences", to_message(scene_.points, msg::CameraInfo()), kStamp);
   ASSERT_TRUE(node_.open(ctx_).ok());
   const Status s = node_.process(ctx_);
   EXPECT_FALSE(s.ok());
-  EXPECT_NE(s.message().find("camera_info"), std::string::npos);
+  EXPECT_NE(s.message().find("no usable camera"), std::string::npos) << s.message();
+  EXPECT_NE(s.message().find("focal length"), std::string::npos) << s.message();
   EXPECT_EQ(ctx_.last_output<msg::Scalar>("status")->value(), 0.0);
 }
 
@@ -304,17 +318,18 @@ TEST_F(PnpNodeTest, OutOfRangeParametersFailOpen) {
   EXPECT_NE(s.message().find("threshold_px"), std::string::npos) << s.message();
 }
 
-TEST_F(PnpNodeTest, AnUnusableRobotPoseLeavesTheCameraFramePose) {
-  msg::Pose broken = to_pose_msg(world_.T_W_R, 0, "W", "R");
-  broken.mutable_orientation()->set_w(0.0);
-  broken.mutable_orientation()->set_x(0.0);
-  broken.mutable_orientation()->set_y(0.0);
-  broken.mutable_orientation()->set_z(0.0);
-  ctx_.set_input("robot_pose", broken, kStamp);
+TEST_F(PnpNodeTest, AnUnusableCameraPoseLeavesTheCameraFramePose) {
+  msg::Correspondences pairs = pairs_of(scene_.points);
+  msg::Quaternion* q = pairs.mutable_camera()->mutable_t_w_c()->mutable_orientation();
+  q->set_w(0.0);
+  q->set_x(0.0);
+  q->set_y(0.0);
+  q->set_z(0.0);
+  ctx_.set_input("correspondences", pairs, kStamp);
   ASSERT_TRUE(open_and_process().ok());
   EXPECT_EQ(ctx_.last_output<msg::Pose>("object_pose"), nullptr);
   EXPECT_NE(ctx_.last_output<msg::Pose>("object_pose_camera"), nullptr);
-  EXPECT_NE(ctx_.log_text().find("robot_pose unusable"), std::string::npos) << ctx_.log_text();
+  EXPECT_NE(ctx_.log_text().find("camera pose unusable"), std::string::npos) << ctx_.log_text();
 }
 
 TEST(PoseConversion, RoundTripsWithAPositiveW) {

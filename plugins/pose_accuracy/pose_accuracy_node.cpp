@@ -30,9 +30,9 @@ pose_metrics::Box2d roi_box(const msg::Roi& r) {
 PoseAccuracy::PoseAccuracy() {
   estimate_ = declare_input<msg::Pose>("estimate_camera", "estimated T_C_O (e.g. pnp.object_pose_camera); drives");
   truth_ = declare_input<msg::Pose>("truth", "ground-truth T_W_O", InputWiring::latest_before().interpolated());
-  robot_ = declare_input<msg::Pose>("robot_pose", "T_W_R at the frame", InputWiring::latest_before().interpolated());
-  camera_ = declare_input<msg::CameraInfo>("camera_info", "K and T_R_C", InputWiring::latest_before());
-  roi_ = declare_input<msg::Roi>("roi", "the frame's RoI (pose_to_bbox.roi)", InputWiring::latest_before().optional());
+  roi_ = declare_input<RoiFrame>("roi", "the frame's RoI (pose_to_bbox.roi): its camera (K, T_W_C) places the truth "
+                                         "in the camera frame; a valid one is scored for mIoU",
+                                 InputWiring::latest_before());
   scene_id_in_ = declare_input<msg::Scalar>("scene_id", "BOP scene id of the frame (bop_player.scene_id); else the "
                                             "parameter", InputWiring::latest_before().optional());
   im_id_in_ = declare_input<msg::Scalar>("im_id", "BOP image id of the frame (bop_player.im_id); else a frame counter",
@@ -60,17 +60,21 @@ Status PoseAccuracy::open(Context&) {
 }
 
 Status PoseAccuracy::process(ProcessContext& ctx) {
-  Eigen::Isometry3d T_C_O, T_W_O, T_W_R, T_R_C;
+  const RoiFrame& roi = *ctx.input(roi_);
+  PF_CHECK(ctx.input_stamp_ns(roi_) == ctx.stamp_ns())
+      << "input 'roi': the latest RoI is from " << ctx.input_stamp_ns(roi_).value_or(-1) << " ns, not the estimate's "
+      << ctx.stamp_ns() << " ns: wire roi from the RoI node whose frames the estimates come from";
+  Eigen::Isometry3d T_C_O, T_W_O, T_W_C;
   PF_RETURN_IF_ERROR(pose_from_msg(*ctx.input(estimate_), "estimate_camera", &T_C_O));
   PF_RETURN_IF_ERROR(pose_from_msg(*ctx.input(truth_), "truth", &T_W_O));
-  PF_RETURN_IF_ERROR(pose_from_msg(*ctx.input(robot_), "robot_pose", &T_W_R));
-  PF_RETURN_IF_ERROR(pose_from_msg(ctx.input(camera_)->t_r_c(), "camera_info.T_R_C", &T_R_C));
-  const Eigen::Isometry3d T_C_O_truth = (T_W_R * T_R_C).inverse() * T_W_O;
+  PF_RETURN_IF_ERROR(camera_pose_from_msg(roi.crop.camera, &T_W_C).prepend("input 'roi': "));
+  const Eigen::Isometry3d T_C_O_truth = T_W_C.inverse() * T_W_O;
   errors_m_.push_back(pose_metrics::add_error(T_C_O, T_C_O_truth, points_m_));
-  if (const msg::Roi* roi = ctx.input(roi_); roi && roi->valid()) {
-    surface_codes::PinholeCamera camera;
-    PF_RETURN_IF_ERROR(surface_codes::camera_from_msg(*ctx.input(camera_), &camera));
-    ious_.push_back(pose_metrics::box_iou(roi_box(*roi), truth_roi_box(T_C_O_truth, camera, options_.pad_ratio)));
+  if (roi.geometry.valid()) {
+    camera::PinholeCamera camera;
+    PF_RETURN_IF_ERROR(camera::camera_from_msg(roi.crop.camera, &camera).prepend("input 'roi': "));
+    ious_.push_back(
+        pose_metrics::box_iou(roi_box(roi.geometry), truth_roi_box(T_C_O_truth, camera, options_.pad_ratio)));
   }
   if (!options_.results_csv.empty()) {
     int scene_id = static_cast<int>(options_.scene_id), im_id = frame_;
@@ -102,7 +106,7 @@ Status PoseAccuracy::close(Context& ctx) {
 
 // The square, padded box around the projected corners of the object at its true pose (corners behind the camera
 // are left out).
-pose_metrics::Box2d PoseAccuracy::truth_roi_box(const Eigen::Isometry3d& T_C_O, const surface_codes::PinholeCamera& camera,
+pose_metrics::Box2d PoseAccuracy::truth_roi_box(const Eigen::Isometry3d& T_C_O, const camera::PinholeCamera& camera,
                                            double pad_ratio) const {
   Eigen::AlignedBox2d box;
   for (const auto& c : box_corners_m_) {

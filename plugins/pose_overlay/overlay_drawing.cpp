@@ -43,7 +43,7 @@ bool clip_segment(Eigen::Vector2d* a, Eigen::Vector2d* b, double x_min, double y
 }
 
 bool draw_segment_3d(cv::Mat& bgr, const Eigen::Vector3d& p_C, const Eigen::Vector3d& q_C,
-                     const surface_codes::PinholeCamera& camera, const cv::Scalar& colour, int thickness) {
+                     const camera::PinholeCamera& camera, const cv::Scalar& colour, int thickness) {
   Eigen::Vector3d p = p_C, q = q_C;
   if (p.z() < kNearPlaneM && q.z() < kNearPlaneM) return false;
   if (p.z() < kNearPlaneM) p = q + (p - q) * ((q.z() - kNearPlaneM) / (q.z() - p.z()));
@@ -59,7 +59,7 @@ bool draw_segment_3d(cv::Mat& bgr, const Eigen::Vector3d& p_C, const Eigen::Vect
 }
 
 int draw_box_wireframe(cv::Mat& bgr, const std::array<Eigen::Vector3d, 8>& corners_C,
-                       const surface_codes::PinholeCamera& camera, const cv::Scalar& colour, int thickness) {
+                       const camera::PinholeCamera& camera, const cv::Scalar& colour, int thickness) {
   int drawn = 0;
   for (int k = 0; k < 8; ++k) {
     for (int axis = 0; axis < 3; ++axis) {
@@ -72,7 +72,7 @@ int draw_box_wireframe(cv::Mat& bgr, const std::array<Eigen::Vector3d, 8>& corne
 }
 
 void draw_axes(cv::Mat& bgr, const Eigen::Isometry3d& T_C_O, double length_m,
-               const surface_codes::PinholeCamera& camera, int thickness) {
+               const camera::PinholeCamera& camera, int thickness) {
   const Eigen::Vector3d origin = T_C_O.translation();
   for (int axis = 0; axis < 3; ++axis) {
     const Eigen::Vector3d tip = T_C_O * (length_m * Eigen::Vector3d::Unit(axis));
@@ -80,7 +80,7 @@ void draw_axes(cv::Mat& bgr, const Eigen::Isometry3d& T_C_O, double length_m,
   }
 }
 
-void draw_roi_square(cv::Mat& bgr, const surface_codes::RoiGeometry& roi, const cv::Scalar& colour, int thickness) {
+void draw_roi_square(cv::Mat& bgr, const roi::RoiGeometry& roi, const cv::Scalar& colour, int thickness) {
   // The line's centre runs half a pixel inside the outer edge, so the outline lies on the RoI's own border pixels.
   const double left = roi.left_edge() + 0.5, top = roi.top_edge() + 0.5, side = roi.side_px() - 1.0;
   const Eigen::Vector2d c[4] = {{left, top}, {left + side, top}, {left + side, top + side}, {left, top + side}};
@@ -93,7 +93,7 @@ void draw_roi_square(cv::Mat& bgr, const surface_codes::RoiGeometry& roi, const 
   }
 }
 
-cv::Mat crop_square(const cv::Mat& image, const surface_codes::RoiGeometry& roi, int side_px) {
+cv::Mat crop_square(const cv::Mat& image, const roi::RoiGeometry& roi, int side_px) {
   // The centre of inset pixel q lies at image coordinate left_edge + (q + 0.5) s, s = side / side_px; left_edge is
   // itself a pixel-centre coordinate (x0 - scale / 2), as warpAffine's are.
   const double s = roi.side_px() / side_px;

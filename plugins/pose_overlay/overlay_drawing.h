@@ -1,10 +1,10 @@
 #pragma once
 // The drawing of pose_overlay: a pose's box wireframe and axes projected into a frame, the RoI square, an inset of
 // the RoI crop, a legend and a caption line. All on a BGR8 (CV_8UC3) image, in the pixel-centre coordinates of
-// surface_codes/roi_geometry.h (the ones K projects into); lines are drawn anti-aliased with sub-pixel positions.
+// roi/roi_geometry.h (the ones K projects into); lines are drawn anti-aliased with sub-pixel positions.
 
-#include "surface_codes/message_geometry.h"
-#include "surface_codes/roi_geometry.h"
+#include "camera/pinhole_camera.h"
+#include "roi/roi_geometry.h"
 
 #include <Eigen/Geometry>
 #include <opencv2/core.hpp>
@@ -32,22 +32,22 @@ bool clip_segment(Eigen::Vector2d* a, Eigen::Vector2d* b, double x_min, double y
 // away, and the rest is clipped to a margin around the image so huge projections stay drawable. Returns whether
 // anything was drawn.
 bool draw_segment_3d(cv::Mat& bgr, const Eigen::Vector3d& p_C, const Eigen::Vector3d& q_C,
-                     const surface_codes::PinholeCamera& camera, const cv::Scalar& colour, int thickness);
+                     const camera::PinholeCamera& camera, const cv::Scalar& colour, int thickness);
 
 // The 12 edges of a box given by its 8 corners in the camera frame, indexed as TriangleMesh::bounding_box_corners_m
 // (corner k takes the max of axis a where bit a of k is set). Returns the number of edges drawn.
 int draw_box_wireframe(cv::Mat& bgr, const std::array<Eigen::Vector3d, 8>& corners_C,
-                       const surface_codes::PinholeCamera& camera, const cv::Scalar& colour, int thickness);
+                       const camera::PinholeCamera& camera, const cv::Scalar& colour, int thickness);
 
 // The x, y and z axes of the object frame (kAxisColours), `length_m` long, from its origin.
 void draw_axes(cv::Mat& bgr, const Eigen::Isometry3d& T_C_O, double length_m,
-               const surface_codes::PinholeCamera& camera, int thickness);
+               const camera::PinholeCamera& camera, int thickness);
 
 // The outline of the image square a RoI covers (its outer edge: RoiGeometry::left_edge() .. + side_px()).
-void draw_roi_square(cv::Mat& bgr, const surface_codes::RoiGeometry& roi, const cv::Scalar& colour, int thickness);
+void draw_roi_square(cv::Mat& bgr, const roi::RoiGeometry& roi, const cv::Scalar& colour, int thickness);
 
 // The image square of `roi`, resampled bilinearly to side_px x side_px (parts outside the image are black).
-cv::Mat crop_square(const cv::Mat& image, const surface_codes::RoiGeometry& roi, int side_px);
+cv::Mat crop_square(const cv::Mat& image, const roi::RoiGeometry& roi, int side_px);
 
 // Copies `inset` into the top-right corner of `bgr`, 8 px from the edges, framed in `frame_colour`, with a small
 // label above it. Does nothing when it does not fit.

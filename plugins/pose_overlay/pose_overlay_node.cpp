@@ -2,9 +2,9 @@
 
 #include "overlay_drawing.h"
 
-#include "surface_codes/message_geometry.h"
-#include "surface_codes/roi_geometry.h"
-#include "surface_codes/triangle_mesh.h"
+#include "camera/pinhole_camera.h"
+#include "roi/roi_geometry.h"
+#include "object_model/triangle_mesh.h"
 
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
@@ -20,7 +20,7 @@
 namespace pushflow::pose_overlay {
 
 PoseOverlayNode::PoseOverlayNode() {
-  image_ = declare_input<ImageFrame>("image", "the full camera frame (RGB8) with K and T_R_C; drives");
+  image_ = declare_input<ImageFrame>("image", "the full camera frame (RGB8) with K and T_W_C; drives");
   estimate_ = declare_input<msg::Pose>(
       "estimate_camera",
       "T_C_O estimated for the frame (pnp.object_pose_camera); used only at the frame's stamp (wired EXACT: only "
@@ -29,12 +29,9 @@ PoseOverlayNode::PoseOverlayNode() {
   pnp_status_ = declare_input<msg::Scalar>(
       "pnp_status", "pnp.status (one per answered frame, 0 = no pose); frames without a pose are drawn too",
       InputWiring::exact().optional());
-  roi_ = declare_input<msg::Roi>("roi", "the frame's RoI (pose_to_bbox.roi)", InputWiring::latest_before().optional());
-  truth_ = declare_input<msg::Pose>("truth", "ground-truth T_W_O", InputWiring::latest_before().interpolated().optional());
-  robot_pose_ = declare_input<msg::Pose>("robot_pose", "T_W_R at the frame, needed with truth",
-                                         InputWiring::latest_before().interpolated().optional());
-  camera_info_ = declare_input<msg::CameraInfo>("camera_info", "K and T_R_C; else the image's own camera",
-                                                InputWiring::latest_before().optional());
+  roi_ = declare_input<RoiFrame>("roi", "the frame's RoI (pose_to_bbox.roi)", InputWiring::latest_before().optional());
+  truth_ = declare_input<msg::Pose>("truth", "ground-truth T_W_O, drawn through the frame's T_W_C",
+                                    InputWiring::latest_before().interpolated().optional());
 
   bind_param("out_dir", &options_.out_dir, "folder for overlay_NNNN.png");
   bind_param("save_every_n", &options_.save_every_n, "draw and save one frame in n; 0 = none", {0, 100000});
@@ -48,8 +45,8 @@ PoseOverlayNode::PoseOverlayNode() {
 }
 
 Status PoseOverlayNode::open(Context&) {
-  surface_codes::TriangleMesh mesh;
-  PF_RETURN_IF_ERROR(surface_codes::read_object_model(options_.model, options_.model_metres_per_unit, "model", &mesh));
+  object_model::TriangleMesh mesh;
+  PF_RETURN_IF_ERROR(object_model::read_object_model(options_.model, options_.model_metres_per_unit, "model", &mesh));
   corners_O_ = mesh.bounding_box_corners_m();
   axis_length_m_ = 0.5 * (mesh.max_corner_m() - mesh.min_corner_m()).minCoeff();
 
@@ -66,16 +63,12 @@ Status PoseOverlayNode::open(Context&) {
 Status PoseOverlayNode::process(ProcessContext& ctx) {
   const int64_t frame = frames_++, every_n = options_.save_every_n, max_frames = options_.max_frames;
   if (every_n == 0 || frame % every_n != 0 || (max_frames > 0 && written_ >= max_frames)) return Status::Ok();
-  const ImageFrame* image = ctx.input(image_);
-  if (!image) return Status::Error("fired without an image");
-  PF_CHECK(!image->pixels.empty() && image->pixels.type() == CV_8UC3)
-      << "input 'image': expected an RGB8 (CV_8UC3) frame, got " << image->pixels.cols << "x" << image->pixels.rows
-      << " of type " << image->pixels.type();
-
-  // Intrinsics and T_R_C: the camera_info input when wired, else the frame's own.
-  const msg::CameraInfo& info = ctx.input(camera_info_) ? *ctx.input(camera_info_) : image->camera;
-  surface_codes::PinholeCamera camera;
-  PF_RETURN_IF_ERROR(surface_codes::camera_from_msg(info, &camera).prepend("camera of the frame: "));
+  const ImageFrame& image = *ctx.input(image_);
+  PF_CHECK(!image.pixels.empty() && image.pixels.type() == CV_8UC3)
+      << "input 'image': expected an RGB8 (CV_8UC3) frame, got " << image.pixels.cols << "x" << image.pixels.rows
+      << " of type " << image.pixels.type();
+  camera::PinholeCamera camera;
+  PF_RETURN_IF_ERROR(camera::camera_from_msg(image.camera, &camera).prepend("camera of the frame: "));
 
   // Results of other frames (a sampled input's held packet) are not this frame's.
   const auto at_frame = [&](auto port) { return ctx.input_stamp_ns(port) == ctx.stamp_ns() ? ctx.input(port) : nullptr; };
@@ -85,27 +78,26 @@ Status PoseOverlayNode::process(ProcessContext& ctx) {
     PF_RETURN_IF_ERROR(pose_from_msg(*estimate, "estimate_camera", &T));
     T_C_O_est = T;
   }
-  std::optional<surface_codes::RoiGeometry> roi;
-  if (const msg::Roi* r = at_frame(roi_); r && r->valid()) {
-    surface_codes::RoiGeometry g;
-    PF_RETURN_IF_ERROR(surface_codes::RoiGeometry::from_msg(*r, &g).prepend("input 'roi': "));
+  std::optional<roi::RoiGeometry> roi;
+  if (const RoiFrame* r = at_frame(roi_); r && r->geometry.valid()) {
+    roi::RoiGeometry g;
+    PF_RETURN_IF_ERROR(roi::RoiGeometry::from_msg(r->geometry, &g).prepend("input 'roi': "));
     roi = g;
   }
   if (const msg::Pose* truth = ctx.input(truth_)) {
-    if (const msg::Pose* robot = ctx.input(robot_pose_)) {
-      Eigen::Isometry3d T_W_O, T_W_R, T_R_C;
+    if (image.camera.has_t_w_c()) {
+      Eigen::Isometry3d T_W_O, T_W_C;
       PF_RETURN_IF_ERROR(pose_from_msg(*truth, "truth", &T_W_O));
-      PF_RETURN_IF_ERROR(pose_from_msg(*robot, "robot_pose", &T_W_R));
-      PF_RETURN_IF_ERROR(pose_from_msg(info.t_r_c(), "camera T_R_C", &T_R_C));
-      T_C_O_truth = T_R_C.inverse() * T_W_R.inverse() * T_W_O;
-    } else if (!warned_truth_without_robot_) {
-      warned_truth_without_robot_ = true;
-      ctx.log().warn("truth is wired but robot_pose is not (or has not arrived): the truth is not drawn");
+      PF_RETURN_IF_ERROR(camera_pose_from_msg(image.camera, &T_W_C));
+      T_C_O_truth = T_W_C.inverse() * T_W_O;
+    } else if (!warned_truth_without_camera_pose_) {
+      warned_truth_without_camera_pose_ = true;
+      ctx.log().warn("truth is wired but the frames carry no camera pose T_W_C: the truth is not drawn");
     }
   }
 
   cv::Mat bgr;
-  cv::cvtColor(image->pixels, bgr, cv::COLOR_RGB2BGR);
+  cv::cvtColor(image.pixels, bgr, cv::COLOR_RGB2BGR);
   const int inset_px = options_.inset_px;
   cv::Mat inset;
   if (roi && inset_px > 0) inset = crop_square(bgr, *roi, inset_px);  // before anything is drawn over it

@@ -1,20 +1,18 @@
 #pragma once
 // pose_overlay: a sink that saves camera frames with the vision pipeline drawn on them, for demos and papers.
 //
-//   inputs:  image            pushflow::ImageFrame the full camera frame (RGB8) with K and T_R_C (drives)
+//   inputs:  image            pushflow::ImageFrame the full camera frame (RGB8) with K and T_W_C (drives)
 //            estimate_camera  msg::Pose            T_C_O estimated for the frame (pnp.object_pose_camera), the
 //                                                  latest; a graph that wires it EXACT draws only frames with a pose
 //            pnp_status       msg::Scalar          optional: pnp.status (one per frame pnp answered, 0 = no pose);
 //                                                  drives with image, so frames without a pose are drawn too
-//            roi              msg::Roi             optional: the frame's RoI (the latest)
+//            roi              pushflow::RoiFrame   optional: the frame's RoI (the latest)
 //            truth            msg::Pose            optional: T_W_O ground truth (interpolated at the frame)
-//            robot_pose       msg::Pose            optional, needed with truth: T_W_R (interpolated at the frame)
-//            camera_info      msg::CameraInfo      optional: K and T_R_C (the latest); else the image's camera
 //   outputs: none; writes out_dir/overlay_NNNN.png
 //
 // Per drawn frame: the RoI square (yellow), the estimate as the projected wireframe of the model's bounding box
 // (green) and its axes (x red, y green, z blue), the ground truth's wireframe (thin red) with
-// T_C_O = T_R_C^-1 T_W_R^-1 T_W_O, the RoI crop as an inset at the top-right corner, a legend, and a caption with
+// T_C_O = T_W_C^-1 T_W_O (the frame's camera pose), the RoI crop as an inset at the top-right corner, a legend, and a caption with
 // the stamp and the estimate's error against the truth. An estimate or RoI is used only when its stamp is the
 // frame's, so a sampled (LATEST_BEFORE) input never draws another frame's result.
 //
@@ -27,8 +25,6 @@
 //     input { port: "estimate_camera" from: "pnp.object_pose_camera" }
 //     input { port: "roi" from: "roi.roi" }
 //     input { port: "truth" from: "world.object_pose_gt" }
-//     input { port: "robot_pose" from: "world.robot_pose" }
-//     input { port: "camera_info" from: "world.camera_info" }
 //   }
 
 #include <pushflow/image.h>
@@ -65,10 +61,8 @@ class PoseOverlayNode : public Node {
   InputPort<ImageFrame> image_;
   InputPort<msg::Pose> estimate_;
   InputPort<msg::Scalar> pnp_status_;
-  InputPort<msg::Roi> roi_;
+  InputPort<RoiFrame> roi_;
   InputPort<msg::Pose> truth_;
-  InputPort<msg::Pose> robot_pose_;
-  InputPort<msg::CameraInfo> camera_info_;
 
   Options options_;
 
@@ -76,7 +70,7 @@ class PoseOverlayNode : public Node {
   double axis_length_m_ = 0.1;
   int64_t frames_ = 0;   // firings seen
   int64_t written_ = 0;  // overlays written
-  bool warned_truth_without_robot_ = false;
+  bool warned_truth_without_camera_pose_ = false;
 };
 
 }  // namespace pushflow::pose_overlay

@@ -1,7 +1,7 @@
 #include "overlay_drawing.h"
 #include "pose_overlay_node.h"
 
-#include "surface_codes/triangle_mesh.h"
+#include "object_model/triangle_mesh.h"
 
 #include <pushflow/assets.h>
 #include <pushflow/testing/fake_process_context.h>
@@ -16,8 +16,8 @@ namespace pushflow::pose_overlay {
 namespace {
 
 namespace fs = std::filesystem;
-using surface_codes::PinholeCamera;
-using surface_codes::RoiGeometry;
+using camera::PinholeCamera;
+using roi::RoiGeometry;
 using testing::FakeProcessContext;
 
 // ---------------------------------------------------------------------------------------------------------------
@@ -75,8 +75,12 @@ msg::CameraInfo camera_info(const Eigen::Isometry3d& T_R_C) {
   return info;
 }
 
-ImageFrame grey_frame(const Eigen::Isometry3d& T_R_C = Eigen::Isometry3d::Identity()) {
-  return {cv::Mat(kCamera.height, kCamera.width, CV_8UC3, cv::Scalar(70, 70, 70)), camera_info(T_R_C)};
+// A grey frame with its camera: T_R_C, and T_W_C = T_W_R T_R_C stamped at capture.
+ImageFrame grey_frame(const Eigen::Isometry3d& T_R_C = Eigen::Isometry3d::Identity(),
+                      const Eigen::Isometry3d& T_W_R = Eigen::Isometry3d::Identity()) {
+  ImageFrame frame{cv::Mat(kCamera.height, kCamera.width, CV_8UC3, cv::Scalar(70, 70, 70)), camera_info(T_R_C)};
+  EXPECT_TRUE(stamp_camera_pose(T_W_R, kStamp, &frame.camera).ok());
+  return frame;
 }
 
 // The box 2.5 m in front of the camera, turned so that its 8 corners project to 8 distinct points near the centre.
@@ -89,15 +93,16 @@ Eigen::Isometry3d box_in_camera() {
 }
 
 // RoI border pixels: columns 250 and 389, rows 110 and 249 (the square's outer edge lies on pixel edges).
-msg::Roi roi_message() {
-  msg::Roi roi;
-  RoiGeometry::from_square(249.5, 109.5, 140.0, 256).to_msg(&roi);
+RoiFrame roi_message() {
+  RoiFrame roi;
+  RoiGeometry::from_square(249.5, 109.5, 140.0, 256).to_msg(&roi.geometry);
+  roi.crop.camera = camera_info(Eigen::Isometry3d::Identity());
   return roi;
 }
 
 std::array<Eigen::Vector2d, 8> projected_corners(const Eigen::Isometry3d& T_C_O) {
-  surface_codes::TriangleMesh mesh;
-  EXPECT_TRUE(surface_codes::read_ply_mesh(pushflow::asset_path("obj_000001.ply"), 0.001, &mesh)
+  object_model::TriangleMesh mesh;
+  EXPECT_TRUE(object_model::read_ply_mesh(pushflow::asset_path("obj_000001.ply"), 0.001, &mesh)
                   .ok());
   std::array<Eigen::Vector2d, 8> uv;
   const auto corners = mesh.bounding_box_corners_m();
@@ -162,7 +167,7 @@ TEST_F(PoseOverlayTest, DrawsTheEstimatedBoxGreenAndTheRoiYellow) {
   EXPECT_TRUE(is_yellow(bgr.at<cv::Vec3b>(100, 640 - 8 - 160 - 1)));
 }
 
-TEST_F(PoseOverlayTest, DrawsTheTruthThroughTheRobotAndCameraPoses) {
+TEST_F(PoseOverlayTest, DrawsTheTruthThroughTheFramesCameraPose) {
   ASSERT_TRUE(node_.open(ctx_).ok());
   Eigen::Isometry3d T_W_R = Eigen::Isometry3d::Identity(), T_R_C = Eigen::Isometry3d::Identity();
   T_W_R.linear() = Eigen::AngleAxisd(0.7, Eigen::Vector3d::UnitZ()).toRotationMatrix();
@@ -170,9 +175,8 @@ TEST_F(PoseOverlayTest, DrawsTheTruthThroughTheRobotAndCameraPoses) {
   T_R_C.linear() = Eigen::AngleAxisd(-M_PI / 2, Eigen::Vector3d::UnitX()).toRotationMatrix();
   T_R_C.translation() = Eigen::Vector3d(0.3, 0.0, 0.8);
   const Eigen::Isometry3d T_W_O = T_W_R * T_R_C * box_in_camera();
-  ctx_.set_input("image", grey_frame(T_R_C), kStamp);  // T_R_C from the frame's own camera
+  ctx_.set_input("image", grey_frame(T_R_C, T_W_R), kStamp);  // T_W_C from the frame's own camera
   ctx_.set_input("truth", pose_to_msg(T_W_O, kStamp, "W", "O"), kStamp);
-  ctx_.set_input("robot_pose", pose_to_msg(T_W_R, kStamp, "W", "R"), kStamp);
   const Status status = node_.process(ctx_);
   ASSERT_TRUE(status.ok()) << status.message();
   const cv::Mat bgr = read_overlay(0);

@@ -2,8 +2,12 @@
 // pose_switch: the thesis' "running start". Passes the motion-capture pose stream for the first start_s seconds,
 // then the vision pose stream, so a camera loop can start before it has a prediction of its own.
 //
-//   mocap (Pose T_W_O, EXACT: drives) -----------+--> pose_switch --> object_pose (Pose T_W_O)
-//   vision (Pose T_W_O, LATEST_BEFORE, optional) -+
+//   mocap (Pose T_W_O, ANY) --+--> pose_switch --> object_pose (Pose T_W_O)
+//   vision (Pose T_W_O, ANY) -+
+//
+// Both inputs are ANY: every packet of either fires the node on its own, so a vision pose goes out as soon as it
+// arrives, whether or not a motion-capture stream is running. Each pose goes out once, at its own stamp, and only
+// when it is newer than the last one out.
 //
 // Example config:
 //   node { name: "switch" plugin: "pose_switch" param { key: "start_s" value: "1.0" }

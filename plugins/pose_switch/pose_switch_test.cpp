@@ -19,20 +19,21 @@ msg::Pose pose_x(double x, int64_t stamp_ns) {
   return p;
 }
 
-// Fires the node at t_ns with a mocap pose at x = t_ns / 1e9 (mocap poses are told apart by x).
-void fire(PoseSwitchNode& node, FakeProcessContext& ctx, int64_t t_ns) {
+// Fires the node with one packet on `port` alone, as an ANY input fires it: the other input is absent.
+void fire(PoseSwitchNode& node, FakeProcessContext& ctx, const std::string& port, double x, int64_t t_ns) {
+  ctx.clear_inputs();
   ctx.set_stamp_ns(t_ns);
-  ctx.set_input("mocap", pose_x(t_ns * 1e-9, t_ns), t_ns);
+  ctx.set_input(port, pose_x(x, t_ns), t_ns);
   ASSERT_TRUE(node.process(ctx).ok());
 }
+// A mocap pose at x = t_ns / 1e9 (mocap poses are told apart by x).
+void mocap(PoseSwitchNode& node, FakeProcessContext& ctx, int64_t t_ns) { fire(node, ctx, "mocap", t_ns * 1e-9, t_ns); }
 
-TEST(PoseSwitchNode, MocapDrivesItAndVisionIsSampled) {
+TEST(PoseSwitchNode, EitherInputFiresIt) {
   PoseSwitchNode node;
   const NodeContract& c = node.contract();
-  EXPECT_EQ(c.find_input("mocap")->wiring.policy, InputPolicy::kExact);
-  EXPECT_TRUE(c.find_input("mocap")->required);
-  EXPECT_EQ(c.find_input("vision")->wiring.policy, InputPolicy::kLatestBefore);
-  EXPECT_FALSE(c.find_input("vision")->required);
+  EXPECT_EQ(c.find_input("mocap")->wiring.policy, InputPolicy::kAny);
+  EXPECT_EQ(c.find_input("vision")->wiring.policy, InputPolicy::kAny);
 }
 
 TEST(PoseSwitchNode, PassesMocapUntilStartThenEachVisionPoseOnce) {
@@ -40,15 +41,14 @@ TEST(PoseSwitchNode, PassesMocapUntilStartThenEachVisionPoseOnce) {
   FakeProcessContext ctx(node);
   ctx.set_param("start_s", 0.5);
   ASSERT_TRUE(node.open(ctx).ok());
-  fire(node, ctx, 0);
-  ctx.set_input("vision", pose_x(10.0, 300'000'000), 300'000'000);  // ignored before start_s
-  fire(node, ctx, 400'000'000);
-  fire(node, ctx, 500'000'000);  // from start_s on: the vision pose, but it is older than the last output
-  ctx.set_input("vision", pose_x(11.0, 550'000'000), 550'000'000);
-  fire(node, ctx, 600'000'000);
-  fire(node, ctx, 700'000'000);  // the same vision pose: nothing new
-  ctx.set_input("vision", pose_x(12.0, 650'000'000), 650'000'000);
-  fire(node, ctx, 800'000'000);
+  mocap(node, ctx, 0);
+  fire(node, ctx, "vision", 10.0, 300'000'000);  // ignored before start_s
+  mocap(node, ctx, 400'000'000);
+  mocap(node, ctx, 500'000'000);  // from start_s on, mocap is not passed
+  fire(node, ctx, "vision", 11.0, 550'000'000);
+  mocap(node, ctx, 600'000'000);
+  fire(node, ctx, "vision", 12.0, 650'000'000);
+  fire(node, ctx, "vision", 13.0, 650'000'000);  // not newer than the last one out
 
   const auto out = ctx.outputs<msg::Pose>("object_pose");
   ASSERT_EQ(out.size(), 4u);
@@ -63,11 +63,21 @@ TEST(PoseSwitchNode, PassesMocapUntilStartThenEachVisionPoseOnce) {
   EXPECT_NE(ctx.log_text().find("running start over at 0.50 s"), std::string::npos) << ctx.log_text();
 }
 
+TEST(PoseSwitchNode, AVisionPoseGoesOutWithoutAnyMocapStream) {
+  PoseSwitchNode node;
+  FakeProcessContext ctx(node);
+  ctx.set_param("start_s", 0.0);
+  ASSERT_TRUE(node.open(ctx).ok());
+  fire(node, ctx, "vision", 1.0, 100'000'000);
+  fire(node, ctx, "vision", 2.0, 200'000'000);
+  EXPECT_EQ(ctx.outputs<msg::Pose>("object_pose").size(), 2u);
+}
+
 TEST(PoseSwitchNode, WithoutVisionNothingFollowsTheRunningStart) {
   PoseSwitchNode node;
   FakeProcessContext ctx(node);
   ASSERT_TRUE(node.open(ctx).ok());
-  for (int k = 0; k < 15; ++k) fire(node, ctx, k * 100'000'000);  // 0 .. 1.4 s, the default start_s = 1 s
+  for (int k = 0; k < 15; ++k) mocap(node, ctx, k * 100'000'000);  // 0 .. 1.4 s, the default start_s = 1 s
   EXPECT_EQ(ctx.outputs<msg::Pose>("object_pose").size(), 10u);
 }
 

@@ -3,21 +3,20 @@
 // full-frame 2D detector.
 //
 //   inputs:  prediction         msg::Pose            T_W_O predicted for the frame (the latest before it)
-//            image              pushflow::ImageFrame the camera frame, with K and T_R_C (drives the node)
-//            robot_pose         msg::Pose            T_W_R, interpolated at the frame time
-//   outputs: roi_image          pushflow::ImageFrame size x size crop (same pixel type as the image; its camera is
-//                                                    the full image's, K unchanged); only for a valid RoI
-//            roi                msg::Roi             where the crop lies: image = (x0, y0) + roi * scale on
-//                                                    pixel-centre coordinates (surface_codes/roi_geometry.h);
-//                                                    valid = false with a status when there is no RoI
+//            image              pushflow::ImageFrame the camera frame, with K, T_R_C and T_W_C (drives the node)
+//   outputs: roi                pushflow::RoiFrame   the RoI as one message: where the size x size crop lies
+//                                                    (image = (x0, y0) + roi * scale on pixel-centre coordinates,
+//                                                    roi/roi_geometry.h), the crop (same pixel type as the image)
+//                                                    and the frame's camera; valid = false with a status, no crop,
+//                                                    when there is no RoI
 //            prediction_camera  msg::Pose            T_C_O predicted, at the frame time (for a PnP initial guess)
 // Every output is stamped with the frame's timestamp.
 //
-// Per frame: T_C_O = T_R_C^-1 T_W_R^-1 T_W_O (eq. 3); the 8 corners of the model's bounding box go to the camera
-// frame (eqs. 4-5) and through K (eqs. 6-7); their 2D box is squared, padded by pad_ratio, cropped and resized
-// bilinearly (crop_roi). Parts outside the image take pad_value. A box partly behind the camera is cut at
-// near_plane_m; a box wholly behind it, or wholly outside the image, gives no RoI image and an invalid roi; the
-// reasons are counted and reported at close.
+// Per frame: T_C_O = T_W_C^-1 T_W_O (eq. 3, T_W_C = T_W_R T_R_C stamped into the frame at capture); the 8 corners
+// of the model's bounding box go to the camera frame (eqs. 4-5) and through K (eqs. 6-7); their 2D box is squared,
+// padded by pad_ratio, cropped and resized bilinearly (roi/roi_frame.h). Parts outside the image take pad_value. A
+// box partly behind the camera is cut at near_plane_m; a box wholly behind it, or wholly outside the image, or a
+// frame without T_W_C, gives an invalid RoI; the reasons are counted and reported at close.
 //
 // Example config:
 //   node {
@@ -25,15 +24,15 @@
 //     param { key: "pad_ratio" value: "1.5" }
 //     input { port: "prediction" from: "predictor.object_pose" }
 //     input { port: "image" from: "world.image" }
-//     input { port: "robot_pose" from: "world.robot_pose" }
 //   }
 
-#include "roi_output.h"
+#include "camera/pinhole_camera.h"
+#include "roi/roi_frame.h"
 
 #include <pushflow/image.h>
 #include <pushflow/pushflow.h>
 
-#include <Eigen/Core>
+#include <Eigen/Geometry>
 
 #include <array>
 #include <cstdint>
@@ -47,7 +46,7 @@ class PoseToBboxNode : public Node {
     // Object model PLY whose bounding box is projected (relative paths: working directory, then the source tree).
     std::string model = "obj_000001.ply";
     double model_metres_per_unit = 0.001;  // metres per model unit (BOP models are in millimetres)
-    RoiOptions roi;                        // pad_ratio, size, pad_value
+    roi::RoiOptions roi;                   // pad_ratio, size, pad_value
     double near_plane_m = 0.05;            // box parts nearer to the camera than this are cut, m
   };
 
@@ -60,23 +59,23 @@ class PoseToBboxNode : public Node {
 
   InputPort<msg::Pose> prediction_port() const { return prediction_; }
   InputPort<ImageFrame> image_port() const { return image_; }
-  InputPort<msg::Pose> robot_pose_port() const { return robot_pose_; }
-  OutputPort<ImageFrame> roi_image_port() const { return roi_image_; }
-  OutputPort<msg::Roi> roi_port() const { return roi_; }
+  OutputPort<RoiFrame> roi_port() const { return roi_; }
   OutputPort<msg::Pose> prediction_camera_port() const { return prediction_camera_; }
 
  private:
   // Why a frame has no RoI; each has a counter.
-  enum Reason { kNoPrediction, kNoRobotPose, kBadInput, kBehindCamera, kOutsideImage, kNumReasons };
+  enum Reason { kNoPrediction, kNoCameraPose, kBadInput, kBehindCamera, kOutsideImage, kNumReasons };
 
   // Emits roi.valid = false with `status`, counts and logs it (the first few of each reason, then every 100th).
-  void emit_invalid(ProcessContext& ctx, Reason reason, const std::string& status);
+  void emit_invalid(ProcessContext& ctx, const ImageFrame& image, Reason reason, const std::string& status);
+  // Projects the model's box at T_C_O and emits the frame's RoI, or an invalid one when the box is behind the camera
+  // or outside the image.
+  void emit_roi(ProcessContext& ctx, const ImageFrame& image, const camera::PinholeCamera& camera,
+                const Eigen::Isometry3d& T_C_O);
 
   InputPort<msg::Pose> prediction_;
   InputPort<ImageFrame> image_;
-  InputPort<msg::Pose> robot_pose_;
-  OutputPort<ImageFrame> roi_image_;
-  OutputPort<msg::Roi> roi_;
+  OutputPort<RoiFrame> roi_;
   OutputPort<msg::Pose> prediction_camera_;
 
   Options options_;

@@ -57,7 +57,7 @@ Status PredictorNode::process(ProcessContext& ctx) {
       lift_to_pose(next(pnn::kX), next(pnn::kY), next(pnn::kTheta), T_W_O_estimate);
 
   const int64_t valid_at_ns = ctx.stamp_ns() + dt_ns_;
-  ctx.emit(pose_out_, pose_to_msg(T_W_O, valid_at_ns, "W", "O"), valid_at_ns);
+  ctx.emit(pose_out_, pose_to_msg(T_W_O, valid_at_ns, frames::kWorld, frames::kObject), valid_at_ns);
   return Status::Ok();
 }
 

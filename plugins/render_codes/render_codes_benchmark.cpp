@@ -21,21 +21,21 @@ using pushflow::testing::time_calls;
 using pushflow::testing::Timing;
 
 int main() {
-  pushflow::surface_codes::TriangleMesh mesh;
+  pushflow::object_model::TriangleMesh mesh;
   pushflow::surface_codes::CodeBook book;
   pushflow::Status status =
-      pushflow::surface_codes::read_ply_mesh(pushflow::asset_path("obj_000001.ply"), 0.001, &mesh);
+      pushflow::object_model::read_ply_mesh(pushflow::asset_path("obj_000001.ply"), 0.001, &mesh);
   if (status.ok()) status = pushflow::surface_codes::CodeBook::read(pushflow::asset_path("obj_000001.pfcodes"), &book);
   if (!status.ok()) {
     std::fprintf(stderr, "render_codes_benchmark: %s\n", status.message().c_str());
     return 1;
   }
   const pushflow::surface_codes::CodeMapRenderer renderer(mesh, book);
-  const pushflow::surface_codes::PinholeCamera camera{260.8335, 260.8335, 320.0, 180.0, 640, 360};
+  const pushflow::camera::PinholeCamera camera{260.8335, 260.8335, 320.0, 180.0, 640, 360};
   const Eigen::Isometry3d T_C_O = Eigen::Translation3d(0.05, 0.12, 1.25) *
                                   Eigen::AngleAxisd(0.6, Eigen::Vector3d::UnitY()) *
                                   Eigen::AngleAxisd(-1.3, Eigen::Vector3d::UnitX());
-  const pushflow::surface_codes::RoiGeometry roi = pushflow::surface_codes::RoiGeometry::from_square(200.0, 60.0, 240.0, 256);
+  const pushflow::roi::RoiGeometry roi = pushflow::roi::RoiGeometry::from_square(200.0, 60.0, 240.0, 256);
 
   pushflow::surface_codes::RenderedCodeMap rendered;
   BenchmarkOptions render_options;

@@ -4,23 +4,23 @@
 
 #include <pushflow/assets.h>
 
+#include "camera/pinhole_camera.h"
+#include "roi/roi_geometry.h"
 #include "surface_codes/code_map.h"
 #include "surface_codes/code_map_decoder.h"
-#include "surface_codes/message_geometry.h"
-#include "surface_codes/triangle_mesh.h"
+#include "object_model/triangle_mesh.h"
 
 #include <spdlog/spdlog.h>
 
 namespace pushflow::render_codes {
 
 RenderCodesNode::RenderCodesNode() {
-  roi_ = declare_input<msg::Roi>("roi", "the RoI to render the codes over; drives the node");
+  roi_ = declare_input<RoiFrame>("roi", "the RoI to render the codes over, with the frame's camera; drives the node");
   object_pose_ = declare_input<msg::Pose>("object_pose", "T_W_O ground truth",
                                          InputWiring::latest_before().interpolated());
-  robot_pose_ = declare_input<msg::Pose>("robot_pose", "T_W_R", InputWiring::latest_before().interpolated());
-  camera_info_ = declare_input<msg::CameraInfo>("camera_info", "K and T_R_C", InputWiring::latest_before());
   correspondences_ = declare_output<msg::Correspondences>(
-      "correspondences", "image pixels <-> object points from ground-truth codes (ablation, not an estimate)");
+      "correspondences", "image pixels <-> object points from ground-truth codes (ablation, not an estimate), with "
+                         "the frame's camera");
 
   bind_param("model", &options_.model, "object model PLY the rays are cast against (a path or a shared asset name)");
   bind_param("model_metres_per_unit", &options_.model_metres_per_unit, "metres per model unit", {1e-6, 1e3});
@@ -36,8 +36,8 @@ RenderCodesNode::RenderCodesNode() {
 
 Status RenderCodesNode::open(Context& ctx) {
   std::string model_path, codes_path;
-  surface_codes::TriangleMesh mesh;
-  PF_RETURN_IF_ERROR(surface_codes::read_object_model(options_.model, options_.model_metres_per_unit, "model", &mesh,
+  object_model::TriangleMesh mesh;
+  PF_RETURN_IF_ERROR(object_model::read_object_model(options_.model, options_.model_metres_per_unit, "model", &mesh,
                                                       &model_path));
   PF_RETURN_IF_ERROR(resolve_path(options_.codes, &codes_path));
   PF_RETURN_IF_ERROR(surface_codes::CodeBook::read(codes_path, &book_));
@@ -50,48 +50,46 @@ Status RenderCodesNode::open(Context& ctx) {
   return Status::Ok();
 }
 
-void RenderCodesNode::emit_empty(ProcessContext& ctx, const std::string& why) {
+void RenderCodesNode::emit_empty(ProcessContext& ctx, const RoiFrame& roi, const std::string& why) {
   if (++empty_ <= 3 || empty_ % 100 == 0) {
     ctx.log().warn("RoI at {} ns: no correspondences, {} ({} such RoIs so far)", ctx.stamp_ns(), why, empty_);
   }
   msg::Correspondences none;
+  none.mutable_header()->set_frame_id(frames::kCamera);
+  *none.mutable_camera() = roi.crop.camera;
   ctx.emit(correspondences_, std::move(none));
 }
 
 Status RenderCodesNode::process(ProcessContext& ctx) {
   ++rois_;
-  const msg::Roi* roi = ctx.input(roi_);
+  const RoiFrame& roi = *ctx.input(roi_);
   const msg::Pose* object_pose = ctx.input(object_pose_);
-  const msg::Pose* robot_pose = ctx.input(robot_pose_);
-  const msg::CameraInfo* camera_info = ctx.input(camera_info_);
-  if (!roi) return Status::Error("fired without a RoI");
-  if (!roi->valid()) {
-    emit_empty(ctx, "the RoI is invalid (" + roi->status() + ")");
+  if (!roi.geometry.valid()) {
+    emit_empty(ctx, roi, "the RoI is invalid (" + roi.geometry.status() + ")");
     return Status::Ok();
   }
-  if (!object_pose || !robot_pose || !camera_info) {
-    emit_empty(ctx, !object_pose ? "no object pose" : !robot_pose ? "no robot pose" : "no camera info");
+  if (!object_pose) {
+    emit_empty(ctx, roi, "no object pose");
     return Status::Ok();
   }
 
-  surface_codes::RoiGeometry geometry;
-  Eigen::Isometry3d T_W_O, T_W_R, T_R_C;
-  surface_codes::PinholeCamera camera;
-  Status status = surface_codes::RoiGeometry::from_msg(*roi, &geometry);
+  roi::RoiGeometry geometry;
+  Eigen::Isometry3d T_W_O, T_W_C;
+  camera::PinholeCamera camera;
+  Status status = roi::RoiGeometry::from_msg(roi.geometry, &geometry);
   if (status.ok()) status = pose_from_msg(*object_pose, "object_pose", &T_W_O);
-  if (status.ok()) status = pose_from_msg(*robot_pose, "robot_pose", &T_W_R);
-  if (status.ok()) status = pose_from_msg(camera_info->t_r_c(), "camera_info T_R_C", &T_R_C);
-  if (status.ok()) status = surface_codes::camera_from_msg(*camera_info, &camera);
+  if (status.ok()) status = camera_pose_from_msg(roi.crop.camera, &T_W_C);
+  if (status.ok()) status = camera::camera_from_msg(roi.crop.camera, &camera);
   const int64_t stride = options_.output_stride;
   if (status.ok() && geometry.size % stride != 0) {
     status = StatusBuilder() << "RoI size " << geometry.size << " is not a multiple of output_stride " << stride;
   }
   if (!status.ok()) {
-    emit_empty(ctx, status.message());
+    emit_empty(ctx, roi, status.message());
     return status;
   }
 
-  const Eigen::Isometry3d T_C_O = T_R_C.inverse() * T_W_R.inverse() * T_W_O;
+  const Eigen::Isometry3d T_C_O = T_W_C.inverse() * T_W_O;
   const int map_size = static_cast<int>(geometry.size / stride);
   const surface_codes::RenderedCodeMap rendered = renderer_->render(T_C_O, camera, geometry, map_size);
   std::vector<cv::Mat> channels = surface_codes::class_map_to_channels(rendered.class_map, book_.levels());
@@ -99,7 +97,8 @@ Status RenderCodesNode::process(ProcessContext& ctx) {
   erode_mask(options_.mask_erosion_cells, &channels[0]);
 
   msg::Correspondences out;
-  out.mutable_header()->set_frame_id("camera");
+  out.mutable_header()->set_frame_id(frames::kCamera);
+  *out.mutable_camera() = roi.crop.camera;
   PF_RETURN_IF_ERROR(surface_codes::decode_code_map(channels, geometry, book_, {}, &out));
   pairs_ += out.pair_size();
   ctx.emit(correspondences_, std::move(out));

@@ -4,16 +4,16 @@
 // decodes it exactly as the network's output would be decoded. It answers "how good can RoI + PnP be with a perfect
 // (or a known-noisy) code network", and needs ground truth, so it runs only in simulation.
 //
-//   inputs:  roi              msg::Roi          the RoI the codes are computed over (drives the node)
-//            object_pose      msg::Pose         T_W_O ground truth, e.g. sim_world.object_pose_gt (interpolated
-//                                               at the RoI's time)
-//            robot_pose       msg::Pose         T_W_R (interpolated at the RoI's time)
-//            camera_info      msg::CameraInfo   K and T_R_C (the latest: sent once at start)
+//   inputs:  roi              pushflow::RoiFrame  the RoI the codes are computed over, with the frame's camera (K,
+//                                                 T_W_C); drives the node
+//            object_pose      msg::Pose           T_W_O ground truth, e.g. sim_world.object_pose_gt (interpolated
+//                                                 at the RoI's time)
 //   outputs: correspondences  msg::Correspondences  image pixels (u, v) <-> object points (x, y, z), stamped with the
-//                                               RoI's time; empty when the RoI is invalid or an input is missing
+//                                               RoI's time, with the frame's camera; empty when the RoI is invalid
+//                                               or an input is missing
 //
 // Per RoI: each cell of the (roi.size / output_stride)^2 map casts one ray through its centre (pixel convention of
-// surface_codes/roi_geometry.h) into the mesh in the object frame (CPU); the first hit takes the class of the
+// roi/roi_geometry.h) into the mesh in the object frame (CPU); the first hit takes the class of the
 // nearest code book point. Then bits flip inside the mask with probabilities ramping linearly from
 // bit_flip_prob_first (most significant bit) to bit_flip_prob_last (finest bit), the mask erodes by
 // mask_erosion_cells, and surface_codes::decode_code_map turns every mask cell with a non-empty class into a pair.
@@ -24,10 +24,9 @@
 //     param { key: "bit_flip_prob_last" value: "0.3" }
 //     input { port: "roi" from: "roi.roi" }
 //     input { port: "object_pose" from: "world.object_pose_gt" }
-//     input { port: "robot_pose" from: "world.robot_pose" }
-//     input { port: "camera_info" from: "world.camera_info" }
 //   }
 
+#include <pushflow/image.h>
 #include <pushflow/pushflow.h>
 
 #include "surface_codes/code_book.h"
@@ -58,20 +57,16 @@ class RenderCodesNode : public Node {
   Status process(ProcessContext& ctx) override;
   Status close(Context& ctx) override;
 
-  InputPort<msg::Roi> roi_port() const { return roi_; }
+  InputPort<RoiFrame> roi_port() const { return roi_; }
   InputPort<msg::Pose> object_pose_port() const { return object_pose_; }
-  InputPort<msg::Pose> robot_pose_port() const { return robot_pose_; }
-  InputPort<msg::CameraInfo> camera_info_port() const { return camera_info_; }
   OutputPort<msg::Correspondences> correspondences_port() const { return correspondences_; }
 
  private:
   // Emits an empty set of correspondences (so consumers see every RoI answered) and logs why, sparingly.
-  void emit_empty(ProcessContext& ctx, const std::string& why);
+  void emit_empty(ProcessContext& ctx, const RoiFrame& roi, const std::string& why);
 
-  InputPort<msg::Roi> roi_;
+  InputPort<RoiFrame> roi_;
   InputPort<msg::Pose> object_pose_;
-  InputPort<msg::Pose> robot_pose_;
-  InputPort<msg::CameraInfo> camera_info_;
   OutputPort<msg::Correspondences> correspondences_;
 
   Options options_;

@@ -1,7 +1,7 @@
 #include "code_noise.h"
 #include "render_codes_node.h"
 
-#include "surface_codes/triangle_mesh.h"
+#include "object_model/triangle_mesh.h"
 
 #include <pushflow/assets.h>
 #include <pushflow/testing/fake_process_context.h>
@@ -53,8 +53,8 @@ TEST(CodeNoise, ErosionShrinksTheMaskByItsRadius) {
 
 // The shipped box: its half extents, read from the model the node uses.
 Eigen::Vector3d shipped_half_extent_m() {
-  surface_codes::TriangleMesh mesh;
-  const pushflow::Status status = surface_codes::read_ply_mesh(pushflow::asset_path("obj_000001.ply"), 0.001, &mesh);
+  object_model::TriangleMesh mesh;
+  const pushflow::Status status = object_model::read_ply_mesh(pushflow::asset_path("obj_000001.ply"), 0.001, &mesh);
   EXPECT_TRUE(status.ok()) << status.message();
   return status.ok() ? Eigen::Vector3d(0.5 * (mesh.max_corner_m() - mesh.min_corner_m())) : Eigen::Vector3d::Zero();
 }
@@ -92,6 +92,7 @@ class RenderCodesNodeTest : public ::testing::Test {
     camera_.set_cx(320.0);
     camera_.set_cy(180.0);
     *camera_.mutable_t_r_c() = pose_to_msg(T_R_C_, 0, "R", "C");
+    ASSERT_TRUE(stamp_camera_pose(T_W_R_, kStamp, &camera_).ok());
     // A 256-pixel RoI over the 240-pixel image square around the box.
     roi_.set_x0(200.0 + 0.5 * 240.0 / 256.0);
     roi_.set_y0(60.0 + 0.5 * 240.0 / 256.0);
@@ -100,11 +101,16 @@ class RenderCodesNodeTest : public ::testing::Test {
     roi_.set_valid(true);
   }
 
+  // The RoI (its crop is not read) with the frame's camera, and the true object pose.
+  void set_inputs(FakeProcessContext* ctx) const {
+    ImageFrame frame;
+    frame.camera = camera_;
+    ctx->set_input("roi", RoiFrame{roi_, frame}, kStamp);
+    ctx->set_input("object_pose", pose_to_msg(T_W_R_ * T_R_C_ * T_C_O_, 0, "W", "O"), kStamp);
+  }
+
   const msg::Correspondences* fire() {
-    ctx_.set_input("roi", roi_, kStamp);
-    ctx_.set_input("object_pose", pose_to_msg(T_W_R_ * T_R_C_ * T_C_O_, 0, "W", "O"), kStamp);
-    ctx_.set_input("robot_pose", pose_to_msg(T_W_R_, 0, "W", "R"), kStamp);
-    ctx_.set_input("camera_info", camera_, 0);
+    set_inputs(&ctx_);
     const Status status = node_.process(ctx_);
     EXPECT_TRUE(status.ok()) << status.message();
     return ctx_.last_output<msg::Correspondences>("correspondences");
@@ -128,6 +134,7 @@ TEST_F(RenderCodesNodeTest, NoiseFreeCodesDecodeOntoTheTrueSurfaceAndReprojectOn
   const msg::Correspondences* out = fire();
   ASSERT_NE(out, nullptr);
   EXPECT_EQ(out->header().stamp_ns(), kStamp);
+  EXPECT_EQ(out->camera().t_w_c().position().x(), camera_.t_w_c().position().x());  // the pairs carry the camera
   ASSERT_GT(out->pair_size(), 2000);  // the box fills a good part of the 128 x 128 map
 
   const Eigen::Isometry3d T_O_C = T_C_O_.inverse();
@@ -171,10 +178,7 @@ TEST_F(RenderCodesNodeTest, FineBitNoiseAndErosionDegradeButKeepTheCoarseGeometr
   RenderCodesNode clean_node;
   FakeProcessContext clean_ctx(clean_node, "codes");
   ASSERT_TRUE(clean_node.open(clean_ctx).ok());
-  clean_ctx.set_input("roi", roi_, kStamp);
-  clean_ctx.set_input("object_pose", pose_to_msg(T_W_R_ * T_R_C_ * T_C_O_, 0, "W", "O"), kStamp);
-  clean_ctx.set_input("robot_pose", pose_to_msg(T_W_R_, 0, "W", "R"), kStamp);
-  clean_ctx.set_input("camera_info", camera_, 0);
+  set_inputs(&clean_ctx);
   ASSERT_TRUE(clean_node.process(clean_ctx).ok());
   const int clean_pairs = clean_ctx.last_output<msg::Correspondences>("correspondences")->pair_size();
 
@@ -193,13 +197,20 @@ TEST_F(RenderCodesNodeTest, InvalidRoiGivesEmptyCorrespondences) {
   EXPECT_NE(ctx_.log_text().find("behind the camera"), std::string::npos);
 }
 
+TEST_F(RenderCodesNodeTest, AFrameWithoutACameraPoseIsAnErrorThatSaysSo) {
+  ASSERT_TRUE(node_.open(ctx_).ok());
+  camera_.clear_t_w_c();
+  set_inputs(&ctx_);
+  const Status status = node_.process(ctx_);
+  EXPECT_FALSE(status.ok());
+  EXPECT_NE(status.message().find("no camera pose T_W_C"), std::string::npos) << status.message();
+  ASSERT_NE(ctx_.last_output<msg::Correspondences>("correspondences"), nullptr);  // the RoI is still answered
+}
+
 TEST_F(RenderCodesNodeTest, RoiSizeMustFitTheStride) {
   ASSERT_TRUE(node_.open(ctx_).ok());
   roi_.set_size(255);
-  ctx_.set_input("roi", roi_, kStamp);
-  ctx_.set_input("object_pose", pose_to_msg(T_W_R_ * T_R_C_ * T_C_O_, 0, "W", "O"), kStamp);
-  ctx_.set_input("robot_pose", pose_to_msg(T_W_R_, 0, "W", "R"), kStamp);
-  ctx_.set_input("camera_info", camera_, 0);
+  set_inputs(&ctx_);
   const Status status = node_.process(ctx_);
   EXPECT_FALSE(status.ok());
   EXPECT_NE(status.message().find("output_stride"), std::string::npos);

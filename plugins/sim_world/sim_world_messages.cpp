@@ -27,8 +27,8 @@ msg::ObjectState to_object_state_msg(const sim::ObjectPlanarState& s, int64_t st
   return m;
 }
 
-msg::CameraInfo to_camera_info_msg(const sim::CameraIntrinsics& k, const Eigen::Isometry3d& T_R_C, int64_t stamp_ns) {
-  return camera_info_to_msg(k.width_px, k.height_px, k.fx, k.fy, k.cx, k.cy, T_R_C, stamp_ns);
+msg::CameraInfo to_camera_info_msg(const camera::PinholeCamera& k, const Eigen::Isometry3d& T_R_C, int64_t stamp_ns) {
+  return camera_info_to_msg(k.width, k.height, k.fx, k.fy, k.cx, k.cy, T_R_C, stamp_ns);
 }
 
 }  // namespace pushflow::sim_world

@@ -10,6 +10,6 @@ namespace pushflow::sim_world {
 
 msg::RobotState to_robot_state_msg(const sim::RobotPlanarState& s, int64_t stamp_ns);
 msg::ObjectState to_object_state_msg(const sim::ObjectPlanarState& s, int64_t stamp_ns);
-msg::CameraInfo to_camera_info_msg(const sim::CameraIntrinsics& k, const Eigen::Isometry3d& T_R_C, int64_t stamp_ns);
+msg::CameraInfo to_camera_info_msg(const camera::PinholeCamera& k, const Eigen::Isometry3d& T_R_C, int64_t stamp_ns);
 
 }  // namespace pushflow::sim_world

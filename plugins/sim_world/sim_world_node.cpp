@@ -30,7 +30,7 @@ SimWorldNode::SimWorldNode() {
                                          "velocity command [v m/s, w rad/s] in the robot frame; held until the next, "
                                          "zeroed after cmd_timeout_s",
                                          InputWiring::exact().optional());
-  image_ = declare_output<ImageFrame>("image", "camera image, CV_8UC3 RGB, with K and T_R_C; camera_hz");
+  image_ = declare_output<ImageFrame>("image", "camera image, CV_8UC3 RGB, with K, T_R_C and T_W_C; camera_hz");
   depth_ = declare_output<ImageFrame>("depth", "CV_32FC1 metres along z_C, 0 = no hit; with render_depth");
   mask_ = declare_output<ImageFrame>("mask", "CV_8UC1, 255 where the box is visible; with render_mask");
   robot_pose_ = declare_output<msg::Pose>("robot_pose", "T_W_R (motion capture); pose_hz");
@@ -38,6 +38,8 @@ SimWorldNode::SimWorldNode() {
   object_pose_gt_ = declare_output<msg::Pose>("object_pose_gt", "T_W_O, ground truth (motion capture); pose_hz");
   object_state_gt_ = declare_output<msg::ObjectState>("object_state_gt", "planar box state in W, velocities in W");
   camera_info_ = declare_output<msg::CameraInfo>("camera_info", "K and T_R_C, once at start");
+  goal_ = declare_output<msg::Pose>("goal", "the trial's goal of the box centre in W (x, y; identity rotation), "
+                                             "at the start of each trial: wire it to the controller's goal_pose");
   episode_ = declare_output<msg::EpisodeEvent>("episode",
                                                "START at each trial, then SUCCESS / STOPPED / CONTACT_LOST / TIMEOUT");
 
@@ -231,6 +233,9 @@ void SimWorldNode::start_trial(ProcessContext& ctx) {
   e.set_detail(detail);
   ctx.log().info("START {}", detail);
   ctx.emit(episode_, std::move(e));
+  Eigen::Isometry3d T_W_goal = Eigen::Isometry3d::Identity();
+  T_W_goal.translation() << t.goal_xy_m.x(), t.goal_xy_m.y(), 0.0;
+  ctx.emit(goal_, pose_to_msg(T_W_goal, ctx.now_ns(), frames::kWorld, "goal"));
 }
 
 Status SimWorldNode::process(ProcessContext& ctx) {
@@ -293,9 +298,9 @@ void SimWorldNode::publish_poses(ProcessContext& ctx) {
     T_W_R = sim::with_planar_pose(T_W_R, robot.x, robot.y, robot.theta);
     T_W_O = sim::with_planar_pose(T_W_O, object.x, object.y, object.theta);
   }
-  ctx.emit(robot_pose_, pose_to_msg(T_W_R, now, "W", "R"));
+  ctx.emit(robot_pose_, pose_to_msg(T_W_R, now, frames::kWorld, frames::kRobot));
   ctx.emit(robot_state_, to_robot_state_msg(robot, now));
-  ctx.emit(object_pose_gt_, pose_to_msg(T_W_O, now, "W", "O"));
+  ctx.emit(object_pose_gt_, pose_to_msg(T_W_O, now, frames::kWorld, frames::kObject));
   ctx.emit(object_state_gt_, to_object_state_msg(object, now));
 }
 
@@ -314,7 +319,11 @@ Status SimWorldNode::publish_images(ProcessContext& ctx) {
   sim::RenderedFrame frame;
   PF_RETURN_IF_ERROR(renderer_->render(*world_, request, &frame));
   if (image_degrader_) image_degrader_->apply(&frame.rgb, world_->robot_state().w, world_->intrinsics().fx);
-  const msg::CameraInfo camera = to_camera_info_msg(world_->intrinsics(), world_->T_R_C(), now);
+  // The frame carries its camera: K, T_R_C, and T_W_C from the robot's true pose at the frame's time, read back from
+  // its message as camera_pose reads a robot_pose stream, so that a recorded run replays to the same bits.
+  msg::CameraInfo camera = to_camera_info_msg(world_->intrinsics(), world_->T_R_C(), now);
+  const msg::Pose T_W_R = pose_to_msg(world_->T_W_R(), now, frames::kWorld, frames::kRobot);
+  PF_RETURN_IF_ERROR(stamp_camera_pose(pose_from_msg(T_W_R), now, &camera));
   ctx.emit(image_, ImageFrame{frame.rgb, camera});
   if (request.depth) ctx.emit(depth_, ImageFrame{frame.depth, camera});
   if (request.mask) ctx.emit(mask_, ImageFrame{frame.mask, camera});

@@ -1,9 +1,11 @@
 #pragma once
 // sim_world: the simulated robot, box and camera as a source node (the default robot I/O of pushflow).
 //
-//   cmd_vel (Control) --> [ sim_world ] --> image, depth, mask (ImageFrame, camera_hz)
+//   cmd_vel (Control) --> [ sim_world ] --> image, depth, mask (ImageFrame, camera_hz; each frame carries K, T_R_C
+//                                           and T_W_C at its time)
 //                                      --> robot_pose, robot_state, object_pose_gt, object_state_gt (pose_hz)
-//                                      --> camera_info (once), episode (START and how it ended)
+//                                      --> camera_info (once), goal and episode (at each trial's start; the
+//                                           episode event again when it ends)
 //
 // Every tick advances the world to the graph time of the tick (so simulated time equals graph time), publishes what
 // is due, then takes the latest cmd_vel as the command for the time until the next tick. The world itself is
@@ -87,7 +89,7 @@ class SimWorldNode : public Node {
   // Ports.
   InputPort<msg::Control> cmd_vel_;
   OutputPort<ImageFrame> image_, depth_, mask_;
-  OutputPort<msg::Pose> robot_pose_, object_pose_gt_;
+  OutputPort<msg::Pose> robot_pose_, object_pose_gt_, goal_;
   OutputPort<msg::RobotState> robot_state_;
   OutputPort<msg::ObjectState> object_state_gt_;
   OutputPort<msg::CameraInfo> camera_info_;

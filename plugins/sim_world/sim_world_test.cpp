@@ -53,7 +53,7 @@ TEST(SimWorldNode, ContractIsASourceWithTheSharedPorts) {
       {"mask", "pushflow.ImageFrame"},           {"robot_pose", "pushflow.msg.Pose"},
       {"robot_state", "pushflow.msg.RobotState"}, {"object_pose_gt", "pushflow.msg.Pose"},
       {"object_state_gt", "pushflow.msg.ObjectState"}, {"camera_info", "pushflow.msg.CameraInfo"},
-      {"episode", "pushflow.msg.EpisodeEvent"}};
+      {"episode", "pushflow.msg.EpisodeEvent"},     {"goal", "pushflow.msg.Pose"}};
   for (const auto& [name, type] : outputs) {
     ASSERT_NE(c.find_output(name), nullptr) << name;
     EXPECT_EQ(c.find_output(name)->type.name, type) << name;
@@ -94,6 +94,39 @@ TEST(SimWorldNode, PublishesAtItsRatesStampedWithGraphTime) {
   EXPECT_EQ(events[0].second->kind(), msg::EpisodeEvent::START);
   EXPECT_EQ(ctx.outputs<msg::ObjectState>("object_state_gt").size(), 61u);
   ASSERT_TRUE(node.close(ctx).ok());
+}
+
+// Each frame carries the camera's world pose at its time, T_W_C = T_W_R T_R_C with the robot pose published at that
+// tick; the trial's goal goes out once at its start.
+TEST(SimWorldNode, FramesCarryTheCameraPoseAndTheGoalGoesOutAtTheStart) {
+  SimWorldNode node;
+  FakeProcessContext ctx(node);
+  ctx.set_param("goal", std::vector<double>{4.0, 2.0});
+  ASSERT_TRUE(node.open(ctx).ok());
+  set_command(ctx, 0.5, 0.3, 0);
+  ASSERT_TRUE(ctx.run_source(node, kSecond).ok());
+  const auto images = ctx.outputs<ImageFrame>("image");
+  ASSERT_GE(images.size(), 15u);
+  std::map<int64_t, const msg::Pose*> robot_at;
+  for (const auto& [stamp, pose] : ctx.outputs<msg::Pose>("robot_pose")) robot_at[stamp] = pose;
+  for (const auto& [stamp, frame] : images) {
+    ASSERT_TRUE(frame->camera.has_t_w_c()) << stamp;
+    ASSERT_EQ(robot_at.count(stamp), 1u) << "camera ticks are pose ticks at 15 and 120 Hz";
+    Eigen::Isometry3d T_W_C, T_R_C;
+    ASSERT_TRUE(camera_pose_from_msg(frame->camera, &T_W_C).ok());
+    ASSERT_TRUE(pose_from_msg(frame->camera.t_r_c(), "T_R_C", &T_R_C).ok());
+    EXPECT_TRUE(T_W_C.isApprox(pose_from_msg(*robot_at[stamp]) * T_R_C, 1e-12)) << stamp;
+    EXPECT_EQ(frame->camera.t_w_c().header().stamp_ns(), stamp);
+  }
+  const Eigen::Vector3d moved = pose_from_msg(images.back().second->camera.t_w_c()).translation() -
+                                pose_from_msg(images.front().second->camera.t_w_c()).translation();
+  EXPECT_GT(moved.norm(), 0.2);  // the camera moved with the robot
+  const auto goals = ctx.outputs<msg::Pose>("goal");
+  ASSERT_EQ(goals.size(), 1u);
+  EXPECT_EQ(goals[0].first, 0);
+  EXPECT_DOUBLE_EQ(goals[0].second->position().x(), 4.0);
+  EXPECT_DOUBLE_EQ(goals[0].second->position().y(), 2.0);
+  EXPECT_EQ(goals[0].second->header().frame_id(), "W");
 }
 
 // The node's world, fed the same commands, is the library's world at graph time: same seed mixing, same clock.

@@ -34,7 +34,7 @@ Status StartRegionNode::process(ProcessContext& ctx) {
     return Status::Ok();
   }
   const Eigen::Isometry3d T_W_O = pose_from_msg(*ctx.input(robot_)) * T_R_O_;
-  ctx.emit(out_, pose_to_msg(T_W_O, ctx.stamp_ns(), "W", "O"));
+  ctx.emit(out_, pose_to_msg(T_W_O, ctx.stamp_ns(), frames::kWorld, frames::kObject));
   last_out_ns_ = ctx.stamp_ns();
   return Status::Ok();
 }

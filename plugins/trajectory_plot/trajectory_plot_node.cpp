@@ -1,6 +1,6 @@
 #include "trajectory_plot_node.h"
 
-#include <surface_codes/triangle_mesh.h>
+#include <object_model/triangle_mesh.h>
 
 #include <Eigen/Geometry>
 #include <opencv2/imgcodecs.hpp>
@@ -39,8 +39,8 @@ TrajectoryPlotNode::TrajectoryPlotNode() {
 
 Status TrajectoryPlotNode::open(Context&) {
   PF_CHECK(options_.goal.size() == 2) << "parameter 'goal' must be two numbers x, y (m), got " << options_.goal.size();
-  surface_codes::TriangleMesh mesh;
-  PF_RETURN_IF_ERROR(surface_codes::read_object_model(options_.model, options_.model_metres_per_unit, "model", &mesh));
+  object_model::TriangleMesh mesh;
+  PF_RETURN_IF_ERROR(object_model::read_object_model(options_.model, options_.model_metres_per_unit, "model", &mesh));
   box_size_m_ = (mesh.max_corner_m() - mesh.min_corner_m()).head<2>();
   const std::string& dir = options_.out_dir;
   std::error_code ec;

@@ -1,8 +1,8 @@
 #include "zebrapose_node.h"
 
+#include "roi/roi_geometry.h"
 #include "surface_codes/code_map.h"
 #include "surface_codes/code_map_decoder.h"
-#include "surface_codes/roi_geometry.h"
 
 #include <opencv2/core/utility.hpp>
 #include <pushflow/assets.h>
@@ -11,12 +11,10 @@
 namespace pushflow::zebrapose {
 
 ZebraPoseNode::ZebraPoseNode() {
-  roi_image_ = declare_input<ImageFrame>(
-      "roi_image", "the RoI crop, RGB8, input_size a side (pose_to_bbox sends it for valid RoIs only)",
-      InputWiring::latest_before().optional());
-  roi_ = declare_input<msg::Roi>("roi", "the RoI's geometry; drives the node");
+  roi_ = declare_input<RoiFrame>("roi", "the RoI: its geometry and its crop, RGB8, input_size a side; drives the node");
   correspondences_ = declare_output<msg::Correspondences>(
-      "correspondences", "image pixels <-> object points from the network's codes; no pairs for an invalid RoI");
+      "correspondences", "image pixels <-> object points from the network's codes, with the frame's camera; no pairs "
+                         "for an invalid RoI");
 
   bind_param("model", &options_.model, "model card (.model.pbtxt) naming the ONNX network and its code book");
   bind_param("code_bits", &options_.code_bits,
@@ -59,50 +57,44 @@ Status ZebraPoseNode::open(Context& ctx) {
   return Status::Ok();
 }
 
-void ZebraPoseNode::emit_empty(ProcessContext& ctx, const std::string& why) {
+void ZebraPoseNode::emit_empty(ProcessContext& ctx, const RoiFrame& roi, const std::string& why) {
   if (++empty_ <= 3 || empty_ % 100 == 0) {
     ctx.log().warn("RoI at {} ns: no correspondences, {} ({} such RoIs so far)", ctx.stamp_ns(), why, empty_);
   }
   msg::Correspondences none;
-  none.mutable_header()->set_frame_id("camera");
+  none.mutable_header()->set_frame_id(frames::kCamera);
+  *none.mutable_camera() = roi.crop.camera;
   ctx.emit(correspondences_, std::move(none));
 }
 
 Status ZebraPoseNode::process(ProcessContext& ctx) {
   ++rois_;
-  const msg::Roi* roi = ctx.input(roi_);
-  if (!roi) return Status::Error("fired without a RoI");
-  if (!roi->valid()) {
-    emit_empty(ctx, "the RoI is invalid (" + roi->status() + ")");
-    return Status::Ok();
-  }
-  const ImageFrame* image = ctx.input(roi_image_);
-  const std::optional<int64_t> image_stamp = ctx.input_stamp_ns(roi_image_);
-  if (!image || *image_stamp != ctx.stamp_ns()) {
-    emit_empty(ctx, image ? "the latest roi_image is from " + std::to_string(*image_stamp) + " ns, not the RoI's time"
-                          : "no roi_image yet");
+  const RoiFrame& roi = *ctx.input(roi_);
+  if (!roi.geometry.valid()) {
+    emit_empty(ctx, roi, "the RoI is invalid (" + roi.geometry.status() + ")");
     return Status::Ok();
   }
 
-  surface_codes::RoiGeometry geometry;
-  Status status = surface_codes::RoiGeometry::from_msg(*roi, &geometry);
+  roi::RoiGeometry geometry;
+  Status status = roi::RoiGeometry::from_msg(roi.geometry, &geometry);
   const int input_size = card_.card.input_size();
   if (status.ok() && geometry.size != input_size) {
     status = StatusBuilder() << "RoI size " << geometry.size << " differs from the model's input_size " << input_size
                              << " (set pose_to_bbox's size to " << input_size << ")";
   }
   cv::Mat logits;
-  if (status.ok()) status = net_.run(image->pixels, &logits);
+  if (status.ok()) status = net_.run(roi.crop.pixels, &logits);
   std::vector<cv::Mat> channels;
   if (status.ok()) status = surface_codes::split_blob_channels(logits, &channels);
   if (!status.ok()) {
-    emit_empty(ctx, status.message());
+    emit_empty(ctx, roi, status.message());
     return status;
   }
   channels.resize(1 + decoded_bits_);  // the mask and the first (most significant) decoded_bits_ bits
 
   msg::Correspondences out;
-  out.mutable_header()->set_frame_id("camera");
+  out.mutable_header()->set_frame_id(frames::kCamera);
+  *out.mutable_camera() = roi.crop.camera;
   surface_codes::CodeMapDecodeOptions options;
   options.mask_threshold = static_cast<float>(options_.mask_threshold_logit);
   options.bit_threshold = 0.0f;

@@ -3,18 +3,11 @@
 // image, reads the object mask and the surface code bits from its output, and turns every mask cell whose code names
 // a non-empty class into one 2D-3D pair. A drop-in for render_codes, without ground truth.
 //
-//   inputs:  roi_image        pushflow::ImageFrame   the RoI crop, CV_8UC3 RGB, input_size x input_size
-//                                                    (pose_to_bbox.roi_image: the latest before the RoI)
-//            roi              msg::Roi               the RoI's geometry (pose_to_bbox.roi; drives the node)
+//   inputs:  roi              pushflow::RoiFrame     the RoI: geometry and crop (CV_8UC3 RGB, input_size x
+//                                                    input_size), e.g. pose_to_bbox.roi; drives the node
 //   outputs: correspondences  msg::Correspondences   image pixels (u, v) <-> object points (x, y, z), stamped with
-//                                                    the RoI's time, frame_id "camera"; no pairs when the RoI is
-//                                                    invalid or no roi_image of the RoI's time came
-//
-// Wiring. pose_to_bbox emits roi_image only for valid RoIs, always before the roi of the same firing. With roi EXACT
-// and roi_image LATEST_BEFORE (the declared wiring) the node fires once per roi: for a valid RoI the latest image is the RoI's own (the
-// node checks the stamps match); an invalid RoI fires at once with a stale or no image and is answered with no pairs.
-// An EXACT or NEAREST roi_image would drop invalid RoIs instead (no image ever comes for their stamp), so consumers
-// would not see them answered. roi_image is declared optional, so the first RoIs do not wait for a first image.
+//                                                    the RoI's time, frame_id "C", with the frame's camera (K, T_R_C,
+//                                                    T_W_C); no pairs when the RoI is invalid
 //
 // open() reads the model card (`model`, plugins/lib/model_card), checks its files, the fields a code network needs
 // (code_net_shape_from_card), the ONNX file's SHA-256 and the code book's levels, loads the network with OpenCV DNN
@@ -25,7 +18,6 @@
 //     name: "codes" plugin: "zebrapose"
 //     param { key: "model" value: "plugins/zebrapose/assets/zebrapose_small.model.pbtxt" }
 //     input { port: "roi" from: "roi.roi" }
-//     input { port: "roi_image" from: "roi.roi_image" }
 //   }
 
 #include "code_net.h"
@@ -58,8 +50,7 @@ class ZebraPoseNode : public Node {
   Status process(ProcessContext& ctx) override;
   Status close(Context& ctx) override;
 
-  InputPort<ImageFrame> roi_image_port() const { return roi_image_; }
-  InputPort<msg::Roi> roi_port() const { return roi_; }
+  InputPort<RoiFrame> roi_port() const { return roi_; }
   OutputPort<msg::Correspondences> correspondences_port() const { return correspondences_; }
 
   // After open(): the card, and the code book the bits are decoded with (truncated to the decoded bits).
@@ -69,10 +60,9 @@ class ZebraPoseNode : public Node {
 
  private:
   // Emits a set of correspondences without pairs (so consumers see every RoI answered) and logs why, sparingly.
-  void emit_empty(ProcessContext& ctx, const std::string& why);
+  void emit_empty(ProcessContext& ctx, const RoiFrame& roi, const std::string& why);
 
-  InputPort<ImageFrame> roi_image_;
-  InputPort<msg::Roi> roi_;
+  InputPort<RoiFrame> roi_;
   OutputPort<msg::Correspondences> correspondences_;
 
   Options options_;

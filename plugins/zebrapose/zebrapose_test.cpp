@@ -5,9 +5,8 @@
 #include "model_card/sha256.h"
 #include "model_card/testing/model_card_test_util.h"
 
-#include "surface_codes/roi_geometry.h"
+#include "roi/roi_geometry.h"
 
-#include <pushflow/runtime/input_aligner.h>
 #include <pushflow/testing/fake_process_context.h>
 
 #include <google/protobuf/io/coded_stream.h>
@@ -203,11 +202,13 @@ class ZebraPoseNodeTest : public ::testing::Test {
     ctx_.set_stamp_ns(kStamp);
     ctx_.set_param("model", asset("tiny.model.pbtxt"));
     // A 256-pixel RoI over the 240-pixel image square from (200, 60).
-    geometry_ = surface_codes::RoiGeometry::from_square(200.0, 60.0, 240.0, kInputSize);
+    geometry_ = roi::RoiGeometry::from_square(200.0, 60.0, 240.0, kInputSize);
     geometry_.to_msg(&roi_);
     roi_.mutable_header()->set_stamp_ns(kStamp);
     roi_.set_status("ok");
     image_.pixels = fixture_image();
+    image_.camera = camera_info_to_msg(640, 360, 260.0, 260.0, 320.0, 180.0, Eigen::Isometry3d::Identity(), kStamp);
+    EXPECT_TRUE(stamp_camera_pose(Eigen::Isometry3d::Identity(), kStamp, &image_.camera).ok());
   }
 
   Status open() {
@@ -222,9 +223,8 @@ class ZebraPoseNodeTest : public ::testing::Test {
     return node_.open(ctx_);
   }
 
-  const msg::Correspondences* fire(int64_t image_stamp_ns = kStamp) {
-    ctx_.set_input("roi", roi_, kStamp);
-    ctx_.set_input("roi_image", image_, image_stamp_ns);
+  const msg::Correspondences* fire() {
+    ctx_.set_input("roi", RoiFrame{roi_, image_}, kStamp);
     const Status status = node_.process(ctx_);
     EXPECT_TRUE(status.ok()) << status.message();
     return ctx_.last_output<msg::Correspondences>("correspondences");
@@ -233,17 +233,16 @@ class ZebraPoseNodeTest : public ::testing::Test {
   static constexpr int64_t kStamp = 2'000'000'000;
   ZebraPoseNode node_;
   FakeProcessContext ctx_{node_, "codes"};
-  surface_codes::RoiGeometry geometry_;
+  roi::RoiGeometry geometry_;
   msg::Roi roi_;
   ImageFrame image_;
 };
 
 TEST_F(ZebraPoseNodeTest, PortsAreThoseOfRenderCodesWithoutGroundTruth) {
   const NodeContract& c = node_.contract();
-  ASSERT_EQ(c.inputs.size(), 2u);
-  EXPECT_EQ(c.find_input("roi")->type.name, "pushflow.msg.Roi");
-  EXPECT_EQ(c.find_input("roi_image")->type.name, "pushflow.ImageFrame");
-  EXPECT_FALSE(c.find_input("roi_image")->required);  // LATEST_BEFORE: absent until the first valid RoI
+  ASSERT_EQ(c.inputs.size(), 1u);
+  EXPECT_EQ(c.find_input("roi")->type.name, "pushflow.RoiFrame");
+  EXPECT_EQ(c.find_input("roi")->wiring.policy, InputPolicy::kExact);
   ASSERT_EQ(c.outputs.size(), 1u);
   EXPECT_EQ(c.find_output("correspondences")->type.name, "pushflow.msg.Correspondences");
 }
@@ -253,7 +252,9 @@ TEST_F(ZebraPoseNodeTest, EveryPositiveMaskCellGivesOnePairInsideTheRoi) {
   const msg::Correspondences* out = fire();
   ASSERT_NE(out, nullptr);
   EXPECT_EQ(out->header().stamp_ns(), kStamp);
-  EXPECT_EQ(out->header().frame_id(), "camera");
+  EXPECT_EQ(out->header().frame_id(), "C");
+  EXPECT_EQ(out->camera().fx(), image_.camera.fx());  // the frame's camera travels with the pairs
+  EXPECT_TRUE(out->camera().has_t_w_c());
 
   // Expected from the torch output: cells with a positive mask logit and a non-empty 4-bit class. Cells within the
   // tolerance of a threshold may go either way.
@@ -322,29 +323,23 @@ TEST_F(ZebraPoseNodeTest, InvalidRoiGivesEmptyCorrespondences) {
   ASSERT_TRUE(open().ok());
   roi_.set_valid(false);
   roi_.set_status("predicted object is behind the camera");
-  ctx_.set_input("roi", roi_, kStamp);  // no roi_image: pose_to_bbox sends none for an invalid RoI
+  ImageFrame no_crop;
+  no_crop.camera = image_.camera;
+  ctx_.set_input("roi", RoiFrame{roi_, no_crop}, kStamp);  // an invalid RoI has no crop, only the camera
   ASSERT_TRUE(node_.process(ctx_).ok());
   const msg::Correspondences* out = ctx_.last_output<msg::Correspondences>("correspondences");
   ASSERT_NE(out, nullptr);
   EXPECT_EQ(out->pair_size(), 0);
   EXPECT_EQ(out->header().stamp_ns(), kStamp);
-  EXPECT_EQ(out->header().frame_id(), "camera");
+  EXPECT_EQ(out->header().frame_id(), "C");
+  EXPECT_EQ(out->camera().fx(), image_.camera.fx());
   EXPECT_NE(ctx_.log_text().find("behind the camera"), std::string::npos);
-}
-
-TEST_F(ZebraPoseNodeTest, AStaleRoiImageGivesEmptyCorrespondences) {
-  ASSERT_TRUE(open().ok());
-  const msg::Correspondences* out = fire(kStamp - 66'000'000);  // the image of an earlier RoI, held by LATEST_BEFORE
-  ASSERT_NE(out, nullptr);
-  EXPECT_EQ(out->pair_size(), 0);
-  EXPECT_NE(ctx_.log_text().find("not the RoI's time"), std::string::npos);
 }
 
 TEST_F(ZebraPoseNodeTest, ARoiImageOfAnotherSizeIsAnError) {
   ASSERT_TRUE(open().ok());
   image_.pixels = cv::Mat(128, 128, CV_8UC3, cv::Scalar(0));
-  ctx_.set_input("roi", roi_, kStamp);
-  ctx_.set_input("roi_image", image_, kStamp);
+  ctx_.set_input("roi", RoiFrame{roi_, image_}, kStamp);
   const Status status = node_.process(ctx_);
   EXPECT_FALSE(status.ok());
   EXPECT_NE(status.message().find("input_size"), std::string::npos) << status.message();
@@ -358,52 +353,6 @@ TEST_F(ZebraPoseNodeTest, CloseSummarisesTheRun) {
   fire();
   ASSERT_TRUE(node_.close(ctx_).ok());
   EXPECT_NE(ctx_.log_text().find("1 RoIs, 0 without correspondences"), std::string::npos) << ctx_.log_text();
-}
-
-// ---------------------------------------------------------------------------------------------------------------
-// The wiring the README recommends, under the executor's input aligner: pose_to_bbox sends roi_image (valid RoIs
-// only) and then roi, both at the frame's stamp.
-
-// The stamps of roi_image in each firing over three frames: valid, invalid (no image), valid. -1: no image.
-std::vector<std::pair<int64_t, int64_t>> firings_over_three_frames(graph::Policy image_policy) {
-  using runtime::InputAligner;
-  ZebraPoseNode node;
-  std::vector<InputAligner::InputConfig> inputs(2);
-  for (int i = 0; i < 2; ++i) {
-    inputs[i].name = node.contract().inputs[i].name;
-    inputs[i].connected = true;
-    inputs[i].required = node.contract().inputs[i].required;
-    inputs[i].type = node.contract().inputs[i].type;
-  }
-  const int image = node.roi_image_port().index(), roi = node.roi_port().index();
-  inputs[image].policy = image_policy;
-  InputAligner aligner(inputs);
-  auto packet = [](int64_t t) { return Packet{t, t, std::make_shared<const int>(0)}; };
-  std::vector<std::pair<int64_t, int64_t>> fired;
-  auto push = [&](int input, int64_t t) {
-    aligner.push(input, packet(t), t, t);
-    for (runtime::Firing f; aligner.try_take(&f);) {
-      fired.emplace_back(f.stamp_ns, f.inputs[image].data ? f.inputs[image].stamp_ns : -1);
-    }
-  };
-  push(roi, 100);  // invalid, before any image
-  push(image, 200);
-  push(roi, 200);
-  push(roi, 300);  // invalid: no image
-  push(image, 400);
-  push(roi, 400);
-  return fired;
-}
-
-TEST(Wiring, LatestBeforeRoiImageFiresOncePerRoi) {
-  const std::vector<std::pair<int64_t, int64_t>> expected = {{100, -1}, {200, 200}, {300, 200}, {400, 400}};
-  EXPECT_EQ(firings_over_three_frames(graph::LATEST_BEFORE), expected);
-}
-
-TEST(Wiring, ExactOrNearestRoiImageWouldDropTheInvalidRois) {
-  const std::vector<std::pair<int64_t, int64_t>> expected = {{200, 200}, {400, 400}};
-  EXPECT_EQ(firings_over_three_frames(graph::EXACT), expected);
-  EXPECT_EQ(firings_over_three_frames(graph::NEAREST), expected);
 }
 
 // ---------------------------------------------------------------------------------------------------------------

@@ -1,18 +1,18 @@
-// libFuzzer harness: the project's PLY reader, surface_codes::read_ply_mesh (ASCII and binary little-endian; also
+// libFuzzer harness: the project's PLY reader, object_model::read_ply_mesh (ASCII and binary little-endian; also
 // behind pose_metrics::read_ply). Whatever the bytes, it returns a Status; an accepted mesh has vertices, triangles
 // and only indices in range, and pose_metrics::write_ply of it reads back with the same triangles.
 #include "fuzz_util.h"
 
 #include <pose_metrics/ply_model.h>
-#include <surface_codes/triangle_mesh.h>
+#include <object_model/triangle_mesh.h>
 
 #include <cmath>
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   const std::string& path = pushflow::fuzz::write_scratch(data, size, ".ply");
 
-  pushflow::surface_codes::TriangleMesh mesh;
-  const pushflow::Status status = pushflow::surface_codes::read_ply_mesh(path, 0.001, &mesh);
+  pushflow::object_model::TriangleMesh mesh;
+  const pushflow::Status status = pushflow::object_model::read_ply_mesh(path, 0.001, &mesh);
   if (!status.ok()) {
     PUSHFLOW_FUZZ_CHECK(!status.message().empty());
     return 0;

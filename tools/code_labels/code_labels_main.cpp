@@ -16,9 +16,9 @@
 #include "surface_codes/code_book.h"
 #include "surface_codes/code_map.h"
 #include "surface_codes/code_map_renderer.h"
-#include "surface_codes/message_geometry.h"
-#include "surface_codes/roi_geometry.h"
-#include "surface_codes/triangle_mesh.h"
+#include "camera/pinhole_camera.h"
+#include "roi/roi_geometry.h"
+#include "object_model/triangle_mesh.h"
 
 #include <opencv2/imgcodecs.hpp>
 #include <tool_cli.h>
@@ -89,13 +89,13 @@ std::string six_digits(int n) {
 
 // The label image of one view: one ray per pixel centre over the whole frame.
 cv::Mat label_image(const pushflow::surface_codes::CodeMapRenderer& renderer, const pushflow::pose_metrics::GtPose& gt,
-                    const pushflow::surface_codes::PinholeCamera& camera, const cv::Mat& visible) {
+                    const pushflow::camera::PinholeCamera& camera, const cv::Mat& visible) {
   Eigen::Isometry3d T_C_O = Eigen::Isometry3d::Identity();
   T_C_O.linear() = gt.R;
   T_C_O.translation() = 0.001 * gt.t_mm;
   const int side = std::max(camera.width, camera.height);
   // A square "RoI" at one image pixel per cell whose cell (c, r) is image pixel (c, r).
-  const auto whole = pushflow::surface_codes::RoiGeometry::from_square(-0.5, -0.5, side, side);
+  const auto whole = pushflow::roi::RoiGeometry::from_square(-0.5, -0.5, side, side);
   const cv::Mat classes = renderer.render(T_C_O, camera, whole, side).class_map;
   cv::Mat label(camera.height, camera.width, CV_8UC3, cv::Scalar::all(0));
   for (int r = 0; r < camera.height; ++r) {
@@ -110,7 +110,7 @@ cv::Mat label_image(const pushflow::surface_codes::CodeMapRenderer& renderer, co
 }
 
 Status label_scene(const fs::path& scene_dir, const pushflow::surface_codes::CodeMapRenderer& renderer,
-                   const pushflow::surface_codes::PinholeCamera& camera, bool overwrite, int* written, int* skipped) {
+                   const pushflow::camera::PinholeCamera& camera, bool overwrite, int* written, int* skipped) {
   std::vector<pushflow::pose_metrics::GtPose> poses;
   PF_RETURN_IF_ERROR(pushflow::pose_metrics::read_scene_gt((scene_dir / "scene_gt.json").string(), &poses));
   fs::create_directories(scene_dir / "code");
@@ -138,12 +138,12 @@ Status run(const Arguments& args) {
   const fs::path dataset(args.dataset);
   pushflow::pose_metrics::BopCamera bop_camera;
   PF_RETURN_IF_ERROR(pushflow::pose_metrics::read_bop_camera((dataset / "camera.json").string(), &bop_camera));
-  const pushflow::surface_codes::PinholeCamera camera{bop_camera.fx, bop_camera.fy, bop_camera.cx,
+  const pushflow::camera::PinholeCamera camera{bop_camera.fx, bop_camera.fy, bop_camera.cx,
                                             bop_camera.cy, bop_camera.width, bop_camera.height};
   PF_CHECK(camera.fx > 0 && camera.fy > 0) << "'" << (dataset / "camera.json").string() << "': bad focal lengths";
   const std::string model = args.model.empty() ? (dataset / "models" / "obj_000001.ply").string() : args.model;
-  pushflow::surface_codes::TriangleMesh mesh;
-  PF_RETURN_IF_ERROR(pushflow::surface_codes::read_ply_mesh(model, 0.001, &mesh));
+  pushflow::object_model::TriangleMesh mesh;
+  PF_RETURN_IF_ERROR(pushflow::object_model::read_ply_mesh(model, 0.001, &mesh));
   pushflow::surface_codes::CodeBook book;
   std::string codes_path;
   PF_RETURN_IF_ERROR(pushflow::resolve_path(args.codes, &codes_path));

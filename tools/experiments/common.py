@@ -2,7 +2,7 @@
 JSON a run leaves (end reason, the metrics nodes record, per-node compute histograms), pooling trials, and writing
 table.md / results.json.
 
-A trial is one `pushflow run GRAPH --set executor.seed=S [--set world.goal=G --set mppi.goal=G] --profile P.json`:
+A trial is one `pushflow run GRAPH --set executor.seed=S [--set world.goal=G] --profile P.json`:
 the same seeds and settings that `pushflow run GRAPH --trials N --set executor.seed=S0` uses for its trials, one
 process per trial so that each trial leaves its own profile (and pictures).
 """
@@ -63,7 +63,7 @@ class Trial:
     def goal_sets(self):
         if not self.goal:
             return []
-        return [f"world.goal={self.goal}", f"mppi.goal={self.goal}"]
+        return [f"world.goal={self.goal}"]
 
     def command(self, pushflow="build/release/bin/pushflow", with_profile=True):
         args = [pushflow, "run", self.graph, "--set", f"executor.seed={self.seed}"]

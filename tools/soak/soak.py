@@ -6,7 +6,7 @@ The graphs are graphs/soak_vision.pbtxt (camera edge, the zebrapose CNN reads th
 graphs/soak_mocap.pbtxt (motion-capture edge into the state estimator). Each graph's experiment sweeps (goal x
 `fault.fault` preset) give its combinations; trial i runs combination i mod (number of combinations, both graphs
 interleaved) on seed SEED + i, so every trial has its own initial conditions and its own fault pattern. A trial is
-one `pushflow run GRAPH --set executor.seed=S --set world.goal=G --set mppi.goal=G --set fault.fault=K --profile P`
+one `pushflow run GRAPH --set executor.seed=S --set world.goal=G --set fault.fault=K --profile P`
 in its own process group, and it passes when:
 
   finished   exit code 0 within --timeout-s of wall time (else: crash, a signal or an error exit; or hang, killed)
@@ -100,7 +100,7 @@ def fault_edges(profile):
 
 def run_trial(t, args, env, bound_s):
     cmd = [args.pushflow, "run", t["graph"], "--quiet", "--set", f"executor.seed={t['seed']}",
-           "--set", f"world.goal={t['goal']}", "--set", f"mppi.goal={t['goal']}", "--set", f"fault.fault={t['fault']}",
+           "--set", f"world.goal={t['goal']}", "--set", f"fault.fault={t['fault']}",
            "--profile", t["profile"]]
     if args.duration:
         cmd += ["--duration", str(args.duration)]

@@ -9,7 +9,7 @@
 #include "surface_codes/code_book.h"
 #include "surface_codes/code_builder.h"
 #include "surface_codes/surface_sampling.h"
-#include "surface_codes/triangle_mesh.h"
+#include "object_model/triangle_mesh.h"
 
 #include <tool_cli.h>
 
@@ -63,8 +63,8 @@ int main(int argc, char** argv) {
   Arguments args;
   if (const int rc = parse_arguments(argc, argv, &args); rc >= 0) return rc;
 
-  pushflow::surface_codes::TriangleMesh mesh;
-  pushflow::Status status = pushflow::surface_codes::read_ply_mesh(args.mesh_path, args.metres_per_unit, &mesh);
+  pushflow::object_model::TriangleMesh mesh;
+  pushflow::Status status = pushflow::object_model::read_ply_mesh(args.mesh_path, args.metres_per_unit, &mesh);
   if (!status.ok()) {
     std::fprintf(stderr, "pushflow-surface-codes: %s\n", status.message().c_str());
     return 1;

@@ -1,4 +1,4 @@
-"""RoI crops and their code-map targets, with the geometry of pose_to_bbox and surface_codes/roi_geometry.h:
+"""RoI crops and their code-map targets, with the geometry of pose_to_bbox and roi/roi_geometry.h:
 
     image pixel = (x0, y0) + roi pixel * scale,  (x0, y0) the image position of the centre of RoI pixel (0, 0)
 

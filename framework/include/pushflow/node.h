@@ -107,8 +107,8 @@ struct ParamSpec {
 };
 
 // How an input is matched against the firing time; the policies of proto/pushflow/graph.proto (Policy).
-enum class InputPolicy { kExact, kNearest, kLatestBefore, kWaitUntil };
-const char* to_string(InputPolicy policy);  // "EXACT", "NEAREST", "LATEST_BEFORE", "WAIT_UNTIL"
+enum class InputPolicy { kExact, kNearest, kLatestBefore, kWaitUntil, kAny };
+const char* to_string(InputPolicy policy);  // "EXACT", "NEAREST", "LATEST_BEFORE", "WAIT_UNTIL", "ANY"
 
 // The default wiring of an input port: what a graph gets when its `input { port: ... from: ... }` says nothing
 // else. Build one with the named constructors, e.g. InputWiring::latest_before().interpolated().optional().
@@ -130,6 +130,9 @@ struct InputWiring {
   }
   // A packet valid at its own stamp (a prediction): used once, by the first firing at or after it.
   static InputWiring wait_until() { return with(InputPolicy::kWaitUntil); }
+  // Every packet of this input fires the node on its own, as does every packet of the node's other ANY inputs (a
+  // merge); in such a firing the other ANY inputs are absent.
+  static InputWiring any() { return with(InputPolicy::kAny); }
 
   InputWiring interpolated() const {
     InputWiring w = *this;

@@ -12,6 +12,7 @@
 //
 // Planar helpers (PlanarPose, wrap_angle, yaw_of) are in pushflow/planar_pose.h, included here.
 
+#include <pushflow/frames.h>
 #include <pushflow/messages.pb.h>
 #include <pushflow/planar_pose.h>
 #include <pushflow/status.h>
@@ -107,15 +108,32 @@ inline msg::CameraInfo camera_info_to_msg(int width_px, int height_px, double fx
                                           const Eigen::Isometry3d& T_R_C, int64_t stamp_ns) {
   msg::CameraInfo info;
   info.mutable_header()->set_stamp_ns(stamp_ns);
-  info.mutable_header()->set_frame_id("C");
+  info.mutable_header()->set_frame_id(frames::kCamera);
   info.set_width(static_cast<uint32_t>(width_px));
   info.set_height(static_cast<uint32_t>(height_px));
   info.set_fx(fx);
   info.set_fy(fy);
   info.set_cx(cx);
   info.set_cy(cy);
-  *info.mutable_t_r_c() = pose_to_msg(T_R_C, stamp_ns, "R", "C");
+  *info.mutable_t_r_c() = pose_to_msg(T_R_C, stamp_ns, frames::kRobot, frames::kCamera);
   return info;
+}
+
+// Stamps the camera's world pose into a frame's camera: T_W_C = T_W_R T_R_C at `stamp_ns`, the frame's time.
+// `info` must hold a valid T_R_C (checked; the error names it).
+inline Status stamp_camera_pose(const Eigen::Isometry3d& T_W_R, int64_t stamp_ns, msg::CameraInfo* info) {
+  Eigen::Isometry3d T_R_C;
+  PF_RETURN_IF_ERROR(pose_from_msg(info->t_r_c(), "camera T_R_C", &T_R_C));
+  *info->mutable_t_w_c() = pose_to_msg(T_W_R * T_R_C, stamp_ns, frames::kWorld, frames::kCamera);
+  return Status::Ok();
+}
+
+// The camera's world pose T_W_C of a frame. An error when the frame has none (its source does not know the robot's
+// pose: stamp it with the camera_pose plugin) or when it is malformed.
+inline Status camera_pose_from_msg(const msg::CameraInfo& info, Eigen::Isometry3d* T_W_C) {
+  PF_CHECK(info.has_t_w_c()) << "the frame has no camera pose T_W_C: its source does not know the robot's pose; "
+                             << "stamp it with the camera_pose plugin (robot_pose -> T_W_C)";
+  return pose_from_msg(info.t_w_c(), "camera T_W_C", T_W_C);
 }
 
 }  // namespace pushflow

@@ -38,6 +38,7 @@ InputAligner::InputAligner(std::vector<InputConfig> inputs, int64_t min_period_n
         case graph::WAIT_UNTIL: wait_until_.push_back(static_cast<int>(i)); break;
         case graph::LATEST_BEFORE: latest_before_.push_back(static_cast<int>(i)); break;
         case graph::NEAREST: nearest_.push_back(static_cast<int>(i)); break;
+        case graph::ANY: merged_.push_back(static_cast<int>(i)); break;
         default: break;
       }
     }
@@ -84,6 +85,7 @@ void InputAligner::drop_front(Input& in, DropReason reason) {
 
 void InputAligner::drop_driver_heads(DropReason reason) {
   for (int d : drivers_) drop_front(inputs_[d], reason);
+  if (merged_head_ >= 0) drop_front(inputs_[merged_head_], reason);
 }
 
 void InputAligner::take_latest(Firing* out) {
@@ -121,6 +123,22 @@ InputAligner::Stage InputAligner::align_exact(int64_t* t) {
     aligned = aligned && in.queue.front().packet.stamp_ns == *t;
   }
   return aligned ? Stage::kPass : Stage::kRetry;
+}
+
+// Stage 1 for a node with ANY inputs (a merge): the firing is for the oldest head among them. Contract: on kPass,
+// *t is that head's stamp and merged_head_ its input (the one packet this firing consumes); kWait when every ANY
+// queue is empty.
+InputAligner::Stage InputAligner::take_merged(int64_t* t) {
+  merged_head_ = -1;
+  for (int m : merged_) {
+    const Input& in = inputs_[m];
+    if (in.queue.empty()) continue;
+    if (merged_head_ < 0 || in.queue.front().packet.stamp_ns < *t) {
+      merged_head_ = m;
+      *t = in.queue.front().packet.stamp_ns;
+    }
+  }
+  return merged_head_ < 0 ? Stage::kWait : Stage::kPass;
 }
 
 // The node's max_rate_hz. Contract: kPass unless t comes too soon after the last firing (with 5 % slack for jitter);
@@ -220,14 +238,15 @@ void InputAligner::consume(int64_t t, Firing* out) {
   };
   for (int d : drivers_) take_head(d);
   for (int w : wait_until_) take_head(w);
-  out->lineage_ns = out->inputs[drivers_.front()].lineage_ns;
+  if (merged_head_ >= 0) take_head(merged_head_);
+  out->lineage_ns = out->inputs[drivers_.empty() ? merged_head_ : drivers_.front()].lineage_ns;
 }
 
 bool InputAligner::try_take(Firing* out) {
-  if (drivers_.empty()) return false;
+  if (drivers_.empty() && merged_.empty()) return false;
   for (;;) {
-    int64_t t;
-    Stage stage = align_exact(&t);
+    int64_t t = INT64_MIN;
+    Stage stage = drivers_.empty() ? take_merged(&t) : align_exact(&t);
     if (stage == Stage::kPass) stage = limit_rate(t);
     if (stage == Stage::kPass) stage = gate_wait_until(t);
     if (stage == Stage::kPass) {

@@ -89,6 +89,7 @@ graph::Policy to_graph_policy(InputPolicy p) {
     case InputPolicy::kNearest: return graph::NEAREST;
     case InputPolicy::kLatestBefore: return graph::LATEST_BEFORE;
     case InputPolicy::kWaitUntil: return graph::WAIT_UNTIL;
+    case InputPolicy::kAny: return graph::ANY;
   }
   return graph::EXACT;
 }
@@ -175,7 +176,7 @@ void resolve_input(const graph::Input& in, const SourceLocation& where, const Gr
 // The static part of "an input policy that can never fire".
 void check_policies(int self, ResolvedNode* rn, Problems* problems) {
   const NodeContract& c = rn->contract();
-  bool any_connected = false, any_exact = false;
+  bool any_connected = false, any_exact = false, any_merge = false, any_wait_until = false;
   for (size_t i = 0; i < rn->inputs.size(); ++i) {
     const ResolvedInput& ri = rn->inputs[i];
     if (!ri.connected) continue;
@@ -183,6 +184,8 @@ void check_policies(int self, ResolvedNode* rn, Problems* problems) {
     const graph::Input& s = ri.spec;
     const std::string port = "input '" + c.inputs[i].name + "': ";
     if (s.policy() == graph::EXACT) any_exact = true;
+    if (s.policy() == graph::ANY) any_merge = true;
+    if (s.policy() == graph::WAIT_UNTIL) any_wait_until = true;
     if (s.policy() == graph::EXACT && self == ri.from_node) {
       problems->add(ri.location, rn->name) << port << "comes from the node's own output " << s.from()
                                            << " with policy EXACT: the node would need its own output to fire, so "
@@ -202,6 +205,10 @@ void check_policies(int self, ResolvedNode* rn, Problems* problems) {
     if (s.queue().capacity() > kMaxQueueCapacity)
       problems->add(ri.location, rn->name) << port << "queue capacity " << s.queue().capacity() << " is out of range [1, "
                                            << kMaxQueueCapacity << "]";
+    if (s.policy() == graph::ANY && self == ri.from_node) {
+      problems->add(ri.location, rn->name) << port << "comes from the node's own output " << s.from()
+                                           << " with policy ANY: each of its own outputs would fire it again";
+    }
     if (c.is_source && s.policy() != graph::EXACT && s.policy() != graph::LATEST_BEFORE)
       problems->add(ri.location, rn->name) << port << "is an input of a source node, which samples its inputs "
                                               "(latest arrived) at each tick: policy "
@@ -210,9 +217,13 @@ void check_policies(int self, ResolvedNode* rn, Problems* problems) {
   if (c.is_source) return;
   if (!any_connected) {
     problems->add(rn->location, rn->name) << "has no connected input and is not a source, so it can never fire";
-  } else if (!any_exact) {
-    problems->add(rn->location, rn->name) << "can never fire: a node fires at the timestamps of its EXACT inputs, and "
-                                             "none of its connected inputs is EXACT";
+  } else if (any_merge && (any_exact || any_wait_until)) {
+    problems->add(rn->location, rn->name) << "mixes policy ANY (every packet fires the node on its own) with "
+                                          << (any_exact ? "EXACT" : "WAIT_UNTIL")
+                                          << " inputs (the node fires when they align): use one or the other";
+  } else if (!any_exact && !any_merge) {
+    problems->add(rn->location, rn->name) << "can never fire: a node fires at the timestamps of its EXACT or ANY "
+                                             "inputs, and none of its connected inputs is either";
   }
 }
 

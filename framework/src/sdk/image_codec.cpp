@@ -1,25 +1,22 @@
-// ImageFrame <-> msg::Image bytes, for recording and replay.
+// ImageFrame <-> msg::Image and RoiFrame <-> msg::RoiFrame bytes, for recording and replay.
 #include <pushflow/image.h>
 
 #include <cstdint>
 #include <cstring>
 
 namespace pushflow {
+namespace {
 
-bool PortTraits<ImageFrame>::encode(const ImageFrame& v, std::string* bytes) {
-  msg::Image m;
-  m.set_width(static_cast<uint32_t>(v.pixels.cols));
-  m.set_height(static_cast<uint32_t>(v.pixels.rows));
-  m.set_cv_type(v.pixels.type());
+void image_to_msg(const ImageFrame& v, msg::Image* m) {
+  m->set_width(static_cast<uint32_t>(v.pixels.cols));
+  m->set_height(static_cast<uint32_t>(v.pixels.rows));
+  m->set_cv_type(v.pixels.type());
   const cv::Mat contiguous = v.pixels.isContinuous() ? v.pixels : v.pixels.clone();
-  m.set_data(contiguous.data, contiguous.total() * contiguous.elemSize());
-  *m.mutable_camera() = v.camera;
-  return m.SerializeToString(bytes);
+  m->set_data(contiguous.data, contiguous.total() * contiguous.elemSize());
+  *m->mutable_camera() = v.camera;
 }
 
-bool PortTraits<ImageFrame>::decode(const std::string& bytes, ImageFrame* v) {
-  msg::Image m;
-  if (!m.ParseFromString(bytes)) return false;
+bool image_from_msg(const msg::Image& m, ImageFrame* v) {
   const int rows = static_cast<int>(m.height()), cols = static_cast<int>(m.width());
   const int type = m.cv_type();
   if (rows < 0 || cols < 0 || type < 0 || type != CV_MAT_TYPE(type) || CV_MAT_DEPTH(type) > CV_16F) return false;
@@ -32,6 +29,33 @@ bool PortTraits<ImageFrame>::decode(const std::string& bytes, ImageFrame* v) {
   if (!m.data().empty()) std::memcpy(pixels.data, m.data().data(), m.data().size());
   v->pixels = pixels;
   v->camera = m.camera();
+  return true;
+}
+
+}  // namespace
+
+bool PortTraits<ImageFrame>::encode(const ImageFrame& v, std::string* bytes) {
+  msg::Image m;
+  image_to_msg(v, &m);
+  return m.SerializeToString(bytes);
+}
+
+bool PortTraits<ImageFrame>::decode(const std::string& bytes, ImageFrame* v) {
+  msg::Image m;
+  return m.ParseFromString(bytes) && image_from_msg(m, v);
+}
+
+bool PortTraits<RoiFrame>::encode(const RoiFrame& v, std::string* bytes) {
+  msg::RoiFrame m;
+  *m.mutable_roi() = v.geometry;
+  image_to_msg(v.crop, m.mutable_crop());
+  return m.SerializeToString(bytes);
+}
+
+bool PortTraits<RoiFrame>::decode(const std::string& bytes, RoiFrame* v) {
+  msg::RoiFrame m;
+  if (!m.ParseFromString(bytes) || !image_from_msg(m.crop(), &v->crop)) return false;
+  v->geometry = m.roi();
   return true;
 }
 

@@ -22,6 +22,7 @@ const char* to_string(InputPolicy policy) {
     case InputPolicy::kNearest: return "NEAREST";
     case InputPolicy::kLatestBefore: return "LATEST_BEFORE";
     case InputPolicy::kWaitUntil: return "WAIT_UNTIL";
+    case InputPolicy::kAny: return "ANY";
   }
   return "?";
 }

@@ -7,7 +7,7 @@ add_library(pushflow_pnp_solver STATIC
   pnp_ransac.cpp)
 add_library(pushflow::pnp_solver ALIAS pushflow_pnp_solver)
 target_include_directories(pushflow_pnp_solver PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(pushflow_pnp_solver PUBLIC Eigen3::Eigen PRIVATE pushflow_warnings)
+target_link_libraries(pushflow_pnp_solver PUBLIC Eigen3::Eigen pushflow::camera PRIVATE pushflow_warnings)
 
 pushflow_add_test(NAME pnp_solver_test SOURCES pnp_solver_test.cpp LIBS pushflow_pnp_solver)
 

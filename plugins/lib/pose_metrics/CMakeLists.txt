@@ -12,6 +12,6 @@ add_library(pushflow_pose_metrics STATIC
 add_library(pushflow::pose_metrics ALIAS pushflow_pose_metrics)
 target_include_directories(pushflow_pose_metrics PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(pushflow_pose_metrics PUBLIC pushflow::sdk Eigen3::Eigen protobuf::libprotobuf
-  PRIVATE pushflow_surface_codes pushflow_warnings)
+  PRIVATE pushflow_object_model pushflow_warnings)
 
 pushflow_add_test(NAME pose_metrics_test SOURCES pose_metrics_test.cpp LIBS pushflow_pose_metrics)

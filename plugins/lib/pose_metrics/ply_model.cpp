@@ -1,6 +1,6 @@
 #include "pose_metrics/ply_model.h"
 
-#include <surface_codes/triangle_mesh.h>
+#include <object_model/triangle_mesh.h>
 
 #include <fstream>
 #include <utility>
@@ -8,8 +8,8 @@
 namespace pushflow::pose_metrics {
 
 Status read_ply(const std::string& path, PlyModel* model) {
-  surface_codes::TriangleMesh mesh;
-  PF_RETURN_IF_ERROR(surface_codes::read_ply_mesh(path, /*metres_per_unit=*/1.0, &mesh));  // keeps the file's units
+  object_model::TriangleMesh mesh;
+  PF_RETURN_IF_ERROR(object_model::read_ply_mesh(path, /*metres_per_unit=*/1.0, &mesh));  // keeps the file's units
   model->vertices = std::move(mesh.vertices_m);
   model->triangles = std::move(mesh.triangles);
   return Status::Ok();

@@ -20,12 +20,9 @@ add_library(pushflow_sim STATIC
 add_library(pushflow::sim ALIAS pushflow_sim)
 target_include_directories(pushflow_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(pushflow_sim
-  PUBLIC pushflow::sdk Eigen3::Eigen opencv_core opencv_imgproc
+  PUBLIC pushflow::sdk pushflow::camera Eigen3::Eigen opencv_core opencv_imgproc
   PRIVATE ${MUJOCO_LIBRARY} ${OSMESA_LIBRARY} ${CMAKE_DL_LIBS} opencv_imgcodecs pushflow_warnings)
 
-# Regenerates plugins/assets/{box_texture.png, obj_000001.ply}, or makes them for a box of another size.
-add_executable(make_box_assets tools/make_box_assets.cpp)
-target_link_libraries(make_box_assets PRIVATE pushflow_sim opencv_imgcodecs pushflow_tool_cli pushflow_warnings)
 
 pushflow_add_test(NAME sim_box_model_test SOURCES test/box_model_test.cpp LIBS pushflow_sim opencv_imgcodecs)
 pushflow_add_test(NAME sim_push_world_test SOURCES test/push_world_test.cpp LIBS pushflow_sim ${MUJOCO_LIBRARY})

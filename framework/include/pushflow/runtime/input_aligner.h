@@ -108,6 +108,7 @@ class InputAligner {
     kRetry,  // packets were dropped; start again with a new t
   };
   Stage align_exact(int64_t* t);
+  Stage take_merged(int64_t* t);
   Stage limit_rate(int64_t t);
   Stage gate_wait_until(int64_t t);
   Stage sample_latest_before(int64_t t, std::vector<Packet>* sampled);
@@ -120,6 +121,8 @@ class InputAligner {
 
   std::vector<Input> inputs_;
   std::vector<int> drivers_, wait_until_, latest_before_, nearest_;
+  std::vector<int> merged_;  // ANY inputs
+  int merged_head_ = -1;     // the ANY input the firing being aligned consumes; -1: none
   int64_t min_period_ns_;
   int64_t last_fired_ns_ = INT64_MIN;
 };

@@ -16,7 +16,7 @@ struct CameraRenderer::Impl {
   std::vector<unsigned char> gl_buffer;  // OSMesa's window-system buffer; MuJoCo draws into its own offscreen FBO
   int width = 0, height = 0;  // the image delivered
   int render_height = 0;      // the rows drawn: height, or more or fewer when fx != fy (square pixels)
-  CameraIntrinsics k;
+  camera::PinholeCamera k;
   const mjModel* model = nullptr;
   int box_geom = -1, floor_geom = -1;
   mjvScene scene;
@@ -119,8 +119,8 @@ Status CameraRenderer::create(const PushWorld& world, std::unique_ptr<CameraRend
       << "cannot load OSMesa (libOSMesa.so.8) into the global symbol scope: " << dlerror();
   auto impl = std::make_unique<Impl>();
   impl->k = world.intrinsics();
-  impl->width = impl->k.width_px;
-  impl->height = impl->k.height_px;
+  impl->width = impl->k.width;
+  impl->height = impl->k.height;
   impl->render_height = world.config().camera.render_height_px();
   impl->model = world.mujoco_model();
   impl->box_geom = world.box_visual_geom_id();

@@ -91,12 +91,6 @@ const char* to_string(EpisodePhase phase) {
   return "?";
 }
 
-Eigen::Matrix3d CameraIntrinsics::K() const {
-  Eigen::Matrix3d K;
-  K << fx, 0, cx, 0, fy, cy, 0, 0, 1;
-  return K;
-}
-
 namespace {
 
 // MuJoCo reports a texture it cannot decode by a line of the XML it was given; this names the file and why.
@@ -393,10 +387,10 @@ Eigen::Isometry3d PushWorld::T_R_C() const {
   return T;
 }
 
-CameraIntrinsics PushWorld::intrinsics() const {
-  CameraIntrinsics k;
-  k.width_px = config_.camera.width_px;
-  k.height_px = config_.camera.height_px;
+camera::PinholeCamera PushWorld::intrinsics() const {
+  camera::PinholeCamera k;
+  k.width = config_.camera.width_px;
+  k.height = config_.camera.height_px;
   const Eigen::Vector4d f = config_.camera.intrinsics_px();
   k.fx = f[0];
   k.fy = f[1];

@@ -86,14 +86,14 @@ class NonSquarePixelCameraRendererTest : public CameraRendererTest {
 TEST_F(CameraRendererTest, BoxMaskMatchesProjectedCornersOverRandomPoses) { expect_mask_matches_projected_corners(); }
 
 TEST_F(OffCentreCameraRendererTest, BoxMaskMatchesProjectedCornersThroughFullK) {
-  const CameraIntrinsics k = world_->intrinsics();
+  const camera::PinholeCamera k = world_->intrinsics();
   EXPECT_NEAR(k.cx, 315.861, 1e-9);
   EXPECT_NEAR(k.cy, 181.854, 1e-9);
   expect_mask_matches_projected_corners();
 }
 
 TEST_F(NonSquarePixelCameraRendererTest, BoxMaskMatchesProjectedCornersThroughFullK) {
-  const CameraIntrinsics k = world_->intrinsics();
+  const camera::PinholeCamera k = world_->intrinsics();
   EXPECT_DOUBLE_EQ(k.fx, 300.0);
   EXPECT_DOUBLE_EQ(k.fy, 250.0);
   RenderedFrame frame;
@@ -106,7 +106,7 @@ TEST_F(NonSquarePixelCameraRendererTest, BoxMaskMatchesProjectedCornersThroughFu
 }
 
 void CameraRendererTest::expect_mask_matches_projected_corners(double min_iou) {
-  const CameraIntrinsics k = world_->intrinsics();
+  const camera::PinholeCamera k = world_->intrinsics();
   const Eigen::Vector3d half = world_->config().box.size_m / 2;
   // The bumper's top front edge: the box must be seen above it, i.e. not occluded.
   const double bumper_row = project(world_->T_W_R() * Eigen::Vector3d(0.495, 0, 0.30)).y();
@@ -129,7 +129,7 @@ void CameraRendererTest::expect_mask_matches_projected_corners(double min_iou) {
       const Eigen::Vector3d c_O((corner & 1 ? 1 : -1) * half.x(), (corner & 2 ? 1 : -1) * half.y(),
                                 (corner & 4 ? 1 : -1) * half.z());
       const Eigen::Vector3d uvz = project(world_->T_W_O() * c_O);
-      in_view = in_view && uvz.z() > 0.1 && uvz.x() > 2 && uvz.x() < k.width_px - 2 && uvz.y() > 2 &&
+      in_view = in_view && uvz.z() > 0.1 && uvz.x() > 2 && uvz.x() < k.width - 2 && uvz.y() > 2 &&
                 uvz.y() < bumper_row - 2;
       u0 = std::min(u0, uvz.x()), u1 = std::max(u1, uvz.x());
       v0 = std::min(v0, uvz.y()), v1 = std::max(v1, uvz.y());
@@ -167,11 +167,11 @@ void CameraRendererTest::expect_depth_metric_through_K() {
   RenderedFrame frame;
   ASSERT_TRUE(renderer_->render(*world_, {false, true, false}, &frame).ok());
   ASSERT_EQ(frame.depth.type(), CV_32FC1);
-  const CameraIntrinsics k = world_->intrinsics();
+  const camera::PinholeCamera k = world_->intrinsics();
   const Eigen::Isometry3d T_W_C = world_->T_W_R() * world_->T_R_C();
   int checked = 0;
   for (int row = 100; row < 240; row += 20) {
-    for (int col = 20; col < k.width_px - 20; col += 60) {
+    for (int col = 20; col < k.width - 20; col += 60) {
       // The floor point seen through this pixel's centre: its z_C is the expected depth.
       const Eigen::Vector3d ray_C((col + 0.5 - k.cx) / k.fx, (row + 0.5 - k.cy) / k.fy, 1.0);
       const Eigen::Vector3d ray_W = T_W_C.linear() * ray_C;
@@ -183,7 +183,7 @@ void CameraRendererTest::expect_depth_metric_through_K() {
   }
   EXPECT_GT(checked, 50);
   // Above the horizon nothing is hit (the floor plane ends at 40 m).
-  EXPECT_EQ(frame.depth.at<float>(0, k.width_px / 2), 0.0f);
+  EXPECT_EQ(frame.depth.at<float>(0, k.width / 2), 0.0f);
 }
 
 TEST_F(CameraRendererTest, RgbIsInRgbOrderAndRepeatable) {

@@ -443,7 +443,7 @@ TEST(PushWorldFrames, PosesMatchPlanarStatesAndTheMujocoCamera) {
   EXPECT_TRUE(T_W_C.linear().col(0).isApprox(mj_axes.col(0), 1e-9));
   EXPECT_TRUE(T_W_C.linear().col(1).isApprox(-mj_axes.col(1), 1e-9));
   EXPECT_TRUE(T_W_C.linear().col(2).isApprox(-mj_axes.col(2), 1e-9));
-  const CameraIntrinsics k = world->intrinsics();
+  const camera::PinholeCamera k = world->intrinsics();
   EXPECT_NEAR(k.fx, 260.8335, 1e-3);
   EXPECT_NEAR(k.fy, 260.8335, 1e-3);
   EXPECT_DOUBLE_EQ(k.cx, 320);

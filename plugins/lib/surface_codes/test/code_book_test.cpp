@@ -2,7 +2,7 @@
 #include "surface_codes/code_builder.h"
 #include "surface_codes/surface_sampling.h"
 
-#include "test_meshes.h"
+#include "object_model/testing_meshes.h"
 
 #include <pushflow/assets.h>
 
@@ -21,7 +21,7 @@ struct BuiltCodes {
 
 BuiltCodes build_box_codes(int levels, int64_t num_points) {
   BuiltCodes b;
-  b.points = sample_surface_points(testing::make_box_mesh(0.49, 0.33, 0.365), num_points, 11);
+  b.points = sample_surface_points(object_model::testing::make_box_mesh(0.49, 0.33, 0.365), num_points, 11);
   b.classes = assign_surface_codes(b.points, {levels, 20});
   b.book = CodeBook::from_assignment(levels, b.points, b.classes, 11);
   return b;
@@ -136,7 +136,7 @@ TEST(ShippedCodeBook, CoversTheShippedBoxWithSixteenFullLevels) {
   const pushflow::Status read = CodeBook::read(pushflow::asset_path("obj_000001.pfcodes"), &book);
   ASSERT_TRUE(read.ok()) << read.message();
   TriangleMesh mesh;
-  ASSERT_TRUE(read_ply_mesh(pushflow::asset_path("obj_000001.ply"), 0.001, &mesh).ok());
+  ASSERT_TRUE(object_model::read_ply_mesh(pushflow::asset_path("obj_000001.ply"), 0.001, &mesh).ok());
   EXPECT_EQ(book.levels(), 16);
   EXPECT_EQ(book.num_empty_classes(), 0u);
   EXPECT_EQ(book.num_source_points(), 4u << 16);

@@ -1,7 +1,7 @@
 #include "surface_codes/code_builder.h"
 #include "surface_codes/surface_sampling.h"
 
-#include "test_meshes.h"
+#include "object_model/testing_meshes.h"
 
 #include <gtest/gtest.h>
 
@@ -67,7 +67,7 @@ TEST(CodeBuilder, SplitsAreSpatiallyCoherent) {
 }
 
 TEST(CodeBuilder, IsDeterministic) {
-  const TriangleMesh box = testing::make_box_mesh(0.49, 0.33, 0.365);
+  const TriangleMesh box = object_model::testing::make_box_mesh(0.49, 0.33, 0.365);
   const auto points_a = sample_surface_points(box, 5000, 42);
   const auto points_b = sample_surface_points(box, 5000, 42);
   ASSERT_EQ(points_a, points_b);
@@ -85,7 +85,7 @@ TEST(CodeBuilder, FewerPointsThanClassesLeavesExactlyTheRestEmpty) {
 
 TEST(SurfaceSampling, IsAreaWeighted) {
   // The two 1 x 1 faces (z = +-0.05) of a 1 x 1 x 0.1 box hold 2 / 2.4 of its area.
-  const TriangleMesh box = testing::make_box_mesh(1.0, 1.0, 0.1);
+  const TriangleMesh box = object_model::testing::make_box_mesh(1.0, 1.0, 0.1);
   const auto points = sample_surface_points(box, 24000, 5);
   int on_large_faces = 0;
   for (const auto& p : points) on_large_faces += std::abs(std::abs(p.z()) - 0.05f) < 1e-6f;

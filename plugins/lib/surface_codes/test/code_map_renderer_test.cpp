@@ -4,7 +4,7 @@
 #include "surface_codes/code_map.h"
 #include "surface_codes/surface_sampling.h"
 
-#include "test_meshes.h"
+#include "object_model/testing_meshes.h"
 
 #include <gtest/gtest.h>
 
@@ -21,7 +21,7 @@ class CodeMapRendererTest : public ::testing::Test {
              Eigen::AngleAxisd(-0.4, Eigen::Vector3d::UnitX());
     camera_ = {260.8335, 260.8335, 320.0, 180.0, 640, 360};
   }
-  TriangleMesh box_ = testing::make_box_mesh(0.49, 0.33, 0.365);
+  TriangleMesh box_ = object_model::testing::make_box_mesh(0.49, 0.33, 0.365);
   CodeBook book_;
   Eigen::Isometry3d T_C_O_;
   PinholeCamera camera_;

@@ -2,19 +2,15 @@
 // 2D-3D correspondences in structure-of-arrays layout: one contiguous array per coordinate, so the RANSAC scoring
 // loop reads memory linearly and the compiler can vectorize it.
 
+#include "camera/pinhole_camera.h"
+
 #include <cstddef>
 #include <vector>
 
 namespace pushflow::pnp_solver {
 
-// An ideal pinhole camera (no distortion): pixel = (fx X/Z + cx, fy Y/Z + cy) for a point (X, Y, Z) in the camera
-// frame (OpenCV convention: x right, y down, z forward).
-struct PinholeCamera {
-  double fx = 0.0;
-  double fy = 0.0;
-  double cx = 0.0;
-  double cy = 0.0;
-};
+// The camera model: camera::PinholeCamera (plugins/lib/camera), the one every stage uses.
+using camera::PinholeCamera;
 
 class CorrespondenceSet {
  public:

@@ -1,5 +1,5 @@
 #pragma once
-// PLY meshes in the file's units: read with the project's one PLY reader (surface_codes::read_ply_mesh: ASCII and
+// PLY meshes in the file's units: read with the project's one PLY reader (object_model::read_ply_mesh: ASCII and
 // binary little-endian, vertex positions of any vertex layout, polygons split into triangle fans), and a writer.
 
 #include <pushflow/status.h>

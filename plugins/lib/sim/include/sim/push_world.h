@@ -25,6 +25,8 @@
 #include <sim/world_config.h>
 #include <pushflow/status.h>
 
+#include "camera/pinhole_camera.h"
+
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
@@ -48,12 +50,6 @@ struct ObjectPlanarState : PlanarPose {
   double vx = 0, vy = 0, omega = 0;
 };
 
-// Ideal pinhole intrinsics of the rendered images.
-struct CameraIntrinsics {
-  int width_px = 0, height_px = 0;
-  double fx = 0, fy = 0, cx = 0, cy = 0;
-  Eigen::Matrix3d K() const;
-};
 
 // What one trial drew.
 struct TrialParameters {
@@ -128,7 +124,7 @@ class PushWorld {
   Eigen::Isometry3d T_W_R() const;
   Eigen::Isometry3d T_W_O() const;
   Eigen::Isometry3d T_R_C() const;  // camera (OpenCV axes) in the robot frame
-  CameraIntrinsics intrinsics() const;
+  camera::PinholeCamera intrinsics() const;  // of the rendered images
   // The velocity set-point the base is tracking (after limits, ramps and the command timeout).
   Eigen::Vector2d velocity_setpoint() const { return {setpoint_v_, setpoint_w_}; }
 

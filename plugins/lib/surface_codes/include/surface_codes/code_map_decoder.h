@@ -3,7 +3,7 @@
 // centre in original-image pixels and its class's 3D point in the object frame.
 
 #include "surface_codes/code_book.h"
-#include "surface_codes/roi_geometry.h"
+#include "roi/roi_geometry.h"
 
 #include <pushflow/messages.pb.h>
 #include <pushflow/status.h>
@@ -13,6 +13,8 @@
 #include <vector>
 
 namespace pushflow::surface_codes {
+
+using roi::RoiGeometry;
 
 struct CodeMapDecodeOptions {
   float mask_threshold = 0.5f;  // mask values above it are object cells

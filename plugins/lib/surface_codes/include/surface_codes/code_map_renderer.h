@@ -4,15 +4,19 @@
 // render_codes ablation and for training labels; no GPU and no OpenGL.
 
 #include "surface_codes/code_book.h"
-#include "surface_codes/message_geometry.h"
+#include "camera/pinhole_camera.h"
 #include "surface_codes/nearest_point_index.h"
-#include "surface_codes/roi_geometry.h"
-#include "surface_codes/triangle_mesh.h"
+#include "roi/roi_geometry.h"
+#include "object_model/triangle_mesh.h"
 
 #include <Eigen/Geometry>
 #include <opencv2/core.hpp>
 
 namespace pushflow::surface_codes {
+
+using camera::PinholeCamera;
+using object_model::TriangleMesh;
+using roi::RoiGeometry;
 
 struct RenderedCodeMap {
   cv::Mat class_map;        // CV_32SC1, the class of the surface seen by each cell, kNoClass where none

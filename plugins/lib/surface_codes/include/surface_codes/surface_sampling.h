@@ -1,7 +1,7 @@
 #pragma once
 // Dense, uniform sampling of a mesh surface: the point cloud that the surface codes are built on.
 
-#include "surface_codes/triangle_mesh.h"
+#include "object_model/triangle_mesh.h"
 
 #include <Eigen/Core>
 
@@ -9,6 +9,8 @@
 #include <vector>
 
 namespace pushflow::surface_codes {
+
+using object_model::TriangleMesh;
 
 // Draws `count` points uniformly over the surface area (a triangle is picked with probability proportional to its
 // area, then a point uniformly inside it). The same seed gives the same points. Degenerate triangles get none.
