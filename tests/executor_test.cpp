@@ -106,6 +106,29 @@ TEST(Executor, OptionalLatestBeforeInputIsAbsentUntilItsFirstSample) {
   for (const auto& r : records) EXPECT_EQ(r.has_b, r.stamp >= 500000000) << r.stamp;
 }
 
+// Every edge records how old its packets were on arrival (graph time minus stamp): a source's own packets are
+// fresh, a stream re-stamped 30 ms back arrives 30 ms old, and one stamped ahead (a prediction) counts as 0.
+TEST(Executor, EachEdgeRecordsTheAgeOfItsPacketsOnArrival) {
+  const std::string path = temp_path("age");
+  const auto report = run_text(
+      "executor { clock: SIM duration_s: 1 }\n" + source("camera", 10) +
+      R"(node { name: "stale" plugin: "test_stamp_shift" param { key: "shift_ns" value: "-30000000" }
+                input { port: "in" from: "camera.out" } }
+         node { name: "ahead" plugin: "test_stamp_shift" param { key: "shift_ns" value: "50000000" }
+                input { port: "in" from: "camera.out" } })" +
+      recorder(path, R"(input { port: "a" from: "stale.out" }
+                        input { port: "b" from: "ahead.out" policy: LATEST_BEFORE }
+                        input { port: "c" from: "camera.out" policy: LATEST_BEFORE })"));
+  const runtime::Histogram& fresh = edge(report, "stale.in").stats.age_ns;
+  EXPECT_EQ(fresh.count(), 11u);
+  EXPECT_EQ(fresh.max(), 0);
+  const runtime::Histogram& stale = edge(report, "rec.a").stats.age_ns;
+  EXPECT_EQ(stale.count(), edge(report, "rec.a").stats.received);
+  EXPECT_EQ(stale.min(), 30'000'000);
+  EXPECT_EQ(stale.max(), 30'000'000);
+  EXPECT_EQ(edge(report, "rec.b").stats.age_ns.max(), 0);
+}
+
 TEST(Executor, NearestPicksTheClosestWithinTolerance) {
   const std::string path = temp_path("nearest");
   const auto report = run_text(

@@ -114,7 +114,9 @@ Status write_profile_json(const RunReport& r, const std::string& path) {
     const auto& e = r.edges[i];
     o << "    {\"from\": \"" << json_escape(e.from) << "\", \"to\": \"" << json_escape(e.to) << "\", \"policy\": \""
       << e.policy << "\", \"overflow\": \"" << e.overflow << "\", \"capacity\": " << e.capacity
-      << ", \"packets\": " << e.stats.received << ", \"max_depth\": " << e.stats.max_depth << ", \"drops\": {";
+      << ", \"packets\": " << e.stats.received << ", \"max_depth\": " << e.stats.max_depth << ", \"age\": ";
+    histogram_json(o, e.stats.age_ns);
+    o << ", \"drops\": {";
     bool first = true;
     for (size_t d = 0; d < e.stats.drops.size(); ++d) {
       if (!e.stats.drops[d]) continue;

@@ -48,6 +48,7 @@ InputAligner::InputAligner(std::vector<InputConfig> inputs, int64_t min_period_n
 bool InputAligner::push(int index, const Packet& packet, int64_t arrival_ns, int64_t arrival_wall_ns) {
   Input& in = inputs_[index];
   ++in.stats.received;
+  in.stats.age_ns.record(arrival_ns - packet.stamp_ns);
   if (packet.stamp_ns < in.last_stamp_ns) {
     count(in, DropReason::kStampDecreased);
     return false;

@@ -6,6 +6,7 @@
 
 #include <pushflow/graph.pb.h>
 #include <pushflow/node.h>
+#include <pushflow/runtime/profiler.h>
 
 #include <array>
 #include <deque>
@@ -33,6 +34,10 @@ const char* to_string(DropReason reason);
 struct InputStats {
   uint64_t received = 0;
   uint64_t max_depth = 0;
+  // How old each packet was when it reached this input: graph time at arrival minus its stamp, i.e. the time from
+  // the data's stamp (a sensor's, for a ROS source) to here, transport and the producers' compute included. A packet
+  // stamped ahead of its arrival (a prediction) counts as 0.
+  Histogram age_ns;
   std::array<uint64_t, static_cast<size_t>(DropReason::kCount)> drops{};
   uint64_t total_drops() const;
 };
