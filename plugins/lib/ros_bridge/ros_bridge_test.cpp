@@ -1,8 +1,12 @@
 // The shared ROS node: one per process, refcounted, a clear error when there is no master (within the timeout,
 // never a hang), and one graph-start offset for all the bridge nodes of a graph.
+#include "ros_bridge/publication.h"
 #include "ros_bridge/ros_session.h"
 #include "ros_bridge/testing/rosmaster.h"
 
+#include <pushflow/testing/fake_process_context.h>
+
+#include <geometry_msgs/Twist.h>
 #include <ros/master.h>
 
 #include <gtest/gtest.h>
@@ -134,6 +138,27 @@ TEST(RosSession, StartsAgainAfterItsLastUserLetGo) {
   ASSERT_TRUE(RosSession::acquire(SessionOptions{}, &a).ok());
   EXPECT_FALSE(a->graph_start_ros_ns().has_value()) << "a new graph, a new offset";
   EXPECT_TRUE(ros::master::check());
+}
+
+// What every publisher node shares: an empty topic is an error that names the parameter, each send is counted, and
+// the count is the metric <name>_published.
+TEST(Publication, AnEmptyTopicIsAnErrorNamingItsParameterAndEachSendIsCounted) {
+  std::shared_ptr<RosSession> session;
+  ASSERT_TRUE(RosSession::acquire(SessionOptions{}, &session).ok());
+  Publication out("cmd_vel");
+  const Status status = out.advertise<geometry_msgs::Twist>(*session, "topic", "", 1);
+  ASSERT_FALSE(status.ok());
+  EXPECT_EQ(status.message(), "topic: empty; name the geometry_msgs/Twist topic");
+  EXPECT_FALSE(out.advertised());
+  ASSERT_TRUE(out.advertise<geometry_msgs::Twist>(*session, "topic", "/publication/cmd_vel", 1).ok());
+  EXPECT_TRUE(out.advertised());
+  EXPECT_EQ(out.description(), "geometry_msgs/Twist on /publication/cmd_vel");
+  out.publish(boost::make_shared<geometry_msgs::Twist>());
+  out.publish(boost::make_shared<geometry_msgs::Twist>());
+  pushflow::testing::FakeProcessContext ctx{NodeContract{}};
+  out.close(ctx);
+  EXPECT_EQ(ctx.metrics().at("cmd_vel_published"), 2.0);
+  EXPECT_FALSE(out.advertised());
 }
 
 }  // namespace

@@ -1,5 +1,5 @@
 #pragma once
-// The process's ROS 1 node, shared by every ROS bridge node of a graph (ros_subscriber, ros_*_publisher).
+// The process's ROS 1 node, shared by every ROS bridge node of a graph (ros_*_source, ros_*_publisher: bridge_node.h).
 //
 // roscpp has one node per process: ros::init once, one connection to the master. RosSession counts its users: the
 // first acquire() initialises roscpp and waits for the master, the last release (its shared_ptr dropped) shuts it
