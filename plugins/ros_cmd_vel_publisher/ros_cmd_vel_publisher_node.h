@@ -8,26 +8,26 @@
 // as it is (a stop) and, with stop_on_close, a zero Twist is sent when the graph ends, so the robot does not keep
 // driving on its last command (the Husky's controller also stops by itself after its own cmd_vel timeout).
 //
+// Errors: an empty topic fails open(); a command that does not convert (non-finite) is an error of that firing and
+// is not sent. Metric at close: cmd_vel_published (the final stop included).
+//
 // Example config:
 //   node { name: "drive" plugin: "ros_cmd_vel_publisher" input { port: "cmd_vel" from: "mppi.cmd_vel" } }
 
 #include <pushflow/pushflow.h>
-#include <ros_bridge/ros_session.h>
+#include <ros_bridge/bridge_node.h>
+#include <ros_bridge/publication.h>
 
-#include <ros/publisher.h>
-
-#include <memory>
 #include <string>
 
 namespace pushflow::ros_cmd_vel_publisher {
 
 struct RosCmdVelPublisherOptions {
-  ros_bridge::SessionOptions session;  // master_uri, master_timeout_s
   std::string topic = "/husky_velocity_controller/cmd_vel";
   bool stop_on_close = true;  // publish a zero Twist when the graph ends
 };
 
-class RosCmdVelPublisherNode : public Node {
+class RosCmdVelPublisherNode : public ros_bridge::BridgeNode {
  public:
   RosCmdVelPublisherNode();
   Status open(Context& ctx) override;
@@ -37,9 +37,7 @@ class RosCmdVelPublisherNode : public Node {
  private:
   RosCmdVelPublisherOptions options_;
   InputPort<msg::Control> cmd_vel_;
-  std::shared_ptr<ros_bridge::RosSession> session_;
-  ros::Publisher publisher_;
-  int64_t published_ = 0;
+  ros_bridge::Publication cmd_vel_out_{"cmd_vel"};
 };
 
 }  // namespace pushflow::ros_cmd_vel_publisher

@@ -51,7 +51,7 @@ TEST(RosCmdVelPublisher, TheGraphsCommandsArriveAsTwistsAndItsEndAsAStop) {
   ASSERT_TRUE(spin_until([&] { return got.size() >= 2; }, [&] { queue.callAvailable(); }));
   EXPECT_DOUBLE_EQ(got[1].linear.x, 0.0) << "stop_on_close";
   EXPECT_DOUBLE_EQ(got[1].angular.z, 0.0);
-  EXPECT_EQ(ctx.metrics().at("cmd_vel_published"), static_cast<double>(sent));
+  EXPECT_EQ(ctx.metrics().at("cmd_vel_published"), static_cast<double>(sent + 1)) << "the commands and the stop";
 }
 
 TEST(RosCmdVelPublisher, ANonFiniteCommandIsAnErrorAndNotSent) {
@@ -66,7 +66,7 @@ TEST(RosCmdVelPublisher, ANonFiniteCommandIsAnErrorAndNotSent) {
   EXPECT_FALSE(status.ok());
   EXPECT_NE(status.message().find("non-finite"), std::string::npos) << status.message();
   ASSERT_TRUE(node.close(ctx).ok());
-  EXPECT_EQ(ctx.metrics().at("cmd_vel_published"), 0.0);
+  EXPECT_EQ(ctx.metrics().at("cmd_vel_published"), 1.0) << "only the stop";
 }
 
 TEST(RosCmdVelPublisher, NoMasterIsAnErrorAtOpen) {

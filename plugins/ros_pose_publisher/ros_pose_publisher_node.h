@@ -8,29 +8,27 @@
 // stamp (the time it is valid at) travels as it is. Frame ids are the pose's (header.frame_id is the parent; the
 // child frame goes into Odometry and TF, and is dropped by PoseStamped, which has none).
 //
+// Errors: an empty topic fails open(); a pose that does not convert (not finite, a quaternion that is not a
+// rotation) is an error of that firing and is not sent. Metric at close: pose_published.
+//
 // Example config:
 //   node { name: "pose_out" plugin: "ros_pose_publisher" param { key: "topic" value: "/pushflow/object_pose" }
 //          input { port: "pose" from: "pnp.object_pose" } }
 
 #include <pushflow/pushflow.h>
-#include <ros_bridge/ros_session.h>
+#include <ros_bridge/bridge_node.h>
+#include <ros_bridge/publication.h>
 
-#include <ros/publisher.h>
-
-#include <memory>
 #include <string>
 
 namespace pushflow::ros_pose_publisher {
 
-enum class PoseMessage { kPoseStamped, kOdometry, kTf };
-
 struct RosPosePublisherOptions {
-  ros_bridge::SessionOptions session;  // master_uri, master_timeout_s
-  std::string topic;                   // required
-  PoseMessage message = PoseMessage::kPoseStamped;
+  std::string topic;  // required
+  ros_bridge::PoseMessage message = ros_bridge::PoseMessage::kPoseStamped;
 };
 
-class RosPosePublisherNode : public Node {
+class RosPosePublisherNode : public ros_bridge::BridgeNode {
  public:
   RosPosePublisherNode();
   Status open(Context& ctx) override;
@@ -40,9 +38,7 @@ class RosPosePublisherNode : public Node {
  private:
   RosPosePublisherOptions options_;
   InputPort<msg::Pose> pose_;
-  std::shared_ptr<ros_bridge::RosSession> session_;
-  ros::Publisher publisher_;
-  int64_t published_ = 0;
+  ros_bridge::Publication pose_out_{"pose"};
 };
 
 }  // namespace pushflow::ros_pose_publisher
