@@ -118,5 +118,44 @@ TEST(Graphs, TheOtherVisionLoopsRunTheCnnToo) {
   }
 }
 
+// Where an input of a node comes from ("node.port"), or empty when it is not wired.
+std::string input_from(const graph::Node& node, const std::string& port) {
+  for (const auto& input : node.input())
+    if (input.port() == port) return input.from();
+  return "";
+}
+
+std::string param_of(const graph::Node& node, const std::string& key) {
+  for (const auto& p : node.param())
+    if (p.key() == key) return p.value();
+  return "";
+}
+
+// The ROS graphs read each topic through a thin source (an image source, one pose source per pose topic), and the
+// robot's state that the thesis robot's graph estimates with comes from its poses through pose_velocity.
+TEST(Graphs, TheRosGraphsReadTopicsThroughThinSourcesAndTheRobotStateFromPoseVelocity) {
+  const auto husky = nodes_by_name(load("robot_husky.pbtxt"));
+  EXPECT_EQ(husky.at("camera").plugin(), "ros_image_source");
+  EXPECT_EQ(input_from(husky.at("roi"), "image"), "camera.image");
+  EXPECT_EQ(input_from(husky.at("pnp"), "camera_info"), "camera.camera_info");
+  EXPECT_EQ(husky.at("robot").plugin(), "ros_pose_source");
+  EXPECT_EQ(param_of(husky.at("robot"), "topic"), "/vrpn_client_node/husky/pose");
+  EXPECT_EQ(husky.at("box").plugin(), "ros_pose_source");
+  EXPECT_EQ(param_of(husky.at("box"), "topic"), "/vrpn_client_node/box/pose");
+  EXPECT_EQ(husky.at("robot_velocity").plugin(), "pose_velocity");
+  EXPECT_EQ(input_from(husky.at("robot_velocity"), "robot_pose"), "robot.pose");
+  EXPECT_EQ(input_from(husky.at("estimator"), "robot_state"), "robot_velocity.robot_state");
+  EXPECT_EQ(input_from(husky.at("switch"), "mocap"), "box.pose");
+
+  const auto perception = nodes_by_name(load("split_perception.pbtxt"));
+  EXPECT_EQ(perception.at("camera").plugin(), "ros_image_source");
+  EXPECT_EQ(input_from(perception.at("roi"), "robot_pose"), "robot.pose");
+  EXPECT_EQ(input_from(perception.at("roi"), "prediction"), "prediction_in.pose");
+  EXPECT_EQ(param_of(perception.at("prediction_in"), "topic"), "/pushflow/prediction");
+  const auto robot = nodes_by_name(load("split_robot.pbtxt"));
+  EXPECT_EQ(robot.at("vision_in").plugin(), "ros_pose_source");
+  EXPECT_EQ(input_from(robot.at("switch"), "vision"), "vision_in.pose");
+}
+
 }  // namespace
 }  // namespace pushflow::runtime

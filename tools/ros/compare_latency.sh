@@ -3,9 +3,9 @@
 # graph (graphs/push_vision.pbtxt on the WALL clock) and RUNS of the split one (tools/ros/run_split.sh), seed 1,
 # goal (5, 0), one after the other, then a table of the time from a camera frame's stamp to its pose:
 #   single process   world -> pnp, the profiler's end-to-end latency (the pose leaves PnP)
-#   split            the pose arriving back in the robot process (vision_in's object_pose_age_ms: the image out over
-#                    ROS, RoI, CNN and PnP in the perception process, the pose back over ROS), and the image's one hop
-#                    into the perception process (camera.image_age_ms)
+#   split            the pose arriving back in the robot process (the age of vision_in.pose on arrival, from the
+#                    profile's edges: the image out over ROS, RoI, CNN and PnP in the perception process, the pose
+#                    back over ROS), and the image's one hop into the perception process (the age of camera.image)
 # Percentiles are per run; the table gives their median over the runs. WALL-clock figures depend on the machine's
 # load: run it on an idle machine.
 #
@@ -30,6 +30,12 @@ out, runs = sys.argv[1], int(sys.argv[2])
 def load(path):
     with open(path) as f:
         return json.load(f)
+# (p50, p99) in ms of how old an output's packets were on arrival at their first consumer (the executor's edge age).
+def age_ms(profile, output):
+    for e in profile.get("edges", []):
+        if e.get("from") == output:
+            return (e["age"]["p50_ns"] / 1e6, e["age"]["p99_ns"] / 1e6)
+    raise KeyError(f"no edge from {output}")
 rows = {"single process: camera frame -> pose out of PnP": [], "split: camera frame -> pose back in the robot process": [],
         "split: camera frame -> image in the perception process (one hop)": []}
 success = {"single": [], "split": []}
@@ -40,13 +46,11 @@ for i in range(1, runs + 1):
             h = l.get("latency", l)
             rows["single process: camera frame -> pose out of PnP"].append((h["p50_ns"] / 1e6, h["p99_ns"] / 1e6))
     success["single"].append(single.get("metrics", {}).get("world.success", float("nan")))
-    robot = load(os.path.join(out, f"split_{i}", "robot_profile.json")).get("metrics", {})
-    perception = load(os.path.join(out, f"split_{i}", "perception_profile.json")).get("metrics", {})
-    rows["split: camera frame -> pose back in the robot process"].append(
-        (robot["vision_in.object_pose_age_ms_p50"], robot["vision_in.object_pose_age_ms_p99"]))
-    rows["split: camera frame -> image in the perception process (one hop)"].append(
-        (perception["camera.image_age_ms_p50"], perception["camera.image_age_ms_p99"]))
-    success["split"].append(robot.get("world.success", float("nan")))
+    robot = load(os.path.join(out, f"split_{i}", "robot_profile.json"))
+    perception = load(os.path.join(out, f"split_{i}", "perception_profile.json"))
+    rows["split: camera frame -> pose back in the robot process"].append(age_ms(robot, "vision_in.pose"))
+    rows["split: camera frame -> image in the perception process (one hop)"].append(age_ms(perception, "camera.image"))
+    success["split"].append(robot.get("metrics", {}).get("world.success", float("nan")))
 print(f"| path | p50 (ms) | p99 (ms) | runs |")
 print("|---|---|---|---|")
 for name, values in rows.items():

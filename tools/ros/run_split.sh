@@ -107,18 +107,22 @@ robot, perception = load("robot_profile.json"), load("perception_profile.json")
 m = robot.get("metrics", {})
 def metric(key, fmt="{:.2f}"):
     return fmt.format(m[key]) if key in m else "-"
+# How old the packets of an output were on arrival at their first consumer (the executor's edge age), in ms.
+def age_ms(profile, output, q):
+    for e in profile.get("edges", []):
+        if e.get("from") == output and "age" in e:
+            return f"{e['age'][q] / 1e6:.2f}"
+    return "-"
 print(f"run_split: robot process exit code {rc}, end: {robot.get('end_reason', '-')}")
 print(f"  push: success {metric('world.success', '{:.0f}')}, final box-to-goal distance "
       f"{metric('world.final_goal_distance_m')} m")
-print(f"  vision poses over ROS: {metric('vision_in.object_pose_received', '{:.0f}')} received, "
-      f"{metric('vision_in.object_pose_rejected', '{:.0f}')} rejected, "
+print(f"  vision poses over ROS: {metric('vision_in.pose_received', '{:.0f}')} received, "
+      f"{metric('vision_in.pose_rejected', '{:.0f}')} rejected, "
       f"translation error {metric('vision_error.translation_error_m', '{:.4f}')} m")
-print(f"  camera frame -> pose back in the robot process: p50 {metric('vision_in.object_pose_age_ms_p50')} ms, "
-      f"p99 {metric('vision_in.object_pose_age_ms_p99')} ms")
-pm = perception.get("metrics", {})
-if "camera.image_age_ms_p50" in pm:
-    print(f"  camera frame -> perception process (one ROS hop): p50 {pm['camera.image_age_ms_p50']:.2f} ms, "
-          f"p99 {pm['camera.image_age_ms_p99']:.2f} ms")
+print(f"  camera frame -> pose back in the robot process: p50 {age_ms(robot, 'vision_in.pose', 'p50_ns')} ms, "
+      f"p99 {age_ms(robot, 'vision_in.pose', 'p99_ns')} ms")
+print(f"  camera frame -> perception process (one ROS hop): p50 {age_ms(perception, 'camera.image', 'p50_ns')} ms, "
+      f"p99 {age_ms(perception, 'camera.image', 'p99_ns')} ms")
 for l in perception.get("latency", []):
     h = l.get("latency", l)
     print(f"  perception {l.get('from')} -> {l.get('to')}: p50 {h.get('p50_ns', 0) / 1e6:.2f} ms, "
