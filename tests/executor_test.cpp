@@ -17,6 +17,7 @@ struct Record {
   bool has_b = false, has_c = false;
   int64_t a_stamp = 0, b_stamp = 0, c_stamp = 0;
   double a = 0, b = 0, c = 0;
+  std::string fresh;  // the inputs whose packet was new to the firing (ProcessContext::is_new), e.g. "ab", or "-"
 };
 
 std::vector<Record> parse_records(const std::string& path) {
@@ -24,8 +25,9 @@ std::vector<Record> parse_records(const std::string& path) {
   for (const auto& line : read_lines(path)) {
     Record r;
     std::istringstream in(line);
-    std::string a, b, c;
-    in >> r.stamp >> a >> b >> c;
+    std::string a, b, c, fresh;
+    in >> r.stamp >> a >> b >> c >> fresh;
+    r.fresh = fresh.substr(fresh.find(':') + 1);
     auto field = [](const std::string& f, int64_t* stamp, double* value) {
       if (f.size() < 3 || f[2] == '-') return false;
       const size_t colon = f.find(':', 2);
@@ -77,6 +79,23 @@ TEST(Executor, LatestBeforeSamplesAndHolds) {
     ASSERT_TRUE(r.has_b);
     EXPECT_LE(r.b_stamp, r.a_stamp);
     EXPECT_LT(r.a_stamp - r.b_stamp, kPeriod120);
+  }
+}
+
+TEST(Executor, IsNewTellsANewSampleFromOneHeldSinceThePreviousFiring) {
+  // Frames at 10 Hz, poses at 2 Hz held over LATEST_BEFORE: the pose of 0 s is new to the frame of 0 s, then held
+  // (not new) by the frames of 0.1 .. 0.4 s; the pose of 0.5 s is new to the frame of 0.5 s.
+  const std::string path = temp_path("is_new");
+  run_text("executor { clock: SIM duration_s: 1 }\n" + source("camera", 10) + source("pose", 2) +
+           recorder(path, R"(input { port: "a" from: "camera.out" } input { port: "b" from: "pose.out" policy: LATEST_BEFORE })"));
+  const auto records = parse_records(path);
+  ASSERT_EQ(records.size(), 11u);
+  EXPECT_EQ(records[0].fresh, "ab");
+  EXPECT_EQ(records[1].fresh, "a");  // the same pose, held
+  EXPECT_EQ(records[1].b_stamp, records[0].b_stamp);
+  for (size_t i = 1; i < records.size(); ++i) {
+    const bool new_pose = records[i].b_stamp != records[i - 1].b_stamp;
+    EXPECT_EQ(records[i].fresh, new_pose ? "ab" : "a") << records[i].stamp;  // each frame (EXACT) is new
   }
 }
 

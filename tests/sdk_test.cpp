@@ -1,10 +1,13 @@
-// The SDK as a plugin author sees it: contracts, parameter handles, and the FakeProcessContext test double driving
+// The SDK as a plugin author sees it: contracts, parameter bindings, and the FakeProcessContext test double driving
 // real plugins loaded from their .so files.
 #include "test_util.h"
 
 #include <pushflow/image.h>
 #include <pushflow/pose_conversions.h>
 #include <pushflow/testing/fake_process_context.h>
+
+#include <optional>
+#include <stdexcept>
 
 namespace pushflow::testing {
 namespace {
@@ -51,6 +54,90 @@ TEST(Sdk, FakeContextGivesTheLastOutputOfAPortOrNull) {
   EXPECT_DOUBLE_EQ(ctx.last_output<msg::Scalar>("out")->value(), 2.0);  // the gain defaults to 1
   ctx.clear_outputs();
   EXPECT_EQ(ctx.last_output<msg::Scalar>("out"), nullptr);
+}
+
+// A node as a plugin author writes one, with a range bound each way, two 2-vectors and a sampled input whose
+// is_new() it keeps per firing.
+class PairsAndSamples : public Node {
+ public:
+  struct Range {
+    double min = 1.0, max = 2.0;
+  };
+  struct Options {
+    double friction_min = 0.5, friction_max = 1.5;
+    Range window;
+    std::optional<Range> spread;  // unset unless the graph sets it
+    Eigen::Vector2d goal{5.0, 0.0};
+    std::optional<Eigen::Vector2f> offset;
+  };
+  PairsAndSamples() {
+    drive_ = declare_input<msg::Scalar>("drive", "fires the node");
+    held_ = declare_input<msg::Scalar>("held", "a sampled stream", InputWiring::latest_before());
+    bind_range("friction", &options.friction_min, &options.friction_max, "two fields", {0, 2});
+    bind_range("window", &options.window, "a struct with min and max");
+    bind_range("spread", &options.spread, "an optional range");
+    bind_param("goal", &options.goal, "a 2-vector", {-10, 10});
+    bind_param("offset", &options.offset, "an optional 2-vector");
+  }
+  Status process(ProcessContext& ctx) override {
+    held_was_new.push_back(ctx.is_new(held_));
+    return Status::Ok();
+  }
+  Options options;
+  std::vector<bool> held_was_new;
+
+ private:
+  InputPort<msg::Scalar> drive_, held_;
+};
+
+std::vector<double> default_of(const NodeContract& c, const std::string& name) {
+  return std::get<std::vector<double>>(c.find_param(name)->default_value);
+}
+
+TEST(Sdk, RangesAndTwoVectorsAreTwoNumbersWrittenIntoTheirFields) {
+  PairsAndSamples node;
+  const NodeContract& c = node.contract();
+  for (const char* name : {"friction", "window", "spread"}) EXPECT_EQ(c.find_param(name)->type, ParamType::kRange);
+  for (const char* name : {"goal", "offset"}) EXPECT_EQ(c.find_param(name)->type, ParamType::kVector2);
+  EXPECT_EQ(default_of(c, "friction"), (std::vector<double>{0.5, 1.5}));
+  EXPECT_EQ(default_of(c, "window"), (std::vector<double>{1.0, 2.0}));
+  EXPECT_TRUE(default_of(c, "spread").empty());
+  EXPECT_EQ(default_of(c, "goal"), (std::vector<double>{5.0, 0.0}));
+  EXPECT_TRUE(default_of(c, "offset").empty());
+
+  FakeProcessContext ctx(node);
+  ctx.set_param("friction", std::vector<double>{0.2, 0.4});
+  ctx.set_param("window", std::vector<double>{3.0, 4.0});
+  ctx.set_param("spread", std::vector<double>{0.1, 0.3});
+  ctx.set_param("goal", std::vector<double>{1.5, -2.5});
+  ctx.set_param("offset", std::vector<double>{0.25, 0.5});
+  EXPECT_EQ(node.options.friction_min, 0.2);
+  EXPECT_EQ(node.options.friction_max, 0.4);
+  EXPECT_EQ(node.options.window.min, 3.0);
+  EXPECT_EQ(node.options.window.max, 4.0);
+  ASSERT_TRUE(node.options.spread.has_value());
+  EXPECT_EQ(node.options.spread->max, 0.3);
+  EXPECT_EQ(node.options.goal, Eigen::Vector2d(1.5, -2.5));
+  ASSERT_TRUE(node.options.offset.has_value());
+  EXPECT_EQ(*node.options.offset, Eigen::Vector2f(0.25f, 0.5f));
+  // The fields hold two numbers: another count is refused (the runtime names node and parameter, validator_test).
+  EXPECT_THROW(ctx.set_param("goal", std::vector<double>{1.0}), std::invalid_argument);
+  EXPECT_THROW(ctx.set_param("window", 2.0), std::invalid_argument);
+}
+
+TEST(Sdk, AHeldSampleIsNewToTheFirstFiringOnly) {
+  PairsAndSamples node;
+  FakeProcessContext ctx(node);
+  msg::Scalar s;
+  ctx.set_input("held", s, 0);
+  for (int64_t t : {0, 100}) {  // two firings see the held sample of 0 ns
+    ctx.set_input("drive", s, t);
+    ASSERT_TRUE(ctx.fire(node).ok());
+  }
+  ctx.set_input("held", s, 150);  // a new sample, for the next firing
+  ctx.set_input("drive", s, 200);
+  ASSERT_TRUE(ctx.fire(node).ok());
+  EXPECT_EQ(node.held_was_new, (std::vector<bool>{true, false, true}));
 }
 
 TEST(Sdk, SourceSchedulesItsNextTickAndEndsItsStream) {

@@ -60,6 +60,32 @@ TEST(Validator, AcceptsAValidGraphAndResolvesDefaults) {
   EXPECT_EQ(std::get<double>(g.graph.nodes[1].params[0]), 1.0);
 }
 
+TEST(Validator, RangesAndTwoVectorsAreRefusedNamingNodeAndParameter) {
+  const auto graph = [](const std::string& param) {
+    return "node { name: \"src\" plugin: \"scalar_source\" }\n"
+           "node { name: \"s\" plugin: \"test_sampler\" " + param +
+           " input { port: \"drive\" from: \"src.out\" } input { port: \"held\" from: \"src.out\" } }\n";
+  };
+  Loaded g;
+  ASSERT_TRUE(load_text(graph(R"(param { key: "window" value: "0.5, 2" } param { key: "offset" value: "1,-2" })"), &g)
+                  .ok());
+  const std::vector<std::pair<std::string, std::string>> bad = {
+      {R"(param { key: "window" value: "1,2,3" })",
+       "node 's': parameter 'window' (range min,max): expected two numbers min,max, got 3 ('1,2,3')"},
+      {R"(param { key: "window" value: "2,1" })", "node 's': parameter 'window' (range min,max): min 2 is above max 1"},
+      {R"(param { key: "window" value: "-1,1" })", "node 's': parameter 'window' (range min,max): element -1 is out of"},
+      {R"(param { key: "offset" value: "1" })",
+       "node 's': parameter 'offset' (vector x,y): expected two numbers x,y, got 1 ('1')"},
+      {R"(param { key: "offset" value: "0,20" })", "node 's': parameter 'offset' (vector x,y): element 20 is out of"},
+  };
+  for (const auto& [param, message] : bad) {
+    Loaded refused;
+    const Status s = load_text(graph(param), &refused);
+    ASSERT_FALSE(s.ok()) << param;
+    EXPECT_NE(s.message().find(message), std::string::npos) << s.message();
+  }
+}
+
 TEST(Validator, OverrideSetsAParameter) {
   Loaded g;
   const Status s = load_text(kChain, &g, {"r.gain=3.5", "executor.threads=3"});

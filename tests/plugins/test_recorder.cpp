@@ -1,5 +1,6 @@
 // test_recorder (test double): a sink that writes one line per firing to a file, for assertions on what the
-// executor delivered: "stamp a:<stamp>:<value> b:<stamp>:<value> c:<stamp>:<value>" ("-" for an absent input).
+// executor delivered: "stamp a:<stamp>:<value> b:<stamp>:<value> c:<stamp>:<value> new:<inputs>" ("-" for an absent
+// input; <inputs> names those whose packet is new to this firing, ProcessContext::is_new, or is "-").
 #include <pushflow/pushflow.h>
 
 #include <fstream>
@@ -34,6 +35,9 @@ class TestRecorder : public Node {
     write(line, "a", ctx.input(a_), ctx.input_stamp_ns(a_));
     write(line, "b", ctx.input(b_), ctx.input_stamp_ns(b_));
     write(line, "c", ctx.input(c_), ctx.input_stamp_ns(c_));
+    const std::string fresh = std::string(ctx.is_new(a_) ? "a" : "") + (ctx.is_new(b_) ? "b" : "") +
+                              (ctx.is_new(c_) ? "c" : "");
+    line << " new:" << (fresh.empty() ? "-" : fresh);
     out_ << line.str() << "\n";
     ++lines_;
     if (options_.fail_at_value >= 0 && ctx.input(a_)->value() == static_cast<double>(options_.fail_at_value))

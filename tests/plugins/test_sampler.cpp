@@ -1,5 +1,6 @@
 // test_sampler (test double): a node whose inputs declare each kind of default wiring, and whose parameters are
-// bound to an options struct, for tests of the validator's wiring defaults and of parameter binding.
+// bound to an options struct, for tests of the validator's wiring defaults and of parameter binding and checks
+// (`window` and `offset` are there to be checked: they change nothing).
 //   inputs:  drive   msg::Scalar  EXACT: fires the node
 //            held    msg::Scalar  LATEST_BEFORE (declared)
 //            smooth  msg::Scalar  LATEST_BEFORE, interpolated, optional (declared)
@@ -15,6 +16,8 @@ class TestSampler : public Node {
     double gain = 1.0;
     int64_t repeat = 1;  // emits this many copies
     Mode mode = Mode::kSum;
+    double window_min = 0.0, window_max = 1.0;
+    Eigen::Vector2d offset{0.0, 0.0};
   };
 
   TestSampler() {
@@ -27,6 +30,8 @@ class TestSampler : public Node {
     bind_param("repeat", &options_.repeat, "copies per firing", {1, 10});
     bind_choice("mode", &options_.mode, {{"sum", Mode::kSum}, {"difference", Mode::kDifference}},
                 "sum: drive + held (+ smooth); difference: drive - held");
+    bind_range("window", &options_.window_min, &options_.window_max, "a range", {0, 10});
+    bind_param("offset", &options_.offset, "a 2-vector", {-10, 10});
   }
 
   Status process(ProcessContext& ctx) override {

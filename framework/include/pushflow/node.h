@@ -25,12 +25,16 @@
 // time, by default), or the time it is valid at for predictions. Per output port, timestamps must not decrease.
 //
 // Parameters. A node keeps its settings in a plain options struct whose in-class initialisers are the defaults,
-// and binds each parameter to a field with one declaring call. The runtime writes the graph's values into the bound
-// fields before open(), so open() and process() read the struct and never copy parameters by hand. Treat bound
-// fields as read-only once the node runs.
+// and binds each parameter to a field with one declaring call (bind_param, bind_required_param, bind_choice,
+// bind_range). The runtime checks the graph's values against the contract (type, count, range, choices) and writes
+// them into the bound fields before open(), so open() and process() read the struct and never copy parameters by
+// hand. Treat bound fields as read-only once the node runs.
 //
 // Inputs. An input declares its default wiring: the timestamp policy (see proto/pushflow/graph.proto), whether
-// samples are interpolated, and whether the port is required. A graph states only what differs.
+// samples are interpolated, and whether the port is required. A graph states only what differs. A required EXACT
+// input is never null in process(): the node fires only on a packet there, so `*ctx.input(port)` needs no check.
+// The same holds for a required sampled input of a node that is not a source: the node waits for its first
+// sample. Optional inputs, and the inputs of a source (which may have received nothing yet), can be null.
 //
 // Example:
 //   class Scale : public pushflow::Node {
@@ -62,6 +66,8 @@
 #include <pushflow/port_type.h>
 #include <pushflow/status.h>
 
+#include <Eigen/Core>
+
 #include <cstdint>
 #include <functional>
 #include <initializer_list>
@@ -81,14 +87,16 @@ class logger;
 namespace pushflow {
 
 // Bumped whenever this header changes in a way that breaks compiled plugins.
-inline constexpr uint32_t kAbiVersion = 2;
+inline constexpr uint32_t kAbiVersion = 3;
 
 // ---------------------------------------------------------------------------------------------------------------
 // Contract: what a node declares.
 
-enum class ParamType { kBool, kInt, kDouble, kString, kDoubleList };
+// kRange and kVector2 hold two numbers, written "a,b" in a graph as a list is: [min, max] (min <= max) and (x, y).
+enum class ParamType { kBool, kInt, kDouble, kString, kDoubleList, kRange, kVector2 };
 const char* to_string(ParamType type);
 
+// A list, range or 2-vector is a std::vector<double> (a range or 2-vector of two numbers, or none while unset).
 using ParamValue = std::variant<bool, int64_t, double, std::string, std::vector<double>>;
 
 struct ParamRange {
@@ -101,7 +109,7 @@ struct ParamSpec {
   ParamType type = ParamType::kDouble;
   ParamValue default_value;
   std::string doc;
-  ParamRange range;                  // numbers (and each element of a list)
+  ParamRange range;                  // numbers (and each element of a list, range or 2-vector)
   std::vector<std::string> choices;  // strings: allowed values, empty means any
   bool required = false;             // no default: the graph must set it
 };
@@ -193,17 +201,6 @@ class OutputPort {
   int index_ = -1;
 };
 
-template <class T>
-class Param {
- public:
-  Param() = default;
-  int index() const { return index_; }
- private:
-  friend class Node;
-  explicit Param(int i) : index_(i) {}
-  int index_ = -1;
-};
-
 // ---------------------------------------------------------------------------------------------------------------
 // Contexts: how a node talks to the runtime. Implemented by the executor.
 
@@ -231,14 +228,6 @@ class Context {
     (void)name;
     (void)value;
   }
-
-  template <class T>
-  const T& param(Param<T> p) const {
-    return std::get<T>(param_value(p.index()));
-  }
-
- protected:
-  virtual const ParamValue& param_value(int index) const = 0;
 };
 
 class ProcessContext : public Context {
@@ -264,6 +253,16 @@ class ProcessContext : public Context {
     const Packet* p = input_packet(port.index());
     return p ? std::optional<int64_t>(p->stamp_ns) : std::nullopt;
   }
+  // True when this firing's packet on the input is not the one the previous firing of this node saw. A sampled
+  // input (LATEST_BEFORE, NEAREST, any input of a source) hands the same packet to every firing until a newer one
+  // comes, so this tells a new sample from a held one, e.g. a command or an event to act on once. An interpolated
+  // sample is new at each firing time. An EXACT or WAIT_UNTIL packet is used by one firing only: always new. False
+  // when the input has no packet. The previous firing is the one aligned before this one (by stamp), also when the
+  // node runs firings concurrently.
+  template <class T>
+  bool is_new(InputPort<T> port) const {
+    return input_is_new(port.index());
+  }
 
   // Sends a packet on an output, stamped with the firing time or an explicit timestamp.
   template <class T>
@@ -282,8 +281,96 @@ class ProcessContext : public Context {
 
  protected:
   virtual const Packet* input_packet(int index) const = 0;
+  virtual bool input_is_new(int index) const = 0;
   virtual void emit_packet(int index, int64_t stamp_ns, std::shared_ptr<const void> data) = 0;
 };
+
+// ---------------------------------------------------------------------------------------------------------------
+// How Node::bind_param keeps a field of each supported type as a ParamValue: the parameter type, the field's value
+// (the default) and the write-back of a value the runtime has checked.
+
+namespace param_field {
+
+// The double nearest the shortest decimal that reads back as `f`, so that a float default of 0.1f shows as 0.1,
+// not 0.100000001.
+double float_as_written(float f);
+
+template <class Number>
+double number(Number n) {
+  if constexpr (std::is_same_v<Number, float>) return float_as_written(n);
+  else return static_cast<double>(n);
+}
+template <class Number>
+ParamValue pair_value(Number first, Number second) {
+  return std::vector<double>{number(first), number(second)};
+}
+// Writes a range or 2-vector, two numbers once checked, into two fields.
+template <class Number>
+void assign_pair(const ParamValue& value, Number* first, Number* second) {
+  const auto& pair = std::get<std::vector<double>>(value);
+  PUSHFLOW_DEMAND(pair.size() == 2);
+  *first = static_cast<Number>(pair[0]);
+  *second = static_cast<Number>(pair[1]);
+}
+
+template <class Field, class = void>
+struct Codec {
+  static_assert(sizeof(Field) == 0, "unsupported parameter field type (see Node::bind_param)");
+};
+template <>
+struct Codec<bool> {
+  static constexpr ParamType kType = ParamType::kBool;
+  static ParamValue value_of(bool b) { return b; }
+  static void assign(const ParamValue& v, bool* field) { *field = std::get<bool>(v); }
+};
+template <class Int>
+struct Codec<Int, std::enable_if_t<std::is_integral_v<Int> && !std::is_same_v<Int, bool>>> {
+  static constexpr ParamType kType = ParamType::kInt;
+  static ParamValue value_of(Int i) { return static_cast<int64_t>(i); }
+  static void assign(const ParamValue& v, Int* field) { *field = static_cast<Int>(std::get<int64_t>(v)); }
+};
+template <class Real>
+struct Codec<Real, std::enable_if_t<std::is_floating_point_v<Real>>> {
+  static constexpr ParamType kType = ParamType::kDouble;
+  static ParamValue value_of(Real r) { return number(r); }
+  static void assign(const ParamValue& v, Real* field) { *field = static_cast<Real>(std::get<double>(v)); }
+};
+template <>
+struct Codec<std::string> {
+  static constexpr ParamType kType = ParamType::kString;
+  static ParamValue value_of(const std::string& s) { return s; }
+  static void assign(const ParamValue& v, std::string* field) { *field = std::get<std::string>(v); }
+};
+template <>
+struct Codec<std::vector<double>> {
+  static constexpr ParamType kType = ParamType::kDoubleList;
+  static ParamValue value_of(const std::vector<double>& list) { return list; }
+  static void assign(const ParamValue& v, std::vector<double>* field) { *field = std::get<std::vector<double>>(v); }
+};
+template <class Real>
+struct Codec<Eigen::Matrix<Real, 2, 1>> {
+  static constexpr ParamType kType = ParamType::kVector2;
+  static ParamValue value_of(const Eigen::Matrix<Real, 2, 1>& v) { return pair_value(v.x(), v.y()); }
+  static void assign(const ParamValue& v, Eigen::Matrix<Real, 2, 1>* field) {
+    assign_pair(v, &field->x(), &field->y());
+  }
+};
+template <class Real>
+struct Codec<std::optional<Eigen::Matrix<Real, 2, 1>>> {
+  using Vector = Eigen::Matrix<Real, 2, 1>;
+  static constexpr ParamType kType = ParamType::kVector2;
+  static ParamValue value_of(const std::optional<Vector>& v) {
+    return v ? Codec<Vector>::value_of(*v) : ParamValue(std::vector<double>{});
+  }
+  static void assign(const ParamValue& v, std::optional<Vector>* field) {
+    if (std::get<std::vector<double>>(v).empty()) return field->reset();
+    Vector set;
+    Codec<Vector>::assign(v, &set);
+    *field = set;
+  }
+};
+
+}  // namespace param_field
 
 // ---------------------------------------------------------------------------------------------------------------
 // The node base class.
@@ -314,7 +401,7 @@ class Node {
   }
   void assign_param(int index, const ParamValue& value) {
     const auto i = static_cast<size_t>(index);
-    if (i < binders_.size() && binders_[i]) binders_[i](value);
+    if (i < binders_.size()) binders_[i](value);
   }
 
  protected:
@@ -333,22 +420,53 @@ class Node {
   }
 
   // A parameter bound to a field of the node's options struct: the field's current value is the default, and the
-  // runtime writes the graph's value into the field before open(). Field types: bool, any integer type (declared
-  // as int), float or double, std::string, std::vector<double>. The default must satisfy the range.
+  // runtime writes the graph's value into the field before open(). The field's type gives the parameter's:
+  //   field                                   parameter   in a graph
+  //   bool                                    bool        true, false
+  //   any integer type                        int         42
+  //   float, double                           double      0.25
+  //   std::string                             string      any text
+  //   std::vector<double>                     double list 1,2,3 (one number or more)
+  //   Eigen::Vector2d, Eigen::Vector2f        vector x,y  1.5,-2 (two numbers; the range bounds each)
+  //   std::optional of those 2-vectors        vector x,y  the same, or not set: nullopt (the default)
+  // The default must satisfy the range.
   template <class Field>
   void bind_param(std::string name, Field* field, std::string doc, ParamRange range = {}) {
-    using T = param_value_type_of<Field>;
-    T default_value = static_cast<T>(*field);
-    if constexpr (std::is_same_v<Field, float>) default_value = as_written(*field);  // 0.1f is 0.1, not 0.100000001
-    declare_param<T>(std::move(name), std::move(default_value), std::move(doc), range);
-    binders_.resize(contract_.params.size());
-    binders_.back() = [field](const ParamValue& v) { *field = static_cast<Field>(std::get<T>(v)); };
+    using Codec = param_field::Codec<Field>;
+    add_param(std::move(name), Codec::kType, Codec::value_of(*field), std::move(doc), range,
+              [field](const ParamValue& v) { Codec::assign(v, field); });
   }
   // A bound parameter the graph must set (no default; the field's value is ignored).
   template <class Field>
   void bind_required_param(std::string name, Field* field, std::string doc, ParamRange range = {}) {
     bind_param(std::move(name), field, std::move(doc), range);
     contract_.params.back().required = true;
+  }
+  // A range [min, max], written "min,max" in a graph: the runtime checks that min <= max and that both lie in
+  // `bounds`. Bound to two number fields (the defaults are their values) ...
+  template <class Number>
+  void bind_range(std::string name, Number* min, Number* max, std::string doc, ParamRange bounds = {}) {
+    static_assert(std::is_arithmetic_v<Number> && !std::is_same_v<Number, bool>, "a range binds number fields");
+    add_param(std::move(name), ParamType::kRange, param_field::pair_value(*min, *max), std::move(doc), bounds,
+              [min, max](const ParamValue& v) { param_field::assign_pair(v, min, max); });
+  }
+  // ... or to a struct with number fields `min` and `max` ...
+  template <class Range>
+  void bind_range(std::string name, Range* range, std::string doc, ParamRange bounds = {}) {
+    bind_range(std::move(name), &range->min, &range->max, std::move(doc), bounds);
+  }
+  // ... or to a std::optional of one, which stays nullopt unless the graph sets it (a default shows as unset).
+  template <class Range>
+  void bind_range(std::string name, std::optional<Range>* range, std::string doc, ParamRange bounds = {}) {
+    const ParamValue unset_or_default =
+        *range ? param_field::pair_value((*range)->min, (*range)->max) : ParamValue(std::vector<double>{});
+    add_param(std::move(name), ParamType::kRange, unset_or_default, std::move(doc), bounds,
+              [range](const ParamValue& v) {
+                if (std::get<std::vector<double>>(v).empty()) return range->reset();
+                Range r{};
+                param_field::assign_pair(v, &r.min, &r.max);
+                *range = r;
+              });
   }
   // A string parameter restricted to `choices`, bound to a std::string field.
   void bind_choice(std::string name, std::string* field, std::vector<std::string> choices, std::string doc);
@@ -364,63 +482,26 @@ class Node {
       names.push_back(choice);
       if (value == *field) default_name = choice;
     }
-    declare_choice(std::move(name), default_name, std::move(names), std::move(doc));
-    binders_.resize(contract_.params.size());
-    binders_.back() = [field, table](const ParamValue& v) {
-      for (const auto& [choice, value] : table)
-        if (choice == std::get<std::string>(v)) *field = value;
-    };
-  }
-
-  // An unbound parameter, read with ctx.param(handle): T is bool, int64_t, double, std::string or
-  // std::vector<double>. Prefer bind_param; this form suits a value read in one place only.
-  template <class T>
-  Param<T> declare_param(std::string name, T default_value, std::string doc, ParamRange range = {}) {
-    ParamSpec s;
-    s.name = std::move(name);
-    s.type = param_type_of<T>();
-    s.default_value = std::move(default_value);
-    s.doc = std::move(doc);
-    s.range = range;
-    contract_.params.push_back(std::move(s));
-    return Param<T>(static_cast<int>(contract_.params.size()) - 1);
-  }
-  // A string parameter restricted to a set of choices.
-  Param<std::string> declare_choice(std::string name, std::string default_value, std::vector<std::string> choices,
-                                    std::string doc);
-  // A parameter the graph must set (no default).
-  template <class T>
-  Param<T> declare_required_param(std::string name, std::string doc, ParamRange range = {}) {
-    Param<T> p = declare_param<T>(std::move(name), T{}, std::move(doc), range);
-    contract_.params.back().required = true;
-    return p;
+    add_param(std::move(name), ParamType::kString, default_name, std::move(doc), {},
+              [field, table](const ParamValue& v) {
+                for (const auto& [choice, value] : table)
+                  if (choice == std::get<std::string>(v)) *field = value;
+              });
+    contract_.params.back().choices = std::move(names);
   }
 
   // Marks this node as a source: the executor ticks it (see the header comment).
   void declare_source() { contract_.is_source = true; }
 
  private:
-  // The double nearest the shortest decimal that reads back as `f`.
-  static double as_written(float f);
-  // The parameter type that holds a field of type F.
-  template <class F>
-  using param_value_type_of = std::conditional_t<
-      std::is_same_v<F, bool>, bool,
-      std::conditional_t<std::is_integral_v<F>, int64_t, std::conditional_t<std::is_floating_point_v<F>, double, F>>>;
+  using Assign = std::function<void(const ParamValue&)>;
+  // Every bind_ call ends here: the parameter joins the contract, and `assign` writes a checked value into its
+  // field.
+  void add_param(std::string name, ParamType type, ParamValue default_value, std::string doc, ParamRange range,
+                 Assign assign);
 
-  template <class T>
-  static constexpr ParamType param_type_of() {
-    if constexpr (std::is_same_v<T, bool>) return ParamType::kBool;
-    else if constexpr (std::is_same_v<T, int64_t>) return ParamType::kInt;
-    else if constexpr (std::is_same_v<T, double>) return ParamType::kDouble;
-    else if constexpr (std::is_same_v<T, std::string>) return ParamType::kString;
-    else {
-      static_assert(std::is_same_v<T, std::vector<double>>, "unsupported parameter type");
-      return ParamType::kDoubleList;
-    }
-  }
   NodeContract contract_;
-  std::vector<std::function<void(const ParamValue&)>> binders_;  // [param index]; empty for unbound parameters
+  std::vector<Assign> binders_;  // [param index]
 };
 
 // ---------------------------------------------------------------------------------------------------------------

@@ -27,6 +27,10 @@ const Packet* FiringContext::input_packet(int index) const {
   return p.data ? &p : nullptr;
 }
 
+bool FiringContext::input_is_new(int index) const {
+  return index >= 0 && index < static_cast<int>(firing_->is_new.size()) && firing_->is_new[index];
+}
+
 void FiringContext::emit_packet(int index, int64_t stamp_ns, std::shared_ptr<const void> data) {
   PUSHFLOW_DEMAND(index >= 0 && index < static_cast<int>(node_->outputs.size()));
   outputs_->push_back(Packet{stamp_ns, firing_->lineage_ns, std::move(data)});

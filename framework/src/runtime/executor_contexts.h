@@ -1,6 +1,6 @@
 #pragma once
 // The contexts a node sees: LifecycleContext in open() and close(), FiringContext in process(). Both read the
-// node's name, logger, seed and parameters from its NodeRt and send recorded figures to the executor.
+// node's name, logger and seed from its NodeRt and send recorded figures to the executor.
 
 #include "executor_internal.h"
 
@@ -19,8 +19,6 @@ class NodeContext : public Base {
   }
 
  protected:
-  const ParamValue& param_value(int index) const override { return node_->spec->params[index]; }
-
   GraphRun* ex_;
   NodeRt* node_;
 };
@@ -53,6 +51,7 @@ class FiringContext final : public NodeContext<ProcessContext> {
 
  protected:
   const Packet* input_packet(int index) const override;
+  bool input_is_new(int index) const override;
   void emit_packet(int index, int64_t stamp_ns, std::shared_ptr<const void> data) override;
 
  private:

@@ -96,6 +96,25 @@ void InputAligner::take_latest(Firing* out) {
     }
     if (in.held) out->inputs[i] = in.held->packet;
   }
+  mark_new(/*source=*/true, out);
+}
+
+// A packet is new unless the previous firing got the same one (the same payload at the same stamp). Only sampled
+// inputs (LATEST_BEFORE, NEAREST, every input of a source) can hand one packet to several firings; the packets of
+// the others are consumed by their one firing.
+void InputAligner::mark_new(bool source, Firing* out) {
+  out->is_new.assign(inputs_.size(), false);
+  for (size_t i = 0; i < inputs_.size(); ++i) {
+    const Packet& p = out->inputs[i];
+    Input& in = inputs_[i];
+    const graph::Policy policy = in.config.policy;
+    if (!source && policy != graph::LATEST_BEFORE && policy != graph::NEAREST) {
+      out->is_new[i] = p.data != nullptr;
+      continue;
+    }
+    out->is_new[i] = p.data && (p.data != in.last_given.data || p.stamp_ns != in.last_given.stamp_ns);
+    in.last_given = p;
+  }
 }
 
 void InputAligner::refuse(int index, DropReason reason) {
@@ -238,6 +257,7 @@ bool InputAligner::try_take(Firing* out) {
     if (stage == Stage::kWait) return false;
     if (stage == Stage::kPass) {
       consume(t, out);
+      mark_new(/*source=*/false, out);
       return true;
     }
   }

@@ -74,6 +74,16 @@ Status check_param(const ParamSpec& spec, const ParamValue& value) {
       for (double v : std::get<std::vector<double>>(value))
         PF_CHECK(in_range(spec.range, v)) << "element " << v << " is out of range " << range;
       break;
+    case ParamType::kRange:
+    case ParamType::kVector2: {
+      const std::vector<double>& pair = std::get<std::vector<double>>(value);
+      const bool is_range = spec.type == ParamType::kRange;
+      PF_CHECK(pair.size() == 2) << "expected two numbers " << (is_range ? "min,max" : "x,y") << ", got "
+                                 << pair.size() << " ('" << format_param(value) << "')";
+      for (double v : pair) PF_CHECK(in_range(spec.range, v)) << "element " << v << " is out of range " << range;
+      PF_CHECK(!is_range || pair[0] <= pair[1]) << "min " << pair[0] << " is above max " << pair[1];
+      break;
+    }
     case ParamType::kString:
       if (!spec.choices.empty()) {
         bool found = false;
@@ -112,7 +122,9 @@ Status parse_param(const ParamSpec& spec, const std::string& raw, ParamValue* ou
     case ParamType::kString:
       *out = raw;
       break;
-    case ParamType::kDoubleList: {
+    case ParamType::kDoubleList:
+    case ParamType::kRange:
+    case ParamType::kVector2: {  // comma-separated numbers; check_param counts those of a range or 2-vector
       std::vector<double> values;
       std::stringstream ss(text);
       std::string item;

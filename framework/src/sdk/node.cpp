@@ -12,6 +12,8 @@ const char* to_string(ParamType type) {
     case ParamType::kDouble: return "double";
     case ParamType::kString: return "string";
     case ParamType::kDoubleList: return "double list";
+    case ParamType::kRange: return "range min,max";
+    case ParamType::kVector2: return "vector x,y";
   }
   return "?";
 }
@@ -39,24 +41,28 @@ const PortSpec* NodeContract::find_input(const std::string& name) const { return
 const PortSpec* NodeContract::find_output(const std::string& name) const { return find_by_name(outputs, name); }
 const ParamSpec* NodeContract::find_param(const std::string& name) const { return find_by_name(params, name); }
 
-Param<std::string> Node::declare_choice(std::string name, std::string default_value,
-                                        std::vector<std::string> choices, std::string doc) {
-  Param<std::string> p = declare_param<std::string>(std::move(name), std::move(default_value), std::move(doc));
-  contract_.params.back().choices = std::move(choices);
-  return p;
-}
-
-double Node::as_written(float f) {
+double param_field::float_as_written(float f) {
   char text[32];
   const auto end = std::to_chars(text, text + sizeof(text) - 1, f).ptr;
   *end = '\0';
   return std::strtod(text, nullptr);
 }
 
+void Node::add_param(std::string name, ParamType type, ParamValue default_value, std::string doc, ParamRange range,
+                     Assign assign) {
+  ParamSpec spec;
+  spec.name = std::move(name);
+  spec.type = type;
+  spec.default_value = std::move(default_value);
+  spec.doc = std::move(doc);
+  spec.range = range;
+  contract_.params.push_back(std::move(spec));
+  binders_.push_back(std::move(assign));
+}
+
 void Node::bind_choice(std::string name, std::string* field, std::vector<std::string> choices, std::string doc) {
-  declare_choice(std::move(name), *field, std::move(choices), std::move(doc));
-  binders_.resize(contract_.params.size());
-  binders_.back() = [field](const ParamValue& v) { *field = std::get<std::string>(v); };
+  bind_param(std::move(name), field, std::move(doc));
+  contract_.params.back().choices = std::move(choices);
 }
 
 }  // namespace pushflow

@@ -44,6 +44,7 @@ struct Firing {
   int64_t oldest_arrival_ns = 0;       // graph clock: when the oldest consumed packet was queued
   int64_t oldest_arrival_wall_ns = 0;  // the same on the wall clock (for traces)
   std::vector<Packet> inputs;
+  std::vector<bool> is_new;            // by input: a packet the previous firing did not see (ProcessContext::is_new)
 };
 
 class InputAligner {
@@ -97,6 +98,8 @@ class InputAligner {
     InputConfig config;
     std::deque<Queued> queue;
     std::optional<Queued> held;  // LATEST_BEFORE / source: the latest packet consumed
+    Packet last_given;           // sampled inputs: the packet the previous firing got (it keeps the payload alive,
+                                 // so that no later payload can take its address)
     int64_t last_stamp_ns = INT64_MIN;
     InputStats stats;
   };
@@ -113,6 +116,7 @@ class InputAligner {
   Stage sample_latest_before(int64_t t, std::vector<Packet>* sampled);
   Stage match_nearest(int64_t t, std::vector<Packet>* sampled);
   void consume(int64_t t, Firing* out);
+  void mark_new(bool source, Firing* out);
 
   void drop_front(Input& in, DropReason reason);
   void drop_driver_heads(DropReason reason);

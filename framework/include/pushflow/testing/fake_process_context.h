@@ -1,14 +1,14 @@
 #pragma once
 // FakeProcessContext: a test double for unit-testing a node without the executor. Parameters start at the contract's
-// defaults; tests set inputs by port name, call open()/process() (or run_source() for a source), and read what the
-// node emitted, recorded, asked for (ticks, stop), and what it logged.
+// defaults; tests set inputs by port name, call open(), then fire() (or run_source() for a source), and read what
+// the node emitted, recorded, asked for (ticks, stop), and what it logged.
 //
 //   MyNode node;
 //   pushflow::testing::FakeProcessContext ctx(node);
 //   ctx.set_param("gain", 2.0);  // also written into the node's bound options field, as the runtime does
 //   ASSERT_TRUE(node.open(ctx).ok());
 //   ctx.set_input("in", msg, /*stamp_ns=*/100);
-//   ASSERT_TRUE(node.process(ctx).ok());
+//   ASSERT_TRUE(ctx.fire(node).ok());  // node.process(ctx), then the inputs count as seen (is_new)
 //   auto out = ctx.outputs<msg::Scalar>("out");  // [(stamp_ns, const msg::Scalar*)]
 //   const msg::Scalar* last = ctx.last_output<msg::Scalar>("out");  // or null
 
@@ -38,6 +38,7 @@ class FakeProcessContext : public ProcessContext {
     logger_->set_pattern("%l %v");
     for (const ParamSpec& p : contract.params) params_.push_back(p.default_value);
     inputs_.resize(contract.inputs.size());
+    seen_.resize(contract.inputs.size());
   }
   // A context for `node` that also writes parameters into the node's bound fields (Node::bind_param).
   explicit FakeProcessContext(Node& node, std::string name = "node_under_test")
@@ -46,9 +47,17 @@ class FakeProcessContext : public ProcessContext {
     node.assign_params(params_);
   }
 
-  // Replaces the value of a parameter (the type must match its declaration).
+  // Replaces the value of a parameter. Unlike the runtime, the fake checks no range, choice or order, so that a
+  // test can hand a node what a graph could not; but the value must have the declared type, and a range or
+  // 2-vector two numbers (the bound fields hold nothing else), or it throws std::invalid_argument.
   void set_param(const std::string& name, ParamValue value) {
     const size_t index = index_of(contract_.params, name);
+    const ParamSpec& spec = contract_.params[index];
+    const bool pair = spec.type == ParamType::kRange || spec.type == ParamType::kVector2;
+    const auto* numbers = std::get_if<std::vector<double>>(&value);
+    if (value.index() != spec.default_value.index() || (pair && numbers->size() != 2))
+      throw std::invalid_argument("parameter '" + name + "' (" + to_string(spec.type) + "): the value has another "
+                                  "type or count");
     params_[index] = std::move(value);
     if (node_) node_->assign_param(static_cast<int>(index), params_[index]);
   }
@@ -83,11 +92,20 @@ class FakeProcessContext : public ProcessContext {
     while (next_tick_ && *next_tick_ <= until_ns && !stop_reason_) {
       stamp_ns_ = *next_tick_;
       next_tick_.reset();
-      Status status = node.process(*this);
+      Status status = fire(node);
       if (!status.ok()) return status;
       if (next_tick_ && *next_tick_ <= stamp_ns_) next_tick_ = stamp_ns_ + 1;
     }
     return Status::Ok();
+  }
+
+  // One firing: node.process(*this), after which the inputs count as seen by it: is_new() is false for an input
+  // until set_input() gives it another packet, as for a held sample in the executor. (A test may call
+  // node.process(ctx) itself, but then no firing is counted and every packet stays new.)
+  Status fire(Node& node) {
+    Status status = node.process(*this);
+    seen_ = inputs_;
+    return status;
   }
 
   // What the node emitted on one output port, in order: (stamp_ns, payload).
@@ -126,10 +144,14 @@ class FakeProcessContext : public ProcessContext {
   void schedule_tick(int64_t t_ns) override { next_tick_ = t_ns; }
 
  protected:
-  const ParamValue& param_value(int index) const override { return params_[static_cast<size_t>(index)]; }
   const Packet* input_packet(int index) const override {
     const Packet& p = inputs_[static_cast<size_t>(index)];
     return p.data ? &p : nullptr;
+  }
+  bool input_is_new(int index) const override {
+    const Packet& p = inputs_[static_cast<size_t>(index)];
+    const Packet& seen = seen_[static_cast<size_t>(index)];
+    return p.data && (p.data != seen.data || p.stamp_ns != seen.stamp_ns);
   }
   void emit_packet(int index, int64_t stamp_ns, std::shared_ptr<const void> data) override {
     emitted_.emplace_back(index, Packet{stamp_ns, stamp_ns, std::move(data)});
@@ -150,6 +172,7 @@ class FakeProcessContext : public ProcessContext {
   std::shared_ptr<spdlog::logger> logger_;
   std::vector<ParamValue> params_;
   std::vector<Packet> inputs_;
+  std::vector<Packet> seen_;  // the inputs of the last fire(), which keep their payloads' addresses taken
   std::vector<std::pair<int, Packet>> emitted_;
   std::map<std::string, double> metrics_;
   std::optional<std::string> stop_reason_;
