@@ -37,6 +37,28 @@ float bumper_gap_m(const ContactGeometry& g, float forward_m, float lateral_m, f
   return gap;
 }
 
+ContactMeasurement measure_contact(const ContactGeometry& geometry, const Eigen::Vector3f& robot_W,
+                                   const Eigen::Vector3f& box_W, const Eigen::Vector2f& goal_W) {
+  const float c = std::cos(robot_W.z()), s = std::sin(robot_W.z());
+  // A world vector in the robot frame. The fused multiply-adds are written out: left to the compiler, their
+  // rounding depends on how it contracts and vectorises the code around them, and the supervisor's decisions (a gap
+  // at a threshold) would change with it. These are the ones the controller has always used.
+  const auto in_robot_frame = [c, s](float dx, float dy) {
+    return Eigen::Vector2f(std::fma(c, dx, s * dy), std::fma(-s, dx, c * dy));
+  };
+  ContactMeasurement m;
+  const Eigen::Vector2f box_R = in_robot_frame(box_W.x() - robot_W.x(), box_W.y() - robot_W.y());
+  m.forward_m = box_R.x();
+  m.lateral_m = box_R.y();
+  m.relative_yaw_rad = box_W.z() - robot_W.z();
+  m.gap_m = bumper_gap_m(geometry, m.forward_m, m.lateral_m, m.relative_yaw_rad);
+  const Eigen::Vector2f box_xy(box_W.x(), box_W.y());
+  m.goal_distance_m = (box_xy - goal_W).norm();
+  const Eigen::Vector2f goal_from_box = goal_W - box_xy;
+  m.goal_from_box_R = in_robot_frame(goal_from_box.x(), goal_from_box.y());
+  return m;
+}
+
 const char* to_string(PushMode mode) {
   switch (mode) {
     case PushMode::kPush: return "push";

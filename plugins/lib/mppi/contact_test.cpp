@@ -39,6 +39,34 @@ TEST(BumperGap, ARotatedBoxTouchesWithItsCorner) {
   EXPECT_NEAR(bumper_gap_m(g, 0.495f + reach + 0.03f, 0.0f, yaw), 0.03f, 1e-4f);
 }
 
+TEST(MeasureContact, GivesTheBoxAndTheGoalInTheRobotFrame) {
+  const ContactGeometry g;
+  // The robot at (1, 2) facing +y in W, so that its left is -x in W; the box flat on the bumper (0.66 m ahead on
+  // its long face), 0.05 m to the left.
+  const Eigen::Vector3f robot_W(1.0f, 2.0f, static_cast<float>(M_PI) / 2);
+  const Eigen::Vector3f box_W(0.95f, 2.66f, robot_W.z() + kLongFace);
+  const Eigen::Vector2f goal_W(1.0f, 5.66f);
+  const ContactMeasurement m = measure_contact(g, robot_W, box_W, goal_W);
+  EXPECT_NEAR(m.forward_m, 0.66f, 1e-5f);
+  EXPECT_NEAR(m.lateral_m, 0.05f, 1e-5f);
+  EXPECT_NEAR(m.relative_yaw_rad, kLongFace, 1e-6f);
+  EXPECT_NEAR(m.gap_m, 0.0f, 1e-5f);
+  EXPECT_NEAR(m.goal_distance_m, std::hypot(0.05f, 3.0f), 1e-5f);
+  // The goal lies 3 m ahead and 0.05 m to the right of the box.
+  EXPECT_NEAR(m.goal_from_box_R.x(), 3.0f, 1e-5f);
+  EXPECT_NEAR(m.goal_from_box_R.y(), -0.05f, 1e-5f);
+}
+
+TEST(MeasureContact, MatchesBumperGapForABoxThatLeftTheBumper) {
+  const ContactGeometry g;
+  const Eigen::Vector3f robot_W(0.0f, 0.0f, 0.3f), box_W(0.8f, 0.4f, 0.9f);
+  const ContactMeasurement m = measure_contact(g, robot_W, box_W, Eigen::Vector2f(5.0f, 0.0f));
+  EXPECT_NEAR(m.relative_yaw_rad, 0.6f, 1e-6f);
+  EXPECT_EQ(m.gap_m, bumper_gap_m(g, m.forward_m, m.lateral_m, m.relative_yaw_rad));
+  EXPECT_GT(m.gap_m, 0.0f);
+  EXPECT_NEAR(std::hypot(m.forward_m, m.lateral_m), std::hypot(0.8f, 0.4f), 1e-5f);  // a rotation keeps lengths
+}
+
 ContactSupervisorOptions options_for_test() {
   ContactSupervisorOptions o;
   o.separation_gap_m = 0.03f;

@@ -2,6 +2,10 @@
 // Contact between the robot's bumper and the box, as the pushing controller sees it, and the supervisor that watches
 // it between MPPI iterations.
 //
+// measure_contact: what the supervisor and its commands read from one state: the box centre in the robot frame,
+// the bumper-box gap (bumper_gap_m), the box's distance to the goal and the goal's direction from the box in the
+// robot frame.
+//
 // bumper_gap_m: the distance between the flat front bumper (a segment across the robot's front) and the box's
 // footprint (a rectangle), from the box pose in the robot frame. Negative when a box corner lies behind the bumper
 // line within its width (the box pressed into it, or a state that does not quite fit the geometry); it is the
@@ -40,6 +44,20 @@ struct ContactGeometry {
 
 // Box centre (forward, lateral) in the robot frame and the box yaw relative to the robot's, rad.
 float bumper_gap_m(const ContactGeometry& geometry, float forward_m, float lateral_m, float relative_yaw_rad);
+
+// One state's contact, in the robot frame R (+x ahead, +y to the left).
+struct ContactMeasurement {
+  float forward_m = 0;              // box centre in R
+  float lateral_m = 0;
+  float relative_yaw_rad = 0;       // box yaw minus robot yaw, unwrapped
+  float gap_m = 0;                  // bumper_gap_m
+  float goal_distance_m = 0;        // box centre to the goal, m
+  Eigen::Vector2f goal_from_box_R;  // the goal minus the box centre, in R
+};
+
+// Inputs: the planar poses (x m, y m, yaw rad) of the robot and of the box in the world frame W, and the goal in W.
+ContactMeasurement measure_contact(const ContactGeometry& geometry, const Eigen::Vector3f& robot_W,
+                                   const Eigen::Vector3f& box_W, const Eigen::Vector2f& goal_W);
 
 struct ContactSupervisorOptions {
   float separation_gap_m = 0.03f;   // a gap wider than this means contact is at risk
