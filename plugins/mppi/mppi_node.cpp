@@ -21,7 +21,7 @@ MppiNode::MppiNode() {
   Options& o = options_;
   bind_param("model", &o.model,
              "object dynamics model file (.pnn): a path, or a shared asset name (pushflow/assets.h)");
-  bind_param("goal", &o.goal, "goal [x, y] of the box centre in W, metres");
+  bind_param("goal", &o.task.goal_xy_m, "goal [x, y] of the box centre in W, metres");
   bind_param("horizon", &o.mppi.horizon_steps, "planning horizon H, steps", {1, 200});
   bind_param("samples", &o.mppi.num_samples, "sampled command sequences per iteration", {2, 100000});
   bind_param("dt_s", &o.task.dt_s, "model step; must match the step the model was trained on", {0.01, 1.0});
@@ -66,7 +66,7 @@ MppiNode::MppiNode() {
   bind_param("object_metres_per_unit", &o.object_metres_per_unit, "PLY units to metres", {1e-6, 1e3});
   bind_param("box_size_m", &o.box_size_m,
              "box footprint [x_O, y_O], m, for the bumper-box gap; empty = object_model's extent");
-  bind_param("bumper_x_m", &o.bumper_x_m, "the flat front bumper's distance ahead of the robot's centre, m", {0, 10});
+  bind_param("bumper_x_m", &o.task.geometry.bumper_x_m, "the flat front bumper's distance ahead of the robot's centre, m", {0, 10});
   bind_param("bumper_width_m", &o.bumper_width_m, "the bumper's width, m", {0.01, 10});
   bind_param("separation_gap_m", &o.supervisor.separation_gap_m,
              "a bumper-box gap wider than this puts the contact at risk: recovery, or inside finish_radius_m the end "
@@ -110,29 +110,23 @@ Status MppiNode::open(Context& ctx) {
     ctx.log().warn("the model {} does not record its training step (a version 1 file): dt_s = {} s is not checked",
                    model_path, options_.task.dt_s);
   mppi::MppiOptions mppi_options = options_.mppi;
-  mppi_options.noise_sigma << static_cast<float>(options_.sigma_v_mps), static_cast<float>(options_.sigma_w_radps);
-  mppi_options.u_min << static_cast<float>(options_.v_min_mps), -static_cast<float>(options_.w_max_radps);
-  mppi_options.u_max << static_cast<float>(options_.v_max_mps), static_cast<float>(options_.w_max_radps);
+  mppi_options.noise_sigma << options_.sigma_v_mps, options_.sigma_w_radps;
+  mppi_options.u_min << options_.v_min_mps, -options_.w_max_radps;
+  mppi_options.u_max << options_.v_max_mps, options_.w_max_radps;
   mppi_options.seed = ctx.seed();
   Status valid = mppi_options.validate();
   if (!valid.ok()) return valid.prepend("parameters: ");
-  const std::vector<double>& goal = options_.goal;
-  PF_CHECK(goal.size() == 2) << "parameter goal needs 2 values [x, y], got " << goal.size();
-  const std::vector<double>& contact = options_.contact_offset_m;
-  PF_CHECK(contact.empty() || contact.size() == 2)
-      << "parameter contact_offset_m needs 0 or 2 values, got " << contact.size();
 
   Eigen::Vector2d box_size_m;
-  if (options_.box_size_m.empty()) {
+  if (options_.box_size_m) {
+    box_size_m = *options_.box_size_m;
+    PF_CHECK(box_size_m.x() > 0 && box_size_m.y() > 0)
+        << "parameter box_size_m needs two positive values [x_O, y_O], got " << box_size_m.transpose();
+  } else {
     surface_codes::TriangleMesh mesh;
     PF_RETURN_IF_ERROR(surface_codes::read_object_model(options_.object_model, options_.object_metres_per_unit,
                                                         "object_model", &mesh));
     box_size_m = (mesh.max_corner_m() - mesh.min_corner_m()).head<2>();
-  } else {
-    PF_CHECK(options_.box_size_m.size() == 2 && options_.box_size_m[0] > 0 && options_.box_size_m[1] > 0)
-        << "parameter box_size_m needs 0 or 2 positive values [x_O, y_O], got " << options_.box_size_m.size()
-        << " values";
-    box_size_m << options_.box_size_m[0], options_.box_size_m[1];
   }
   PF_CHECK(options_.supervisor.rejoin_gap_m < options_.supervisor.separation_gap_m)
       << "parameter rejoin_gap_m (" << options_.supervisor.rejoin_gap_m << ") must be below separation_gap_m ("
@@ -140,13 +134,11 @@ Status MppiNode::open(Context& ctx) {
 
   evaluator_ = std::make_unique<mppi::PushRolloutEvaluator>(&model_data_, options_.propagation, ctx.seed() + 1);
   mppi::PushTask task = options_.task;
-  task.geometry.bumper_x_m = static_cast<float>(options_.bumper_x_m);
-  task.geometry.bumper_half_width_m = static_cast<float>(options_.bumper_width_m / 2);
+  task.geometry.bumper_half_width_m = options_.bumper_width_m / 2;
   task.geometry.box_half_size_m = (box_size_m / 2).cast<float>();
   supervisor_ = mppi::ContactSupervisor(options_.supervisor);
-  task.goal_xy_m << static_cast<float>(goal[0]), static_cast<float>(goal[1]);
-  contact_known_ = !contact.empty();
-  if (contact_known_) task.contact_offset_m << static_cast<float>(contact[0]), static_cast<float>(contact[1]);
+  contact_known_ = options_.contact_offset_m.has_value();
+  if (contact_known_) task.contact_offset_m = *options_.contact_offset_m;
   evaluator_->set_task(task);
   controller_ = std::make_unique<mppi::Mppi>(mppi_options);
   return Status::Ok();
@@ -225,15 +217,11 @@ void MppiNode::stop(ProcessContext& ctx, bool final) {
 }
 
 bool MppiNode::supervise(ProcessContext& ctx, const mppi::PushState& s) {
-  const float c = std::cos(s(pnn::kRobotTheta)), sn = std::sin(s(pnn::kRobotTheta));
-  const auto in_robot_frame = [c, sn](float dx, float dy) {  // a world vector in the robot frame
-    return Eigen::Vector2f(c * dx + sn * dy, -sn * dx + c * dy);
-  };
-  const Eigen::Vector2f box_R = in_robot_frame(s(pnn::kObjectX) - s(pnn::kRobotX), s(pnn::kObjectY) - s(pnn::kRobotY));
-  const float forward = box_R.x(), lateral = box_R.y();
   const mppi::PushTask& task = evaluator_->task();
-  const float gap = mppi::bumper_gap_m(task.geometry, forward, lateral, s(pnn::kObjectTheta) - s(pnn::kRobotTheta));
-  const float to_goal = (Eigen::Vector2f(s(pnn::kObjectX), s(pnn::kObjectY)) - task.goal_xy_m).norm();
+  // x, y and yaw of the robot and of the box are consecutive in the state (pnn/push_features.h).
+  const mppi::ContactMeasurement contact = mppi::measure_contact(
+      task.geometry, s.segment<3>(pnn::kRobotX), s.segment<3>(pnn::kObjectX), task.goal_xy_m);
+  const float gap = contact.gap_m, to_goal = contact.goal_distance_m;
   const mppi::PushMode before = supervisor_.mode();
   const mppi::PushMode mode = supervisor_.update(static_cast<double>(ctx.stamp_ns()) * 1e-9, gap, to_goal);
   if (mode == mppi::PushMode::kFinish) {
@@ -251,28 +239,27 @@ bool MppiNode::supervise(ProcessContext& ctx, const mppi::PushState& s) {
     if (before != mppi::PushMode::kApproach && before != mppi::PushMode::kRecover) {
       ctx.log().info("{} (box {:.3f} m from the goal): pushing straight for the goal", supervisor_.reason(), to_goal);
     }
-    const Eigen::Vector2f goal_from_box = task.goal_xy_m - Eigen::Vector2f(s(pnn::kObjectX), s(pnn::kObjectY));
-    u = supervisor_.approach_command(in_robot_frame(goal_from_box.x(), goal_from_box.y()));
+    u = supervisor_.approach_command(contact.goal_from_box_R);
   } else {
-    u = recovery(ctx, before, s, forward, lateral, gap, to_goal);
+    u = recovery(ctx, before, contact);
   }
   msg::Control cmd;
-  cmd.set_v(std::clamp(u(0), static_cast<float>(options_.v_min_mps), static_cast<float>(options_.v_max_mps)));
+  cmd.set_v(std::clamp(u(0), options_.v_min_mps, options_.v_max_mps));
   cmd.set_w(u(1));
   ctx.emit(cmd_out_, std::move(cmd));
   return true;
 }
 
-Eigen::Vector2f MppiNode::recovery(ProcessContext& ctx, mppi::PushMode before, const mppi::PushState& s,
-                                   float forward, float lateral, float gap, float to_goal) {
+Eigen::Vector2f MppiNode::recovery(ProcessContext& ctx, mppi::PushMode before,
+                                   const mppi::ContactMeasurement& contact) {
   if (before != mppi::PushMode::kRecover) {
     ++recoveries_;
     ctx.log().info("{} (gap {:.3f} m, box {:.3f} m from the goal, at ({:.3f}, {:.3f}) m in the robot frame, "
                    "turned {:.1f} deg): driving back onto the box",
-                   supervisor_.reason(), gap, to_goal, forward, lateral,
-                   (s(pnn::kObjectTheta) - s(pnn::kRobotTheta)) * 180.0 / M_PI);
+                   supervisor_.reason(), contact.gap_m, contact.goal_distance_m, contact.forward_m,
+                   contact.lateral_m, contact.relative_yaw_rad * 180.0 / M_PI);
   }
-  return supervisor_.recovery_command(forward, lateral, static_cast<float>(options_.w_max_radps));
+  return supervisor_.recovery_command(contact.forward_m, contact.lateral_m, options_.w_max_radps);
 }
 
 // The robot starts in contact, so the first accepted state shows how far ahead the box sits on the bumper.

@@ -31,34 +31,34 @@
 #include <pushflow/pushflow.h>
 
 #include <memory>
+#include <optional>
 #include <string>
-#include <vector>
 
 namespace pushflow {
 
 class MppiNode : public Node {
  public:
   // The parameters. The sampling core's settings, the pushing task and the state checks bind straight to the
-  // libraries' own structs; what those keep as vectors (goal, noise, limits) is kept here as numbers.
+  // libraries' own structs; what those keep as vectors (noise, command limits) is kept here as numbers, in the
+  // libraries' float.
   struct Options {
     std::string model = "pnn_box.pnn";                        // object dynamics model file (.pnn), found by
                                                               // pushflow::resolve_path (the shared asset)
-    std::vector<double> goal = {5.0, 0.0};                    // box goal [x, y] in W, m
     pnn::Propagation propagation = pnn::Propagation::kMean;   // how rollouts use the ensemble
-    double sigma_v_mps = 0.15;                                // sampling noise of v, m/s
-    double sigma_w_radps = 0.3;                               // sampling noise of w, rad/s
-    double v_min_mps = -0.2;                                  // lowest forward speed, m/s
-    double v_max_mps = 0.8;                                   // highest forward speed, m/s
-    double w_max_radps = 1.0;                                 // largest |yaw rate|, rad/s
-    std::vector<double> contact_offset_m;                     // box centre [x, y] in R while pushing; empty: latched
+    float sigma_v_mps = 0.15f;                                // sampling noise of v, m/s
+    float sigma_w_radps = 0.3f;                               // sampling noise of w, rad/s
+    float v_min_mps = -0.2f;                                  // lowest forward speed, m/s
+    float v_max_mps = 0.8f;                                   // highest forward speed, m/s
+    float w_max_radps = 1.0f;                                 // largest |yaw rate|, rad/s
+    std::optional<Eigen::Vector2f> contact_offset_m;          // box centre in R while pushing; unset: latched
     mppi::MppiOptions mppi;                                   // horizon, samples, temperature, smoothing
-    mppi::PushTask task;                                      // dt_s, costs, lateral tolerance, stop rule
+    mppi::PushTask task;                                      // dt_s, goal, costs, lateral tolerance, stop rule,
+                                                              // bumper_x_m
     pnn::StateLimits limits;                                  // max_robot_object_distance_m
     std::string object_model = "obj_000001.ply";              // the box's PLY model: its footprint
     double object_metres_per_unit = 0.001;                    // PLY units to metres
-    std::vector<double> box_size_m;                           // footprint along x_O, y_O, m; empty: the model's
-    double bumper_x_m = 0.495;                                // bumper line ahead of the robot's centre, m
-    double bumper_width_m = 0.67;                             // width of the robot's flat front bumper, m
+    std::optional<Eigen::Vector2d> box_size_m;                // footprint along x_O, y_O, m; unset: the model's
+    float bumper_width_m = 0.67f;                             // width of the robot's flat front bumper, m
     mppi::ContactSupervisorOptions supervisor;                // recovery and finish rules
   };
 
@@ -74,9 +74,8 @@ class MppiNode : public Node {
   // The supervisor's call on this state; true when it has sent the command itself (recovery, the approach or the
   // final stop).
   bool supervise(ProcessContext& ctx, const mppi::PushState& s);
-  // The recovery command for the box at (forward, lateral) in the robot frame; counts and logs a new recovery.
-  Eigen::Vector2f recovery(ProcessContext& ctx, mppi::PushMode before, const mppi::PushState& s, float forward,
-                           float lateral, float gap, float to_goal);
+  // The recovery command for the box where `contact` sees it; counts and logs a new recovery.
+  Eigen::Vector2f recovery(ProcessContext& ctx, mppi::PushMode before, const mppi::ContactMeasurement& contact);
 
   Options options_;
   InputPort<msg::PushState> state_in_;
