@@ -14,14 +14,6 @@ namespace {
 constexpr double kDegToRad = M_PI / 180.0;
 constexpr double kLightConeMaxRad = 80 * kDegToRad;  // the renderer's largest cone
 
-// A [min, max] range parameter.
-Status read_range(const std::vector<double>& v, const char* name, double* lo, double* hi) {
-  PF_CHECK(v.size() == 2 && v[0] <= v[1]) << "parameter '" << name << "' must be [min, max] with min <= max";
-  *lo = v[0];
-  *hi = v[1];
-  return Status::Ok();
-}
-
 }  // namespace
 
 SimWorldNode::SimWorldNode() {
@@ -43,6 +35,7 @@ SimWorldNode::SimWorldNode() {
 
   SimWorldOptions& o = options_;
   sim::PushWorldConfig& w = o.world;
+  sim::RandomizationConfig& z = w.randomization;
   bind_param("camera_hz", &o.camera_hz, "image rate, Hz; 0 = no images", {0, 120});
   bind_param("pose_hz", &o.pose_hz, "pose and state rate (motion capture), Hz", {1, 1000});
   // The base's velocity servo needs 5 steps per time constant (sim::PushWorldConfig::validate): that is the least.
@@ -60,18 +53,18 @@ SimWorldNode::SimWorldNode() {
   bind_param("cy_px", &w.camera.cy_px, "principal point y, px (as cx_px); 0 = height/2", {0, 4096});
   bind_param("render_depth", &o.render_depth, "also publish depth");
   bind_param("render_mask", &o.render_mask, "also publish the box mask");
-  bind_param("goal", &o.goal, "goal of the box centre in W: x, y (m)", {-100, 100});
+  bind_param("goal", &w.episode.goal_xy_m, "goal of the box centre in W: x, y (m)", {-100, 100});
   bind_param("trial", &o.trial, "trial index: with the graph seed it fixes the initial conditions", {0, 1e12});
   bind_param("episodes", &o.episodes, "trials run one after another (trial, trial + 1, ...)", {1, 1e6});
-  bind_param("ground_friction", &o.ground_friction, "box-floor friction range [min, max], drawn per trial", {0, 2});
-  bind_param("box_mass_kg", &o.box_mass_kg, "box mass range [min, max], kg", {0.1, 100});
-  bind_param("box_com_offset_m", &o.box_com_offset_m, "largest |COM offset| along x_O, y_O, m (uniform in +-)",
+  bind_range("ground_friction", &z.ground_friction_min, &z.ground_friction_max,
+             "box-floor friction range [min, max], drawn per trial", {0, 2});
+  bind_range("box_mass_kg", &z.box_mass_min_kg, &z.box_mass_max_kg, "box mass range [min, max], kg", {0.1, 100});
+  bind_param("box_com_offset_m", &z.box_com_offset_max_m, "largest |COM offset| along x_O, y_O, m (uniform in +-)",
              {0, 0.16});
-  bind_param("robot_yaw_max_rad", &w.randomization.robot_yaw_max_rad, "initial robot heading drawn in +-, rad",
-             {0, M_PI / 4});
-  bind_param("box_yaw_max_rad", &w.randomization.box_yaw_max_rad,
-             "initial box yaw drawn in +- (0 = face square), rad", {0, M_PI / 3});
-  bind_param("lateral_offset_max_ratio", &w.randomization.lateral_offset_max_ratio,
+  bind_param("robot_yaw_max_rad", &z.robot_yaw_max_rad, "initial robot heading drawn in +-, rad", {0, M_PI / 4});
+  bind_param("box_yaw_max_rad", &z.box_yaw_max_rad, "initial box yaw drawn in +- (0 = face square), rad",
+             {0, M_PI / 3});
+  bind_param("lateral_offset_max_ratio", &z.lateral_offset_max_ratio,
              "robot offset along the pushed face drawn in +- ratio * face/2", {0, 1});
   bind_choice("pushed_face", &w.episode.pushed_face,
               {{"long", sim::PushedFace::kLongFace}, {"short", sim::PushedFace::kShortFace}},
@@ -97,24 +90,25 @@ SimWorldNode::SimWorldNode() {
              "Gaussian pixel noise sigma, grey levels: one value, or [min, max] drawn per image", {0, 100});
   bind_param("motion_blur_exposure_s", &o.image.motion_blur_exposure_s,
              "shutter time for rotational motion blur, s; 0 = off", {0, 0.1});
-  bind_param("image_blur_sigma_px", &o.image_blur_sigma_px,
+  bind_range("image_blur_sigma_px", &o.image.blur_sigma_min_px, &o.image.blur_sigma_max_px,
              "Gaussian (defocus) blur sigma range [min, max] drawn per image, px; 0 = none", {0, 10});
-  bind_param("exposure_gain", &o.exposure_gain, "per-frame brightness gain range [min, max]", {0.01, 4});
-  bind_param("floor_tint_brightness", &o.floor_tint_brightness,
+  bind_range("exposure_gain", &o.image.exposure_gain_min, &o.image.exposure_gain_max,
+             "per-frame brightness gain range [min, max]", {0.01, 4});
+  bind_range("floor_tint_brightness", &o.render.floor_tint_brightness,
              "floor tint brightness (HSV value) range [min, max] drawn per image; the tint multiplies the floor "
              "texture",
              {0, 1});
-  bind_param("floor_tint_saturation", &o.floor_tint_saturation,
+  bind_range("floor_tint_saturation", &o.render.floor_tint_saturation,
              "floor tint saturation range [min, max] per image (hue is uniform); 0 = grey", {0, 1});
-  bind_param("floor_texrepeat_scale", &o.floor_texrepeat_scale,
+  bind_range("floor_texrepeat_scale", &o.render.floor_texrepeat_scale,
              "floor checker repeat scale range [min, max] per image: 2 = squares half as large", {0.05, 20});
   bind_param("light_cone_rad", &o.light_cone_rad,
              "sun direction drawn per image within this angle of straight down, rad; 0 = the model's fixed direction "
              "(0.3, 0.2, -1)",
              {0, kLightConeMaxRad});
-  bind_param("light_diffuse", &o.light_diffuse,
+  bind_range("light_diffuse", &o.render.light_diffuse,
              "sun diffuse intensity range [min, max] drawn per image; unset = the model's 0.45", {0, 1});
-  bind_param("ambient_light", &o.ambient_light,
+  bind_range("ambient_light", &o.render.ambient_light,
              "ambient (headlight) intensity range [min, max] drawn per image; unset = the model's 0.35", {0, 1});
   bind_param("pose_noise_m", &o.pose_noise.position_sigma_m, "motion-capture position noise (sigma, x and y), m",
              {0, 1});
@@ -124,61 +118,31 @@ SimWorldNode::SimWorldNode() {
              "($PUSHFLOW_ASSETS_DIR first), which the estimators read too");
 }
 
-Status SimWorldNode::build_config(sim::PushWorldConfig* c) const {
-  *c = options_.world;
-  const std::vector<double>& goal = options_.goal;
-  PF_CHECK(goal.size() == 2) << "parameter 'goal' must be two numbers x, y (m), got " << goal.size();
-  c->episode.goal_xy_m = Eigen::Vector2d(goal[0], goal[1]);
-  sim::RandomizationConfig& z = c->randomization;
-  PF_RETURN_IF_ERROR(
-      read_range(options_.ground_friction, "ground_friction", &z.ground_friction_min, &z.ground_friction_max));
-  PF_RETURN_IF_ERROR(read_range(options_.box_mass_kg, "box_mass_kg", &z.box_mass_min_kg, &z.box_mass_max_kg));
-  const std::vector<double>& com = options_.box_com_offset_m;
-  PF_CHECK(com.size() == 2) << "parameter 'box_com_offset_m' must be two numbers (x_O, y_O), got " << com.size();
-  z.box_com_offset_max_m = Eigen::Vector2d(com[0], com[1]);
-  return c->validate();
-}
-
+// The image and render configurations: the bound fields, plus the two parameters that are not one field each:
+// image_noise_sigma, one sigma or a range, and light_cone_rad, which the renderer takes in degrees.
 Status SimWorldNode::build_image_config(sim::ImageDegradationConfig* image,
                                         sim::RenderRandomizationConfig* render) const {
   *image = options_.image;
   const std::vector<double>& noise = options_.image_noise_sigma;
-  PF_CHECK(noise.size() == 1 || noise.size() == 2)
-      << "parameter 'image_noise_sigma' must be one sigma or a range [min, max], got " << noise.size() << " numbers";
-  if (noise.size() == 1) image->noise_sigma_min = image->noise_sigma_max = noise[0];
-  else PF_RETURN_IF_ERROR(read_range(noise, "image_noise_sigma", &image->noise_sigma_min, &image->noise_sigma_max));
-  PF_RETURN_IF_ERROR(read_range(options_.image_blur_sigma_px, "image_blur_sigma_px", &image->blur_sigma_min_px,
-                                &image->blur_sigma_max_px));
-  PF_RETURN_IF_ERROR(
-      read_range(options_.exposure_gain, "exposure_gain", &image->exposure_gain_min, &image->exposure_gain_max));
+  PF_CHECK(noise.size() == 1 || (noise.size() == 2 && noise[0] <= noise[1]))
+      << "parameter 'image_noise_sigma' must be one sigma or a range min,max with min <= max, got "
+      << noise.size() << " numbers";
+  image->noise_sigma_min = noise.front();
+  image->noise_sigma_max = noise.back();
   PF_RETURN_IF_ERROR(image->validate());
 
-  const auto range = [](const std::vector<double>& v, const char* name, sim::UniformRange* r) {
-    return read_range(v, name, &r->min, &r->max);
-  };
-  // Unset (empty) keeps the model's value.
-  const auto optional_range = [](const std::vector<double>& v, const char* name,
-                                 std::optional<sim::UniformRange>* r) {
-    if (v.empty()) return Status::Ok();
-    r->emplace();
-    return read_range(v, name, &(*r)->min, &(*r)->max);
-  };
-  PF_RETURN_IF_ERROR(range(options_.floor_tint_brightness, "floor_tint_brightness", &render->floor_tint_brightness));
-  PF_RETURN_IF_ERROR(range(options_.floor_tint_saturation, "floor_tint_saturation", &render->floor_tint_saturation));
-  PF_RETURN_IF_ERROR(range(options_.floor_texrepeat_scale, "floor_texrepeat_scale", &render->floor_texrepeat_scale));
+  *render = options_.render;
   PF_CHECK(options_.light_cone_rad >= 0 && options_.light_cone_rad <= kLightConeMaxRad)
       << "parameter 'light_cone_rad' must be in [0, " << kLightConeMaxRad << "] rad, got " << options_.light_cone_rad;
-  render->light_cone_deg = options_.light_cone_rad / kDegToRad;  // the renderer's unit
-  PF_RETURN_IF_ERROR(optional_range(options_.light_diffuse, "light_diffuse", &render->light_diffuse));
-  PF_RETURN_IF_ERROR(optional_range(options_.ambient_light, "ambient_light", &render->ambient_light));
+  render->light_cone_deg = options_.light_cone_rad / kDegToRad;
   const Status valid = render->validate();
   PF_CHECK(valid.ok()) << "parameter " << valid.message();
   return Status::Ok();
 }
 
 Status SimWorldNode::open(Context& ctx) {
-  sim::PushWorldConfig config;
-  PF_RETURN_IF_ERROR(build_config(&config));
+  const sim::PushWorldConfig& config = options_.world;
+  PF_RETURN_IF_ERROR(config.validate());
   sim::ImageDegradationConfig image;
   sim::RenderRandomizationConfig render;
   PF_RETURN_IF_ERROR(build_image_config(&image, &render));
@@ -208,8 +172,6 @@ Status SimWorldNode::open(Context& ctx) {
   episodes_done_ = 0;
   first_tick_ = true;
   trial_over_ = false;
-  last_command_ = nullptr;
-  last_command_stamp_ns_ = -1;
   bad_commands_ = 0;
   return Status::Ok();
 }
@@ -322,12 +284,8 @@ Status SimWorldNode::publish_images(ProcessContext& ctx) {
 }
 
 void SimWorldNode::take_command(ProcessContext& ctx) {
+  if (!ctx.is_new(cmd_vel_)) return;  // nothing new (or nothing yet): the world holds the last command
   const msg::Control* cmd = ctx.input(cmd_vel_);
-  if (cmd == nullptr) return;
-  const int64_t stamp_ns = ctx.input_stamp_ns(cmd_vel_).value_or(-1);
-  if (cmd == last_command_ && stamp_ns == last_command_stamp_ns_) return;  // nothing new: the world holds the last one
-  last_command_ = cmd;
-  last_command_stamp_ns_ = stamp_ns;
   if (cmd->final()) {
     world_->end_push();
     return;

@@ -33,16 +33,17 @@
 
 namespace pushflow::sim_world {
 
-// The node's settings. Parameters that the world's own configuration has a field for are bound straight to it
-// (plugins/lib/sim/include/sim/world_config.h, degradations.h); the [min, max] ranges and the goal are
-// lists in the graph, copied into the configuration by open(). The ranges' defaults are the library's.
+// The node's settings. Parameters bind straight to the fields of the world's own configuration
+// (plugins/lib/sim/include/sim/world_config.h, degradations.h, render_randomization.h), whose values are the
+// defaults; the rest are the node's own.
 struct SimWorldOptions {
-  // physics_hz, width, height, pushed_face, cmd_timeout_s, v_max_mps, w_max_radps, a_max_mps2, alpha_max_radps2,
-  // robot_yaw_max_rad, box_yaw_max_rad, lateral_offset_max_ratio, success_radius_m, arrival_radius_m, settle_s,
-  // contact_lost_s, timeout_s, assets_dir.
+  // physics_hz, width, height, goal, ground_friction, box_mass_kg, box_com_offset_m, pushed_face, cmd_timeout_s,
+  // v_max_mps, w_max_radps, a_max_mps2, alpha_max_radps2, robot_yaw_max_rad, box_yaw_max_rad,
+  // lateral_offset_max_ratio, success_radius_m, arrival_radius_m, settle_s, contact_lost_s, timeout_s, assets_dir.
   sim::PushWorldConfig world;
-  sim::ImageDegradationConfig image;  // motion_blur_exposure_s
-  sim::PoseNoiseConfig pose_noise;    // pose_noise_m, pose_noise_yaw_rad
+  sim::ImageDegradationConfig image;      // motion_blur_exposure_s, image_blur_sigma_px, exposure_gain
+  sim::RenderRandomizationConfig render;  // floor_tint_*, floor_texrepeat_scale, light_diffuse, ambient_light
+  sim::PoseNoiseConfig pose_noise;        // pose_noise_m, pose_noise_yaw_rad
   double camera_hz = 15.0;            // image rate, Hz; 0 = no images (no renderer)
   double pose_hz = 120.0;             // pose and state rate (motion capture), Hz
   bool render_depth = false;          // also publish depth
@@ -50,21 +51,8 @@ struct SimWorldOptions {
   int64_t trial = 0;                  // first trial index (with the graph seed it fixes the initial conditions)
   int64_t episodes = 1;               // trials run back to back
   bool stop_on_episode_end = true;    // after the last trial, ask the graph to stop
-  std::vector<double> goal{world.episode.goal_xy_m.x(), world.episode.goal_xy_m.y()};  // box goal x, y in W, m
-  std::vector<double> ground_friction{world.randomization.ground_friction_min,
-                                      world.randomization.ground_friction_max};  // [min, max]
-  std::vector<double> box_mass_kg{world.randomization.box_mass_min_kg, world.randomization.box_mass_max_kg};  // kg
-  std::vector<double> box_com_offset_m{world.randomization.box_com_offset_max_m.x(),
-                                       world.randomization.box_com_offset_max_m.y()};  // largest |offset| x_O, y_O, m
   std::vector<double> image_noise_sigma{image.noise_sigma_min};  // grey levels: one sigma or [min, max]
-  std::vector<double> image_blur_sigma_px{image.blur_sigma_min_px, image.blur_sigma_max_px};  // [min, max], px
-  std::vector<double> exposure_gain{image.exposure_gain_min, image.exposure_gain_max};        // [min, max]
-  std::vector<double> floor_tint_brightness{1.0, 1.0};  // [min, max], HSV value
-  std::vector<double> floor_tint_saturation{0.0, 0.0};  // [min, max]
-  std::vector<double> floor_texrepeat_scale{1.0, 1.0};  // [min, max], factor on the checker repeat
-  double light_cone_rad = 0.0;                          // sun direction within this angle of straight down, rad
-  std::vector<double> light_diffuse;                    // [min, max]; empty = the model's
-  std::vector<double> ambient_light;                    // [min, max]; empty = the model's
+  double light_cone_rad = 0.0;  // sun direction within this angle of straight down, rad (render has degrees)
 };
 
 class SimWorldNode : public Node {
@@ -75,7 +63,6 @@ class SimWorldNode : public Node {
   Status close(Context& ctx) override;
 
  private:
-  Status build_config(sim::PushWorldConfig* config) const;
   Status build_image_config(sim::ImageDegradationConfig* image, sim::RenderRandomizationConfig* render) const;
   void start_trial(ProcessContext& ctx);
   void publish_poses(ProcessContext& ctx);
@@ -103,10 +90,6 @@ class SimWorldNode : public Node {
   uint64_t graph_seed_ = 0;
   int64_t trial_index_ = 0, episodes_done_ = 0;
   bool first_tick_ = true, trial_over_ = false;
-  // Identity of the last cmd_vel packet taken: its address and stamp (an address alone can be reused by a later
-  // packet once the earlier one is freed).
-  const void* last_command_ = nullptr;
-  int64_t last_command_stamp_ns_ = -1;
   int64_t bad_commands_ = 0;
 };
 

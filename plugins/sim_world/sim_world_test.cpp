@@ -375,7 +375,6 @@ TEST(SimWorldNode, BadRandomisationRangesFailOpenNamingTheParameter) {
       {"floor_texrepeat_scale", std::vector<double>{0.0, 2.0}},
       {"light_cone_rad", 120 * M_PI / 180},
       {"light_diffuse", std::vector<double>{-0.1, 0.5}},
-      {"ambient_light", std::vector<double>{0.5}},  // not a range
       {"image_blur_sigma_px", std::vector<double>{2.0, 1.0}},
       {"image_noise_sigma", std::vector<double>{-1.0}},
       {"image_noise_sigma", std::vector<double>{1.0, 2.0, 3.0}},
@@ -394,20 +393,24 @@ TEST(SimWorldNode, BadRandomisationRangesFailOpenNamingTheParameter) {
 
 TEST(SimWorldNode, BadParametersAndAssetsFailOpenWithAClearMessage) {
   {
+    // A goal and the ranges are two numbers each: a graph with another count never reaches the node (the runtime
+    // names the parameter, tests/validator_test.cpp), and the test double refuses it too.
     SimWorldNode node;
+    EXPECT_EQ(node.contract().find_param("goal")->type, ParamType::kVector2);
+    EXPECT_EQ(node.contract().find_param("ground_friction")->type, ParamType::kRange);
+    EXPECT_EQ(node.contract().find_param("ambient_light")->type, ParamType::kRange);
     FakeProcessContext ctx(node);
-    ctx.set_param("goal", std::vector<double>{1.0});
-    const Status s = node.open(ctx);
-    ASSERT_FALSE(s.ok());
-    EXPECT_NE(s.message().find("goal"), std::string::npos) << s.message();
+    EXPECT_THROW(ctx.set_param("goal", std::vector<double>{1.0}), std::invalid_argument);
+    EXPECT_THROW(ctx.set_param("ambient_light", std::vector<double>{0.5}), std::invalid_argument);
   }
   {
+    // min > max is the runtime's check too; the world's own validation still refuses it.
     SimWorldNode node;
     FakeProcessContext ctx(node);
     ctx.set_param("ground_friction", std::vector<double>{0.6, 0.2});
     const Status s = node.open(ctx);
     ASSERT_FALSE(s.ok());
-    EXPECT_NE(s.message().find("ground_friction"), std::string::npos) << s.message();
+    EXPECT_NE(s.message().find("ground friction"), std::string::npos) << s.message();
   }
   {
     SimWorldNode node;
