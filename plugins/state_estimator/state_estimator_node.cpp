@@ -88,28 +88,24 @@ Status StateEstimatorNode::open(Context&) {
       << "parameter max_gap_s (" << t.max_gap_s << ") must exceed min_dt_s (" << t.min_dt_s << ")";
   tracker_ = std::make_unique<PoseTracker>(t);
   robot_unavailable_ = 0;
-  last_episode_start_ns_.reset();
   first_measurement_ns_.reset();
   first_ready_ns_.reset();
   return Status::Ok();
 }
 
 Status StateEstimatorNode::process(ProcessContext& ctx) {
-  const msg::Pose* pose = ctx.input(object_pose_);
-  PF_CHECK(pose != nullptr) << "fired without an object_pose packet";
+  const msg::Pose& pose = *ctx.input(object_pose_);
   PF_CHECK(tracker_ != nullptr) << "process() before open()";
 
+  // The episode input holds its last event for every later measurement: only a START not seen before restarts.
   const msg::EpisodeEvent* episode = ctx.input(episode_);
-  if (episode && episode->kind() == msg::EpisodeEvent::START) {
-    const int64_t start_ns = *ctx.input_stamp_ns(episode_);
-    if (last_episode_start_ns_ != start_ns) {
-      if (last_episode_start_ns_) ctx.log().info("episode started at {} ns: track reset", start_ns);
-      tracker_->reset();
-      last_episode_start_ns_ = start_ns;
-    }
+  if (episode && ctx.is_new(episode_) && episode->kind() == msg::EpisodeEvent::START) {
+    if (tracker_->has_track())
+      ctx.log().info("episode started at {} ns: track reset", *ctx.input_stamp_ns(episode_));
+    tracker_->reset();
   }
 
-  const MeasurementOutcome outcome = tracker_->add_measurement(ctx.stamp_ns(), planar_measurement(*pose));
+  const MeasurementOutcome outcome = tracker_->add_measurement(ctx.stamp_ns(), planar_measurement(pose));
   switch (outcome) {
     case MeasurementOutcome::kStarted:
     case MeasurementOutcome::kAccepted:
@@ -130,7 +126,7 @@ Status StateEstimatorNode::process(ProcessContext& ctx) {
       break;
   }
   if (!has_estimate_at_measurement(outcome)) return Status::Ok();
-  msg::PushState state = make_state(ctx, *pose);
+  msg::PushState state = make_state(ctx, pose);
   if (!first_measurement_ns_) first_measurement_ns_ = ctx.stamp_ns();
   if (state.ready() && !first_ready_ns_) first_ready_ns_ = ctx.stamp_ns();
   ctx.emit(state_, std::move(state));

@@ -65,7 +65,6 @@ class StateEstimatorNode : public Node {
 
   std::unique_ptr<PoseTracker> tracker_;
   int64_t robot_unavailable_ = 0;  // emitted states whose robot part was missing, malformed or stale
-  std::optional<int64_t> last_episode_start_ns_;
   std::optional<int64_t> first_measurement_ns_, first_ready_ns_;
 };
 

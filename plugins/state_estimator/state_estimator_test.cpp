@@ -365,7 +365,7 @@ const msg::PushState* fire(StateEstimatorNode& node, LogCapturingContext& ctx, c
   ctx.set_input("object_pose", pose, stamp);
   ctx.set_input("robot_state", robot_msg(1e-9 * robot_stamp, robot_stamp), robot_stamp);
   const size_t emitted_before = ctx.states().size();
-  EXPECT_TRUE(node.process(ctx).ok());
+  EXPECT_TRUE(ctx.fire(node).ok());
   if (ctx.states().size() == emitted_before) return nullptr;
   return ctx.states().back().second;
 }
@@ -522,7 +522,7 @@ TEST_F(StateEstimatorNodeTest, SkippedPosesAndStatesWithoutARobotStateAreCounted
   ctx.set_stamp_ns(ns(1.1));
   ctx.set_input("object_pose", pose_msg(Vector3d(0, 0, 0), ns(1.1)), ns(1.1));
   ctx.clear_input("robot_state");
-  ASSERT_TRUE(node_.process(ctx).ok());
+  ASSERT_TRUE(ctx.fire(node_).ok());
   ASSERT_TRUE(node_.close(ctx).ok());
   EXPECT_EQ(ctx.metrics().at("skipped_poses"), 2.0);
   EXPECT_EQ(ctx.metrics().at("states_without_robot"), 1.0);
@@ -554,7 +554,7 @@ TEST_F(StateEstimatorNodeTest, MissingOrStaleRobotStateMeansNotReady) {
   ctx.set_stamp_ns(ns(0.3));
   ctx.set_input("object_pose", pose_msg(Vector3d(0, 0, 0), ns(0.3)), ns(0.3));
   ctx.set_input("robot_state", robot_msg(0.1, ns(0.1)), ns(0.1));
-  ASSERT_TRUE(node_.process(ctx).ok());
+  ASSERT_TRUE(ctx.fire(node_).ok());
   const auto* stale = ctx.states().back().second;
   EXPECT_FALSE(stale->ready());
   EXPECT_NEAR(stale->robot().x(), 0.05, 1e-12) << "a stale robot state is passed on unchanged";
@@ -562,7 +562,7 @@ TEST_F(StateEstimatorNodeTest, MissingOrStaleRobotStateMeansNotReady) {
   ctx.set_stamp_ns(ns(0.4));
   ctx.set_input("object_pose", pose_msg(Vector3d(0, 0, 0), ns(0.4)), ns(0.4));
   ctx.clear_input("robot_state");
-  ASSERT_TRUE(node_.process(ctx).ok());
+  ASSERT_TRUE(ctx.fire(node_).ok());
   EXPECT_FALSE(ctx.states().back().second->ready());
 }
 
@@ -574,7 +574,7 @@ TEST_F(StateEstimatorNodeTest, ALargerRobotAgeLimitAcceptsAnOlderSample) {
   ctx.set_stamp_ns(ns(0.3));
   ctx.set_input("object_pose", pose_msg(Vector3d(0, 0, 0), ns(0.3)), ns(0.3));
   ctx.set_input("robot_state", robot_msg(0.1, ns(0.1)), ns(0.1));
-  ASSERT_TRUE(node_.process(ctx).ok());
+  ASSERT_TRUE(ctx.fire(node_).ok());
   const msg::PushState* state = ctx.states().back().second;
   EXPECT_TRUE(state->ready());
   EXPECT_NEAR(state->robot().x(), 0.15, 1e-9) << "extrapolated over the 0.2 s gap at 0.5 m/s";

@@ -38,7 +38,6 @@ TrajectoryPlotNode::TrajectoryPlotNode() {
 }
 
 Status TrajectoryPlotNode::open(Context&) {
-  PF_CHECK(options_.goal.size() == 2) << "parameter 'goal' must be two numbers x, y (m), got " << options_.goal.size();
   surface_codes::TriangleMesh mesh;
   PF_RETURN_IF_ERROR(surface_codes::read_object_model(options_.model, options_.model_metres_per_unit, "model", &mesh));
   box_size_m_ = (mesh.max_corner_m() - mesh.min_corner_m()).head<2>();
@@ -57,10 +56,8 @@ Status TrajectoryPlotNode::process(ProcessContext& ctx) {
     sample_ns_.push_back(ctx.stamp_ns());
     last_sample_ns_ = ctx.stamp_ns();
   }
-  const ImageFrame* frame = ctx.input(image_);
-  const auto image_stamp = ctx.input_stamp_ns(image_);
-  if (frame && image_stamp && *image_stamp != last_image_ns_) {
-    last_image_ns_ = *image_stamp;
+  if (ctx.is_new(image_)) {  // a frame is held for every pose until the next: count each once
+    const ImageFrame* frame = ctx.input(image_);
     const int64_t n = options_.save_every_n_images;
     if (n > 0 && images_seen_++ % n == 0 && !frame->pixels.empty()) {
       cv::Mat bgr;
@@ -76,7 +73,7 @@ Status TrajectoryPlotNode::process(ProcessContext& ctx) {
 
 Status TrajectoryPlotNode::close(Context& ctx) {
   if (robot_path_.empty()) return Status::Ok();
-  const std::vector<double>& goal = options_.goal;
+  const Eigen::Vector2d& goal = options_.goal;
   // World bounds of everything drawn, with a margin.
   double x0 = goal[0], x1 = goal[0], y0 = goal[1], y1 = goal[1];
   for (const auto* path : {&robot_path_, &object_path_})

@@ -24,7 +24,7 @@ namespace pushflow::trajectory_plot {
 
 struct TrajectoryPlotOptions {
   std::string out_dir = "pushflow_output";    // folder for trajectory.png and frames/ (created)
-  std::vector<double> goal{5.0, 0.0};         // goal of the box in W: x, y, m
+  Eigen::Vector2d goal{5.0, 0.0};             // goal of the box in W: x, y, m
   double success_radius_m = 1.0;              // circle drawn around the goal, m
   std::string model = "obj_000001.ply";       // object model whose footprint is drawn (path or shared asset)
   double model_metres_per_unit = 0.001;       // the model's unit (BOP models are in millimetres)
@@ -47,7 +47,7 @@ class TrajectoryPlotNode : public Node {
   Eigen::Vector2d box_size_m_ = Eigen::Vector2d::Zero();  // the model's footprint along x_O, y_O, m
   std::vector<PlanarPose> robot_path_, object_path_;
   std::vector<int64_t> sample_ns_;  // stamp of each path sample
-  int64_t last_sample_ns_ = 0, last_image_ns_ = -1;
+  int64_t last_sample_ns_ = 0;
   int64_t images_seen_ = 0;
   int frames_written_ = 0;
 };

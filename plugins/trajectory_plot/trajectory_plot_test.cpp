@@ -48,7 +48,7 @@ void run_push(TrajectoryPlotNode& node, FakeProcessContext& ctx) {
     ctx.set_input("robot_pose", pose_at(x, 0.0, t), t);
     ctx.set_input("object_pose", pose_at(x + 0.66, 0.0, t), t);
     if (k % 10 == 0 && k < 200) ctx.set_input("image", frame, t);  // held in between: counted once
-    ASSERT_TRUE(node.process(ctx).ok());
+    ASSERT_TRUE(ctx.fire(node).ok());
   }
 }
 
@@ -134,13 +134,12 @@ TEST(TrajectoryPlotNode, WritesNoCsvByDefault) {
 TEST(TrajectoryPlotNode, BadParametersFailOpenNamingThem) {
   const fs::path dir = fresh_dir("bad");
   {
+    // The goal is two numbers: another count never reaches the node (the runtime refuses it, naming the
+    // parameter), and the test double refuses it too.
     TrajectoryPlotNode node;
+    EXPECT_EQ(node.contract().find_param("goal")->type, ParamType::kVector2);
     FakeProcessContext ctx(node);
-    ctx.set_param("out_dir", dir.string());
-    ctx.set_param("goal", std::vector<double>{1.0});
-    const Status s = node.open(ctx);
-    ASSERT_FALSE(s.ok());
-    EXPECT_NE(s.message().find("goal"), std::string::npos) << s.message();
+    EXPECT_THROW(ctx.set_param("goal", std::vector<double>{1.0}), std::invalid_argument);
   }
   {
     fs::create_directories(dir);
