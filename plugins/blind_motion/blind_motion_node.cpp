@@ -22,8 +22,7 @@ Status BlindMotionNode::open(Context&) {
 }
 
 Status BlindMotionNode::process(ProcessContext& ctx) {
-  const msg::RobotState* robot = ctx.input(robot_state_);
-  PF_CHECK(robot != nullptr) << "fired without a robot_state packet";
+  const msg::RobotState& robot = *ctx.input(robot_state_);
   const int64_t t = ctx.stamp_ns();
   if (!first_sample_ns_) first_sample_ns_ = t;
   last_sample_ns_ = t;
@@ -34,8 +33,8 @@ Status BlindMotionNode::process(ProcessContext& ctx) {
     if (!last_valid_ns_ || stamp > *last_valid_ns_) last_valid_ns_ = stamp;
   }
   const int64_t blind_ns = t - last_valid_ns_.value_or(*first_sample_ns_);
-  const bool moving = !(std::abs(robot->v()) <= options_.moving_speed_mps) ||
-                      !(std::abs(robot->w()) <= options_.moving_rate_radps);  // NaN counts as moving
+  const bool moving = !(std::abs(robot.v()) <= options_.moving_speed_mps) ||
+                      !(std::abs(robot.w()) <= options_.moving_rate_radps);  // NaN counts as moving
   if (moving) {
     ++moving_samples_;
     blind_motion_max_ns_ = std::max(blind_motion_max_ns_, blind_ns);

@@ -62,29 +62,26 @@ Status BopWriterNode::open(Context& ctx) {
 
 Status BopWriterNode::process(ProcessContext& ctx) {
   if (done_) return Status::Ok();  // frames already in flight when the stop was requested
-  const ImageFrame* image = ctx.input(image_);
-  const ImageFrame* depth = ctx.input(depth_);
-  const ImageFrame* mask = ctx.input(mask_);
-  const msg::Pose* object_pose = ctx.input(object_pose_);
-  const msg::Pose* robot_pose = ctx.input(robot_pose_);
-  PF_CHECK(image && depth && mask && object_pose && robot_pose) << "a required input is missing at this frame";
+  const ImageFrame& image = *ctx.input(image_);
+  const ImageFrame& depth = *ctx.input(depth_);
+  const ImageFrame& mask = *ctx.input(mask_);
   update_scene(ctx);
 
   Eigen::Isometry3d T_W_R, T_R_C, T_W_O;
-  PF_RETURN_IF_ERROR(pose_from_msg(*robot_pose, "robot_pose", &T_W_R));
-  PF_RETURN_IF_ERROR(pose_from_msg(*object_pose, "object_pose_gt", &T_W_O));
-  PF_RETURN_IF_ERROR(pose_from_msg(image->camera.t_r_c(), "image camera T_R_C", &T_R_C));
+  PF_RETURN_IF_ERROR(pose_from_msg(*ctx.input(robot_pose_), "robot_pose", &T_W_R));
+  PF_RETURN_IF_ERROR(pose_from_msg(*ctx.input(object_pose_), "object_pose_gt", &T_W_O));
+  PF_RETURN_IF_ERROR(pose_from_msg(image.camera.t_r_c(), "image camera T_R_C", &T_R_C));
   if (!selector_->moved_enough(T_W_R)) {
     ++skipped_motion_;
     return Status::Ok();
   }
 
   surface_codes::PinholeCamera camera;
-  PF_RETURN_IF_ERROR(surface_codes::camera_from_msg(image->camera, &camera));
+  PF_RETURN_IF_ERROR(surface_codes::camera_from_msg(image.camera, &camera));
   BopFrame frame;
-  frame.rgb = image->pixels;
-  frame.depth_m = depth->pixels;
-  frame.visible_mask = mask->pixels;
+  frame.rgb = image.pixels;
+  frame.depth_m = depth.pixels;
+  frame.visible_mask = mask.pixels;
   frame.K = {camera.width, camera.height, camera.fx, camera.fy, camera.cx, camera.cy};
   frame.T_W_C = T_W_R * T_R_C;
   frame.T_W_O = T_W_O;

@@ -55,9 +55,8 @@ Status PushDriverNode::open(Context& ctx) {
 }
 
 Status PushDriverNode::process(ProcessContext& ctx) {
-  const msg::RobotState* robot = ctx.input(robot_state_);
-  const msg::ObjectState* object = ctx.input(object_state_);
-  PF_CHECK(robot && object) << "robot_state and object_state are both needed";
+  const msg::RobotState& robot = *ctx.input(robot_state_);
+  const msg::ObjectState& object = *ctx.input(object_state_);
   update_episode(ctx);
 
   const int64_t t_ns = ctx.stamp_ns();
@@ -71,7 +70,7 @@ Status PushDriverNode::process(ProcessContext& ctx) {
 
   const double t_s = static_cast<double>(t_ns) * 1e-9;
   const PushCommand command =
-      policy_->step(t_s, {robot->x(), robot->y(), robot->theta()}, {object->x(), object->y(), object->theta()});
+      policy_->step(t_s, {robot.x(), robot.y(), robot.theta()}, {object.x(), object.y(), object.theta()});
   msg::Control control;
   control.set_v(command.v_mps);
   control.set_w(command.w_radps);
@@ -88,8 +87,8 @@ Status PushDriverNode::process(ProcessContext& ctx) {
   }
   if (logging_) {
     Eigen::Matrix<float, pnn::kStateDim, 1> state;
-    state << robot->x(), robot->y(), robot->theta(), robot->v(), robot->w(), object->x(), object->y(),
-        object->theta(), object->vx(), object->vy(), object->omega();
+    state << robot.x(), robot.y(), robot.theta(), robot.v(), robot.w(), object.x(), object.y(),
+        object.theta(), object.vx(), object.vy(), object.omega();
     step_log_writer_.write(std::to_string(episode_index_), t_s, state, static_cast<float>(command.v_mps),
                            static_cast<float>(command.w_radps));
   }
