@@ -133,11 +133,21 @@ std::string param_of(const graph::Node& node, const std::string& key) {
 
 // The ROS graphs read each topic through a thin source (an image source, one pose source per pose topic), and the
 // robot's state that the thesis robot's graph estimates with comes from its poses through pose_velocity.
-TEST(Graphs, TheRosGraphsReadTopicsThroughThinSourcesAndTheRobotStateFromPoseVelocity) {
-  const auto husky = nodes_by_name(load("robot_husky.pbtxt"));
+// The ROS graphs are overlays of push_vision: thin sources in place of the world, camera_pose stamping T_W_C into
+// the ROS frames, pose_velocity for the robot's state; push_vision's perception chain and controller are kept as
+// they are (those nodes do not differ).
+TEST(Graphs, TheRosGraphsAreOverlaysOfPushVisionWithThinSources) {
+  const GraphFile vision = load("push_vision.pbtxt");
+  const GraphFile husky_file = load("robot_husky.pbtxt");
+  EXPECT_EQ(differing_nodes(vision, husky_file),
+            (std::set<std::string>{"world", "accuracy", "camera", "robot", "box", "robot_velocity", "camera_pose",
+                                   "roi", "switch", "estimator", "mppi", "drive", "vision_error",
+                                   "prediction_error"}));
+  const auto husky = nodes_by_name(husky_file);
   EXPECT_EQ(husky.at("camera").plugin(), "ros_image_source");
-  EXPECT_EQ(input_from(husky.at("roi"), "image"), "camera.image");
-  EXPECT_EQ(input_from(husky.at("pnp"), "camera_info"), "camera.camera_info");
+  EXPECT_EQ(input_from(husky.at("camera_pose"), "image"), "camera.image");
+  EXPECT_EQ(input_from(husky.at("camera_pose"), "robot_pose"), "robot.pose");
+  EXPECT_EQ(input_from(husky.at("roi"), "image"), "camera_pose.image");
   EXPECT_EQ(husky.at("robot").plugin(), "ros_pose_source");
   EXPECT_EQ(param_of(husky.at("robot"), "topic"), "/vrpn_client_node/husky/pose");
   EXPECT_EQ(husky.at("box").plugin(), "ros_pose_source");
@@ -146,15 +156,24 @@ TEST(Graphs, TheRosGraphsReadTopicsThroughThinSourcesAndTheRobotStateFromPoseVel
   EXPECT_EQ(input_from(husky.at("robot_velocity"), "robot_pose"), "robot.pose");
   EXPECT_EQ(input_from(husky.at("estimator"), "robot_state"), "robot_velocity.robot_state");
   EXPECT_EQ(input_from(husky.at("switch"), "mocap"), "box.pose");
+  EXPECT_EQ(input_from(husky.at("mppi"), "goal_pose"), "");  // no world: the goal is mppi.goal
 
-  const auto perception = nodes_by_name(load("split_perception.pbtxt"));
+  const GraphFile perception_file = load("split_perception.pbtxt");
+  for (const char* kept : {"codes", "pnp"}) EXPECT_EQ(differing_nodes(vision, perception_file).count(kept), 0u);
+  const auto perception = nodes_by_name(perception_file);
   EXPECT_EQ(perception.at("camera").plugin(), "ros_image_source");
-  EXPECT_EQ(input_from(perception.at("roi"), "robot_pose"), "robot.pose");
+  EXPECT_EQ(input_from(perception.at("camera_pose"), "robot_pose"), "robot.pose");
   EXPECT_EQ(input_from(perception.at("roi"), "prediction"), "prediction_in.pose");
   EXPECT_EQ(param_of(perception.at("prediction_in"), "topic"), "/pushflow/prediction");
-  const auto robot = nodes_by_name(load("split_robot.pbtxt"));
+  EXPECT_EQ(perception.count("mppi"), 0u);
+  const GraphFile robot_file = load("split_robot.pbtxt");
+  for (const char* kept : {"world", "estimator", "mppi", "predictor"}) {
+    EXPECT_EQ(differing_nodes(vision, robot_file).count(kept), 0u) << kept;
+  }
+  const auto robot = nodes_by_name(robot_file);
   EXPECT_EQ(robot.at("vision_in").plugin(), "ros_pose_source");
   EXPECT_EQ(input_from(robot.at("switch"), "vision"), "vision_in.pose");
+  EXPECT_EQ(robot.count("pnp"), 0u);
 }
 
 }  // namespace
