@@ -6,7 +6,7 @@
 #                                                  not runtime/: the loader, executor and graph files are the host's
 #   lib/cmake/pushflow/                            pushflowConfig.cmake: pushflow::sdk, ::cli, pushflow_add_plugin
 #   lib/pkgconfig/pushflow.pc                      the same SDK for pkg-config
-#   share/pushflow/assets, plugins/<name>/assets,  shared assets, plugin-private models, graph files
+#   share/pushflow/assets, plugins/<group>/<name>/assets,  shared assets, plugin-private models, graph files
 #     graphs/
 include(CMakePackageConfigHelpers)
 set(PUSHFLOW_INSTALL_CMAKEDIR ${CMAKE_INSTALL_LIBDIR}/cmake/pushflow)
@@ -45,8 +45,8 @@ install(FILES ${PROJECT_BINARY_DIR}/pushflow.pc DESTINATION ${CMAKE_INSTALL_LIBD
 
 # The shared assets (plugins/assets/) are installed by framework/CMakeLists.txt (pushflow/assets.h finds them).
 # Plugin-private assets keep their source-tree layout under share/pushflow, so relative defaults such as
-# plugins/zebrapose/assets/zebrapose_small.model.pbtxt resolve when pushflow runs from there.
-file(GLOB asset_dirs LIST_DIRECTORIES true CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/plugins/*/assets)
+# plugins/loop/zebrapose/assets/zebrapose_small.model.pbtxt resolve when pushflow runs from there.
+file(GLOB asset_dirs LIST_DIRECTORIES true CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/plugins/*/*/assets)
 foreach(dir ${asset_dirs})
   if(IS_DIRECTORY ${dir})
     file(RELATIVE_PATH rel ${PROJECT_SOURCE_DIR} ${dir})

@@ -3,7 +3,7 @@
 #
 # pushflow_add_plugin(NAME name [NODE_SOURCES ...] [SOURCES ...] [LIBS ...] [TEST test.cpp ...] [TEST_LIBS ...]
 #                     [OUTPUT_DIR dir])
-# The one layout of a plugin folder plugins/<name>/: the node's code (NODE_SOURCES: <name>_node.cpp and helpers)
+# The one layout of a plugin folder plugins/<group>/<name>/: the node's code (NODE_SOURCES: <name>_node.cpp and helpers)
 # becomes the static library pushflow_<name>_core; plugin.cpp (SOURCES, by default plugin.cpp when NODE_SOURCES is
 # given), which holds only the PUSHFLOW_PLUGIN entry, links it into <build>/plugins/libpushflow_<name>.so, the file
 # the loader looks for (target pushflow_plugin_<name>); TEST sources make the unit test <name>_test, which links the

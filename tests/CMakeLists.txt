@@ -18,7 +18,7 @@ add_test(NAME plugin_includes_check_reports_a_breach
   COMMAND ${CMAKE_COMMAND} -DPLUGINS_DIR=${CMAKE_CURRENT_SOURCE_DIR}/plugin_isolation/breach
           -P ${PROJECT_SOURCE_DIR}/cmake/check_plugin_includes.cmake)
 set_tests_properties(plugin_includes_check_reports_a_breach PROPERTIES
-  PASS_REGULAR_EXPRESSION "vision_stage_node.cpp:2: includes [.][.]/camera_stage/camera_stage_node.h, a header of plugin camera_stage")
+  PASS_REGULAR_EXPRESSION "vision_stage_node.cpp:2: includes [.][.]/camera_stage/camera_stage_node.h, a header of plugin loop/camera_stage")
 # Graphs that use the ROS plugins are validated only where they are built (PUSHFLOW_HAVE_ROS).
 target_compile_definitions(graphs_test PRIVATE PUSHFLOW_BUILD_PLUGIN_DIR="${CMAKE_BINARY_DIR}/plugins"
   PUSHFLOW_HAVE_ROS=$<BOOL:${PUSHFLOW_HAVE_ROS}>)

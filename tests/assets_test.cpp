@@ -98,8 +98,8 @@ TEST(ResolvePath, WorkingDirectoryThenAssetsThenSourceTree) {
   ASSERT_TRUE(resolve_path("obj_000001.ply", &path).ok());
   EXPECT_EQ(fs::path(path), fs::path(PUSHFLOW_SOURCE_DIR) / "plugins/assets/obj_000001.ply");
   // A plugin-private file, named by its path in the source tree.
-  ASSERT_TRUE(resolve_path("plugins/zebrapose/assets/zebrapose_small.model.pbtxt", &path).ok());
-  EXPECT_EQ(fs::path(path), fs::path(PUSHFLOW_SOURCE_DIR) / "plugins/zebrapose/assets/zebrapose_small.model.pbtxt");
+  ASSERT_TRUE(resolve_path("plugins/loop/zebrapose/assets/zebrapose_small.model.pbtxt", &path).ok());
+  EXPECT_EQ(fs::path(path), fs::path(PUSHFLOW_SOURCE_DIR) / "plugins/loop/zebrapose/assets/zebrapose_small.model.pbtxt");
   fs::current_path(old_cwd);
   fs::remove_all(dir);
 }

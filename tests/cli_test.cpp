@@ -314,7 +314,7 @@ TEST(Cli, TrialsStartAtTheSeedSetOnTheCommandLine) {
 namespace pushflow::testing {
 namespace {
 
-// The shipped zebrapose model's accuracy floor (plugins/zebrapose/README.md).
+// The shipped zebrapose model's accuracy floor (plugins/loop/zebrapose/README.md).
 constexpr double kZebraposeFloorAddMm = 12.0;  // measured 4.1 mm
 constexpr double kZebraposeFloorAuc = 0.90;    // measured 1.00 (19 test images)
 
@@ -364,7 +364,7 @@ TEST(Integration, VisionLoopWithTheCnnReachesTheGoal) {
 }
 
 // The shipped model on a small test set it never saw (another seed than the training data's): the accuracy floor
-// stated in plugins/zebrapose/README.md, RoI from the ground-truth box, 150 PnP iterations.
+// stated in plugins/loop/zebrapose/README.md, RoI from the ground-truth box, 150 PnP iterations.
 TEST(Integration, ShippedZebraposeModelMeetsItsAccuracyFloor) {
   const std::string dataset = temp_path("floor_dataset");
   std::filesystem::remove_all(dataset);

@@ -1,5 +1,5 @@
 // Each plugin README's port and parameter tables are the ones `pushflow inspect NAME --markdown` prints: the block
-// between the marker lines below, in plugins/NAME/README.md. tools/update_plugin_readmes.sh rewrites the blocks.
+// between the marker lines below, in plugins/GROUP/NAME/README.md. tools/update_plugin_readmes.sh rewrites the blocks.
 // READMEs without the markers are not checked (yet).
 #include "test_util.h"
 
@@ -75,7 +75,8 @@ TEST(PluginReadme, MarkedBlockIsTheTextBetweenTheMarkerLines) {
 
 TEST(PluginReadme, EveryMarkedReadmeHoldsTheInspectTables) {
   int checked = 0;
-  for (const auto& entry : fs::directory_iterator(fs::path(PUSHFLOW_SOURCE_DIR) / "plugins")) {
+  for (const auto& entry : fs::recursive_directory_iterator(fs::path(PUSHFLOW_SOURCE_DIR) / "plugins")) {
+    if (!entry.is_directory() || !fs::exists(entry.path() / "plugin.cpp")) continue;  // a plugin's folder
     const fs::path readme = entry.path() / "README.md";
     if (!fs::exists(readme)) continue;
     std::string error;

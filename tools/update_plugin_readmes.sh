@@ -1,12 +1,12 @@
 #!/usr/bin/env bash
-# Regenerates the port and parameter tables of the plugin READMEs. In plugins/NAME/README.md, everything between
+# Regenerates the port and parameter tables of the plugin READMEs. In plugins/GROUP/NAME/README.md, everything between
 # the two marker lines
 #   <!-- pushflow inspect --markdown begin -->
 #   <!-- pushflow inspect --markdown end -->
 # is replaced by the output of `pushflow inspect NAME --markdown`; the rest of the file is left as it is, and a
 # README without the markers is skipped. tests/plugin_readme_test.cpp checks that the block is up to date.
 #
-# usage: tools/update_plugin_readmes.sh [README.md ...]     (default: every plugins/*/README.md)
+# usage: tools/update_plugin_readmes.sh [README.md ...]     (default: every plugins/*/*/README.md)
 #   PUSHFLOW=path/to/pushflow   the binary to ask (default: build/release/bin/pushflow)
 set -euo pipefail
 
@@ -16,7 +16,7 @@ begin='<!-- pushflow inspect --markdown begin -->'
 end='<!-- pushflow inspect --markdown end -->'
 [[ -x $pushflow ]] || { echo "update_plugin_readmes: no pushflow binary at $pushflow (build it, or set PUSHFLOW)" >&2; exit 1; }
 
-if [[ $# -eq 0 ]]; then set -- "$root"/plugins/*/README.md; fi
+if [[ $# -eq 0 ]]; then set -- "$root"/plugins/*/*/README.md; fi
 status=0
 for readme in "$@"; do
   grep -qxF "$begin" "$readme" || continue

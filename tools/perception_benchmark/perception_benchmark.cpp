@@ -13,8 +13,8 @@
 //   build/<dir>/bin/perception_benchmark [--zebrapose CARD] [--detector CARD] [--fixtures] [--iterations N]
 //                                        [--confidence C] [--threshold-px T] [--save-frame PNG]
 //
-// By default the nodes load their shipped models (plugins/zebrapose/assets/zebrapose_small.model.pbtxt and
-// plugins/cnn_detector/assets/cnn_detector.model.pbtxt); --fixtures uses the random-weights test fixtures (a tiny
+// By default the nodes load their shipped models (plugins/loop/zebrapose/assets/zebrapose_small.model.pbtxt and
+// plugins/loop/cnn_detector/assets/cnn_detector.model.pbtxt); --fixtures uses the random-weights test fixtures (a tiny
 // network's cost, not the trained model's).
 
 #include <pushflow/image.h>
@@ -49,9 +49,9 @@ constexpr char kUsage[] =
     "(RANSAC 150 and 25 hypotheses on zebrapose's pairs), cnn_detector (full-frame forward + decode + crop), and\n"
     "cnn_detector / pose_to_bbox.\n"
     "\n"
-    "  --zebrapose CARD   code network card (default: the node's, plugins/zebrapose/assets/zebrapose_small.model.pbtxt)\n"
-    "  --detector CARD    detector card (default: the node's, plugins/cnn_detector/assets/cnn_detector.model.pbtxt)\n"
-    "  --fixtures         use the random-weights test fixtures (plugins/*/test_assets) for both networks\n"
+    "  --zebrapose CARD   code network card (default: the node's, plugins/loop/zebrapose/assets/zebrapose_small.model.pbtxt)\n"
+    "  --detector CARD    detector card (default: the node's, plugins/loop/cnn_detector/assets/cnn_detector.model.pbtxt)\n"
+    "  --fixtures         use the random-weights test fixtures (plugins/loop/*/test_assets) for both networks\n"
     "  --iterations N     timed calls of each network (default 20; the cheap stages run more)\n"
     "  --confidence C     RANSAC early-termination confidence (default 1: every hypothesis runs)\n"
     "  --threshold-px T   RANSAC inlier threshold, px (default 8, as the vision graphs' pnp)\n"
@@ -60,8 +60,8 @@ constexpr char kUsage[] =
     "Plugins are found as a graph finds them ($PUSHFLOW_PLUGIN_PATH, then the build's plugin folder).\n"
     "Example: build/release/bin/perception_benchmark\n";
 
-const char kZebraPoseFixture[] = "plugins/zebrapose/test_assets/tiny.model.pbtxt";
-const char kDetectorFixture[] = "plugins/cnn_detector/test_assets/tiny_detector.model.pbtxt";
+const char kZebraPoseFixture[] = "plugins/loop/zebrapose/test_assets/tiny.model.pbtxt";
+const char kDetectorFixture[] = "plugins/loop/cnn_detector/test_assets/tiny_detector.model.pbtxt";
 
 bool fail(const Status& status, const std::string& what) {
   if (status.ok()) return false;

@@ -7,7 +7,7 @@ pushflow-pose-metrics --split and takes the per-node time medians from the run's
     /usr/bin/python3 tools/train_perception/evaluate.py --dataset data/perception
     /usr/bin/python3 tools/train_perception/evaluate.py --dataset data/tune --sweep pnp.threshold_px=2,4,6,8
     /usr/bin/python3 tools/train_perception/evaluate.py --dataset data/perception \\
-        --graph graphs/eval_bop_cnn_detector.pbtxt --set codes.model=plugins/zebrapose/assets/zebrapose_small.model.pbtxt
+        --graph graphs/eval_bop_cnn_detector.pbtxt --set codes.model=plugins/loop/zebrapose/assets/zebrapose_small.model.pbtxt
 
 Exit codes: 0 ok, 1 bad arguments, 2 a run failed.
 """

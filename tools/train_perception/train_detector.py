@@ -30,7 +30,7 @@ STRIDE = 4
 
 def parse_args(argv):
     p = training.make_parser("pushflow-train-detector", __doc__, "cnn_detector", "16,24,48,96", 2000, 16)
-    p.add_argument("--out-dir", default="plugins/cnn_detector/assets", help="where the model files go")
+    p.add_argument("--out-dir", default="plugins/loop/cnn_detector/assets", help="where the model files go")
     p.add_argument("--input-width", type=int, default=320)
     p.add_argument("--input-height", type=int, default=192)
     args = p.parse_args(argv)

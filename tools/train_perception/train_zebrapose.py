@@ -36,7 +36,7 @@ JITTER = 0.25    # scale and shift jitter of the training RoIs
 
 def parse_args(argv):
     p = training.make_parser("pushflow-train-zebrapose", __doc__, "zebrapose", "16,24,48,96", 3000, 16)
-    p.add_argument("--out-dir", default="plugins/zebrapose/assets", help="where the model files go")
+    p.add_argument("--out-dir", default="plugins/loop/zebrapose/assets", help="where the model files go")
     p.add_argument("--codes", default="plugins/assets/obj_000001.pfcodes",
                    help="the 16-level code book the label images were made with; the card names a shared asset "
                    "(plugins/assets/) by its name, another file relative to --out-dir")

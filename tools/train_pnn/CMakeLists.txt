@@ -20,7 +20,7 @@ endif()
 # Command-line checks: a short training run on the held-out pushes writes a model that --evaluate can read, and bad
 # arguments fail with a non-zero exit.
 if(PUSHFLOW_BUILD_TESTS)
-  set(heldout_log ${PROJECT_SOURCE_DIR}/plugins/mppi/test_assets/pushes_heldout.csv)
+  set(heldout_log ${PROJECT_SOURCE_DIR}/plugins/loop/mppi/test_assets/pushes_heldout.csv)
   add_test(NAME train_pnn_cli_trains_a_small_model
     COMMAND pushflow_train_pnn --out ${CMAKE_CURRENT_BINARY_DIR}/cli_test.pnn --epochs 2 --hidden 8 --batch 64
             ${heldout_log})

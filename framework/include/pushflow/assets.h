@@ -36,7 +36,7 @@ std::string asset_path(const std::string& relative);
 // Outputs: *resolved, the first of: an absolute path as given; a relative path that exists from the working
 // directory; the shared asset of that name (find_asset: "obj_000001.ply"); the file of that path under the installed
 // share folder (<libdir>/../share/pushflow), then under the source tree the SDK was built from (plugin-private files
-// keep their source layout, e.g. "plugins/zebrapose/assets/zebrapose_small.model.pbtxt").
+// keep their source layout, e.g. "plugins/loop/zebrapose/assets/zebrapose_small.model.pbtxt").
 // Untouched on error.
 // Returns an error naming the path and every place looked in when the file exists in none of them (an absolute path
 // that does not exist is an error too); a path that names a folder is "PATH: is a folder, not a file".

@@ -1,5 +1,5 @@
-"""What the test fixture scripts of the ONNX plugins share (plugins/zebrapose/test_assets/make_fixture.py,
-plugins/cnn_detector/test_assets/make_fixture.py): random batch-norm statistics, the image-to-input conversion, the
+"""What the test fixture scripts of the ONNX plugins share (plugins/loop/zebrapose/test_assets/make_fixture.py,
+plugins/loop/cnn_detector/test_assets/make_fixture.py): random batch-norm statistics, the image-to-input conversion, the
 ONNX export (the trainer's own, tools/train_perception/onnx_export.py: opset 11, fixed shapes, input "image", output
 "output", no Identity nodes) and the float32 .bin files the C++ tests read (model_card/testing/model_card_test_util.h).
 Test-only."""

@@ -1,0 +1,89 @@
+#pragma once
+// cnn_detector: the full-frame baseline the thesis compares pose_to_bbox against. A learned 2D detector
+// (CenterNet-style, one object) runs on every whole camera frame with OpenCV DNN on the CPU; its box becomes a RoI
+// made exactly as pose_to_bbox makes one, so either node can feed zebrapose with one node edit in a graph.
+//
+//   inputs:  image      pushflow::ImageFrame  the camera frame, CV_8UC3 RGB, any size (drives the node)
+//   outputs: roi        pushflow::RoiFrame    the RoI as one message: where the size x size crop lies
+//                                             (roi/roi_geometry.h), the crop and the frame's camera; valid = false
+//                                             with a status, no crop, when there is no RoI
+//            score      msg::Scalar           the best heatmap score of the frame (sigmoid), every frame
+// Every output is stamped with the frame's timestamp; the RoI is made as pose_to_bbox makes it (roi/roi_frame.h).
+//
+// Per frame: letterbox the frame into the card's W x H input (letterbox.h), one forward pass (detector_net.h), the
+// best heatmap cell's box (detection_decoder.h) back to frame pixels, then pose_to_bbox's square, pad and crop. A
+// best score below min_score, a box outside the frame, or a bad frame gives no RoI; the reasons are counted and
+// reported at close. No prediction, robot pose or ground truth is read.
+//
+// open() reads the model card (`model`), checks the ONNX file's SHA-256, loads the network and checks its output
+// shape on warm-up passes: a bad model fails at open, never at a frame.
+//
+// Example config:
+//   node {
+//     name: "roi" plugin: "cnn_detector"
+//     param { key: "model" value: "plugins/loop/cnn_detector/assets/cnn_detector.model.pbtxt" }
+//     input { port: "image" from: "world.image" }
+//   }
+
+#include "detector_net.h"
+
+#include "model_card/model_card.h"
+#include "roi/roi_frame.h"
+
+#include <pushflow/image.h>
+#include <pushflow/pushflow.h>
+
+#include <array>
+#include <cstdint>
+#include <string>
+
+namespace pushflow::cnn_detector {
+
+class CnnDetectorNode : public Node {
+ public:
+  struct Options {
+    // Model card (.model.pbtxt) naming the detector's ONNX network (relative paths: working directory, then the
+    // source tree).
+    std::string model = "plugins/loop/cnn_detector/assets/cnn_detector.model.pbtxt";
+    int threads = 1;                  // OpenCV threads (cv::setNumThreads: process-wide)
+    double min_score = 0.3;           // best scores below it give no RoI
+    roi::RoiOptions roi;              // pad_ratio, size, pad_value: the RoI as pose_to_bbox makes it
+    int warmup_runs = 2;              // forward passes of a zero input at open
+  };
+
+  CnnDetectorNode();
+  const Options& options() const { return options_; }
+
+  Status open(Context& ctx) override;
+  Status process(ProcessContext& ctx) override;
+  Status close(Context& ctx) override;
+
+  InputPort<ImageFrame> image_port() const { return image_; }
+  OutputPort<RoiFrame> roi_port() const { return roi_; }
+  OutputPort<msg::Scalar> score_port() const { return score_; }
+
+  // After open(): the card.
+  const model_card::ModelCardFile& card() const { return card_; }
+
+ private:
+  // Why a frame has no RoI; each has a counter.
+  enum Reason { kBadInput, kLowScore, kOutsideImage, kNumReasons };
+
+  // Emits roi.valid = false with `status`, counts and logs it (the first few of each reason, then every 100th).
+  void emit_invalid(ProcessContext& ctx, const ImageFrame& image, Reason reason, const std::string& status);
+
+  InputPort<ImageFrame> image_;
+  OutputPort<RoiFrame> roi_;
+  OutputPort<msg::Scalar> score_;
+
+  Options options_;
+
+  model_card::ModelCardFile card_;
+  DetectorNet net_;
+  cv::Mat input_;  // the letterboxed frame, reused
+  int64_t frames_ = 0;
+  double score_sum_ = 0;  // over the RoIs
+  std::array<int64_t, kNumReasons> invalid_{};
+};
+
+}  // namespace pushflow::cnn_detector

@@ -1,0 +1,2 @@
+# One plugin per subfolder (see plugins/CMakeLists.txt).
+pushflow_add_subfolders()
