@@ -34,7 +34,8 @@
 // samples are interpolated, and whether the port is required. A graph states only what differs. A required EXACT
 // input is never null in process(): the node fires only on a packet there, so `*ctx.input(port)` needs no check.
 // The same holds for a required sampled input of a node that is not a source: the node waits for its first
-// sample. Optional inputs, and the inputs of a source (which may have received nothing yet), can be null.
+// sample. Optional inputs, the inputs of a source (which may have received nothing yet), and ANY inputs (a merge:
+// each firing carries the one packet that fired it, the other ANY inputs are null) can be null.
 //
 // Example:
 //   class Scale : public pushflow::Node {
