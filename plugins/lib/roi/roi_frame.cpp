@@ -26,4 +26,13 @@ RoiFrame make_no_roi(const msg::CameraInfo& camera, int size, const std::string&
   return roi;
 }
 
+RoiFrame no_roi_for_frame(ProcessContext& ctx, const ImageFrame& frame, int size, const std::string& status,
+                          int64_t* count) {
+  ++*count;
+  if (*count <= 3 || *count % 100 == 0) {
+    ctx.log().warn("frame at {} ns: no RoI, {} ({} such frames so far)", ctx.stamp_ns(), status, *count);
+  }
+  return make_no_roi(frame.camera, size, status, ctx.stamp_ns());
+}
+
 }  // namespace pushflow::roi

@@ -46,11 +46,7 @@ Status PoseToBboxNode::open(Context& ctx) {
 
 void PoseToBboxNode::emit_invalid(ProcessContext& ctx, const ImageFrame& image, Reason reason,
                                   const std::string& status) {
-  const int64_t count = ++invalid_[reason];
-  if (count <= 3 || count % 100 == 0) {
-    ctx.log().warn("frame at {} ns: no RoI, {} ({} such frames so far)", ctx.stamp_ns(), status, count);
-  }
-  ctx.emit(roi_, roi::make_no_roi(image.camera, options_.roi.size, status, ctx.stamp_ns()));
+  ctx.emit(roi_, roi::no_roi_for_frame(ctx, image, options_.roi.size, status, &invalid_[reason]));
 }
 
 Status PoseToBboxNode::process(ProcessContext& ctx) {

@@ -7,6 +7,7 @@
 #include "roi/roi_projection.h"
 
 #include <pushflow/image.h>
+#include <pushflow/pushflow.h>
 
 #include <string>
 
@@ -26,5 +27,10 @@ RoiFrame make_roi(const ImageFrame& frame, const ImageBox& box, const RoiOptions
 // No RoI for this frame: valid = false with `status` (why) and `size`, no crop, and the frame's camera (empty when
 // there is no frame), stamped `stamp_ns`.
 RoiFrame make_no_roi(const msg::CameraInfo& camera, int size, const std::string& status, int64_t stamp_ns);
+
+// make_no_roi for the frame of the firing, in a node that counts why frames have no RoI: increments *count (the
+// reason's counter) and logs the first three of a reason and every 100th, naming the frame's stamp and `status`.
+RoiFrame no_roi_for_frame(ProcessContext& ctx, const ImageFrame& frame, int size, const std::string& status,
+                          int64_t* count);
 
 }  // namespace pushflow::roi
