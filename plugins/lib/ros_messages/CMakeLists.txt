@@ -1,9 +1,9 @@
-# ROS 1 messages <-> the project's messages (images, camera info, poses, odometry, TF, commands): built only where
+# ROS 1 messages <-> the project's messages (images, camera info, poses, odometry, IMU, TF, commands): built only where
 # ROS is found (cmake/pushflow_ros.cmake).
 if(NOT PUSHFLOW_HAVE_ROS)
   return()
 endif()
-add_library(pushflow_ros_messages STATIC stamps.cpp images.cpp geometry.cpp)
+add_library(pushflow_ros_messages STATIC stamps.cpp images.cpp geometry.cpp base_sensors.cpp)
 add_library(pushflow::ros_messages ALIAS pushflow_ros_messages)
 target_include_directories(pushflow_ros_messages PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(pushflow_ros_messages PUBLIC pushflow::sdk pushflow::ros Eigen3::Eigen opencv_core

@@ -2,11 +2,14 @@
 
 #include <pushflow/pose_conversions.h>
 
+#include <google/protobuf/util/message_differencer.h>
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <cstring>
+#include <functional>
 #include <limits>
+#include <vector>
 
 namespace pushflow::ros_messages {
 namespace {
@@ -302,6 +305,163 @@ TEST(RosMessages, OdometryRoundTripsPoseAndPlanarState) {
   const Status s = from_ros_odometry(odometry, "/odom", &state_back);
   ASSERT_FALSE(s.ok());
   EXPECT_NE(s.message().find("/odom: twist has a non-finite value"), std::string::npos) << s.message();
+}
+
+// A Husky's wheel odometry as husky_control configures it (diagonal covariances, 1e6 for the axes it does not
+// measure), with an x-y correlation: the planar part and its covariances over (x, y, yaw) and (v, w) are picked out.
+TEST(RosMessages, OdometryKeepsThePlanarPartAndItsCovariances) {
+  nav_msgs::Odometry ros;
+  ros.header.stamp = ros::Time(12, 500);
+  ros.header.frame_id = "odom";
+  ros.child_frame_id = "base_link";
+  ros.pose.pose.position.x = 1.25;
+  ros.pose.pose.position.y = -0.5;
+  ros.pose.pose.orientation.w = std::cos(0.35);
+  ros.pose.pose.orientation.z = std::sin(0.35);  // yaw 0.7
+  ros.twist.twist.linear.x = 0.4;
+  ros.twist.twist.linear.y = 0.05;  // not a differential drive's: not read
+  ros.twist.twist.angular.z = -0.3;
+  const double pose_diagonal[6] = {0.001, 0.002, 1e6, 1e6, 1e6, 0.03};
+  const double twist_diagonal[6] = {0.004, 0.001, 1e6, 1e6, 1e6, 1000};
+  for (int i = 0; i < 6; ++i) {
+    ros.pose.covariance[7 * i] = pose_diagonal[i];
+    ros.twist.covariance[7 * i] = twist_diagonal[i];
+  }
+  ros.pose.covariance[1] = ros.pose.covariance[6] = 0.0005;   // x-y
+  ros.pose.covariance[5] = ros.pose.covariance[30] = 0.0001;  // x-yaw
+  ros.twist.covariance[5] = ros.twist.covariance[30] = -0.002;  // v-w
+  msg::Odometry odometry;
+  ASSERT_TRUE(from_ros_odometry(ros, "/husky_velocity_controller/odom", &odometry).ok());
+  EXPECT_EQ(odometry.header().stamp_ns(), 12'000'000'500);
+  EXPECT_EQ(odometry.header().frame_id(), "odom");
+  EXPECT_EQ(odometry.child_frame_id(), "base_link");
+  EXPECT_EQ(odometry.x(), 1.25);
+  EXPECT_EQ(odometry.y(), -0.5);
+  EXPECT_NEAR(odometry.theta(), 0.7, 1e-12);
+  EXPECT_EQ(odometry.v(), 0.4);
+  EXPECT_EQ(odometry.w(), -0.3);
+  EXPECT_EQ(std::vector<double>(odometry.pose_covariance().begin(), odometry.pose_covariance().end()),
+            (std::vector<double>{0.001, 0.0005, 0.0001, 0.0005, 0.002, 0, 0.0001, 0, 0.03}));
+  EXPECT_EQ(std::vector<double>(odometry.twist_covariance().begin(), odometry.twist_covariance().end()),
+            (std::vector<double>{0.004, -0.002, -0.002, 1000}));
+
+  // Back to ROS: the same planar part, the picked entries in their places and zeros elsewhere.
+  nav_msgs::Odometry written;
+  ASSERT_TRUE(to_ros_odometry(odometry, &written).ok());
+  EXPECT_EQ(written.header.stamp, ros.header.stamp);
+  EXPECT_EQ(written.header.frame_id, "odom");
+  EXPECT_EQ(written.child_frame_id, "base_link");
+  EXPECT_NEAR(written.pose.pose.orientation.z, std::sin(0.35), 1e-12);
+  EXPECT_EQ(written.twist.twist.linear.y, 0.0);
+  EXPECT_EQ(written.pose.covariance[6], 0.0005);
+  EXPECT_EQ(written.pose.covariance[35], 0.03);
+  EXPECT_EQ(written.pose.covariance[14], 0.0) << "z is not the planar part's";
+  EXPECT_EQ(written.twist.covariance[35], 1000);
+  EXPECT_EQ(written.twist.covariance[30], -0.002);
+  msg::Odometry again;
+  ASSERT_TRUE(from_ros_odometry(written, "/odom", &again).ok());
+  EXPECT_TRUE(google::protobuf::util::MessageDifferencer::Equals(again, odometry)) << again.DebugString();
+
+  // Zeros are ROS's "unknown": no covariance, so that odometry_ekf uses its own.
+  ros.pose.covariance.fill(0.0);
+  ros.twist.covariance.fill(0.0);
+  ros.twist.covariance[14] = 1e6;  // an axis that is not picked
+  ASSERT_TRUE(from_ros_odometry(ros, "/odom", &odometry).ok());
+  EXPECT_EQ(odometry.pose_covariance_size(), 0);
+  EXPECT_EQ(odometry.twist_covariance_size(), 0);
+}
+
+TEST(RosMessages, BadOdometryIsAnErrorThatSaysWhatIsWrong) {
+  nav_msgs::Odometry ros;
+  ros.header.stamp = ros::Time(1, 0);
+  ros.pose.pose.orientation.w = 1;
+  msg::Odometry odometry;
+  struct Case {
+    std::function<void(nav_msgs::Odometry*)> spoil;
+    std::string named;
+  };
+  const Case cases[] = {
+      {[](nav_msgs::Odometry* m) { m->pose.pose.orientation.w = 0; }, "/odom"},
+      {[](nav_msgs::Odometry* m) { m->twist.twist.angular.z = std::nan(""); }, "/odom: twist has a non-finite value"},
+      {[](nav_msgs::Odometry* m) { m->twist.covariance[35] = std::nan(""); },
+       "/odom: twist covariance has a non-finite entry"},
+      {[](nav_msgs::Odometry* m) { m->pose.covariance[0] = -0.1; }, "/odom: pose covariance has a negative variance"},
+  };
+  for (const Case& c : cases) {
+    nav_msgs::Odometry bad = ros;
+    c.spoil(&bad);
+    const Status s = from_ros_odometry(bad, "/odom", &odometry);
+    ASSERT_FALSE(s.ok()) << c.named;
+    EXPECT_NE(s.message().find(c.named), std::string::npos) << s.message();
+  }
+  msg::Odometry three;
+  three.add_twist_covariance(0.1);
+  three.add_twist_covariance(0.0);
+  three.add_twist_covariance(0.1);
+  nav_msgs::Odometry out;
+  Status s = to_ros_odometry(three, &out);
+  ASSERT_FALSE(s.ok());
+  EXPECT_NE(s.message().find("twist covariance has 3 entries, not 4"), std::string::npos) << s.message();
+  three.clear_twist_covariance();
+  three.set_v(std::numeric_limits<double>::infinity());
+  s = to_ros_odometry(three, &out);
+  ASSERT_FALSE(s.ok());
+  EXPECT_NE(s.message().find("odometry has a non-finite value"), std::string::npos) << s.message();
+}
+
+TEST(RosMessages, ImuGivesTheAngularVelocityAndItsZVariance) {
+  sensor_msgs::Imu ros;
+  ros.header.stamp = ros::Time(3, 250);
+  ros.header.frame_id = "imu_link";
+  ros.angular_velocity.x = 0.01;
+  ros.angular_velocity.y = -0.02;
+  ros.angular_velocity.z = 0.45;
+  ros.angular_velocity_covariance = {1e-4, 0, 0, 0, 2e-4, 0, 0, 0, 3e-5};
+  ros.orientation.w = 1;
+  ros.linear_acceleration.z = 9.81;
+  msg::Imu imu;
+  ASSERT_TRUE(from_ros_imu(ros, "/imu/data", &imu).ok());
+  EXPECT_EQ(imu.header().stamp_ns(), 3'000'000'250);
+  EXPECT_EQ(imu.header().frame_id(), "imu_link");
+  EXPECT_EQ(imu.angular_velocity().x(), 0.01);
+  EXPECT_EQ(imu.angular_velocity().y(), -0.02);
+  EXPECT_EQ(imu.angular_velocity().z(), 0.45);
+  EXPECT_EQ(imu.angular_velocity_variance(), 3e-5) << "the variance about z";
+
+  sensor_msgs::Imu written;
+  ASSERT_TRUE(to_ros_imu(imu, &written).ok());
+  EXPECT_EQ(written.header.stamp, ros.header.stamp);
+  EXPECT_EQ(written.angular_velocity.z, 0.45);
+  EXPECT_EQ(written.angular_velocity_covariance[0], 3e-5);
+  EXPECT_EQ(written.angular_velocity_covariance[8], 3e-5);
+  EXPECT_EQ(written.angular_velocity_covariance[1], 0.0);
+  EXPECT_EQ(written.orientation_covariance[0], -1) << "a gyro has no orientation (REP 145)";
+  EXPECT_EQ(written.linear_acceleration_covariance[0], -1);
+  msg::Imu again;
+  ASSERT_TRUE(from_ros_imu(written, "/imu/data", &again).ok());
+  EXPECT_TRUE(google::protobuf::util::MessageDifferencer::Equals(again, imu)) << again.DebugString();
+  imu.set_angular_velocity_variance(0);  // unknown: ROS's zeros
+  ASSERT_TRUE(to_ros_imu(imu, &written).ok());
+  EXPECT_EQ(written.angular_velocity_covariance[8], 0.0);
+
+  ros.angular_velocity_covariance[0] = -1;
+  Status s = from_ros_imu(ros, "/imu/data", &imu);
+  ASSERT_FALSE(s.ok());
+  EXPECT_NE(s.message().find("/imu/data: the IMU message has no angular velocity"), std::string::npos) << s.message();
+  ros.angular_velocity_covariance[0] = 0;
+  ros.angular_velocity.z = std::nan("");
+  s = from_ros_imu(ros, "/imu/data", &imu);
+  ASSERT_FALSE(s.ok());
+  EXPECT_NE(s.message().find("/imu/data: angular velocity has a non-finite value"), std::string::npos) << s.message();
+  ros.angular_velocity.z = 0;
+  ros.angular_velocity_covariance[8] = -1e-3;
+  s = from_ros_imu(ros, "/imu/data", &imu);
+  ASSERT_FALSE(s.ok());
+  EXPECT_NE(s.message().find("/imu/data: angular velocity variance about z is -0.001"), std::string::npos)
+      << s.message();
+  msg::Imu nan;
+  nan.mutable_angular_velocity()->set_z(std::nan(""));
+  EXPECT_FALSE(to_ros_imu(nan, &written).ok());
 }
 
 TEST(RosMessages, TfPicksTheChildFrame) {

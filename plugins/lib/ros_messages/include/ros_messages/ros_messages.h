@@ -1,6 +1,6 @@
 #pragma once
 // Conversions between ROS 1 messages and the project's messages (proto/pushflow/messages.proto, pushflow/image.h),
-// both ways, for the types a ROS robot and its bags carry: sensor_msgs/Image and CameraInfo, geometry_msgs/
+// both ways, for the types a ROS robot and its bags carry: sensor_msgs/Image, CameraInfo and Imu, geometry_msgs/
 // PoseStamped and Twist, nav_msgs/Odometry and tf2_msgs/TFMessage.
 //
 // Stamps. The graph's int64 nanoseconds map one to one onto ros::Time (seconds and nanoseconds since 1970): 0 ns
@@ -22,6 +22,7 @@
 #include <ros/time.h>
 #include <sensor_msgs/CameraInfo.h>
 #include <sensor_msgs/Image.h>
+#include <sensor_msgs/Imu.h>
 #include <std_msgs/Header.h>
 #include <tf2_msgs/TFMessage.h>
 
@@ -106,6 +107,27 @@ Status to_ros_odometry(const msg::RobotState& state, const std::string& child_fr
 Status from_ros_odometry(const nav_msgs::Odometry& odometry, const std::string& what, msg::Pose* out);
 // x, y, the yaw of the orientation, v = twist.linear.x and w = twist.angular.z (the child frame's).
 Status from_ros_odometry(const nav_msgs::Odometry& odometry, const std::string& what, msg::RobotState* out);
+
+// ---------------------------------------------------------------------------------------------------------------
+// A base's own sensors (wheel odometry, a gyro) <-> msg::Odometry and msg::Imu, the planar part that odometry_ekf
+// fuses. ROS's covariances are 6 x 6 row-major over (x, y, z, rot x, rot y, rot z); the planar ones are picked out
+// of them: the pose's over (x, y, yaw) = rows and columns 0, 1, 5, the twist's over (v, w) = 0, 5. A picked block
+// of zeros is ROS's "unknown" and becomes an empty covariance; written back, the other entries are 0.
+
+// x, y, the yaw of the orientation, v = twist.linear.x, w = twist.angular.z (the child frame's), the planar
+// covariances; frames as they are. Error for a pose that is not one (check_pose), a non-finite twist, or a picked
+// covariance with a non-finite entry or a negative variance.
+Status from_ros_odometry(const nav_msgs::Odometry& odometry, const std::string& what, msg::Odometry* out);
+// Error for a non-finite value or a covariance that is neither empty nor 3 x 3 (pose) / 2 x 2 (twist).
+Status to_ros_odometry(const msg::Odometry& odometry, nav_msgs::Odometry* out);
+
+// The angular velocity and the variance of its z (angular_velocity_covariance[8]; 0 = unknown, as ROS's zeros).
+// Error when the message says it has no angular velocity (angular_velocity_covariance[0] = -1, REP 145), for a
+// non-finite rate or a variance that is negative or not finite. Orientation and acceleration are not read.
+Status from_ros_imu(const sensor_msgs::Imu& imu, const std::string& what, msg::Imu* out);
+// A gyro only: the angular velocity with the variance on the diagonal (zeros when unknown), orientation and linear
+// acceleration marked as absent (covariance[0] = -1).
+Status to_ros_imu(const msg::Imu& imu, sensor_msgs::Imu* out);
 
 // ---------------------------------------------------------------------------------------------------------------
 // TF.
