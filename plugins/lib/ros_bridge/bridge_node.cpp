@@ -19,4 +19,12 @@ void BridgeNode::bind_pose_message(PoseMessage* field, const std::string& doc) {
 
 Status BridgeNode::acquire_session() { return RosSession::acquire(session_options_, &session_); }
 
+Status BridgeNode::ros_stamp_ns(const Context& ctx, int64_t graph_ns, int64_t* ros_ns) {
+  const std::optional<int64_t> start = graph_start_ros_ns(ctx);
+  PF_CHECK(start) << "ROS time has not started: /use_sim_time is true and nothing has published /clock yet (a bag "
+                     "played with --clock starts it)";
+  *ros_ns = graph_ns + *start;
+  return Status::Ok();
+}
+
 }  // namespace pushflow::ros_bridge

@@ -1,5 +1,6 @@
 // The shared ROS node: one per process, refcounted, a clear error when there is no master (within the timeout,
-// never a hang), and one graph-start offset for all the bridge nodes of a graph.
+// never a hang), and one graph-start offset for all the bridge nodes of a graph, which on simulated ROS time waits
+// for the clock.
 #include "ros_bridge/publication.h"
 #include "ros_bridge/ros_session.h"
 #include "ros_bridge/testing/rosmaster.h"
@@ -8,6 +9,7 @@
 
 #include <geometry_msgs/Twist.h>
 #include <ros/master.h>
+#include <rosgraph_msgs/Clock.h>
 
 #include <gtest/gtest.h>
 
@@ -113,11 +115,11 @@ TEST(RosSession, IsSharedAndFixesOneGraphStartForAllItsUsers) {
   EXPECT_EQ(a->master_uri(), RosmasterEnvironment::master()->uri());
   EXPECT_FALSE(a->graph_start_ros_ns().has_value());
   const int64_t before = ros_now_ns();
-  const int64_t start = a->graph_start_ros_ns(/*graph_now_ns=*/2'000'000'000);
+  const int64_t start = *a->graph_start_ros_ns(/*graph_now_ns=*/2'000'000'000);
   const int64_t after = ros_now_ns();
   EXPECT_GE(start, before - 2'000'000'000);
   EXPECT_LE(start, after - 2'000'000'000);
-  EXPECT_EQ(b->graph_start_ros_ns(/*graph_now_ns=*/5'000'000'000), start) << "the first caller fixes it";
+  EXPECT_EQ(*b->graph_start_ros_ns(/*graph_now_ns=*/5'000'000'000), start) << "the first caller fixes it";
 }
 
 TEST(RosSession, AnotherMasterWhileOneIsInUseIsAnError) {
@@ -138,6 +140,31 @@ TEST(RosSession, StartsAgainAfterItsLastUserLetGo) {
   ASSERT_TRUE(RosSession::acquire(SessionOptions{}, &a).ok());
   EXPECT_FALSE(a->graph_start_ros_ns().has_value()) << "a new graph, a new offset";
   EXPECT_TRUE(ros::master::check());
+}
+
+// A bag played with `rosbag play --clock` after the graph started: ROS time is simulated (/use_sim_time) and stands
+// at 0 until the first /clock message, so there is no offset until then; the first call after it fixes the offset
+// from the clock's time, and a later clock does not move it.
+TEST(RosSession, OnSimulatedTimeTheOffsetIsFixedOnceTheClockHasStarted) {
+  {
+    std::shared_ptr<RosSession> s;
+    ASSERT_TRUE(RosSession::acquire(SessionOptions{}, &s).ok());
+    s->handle().setParam("/use_sim_time", true);
+  }  // roscpp shut down: it reads /use_sim_time when it starts again
+  std::shared_ptr<RosSession> a;
+  ASSERT_TRUE(RosSession::acquire(SessionOptions{}, &a).ok());
+  a->handle().setParam("/use_sim_time", false);  // for whatever starts after this test
+  EXPECT_FALSE(a->graph_start_ros_ns(/*graph_now_ns=*/1'000'000'000).has_value()) << "no clock yet";
+  EXPECT_FALSE(a->graph_start_ros_ns().has_value());
+  ros::Publisher clock = a->handle().advertise<rosgraph_msgs::Clock>("/clock", 1);
+  rosgraph_msgs::Clock now;
+  now.clock = ros::Time(1000, 0);
+  ASSERT_TRUE(testing::send_until([&] { clock.publish(now); }, [] { return ros::Time::isValid(); }, {}))
+      << "the clock did not reach roscpp";
+  EXPECT_EQ(*a->graph_start_ros_ns(/*graph_now_ns=*/3'000'000'000), 997'000'000'000);
+  now.clock = ros::Time(2000, 0);
+  clock.publish(now);
+  EXPECT_EQ(*a->graph_start_ros_ns(/*graph_now_ns=*/4'000'000'000), 997'000'000'000) << "fixed once";
 }
 
 // What every publisher node shares: an empty topic is an error that names the parameter, each send is counted, and

@@ -179,10 +179,11 @@ RosSession::~RosSession() {
   if (--g_alive == 0) ros::shutdown();
 }
 
-int64_t RosSession::graph_start_ros_ns(int64_t graph_now_ns) {
+std::optional<int64_t> RosSession::graph_start_ros_ns(int64_t graph_now_ns) {
   std::lock_guard<std::mutex> lock(mu_);
-  if (!graph_start_ros_ns_) graph_start_ros_ns_ = ros_now_ns() - graph_now_ns;
-  return *graph_start_ros_ns_;
+  // ros::Time::isValid() is false while /use_sim_time is set and no /clock has come (ROS time stands at 0).
+  if (!graph_start_ros_ns_ && ros::Time::isValid()) graph_start_ros_ns_ = ros_now_ns() - graph_now_ns;
+  return graph_start_ros_ns_;
 }
 
 std::optional<int64_t> RosSession::graph_start_ros_ns() const {

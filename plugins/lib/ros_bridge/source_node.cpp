@@ -71,6 +71,15 @@ Status SourceNode::watch_silence(ProcessContext& ctx) {
   return Status::Ok();
 }
 
+bool SourceNode::source_graph_ns(Subscription& subscription, int64_t ros_ns, int64_t* graph_ns) {
+  if (!graph_start_ros_ns_) {
+    subscription.reject("no_clock", "ROS time has not started: /use_sim_time is true and nothing has published "
+                                    "/clock yet");
+    return false;
+  }
+  return subscription.to_graph_ns(ros_ns, *graph_start_ros_ns_, graph_ns);
+}
+
 void SourceNode::schedule_next_poll(ProcessContext& ctx) {
   ctx.schedule_tick(ctx.now_ns() + std::max<int64_t>(1, std::llround(poll_period_s_ * 1e9)));
 }

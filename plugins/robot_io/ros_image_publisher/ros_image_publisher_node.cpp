@@ -35,7 +35,9 @@ Status RosImagePublisherNode::open(Context& ctx) {
 Status RosImagePublisherNode::process(ProcessContext& ctx) {
   const ImageFrame& frame = *ctx.input(image_);
   msg::Header header;
-  header.set_stamp_ns(ctx.stamp_ns() + graph_start_ros_ns(ctx));
+  int64_t stamp_ns = 0;
+  PF_RETURN_IF_ERROR(ros_stamp_ns(ctx, ctx.stamp_ns(), &stamp_ns));
+  header.set_stamp_ns(stamp_ns);
   header.set_frame_id(options_.frame_id);
   auto image = boost::make_shared<sensor_msgs::Image>();
   PF_RETURN_IF_ERROR(ros_messages::to_ros_image(frame, header, options_.encoding, image.get()));

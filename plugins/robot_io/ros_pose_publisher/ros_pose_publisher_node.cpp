@@ -35,7 +35,9 @@ Status RosPosePublisherNode::open(Context& ctx) {
 Status RosPosePublisherNode::process(ProcessContext& ctx) {
   msg::Pose pose = *ctx.input(pose_);
   PF_RETURN_IF_ERROR(check_pose(pose, "pose"));
-  pose.mutable_header()->set_stamp_ns(ctx.stamp_ns() + graph_start_ros_ns(ctx));
+  int64_t stamp_ns = 0;
+  PF_RETURN_IF_ERROR(ros_stamp_ns(ctx, ctx.stamp_ns(), &stamp_ns));
+  pose.mutable_header()->set_stamp_ns(stamp_ns);
   switch (options_.message) {
     case PoseMessage::kPoseStamped: {
       auto out = boost::make_shared<geometry_msgs::PoseStamped>();

@@ -7,7 +7,8 @@
 // release_session() in close().
 //
 // Stamps (ros_session.h, "Clocks"): graph_start_ros_ns(ctx) is the ROS time at graph time 0, fixed by the first
-// bridge node of the graph that asks, so   ROS stamp = graph stamp + graph_start_ros_ns(ctx).
+// bridge node of the graph that asks, so   ROS stamp = graph stamp + graph_start_ros_ns(ctx) (ros_stamp_ns); none
+// while simulated ROS time (/use_sim_time) has not started.
 
 #include <ros_bridge/pose_message.h>
 #include <ros_bridge/ros_session.h>
@@ -16,6 +17,7 @@
 
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <string>
 
 namespace pushflow::ros_bridge {
@@ -30,7 +32,9 @@ class BridgeNode : public Node {
   // Only between acquire_session() and release_session().
   RosSession& session() { return *session_; }
   uint32_t queue_size() const { return static_cast<uint32_t>(queue_size_); }
-  int64_t graph_start_ros_ns(const Context& ctx) { return session_->graph_start_ros_ns(ctx.now_ns()); }
+  std::optional<int64_t> graph_start_ros_ns(const Context& ctx) { return session_->graph_start_ros_ns(ctx.now_ns()); }
+  // The ROS stamp of a graph stamp; error while simulated ROS time has not started (nothing published /clock yet).
+  Status ros_stamp_ns(const Context& ctx, int64_t graph_ns, int64_t* ros_ns);
   // The parameter `message` that picks the ROS message of a pose topic (pose_message.h); `doc` says the rest.
   void bind_pose_message(PoseMessage* field, const std::string& doc);
 

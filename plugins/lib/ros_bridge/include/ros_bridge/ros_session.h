@@ -19,6 +19,9 @@
 // taken by the first node that asks (at its first process(), as ros::Time::now() - ctx.now_ns()), so every bridge
 // node of a graph maps stamps with the same offset. Two processes on one machine (or machines whose clocks are
 // synchronised) then agree on every stamp to the clocks' agreement.
+// Simulated ROS time (/use_sim_time true, a bag played with `rosbag play --clock`) is 0 until the first /clock
+// message: the offset is fixed at the first call after the clock has started, so a bag started after the graph has
+// its stamps mapped onto the graph time at which it plays. Until then there is no offset (nullopt).
 
 #include <pushflow/status.h>
 
@@ -50,8 +53,9 @@ class RosSession {
   ros::NodeHandle& handle() { return *handle_; }
   const std::string& master_uri() const { return master_uri_; }
 
-  // The ROS time (ns since 1970) at graph time 0, fixed by the first call: ros::Time::now() - graph_now_ns.
-  int64_t graph_start_ros_ns(int64_t graph_now_ns);
+  // The ROS time (ns since 1970) at graph time 0, fixed by the first call at which ROS time runs:
+  // ros::Time::now() - graph_now_ns; nullopt while simulated ROS time has not started.
+  std::optional<int64_t> graph_start_ros_ns(int64_t graph_now_ns);
   // The offset once fixed, nullopt before.
   std::optional<int64_t> graph_start_ros_ns() const;
 

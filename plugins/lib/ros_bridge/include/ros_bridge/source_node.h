@@ -1,6 +1,6 @@
 #pragma once
-// The base of the ROS source plugins (ros_image_source, ros_pose_source): a source node whose ROS callbacks run on
-// its own ros::CallbackQueue, polled at every tick.
+// The base of the ROS source plugins (ros_image_source, ros_pose_source, ros_odometry_source): a source node whose ROS
+// callbacks run on its own ros::CallbackQueue, polled at every tick.
 //
 //   open():    acquire_session(), then subscribe() each topic (subscription.h)
 //   process(): PF_RETURN_IF_ERROR(take_arrived(ctx)) runs the callbacks of what arrived since the last tick, which
@@ -40,10 +40,9 @@ class SourceNode : public BridgeNode {
   // Runs the callbacks of the messages that arrived (on this thread, now), then watches for silent topics: an error
   // once one has been silent for silence_timeout_s.
   Status take_arrived(ProcessContext& ctx);
-  // The graph stamp of a message's ROS stamp; false (and rejected on `subscription`) before the graph's start.
-  bool source_graph_ns(Subscription& subscription, int64_t ros_ns, int64_t* graph_ns) {
-    return subscription.to_graph_ns(ros_ns, graph_start_ros_ns_, graph_ns);
-  }
+  // The graph stamp of a message's ROS stamp; false (and rejected on `subscription`) before the graph's start, and
+  // while simulated ROS time has not started (ros_session.h, "Clocks").
+  bool source_graph_ns(Subscription& subscription, int64_t ros_ns, int64_t* graph_ns);
   void schedule_next_poll(ProcessContext& ctx);
   void close_subscriptions(Context& ctx);
 
@@ -63,7 +62,7 @@ class SourceNode : public BridgeNode {
   std::vector<Heard> subscriptions_;
   std::optional<int64_t> last_warning_ns_;
   bool first_tick_done_ = false;
-  int64_t graph_start_ros_ns_ = 0;
+  std::optional<int64_t> graph_start_ros_ns_;
 };
 
 }  // namespace pushflow::ros_bridge
