@@ -24,6 +24,9 @@ RosbagRecorderNode::RosbagRecorderNode() {
   prediction_ = declare_input<msg::Pose>("prediction", "a predicted object pose", optional);
   odometry_ = declare_input<msg::RobotState>("odometry", "planar robot state, written as nav_msgs/Odometry", optional);
   cmd_vel_ = declare_input<msg::Control>("cmd_vel", "command, written as geometry_msgs/Twist", optional);
+  wheel_odometry_ = declare_input<msg::Odometry>(
+      "wheel_odometry", "a base's odometry (e.g. sim_world.odometry), written as nav_msgs/Odometry", optional);
+  imu_ = declare_input<msg::Imu>("imu", "a gyro's readings, written as sensor_msgs/Imu", optional);
   bind_required_param("bag_path", &options_.bag_path,
                       "the bag to write (replaced); recorder nodes naming the same path share one bag");
   bind_param("image_topic", &options_.image_topic, "sensor_msgs/Image topic of image");
@@ -36,6 +39,8 @@ RosbagRecorderNode::RosbagRecorderNode() {
   bind_param("prediction_topic", &options_.prediction_topic, "geometry_msgs/PoseStamped topic of prediction");
   bind_param("odometry_topic", &options_.odometry_topic, "nav_msgs/Odometry topic of odometry");
   bind_param("cmd_vel_topic", &options_.cmd_vel_topic, "geometry_msgs/Twist topic of cmd_vel");
+  bind_param("wheel_odometry_topic", &options_.wheel_odometry_topic, "nav_msgs/Odometry topic of wheel_odometry");
+  bind_param("imu_topic", &options_.imu_topic, "sensor_msgs/Imu topic of imu");
   bind_param("tf_topic", &options_.tf_topic, "tf2_msgs/TFMessage topic of the camera pose T_R_C (when it changes)");
   bind_choice("image_encoding", &options_.image_encoding, {"rgb8", "bgr8"}, "encoding of colour images");
   bind_param("camera_info_with_image", &options_.camera_info_with_image,
@@ -122,6 +127,23 @@ Status RosbagRecorderNode::process(ProcessContext& ctx) {
     nav_msgs::Odometry odometry;
     PF_RETURN_IF_ERROR(ros_messages::to_ros_odometry(stamped, options_.robot_frame, &odometry));
     PF_RETURN_IF_ERROR(bag_->write(options_.odometry_topic, t, odometry));
+    ++written_;
+  }
+  if (const msg::Odometry* o = ctx.input(wheel_odometry_)) {
+    msg::Odometry stamped = *o;
+    stamped.mutable_header()->set_stamp_ns(t);
+    nav_msgs::Odometry odometry;
+    PF_RETURN_IF_ERROR(ros_messages::to_ros_odometry(stamped, &odometry)
+                           .prepend("topic '" + options_.wheel_odometry_topic + "': "));
+    PF_RETURN_IF_ERROR(bag_->write(options_.wheel_odometry_topic, t, odometry));
+    ++written_;
+  }
+  if (const msg::Imu* m = ctx.input(imu_)) {
+    msg::Imu stamped = *m;
+    stamped.mutable_header()->set_stamp_ns(t);
+    sensor_msgs::Imu imu;
+    PF_RETURN_IF_ERROR(ros_messages::to_ros_imu(stamped, &imu).prepend("topic '" + options_.imu_topic + "': "));
+    PF_RETURN_IF_ERROR(bag_->write(options_.imu_topic, t, imu));
     ++written_;
   }
   if (const msg::Control* c = ctx.input(cmd_vel_)) {

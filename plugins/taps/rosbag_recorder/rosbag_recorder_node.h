@@ -6,6 +6,7 @@
 //   camera_info (CameraInfo)   --> sensor_msgs/CameraInfo (+ T_R_C on tf_topic)    -->  [ rosbag_recorder ] --> bag
 //   robot_pose, object_pose, estimate, prediction (Pose) --> geometry_msgs/PoseStamped
 //   odometry (RobotState) --> nav_msgs/Odometry             cmd_vel (Control) --> geometry_msgs/Twist
+//   wheel_odometry (Odometry) --> nav_msgs/Odometry         imu (Imu) --> sensor_msgs/Imu   (a base's own sensors)
 //
 // Every input is EXACT and optional: the connected ones fire together at the stamps they share. Streams at other
 // rates go to nodes of their own that name the same bag_path; they share one bag (bag_writer.h), closed when the
@@ -42,6 +43,8 @@ struct RosbagRecorderOptions {
   std::string prediction_topic = "/prediction/object_pose";
   std::string odometry_topic = "/odom";
   std::string cmd_vel_topic = "/cmd_vel";
+  std::string wheel_odometry_topic = "/husky_velocity_controller/odom";  // a Husky's topics
+  std::string imu_topic = "/imu/data";
   std::string tf_topic = "/tf_static";               // T_R_C of the camera, whenever it changes
   std::string image_encoding = "rgb8";               // rgb8 or bgr8 for colour images
   bool camera_info_with_image = true;                // a CameraInfo with every image, as ROS cameras publish
@@ -68,6 +71,8 @@ class RosbagRecorderNode : public Node {
   InputPort<msg::Pose> robot_pose_, object_pose_, estimate_, prediction_;
   InputPort<msg::RobotState> odometry_;
   InputPort<msg::Control> cmd_vel_;
+  InputPort<msg::Odometry> wheel_odometry_;
+  InputPort<msg::Imu> imu_;
 
   std::shared_ptr<BagWriter> bag_;
   std::optional<msg::Pose> last_T_R_C_;  // the camera pose written last, so it is written again only when it moves

@@ -5,10 +5,16 @@
 #include <gtest/gtest.h>
 #include <rosbag/view.h>
 
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <map>
-#include <unistd.h>
+#include <regex>
+#include <sstream>
 
 namespace pushflow::rosbag_recorder {
 namespace {
@@ -33,6 +39,17 @@ ImageFrame colour_frame() {
 msg::Pose pose(double x, const char* child) {
   msg::Pose p = pose_to_msg(Eigen::Isometry3d(Eigen::Translation3d(x, 1.0, 0.0)), 0, "W", child);
   return p;
+}
+
+// Exit code and output (stdout and stderr) of a shell command.
+std::pair<int, std::string> run_command(const std::string& command) {
+  std::string output;
+  FILE* pipe = ::popen((command + " 2>&1").c_str(), "r");
+  if (!pipe) return {-1, "cannot run " + command};
+  char buffer[4096];
+  while (size_t n = std::fread(buffer, 1, sizeof buffer, pipe)) output.append(buffer, n);
+  const int status = ::pclose(pipe);
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, output};
 }
 
 std::map<std::string, std::pair<std::string, int>> topics_of(const std::string& path) {
@@ -117,6 +134,85 @@ TEST(RosbagRecorder, WritesStandardTypesAtTheirStamps) {
   std::vector<double> xs;
   for (const rosbag::MessageInstance& m : poses) xs.push_back(m.instantiate<geometry_msgs::PoseStamped>()->pose.position.x);
   EXPECT_EQ(xs, (std::vector<double>{2.0, 3.0, 4.0}));
+  std::filesystem::remove(path);
+}
+
+// A base's own sensors, as sim_world gives them, written as a Husky publishes them; read back by the Debian rosbag
+// tools (`rosbag info` for the types and counts, `rostopic echo -b` for the values), not by this project's reader.
+TEST(RosbagRecorder, WritesABasesOdometryAndGyroThatTheRosbagToolsRead) {
+  if (std::string(ROSBAG_BIN).empty() || std::string(ROSTOPIC_BIN).empty())
+    GTEST_SKIP() << "no rosbag or rostopic command (Debian packages python3-rosbag, python3-rostopic)";
+  const std::string path = temp_bag("recorder_base_sensors");
+  RosbagRecorderNode base, gyro;
+  FakeProcessContext base_ctx(base, "record_base"), gyro_ctx(gyro, "record_imu");
+  base_ctx.set_param("bag_path", path);
+  gyro_ctx.set_param("bag_path", path);
+  ASSERT_TRUE(base.open(base_ctx).ok());
+  ASSERT_TRUE(gyro.open(gyro_ctx).ok());
+  for (int i = 0; i < 5; ++i) {
+    const int64_t t = 1'000'000'000 + i * 20'000'000;
+    msg::Odometry odometry;
+    odometry.mutable_header()->set_frame_id("odom");
+    odometry.set_child_frame_id("R");
+    odometry.set_x(0.01 * i);
+    odometry.set_theta(0.5);
+    odometry.set_v(0.25);
+    odometry.set_w(-0.125);
+    for (double c : {2e-4, 0.0, 0.0, 8e-3}) odometry.add_twist_covariance(c);
+    base_ctx.set_stamp_ns(t);
+    base_ctx.set_input("wheel_odometry", odometry, t);
+    ASSERT_TRUE(base.process(base_ctx).ok());
+  }
+  for (int i = 0; i < 10; ++i) {
+    const int64_t t = 1'000'000'000 + i * 10'000'000;
+    msg::Imu imu;
+    imu.mutable_header()->set_frame_id("R");
+    imu.mutable_angular_velocity()->set_z(0.375);
+    imu.set_angular_velocity_variance(2.5e-5);
+    gyro_ctx.set_stamp_ns(t);
+    gyro_ctx.set_input("imu", imu, t);
+    ASSERT_TRUE(gyro.process(gyro_ctx).ok());
+  }
+  ASSERT_TRUE(base.close(base_ctx).ok());
+  ASSERT_TRUE(gyro.close(gyro_ctx).ok());
+
+  const auto [rc, info] = run_command(std::string("'") + ROSBAG_BIN + "' info '" + path + "'");
+  ASSERT_EQ(rc, 0) << info;
+  EXPECT_TRUE(std::regex_search(info, std::regex("/husky_velocity_controller/odom\\s+5 msgs\\s+: nav_msgs/Odometry")))
+      << info;
+  EXPECT_TRUE(std::regex_search(info, std::regex("/imu/data\\s+10 msgs\\s+: sensor_msgs/Imu"))) << info;
+  EXPECT_TRUE(std::regex_search(info, std::regex("start:.*\\(1\\.00\\)"))) << "bag time = the stamps: " << info;
+
+  // `rostopic echo -p`: a CSV line per message, a column per field.
+  const auto column = [](const std::string& csv, const std::string& field) {
+    std::istringstream lines(csv);
+    std::string header, first, cell;
+    std::getline(lines, header);
+    std::getline(lines, first);
+    std::istringstream names(header), cells(first);
+    std::string name;
+    while (std::getline(names, name, ',') && std::getline(cells, cell, ','))
+      if (name == field) return cell;
+    return std::string("(no column ") + field + ")";
+  };
+  const auto [odom_rc, odom] =
+      run_command(std::string("'") + ROSTOPIC_BIN + "' echo -p -b '" + path + "' /husky_velocity_controller/odom");
+  ASSERT_EQ(odom_rc, 0) << odom;
+  EXPECT_EQ(column(odom, "field.header.stamp"), "1000000000") << odom;
+  EXPECT_EQ(column(odom, "field.header.frame_id"), "odom");
+  EXPECT_EQ(column(odom, "field.child_frame_id"), "R");
+  EXPECT_EQ(column(odom, "field.twist.twist.linear.x"), "0.25");
+  EXPECT_EQ(column(odom, "field.twist.twist.angular.z"), "-0.125");
+  EXPECT_EQ(std::stod(column(odom, "field.pose.pose.orientation.z")), std::sin(0.25));
+  EXPECT_EQ(column(odom, "field.twist.covariance0"), "0.0002") << "v's variance at (linear x, linear x)";
+  EXPECT_EQ(column(odom, "field.twist.covariance35"), "0.008") << "w's at (angular z, angular z)";
+  EXPECT_EQ(column(odom, "field.twist.covariance7"), "0.0");
+  const auto [imu_rc, imu] = run_command(std::string("'") + ROSTOPIC_BIN + "' echo -p -b '" + path + "' /imu/data");
+  ASSERT_EQ(imu_rc, 0) << imu;
+  EXPECT_EQ(column(imu, "field.header.frame_id"), "R") << imu;
+  EXPECT_EQ(column(imu, "field.angular_velocity.z"), "0.375");
+  EXPECT_EQ(column(imu, "field.angular_velocity_covariance8"), "2.5e-05");
+  EXPECT_EQ(column(imu, "field.orientation_covariance0"), "-1.0") << "no orientation (REP 145)";
   std::filesystem::remove(path);
 }
 
