@@ -70,3 +70,19 @@ if(TARGET pushflow AND PUSHFLOW_HAVE_ROS AND NOT PUSHFLOW_ONLY)
     PASS_REGULAR_EXPRESSION "leftover processes: none"
     FAIL_REGULAR_EXPRESSION "vision poses over ROS: (-|[0-9]) received|run_split: the|run_split: no")
 endif()
+
+# graphs/robot_husky_mocap_free.pbtxt over a real rosmaster (started by the test on a free port): a bag recorded by
+# graphs/record_bag_mocap_free.pbtxt played into it with `rosbag play --clock` 5 s after the graph: box poses and
+# moving commands on the Husky's cmd_vel topic; a bag without its IMU topic stops the run with an error naming it.
+if(TARGET pushflow AND TARGET pushflow::ros_testing AND NOT PUSHFLOW_ONLY)
+  find_program(PUSHFLOW_ROSBAG_BIN rosbag)
+  find_program(PUSHFLOW_ROSMASTER_BIN rosmaster)
+  pushflow_add_test(NAME robot_husky_mocap_free_test SOURCES robot_husky_mocap_free_test.cpp
+    LIBS pushflow::ros_testing LABELS "ros;integration")
+  if(TARGET robot_husky_mocap_free_test)
+    target_compile_definitions(robot_husky_mocap_free_test PRIVATE PUSHFLOW_CLI="$<TARGET_FILE:pushflow>"
+      PUSHFLOW_PLUGIN_DIR="${PUSHFLOW_PLUGIN_OUTPUT_DIR}" ROSBAG_BIN="$<$<BOOL:${PUSHFLOW_ROSBAG_BIN}>:${PUSHFLOW_ROSBAG_BIN}>"
+      ROSMASTER_BIN="$<$<BOOL:${PUSHFLOW_ROSMASTER_BIN}>:${PUSHFLOW_ROSMASTER_BIN}>")
+    add_dependencies(robot_husky_mocap_free_test pushflow)
+  endif()
+endif()

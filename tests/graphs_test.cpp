@@ -218,5 +218,41 @@ TEST(Graphs, TheRosGraphsAreOverlaysOfPushVisionWithThinSources) {
   EXPECT_EQ(robot.count("pnp"), 0u);
 }
 
+// The MoCap-free Husky graph reads no OptiTrack topic: the robot's pose is the base's odometry and gyro fused by
+// odometry_ekf (node `localization`), which stamps the frames' camera pose and is the estimator's robot state, and
+// the box comes from the camera alone. It keeps robot_husky's node names and its perception chain, controller and
+// command topic as they are.
+TEST(Graphs, TheMocapFreeHuskyGraphReadsNoOptitrackTopicAndKeepsTheVisionChain) {
+  const GraphFile husky_file = load("robot_husky.pbtxt");
+  const GraphFile free_file = load("robot_husky_mocap_free.pbtxt");
+  EXPECT_EQ(differing_nodes(husky_file, free_file),
+            (std::set<std::string>{"robot", "box", "robot_velocity", "switch", "vision_error", "prediction_error",
+                                   "base", "localization", "camera_pose", "start", "roi", "estimator"}));
+  const auto nodes = nodes_by_name(free_file);
+  for (const auto& [name, node] : nodes) {
+    EXPECT_NE(node.plugin(), "ros_pose_source") << name;
+    for (const auto& param : node.param()) EXPECT_EQ(param.value().find("vrpn"), std::string::npos) << name;
+  }
+  for (const char* gone : {"robot", "box", "robot_velocity", "switch", "vision_error", "prediction_error"})
+    EXPECT_EQ(nodes.count(gone), 0u) << gone;
+  const graph::Node& base = nodes.at("base");
+  EXPECT_EQ(base.plugin(), "ros_odometry_source");
+  EXPECT_EQ(param_of(base, "odometry_topic"), "/husky_velocity_controller/odom");
+  EXPECT_EQ(param_of(base, "imu_topic"), "/imu/data");
+  EXPECT_EQ(nodes.at("localization").plugin(), "odometry_ekf");
+  EXPECT_EQ(input_from(nodes.at("localization"), "odometry"), "base.odometry");
+  EXPECT_EQ(input_from(nodes.at("localization"), "imu"), "base.imu");
+  EXPECT_EQ(input_from(nodes.at("camera_pose"), "image"), "camera.image");
+  EXPECT_EQ(input_from(nodes.at("camera_pose"), "robot_pose"), "localization.robot_pose");
+  EXPECT_EQ(input_from(nodes.at("roi"), "image"), "camera_pose.image");
+  EXPECT_EQ(input_from(nodes.at("estimator"), "object_pose"), "pnp.object_pose");
+  EXPECT_EQ(input_from(nodes.at("estimator"), "robot_state"), "localization.robot_state");
+  EXPECT_TRUE(
+      google::protobuf::util::MessageDifferencer::Equals(free_file.graph.executor(), husky_file.graph.executor()));
+  for (const char* kept : {"camera", "codes", "pnp", "mppi", "predictor", "drive"})
+    EXPECT_TRUE(google::protobuf::util::MessageDifferencer::Equals(nodes.at(kept), nodes_by_name(husky_file).at(kept)))
+        << kept;
+}
+
 }  // namespace
 }  // namespace pushflow::runtime

@@ -18,7 +18,8 @@ RosOdometrySourceNode::RosOdometrySourceNode() {
   bind_param("frame_id", &o.frame_id,
              std::string("header.frame_id of the odometry (") + frames::kOdom + ": where the base started); empty = "
              "the message's");
-  bind_param("child_frame_id", &o.child_frame_id, "child_frame_id of the odometry (R, the base); empty = the message's");
+  bind_param("child_frame_id", &o.child_frame_id,
+             "child_frame_id of the odometry (R, the base); empty = the message's");
   bind_param("imu_frame_id", &o.imu_frame_id,
              "header.frame_id of the IMU readings (R: the gyro's axes taken as the base's); empty = the message's");
 }
