@@ -1,5 +1,5 @@
 pushflow_add_plugin(NAME state_estimator
-  NODE_SOURCES state_estimator_node.cpp pose_tracker.cpp robot_state_at.cpp
+  NODE_SOURCES state_estimator_node.cpp pose_tracker.cpp robot_state_at.cpp robot_lag_watch.cpp
   LIBS pushflow_filters
   TEST state_estimator_test.cpp)
 

@@ -2,6 +2,7 @@
 // filters, then the node itself driven through the SDK with a test-double context.
 
 #include "pose_tracker.h"
+#include "robot_lag_watch.h"
 #include "robot_state_at.h"
 #include "state_estimator_node.h"
 
@@ -12,7 +13,9 @@
 #include <spdlog/spdlog.h>
 
 #include <cmath>
+#include <algorithm>
 #include <map>
+#include <optional>
 #include <random>
 #include <sstream>
 
@@ -318,6 +321,91 @@ TEST(RobotStateAt, AdvancesAlongTheUnicycleArc) {
   // Newer than the target, or older than the extrapolation limit: unchanged.
   EXPECT_EQ(robot_state_at(robot, 100, 50, 2.0).x(), 1.0);
   EXPECT_EQ(robot_state_at(robot, 0, ns(3.0), 2.0).x(), 1.0);
+}
+
+// ---------------------------------------------------------------------------------------------------------------
+// The watch on the robot state's lag.
+
+RobotLagWatchOptions lag_options() {
+  RobotLagWatchOptions o;
+  o.max_lag_s = 0.05;
+  o.warn_after_s = 1.0;
+  o.timeout_s = 2.0;
+  return o;
+}
+
+TEST(RobotLagWatch, ASteadyLagWarnsOnceThenStopsOnce) {
+  RobotLagWatch watch(lag_options());
+  std::vector<std::pair<double, LagVerdict>> verdicts;  // the measurement time of each verdict but kFine
+  for (int k = 0; k <= 120 * 4; ++k) {
+    const double t = k / 120.0;
+    const LagVerdict v = watch.add(ns(t + 0.15), ns(t));
+    if (v != LagVerdict::kFine) verdicts.emplace_back(t, v);
+  }
+  ASSERT_EQ(verdicts.size(), 2u);
+  EXPECT_EQ(verdicts[0].second, LagVerdict::kWarn);
+  EXPECT_NEAR(verdicts[0].first, 1.0, 1.0 / 120);
+  EXPECT_EQ(verdicts[1].second, LagVerdict::kStop);
+  EXPECT_NEAR(verdicts[1].first, 2.0, 1.0 / 120);
+  EXPECT_NEAR(watch.stretch_median_lag_s(), 0.15, 1e-9);
+  EXPECT_EQ(watch.stretch_median_of(), RobotLagWatch::kRecentLags);
+  EXPECT_TRUE(watch.robot_advanced_in_stretch());
+  EXPECT_NEAR(*watch.run_median_lag_s(), 0.15, 1e-9);
+}
+
+TEST(RobotLagWatch, AFreshSampleEndsTheStretch) {
+  RobotLagWatch watch(lag_options());
+  // 1.9 s of lagging measurements, one fresh one, 1.9 s more: never 2 s in a row.
+  double t = 0;
+  for (int round = 0; round < 2; ++round) {
+    for (int k = 0; k < 228; ++k, t += 1.0 / 120) EXPECT_NE(watch.add(ns(t + 0.15), ns(t)), LagVerdict::kStop);
+    EXPECT_NEAR(watch.stretch_s(), 227.0 / 120, 1e-6);
+    EXPECT_EQ(watch.add(ns(t), ns(t)), LagVerdict::kFine);
+    EXPECT_EQ(watch.stretch_count(), 0);
+    EXPECT_EQ(watch.stretch_s(), 0.0);
+    t += 1.0 / 120;
+  }
+}
+
+TEST(RobotLagWatch, NeedsSeveralMeasurementsAndAStretchOfTime) {
+  RobotLagWatchOptions o = lag_options();
+  o.min_measurements = 5;
+  RobotLagWatch watch(o);
+  // Three measurements 1.5 s apart, all lagging: 3 s, but too few to call it an offset.
+  for (int k = 0; k < 3; ++k) EXPECT_EQ(watch.add(ns(1.5 * k + 0.15), ns(1.5 * k)), LagVerdict::kFine);
+  EXPECT_EQ(watch.add(ns(4.65), ns(4.5)), LagVerdict::kFine);
+  EXPECT_EQ(watch.add(ns(4.75), ns(4.6)), LagVerdict::kStop);  // the fifth
+}
+
+TEST(RobotLagWatch, ARobotStreamThatStoppedIsToldApart) {
+  RobotLagWatch watch(lag_options());
+  for (int k = 0; k < 120; ++k) watch.add(ns(k / 120.0), ns(k / 120.0));
+  LagVerdict v = LagVerdict::kFine;
+  for (int k = 120; k < 600 && v != LagVerdict::kStop; ++k) v = watch.add(ns(k / 120.0), ns(119 / 120.0));
+  EXPECT_EQ(v, LagVerdict::kStop);
+  EXPECT_FALSE(watch.robot_advanced_in_stretch());
+}
+
+TEST(RobotLagWatch, TimeoutZeroWarnsButNeverStops) {
+  RobotLagWatchOptions o = lag_options();
+  o.timeout_s = 0;
+  RobotLagWatch watch(o);
+  int warnings = 0;
+  for (int k = 0; k < 120 * 10; ++k) {
+    const LagVerdict v = watch.add(ns(k / 120.0 + 0.15), ns(k / 120.0));
+    EXPECT_NE(v, LagVerdict::kStop);
+    warnings += v == LagVerdict::kWarn;
+  }
+  EXPECT_EQ(warnings, 1);
+}
+
+TEST(RobotLagWatch, TheRunMedianSurvivesThinning) {
+  RobotLagWatch watch(lag_options());
+  // 20000 measurements (past the 4096 kept): lags cycle 0..9 ms, so the median is 4.5 ms whatever the thinning.
+  for (int k = 0; k < 20000; ++k) watch.add(ns(k * 0.01) + 1'000'000 * (k % 10), ns(k * 0.01));
+  ASSERT_TRUE(watch.run_median_lag_s().has_value());
+  EXPECT_NEAR(*watch.run_median_lag_s(), 0.0045, 0.0006);
+  EXPECT_FALSE(RobotLagWatch(lag_options()).run_median_lag_s().has_value());
 }
 
 // ---------------------------------------------------------------------------------------------------------------
