@@ -131,6 +131,17 @@ std::string param_of(const graph::Node& node, const std::string& key) {
   return "";
 }
 
+// Nothing of a MoCap-free loop reads the world's truth: only the world itself and the drift (scoring) may.
+void expect_no_truth_in_the_loop(const std::map<std::string, graph::Node>& nodes) {
+  for (const auto& [name, node] : nodes) {
+    if (name == "drift") continue;
+    for (const auto& input : node.input()) {
+      for (const char* truth : {"world.robot_pose", "world.robot_state", "world.object_pose_gt", "world.object_state_gt"})
+        EXPECT_NE(input.from(), truth) << name << "." << input.port();
+    }
+  }
+}
+
 // The drift graph is the MoCap loop with the base's sensors switched on and the fusion and its scoring beside it:
 // the loop's own nodes are push_mocap's.
 TEST(Graphs, TheOdometryDriftGraphIsPushMocapWithTheSensorsOnAndTheFusionBeside) {
@@ -160,17 +171,39 @@ TEST(Graphs, TheOdometryVisionLoopIsTheColdStartOnTheRobotsOwnSensors) {
   EXPECT_EQ(input_from(nodes.at("start"), "robot_pose"), "localization.robot_pose");
   EXPECT_EQ(input_from(nodes.at("estimator"), "robot_state"), "localization.robot_state");
   EXPECT_EQ(input_from(nodes.at("mppi"), "goal_pose"), "world.goal_odom");
-  // Nothing of the loop reads the world's truth: only the world itself, the drift and the plots may.
-  for (const auto& [name, node] : nodes) {
-    if (name == "drift") continue;
-    for (const auto& input : node.input()) {
-      for (const char* truth : {"world.robot_pose", "world.robot_state", "world.object_pose_gt", "world.object_state_gt"})
-        EXPECT_NE(input.from(), truth) << name << "." << input.port();
-    }
-  }
+  expect_no_truth_in_the_loop(nodes);
   for (const char* name : {"codes", "pnp", "predictor"})
     EXPECT_TRUE(google::protobuf::util::MessageDifferencer::Equals(nodes.at(name), nodes_by_name(cold).at(name)))
         << name;
+}
+
+// The MoCap-free loop is the odometry loop with the start region gone and the track and its detector in its place:
+// the detector's RoI reaches the RoI node, the track's poses and track numbers reach the estimator, and still
+// nothing of the loop reads the world's truth (only the drift scores with it). Its soak is it with the fault on the
+// camera edge and blind_motion beside it.
+TEST(Graphs, TheMocapFreeLoopIsTheOdometryLoopWithATrackInPlaceOfTheStartRegion) {
+  const GraphFile odometry = load("push_vision_odometry.pbtxt");
+  const GraphFile mocap_free = load("push_vision_mocap_free.pbtxt");
+  EXPECT_EQ(differing_nodes(odometry, mocap_free),
+            (std::set<std::string>{"start", "detector", "roi", "pnp", "track", "estimator"}));
+  const auto nodes = nodes_by_name(mocap_free);
+  EXPECT_EQ(nodes.count("start"), 0u);
+  EXPECT_EQ(nodes.at("detector").plugin(), "cnn_detector");
+  EXPECT_EQ(input_from(nodes.at("detector"), "track_state"), "track.state");
+  EXPECT_EQ(input_from(nodes.at("roi"), "detection"), "detector.roi");
+  EXPECT_EQ(input_from(nodes.at("roi"), "prediction"), "predictor.object_pose");
+  EXPECT_EQ(input_from(nodes.at("roi"), "last_pose"), "track.object_pose");
+  EXPECT_EQ(nodes.at("track").plugin(), "track");
+  EXPECT_EQ(input_from(nodes.at("estimator"), "object_pose"), "track.object_pose");
+  EXPECT_EQ(input_from(nodes.at("estimator"), "track"), "track.track");
+  expect_no_truth_in_the_loop(nodes);
+  for (const char* name : {"codes", "predictor", "mppi", "localization", "camera_pose"})
+    EXPECT_TRUE(google::protobuf::util::MessageDifferencer::Equals(nodes.at(name), nodes_by_name(odometry).at(name)))
+        << name;
+
+  const GraphFile soak = load("soak_vision_mocap_free.pbtxt");
+  EXPECT_EQ(differing_nodes(mocap_free, soak), (std::set<std::string>{"fault", "camera_pose", "blind"}));
+  EXPECT_EQ(input_from(nodes_by_name(soak).at("camera_pose"), "image"), "fault.image_out");
 }
 
 // The ROS graphs read each topic through a thin source (an image source, one pose source per pose topic), and the

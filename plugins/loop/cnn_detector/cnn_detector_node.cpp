@@ -27,6 +27,10 @@ std::string with_score(const std::string& prefix, double score, const std::strin
 
 CnnDetectorNode::CnnDetectorNode() {
   image_ = declare_input<ImageFrame>("image", "camera frame, RGB8, any size; drives the node");
+  track_state_ = declare_input<msg::Scalar>(
+      "track_state", "a track's state (0 searching, 1 tracking, 2 lost; a back edge from the track plugin): the "
+                     "network runs only while it is not tracking",
+      InputWiring::latest_before().optional());
   roi_ = declare_output<RoiFrame>("roi", "the RoI: geometry (image = (x0, y0) + roi * scale, pixel centres), the "
                                          "size x size crop around the detected object and the frame's camera; or "
                                          "valid = false with the reason");
@@ -41,6 +45,9 @@ CnnDetectorNode::CnnDetectorNode() {
   bind_param("size", &options_.roi.size, "RoI image side, pixels (the pose network's input size)", {8, 4096});
   bind_param("pad_value", &options_.roi.pad_value, "value of RoI pixels outside the image", {0.0, 65535.0});
   bind_param("warmup_runs", &options_.warmup_runs, "forward passes of a zero input at open", {1, 10});
+  bind_param("search_every_n", &options_.search_every_n,
+             "with track_state wired: run on the first and then every Nth frame while the track is not tracking",
+             {1, 1000});
 }
 
 Status CnnDetectorNode::open(Context& ctx) {
@@ -53,6 +60,7 @@ Status CnnDetectorNode::open(Context& ctx) {
   cv::setNumThreads(options_.threads);
   Status loaded = net_.load(card_.onnx_path, shape, options_.warmup_runs);
   if (!loaded.ok()) return loaded.prepend("model card " + card_.path + ": ");
+  frames_ = frames_skipped_ = search_frames_ = 0;
   ctx.log().info("detector '{}' ({}): {} x {} in, {} x {} x {} out", card_.card.name(), card_.onnx_path,
                  shape.input_width, shape.input_height, kOutputChannels, shape.input_height / kOutputStride,
                  shape.input_width / kOutputStride);
@@ -64,9 +72,27 @@ void CnnDetectorNode::emit_invalid(ProcessContext& ctx, const ImageFrame& image,
   ctx.emit(roi_, roi::no_roi_for_frame(ctx, image, options_.roi.size, status, &invalid_[reason]));
 }
 
-Status CnnDetectorNode::process(ProcessContext& ctx) {
+bool CnnDetectorNode::should_run(ProcessContext& ctx) {
   ++frames_;
+  const msg::Scalar* track = ctx.input(track_state_);
+  if (track && track->value() == 1.0) {  // tracking
+    search_frames_ = 0;
+  } else if (search_frames_++ % options_.search_every_n == 0) {
+    return true;
+  }
+  ++frames_skipped_;
+  return false;
+}
+
+Status CnnDetectorNode::process(ProcessContext& ctx) {
   const ImageFrame& image = *ctx.input(image_);
+  if (!should_run(ctx)) {
+    ctx.emit(roi_, roi::make_no_roi(image.camera, options_.roi.size,
+                                    search_frames_ == 0 ? "not run: the track is tracking"
+                                                        : "not run: every search_every_n-th frame only",
+                                    ctx.stamp_ns()));
+    return Status::Ok();
+  }
   const cv::Mat& frame = image.pixels;
   if (frame.empty() || frame.type() != CV_8UC3) {
     const std::string why = frame.empty() ? "image has no pixels"
@@ -107,8 +133,12 @@ Status CnnDetectorNode::process(ProcessContext& ctx) {
 Status CnnDetectorNode::close(Context& ctx) {
   int64_t invalid = 0;
   for (int64_t n : invalid_) invalid += n;
-  const int64_t rois = frames_ - invalid;
-  ctx.log().info("{} frames, {} RoIs (mean score {:.2f}), {} without: {} {}, {} {}, {} {}", frames_, rois,
+  const int64_t run = frames_ - frames_skipped_;
+  const int64_t rois = run - invalid;
+  ctx.record_metric("frames_run", static_cast<double>(run));
+  ctx.record_metric("frames_skipped", static_cast<double>(frames_skipped_));
+  ctx.log().info("{} frames, {} not run, {} RoIs (mean score {:.2f}), {} without: {} {}, {} {}, {} {}", frames_,
+                 frames_skipped_, rois,
                  rois > 0 ? score_sum_ / rois : 0.0, invalid, invalid_[kBadInput], kReasonNames[kBadInput],
                  invalid_[kLowScore], kReasonNames[kLowScore], invalid_[kOutsideImage], kReasonNames[kOutsideImage]);
   return Status::Ok();

@@ -275,11 +275,14 @@ class CnnDetectorNodeTest : public ::testing::Test {
   ImageFrame frame_;
 };
 
-TEST_F(CnnDetectorNodeTest, DeclaresOnlyAnImageInputAndPoseToBboxsRoiOutputs) {
+TEST_F(CnnDetectorNodeTest, DeclaresAnImageInputAnOptionalTrackStateAndPoseToBboxsRoiOutputs) {
   const NodeContract& c = node_.contract();
-  ASSERT_EQ(c.inputs.size(), 1u);
+  ASSERT_EQ(c.inputs.size(), 2u);
   EXPECT_EQ(c.find_input("image")->type.name, "pushflow.ImageFrame");
   EXPECT_TRUE(c.find_input("image")->required);
+  EXPECT_EQ(c.find_input("track_state")->type.name, "pushflow.msg.Scalar");
+  EXPECT_FALSE(c.find_input("track_state")->required);
+  EXPECT_EQ(c.find_input("track_state")->wiring.policy, InputPolicy::kLatestBefore);
   ASSERT_EQ(c.outputs.size(), 2u);
   EXPECT_EQ(c.find_output("roi")->type.name, "pushflow.RoiFrame");
   EXPECT_EQ(c.find_output("score")->type.name, "pushflow.msg.Scalar");
@@ -362,7 +365,7 @@ TEST_F(CnnDetectorNodeTest, ALowScoreGivesAnInvalidRoiWithoutACrop) {
   EXPECT_EQ(ctx_.last_output<RoiFrame>("roi")->crop.camera.fx(), 100.0);  // the frame's camera all the same
   ASSERT_NE(ctx_.last_output<msg::Scalar>("score"), nullptr);  // the score still goes out
   ASSERT_TRUE(node_.close(ctx_).ok());
-  EXPECT_NE(ctx_.log_text().find("1 frames, 0 RoIs (mean score 0.00), 1 without: 0 bad input, 1 no detection"),
+  EXPECT_NE(ctx_.log_text().find("1 frames, 0 not run, 0 RoIs (mean score 0.00), 1 without: 0 bad input, 1 no detection"),
             std::string::npos)
       << ctx_.log_text();
 }
@@ -382,8 +385,36 @@ TEST_F(CnnDetectorNodeTest, CloseSummarisesTheRun) {
   ASSERT_TRUE(node_.open(ctx_).ok());
   ASSERT_TRUE(fire().ok());
   ASSERT_TRUE(node_.close(ctx_).ok());
-  EXPECT_NE(ctx_.log_text().find("1 frames, 1 RoIs (mean score 0.73), 0 without"), std::string::npos)
+  EXPECT_NE(ctx_.log_text().find("1 frames, 0 not run, 1 RoIs (mean score 0.73), 0 without"), std::string::npos)
       << ctx_.log_text();
+  EXPECT_DOUBLE_EQ(ctx_.metrics().at("frames_run"), 1.0);
+}
+
+// With a track state: no network while the track is tracking; while it is searching or lost, the first frame and
+// then every search_every_n-th. Skipped frames get an invalid RoI at the frame's stamp, and no score.
+TEST_F(CnnDetectorNodeTest, RunsOnlyWhileTheTrackIsNotTrackingOnEveryNthFrame) {
+  ASSERT_TRUE(open_with("search_every_n", int64_t{3}).ok());
+  const auto frame_with_state = [&](double state) {
+    msg::Scalar s;
+    s.set_value(state);
+    ctx_.set_input("track_state", s, kStamp - 1);
+    ctx_.clear_outputs();
+    EXPECT_TRUE(fire().ok());
+    const RoiFrame* roi = ctx_.last_output<RoiFrame>("roi");
+    EXPECT_NE(roi, nullptr);
+    return std::make_pair(roi && roi->geometry.valid(), ctx_.outputs<msg::Scalar>("score").size() == 1);
+  };
+  EXPECT_EQ(frame_with_state(1.0), std::make_pair(false, false));  // tracking
+  EXPECT_EQ(ctx_.last_output<RoiFrame>("roi")->geometry.status(), "not run: the track is tracking");
+  EXPECT_EQ(frame_with_state(2.0), std::make_pair(true, true));    // lost: the first frame runs
+  EXPECT_EQ(frame_with_state(2.0), std::make_pair(false, false));
+  EXPECT_EQ(frame_with_state(0.0), std::make_pair(false, false));
+  EXPECT_EQ(frame_with_state(0.0), std::make_pair(true, true));    // the third after it
+  EXPECT_EQ(frame_with_state(1.0), std::make_pair(false, false));
+  EXPECT_EQ(frame_with_state(0.0), std::make_pair(true, true));    // a new stretch starts at its first frame
+  ASSERT_TRUE(node_.close(ctx_).ok());
+  EXPECT_DOUBLE_EQ(ctx_.metrics().at("frames_run"), 3.0);
+  EXPECT_DOUBLE_EQ(ctx_.metrics().at("frames_skipped"), 4.0);
 }
 
 // ---------------------------------------------------------------------------------------------------------------

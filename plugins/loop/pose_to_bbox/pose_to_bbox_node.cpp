@@ -15,8 +15,15 @@ const char* const kReasonNames[] = {"no prediction", "no camera pose", "bad inpu
 }  // namespace
 
 PoseToBboxNode::PoseToBboxNode() {
-  prediction_ = declare_input<msg::Pose>("prediction", "T_W_O predicted for the frame", InputWiring::latest_before());
+  prediction_ = declare_input<msg::Pose>("prediction", "T_W_O predicted for the frame (absent until the first)",
+                                         InputWiring::latest_before().optional());
   image_ = declare_input<ImageFrame>("image", "camera frame with K, T_R_C and T_W_C; drives the node");
+  last_pose_ = declare_input<msg::Pose>(
+      "last_pose", "the loop's latest measured T_W_O; a pose newer than the prediction is used instead of it",
+      InputWiring::latest_before().optional());
+  detection_ = declare_input<RoiFrame>(
+      "detection", "a full-frame detector's RoI for the same frame; a valid one is the frame's RoI instead",
+      InputWiring::exact().optional());
   roi_ = declare_output<RoiFrame>("roi", "the RoI: geometry (image = (x0, y0) + roi * scale, pixel centres), the "
                                          "size x size crop around the predicted object and the frame's camera; or "
                                          "valid = false with the reason");
@@ -31,6 +38,10 @@ PoseToBboxNode::PoseToBboxNode() {
   bind_param("pad_value", &options_.roi.pad_value, "value of RoI pixels outside the image", {0.0, 65535.0});
   bind_param("near_plane_m", &options_.near_plane_m, "box parts nearer to the camera than this are cut",
              {1e-4, 10.0});
+  bind_param("stale_prediction_s", &options_.stale_prediction_s,
+             "with last_pose wired: a prediction this much older than the last pose is stale, and the RoI is made "
+             "from the last pose, s",
+             {0.0, 1e6});
 }
 
 Status PoseToBboxNode::open(Context& ctx) {
@@ -52,7 +63,18 @@ void PoseToBboxNode::emit_invalid(ProcessContext& ctx, const ImageFrame& image, 
 Status PoseToBboxNode::process(ProcessContext& ctx) {
   ++frames_;
   const ImageFrame& image = *ctx.input(image_);
+  if (const RoiFrame* detection = ctx.input(detection_); detection && detection->geometry.valid()) {
+    ++from_detection_;
+    ctx.emit(roi_, *detection);
+    return Status::Ok();
+  }
   const msg::Pose* prediction = ctx.input(prediction_);
+  if (const msg::Pose* last = ctx.input(last_pose_);
+      last && (!prediction || *ctx.input_stamp_ns(last_pose_) - *ctx.input_stamp_ns(prediction_) >
+                                  static_cast<int64_t>(1e9 * options_.stale_prediction_s))) {
+    ++from_last_pose_;
+    prediction = last;
+  }
   if (!prediction) {
     emit_invalid(ctx, image, kNoPrediction, "no prediction for this frame");
     return Status::Ok();
@@ -103,8 +125,11 @@ void PoseToBboxNode::emit_roi(ProcessContext& ctx, const ImageFrame& image, cons
 Status PoseToBboxNode::close(Context& ctx) {
   int64_t invalid = 0;
   for (int64_t n : invalid_) invalid += n;
-  ctx.log().info("{} frames, {} RoIs ({} cut at the near plane), {} without: {} {}, {} {}, {} {}, {} {}, {} {}",
-                 frames_, frames_ - invalid, clipped_, invalid, invalid_[0], kReasonNames[0], invalid_[1],
+  ctx.record_metric("rois_from_detection", static_cast<double>(from_detection_));
+  ctx.record_metric("rois_from_last_pose", static_cast<double>(from_last_pose_));
+  ctx.log().info("{} frames, {} RoIs ({} cut at the near plane, {} from the detector), {} without: {} {}, {} {}, "
+                 "{} {}, {} {}, {} {}",
+                 frames_, frames_ - invalid, clipped_, from_detection_, invalid, invalid_[0], kReasonNames[0], invalid_[1],
                  kReasonNames[1], invalid_[2], kReasonNames[2], invalid_[3], kReasonNames[3], invalid_[4],
                  kReasonNames[4]);
   return Status::Ok();

@@ -4,6 +4,10 @@
 //
 //   inputs:  prediction         msg::Pose            T_W_O predicted for the frame (the latest before it)
 //            image              pushflow::ImageFrame the camera frame, with K, T_R_C and T_W_C (drives the node)
+//            last_pose          msg::Pose            optional: the loop's latest measured T_W_O (the latest before
+//                                                    the frame); used instead of a prediction older than it
+//            detection          pushflow::RoiFrame   optional: a full-frame detector's RoI for the same frame
+//                                                    (cnn_detector); a valid one goes out instead of the prediction's
 //   outputs: roi                pushflow::RoiFrame   the RoI as one message: where the size x size crop lies
 //                                                    (image = (x0, y0) + roi * scale on pixel-centre coordinates,
 //                                                    roi/roi_geometry.h), the crop (same pixel type as the image)
@@ -16,7 +20,17 @@
 // of the model's bounding box go to the camera frame (eqs. 4-5) and through K (eqs. 6-7); their 2D box is squared,
 // padded by pad_ratio, cropped and resized bilinearly (roi/roi_frame.h). Parts outside the image take pad_value. A
 // box partly behind the camera is cut at near_plane_m; a box wholly behind it, or wholly outside the image, or a
-// frame without T_W_C, gives an invalid RoI; the reasons are counted and reported at close.
+// frame without T_W_C, gives an invalid RoI; the reasons are counted and reported at close. Before the first
+// prediction, frames get an invalid RoI ("no prediction").
+//
+// With `detection` wired (graphs/push_vision_mocap_free.pbtxt: the detector runs while the track is searching or
+// lost), a valid detection of the frame is the frame's RoI and no prediction_camera goes out for it (PnP solves
+// without a guess); an invalid one (the detector did not run, or found nothing) leaves the prediction's RoI.
+// With `last_pose` wired too (the track's poses), the RoI is made from the last measured pose when there is no
+// prediction or the prediction is more than stale_prediction_s older than it: a track that has just started (or
+// started again) has no prediction of its own yet, and an old one points where the box was before it was lost.
+// While predictions flow (every 0.1 s in push_vision), they are used as without last_pose. Metrics:
+// rois_from_detection, rois_from_last_pose.
 //
 // Example config:
 //   node {
@@ -48,6 +62,7 @@ class PoseToBboxNode : public Node {
     double model_metres_per_unit = 0.001;  // metres per model unit (BOP models are in millimetres)
     roi::RoiOptions roi;                   // pad_ratio, size, pad_value
     double near_plane_m = 0.05;            // box parts nearer to the camera than this are cut, m
+    double stale_prediction_s = 0.25;      // a prediction this much older than last_pose is not used, s
   };
 
   PoseToBboxNode();
@@ -75,6 +90,8 @@ class PoseToBboxNode : public Node {
 
   InputPort<msg::Pose> prediction_;
   InputPort<ImageFrame> image_;
+  InputPort<RoiFrame> detection_;
+  InputPort<msg::Pose> last_pose_;
   OutputPort<RoiFrame> roi_;
   OutputPort<msg::Pose> prediction_camera_;
 
@@ -83,6 +100,8 @@ class PoseToBboxNode : public Node {
   std::array<Eigen::Vector3d, 8> corners_O_;  // the model's bounding box, object frame, metres
   int64_t frames_ = 0;
   int64_t clipped_ = 0;  // valid RoIs of boxes partly behind the near plane
+  int64_t from_detection_ = 0;
+  int64_t from_last_pose_ = 0;
   std::array<int64_t, kNumReasons> invalid_{};
 };
 

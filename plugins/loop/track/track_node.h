@@ -1,0 +1,76 @@
+#pragma once
+// track: the state machine of a camera loop that can lose its box and find it again (track_state_machine.h), between
+// PnP and the state estimator. Per camera frame it weighs the pose PnP found, passes confident poses of a track on to
+// the filter, and says in which state the track is, so that the full-frame detector runs only while the box is not
+// tracked and the RoI comes from the prediction while it is.
+//
+//   inputs:  status              msg::Scalar           pnp.status: the frame's inlier count, 0 when no pose (drives)
+//            correspondences     msg::Correspondences  the frame's pairs (their number, the mask cells, the camera)
+//            object_pose         msg::Pose             pnp's T_W_O, sampled: used when it is the frame's own
+//            object_pose_camera  msg::Pose             pnp's T_C_O, sampled: the pose's silhouette in the frame
+//            prediction          msg::Pose             the loop's predicted T_W_O (a back edge), optional
+//            episode             msg::EpisodeEvent     a new START goes back to searching, optional
+//   outputs: object_pose         msg::Pose             the confident poses of a track, T_W_O
+//            state               msg::Scalar           the state after each frame: 0 searching, 1 tracking, 2 lost
+//            confidence          msg::Scalar           each frame's confidence in [0, 1] (1: every check passes)
+//            track               msg::Scalar           the track's number (1, 2, ...), with the first pose of each
+//
+// The evidence of a frame: PnP's inliers and their ratio to the pairs; the IoU of the CNN's object mask (the cells
+// that gave pairs, each cell_px wide) with the pose's silhouette (the convex hull of the model's bounding-box corners
+// projected through the frame's camera, clipped to the image); the innovation of the pose against the prediction,
+// used once the prediction is newer than the track's start. Metrics at close: frames and seconds per state,
+// acquisitions, losses, time to the first track, re-acquisition times (mean, max) and the mean confidence.
+//
+// Example config:
+//   node { name: "track" plugin: "track"
+//          input { port: "status" from: "pnp.status" }
+//          input { port: "correspondences" from: "codes.correspondences" }
+//          input { port: "object_pose" from: "pnp.object_pose" }
+//          input { port: "object_pose_camera" from: "pnp.object_pose_camera" }
+//          input { port: "prediction" from: "predictor.object_pose" back_edge: true } }
+
+#include "track_state_machine.h"
+
+#include <pushflow/pushflow.h>
+
+#include <Eigen/Geometry>
+
+#include <array>
+#include <cstdint>
+#include <optional>
+#include <string>
+
+namespace pushflow::track {
+
+class TrackNode : public Node {
+ public:
+  struct Options {
+    TrackOptions track;
+    std::string model = "obj_000001.ply";  // object model PLY: its bounding box is the silhouette
+    double model_metres_per_unit = 0.001;  // metres per model unit
+  };
+
+  TrackNode();
+  Status open(Context& ctx) override;
+  Status process(ProcessContext& ctx) override;
+  Status close(Context& ctx) override;
+
+ private:
+  // The IoU of the pairs' cells with the silhouette of T_C_O in their frame; 0 when it cannot be computed.
+  double mask_iou(const msg::Correspondences& pairs, const msg::Pose& T_C_O) const;
+
+  Options options_;
+  InputPort<msg::Scalar> status_;
+  InputPort<msg::Correspondences> correspondences_;
+  InputPort<msg::Pose> object_pose_, object_pose_camera_, prediction_;
+  InputPort<msg::EpisodeEvent> episode_;
+  OutputPort<msg::Pose> out_;
+  OutputPort<msg::Scalar> state_, confidence_, track_;
+
+  std::array<Eigen::Vector3d, 8> corners_O_;
+  std::optional<TrackStateMachine> machine_;
+  std::optional<int64_t> track_start_ns_;
+  int64_t tracks_ = 0;
+};
+
+}  // namespace pushflow::track
