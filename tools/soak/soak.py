@@ -9,7 +9,12 @@ interleaved) on seed SEED + i, so every trial has its own initial conditions and
 one `pushflow run GRAPH --set executor.seed=S --set world.goal=G --set fault.fault=K --profile P`
 in its own process group, and it passes when:
 
-  finished   exit code 0 within --timeout-s of wall time (else: crash, a signal or an error exit; or hang, killed)
+  finished   exit code 0 within --timeout-s of wall time (else: crash, a signal or an error exit; or hang, killed);
+             for a fault kind that must stop the run with a named error (EXPECTED_ERRORS: `delay_stamp`, a pose
+             clock 0.1-0.2 s late, which the state estimator stops on after its clock_offset_timeout_s, naming the
+             offset) instead: a non-zero exit within --timeout-s whose end reason is that error. An exit 0 fails
+             ("expected error missing"), and so does another error or a signal (crash); the offset it names is
+             kept per trial (expected_error) and their range is in the table
   clean      nothing of its process group is left running afterwards
   not blind  blind.blind_motion_max_s (the longest the robot kept moving after its last valid estimate) is at most
              the world's cmd_timeout_s + braking time (max(v_max/a_max, w_max/alpha_max)) + 5 servo time constants
@@ -48,6 +53,12 @@ import common as c  # noqa: E402
 DEFAULT_GRAPHS = ("graphs/soak_vision.pbtxt", "graphs/soak_mocap.pbtxt")
 EXIT_OK, EXIT_USAGE, EXIT_CHECK_FAILED, EXIT_INVALID = 0, 1, 3, 4
 FAULT_EDGES = {"image": "image_out", "pose": "pose_out"}
+# Fault kinds whose every trial must end with an error, by the pattern of the run's end reason (the node's stop
+# request) and what the error is called. Group 1 of the pattern is the figure the error names.
+EXPECTED_ERRORS = {
+    "delay_stamp": (re.compile(r"^stopped by estimator: object poses are stamped (\d+(?:\.\d+)?) s after the newest "
+                               r"robot state .*the two streams' clocks disagree"), "the clock-offset error"),
+}
 
 
 class Parser(argparse.ArgumentParser):
@@ -119,7 +130,16 @@ def run_trial(t, args, env, bound_s):
         t["hang"] = True
     t["wall_s"] = round(time.monotonic() - start, 2)
     t["exit"] = proc.returncode
-    t["crash"] = not t["hang"] and proc.returncode != 0
+    expected = EXPECTED_ERRORS.get(t["fault"])
+    t["expected_error"] = None  # the figure an expected error named, when the run ended with it
+    t["expected_error_missing"] = False
+    if expected and not t["hang"] and proc.returncode > 0 and os.path.exists(t["profile"]):
+        m = expected[0].search(json.load(open(t["profile"])).get("end_reason", ""))
+        if m:
+            t["expected_error"] = float(m.group(1))
+    if expected and not t["hang"] and proc.returncode == 0:
+        t["expected_error_missing"] = True
+    t["crash"] = not t["hang"] and proc.returncode != 0 and t["expected_error"] is None
     try:  # the process group must be gone: no thread or child of the run outlives it
         os.killpg(proc.pid, 0)
         t["left_running"] = True
@@ -131,7 +151,9 @@ def run_trial(t, args, env, bound_s):
     if t["hang"]:
         t["problems"].append(f"hang: killed after {args.timeout_s} s")
     if t["crash"]:
-        t["problems"].append(f"crash: exit {proc.returncode}")
+        t["problems"].append(f"crash: exit {proc.returncode}" + (f", not {expected[1]}" if expected else ""))
+    if t["expected_error_missing"]:
+        t["problems"].append(f"expected error missing: exit 0, the run should have ended with {expected[1]}")
     if t["left_running"]:
         t["problems"].append("left processes running")
     if t["hang"] or t["crash"] or not os.path.exists(t["profile"]):
@@ -277,21 +299,27 @@ def summarize(trials, bound_s):
         gaps = [t["metrics"]["blind.estimate_gap_max_s"] for t in ts if "blind.estimate_gap_max_s" in t["metrics"]]
         seed_list = sorted(t["seed"] for t in ts)
         seeds = c.ranges(seed_list) if len(seed_list) <= 4 else f"{len(seed_list)} in {seed_list[0]}..{seed_list[-1]}"
+        named = [t["expected_error"] for t in ts if t.get("expected_error") is not None]
+        expected_error = (f"{len(named)}/{len(ts)}" + (f" (names {min(named):.3f}..{max(named):.3f})" if named else "")
+                          if fault in EXPECTED_ERRORS else "-")
         row = [graph, fault, len(ts), f"{len(ok)}/{len(ts)}",
                f"{int(succ)}/{len(judged)} ({100.0 * succ / len(judged):.0f}%)" if judged else "-",
                sum(t.get("crash", False) for t in ts), sum(t.get("hang", False) for t in ts),
-               sum(t.get("left_running", False) for t in ts),
+               sum(t.get("left_running", False) for t in ts), expected_error,
                f"{max(blind):.3f}" if blind else "-", f"{max(gaps):.2f}" if gaps else "-",
                total("fault.received"), fmt_counts(faults), refused, fmt_counts(queue), fmt_counts(rejected),
                f"{max(t['wall_s'] for t in ts):.1f}", seeds]
         rows.append(row)
         summary.append({"graph": graph, "fault": fault, "trials": len(ts), "passed": len(ok), "judged": len(judged),
                         "successes": int(succ), "crashes": row[5], "hangs": row[6], "left_running": row[7],
+                        "expected_errors": len(named) if fault in EXPECTED_ERRORS else None,
+                        "expected_error_range": [min(named), max(named)] if named else None,
                         "blind_motion_max_s": max(blind) if blind else None,
                         "estimate_gap_max_s": max(gaps) if gaps else None, "received": total("fault.received"),
                         "faults": faults, "refused_out_of_order": refused, "queue_drops": queue,
                         "downstream_rejections": rejected, "seeds": seeds})
     header = ["graph", "fault", "trials", "checks passed", "success", "crash", "hang", "left running",
+              "ended with the expected error (the figure it names)",
               f"max blind motion (s, bound {bound_s:.3f})", "max estimate gap (s)", "packets into the fault",
               "dropped / changed by the fault, by kind", "refused by the runtime: stamp_decreased",
               "queue drops after the fault", "rejected downstream", "max wall (s)", "seeds"]
@@ -305,7 +333,7 @@ def write_outputs(out_dir, results, trials, notes, table):
     open(os.path.join(out_dir, "table.md"), "w").write(md)
     # The same without the per-trial metrics and profiles: small enough to keep beside the README.
     compact = dict(results, trials=[{k: t.get(k) for k in ("index", "graph", "fault", "goal", "seed", "end", "exit",
-                                                            "wall_s", "problems")}
+                                                            "wall_s", "expected_error", "problems")}
                                     | {"success": t["metrics"].get("world.success"),
                                        "blind_motion_max_s": t["metrics"].get("blind.blind_motion_max_s")}
                                     for t in trials])
