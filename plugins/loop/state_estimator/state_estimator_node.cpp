@@ -4,6 +4,7 @@
 
 #include <spdlog/spdlog.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <optional>
@@ -30,6 +31,9 @@ StateEstimatorNode::StateEstimatorNode() {
                                                 InputWiring::latest_before());
   episode_ = declare_input<msg::EpisodeEvent>(
       "episode", "episode events; a new START forgets the track and restarts the warm-up",
+      InputWiring::latest_before().optional());
+  track_ = declare_input<msg::Scalar>(
+      "track", "the number of the track the poses belong to (the track plugin); a new one restarts the filter",
       InputWiring::latest_before().optional());
   state_ = declare_output<msg::PushState>(
       "state", "11-D pushing state in W at the measurement's time; object velocities are 0 while ready is false");
@@ -80,6 +84,11 @@ StateEstimatorNode::StateEstimatorNode() {
              "the robot state may be at most this much older than the measurement; it is extrapolated over the gap, "
              "and an older one makes the output not ready (s)",
              {0.0, 10.0});
+  bind_param("clock_offset_timeout_s", &options_.clock_offset_timeout_s,
+             "stop the run with an error once the robot state has been older than max_robot_age_s on every "
+             "measurement for this long (a clock offset between the streams, or a stopped robot stream), with a "
+             "warning at 1 s or half of it; graph time, s; 0 = never stop (the warning stays)",
+             {0.0, 1e6});
 }
 
 Status StateEstimatorNode::open(Context&) {
@@ -90,6 +99,11 @@ Status StateEstimatorNode::open(Context&) {
   robot_unavailable_ = 0;
   first_measurement_ns_.reset();
   first_ready_ns_.reset();
+  RobotLagWatchOptions lag;
+  lag.max_lag_s = options_.max_robot_age_s;
+  lag.timeout_s = options_.clock_offset_timeout_s;
+  lag.warn_after_s = lag.timeout_s > 0 ? std::min(1.0, 0.5 * lag.timeout_s) : 1.0;
+  lag_watch_ = std::make_unique<RobotLagWatch>(lag);
   return Status::Ok();
 }
 
@@ -102,6 +116,11 @@ Status StateEstimatorNode::process(ProcessContext& ctx) {
   if (episode && ctx.is_new(episode_) && episode->kind() == msg::EpisodeEvent::START) {
     if (tracker_->has_track())
       ctx.log().info("episode started at {} ns: track reset", *ctx.input_stamp_ns(episode_));
+    tracker_->reset();
+  }
+  // A new track (the box found again, perhaps elsewhere): the filter starts from this pose, not from the old track.
+  if (ctx.input(track_) && ctx.is_new(track_) && tracker_->has_track()) {
+    ctx.log().info("track {} from {} ns: filter restarted", ctx.input(track_)->value(), ctx.stamp_ns());
     tracker_->reset();
   }
 
@@ -125,12 +144,49 @@ Status StateEstimatorNode::process(ProcessContext& ctx) {
                       to_string(outcome), tracker_->last_gate_distance(), tracker_->counters().rejected_outliers);
       break;
   }
-  if (!has_estimate_at_measurement(outcome)) return Status::Ok();
-  msg::PushState state = make_state(ctx, pose);
-  if (!first_measurement_ns_) first_measurement_ns_ = ctx.stamp_ns();
-  if (state.ready() && !first_ready_ns_) first_ready_ns_ = ctx.stamp_ns();
-  ctx.emit(state_, std::move(state));
-  return Status::Ok();
+  if (has_estimate_at_measurement(outcome)) {
+    msg::PushState state = make_state(ctx, pose);
+    if (!first_measurement_ns_) first_measurement_ns_ = ctx.stamp_ns();
+    if (state.ready() && !first_ready_ns_) first_ready_ns_ = ctx.stamp_ns();
+    ctx.emit(state_, std::move(state));
+  }
+  return watch_robot_lag(ctx);
+}
+
+Status StateEstimatorNode::watch_robot_lag(ProcessContext& ctx) {
+  const msg::RobotState* robot = ctx.input(robot_state_);
+  if (!robot || !is_finite(*robot)) return Status::Ok();  // no lag to measure; counted as states_without_robot
+  const int64_t robot_ns = *ctx.input_stamp_ns(robot_state_);
+  const LagVerdict verdict = lag_watch_->add(ctx.stamp_ns(), robot_ns);
+  if (verdict == LagVerdict::kFine) return Status::Ok();
+
+  const RobotLagWatch& w = *lag_watch_;
+  // The offset as measured, with what it is measured over and against, so that the message can be acted on.
+  const std::string measured = fmt::format(
+      "object poses are stamped {:.3f} s after the newest robot state (median of the last {} measurements), more "
+      "than max_robot_age_s {} s on every measurement for {:.1f} s ({} measurements)",
+      w.stretch_median_lag_s(), w.stretch_median_of(), options_.max_robot_age_s, w.stretch_s(), w.stretch_count());
+  const std::string cause =
+      w.robot_advanced_in_stretch()
+          ? std::string("the two streams' clocks disagree: synchronise them (e.g. chrony on both machines) or "
+                        "correct the stamps where they are made (plugins/loop/state_estimator/README.md, \"Clock "
+                        "offsets\")")
+          : fmt::format("no robot state newer than {:.3f} s arrived in that time: is the robot stream running?",
+                        1e-9 * static_cast<double>(robot_ns));
+  if (verdict == LagVerdict::kWarn) {
+    ctx.log().warn("{}: no state is ready, so nothing is planned; {}{}", measured, cause,
+                   options_.clock_offset_timeout_s > 0
+                       ? fmt::format(" (the run stops after clock_offset_timeout_s {} s of it)",
+                                     options_.clock_offset_timeout_s)
+                       : std::string());
+    return Status::Ok();
+  }
+  const std::string what = fmt::format("{}: no state was ready, so the robot stood still; {} (clock_offset_timeout_s "
+                                       "{}): stopping",
+                                       measured, cause, options_.clock_offset_timeout_s);
+  ctx.log().error("{}", what);
+  ctx.request_stop(what);
+  return Status::Error(what);
 }
 
 msg::PushState StateEstimatorNode::make_state(ProcessContext& ctx, const msg::Pose& measurement) {
@@ -179,6 +235,8 @@ Status StateEstimatorNode::close(Context& ctx) {
     ctx.record_metric("malformed_poses", static_cast<double>(c.malformed));
     ctx.record_metric("skipped_poses", static_cast<double>(c.skipped));
     ctx.record_metric("states_without_robot", static_cast<double>(robot_unavailable_));
+    if (const std::optional<double> lag = lag_watch_->run_median_lag_s())
+      ctx.record_metric("robot_state_lag_s", *lag);
     if (first_ready_ns_ && first_measurement_ns_)  // never ready: no figure, rather than a marker that averages in
       ctx.record_metric("time_to_ready_s", 1e-9 * static_cast<double>(*first_ready_ns_ - *first_measurement_ns_));
   }

@@ -5,6 +5,8 @@
 //            robot_state  msg::RobotState  the robot in W (LATEST_BEFORE: the sample at or before the measurement)
 //            episode      msg::EpisodeEvent optional (LATEST_BEFORE): each new START forgets the track, so every
 //                                          trial gets its own warm-up instead of a jump rejected as outliers
+//            track        msg::Scalar      optional (LATEST_BEFORE): the track plugin's track number; a new one
+//                                          restarts the filter at the pose, so a box found again starts afresh
 //   outputs: state        msg::PushState   robot (x, y, theta, v, w) + object (x, y, theta, vx, vy, omega), W,
 //                                          stamped with the measurement's time; `ready` says it may be used
 //
@@ -15,12 +17,18 @@
 // pose is the filtered pose all the same. `ready` is also false when the robot state is missing, malformed or older
 // than max_robot_age_s.
 //
+// A robot state older than max_robot_age_s on every measurement for clock_offset_timeout_s of graph time (2 s) is
+// no passing late sample but a clock offset between the two streams (or a robot stream that stopped): no state would
+// ever be ready and the robot would stand still without a word. The node warns once after 1 s of it, then logs an
+// error that names the offset (the median lag) and stops the run with it (request_stop, and an error status, so that
+// `pushflow run` exits non-zero). It does not shift the stamps to absorb the offset: see README.md, "Clock offsets".
+//
 // Measurements that are malformed (non-finite, or a quaternion that is no rotation), out of order or too close to
 // the previous one produce no output; outliers produce the prediction at their time.
 //
 // Metrics recorded at close (for `pushflow run --trials`): outliers_rejected, restarts, malformed_poses,
 // skipped_poses (out of order, or too close to the previous one), states_without_robot (not ready for want of a
-// usable robot state),
+// usable robot state), robot_state_lag_s (the median of how much older the robot state was than the measurement),
 // time_to_ready_s (graph time from the first measurement to the first ready state; not recorded if never ready, and
 // counted as missing by --trials).
 //
@@ -30,6 +38,7 @@
 //          input { port: "robot_state" from: "world.robot_state" } }
 
 #include "pose_tracker.h"
+#include "robot_lag_watch.h"
 
 #include <pushflow/pushflow.h>
 
@@ -38,11 +47,12 @@
 
 namespace pushflow::estimator {
 
-// The node's settings: the tracker's options (every parameter but max_robot_age_s is bound to its field of the same
-// name, see pose_tracker.h) and the age limit of the robot state.
+// The node's settings: the tracker's options (every parameter but max_robot_age_s and clock_offset_timeout_s is bound
+// to its field of the same name, see pose_tracker.h), the age limit of the robot state and the watch on its lag.
 struct StateEstimatorOptions {
   PoseTrackerOptions tracker;
   double max_robot_age_s = 0.05;  // oldest robot state that is extrapolated and used, s
+  double clock_offset_timeout_s = 2.0;  // every measurement older than that for this long stops the run; 0: never
 };
 
 class StateEstimatorNode : public Node {
@@ -56,14 +66,18 @@ class StateEstimatorNode : public Node {
  private:
   // The pushing state to emit for the tracker's current estimate.
   msg::PushState make_state(ProcessContext& ctx, const msg::Pose& measurement);
+  // Feeds the robot state's lag behind this measurement to the watch: a warning, or the stop of the run (an error).
+  Status watch_robot_lag(ProcessContext& ctx);
 
   StateEstimatorOptions options_;
   InputPort<msg::Pose> object_pose_;
   InputPort<msg::RobotState> robot_state_;
   InputPort<msg::EpisodeEvent> episode_;
+  InputPort<msg::Scalar> track_;
   OutputPort<msg::PushState> state_;
 
   std::unique_ptr<PoseTracker> tracker_;
+  std::unique_ptr<RobotLagWatch> lag_watch_;
   int64_t robot_unavailable_ = 0;  // emitted states whose robot part was missing, malformed or stale
   std::optional<int64_t> first_measurement_ns_, first_ready_ns_;
 };

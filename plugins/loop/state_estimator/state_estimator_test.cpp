@@ -472,6 +472,9 @@ TEST_F(StateEstimatorNodeTest, DeclaresItsPortsAndParameters) {
   EXPECT_EQ(c.find_input("object_pose")->type.name, "pushflow.msg.Pose");
   ASSERT_NE(c.find_input("episode"), nullptr);
   EXPECT_FALSE(c.find_input("episode")->required);
+  ASSERT_NE(c.find_input("track"), nullptr);
+  EXPECT_FALSE(c.find_input("track")->required);
+  EXPECT_EQ(c.find_input("track")->wiring.policy, InputPolicy::kLatestBefore);
   ASSERT_NE(c.find_input("robot_state"), nullptr);
   EXPECT_EQ(c.find_input("robot_state")->type.name, "pushflow.msg.RobotState");
   EXPECT_EQ(c.find_input("robot_state")->wiring.policy, InputPolicy::kLatestBefore);
@@ -572,6 +575,32 @@ TEST_F(StateEstimatorNodeTest, ANewEpisodeRestartsTheWarmup) {
   EXPECT_NE(ctx.logged_text().find("0 outliers rejected, 1 restarts"), std::string::npos) << ctx.logged_text();
 }
 
+// The track plugin's new track number (the box found again, here 1.5 m away) restarts the filter at that pose: no
+// outlier rejections, no velocities carried over; the number held for later poses restarts nothing more.
+TEST_F(StateEstimatorNodeTest, ANewTrackRestartsTheFilterAtItsFirstPose) {
+  LogCapturingContext ctx(node_);
+  ASSERT_TRUE(node_.open(ctx).ok());
+  msg::Scalar track;
+  track.set_value(1);
+  ctx.set_input("track", track, 0);
+  const msg::PushState* state = nullptr;
+  for (int k = 0; k < 40; ++k) state = fire(ctx, pose_msg(Vector3d(0.02 * k, 0, 0), ns(k / 8.0)), k / 8.0);
+  ASSERT_TRUE(state->ready());
+
+  track.set_value(2);
+  ctx.set_input("track", track, ns(5.3));
+  state = fire(ctx, pose_msg(Vector3d(2.3, 0.5, 0.2), ns(5.3)), 5.3);
+  ASSERT_NE(state, nullptr);
+  EXPECT_FALSE(state->ready());
+  EXPECT_EQ(state->object().x(), 2.3);
+  EXPECT_EQ(state->object().vx(), 0.0);
+  EXPECT_NE(ctx.logged_text().find("track 2 from 5300000000 ns: filter restarted"), std::string::npos)
+      << ctx.logged_text();
+  ASSERT_NE(fire(ctx, pose_msg(Vector3d(2.32, 0.5, 0.2), ns(5.4)), 5.4), nullptr);
+  ASSERT_TRUE(node_.close(ctx).ok());
+  EXPECT_NE(ctx.logged_text().find("0 outliers rejected, 1 restarts"), std::string::npos) << ctx.logged_text();
+}
+
 TEST_F(StateEstimatorNodeTest, MalformedPoseIsDroppedWithAWarning) {
   LogCapturingContext ctx(node_);
   ASSERT_TRUE(node_.open(ctx).ok());
@@ -666,6 +695,113 @@ TEST_F(StateEstimatorNodeTest, ALargerRobotAgeLimitAcceptsAnOlderSample) {
   const msg::PushState* state = ctx.states().back().second;
   EXPECT_TRUE(state->ready());
   EXPECT_NEAR(state->robot().x(), 0.15, 1e-9) << "extrapolated over the 0.2 s gap at 0.5 m/s";
+}
+
+// Fires the node on one measurement stamped pose_s whose robot sample (what LATEST_BEFORE hands over) is stamped
+// robot_s: the robot's clock, or its stream, behind the poses by pose_s - robot_s. Returns what process() returned.
+Status fire_paired(StateEstimatorNode& node, LogCapturingContext& ctx, double pose_s, double robot_s) {
+  ctx.set_stamp_ns(ns(pose_s));
+  ctx.set_input("object_pose", pose_msg(Vector3d(0.1 * pose_s, 0, 0), ns(pose_s)), ns(pose_s));
+  ctx.set_input("robot_state", robot_msg(robot_s, ns(robot_s)), ns(robot_s));
+  return ctx.fire(node);
+}
+
+size_t count_of(const std::string& text, const std::string& what) {
+  size_t n = 0;
+  for (size_t at = text.find(what); at != std::string::npos; at = text.find(what, at + 1)) ++n;
+  return n;
+}
+
+TEST_F(StateEstimatorNodeTest, AConstantClockOffsetWarnsThenStopsTheRunNamingIt) {
+  LogCapturingContext ctx(node_);
+  ASSERT_TRUE(node_.open(ctx).ok());
+  // Motion capture stamped 0.15 s late: each pose at t + 0.15 is paired with the newest robot sample, at t.
+  std::optional<double> warned_at, stopped_at;
+  Status stop = Status::Ok();
+  for (int k = 0; k < 120 * 3; ++k) {
+    const double t = k / 120.0;
+    const Status s = fire_paired(node_, ctx, t + 0.15, t);
+    if (!warned_at && ctx.logged_text().find("warning object poses are stamped") != std::string::npos) warned_at = t;
+    if (!s.ok() && !stopped_at) {
+      stopped_at = t;
+      stop = s;
+    }
+    if (!stopped_at) {
+      EXPECT_FALSE(ctx.stop_reason().has_value()) << "asked to stop at " << t << " s with an ok status";
+    }
+  }
+  ASSERT_TRUE(warned_at.has_value()) << ctx.logged_text();
+  EXPECT_NEAR(*warned_at, 1.0, 0.01);
+  ASSERT_TRUE(stopped_at.has_value()) << ctx.logged_text();
+  EXPECT_NEAR(*stopped_at, 2.0, 0.01);
+  ASSERT_TRUE(ctx.stop_reason().has_value());
+  const std::string& reason = *ctx.stop_reason();
+  EXPECT_NE(reason.find("object poses are stamped 0.150 s after the newest robot state"), std::string::npos) << reason;
+  EXPECT_NE(reason.find("max_robot_age_s 0.05 s"), std::string::npos) << reason;
+  EXPECT_NE(reason.find("clocks disagree"), std::string::npos) << reason;
+  EXPECT_EQ(stop.message(), reason);
+  // One warning and one error, however long the graph drains after the stop.
+  EXPECT_EQ(count_of(ctx.logged_text(), "warning object poses are stamped 0.150 s"), 1u) << ctx.logged_text();
+  EXPECT_EQ(count_of(ctx.logged_text(), "error object poses are stamped 0.150 s"), 1u) << ctx.logged_text();
+  EXPECT_TRUE(ctx.states().back().second->object().x() > 0.0);
+  EXPECT_FALSE(ctx.states().back().second->ready());
+  ASSERT_TRUE(node_.close(ctx).ok());
+  EXPECT_NEAR(ctx.metrics().at("robot_state_lag_s"), 0.15, 1e-6);
+}
+
+TEST_F(StateEstimatorNodeTest, AnOffsetUnderTheRobotAgeLimitIsAbsorbedAndNeverStops) {
+  LogCapturingContext ctx(node_);
+  ASSERT_TRUE(node_.open(ctx).ok());
+  for (int k = 0; k < 120 * 5; ++k) {
+    const double t = k / 120.0;
+    ASSERT_TRUE(fire_paired(node_, ctx, t + 0.03, t).ok()) << "at " << t << " s";
+  }
+  EXPECT_FALSE(ctx.stop_reason().has_value());
+  EXPECT_EQ(ctx.logged_text().find("object poses are stamped"), std::string::npos) << ctx.logged_text();
+  EXPECT_TRUE(ctx.states().back().second->ready()) << "a 0.03 s old robot state is extrapolated and used";
+  ASSERT_TRUE(node_.close(ctx).ok());
+  EXPECT_NEAR(ctx.metrics().at("robot_state_lag_s"), 0.03, 1e-6);
+}
+
+TEST_F(StateEstimatorNodeTest, ALateRobotSampleOrAShortGapNeverStopsTheRun) {
+  LogCapturingContext ctx(node_);
+  ASSERT_TRUE(node_.open(ctx).ok());
+  double last_robot = 0;
+  for (int k = 0; k < 120 * 8; ++k) {
+    const double t = k / 120.0;
+    // One late sample at 1 s (0.2 s old), and twice the robot stream pausing for 1.5 s (at 3 s and at 5 s): 3 s
+    // of stale robot states in all, never 2 s in a row.
+    const bool late = k == 120, paused = (t >= 3.0 && t < 4.5) || (t >= 4.6 && t < 6.1);
+    if (!paused) last_robot = t;
+    const Status s = fire_paired(node_, ctx, t, late ? t - 0.2 : last_robot);
+    ASSERT_TRUE(s.ok()) << "at " << t << " s: " << s.message();
+  }
+  EXPECT_FALSE(ctx.stop_reason().has_value()) << *ctx.stop_reason();
+  EXPECT_TRUE(ctx.states().back().second->ready());
+  ASSERT_TRUE(node_.close(ctx).ok());
+  EXPECT_GT(ctx.metrics().at("states_without_robot"), 300.0) << "the pauses made states not ready";
+  EXPECT_LT(ctx.metrics().at("robot_state_lag_s"), 0.01) << "the median is the usual lag, under one robot period";
+}
+
+TEST_F(StateEstimatorNodeTest, ARobotStreamThatStopsStopsTheRunSayingSo) {
+  LogCapturingContext ctx(node_);
+  ASSERT_TRUE(node_.open(ctx).ok());
+  Status last = Status::Ok();
+  for (int k = 0; k < 120 * 4 && last.ok(); ++k) last = fire_paired(node_, ctx, k / 120.0, std::min(k, 60) / 120.0);
+  ASSERT_FALSE(last.ok());
+  ASSERT_TRUE(ctx.stop_reason().has_value());
+  EXPECT_NE(ctx.stop_reason()->find("no robot state newer than 0.500 s arrived"), std::string::npos)
+      << *ctx.stop_reason();
+  EXPECT_EQ(ctx.stop_reason()->find("clocks disagree"), std::string::npos) << *ctx.stop_reason();
+}
+
+TEST_F(StateEstimatorNodeTest, ClockOffsetTimeoutZeroOnlyWarns) {
+  LogCapturingContext ctx(node_);
+  ctx.set_param("clock_offset_timeout_s", 0.0);
+  ASSERT_TRUE(node_.open(ctx).ok());
+  for (int k = 0; k < 120 * 5; ++k) ASSERT_TRUE(fire_paired(node_, ctx, k / 120.0 + 0.15, k / 120.0).ok());
+  EXPECT_FALSE(ctx.stop_reason().has_value());
+  EXPECT_EQ(count_of(ctx.logged_text(), "warning object poses are stamped 0.150 s"), 1u) << ctx.logged_text();
 }
 
 TEST_F(StateEstimatorNodeTest, AGapLimitBelowTheSkipLimitFailsOpen) {
