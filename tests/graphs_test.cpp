@@ -251,23 +251,25 @@ TEST(Graphs, TheRosGraphsAreOverlaysOfPushVisionWithThinSources) {
   EXPECT_EQ(robot.count("pnp"), 0u);
 }
 
-// The MoCap-free Husky graph reads no OptiTrack topic: the robot's pose is the base's odometry and gyro fused by
-// odometry_ekf (node `localization`), which stamps the frames' camera pose and is the estimator's robot state, and
-// the box comes from the camera alone. It keeps robot_husky's node names and its perception chain, controller and
-// command topic as they are.
-TEST(Graphs, TheMocapFreeHuskyGraphReadsNoOptitrackTopicAndKeepsTheVisionChain) {
+// The MoCap-free Husky graph is push_vision_mocap_free on ROS as robot_husky is push_vision on ROS: the world goes,
+// the ZED and the base's odometry and gyro come in through thin sources, the commands go out on the Husky's topic,
+// and nothing reads an OptiTrack topic. The perception chain, the track, the estimator and the controller are the
+// simulated loop's, node for node, and the ROS ends are robot_husky's.
+TEST(Graphs, TheMocapFreeHuskyGraphIsTheMocapFreeLoopOnRosWithNoOptitrackTopic) {
+  const GraphFile loop_file = load("push_vision_mocap_free.pbtxt");
   const GraphFile husky_file = load("robot_husky.pbtxt");
   const GraphFile free_file = load("robot_husky_mocap_free.pbtxt");
-  EXPECT_EQ(differing_nodes(husky_file, free_file),
-            (std::set<std::string>{"robot", "box", "robot_velocity", "switch", "vision_error", "prediction_error",
-                                   "base", "localization", "camera_pose", "start", "roi", "estimator"}));
-  const auto nodes = nodes_by_name(free_file);
+  EXPECT_EQ(differing_nodes(loop_file, free_file),
+            (std::set<std::string>{"world", "drift", "camera", "base", "localization", "camera_pose", "track", "mppi",
+                                   "drive"}));
+  const auto nodes = nodes_by_name(free_file), loop = nodes_by_name(loop_file), husky = nodes_by_name(husky_file);
+  EXPECT_EQ(nodes.count("world"), 0u);
   for (const auto& [name, node] : nodes) {
     EXPECT_NE(node.plugin(), "ros_pose_source") << name;
     for (const auto& param : node.param()) EXPECT_EQ(param.value().find("vrpn"), std::string::npos) << name;
+    for (const auto& input : node.input())
+      EXPECT_NE(input.from().rfind("world.", 0), 0u) << name << "." << input.port();
   }
-  for (const char* gone : {"robot", "box", "robot_velocity", "switch", "vision_error", "prediction_error"})
-    EXPECT_EQ(nodes.count(gone), 0u) << gone;
   const graph::Node& base = nodes.at("base");
   EXPECT_EQ(base.plugin(), "ros_odometry_source");
   EXPECT_EQ(param_of(base, "odometry_topic"), "/husky_velocity_controller/odom");
@@ -277,14 +279,17 @@ TEST(Graphs, TheMocapFreeHuskyGraphReadsNoOptitrackTopicAndKeepsTheVisionChain) 
   EXPECT_EQ(input_from(nodes.at("localization"), "imu"), "base.imu");
   EXPECT_EQ(input_from(nodes.at("camera_pose"), "image"), "camera.image");
   EXPECT_EQ(input_from(nodes.at("camera_pose"), "robot_pose"), "localization.robot_pose");
-  EXPECT_EQ(input_from(nodes.at("roi"), "image"), "camera_pose.image");
-  EXPECT_EQ(input_from(nodes.at("estimator"), "object_pose"), "pnp.object_pose");
   EXPECT_EQ(input_from(nodes.at("estimator"), "robot_state"), "localization.robot_state");
+  EXPECT_EQ(input_from(nodes.at("mppi"), "goal_pose"), "");  // no world: the goal is mppi.goal
+  // push_vision's chain names, and the simulated loop's nodes as they are; the ROS ends as robot_husky has them.
+  for (const char* kept : {"detector", "roi", "codes", "pnp", "track", "estimator", "mppi", "predictor"})
+    EXPECT_EQ(nodes.count(kept), 1u) << kept;
+  for (const char* kept : {"detector", "roi", "codes", "pnp", "estimator", "predictor"})
+    EXPECT_TRUE(google::protobuf::util::MessageDifferencer::Equals(nodes.at(kept), loop.at(kept))) << kept;
+  for (const char* kept : {"camera", "drive"})
+    EXPECT_TRUE(google::protobuf::util::MessageDifferencer::Equals(nodes.at(kept), husky.at(kept))) << kept;
   EXPECT_TRUE(
       google::protobuf::util::MessageDifferencer::Equals(free_file.graph.executor(), husky_file.graph.executor()));
-  for (const char* kept : {"camera", "codes", "pnp", "mppi", "predictor", "drive"})
-    EXPECT_TRUE(google::protobuf::util::MessageDifferencer::Equals(nodes.at(kept), nodes_by_name(husky_file).at(kept)))
-        << kept;
 }
 
 }  // namespace

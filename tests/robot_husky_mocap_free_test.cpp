@@ -2,8 +2,8 @@
 // Husky publishes without motion capture (camera, wheel odometry, gyro), recorded from the simulated world by
 // graphs/record_bag_mocap_free.pbtxt, is played with `rosbag play --clock` 5 s after `pushflow run
 // graphs/robot_husky_mocap_free.pbtxt` has started (WALL clock, ROS's simulated time). The graph estimates the box's
-// poses from the camera and publishes non-zero commands on the Husky's cmd_vel topic, which this test subscribes
-// to. Played without its IMU topic, the run warns about /imu/data and then stops with an error naming it, within
+// poses from the camera (the detector finds the box, the track follows it) and publishes non-zero commands on the
+// Husky's cmd_vel topic, which this test subscribes to. Played without its IMU topic, the run warns about /imu/data and then stops with an error naming it, within
 // silence_timeout_s.
 #include <ros_bridge/ros_session.h>
 #include <ros_bridge/testing/rosmaster.h>
@@ -199,8 +199,8 @@ TEST_F(RobotHuskyMocapFree, TheBagHasTheCameraTheOdometryAndTheGyroAndNoMotionCa
   EXPECT_EQ(topics, 4) << "those four only:\n" << info;
 }
 
-// The bag plays 5 s after the graph started: the camera's frames become box poses (pnp, estimator), and the
-// controller's commands reach the Husky's cmd_vel topic, moving.
+// The bag plays 5 s after the graph started: the detector finds the box, the camera's frames become box poses
+// (track, pnp, estimator), and the controller's commands reach the Husky's cmd_vel topic, moving.
 TEST_F(RobotHuskyMocapFree, TheGraphEstimatesTheBoxFromTheBagAndCommandsTheHusky) {
   std::atomic<int> commands{0}, moving{0};
   ros::Subscriber cmd_vel = session_->handle().subscribe<geometry_msgs::Twist>(
@@ -219,7 +219,11 @@ TEST_F(RobotHuskyMocapFree, TheGraphEstimatesTheBoxFromTheBagAndCommandsTheHusky
   EXPECT_GT(metric(r.output, "localization.gyro_fused"), 400) << r.output;      // 100 Hz
   EXPECT_GT(metric(r.output, "camera.image_received"), 60) << r.output;        // 15 Hz
   EXPECT_EQ(metric(r.output, "base.odometry_rejected"), 0) << r.output;
-  // Box poses from the camera: PnP gave one for (nearly) every frame, and the estimator's state became ready.
+  // The box found by the full-frame detector, then tracked: box poses from the camera for (nearly) every frame,
+  // and the estimator's state became ready.
+  EXPECT_GE(metric(r.output, "detector.frames_run"), 1) << r.output;
+  EXPECT_GE(metric(r.output, "track.acquisitions"), 1) << r.output;
+  EXPECT_GT(metric(r.output, "track.frames_tracking"), 60) << r.output;
   const double frames = metric(r.output, "pnp.frames");
   EXPECT_GT(frames, 60) << r.output;
   EXPECT_GE(metric(r.output, "pnp.no_pose"), 0) << r.output;
