@@ -189,10 +189,9 @@ TEST(Graphs, TheMocapFreeLoopIsTheOdometryLoopWithATrackInPlaceOfTheStartRegion)
   const auto nodes = nodes_by_name(mocap_free);
   EXPECT_EQ(nodes.count("start"), 0u);
   EXPECT_EQ(nodes.at("detector").plugin(), "cnn_detector");
-  EXPECT_EQ(input_from(nodes.at("detector"), "track_state"), "track.state");
+  EXPECT_EQ(input_from(nodes.at("detector"), "enable"), "track.detect");
   EXPECT_EQ(input_from(nodes.at("roi"), "detection"), "detector.roi");
   EXPECT_EQ(input_from(nodes.at("roi"), "prediction"), "predictor.object_pose");
-  EXPECT_EQ(input_from(nodes.at("roi"), "last_pose"), "track.object_pose");
   EXPECT_EQ(nodes.at("track").plugin(), "track");
   EXPECT_EQ(input_from(nodes.at("estimator"), "object_pose"), "track.object_pose");
   EXPECT_EQ(input_from(nodes.at("estimator"), "track"), "track.track");

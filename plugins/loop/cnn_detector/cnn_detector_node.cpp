@@ -27,9 +27,9 @@ std::string with_score(const std::string& prefix, double score, const std::strin
 
 CnnDetectorNode::CnnDetectorNode() {
   image_ = declare_input<ImageFrame>("image", "camera frame, RGB8, any size; drives the node");
-  track_state_ = declare_input<msg::Scalar>(
-      "track_state", "a track's state (0 searching, 1 tracking, 2 lost; a back edge from the track plugin): the "
-                     "network runs only while it is not tracking",
+  enable_ = declare_input<msg::Scalar>(
+      "enable", "the network runs only while the latest value is non-zero (a back edge from the track plugin's "
+                "detect); not wired: on every frame",
       InputWiring::latest_before().optional());
   roi_ = declare_output<RoiFrame>("roi", "the RoI: geometry (image = (x0, y0) + roi * scale, pixel centres), the "
                                          "size x size crop around the detected object and the frame's camera; or "
@@ -46,7 +46,7 @@ CnnDetectorNode::CnnDetectorNode() {
   bind_param("pad_value", &options_.roi.pad_value, "value of RoI pixels outside the image", {0.0, 65535.0});
   bind_param("warmup_runs", &options_.warmup_runs, "forward passes of a zero input at open", {1, 10});
   bind_param("search_every_n", &options_.search_every_n,
-             "with track_state wired: run on the first and then every Nth frame while the track is not tracking",
+             "with enable wired: run on the first and then every Nth frame of a stretch where it is non-zero",
              {1, 1000});
 }
 
@@ -74,8 +74,8 @@ void CnnDetectorNode::emit_invalid(ProcessContext& ctx, const ImageFrame& image,
 
 bool CnnDetectorNode::should_run(ProcessContext& ctx) {
   ++frames_;
-  const msg::Scalar* track = ctx.input(track_state_);
-  if (track && track->value() == 1.0) {  // tracking
+  const msg::Scalar* enable = ctx.input(enable_);
+  if (enable && enable->value() == 0.0) {
     search_frames_ = 0;
   } else if (search_frames_++ % options_.search_every_n == 0) {
     return true;
@@ -88,7 +88,7 @@ Status CnnDetectorNode::process(ProcessContext& ctx) {
   const ImageFrame& image = *ctx.input(image_);
   if (!should_run(ctx)) {
     ctx.emit(roi_, roi::make_no_roi(image.camera, options_.roi.size,
-                                    search_frames_ == 0 ? "not run: the track is tracking"
+                                    search_frames_ == 0 ? "not run: not enabled"
                                                         : "not run: every search_every_n-th frame only",
                                     ctx.stamp_ns()));
     return Status::Ok();

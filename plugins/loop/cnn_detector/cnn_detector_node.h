@@ -4,8 +4,8 @@
 // made exactly as pose_to_bbox makes one, so either node can feed zebrapose with one node edit in a graph.
 //
 //   inputs:  image        pushflow::ImageFrame  the camera frame, CV_8UC3 RGB, any size (drives the node)
-//            track_state  msg::Scalar           optional: a track's state (the track plugin: 0 searching, 1 tracking,
-//                                               2 lost); while it is tracking the network does not run
+//            enable       msg::Scalar           optional: the network runs only while the latest value is non-zero
+//                                               (the track plugin's `detect`)
 //   outputs: roi        pushflow::RoiFrame    the RoI as one message: where the size x size crop lies
 //                                             (roi/roi_geometry.h), the crop and the frame's camera; valid = false
 //                                             with a status, no crop, when there is no RoI
@@ -17,10 +17,10 @@
 // best score below min_score, a box outside the frame, or a bad frame gives no RoI; the reasons are counted and
 // reported at close. No prediction, robot pose or ground truth is read.
 //
-// As the finder of a lost box (graphs/push_vision_mocap_free.pbtxt): with track_state wired, the network runs only
-// while the track is searching or lost, on the first and then every search_every_n-th frame of such a stretch; the
-// other frames get valid = false ("not run: ...") at once, so the loop pays for the detector only while it searches.
-// Metrics: frames_run, frames_skipped.
+// As the finder of a lost box (graphs/push_vision_mocap_free.pbtxt): with `enable` wired, the network runs only
+// while it is non-zero (the track asks for detections while the box is searched for, lost, or newly found), on the
+// first and then every search_every_n-th frame of such a stretch; the other frames get valid = false ("not run:
+// ...") at once, so the loop pays for the detector only while it needs it. Metrics: frames_run, frames_skipped.
 //
 // open() reads the model card (`model`), checks the ONNX file's SHA-256, loads the network and checks its output
 // shape on warm-up passes: a bad model fails at open, never at a frame.
@@ -56,7 +56,7 @@ class CnnDetectorNode : public Node {
     double min_score = 0.3;           // best scores below it give no RoI
     roi::RoiOptions roi;              // pad_ratio, size, pad_value: the RoI as pose_to_bbox makes it
     int warmup_runs = 2;              // forward passes of a zero input at open
-    int search_every_n = 1;           // with track_state: run on every Nth frame while the track is not tracking
+    int search_every_n = 1;           // with enable: run on every Nth frame of a stretch where it is non-zero
   };
 
   CnnDetectorNode();
@@ -80,11 +80,11 @@ class CnnDetectorNode : public Node {
   // Emits roi.valid = false with `status`, counts and logs it (the first few of each reason, then every 100th).
   void emit_invalid(ProcessContext& ctx, const ImageFrame& image, Reason reason, const std::string& status);
 
-  // Whether the network runs on this frame (the track_state gate); counts the frames.
+  // Whether the network runs on this frame (the enable gate); counts the frames.
   bool should_run(ProcessContext& ctx);
 
   InputPort<ImageFrame> image_;
-  InputPort<msg::Scalar> track_state_;
+  InputPort<msg::Scalar> enable_;
   OutputPort<RoiFrame> roi_;
   OutputPort<msg::Scalar> score_;
 
@@ -95,7 +95,7 @@ class CnnDetectorNode : public Node {
   cv::Mat input_;  // the letterboxed frame, reused
   int64_t frames_ = 0;
   int64_t frames_skipped_ = 0;
-  int64_t search_frames_ = 0;  // frames of the current stretch without a track
+  int64_t search_frames_ = 0;  // frames of the current stretch enabled
   double score_sum_ = 0;  // over the RoIs
   std::array<int64_t, kNumReasons> invalid_{};
 };

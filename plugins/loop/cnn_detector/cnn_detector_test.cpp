@@ -275,14 +275,14 @@ class CnnDetectorNodeTest : public ::testing::Test {
   ImageFrame frame_;
 };
 
-TEST_F(CnnDetectorNodeTest, DeclaresAnImageInputAnOptionalTrackStateAndPoseToBboxsRoiOutputs) {
+TEST_F(CnnDetectorNodeTest, DeclaresAnImageInputAnOptionalEnableAndPoseToBboxsRoiOutputs) {
   const NodeContract& c = node_.contract();
   ASSERT_EQ(c.inputs.size(), 2u);
   EXPECT_EQ(c.find_input("image")->type.name, "pushflow.ImageFrame");
   EXPECT_TRUE(c.find_input("image")->required);
-  EXPECT_EQ(c.find_input("track_state")->type.name, "pushflow.msg.Scalar");
-  EXPECT_FALSE(c.find_input("track_state")->required);
-  EXPECT_EQ(c.find_input("track_state")->wiring.policy, InputPolicy::kLatestBefore);
+  EXPECT_EQ(c.find_input("enable")->type.name, "pushflow.msg.Scalar");
+  EXPECT_FALSE(c.find_input("enable")->required);
+  EXPECT_EQ(c.find_input("enable")->wiring.policy, InputPolicy::kLatestBefore);
   ASSERT_EQ(c.outputs.size(), 2u);
   EXPECT_EQ(c.find_output("roi")->type.name, "pushflow.RoiFrame");
   EXPECT_EQ(c.find_output("score")->type.name, "pushflow.msg.Scalar");
@@ -390,28 +390,28 @@ TEST_F(CnnDetectorNodeTest, CloseSummarisesTheRun) {
   EXPECT_DOUBLE_EQ(ctx_.metrics().at("frames_run"), 1.0);
 }
 
-// With a track state: no network while the track is tracking; while it is searching or lost, the first frame and
-// then every search_every_n-th. Skipped frames get an invalid RoI at the frame's stamp, and no score.
-TEST_F(CnnDetectorNodeTest, RunsOnlyWhileTheTrackIsNotTrackingOnEveryNthFrame) {
+// With `enable`: no network while it is 0; while it is non-zero, the first frame of the stretch and then every
+// search_every_n-th. Skipped frames get an invalid RoI at the frame's stamp, and no score.
+TEST_F(CnnDetectorNodeTest, RunsOnlyWhileEnabledOnEveryNthFrame) {
   ASSERT_TRUE(open_with("search_every_n", int64_t{3}).ok());
-  const auto frame_with_state = [&](double state) {
+  const auto frame_with = [&](double enable) {
     msg::Scalar s;
-    s.set_value(state);
-    ctx_.set_input("track_state", s, kStamp - 1);
+    s.set_value(enable);
+    ctx_.set_input("enable", s, kStamp - 1);
     ctx_.clear_outputs();
     EXPECT_TRUE(fire().ok());
     const RoiFrame* roi = ctx_.last_output<RoiFrame>("roi");
     EXPECT_NE(roi, nullptr);
     return std::make_pair(roi && roi->geometry.valid(), ctx_.outputs<msg::Scalar>("score").size() == 1);
   };
-  EXPECT_EQ(frame_with_state(1.0), std::make_pair(false, false));  // tracking
-  EXPECT_EQ(ctx_.last_output<RoiFrame>("roi")->geometry.status(), "not run: the track is tracking");
-  EXPECT_EQ(frame_with_state(2.0), std::make_pair(true, true));    // lost: the first frame runs
-  EXPECT_EQ(frame_with_state(2.0), std::make_pair(false, false));
-  EXPECT_EQ(frame_with_state(0.0), std::make_pair(false, false));
-  EXPECT_EQ(frame_with_state(0.0), std::make_pair(true, true));    // the third after it
-  EXPECT_EQ(frame_with_state(1.0), std::make_pair(false, false));
-  EXPECT_EQ(frame_with_state(0.0), std::make_pair(true, true));    // a new stretch starts at its first frame
+  EXPECT_EQ(frame_with(0.0), std::make_pair(false, false));
+  EXPECT_EQ(ctx_.last_output<RoiFrame>("roi")->geometry.status(), "not run: not enabled");
+  EXPECT_EQ(frame_with(1.0), std::make_pair(true, true));  // the first frame of a stretch runs
+  EXPECT_EQ(frame_with(1.0), std::make_pair(false, false));
+  EXPECT_EQ(frame_with(1.0), std::make_pair(false, false));
+  EXPECT_EQ(frame_with(1.0), std::make_pair(true, true));  // the third after it
+  EXPECT_EQ(frame_with(0.0), std::make_pair(false, false));
+  EXPECT_EQ(frame_with(1.0), std::make_pair(true, true));  // a new stretch starts at its first frame
   ASSERT_TRUE(node_.close(ctx_).ok());
   EXPECT_DOUBLE_EQ(ctx_.metrics().at("frames_run"), 3.0);
   EXPECT_DOUBLE_EQ(ctx_.metrics().at("frames_skipped"), 4.0);

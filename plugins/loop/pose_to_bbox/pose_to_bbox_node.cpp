@@ -18,9 +18,6 @@ PoseToBboxNode::PoseToBboxNode() {
   prediction_ = declare_input<msg::Pose>("prediction", "T_W_O predicted for the frame (absent until the first)",
                                          InputWiring::latest_before().optional());
   image_ = declare_input<ImageFrame>("image", "camera frame with K, T_R_C and T_W_C; drives the node");
-  last_pose_ = declare_input<msg::Pose>(
-      "last_pose", "the loop's latest measured T_W_O; a pose newer than the prediction is used instead of it",
-      InputWiring::latest_before().optional());
   detection_ = declare_input<RoiFrame>(
       "detection", "a full-frame detector's RoI for the same frame; a valid one is the frame's RoI instead",
       InputWiring::exact().optional());
@@ -38,10 +35,6 @@ PoseToBboxNode::PoseToBboxNode() {
   bind_param("pad_value", &options_.roi.pad_value, "value of RoI pixels outside the image", {0.0, 65535.0});
   bind_param("near_plane_m", &options_.near_plane_m, "box parts nearer to the camera than this are cut",
              {1e-4, 10.0});
-  bind_param("stale_prediction_s", &options_.stale_prediction_s,
-             "with last_pose wired: a prediction this much older than the last pose is stale, and the RoI is made "
-             "from the last pose, s",
-             {0.0, 1e6});
 }
 
 Status PoseToBboxNode::open(Context& ctx) {
@@ -69,12 +62,6 @@ Status PoseToBboxNode::process(ProcessContext& ctx) {
     return Status::Ok();
   }
   const msg::Pose* prediction = ctx.input(prediction_);
-  if (const msg::Pose* last = ctx.input(last_pose_);
-      last && (!prediction || *ctx.input_stamp_ns(last_pose_) - *ctx.input_stamp_ns(prediction_) >
-                                  static_cast<int64_t>(1e9 * options_.stale_prediction_s))) {
-    ++from_last_pose_;
-    prediction = last;
-  }
   if (!prediction) {
     emit_invalid(ctx, image, kNoPrediction, "no prediction for this frame");
     return Status::Ok();
@@ -126,7 +113,6 @@ Status PoseToBboxNode::close(Context& ctx) {
   int64_t invalid = 0;
   for (int64_t n : invalid_) invalid += n;
   ctx.record_metric("rois_from_detection", static_cast<double>(from_detection_));
-  ctx.record_metric("rois_from_last_pose", static_cast<double>(from_last_pose_));
   ctx.log().info("{} frames, {} RoIs ({} cut at the near plane, {} from the detector), {} without: {} {}, {} {}, "
                  "{} {}, {} {}, {} {}",
                  frames_, frames_ - invalid, clipped_, from_detection_, invalid, invalid_[0], kReasonNames[0], invalid_[1],

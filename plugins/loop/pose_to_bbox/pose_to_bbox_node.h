@@ -4,8 +4,6 @@
 //
 //   inputs:  prediction         msg::Pose            T_W_O predicted for the frame (the latest before it)
 //            image              pushflow::ImageFrame the camera frame, with K, T_R_C and T_W_C (drives the node)
-//            last_pose          msg::Pose            optional: the loop's latest measured T_W_O (the latest before
-//                                                    the frame); used instead of a prediction older than it
 //            detection          pushflow::RoiFrame   optional: a full-frame detector's RoI for the same frame
 //                                                    (cnn_detector); a valid one goes out instead of the prediction's
 //   outputs: roi                pushflow::RoiFrame   the RoI as one message: where the size x size crop lies
@@ -26,11 +24,7 @@
 // With `detection` wired (graphs/push_vision_mocap_free.pbtxt: the detector runs while the track is searching or
 // lost), a valid detection of the frame is the frame's RoI and no prediction_camera goes out for it (PnP solves
 // without a guess); an invalid one (the detector did not run, or found nothing) leaves the prediction's RoI.
-// With `last_pose` wired too (the track's poses), the RoI is made from the last measured pose when there is no
-// prediction or the prediction is more than stale_prediction_s older than it: a track that has just started (or
-// started again) has no prediction of its own yet, and an old one points where the box was before it was lost.
-// While predictions flow (every 0.1 s in push_vision), they are used as without last_pose. Metrics:
-// rois_from_detection, rois_from_last_pose.
+// Metric: rois_from_detection.
 //
 // Example config:
 //   node {
@@ -62,7 +56,6 @@ class PoseToBboxNode : public Node {
     double model_metres_per_unit = 0.001;  // metres per model unit (BOP models are in millimetres)
     roi::RoiOptions roi;                   // pad_ratio, size, pad_value
     double near_plane_m = 0.05;            // box parts nearer to the camera than this are cut, m
-    double stale_prediction_s = 0.25;      // a prediction this much older than last_pose is not used, s
   };
 
   PoseToBboxNode();
@@ -91,7 +84,6 @@ class PoseToBboxNode : public Node {
   InputPort<msg::Pose> prediction_;
   InputPort<ImageFrame> image_;
   InputPort<RoiFrame> detection_;
-  InputPort<msg::Pose> last_pose_;
   OutputPort<RoiFrame> roi_;
   OutputPort<msg::Pose> prediction_camera_;
 
@@ -101,7 +93,6 @@ class PoseToBboxNode : public Node {
   int64_t frames_ = 0;
   int64_t clipped_ = 0;  // valid RoIs of boxes partly behind the near plane
   int64_t from_detection_ = 0;
-  int64_t from_last_pose_ = 0;
   std::array<int64_t, kNumReasons> invalid_{};
 };
 

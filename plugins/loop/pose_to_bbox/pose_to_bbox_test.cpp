@@ -118,13 +118,12 @@ class PoseToBboxNodeTest : public ::testing::Test {
 
 TEST_F(PoseToBboxNodeTest, DeclaresThePortsOfTheInterface) {
   const NodeContract& c = node_.contract();
-  ASSERT_EQ(c.inputs.size(), 4u);
+  ASSERT_EQ(c.inputs.size(), 3u);
   EXPECT_EQ(c.find_input("prediction")->type.name, "pushflow.msg.Pose");
   EXPECT_EQ(c.find_input("image")->type.name, "pushflow.ImageFrame");
-  EXPECT_EQ(c.find_input("last_pose")->type.name, "pushflow.msg.Pose");
   EXPECT_EQ(c.find_input("detection")->type.name, "pushflow.RoiFrame");
   EXPECT_EQ(c.find_input("detection")->wiring.policy, InputPolicy::kExact);
-  for (const char* optional : {"prediction", "last_pose", "detection"})
+  for (const char* optional : {"prediction", "detection"})
     EXPECT_FALSE(c.find_input(optional)->required) << optional;
   ASSERT_EQ(c.outputs.size(), 2u);
   EXPECT_EQ(c.find_output("roi")->type.name, "pushflow.RoiFrame");
@@ -278,35 +277,6 @@ TEST_F(PoseToBboxNodeTest, AValidDetectionIsTheFramesRoiAndAnInvalidOneLeavesThe
   EXPECT_EQ(ctx_.outputs<msg::Pose>("prediction_camera").size(), 1u);
   ASSERT_TRUE(node_.close(ctx_).ok());
   EXPECT_DOUBLE_EQ(ctx_.metrics().at("rois_from_detection"), 1.0);
-}
-
-// The last measured pose stands in for a prediction that is missing or more than stale_prediction_s older than it,
-// and not for one that is recent.
-TEST_F(PoseToBboxNodeTest, TheLastPoseReplacesAMissingOrStalePredictionOnly) {
-  ASSERT_TRUE(node_.open(ctx_).ok()) << ctx_.log_text();
-  const Eigen::Isometry3d predicted = Eigen::Translation3d(0.0, 0.1, 1.5) * Eigen::AngleAxisd(0.2, Eigen::Vector3d::UnitY());
-  const Eigen::Isometry3d measured = Eigen::Translation3d(0.3, 0.1, 2.0) * Eigen::AngleAxisd(0.2, Eigen::Vector3d::UnitY());
-  const msg::Pose last = pose_to_msg(T_W_R_ * T_R_C_ * measured, 0, "W", "O");
-
-  // fire() stamps the prediction 5 ms before the frame.
-  ctx_.set_input("last_pose", last, kStamp - 100'000'000);  // older than the prediction: the prediction is used
-  ASSERT_TRUE(fire(predicted).ok());
-  EXPECT_NEAR(last_roi()->x0(), expected_roi(predicted, 1.5, 256).x0, 1e-6);
-
-  ctx_.set_input("last_pose", last, kStamp);  // 5 ms newer than the prediction: not stale, the prediction is used
-  ASSERT_TRUE(fire(predicted).ok());
-  EXPECT_NEAR(last_roi()->x0(), expected_roi(predicted, 1.5, 256).x0, 1e-6);
-
-  ctx_.set_param("stale_prediction_s", 0.001);  // now 5 ms is stale: the last pose is used
-  ASSERT_TRUE(node_.open(ctx_).ok());
-  ASSERT_TRUE(fire(predicted).ok());
-  EXPECT_NEAR(last_roi()->x0(), expected_roi(measured, 1.5, 256).x0, 1e-6);
-
-  ctx_.clear_input("prediction");  // no prediction at all: the last pose
-  ctx_.clear_outputs();
-  ctx_.set_input("image", frame_, kStamp);
-  ASSERT_TRUE(node_.process(ctx_).ok());
-  EXPECT_NEAR(last_roi()->x0(), expected_roi(measured, 1.5, 256).x0, 1e-6);
 }
 
 TEST_F(PoseToBboxNodeTest, MalformedDataIsAnErrorStatusNotACrash) {

@@ -51,6 +51,9 @@ TrackNode::TrackNode() {
   state_ = declare_output<msg::Scalar>("state", "the track's state after each frame: 0 searching, 1 tracking, 2 lost");
   confidence_ = declare_output<msg::Scalar>("confidence", "each frame's confidence in [0, 1]; 1: every check passes");
   track_ = declare_output<msg::Scalar>("track", "the track's number (1, 2, ...), with the first pose of each track");
+  detect_ = declare_output<msg::Scalar>(
+      "detect", "1 while the next frame needs the full-frame detector (searching, lost, or a track without a "
+                "prediction of its own yet), else 0");
 
   TrackOptions& t = options_.track;
   bind_param("min_inliers", &t.min_inliers, "a confident frame has at least this many PnP inliers", {0, 1000000});
@@ -141,7 +144,8 @@ Status TrackNode::process(ProcessContext& ctx) {
   // Only a prediction made within the current track is one to be compared with.
   const msg::Pose* prediction = ctx.input(prediction_);
   const auto prediction_ns = ctx.input_stamp_ns(prediction_);
-  if (prediction && track_start_ns_ && *prediction_ns > *track_start_ns_) frame.prediction = planar(*prediction);
+  const auto own_prediction = [&] { return prediction && track_start_ns_ && *prediction_ns > *track_start_ns_; };
+  if (own_prediction()) frame.prediction = planar(*prediction);
 
   const TrackState before = machine_->state();
   const TrackStep step = machine_->update(t, frame);
@@ -156,6 +160,7 @@ Status TrackNode::process(ProcessContext& ctx) {
   }
   if (step.pass_pose) ctx.emit(out_, *pose);
   ctx.emit(state_, scalar(static_cast<int>(step.state)));
+  ctx.emit(detect_, scalar(step.state != TrackState::kTracking || !own_prediction()));
   ctx.emit(confidence_, scalar(step.confidence));
   return Status::Ok();
 }

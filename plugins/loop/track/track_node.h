@@ -2,7 +2,9 @@
 // track: the state machine of a camera loop that can lose its box and find it again (track_state_machine.h), between
 // PnP and the state estimator. Per camera frame it weighs the pose PnP found, passes confident poses of a track on to
 // the filter, and says in which state the track is, so that the full-frame detector runs only while the box is not
-// tracked and the RoI comes from the prediction while it is.
+// tracked and the RoI comes from the prediction while it is. A new track keeps the detector on until the loop's
+// prediction made within that track arrives: the RoI projected from a raw first pose (its height and tilt as PnP
+// found them) is a worse crop than the detector's box.
 //
 //   inputs:  status              msg::Scalar           pnp.status: the frame's inlier count, 0 when no pose (drives)
 //            correspondences     msg::Correspondences  the frame's pairs (their number, the mask cells, the camera)
@@ -14,6 +16,8 @@
 //            state               msg::Scalar           the state after each frame: 0 searching, 1 tracking, 2 lost
 //            confidence          msg::Scalar           each frame's confidence in [0, 1] (1: every check passes)
 //            track               msg::Scalar           the track's number (1, 2, ...), with the first pose of each
+//            detect              msg::Scalar           1 while the next frame needs the full-frame detector: the track
+//                                                      is searching or lost, or has no prediction of its own yet
 //
 // The evidence of a frame: PnP's inliers and their ratio to the pairs; the IoU of the CNN's object mask (the cells
 // that gave pairs, each cell_px wide) with the pose's silhouette (the convex hull of the model's bounding-box corners
@@ -28,6 +32,7 @@
 //          input { port: "object_pose" from: "pnp.object_pose" }
 //          input { port: "object_pose_camera" from: "pnp.object_pose_camera" }
 //          input { port: "prediction" from: "predictor.object_pose" back_edge: true } }
+//   node { name: "detector" plugin: "cnn_detector" input { port: "enable" from: "track.detect" back_edge: true } ... }
 
 #include "track_state_machine.h"
 
@@ -65,7 +70,7 @@ class TrackNode : public Node {
   InputPort<msg::Pose> object_pose_, object_pose_camera_, prediction_;
   InputPort<msg::EpisodeEvent> episode_;
   OutputPort<msg::Pose> out_;
-  OutputPort<msg::Scalar> state_, confidence_, track_;
+  OutputPort<msg::Scalar> state_, confidence_, track_, detect_;
 
   std::array<Eigen::Vector3d, 8> corners_O_;
   std::optional<TrackStateMachine> machine_;

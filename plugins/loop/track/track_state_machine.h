@@ -30,7 +30,7 @@ const char* to_string(TrackState state);
 
 struct TrackOptions {
   int min_inliers = 30;             // PnP inliers a confident frame has at least
-  double min_inlier_ratio = 0.25;   // ... and inliers over correspondences
+  double min_inlier_ratio = 0.1;    // ... and inliers over correspondences
   double min_mask_iou = 0.4;        // ... and IoU of the CNN's object mask with the pose's silhouette
   double max_innovation_m = 0.15;   // ... and a position this near the prediction (plane), m
   double max_innovation_rad = 0.35; // ... and a yaw this near it, rad

@@ -268,6 +268,25 @@ TEST_F(TrackNodeTest, AMaskOnThePosesSilhouetteIsConfidentAndStartsATrack) {
   EXPECT_DOUBLE_EQ(last("track"), 1.0);
 }
 
+// The detector is asked for while searching, and for a new track until a prediction made within it arrives; an
+// older prediction (from before the track) does not count.
+TEST_F(TrackNodeTest, DetectStaysOnUntilTheTrackHasAPredictionOfItsOwn) {
+  const Eigen::Isometry3d T = box_in_camera(0.0);
+  const msg::Correspondences pairs = silhouette_pairs(T);
+  ctx_.set_input("prediction", pose_to_msg(T, 0, "W", "O"), 0);  // before the track
+  frame(0, pairs, &T, pairs.pair_size());
+  EXPECT_DOUBLE_EQ(last("detect"), 1.0);  // searching
+  frame(kFrameNs, pairs, &T, pairs.pair_size());
+  ASSERT_DOUBLE_EQ(last("state"), 1.0);
+  EXPECT_DOUBLE_EQ(last("detect"), 1.0);  // tracking, but no prediction of its own yet
+  frame(2 * kFrameNs, pairs, &T, pairs.pair_size());
+  EXPECT_DOUBLE_EQ(last("detect"), 1.0);
+  ctx_.set_input("prediction", pose_to_msg(T, 2 * kFrameNs + 1, "W", "O"), 2 * kFrameNs + 1);
+  frame(3 * kFrameNs, pairs, &T, pairs.pair_size());
+  EXPECT_DOUBLE_EQ(last("detect"), 0.0);
+  EXPECT_EQ(ctx_.outputs<msg::Scalar>("detect").size(), 4u);  // one per frame
+}
+
 TEST_F(TrackNodeTest, AMaskBesideThePosesSilhouetteIsNotConfident) {
   const Eigen::Isometry3d T = box_in_camera(0.0);
   const Eigen::Isometry3d beside = box_in_camera(0.5);  // the mask where the box is not
