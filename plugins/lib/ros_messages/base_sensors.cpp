@@ -24,8 +24,10 @@ Status pick_covariance(const boost::array<double, 36>& full, const std::array<in
       const double v = full[6 * r + c];
       PF_CHECK(std::isfinite(v)) << what << ": " << name << " covariance has a non-finite entry (" << v << " at row "
                                  << r << ", column " << c << ")";
-      if (r == c) PF_CHECK(v >= 0) << what << ": " << name << " covariance has a negative variance (" << v
-                                   << " at row " << r << ")";
+      if (r == c) {
+        PF_CHECK(v >= 0) << what << ": " << name << " covariance has a negative variance (" << v << " at row " << r
+                         << ")";
+      }
       known = known || v != 0;
       out->Add(v);
     }
@@ -50,20 +52,16 @@ Status place_covariance(const google::protobuf::RepeatedField<double>& planar, c
 }  // namespace
 
 Status from_ros_odometry(const nav_msgs::Odometry& odometry, const std::string& what, msg::Odometry* out) {
-  msg::Pose pose;
-  PF_RETURN_IF_ERROR(from_ros_odometry(odometry, what, &pose));
-  const double v = odometry.twist.twist.linear.x;
-  const double w = odometry.twist.twist.angular.z;
-  PF_CHECK(std::isfinite(v) && std::isfinite(w)) << what << ": twist has a non-finite value (v " << v << ", w " << w
-                                                 << ")";
+  msg::RobotState state;  // the planar pose and twist, checked as for a robot state
+  PF_RETURN_IF_ERROR(from_ros_odometry(odometry, what, &state));
   msg::Odometry m;
-  *m.mutable_header() = pose.header();
+  *m.mutable_header() = state.header();
   m.set_child_frame_id(odometry.child_frame_id);
-  m.set_x(pose.position().x());
-  m.set_y(pose.position().y());
-  m.set_theta(yaw_of(quaternion_from_msg(pose.orientation())));
-  m.set_v(v);
-  m.set_w(w);
+  m.set_x(state.x());
+  m.set_y(state.y());
+  m.set_theta(state.theta());
+  m.set_v(state.v());
+  m.set_w(state.w());
   PF_RETURN_IF_ERROR(pick_covariance(odometry.pose.covariance, kPoseAxes, what, "pose", m.mutable_pose_covariance()));
   PF_RETURN_IF_ERROR(
       pick_covariance(odometry.twist.covariance, kTwistAxes, what, "twist", m.mutable_twist_covariance()));
