@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <vector>
 
 namespace pushflow::track {
@@ -152,7 +153,7 @@ Status TrackNode::process(ProcessContext& ctx) {
   ctx.log().debug("frame at {} ns: {} inliers of {} pairs, mask IoU {:.2f}, confidence {:.2f}, {}", t, frame.inliers,
                   frame.correspondences, frame.mask_iou, step.confidence, to_string(step.state));
   if (step.state != before) {
-    ctx.log().info("track {} at t={:.3f} s (confidence {:.2f})", to_string(step.state), 1e-9 * t, step.confidence);
+    ctx.log().info("{} at t={:.3f} s (confidence {:.2f})", to_string(step.state), 1e-9 * t, step.confidence);
   }
   if (step.new_track) {
     track_start_ns_ = t;
