@@ -118,13 +118,17 @@ Status StateEstimatorNode::process(ProcessContext& ctx) {
       ctx.log().info("episode started at {} ns: track reset", *ctx.input_stamp_ns(episode_));
     tracker_->reset();
   }
-  // A new track (the box found again, perhaps elsewhere): the filter starts from this pose, not from the old track.
-  if (ctx.input(track_) && ctx.is_new(track_) && tracker_->has_track()) {
-    ctx.log().info("track {} from {} ns: filter restarted", ctx.input(track_)->value(), ctx.stamp_ns());
+  // A new track (the box found again): its first pose continues the filter when the gate takes it (a short loss,
+  // the box where the filter has it, so the loop resumes at once), and restarts the filter when not (the box found
+  // elsewhere), at once instead of after max_consecutive_rejections outliers.
+  const bool new_track = ctx.input(track_) && ctx.is_new(track_) && tracker_->has_track();
+  MeasurementOutcome outcome = tracker_->add_measurement(ctx.stamp_ns(), planar_measurement(pose));
+  if (new_track && outcome == MeasurementOutcome::kRejectedOutlier) {
+    ctx.log().info("track {} from {} ns: the box is not where the filter has it; filter restarted",
+                   ctx.input(track_)->value(), ctx.stamp_ns());
     tracker_->reset();
+    outcome = tracker_->add_measurement(ctx.stamp_ns(), planar_measurement(pose));
   }
-
-  const MeasurementOutcome outcome = tracker_->add_measurement(ctx.stamp_ns(), planar_measurement(pose));
   switch (outcome) {
     case MeasurementOutcome::kStarted:
     case MeasurementOutcome::kAccepted:

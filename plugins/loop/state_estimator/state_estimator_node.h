@@ -5,8 +5,9 @@
 //            robot_state  msg::RobotState  the robot in W (LATEST_BEFORE: the sample at or before the measurement)
 //            episode      msg::EpisodeEvent optional (LATEST_BEFORE): each new START forgets the track, so every
 //                                          trial gets its own warm-up instead of a jump rejected as outliers
-//            track        msg::Scalar      optional (LATEST_BEFORE): the track plugin's track number; a new one
-//                                          restarts the filter at the pose, so a box found again starts afresh
+//            track        msg::Scalar      optional (LATEST_BEFORE): the track plugin's track number; the first pose
+//                                          of a new one continues the filter if the gate takes it, and restarts it
+//                                          at once if not (a box found again elsewhere starts afresh)
 //   outputs: state        msg::PushState   robot (x, y, theta, v, w) + object (x, y, theta, vx, vy, omega), W,
 //                                          stamped with the measurement's time; `ready` says it may be used
 //

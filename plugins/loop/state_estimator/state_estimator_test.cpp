@@ -575,9 +575,9 @@ TEST_F(StateEstimatorNodeTest, ANewEpisodeRestartsTheWarmup) {
   EXPECT_NE(ctx.logged_text().find("0 outliers rejected, 1 restarts"), std::string::npos) << ctx.logged_text();
 }
 
-// The track plugin's new track number (the box found again, here 1.5 m away) restarts the filter at that pose: no
-// outlier rejections, no velocities carried over; the number held for later poses restarts nothing more.
-TEST_F(StateEstimatorNodeTest, ANewTrackRestartsTheFilterAtItsFirstPose) {
+// The track plugin's new track number with the box found again 1.5 m away restarts the filter at that pose at once:
+// no velocities carried over; the number held for later poses restarts nothing more.
+TEST_F(StateEstimatorNodeTest, ANewTrackElsewhereRestartsTheFilterAtItsFirstPose) {
   LogCapturingContext ctx(node_);
   ASSERT_TRUE(node_.open(ctx).ok());
   msg::Scalar track;
@@ -594,11 +594,34 @@ TEST_F(StateEstimatorNodeTest, ANewTrackRestartsTheFilterAtItsFirstPose) {
   EXPECT_FALSE(state->ready());
   EXPECT_EQ(state->object().x(), 2.3);
   EXPECT_EQ(state->object().vx(), 0.0);
-  EXPECT_NE(ctx.logged_text().find("track 2 from 5300000000 ns: filter restarted"), std::string::npos)
+  EXPECT_NE(ctx.logged_text().find("track 2 from 5300000000 ns: the box is not where the filter has it; filter "
+                                    "restarted"),
+            std::string::npos)
       << ctx.logged_text();
   ASSERT_NE(fire(ctx, pose_msg(Vector3d(2.32, 0.5, 0.2), ns(5.4)), 5.4), nullptr);
   ASSERT_TRUE(node_.close(ctx).ok());
-  EXPECT_NE(ctx.logged_text().find("0 outliers rejected, 1 restarts"), std::string::npos) << ctx.logged_text();
+  EXPECT_NE(ctx.logged_text().find("1 outliers rejected, 1 restarts"), std::string::npos) << ctx.logged_text();
+}
+
+// A new track whose first pose is where the filter has the box (a short loss) continues the filter: still ready,
+// with its velocity, so the loop resumes at once.
+TEST_F(StateEstimatorNodeTest, ANewTrackWhereTheFilterHasTheBoxContinuesIt) {
+  LogCapturingContext ctx(node_);
+  ASSERT_TRUE(node_.open(ctx).ok());
+  msg::Scalar track;
+  track.set_value(1);
+  ctx.set_input("track", track, 0);
+  const msg::PushState* state = nullptr;
+  for (int k = 0; k < 40; ++k) state = fire(ctx, pose_msg(Vector3d(0.02 * k, 0, 0), ns(k / 8.0)), k / 8.0);
+  ASSERT_TRUE(state->ready());
+
+  track.set_value(2);  // 0.5 s later, the box 0.08 m on at 0.16 m/s: where the filter predicts it
+  ctx.set_input("track", track, ns(5.375));
+  state = fire(ctx, pose_msg(Vector3d(0.78 + 0.08, 0, 0), ns(5.375)), 5.375);
+  ASSERT_NE(state, nullptr);
+  EXPECT_TRUE(state->ready());
+  EXPECT_NEAR(state->object().vx(), 0.16, 0.02);
+  EXPECT_EQ(ctx.logged_text().find("filter restarted"), std::string::npos) << ctx.logged_text();
 }
 
 TEST_F(StateEstimatorNodeTest, MalformedPoseIsDroppedWithAWarning) {
