@@ -33,7 +33,8 @@ StateEstimatorNode::StateEstimatorNode() {
       "episode", "episode events; a new START forgets the track and restarts the warm-up",
       InputWiring::latest_before().optional());
   track_ = declare_input<msg::Scalar>(
-      "track", "the number of the track the poses belong to (the track plugin); a new one restarts the filter",
+      "track", "the number of the track the poses belong to (the track plugin); a new one's first pose continues the "
+               "filter if the gate takes it, else restarts it",
       InputWiring::latest_before().optional());
   state_ = declare_output<msg::PushState>(
       "state", "11-D pushing state in W at the measurement's time; object velocities are 0 while ready is false");
