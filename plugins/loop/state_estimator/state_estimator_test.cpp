@@ -575,21 +575,26 @@ TEST_F(StateEstimatorNodeTest, ANewEpisodeRestartsTheWarmup) {
   EXPECT_NE(ctx.logged_text().find("0 outliers rejected, 1 restarts"), std::string::npos) << ctx.logged_text();
 }
 
-// The track plugin's new track number with the box found again 1.5 m away restarts the filter at that pose at once:
-// no velocities carried over; the number held for later poses restarts nothing more.
-TEST_F(StateEstimatorNodeTest, ANewTrackElsewhereRestartsTheFilterAtItsFirstPose) {
-  LogCapturingContext ctx(node_);
-  ASSERT_TRUE(node_.open(ctx).ok());
+// Track 1: the box at 0.16 m/s along x for 5 s (poses at 8 Hz, up to x = 0.78 m at 4.875 s), until the estimate is
+// ready; then the number of track 2 at t_s (callers wrap it in ASSERT_NO_FATAL_FAILURE).
+void warm_up_track_one_then_start_track_two(StateEstimatorNode& node, LogCapturingContext& ctx, double t_s) {
+  ASSERT_TRUE(node.open(ctx).ok());
   msg::Scalar track;
   track.set_value(1);
   ctx.set_input("track", track, 0);
   const msg::PushState* state = nullptr;
-  for (int k = 0; k < 40; ++k) state = fire(ctx, pose_msg(Vector3d(0.02 * k, 0, 0), ns(k / 8.0)), k / 8.0);
+  for (int k = 0; k < 40; ++k) state = fire(node, ctx, pose_msg(Vector3d(0.02 * k, 0, 0), ns(k / 8.0)), k / 8.0);
   ASSERT_TRUE(state->ready());
-
   track.set_value(2);
-  ctx.set_input("track", track, ns(5.3));
-  state = fire(ctx, pose_msg(Vector3d(2.3, 0.5, 0.2), ns(5.3)), 5.3);
+  ctx.set_input("track", track, ns(t_s));
+}
+
+// The track plugin's new track number with the box found again 1.5 m away restarts the filter at that pose at once:
+// no velocities carried over; the number held for later poses restarts nothing more.
+TEST_F(StateEstimatorNodeTest, ANewTrackElsewhereRestartsTheFilterAtItsFirstPose) {
+  LogCapturingContext ctx(node_);
+  ASSERT_NO_FATAL_FAILURE(warm_up_track_one_then_start_track_two(node_, ctx, 5.3));
+  const msg::PushState* state = fire(ctx, pose_msg(Vector3d(2.3, 0.5, 0.2), ns(5.3)), 5.3);
   ASSERT_NE(state, nullptr);
   EXPECT_FALSE(state->ready());
   EXPECT_EQ(state->object().x(), 2.3);
@@ -607,17 +612,9 @@ TEST_F(StateEstimatorNodeTest, ANewTrackElsewhereRestartsTheFilterAtItsFirstPose
 // with its velocity, so the loop resumes at once.
 TEST_F(StateEstimatorNodeTest, ANewTrackWhereTheFilterHasTheBoxContinuesIt) {
   LogCapturingContext ctx(node_);
-  ASSERT_TRUE(node_.open(ctx).ok());
-  msg::Scalar track;
-  track.set_value(1);
-  ctx.set_input("track", track, 0);
-  const msg::PushState* state = nullptr;
-  for (int k = 0; k < 40; ++k) state = fire(ctx, pose_msg(Vector3d(0.02 * k, 0, 0), ns(k / 8.0)), k / 8.0);
-  ASSERT_TRUE(state->ready());
-
-  track.set_value(2);  // 0.5 s later, the box 0.08 m on at 0.16 m/s: where the filter predicts it
-  ctx.set_input("track", track, ns(5.375));
-  state = fire(ctx, pose_msg(Vector3d(0.78 + 0.08, 0, 0), ns(5.375)), 5.375);
+  // 0.5 s after the last pose, the box 0.08 m on at 0.16 m/s: where the filter predicts it.
+  ASSERT_NO_FATAL_FAILURE(warm_up_track_one_then_start_track_two(node_, ctx, 5.375));
+  const msg::PushState* state = fire(ctx, pose_msg(Vector3d(0.78 + 0.08, 0, 0), ns(5.375)), 5.375);
   ASSERT_NE(state, nullptr);
   EXPECT_TRUE(state->ready());
   EXPECT_NEAR(state->object().vx(), 0.16, 0.02);
