@@ -74,8 +74,7 @@ class BagReader {
     PF_CHECK(std::filesystem::is_regular_file(path_, ec)) << describe() << " does not exist (or is not a file)";
     try {
       bag_.open(path_, rosbag::bagmode::Read);
-      rosbag::View all(bag_);
-      for (const rosbag::ConnectionInfo* c : all.getConnections()) types_[c->topic] = c->datatype;
+      types_ = ros_messages::bag_topic_types(bag_);
     } catch (const std::exception& e) {
       return StatusBuilder() << describe() << " cannot be read, it is not a ROS 1 bag or it is cut short: " << e.what();
     }
@@ -83,19 +82,7 @@ class BagReader {
   }
 
   Status check(const Topic& topic) const {
-    const auto it = types_.find(topic.name);
-    if (it == types_.end()) {
-      std::string listing;
-      for (const auto& [name, type] : types_) listing += (listing.empty() ? "" : ", ") + name + " (" + type + ")";
-      return StatusBuilder() << describe() << " has no topic '" << topic.name << "' (" << topic.flag
-                             << "); its topics: " << (listing.empty() ? "none" : listing);
-    }
-    for (const std::string& t : topic.types)
-      if (t == it->second) return Status::Ok();
-    std::string accepted;
-    for (const std::string& t : topic.types) accepted += (accepted.empty() ? "" : " or ") + t;
-    return StatusBuilder() << describe() << ": topic '" << topic.name << "' (" << topic.flag << ") is " << it->second
-                           << ", expected " << accepted;
+    return ros_messages::check_bag_topic(types_, describe(), topic.name, topic.flag, topic.types);
   }
 
   // Every pose of a PoseStamped or Odometry topic, at its header stamp, as T_W_child * T_child_frame.

@@ -27,12 +27,6 @@ std::vector<std::string> accepted_types(int kind) {
   }
 }
 
-std::string join(const std::vector<std::string>& v, const char* sep) {
-  std::string s;
-  for (const auto& x : v) s += (s.empty() ? "" : sep) + x;
-  return s;
-}
-
 }  // namespace
 
 RosbagSourceNode::RosbagSourceNode() {
@@ -148,20 +142,10 @@ Status RosbagSourceNode::open(Context& ctx) {
 }
 
 Status RosbagSourceNode::check_topics() {
-  std::map<std::string, std::string> types;  // topic -> datatype
-  rosbag::View all(*bag_);
-  for (const rosbag::ConnectionInfo* c : all.getConnections()) types[c->topic] = c->datatype;
-  std::vector<std::string> listing;
-  for (const auto& [topic, type] : types) listing.push_back(topic + " (" + type + ")");
+  const std::map<std::string, std::string> types = ros_messages::bag_topic_types(*bag_);
   for (const Stream& s : streams_) {
-    const auto it = types.find(*s.topic);
-    PF_CHECK(it != types.end()) << describe() << " has no topic '" << *s.topic << "' (output " << s.port
-                                << "); its topics: " << (listing.empty() ? "none" : join(listing, ", "));
-    const std::vector<std::string> accepted = accepted_types(static_cast<int>(s.kind));
-    bool ok = false;
-    for (const auto& t : accepted) ok = ok || t == it->second;
-    PF_CHECK(ok) << describe() << ": topic '" << *s.topic << "' (output " << s.port << ") is " << it->second
-                 << ", expected " << join(accepted, " or ");
+    PF_RETURN_IF_ERROR(ros_messages::check_bag_topic(types, describe(), *s.topic, "output " + s.port,
+                                                     accepted_types(static_cast<int>(s.kind))));
   }
   return Status::Ok();
 }

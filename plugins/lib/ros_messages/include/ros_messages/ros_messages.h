@@ -27,8 +27,13 @@
 #include <tf2_msgs/TFMessage.h>
 
 #include <cstdint>
+#include <map>
 #include <string>
 #include <vector>
+
+namespace rosbag {
+class Bag;
+}
 
 namespace pushflow::ros_messages {
 
@@ -149,5 +154,17 @@ Status from_ros_tf(const tf2_msgs::TFMessage& tf, const std::string& child_frame
 Status to_ros_twist(const msg::Control& control, geometry_msgs::Twist* out);
 Status from_ros_twist(const geometry_msgs::Twist& twist, int64_t stamp_ns, const std::string& what,
                       msg::Control* out);
+
+// ---------------------------------------------------------------------------------------------------------------
+// Bags: the topics a reader of a bag asks for, checked before it reads them.
+
+// The datatype of every topic of an open bag, by topic. rosbag's exceptions (a bag cut short) are the caller's.
+std::map<std::string, std::string> bag_topic_types(const rosbag::Bag& bag);
+// Ok when `topic` is in `types` with one of the `accepted` datatypes. Else an error that starts with `bag` (e.g.
+// "bag 'x.bag'") and names the topic and its `role` (e.g. "output robot_pose", "--cmd-vel-topic"):
+//   bag 'x.bag' has no topic '/box' (output object_pose); its topics: /cmd_vel (geometry_msgs/Twist), ...
+//   bag 'x.bag': topic '/cmd_vel' (output object_pose) is geometry_msgs/Twist, expected geometry_msgs/PoseStamped or ...
+Status check_bag_topic(const std::map<std::string, std::string>& types, const std::string& bag,
+                       const std::string& topic, const std::string& role, const std::vector<std::string>& accepted);
 
 }  // namespace pushflow::ros_messages
