@@ -1,6 +1,6 @@
-"""What every experiment runner shares: running pushflow once per trial, progress with an ETA, reading the profile
-JSON a run leaves (end reason, the metrics nodes record, per-node compute histograms), pooling trials, and writing
-table.md / results.json.
+"""What every experiment runner shares: running pushflow once per trial, progress with an ETA, stopping on SIGINT or
+SIGTERM, reading the profile JSON a run leaves (end reason, the metrics nodes record, per-node compute histograms),
+pooling trials, and writing table.md / results.json. tools/soak/soak.py uses it too.
 
 A trial is one `pushflow run GRAPH --set executor.seed=S [--set world.goal=G] --profile P.json`:
 the same seeds and settings that `pushflow run GRAPH --trials N --set executor.seed=S0` uses for its trials, one
@@ -12,15 +12,17 @@ import math
 import os
 import re
 import shlex
+import signal
 import subprocess
 import sys
+import threading
 import time
 from dataclasses import dataclass, field
 
 REPO = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 DEFAULT_PUSHFLOW = os.path.join(REPO, "build", "release", "bin", "pushflow")
 
-# Exit codes of experiment.py.
+# Exit codes of experiment.py; a stop by SIGINT or SIGTERM exits 128 + its number (130, 143), as pushflow does.
 EXIT_OK, EXIT_USAGE, EXIT_RUN_FAILED = 0, 1, 3
 
 # The thesis' goals (section 4.1).
@@ -38,6 +40,97 @@ RELINK_RETRIES, RELINK_WAIT_S = 3, 20
 
 class RunFailed(Exception):
     """A pushflow run exited non-zero (an invalid graph, a plugin that failed to open, a stall...)."""
+
+
+class Stopped(Exception):
+    """No run starts once SIGINT or SIGTERM arrived."""
+
+
+class StopSignals:
+    """SIGINT and SIGTERM stop a runner as they stop `pushflow run --trials`: the runs it started (each in its own
+    process group, through start()) get the signal, the runner starts no new one and writes what finished, and exits
+    exit_code (128 + the signal's number: 130, 143). A run still there grace_s later, or at a second signal, is
+    killed with its group. Leaving the `with` block, however it is left, kills what is left of the runs' groups and
+    restores the previous handlers. The handlers are installed even where a signal was inherited as ignored (a job a
+    script puts in the background ignores SIGINT)."""
+
+    SIGNALS = {signal.SIGINT: "SIGINT", signal.SIGTERM: "SIGTERM"}
+
+    def __init__(self, grace_s=10.0):
+        self.grace_s = grace_s
+        self.signum = 0
+        self._procs = set()   # the runs started and not yet finished (other threads may start them)
+        self._closed = False
+        self._previous = {}
+        self._timer = None
+
+    def __enter__(self):
+        self._previous = {s: signal.signal(s, self._on_signal) for s in self.SIGNALS}
+        return self
+
+    def __exit__(self, *exc):
+        self._closed = True
+        if self._timer:
+            self._timer.cancel()
+        self._signal_all(signal.SIGKILL)
+        self._procs.clear()
+        for s, handler in self._previous.items():
+            signal.signal(s, handler)
+        return False
+
+    @property
+    def received(self):
+        return self.signum != 0
+
+    @property
+    def signal_name(self):
+        return self.SIGNALS.get(self.signum, "")
+
+    @property
+    def exit_code(self):
+        return 128 + self.signum if self.signum else 0
+
+    def start(self, cmd, **popen_args):
+        """Popen(cmd) in a process group of its own; Stopped after a signal (or outside the `with` block)."""
+        if self.received or self._closed:
+            raise Stopped(cmd[0])
+        proc = subprocess.Popen(cmd, start_new_session=True, **popen_args)
+        self._procs.add(proc)
+        if self.received or self._closed:  # the signal came while it started: it missed the run
+            _signal_group(proc, signal.SIGKILL)
+        return proc
+
+    def sleep(self, seconds):
+        """time.sleep that a stop signal cuts short."""
+        end = time.monotonic() + seconds
+        while not self.received and time.monotonic() < end:
+            time.sleep(min(0.1, max(0.0, end - time.monotonic())))
+
+    def finished(self, proc):
+        """After proc ended: kills what is left of its group (a child it left behind) and forgets it."""
+        _signal_group(proc, signal.SIGKILL)
+        self._procs.discard(proc)
+
+    def _on_signal(self, signum, _frame):
+        if self.received:
+            self._signal_all(signal.SIGKILL)
+            return
+        self.signum = signum
+        self._signal_all(signum)
+        self._timer = threading.Timer(self.grace_s, self._signal_all, (signal.SIGKILL,))
+        self._timer.daemon = True
+        self._timer.start()
+
+    def _signal_all(self, sig):
+        for proc in list(self._procs):
+            _signal_group(proc, sig)
+
+
+def _signal_group(proc, sig):
+    try:
+        os.killpg(proc.pid, sig)
+    except (ProcessLookupError, PermissionError):
+        pass
 
 
 @dataclass
@@ -120,14 +213,17 @@ def end_category(end_reason):
 
 
 class Runner:
-    """Runs trials one after another, one progress line each, with the elapsed time and an ETA."""
+    """Runs trials one after another, one progress line each, with the elapsed time and an ETA. After SIGINT or
+    SIGTERM (stop, a StopSignals) it stops the run under way and returns the trials that finished."""
 
-    def __init__(self, name, pushflow, out_dir, nice=10, log=sys.stderr):
+    def __init__(self, name, pushflow, out_dir, nice=10, log=sys.stderr, stop=None):
         self.name = name
         self.pushflow = pushflow
         self.out_dir = out_dir
         self.nice = nice
         self.log = log
+        self.stop = stop or StopSignals()
+        self.runs_planned = self.runs_finished = 0
         self.started = time.monotonic()
         self.builds_at_start = builds_running()
         os.makedirs(os.path.join(out_dir, "runs"), exist_ok=True)
@@ -138,35 +234,50 @@ class Runner:
 
     def run(self, trials):
         t0 = time.monotonic()
+        self.runs_planned += len(trials)
+        finished = []
         for i, t in enumerate(trials):
             if not t.profile_path:
                 t.profile_path = os.path.join(self.out_dir, "runs", f"{i:04d}.profile.json")
-            self.run_one(t)
+            if not self.run_one(t):
+                break
+            finished.append(t)
+            self.runs_finished += 1
             done = i + 1
             elapsed = time.monotonic() - t0
             eta = elapsed / done * (len(trials) - done)
             print(f"[{self.name} {done:>3}/{len(trials)}] {t.label}: {t.end}, {t.wall_s:.1f} s"
                   f"  (elapsed {fmt_duration(elapsed)}, ETA {fmt_duration(eta)})", file=self.log, flush=True)
-        return trials
+        return finished
 
     def run_one(self, t):
+        """Runs t and fills it in; None when a stop signal ended (or prevented) the run."""
         cmd = t.command(self.pushflow)
         if "--quiet" not in t.extra_args and "--trace" not in t.extra_args and not t.tags.get("keep_stdout"):
             cmd.append("--quiet")
         for attempt in range(RELINK_RETRIES + 1):
             start = time.monotonic()
-            proc = subprocess.run(cmd, cwd=REPO, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
-                                  preexec_fn=self._preexec)
+            try:
+                proc = self.stop.start(cmd, cwd=REPO, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+                                       preexec_fn=self._preexec)
+            except Stopped:
+                return None
+            try:
+                stdout, stderr = proc.communicate()
+            finally:
+                self.stop.finished(proc)
             t.wall_s = time.monotonic() - start
-            half_linked = any(m in proc.stderr for m in RELINK_MARKS)
+            if proc.returncode != 0 and self.stop.received:
+                return None
+            half_linked = any(m in stderr for m in RELINK_MARKS)
             if proc.returncode == 0 or not half_linked or attempt == RELINK_RETRIES:
                 break
-            print(f"[{self.name}] {t.label}: a library was being rebuilt ({proc.stderr.strip().splitlines()[-1]}); "
+            print(f"[{self.name}] {t.label}: a library was being rebuilt ({stderr.strip().splitlines()[-1]}); "
                   f"trying again in {RELINK_WAIT_S} s", file=self.log, flush=True)
-            time.sleep(RELINK_WAIT_S)
-        t.stdout = proc.stdout
+            self.stop.sleep(RELINK_WAIT_S)
+        t.stdout = stdout
         if proc.returncode != 0:
-            tail = "\n".join((proc.stderr or proc.stdout).strip().splitlines()[-12:])
+            tail = "\n".join((stderr or stdout).strip().splitlines()[-12:])
             raise RunFailed(f"run failed (exit {proc.returncode}): {shlex.join(cmd)}\n{tail}")
         with open(t.profile_path) as f:
             profile = json.load(f)
@@ -266,7 +377,11 @@ def markdown_table(header, rows):
 
 
 def write_outputs(out_dir, title, notes, table, results):
-    """table.md (title, the notes, the table, when and how long it ran) and results.json; returns the markdown."""
+    """table.md (title, the notes, the table, when and how long it ran) and results.json; returns the markdown. A run
+    stopped by a signal (results["interrupted"], from header()) says so first."""
+    if results.get("interrupted"):
+        stopped = stopped_text(results["interrupted"], results["runs_finished"], results["runs_planned"])
+        notes = [f"**Partial: {stopped}; the table and figures hold the finished runs only.**"] + notes
     ran = (f"Ran {results.get('started', '?')} at commit {results.get('git_commit', '?')}: "
            f"{fmt_duration(results.get('runtime_s', 0))} (min:s) for {len(results.get('trials', [])) or 1} pushflow "
            f"run(s); `cmake --build` processes running at the start / end: {results.get('builds_running_at_start')} / "
@@ -304,9 +419,16 @@ def header(size, runner, extra=None):
         "runtime_s": round(time.monotonic() - runner.started, 1),
         "builds_running_at_start": runner.builds_at_start, "builds_running_at_end": builds_running(),
     }
+    if runner.stop.received:
+        info.update(interrupted=runner.stop.signal_name, runs_planned=runner.runs_planned,
+                    runs_finished=runner.runs_finished)
     if extra:
         info.update(extra)
     return info
+
+
+def stopped_text(signal_name, finished, planned):
+    return f"stopped by {signal_name} after {finished} of {planned} runs"
 
 
 def builds_running():

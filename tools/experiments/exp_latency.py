@@ -40,7 +40,7 @@ def run(runner, size, tiny=False):
             [c.fmt(n[k], 3) for k in ("mean", "p50", "p90", "p99", "max")] + [seeds] for n in nodes]
     rows += [[f"{l['from']} -> {l['to']} (end to end)", "latency", l["count"]] +
              [c.fmt(l[k], 3) for k in ("mean", "p50", "p90", "p99", "max")] + [seeds] for l in latencies]
-    fig = bar_chart(out, nodes, latencies)
+    fig = bar_chart(out, nodes, latencies) if nodes or latencies else None  # none when a signal stopped the run
     notes = [
         f"Size: {describe(size)}, seed {SEED}, goal ({GOAL}): `{t.replay_command()} --profile P.json --trace T.json`. "
         "WALL clock: the graph runs in real time, so the latencies include queueing on this machine's 2 cores "
@@ -54,7 +54,8 @@ def run(runner, size, tiny=False):
                          c.markdown_table(["node", "plugin", "invocations", "mean (ms)", "p50 (ms)", "p90 (ms)",
                                            "p99 (ms)", "max (ms)", "seeds (goal)"], rows),
                          c.clean_nan({**c.header(size, runner, {"graph": GRAPH, "clock": "WALL"}), "nodes": nodes,
-                                      "latency": latencies, "end_reason": t.end_reason, "figures": [fig],
+                                      "latency": latencies, "end_reason": t.end_reason,
+                                      "figures": [fig] if fig else [],
                                       "command": t.replay_command()}))
     print(t.stdout)
     return md

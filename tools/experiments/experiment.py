@@ -11,7 +11,11 @@
 Every run is one `pushflow run` with fixed seeds (10000.., which no tuning saw); each table row names its seeds.
 Run from anywhere; graphs and models are found from the repository root.
 
-exit codes: 0 ok, 1 bad command line, 3 a pushflow run failed (its command and error are printed)
+SIGINT (Ctrl-C) or SIGTERM stops the run under way (and its processes) and writes table.md and results.json of the
+runs that finished, marked as stopped.
+
+exit codes: 0 ok, 1 bad command line, 3 a pushflow run failed (its command and error are printed), 130 stopped by
+SIGINT, 143 stopped by SIGTERM
 """
 
 import argparse
@@ -80,17 +84,22 @@ def main(argv=None):
     except OSError as e:
         p.error(f"--out {out}: {e.strerror}")
     module = EXPERIMENTS[args.name]
-    runner = c.Runner(args.name, os.path.abspath(args.pushflow), out, nice=args.nice)
-    builds = runner.builds_at_start
-    print(f"{args.name}: {module.describe(size)} -> {out}" +
-          (f" (builds running: {builds})" if builds else ""), file=sys.stderr, flush=True)
-    started = time.monotonic()
-    try:
-        md = module.run(runner, size, tiny=size == "tiny")
-    except c.RunFailed as e:
-        print(f"{args.name}: {e}", file=sys.stderr)
-        return c.EXIT_RUN_FAILED
+    with c.StopSignals() as stop:
+        runner = c.Runner(args.name, os.path.abspath(args.pushflow), out, nice=args.nice, stop=stop)
+        builds = runner.builds_at_start
+        print(f"{args.name}: {module.describe(size)} -> {out}" +
+              (f" (builds running: {builds})" if builds else ""), file=sys.stderr, flush=True)
+        started = time.monotonic()
+        try:
+            md = module.run(runner, size, tiny=size == "tiny")
+        except c.RunFailed as e:
+            print(f"{args.name}: {e}", file=sys.stderr)
+            return c.EXIT_RUN_FAILED
     print(md)
+    if stop.received:
+        stopped = c.stopped_text(stop.signal_name, runner.runs_finished, runner.runs_planned)
+        print(f"{args.name}: {stopped}; wrote {out}/table.md and results.json of the finished ones", file=sys.stderr)
+        return stop.exit_code
     print(f"{args.name}: {fmt_minutes(time.monotonic() - started)}; wrote {out}/table.md, results.json and the "
           "PNGs", file=sys.stderr)
     return c.EXIT_OK
