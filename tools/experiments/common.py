@@ -69,14 +69,18 @@ class StopSignals:
         return self
 
     def __exit__(self, *exc):
+        self.close()
+        for s, handler in self._previous.items():
+            signal.signal(s, handler)
+        return False
+
+    def close(self):
+        """No run starts from now on, and those under way are killed with their groups."""
         self._closed = True
         if self._timer:
             self._timer.cancel()
         self._signal_all(signal.SIGKILL)
         self._procs.clear()
-        for s, handler in self._previous.items():
-            signal.signal(s, handler)
-        return False
 
     @property
     def received(self):

@@ -32,7 +32,12 @@ into no pose.
   tools/soak/soak.py                       1000 trials, experiments_output/soak/
   tools/soak/soak.py --trials 10 --duration 6 --jobs 2 --out /tmp/soak_tiny     the ctest's size
 
-exit codes: 0 every trial passed, 1 bad command line, 3 a trial failed a check (listed), 4 a graph did not validate
+SIGINT (Ctrl-C) or SIGTERM (`timeout`'s) stops the trials under way with their process groups (killed when still
+there 10 s later), starts no other, and writes table.md, results.json and summary.json of the finished trials, marked
+as stopped; an error kills the trials under way too.
+
+exit codes: 0 every trial passed, 1 bad command line, 3 a trial failed a check (listed), 4 a graph did not validate,
+130 stopped by SIGINT, 143 stopped by SIGTERM
 """
 
 import argparse
@@ -109,7 +114,8 @@ def fault_edges(profile):
     return into, out
 
 
-def run_trial(t, args, env, bound_s):
+def run_trial(t, args, env, bound_s, stop):
+    """Runs trial t in a process group of its own and judges it; None when a stop signal ended it or came first."""
     cmd = [args.pushflow, "run", t["graph"], "--quiet", "--set", f"executor.seed={t['seed']}",
            "--set", f"world.goal={t['goal']}", "--set", f"fault.fault={t['fault']}",
            "--profile", t["profile"]]
@@ -119,8 +125,18 @@ def run_trial(t, args, env, bound_s):
         cmd += ["--plugin-path", p]
     t["command"] = " ".join(cmd)
     start = time.monotonic()
-    proc = subprocess.Popen(cmd, cwd=REPO, env=env, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
-                            start_new_session=True, preexec_fn=(lambda: os.nice(args.nice)) if args.nice else None)
+    try:
+        proc = stop.start(cmd, cwd=REPO, env=env, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+                          preexec_fn=(lambda: os.nice(args.nice)) if args.nice else None)
+    except c.Stopped:
+        return None
+    try:
+        return judge_trial(t, proc, start, args, bound_s, stop)
+    finally:
+        stop.finished(proc)
+
+
+def judge_trial(t, proc, start, args, bound_s, stop):
     try:
         _, stderr = proc.communicate(timeout=args.timeout_s)
         t["hang"] = False
@@ -128,6 +144,8 @@ def run_trial(t, args, env, bound_s):
         os.killpg(proc.pid, signal.SIGKILL)
         _, stderr = proc.communicate()
         t["hang"] = True
+    if stop.received and proc.returncode != 0:
+        return None  # stopped by the signal: no trial's figures
     t["wall_s"] = round(time.monotonic() - start, 2)
     t["exit"] = proc.returncode
     expected = EXPECTED_ERRORS.get(t["fault"])
@@ -230,6 +248,13 @@ def plan(args):
     return trials
 
 
+def copy_replacing(src, dst):
+    """Copies src to dst by a rename over it: a process still running the old dst (a binary, a loaded library) keeps
+    its file, where writing into it fails ("Text file busy") or changes the code under it."""
+    shutil.copy2(src, dst + ".new")
+    os.replace(dst + ".new", dst)
+
+
 def snapshot_build(args):
     """Copies the CLI, its libraries and the plugins into OUT/build, so that a rebuild of the tree during a long soak
     cannot change (or half-link) what runs. Returns the environment to run them with (and sets args.pushflow and
@@ -238,15 +263,15 @@ def snapshot_build(args):
     dst = os.path.join(args.out, "build")
     for sub in ("bin", "lib", "plugins"):
         os.makedirs(os.path.join(dst, sub), exist_ok=True)
-    shutil.copy2(args.pushflow, os.path.join(dst, "bin", "pushflow"))
+    copy_replacing(args.pushflow, os.path.join(dst, "bin", "pushflow"))
     for sub in ("lib", "plugins"):
         for name in os.listdir(os.path.join(src, sub)):
             if name.endswith(".so"):
-                shutil.copy2(os.path.join(src, sub, name), os.path.join(dst, sub, name))
+                copy_replacing(os.path.join(src, sub, name), os.path.join(dst, sub, name))
     for extra in args.plugin_path:  # plugins built elsewhere go beside the tree's, and win
         for name in os.listdir(extra):
             if name.endswith(".so"):
-                shutil.copy2(os.path.join(extra, name), os.path.join(dst, "plugins", name))
+                copy_replacing(os.path.join(extra, name), os.path.join(dst, "plugins", name))
     # The shared assets (box model, code book, PNN model) as committed, for the same reason.
     assets = os.path.join(dst, "assets")
     shutil.rmtree(assets, ignore_errors=True)
@@ -358,17 +383,28 @@ def retable(results_path, out_dir):
     return EXIT_OK
 
 
+def stopped_text(results):
+    """'stopped by SIGINT after 2 of 4 trials' for a soak a signal stopped, else ''."""
+    if not results.get("interrupted"):
+        return ""
+    return f"stopped by {results['interrupted']} after {results['trials_finished']} of {results['trials_total']} trials"
+
+
 def notes_of(results, trials):
+    stopped = stopped_text(results)
     w, failed = results["world"], [t for t in trials if t["problems"]]
-    first = results["seed"]
-    notes = [f"`{results['command']}`: {len(trials)} trials over {', '.join(results['graphs'])}, seeds {first}.."
-             f"{first + len(trials) - 1} (trial i on seed {first} + i), "
+    first, planned = results["seed"], results["trials_total"]
+    notes = [f"`{results['command']}`: {planned} trials over {', '.join(results['graphs'])}, seeds {first}.."
+             f"{first + planned - 1} (trial i on seed {first} + i), "
              + (f"duration cut to {results['duration_s']} s, " if results["duration_s"] else "")
              + f"{results['jobs']} at a time, wall-time bound {results['timeout_s']:.0f} s per trial.",
              f"Blind-motion bound {results['blind_bound_s']:.3f} s = cmd_timeout_s {w['cmd_timeout_s']} + braking "
              f"{max(w['v_max_mps'] / w['a_max_mps2'], w['w_max_radps'] / w['alpha_max_radps2']):.3f}"
              f" + 5 x 0.02 s servo lag + 2 pose periods (1/{w['pose_hz']:.0f} s), from `pushflow inspect sim_world`.",
-             f"{len(trials) - len(failed)} of {len(trials)} trials passed every check."]
+             f"{len(trials) - len(failed)} of {len(trials)}{' finished' if stopped else ''} trials passed every "
+             "check."]
+    if stopped:
+        notes.insert(0, f"**Partial: {stopped}; the table holds the finished trials only.**")
     if failed:
         notes.append("Failed: " + "; ".join(f"trial {t['index']} ({os.path.basename(t['graph'])} {t['fault']} seed "
                                             f"{t['seed']}): {', '.join(t['problems'])}" for t in failed[:20]))
@@ -400,6 +436,11 @@ def main(argv=None):
     if args.trials < 1 or args.jobs < 1 or args.timeout_s <= 0:
         p.error("--trials, --jobs and --timeout-s must be positive")
     args.out = os.path.abspath(args.out)
+    with c.StopSignals() as stop:
+        return soak(args, argv, stop)
+
+
+def soak(args, argv, stop):
     os.makedirs(os.path.join(args.out, "runs"), exist_ok=True)
     env = dict(os.environ) if args.no_snapshot else snapshot_build(args)
 
@@ -414,36 +455,57 @@ def main(argv=None):
     trials = plan(args)
     started = time.strftime("%Y-%m-%d %H:%M:%S")
     commit = c._git_commit()  # what ran is the tree at the start (the binaries are copied then, too)
+    if stop.received:
+        print(f"soak.py: stopped by {stop.signal_name} before the first trial", file=sys.stderr)
+        return stop.exit_code
     t0 = time.monotonic()
-    done = 0
+    finished = run_trials(trials, args, env, bound_s, stop)
+    runtime_s = time.monotonic() - t0
 
-    def one(t):
-        return run_trial(t, args, env, bound_s)
+    table, summary = summarize(finished, bound_s)
+    failed = [t for t in finished if t["problems"]]
+    command = "tools/soak/soak.py " + " ".join(argv if argv is not None else sys.argv[1:])
+    results = {"command": command.strip(), "graphs": args.graphs, "trials_total": len(trials), "seed": args.seed,
+               "duration_s": args.duration, "timeout_s": args.timeout_s, "jobs": args.jobs, "world": world,
+               "blind_bound_s": bound_s, "started": started, "runtime_s": round(runtime_s, 1),
+               "git_commit": commit, "builds_running_at_end": c.builds_running()}
+    if stop.received:
+        results.update(interrupted=stop.signal_name, trials_finished=len(finished))
+    results.update(summary=summary, trials=[{k: v for k, v in t.items() if k != "stderr_tail" or v}
+                                            for t in finished])
+    with open(os.path.join(args.out, "results.json"), "w") as f:
+        json.dump(c.clean_nan(results), f, indent=1)
+    md = write_outputs(args.out, results, finished, notes_of(results, finished), table)
+    print(md)
+    print(f"wrote {os.path.join(args.out, 'table.md')}, results.json and summary.json", file=sys.stderr)
+    if stop.received:
+        print(f"soak.py: {stopped_text(results)}; the files hold the finished ones", file=sys.stderr)
+        return stop.exit_code
+    return EXIT_CHECK_FAILED if failed else EXIT_OK
 
-    with ThreadPoolExecutor(max_workers=args.jobs) as pool:
-        for t in pool.map(one, trials):
-            done += 1
+
+def run_trials(trials, args, env, bound_s, stop):
+    """Runs the trials, --jobs at a time, with a progress line each; returns those that finished, in plan order. A
+    stop signal ends the trials under way and starts no other; an error stops them all before it goes on."""
+    t0 = time.monotonic()
+    finished = []
+    pool = ThreadPoolExecutor(max_workers=args.jobs)
+    try:
+        for t in pool.map(lambda t: run_trial(t, args, env, bound_s, stop), trials):
+            if t is None:
+                continue
+            finished.append(t)
+            done = len(finished)
             elapsed = time.monotonic() - t0
             status = "ok" if not t["problems"] else "FAILED: " + "; ".join(t["problems"])
             print(f"[soak {done:>4}/{len(trials)}] {os.path.basename(t['graph'])} fault={t['fault']} goal={t['goal']} "
                   f"seed={t['seed']}: {t['end']}, {t['wall_s']:.1f} s, {status}  (elapsed "
                   f"{c.fmt_duration(elapsed)}, ETA {c.fmt_duration(elapsed / done * (len(trials) - done))})",
                   file=sys.stderr, flush=True)
-    runtime_s = time.monotonic() - t0
-
-    table, summary = summarize(trials, bound_s)
-    failed = [t for t in trials if t["problems"]]
-    command = "tools/soak/soak.py " + " ".join(argv if argv is not None else sys.argv[1:])
-    results = {"command": command.strip(), "graphs": args.graphs, "trials_total": len(trials), "seed": args.seed,
-               "duration_s": args.duration, "timeout_s": args.timeout_s, "jobs": args.jobs, "world": world,
-               "blind_bound_s": bound_s, "started": started, "runtime_s": round(runtime_s, 1),
-               "git_commit": commit, "builds_running_at_end": c.builds_running(), "summary": summary,
-               "trials": [{k: v for k, v in t.items() if k != "stderr_tail" or v} for t in trials]}
-    json.dump(c.clean_nan(results), open(os.path.join(args.out, "results.json"), "w"), indent=1)
-    md = write_outputs(args.out, results, trials, notes_of(results, trials), table)
-    print(md)
-    print(f"wrote {os.path.join(args.out, 'table.md')}, results.json and summary.json", file=sys.stderr)
-    return EXIT_CHECK_FAILED if failed else EXIT_OK
+    finally:
+        stop.close()
+        pool.shutdown(cancel_futures=True)
+    return finished
 
 
 if __name__ == "__main__":
