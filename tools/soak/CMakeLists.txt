@@ -7,9 +7,13 @@ if(PUSHFLOW_BUILD_TESTS AND (NOT PUSHFLOW_ONLY OR "pushflow" IN_LIST PUSHFLOW_ON
                    --timeout-s 60 --pushflow $<TARGET_FILE:pushflow> --out ${CMAKE_CURRENT_BINARY_DIR}/tiny)
   set_tests_properties(soak_tiny PROPERTIES LABELS soak TIMEOUT 150)
 endif()
-# soak_signals_unit stops a soak with SIGTERM, SIGINT and an error, tests/pushflow_test_double.py playing pushflow, and
-# checks what it wrote and that no trial's process group is left (a few seconds).
+# With tests/pushflow_test_double.py playing pushflow (a few seconds each): soak_signals_unit stops a soak with SIGTERM,
+# SIGINT and an error and checks what it wrote and that no trial's process group is left; soak_cli_unit checks the
+# command line's refusals, the --jobs cap and the progress lines.
 if(PUSHFLOW_BUILD_TESTS)
   add_test(NAME soak_signals_unit
-           COMMAND /usr/bin/python3 -m unittest discover -s ${CMAKE_CURRENT_SOURCE_DIR}/tests -p "test_*.py" -v)
+           COMMAND /usr/bin/python3 -m unittest discover -s ${CMAKE_CURRENT_SOURCE_DIR}/tests -p "test_soak_signals.py"
+                   -v)
+  add_test(NAME soak_cli_unit
+           COMMAND /usr/bin/python3 -m unittest discover -s ${CMAKE_CURRENT_SOURCE_DIR}/tests -p "test_soak_cli.py" -v)
 endif()

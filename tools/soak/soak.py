@@ -42,6 +42,7 @@ exit codes: 0 every trial passed, 1 bad command line, 3 a trial failed a check (
 
 import argparse
 import json
+import math
 import os
 import re
 import shutil
@@ -49,7 +50,7 @@ import signal
 import subprocess
 import sys
 import time
-from concurrent.futures import ThreadPoolExecutor
+from concurrent.futures import ThreadPoolExecutor, as_completed
 
 REPO = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 sys.path.insert(0, os.path.join(REPO, "tools", "experiments"))
@@ -71,6 +72,23 @@ class Parser(argparse.ArgumentParser):
         self.print_usage(sys.stderr)
         print(f"{self.prog}: error: {message}", file=sys.stderr)
         sys.exit(EXIT_USAGE)
+
+
+def number(parse, low, high=None, above=False):
+    """An argparse type: a finite int or float (parse) of at least low (above low, with above) and at most high; a
+    value out of range is an error that names the option."""
+    kind = "a whole number" if parse is int else "a finite number"
+    wanted = f"{kind} in {low}..{high}" if high is not None else f"{kind} {'>' if above else '>='} {low}"
+
+    def check(text):
+        try:
+            value = parse(text)
+        except ValueError:
+            raise argparse.ArgumentTypeError(f"'{text}' is not {kind}") from None
+        if not math.isfinite(value) or value < low or (above and value == low) or (high is not None and value > high):
+            raise argparse.ArgumentTypeError(f"'{text}' is not {wanted}")
+        return value
+    return check
 
 
 def sweep_values(graph_path, key):
@@ -413,16 +431,20 @@ def notes_of(results, trials):
 
 def main(argv=None):
     p = Parser(prog="soak.py", description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    p.add_argument("--trials", type=int, default=1000, help="trials in all, over both graphs (default 1000)")
+    p.add_argument("--trials", type=number(int, 1), default=1000,
+                   help="trials in all, over both graphs (default 1000)")
     p.add_argument("--out", metavar="DIR", default=os.path.join(REPO, "experiments_output", "soak"),
                    help="output folder (default experiments_output/soak)")
     p.add_argument("--graphs", nargs="+", default=list(DEFAULT_GRAPHS), metavar="GRAPH",
                    help="soak graphs, relative to the repository root (default: both)")
-    p.add_argument("--seed", type=int, default=c.REPORT_SEED, help="seed of trial 0 (default 10000)")
-    p.add_argument("--duration", type=float, default=0, help="override executor.duration_s (0: the graph's)")
-    p.add_argument("--timeout-s", type=float, default=120, help="wall-time bound of one trial (default 120 s)")
-    p.add_argument("--jobs", type=int, default=1, help="trials run at once (default 1)")
-    p.add_argument("--nice", type=int, default=10, help="niceness of the runs (default 10)")
+    p.add_argument("--seed", type=number(int, 0), default=c.REPORT_SEED, help="seed of trial 0 (default 10000)")
+    p.add_argument("--duration", type=number(float, 0), default=0,
+                   help="override executor.duration_s (0: the graph's)")
+    p.add_argument("--timeout-s", type=number(float, 0, above=True), default=120,
+                   help="wall-time bound of one trial (default 120 s)")
+    p.add_argument("--jobs", type=number(int, 1), default=1,
+                   help="trials run at once (default 1; at most the CPU count, more are cut to it)")
+    p.add_argument("--nice", type=number(int, 0, 19), default=10, help="niceness of the runs (default 10)")
     p.add_argument("--pushflow", metavar="BIN", default=c.DEFAULT_PUSHFLOW)
     p.add_argument("--plugin-path", action="append", default=[], metavar="DIR",
                    help="also load plugins from DIR (they replace the tree's of the same name)")
@@ -433,9 +455,23 @@ def main(argv=None):
     args = p.parse_args(argv)
     if args.retable:
         return retable(args.retable, args.out)
-    if args.trials < 1 or args.jobs < 1 or args.timeout_s <= 0:
-        p.error("--trials, --jobs and --timeout-s must be positive")
+    if args.seed + args.trials > 2 ** 64:
+        p.error(f"argument --seed: seeds {args.seed}..{args.seed + args.trials - 1} pass the largest, 2^64 - 1")
+    if not (os.path.isfile(args.pushflow) and os.access(args.pushflow, os.X_OK)):
+        p.error(f"argument --pushflow: {args.pushflow} is not an executable file (build it: cmake --build "
+                "build/release)")
+    for g in args.graphs:
+        if not os.path.isfile(os.path.join(REPO, g)):
+            p.error(f"argument --graphs: no graph file {g} in {REPO}")
+    cpus = len(os.sched_getaffinity(0))
+    if args.jobs > cpus:
+        print(f"soak.py: --jobs {args.jobs} is more than the {cpus} CPUs here: running {cpus} at a time (trials that "
+              "share a core run slower, and may pass --timeout-s as hangs)", file=sys.stderr)
+        args.jobs = cpus
+    args.jobs = min(args.jobs, args.trials)
     args.out = os.path.abspath(args.out)
+    print(f"soak.py: {args.trials} trials of {', '.join(args.graphs)}, {args.jobs} at a time, at most "
+          f"{args.timeout_s:g} s each -> {args.out}", file=sys.stderr, flush=True)
     with c.StopSignals() as stop:
         return soak(args, argv, stop)
 
@@ -485,13 +521,14 @@ def soak(args, argv, stop):
 
 
 def run_trials(trials, args, env, bound_s, stop):
-    """Runs the trials, --jobs at a time, with a progress line each; returns those that finished, in plan order. A
-    stop signal ends the trials under way and starts no other; an error stops them all before it goes on."""
+    """Runs the trials, --jobs at a time, with a progress line as each ends; returns those that finished, in plan
+    order. A stop signal ends the trials under way and starts no other; an error stops them all before it goes on."""
     t0 = time.monotonic()
     finished = []
     pool = ThreadPoolExecutor(max_workers=args.jobs)
     try:
-        for t in pool.map(lambda t: run_trial(t, args, env, bound_s, stop), trials):
+        for future in as_completed([pool.submit(run_trial, t, args, env, bound_s, stop) for t in trials]):
+            t = future.result()
             if t is None:
                 continue
             finished.append(t)
@@ -505,7 +542,7 @@ def run_trials(trials, args, env, bound_s, stop):
     finally:
         stop.close()
         pool.shutdown(cancel_futures=True)
-    return finished
+    return sorted(finished, key=lambda t: t["index"])
 
 
 if __name__ == "__main__":

@@ -6,10 +6,10 @@ what is tested.
 
 Environment:
   PUSHFLOW_TEST_DOUBLE_DIR        a folder: every run writes its pid to run.PID there
-  PUSHFLOW_TEST_DOUBLE_HANG_SEED  runs of this seed and above do not end: each starts a child that ignores SIGINT and
-                                  SIGTERM (and holds none of the run's output pipes), writes "PID CHILD_PID" to
-                                  hanging.PID and sleeps; SIGINT or SIGTERM ends the run (not its child) with 128 +
-                                  the signal's number, as pushflow exits
+  PUSHFLOW_TEST_DOUBLE_HANG_SEEDS runs of these seeds (comma-separated) do not end: each starts a child that ignores
+                                  SIGINT and SIGTERM (and holds none of the run's output pipes), writes
+                                  "PID CHILD_PID" to hanging.PID and sleeps; SIGINT or SIGTERM ends the run (not its
+                                  child) with 128 + the signal's number, as pushflow exits
 """
 
 import json
@@ -64,8 +64,8 @@ def main(argv):
     if state:
         with open(os.path.join(state, f"run.{os.getpid()}"), "w") as f:
             f.write(f"{os.getpid()}\n")
-    seed = int(next(a for a in argv if a.startswith("executor.seed=")).split("=")[1])
-    if os.environ.get("PUSHFLOW_TEST_DOUBLE_HANG_SEED") and seed >= int(os.environ["PUSHFLOW_TEST_DOUBLE_HANG_SEED"]):
+    seed = next(a for a in argv if a.startswith("executor.seed=")).split("=")[1]
+    if seed in os.environ.get("PUSHFLOW_TEST_DOUBLE_HANG_SEEDS", "").split(","):
         hang(state)
         return 0
     with open(argv[argv.index("--profile") + 1], "w") as f:

@@ -56,7 +56,8 @@ class SoakStopTest(unittest.TestCase):
         self.state = os.path.join(self.tmp.name, "state")
         self.out = os.path.join(self.tmp.name, "out")
         os.makedirs(self.state)
-        self.env = dict(os.environ, PUSHFLOW_TEST_DOUBLE_DIR=self.state, PUSHFLOW_TEST_DOUBLE_HANG_SEED="10002")
+        self.env = dict(os.environ, PUSHFLOW_TEST_DOUBLE_DIR=self.state,
+                        PUSHFLOW_TEST_DOUBLE_HANG_SEEDS="10002,10003")
         self.args = ["--trials", "4", "--jobs", "2", "--nice", "0", "--no-snapshot", "--pushflow", DOUBLE,
                      "--out", self.out]
 
@@ -125,7 +126,7 @@ class SoakStopTest(unittest.TestCase):
 
     def test_a_finished_soak_writes_no_stop_mark(self):
         env = dict(self.env)
-        del env["PUSHFLOW_TEST_DOUBLE_HANG_SEED"]
+        del env["PUSHFLOW_TEST_DOUBLE_HANG_SEEDS"]
         r = subprocess.run([sys.executable, SOAK] + self.args, env=env, stdout=subprocess.PIPE,
                            stderr=subprocess.PIPE, text=True, timeout=60)
         self.assertEqual(r.returncode, 0, r.stderr)
