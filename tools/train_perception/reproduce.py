@@ -32,10 +32,13 @@ def main(argv):
     p = argparse.ArgumentParser(prog="pushflow-reproduce-model", description=__doc__,
                                 formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("model", choices=sorted(MODELS))
-    p.add_argument("--data", default=os.path.join(ROOT, "data", "perception"), help="training data folder")
+    default_data = os.path.join(ROOT, "data", "perception")
+    p.add_argument("--data", default=default_data, help="training data folder")
     p.add_argument("--resume", action="store_true", help="continue the model's checkpoint")
     args = p.parse_args(argv)
     if not os.path.exists(os.path.join(args.data, "camera.json")):
+        if args.data == default_data:  # the repository's data/ (ignored by git), which a fresh clone lacks
+            os.makedirs(os.path.dirname(default_data), exist_ok=True)
         if subprocess.call([sys.executable, os.path.join(HERE, "make_training_data.py"), "--out", args.data]) != 0:
             return 2
     script, *options = MODELS[args.model]
