@@ -1,6 +1,6 @@
-"""The command line of make_training_data.py, with pushflow_test_double.py as the tools it runs (run by ctest:
-train_perception_unit): what it refuses before running anything, its exit codes (1 bad arguments, 2 a step failed,
-as its help says), and what a failed step leaves."""
+"""The command lines of make_training_data.py and evaluate.py, with pushflow_test_double.py as the tools they run
+(run by ctest: train_perception_unit): what they refuse before running anything, their exit codes (1 bad arguments,
+2 a step failed, as their help says), and what a failed step leaves."""
 
 import os
 import subprocess
@@ -111,6 +111,41 @@ class MakeTrainingDataTest(ToolTest):
         r = self.make("--out", out, "--images", "121", "--overwrite")
         self.assertEqual(r.returncode, 0, r.stderr)
         self.assertEqual(sorted(os.listdir(out)), ["camera.json", "notes.txt", "step_log.csv", "test", "train"])
+
+
+class EvaluateTest(ToolTest):
+    def setUp(self):
+        super().setUp()
+        self.dataset = os.path.join(self.tmp, "data")
+        os.makedirs(os.path.join(self.dataset, "test"))
+
+    def evaluate(self, *args, fail=None):
+        return self.run_script("evaluate.py", "--dataset", self.dataset, *args, fail=fail)
+
+    def test_bad_arguments_exit_1(self):
+        for args in (["--split", "val"], ["--sweep", "nonsense"], ["--max-images", "x"]):
+            with self.subTest(args=args):
+                self.assertRefused(self.evaluate(*args))
+
+    def test_a_failed_run_exits_2_with_the_end_of_its_stderr(self):
+        r = self.evaluate(fail="pushflow")
+        self.assertEqual(r.returncode, 2, r.stderr)
+        self.assertIn("the run failed", r.stderr)
+        self.assertIn("error: the last line", r.stderr)
+        self.assertNotIn("Traceback", r.stderr)
+
+    def test_a_json_that_cannot_be_written_is_refused_before_the_runs(self):
+        os.makedirs(os.path.join(self.tmp, "a_folder"))
+        for path, why in ((os.path.join(self.tmp, "a_folder"), "is a folder"),
+                          (os.path.join(self.tmp, "no", "rows.json"), "does not exist")):
+            with self.subTest(path=path):
+                self.assertRefused(self.evaluate("--json", path), f"--json {path}", why)
+
+    def test_the_rows_are_written_as_json(self):
+        path = os.path.join(self.tmp, "rows.json")
+        r = self.evaluate("--json", path, "--sweep", "pnp.iterations=25,50")
+        self.assertEqual(r.returncode, 0, r.stderr)
+        self.assertEqual(read(path).count('"setting"'), 2)
 
 
 if __name__ == "__main__":
