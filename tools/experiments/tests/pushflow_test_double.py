@@ -12,10 +12,9 @@ Environment:
 
 import json
 import os
-import signal
-import subprocess
 import sys
-import time
+
+from process_testing import hang
 
 
 def profile():
@@ -40,17 +39,7 @@ def main(argv):
         runs = len(open(os.path.join(state, "runs.txt")).read().split())
     hang_from = int(os.environ.get("PUSHFLOW_TEST_DOUBLE_HANG_FROM", "0"))
     if hang_from and runs >= hang_from:
-        for s in (signal.SIGINT, signal.SIGTERM):
-            signal.signal(s, lambda sig, _: os._exit(128 + sig))
-
-        def ignore_stop_signals():
-            for s in (signal.SIGINT, signal.SIGTERM):
-                signal.signal(s, signal.SIG_IGN)
-        child = subprocess.Popen(["sleep", "60"], preexec_fn=ignore_stop_signals, stdin=subprocess.DEVNULL,
-                                 stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
-        with open(os.path.join(state, f"hanging.{os.getpid()}"), "w") as f:
-            f.write(f"{os.getpid()} {child.pid}\n")
-        time.sleep(60)
+        hang(state)
         return 0
     path = argv[argv.index("--profile") + 1]
     with open(path, "w") as f:

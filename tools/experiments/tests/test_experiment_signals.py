@@ -13,37 +13,12 @@ import unittest
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, os.path.dirname(HERE))
+sys.path.insert(0, HERE)
 import common as c  # noqa: E402
+from process_testing import alive, ignore_sigint, read, signal_when, wait_for  # noqa: E402
 
 EXPERIMENT = os.path.join(os.path.dirname(HERE), "experiment.py")
 DOUBLE = os.path.join(HERE, "pushflow_test_double.py")
-
-
-def alive(pid):
-    """Whether the process runs (a zombie, dead but not yet reaped, does not)."""
-    try:
-        with open(f"/proc/{pid}/stat") as f:
-            return f.read().rsplit(")", 1)[1].split()[0] != "Z"
-    except FileNotFoundError:
-        return False
-
-
-def read(path):
-    with open(path) as f:
-        return f.read()
-
-
-def wait_for(predicate, timeout_s=20.0):
-    end = time.monotonic() + timeout_s
-    while time.monotonic() < end:
-        if predicate():
-            return True
-        time.sleep(0.05)
-    return False
-
-
-def ignore_sigint():
-    signal.signal(signal.SIGINT, signal.SIG_IGN)
 
 
 class ExperimentSignalsTest(unittest.TestCase):
@@ -74,17 +49,10 @@ class ExperimentSignalsTest(unittest.TestCase):
     def interrupt(self, sig, preexec_fn=None):
         """roi --tiny (3 runs) whose third run hangs; sig once it does. Returns (exit code, stderr)."""
         env = dict(os.environ, PUSHFLOW_TEST_DOUBLE_DIR=self.state, PUSHFLOW_TEST_DOUBLE_HANG_FROM="3")
-        proc = subprocess.Popen([sys.executable, EXPERIMENT, "roi", "--tiny", "--nice", "0", "--pushflow", DOUBLE,
-                                 "--out", self.out], env=env, stdout=subprocess.PIPE, stderr=subprocess.PIPE,
-                                text=True, preexec_fn=preexec_fn)
-        try:
-            self.assertTrue(wait_for(self.hanging), "the third run never started")
-            proc.send_signal(sig)
-            _, stderr = proc.communicate(timeout=30)
-        finally:
-            proc.kill()
-            proc.communicate()
-        return proc.returncode, stderr
+        command = [sys.executable, EXPERIMENT, "roi", "--tiny", "--nice", "0", "--pushflow", DOUBLE, "--out", self.out]
+        rc, stderr = signal_when(command, env, self.hanging, sig, preexec_fn)
+        self.assertIsNotNone(rc, "the third run never started")
+        return rc, stderr
 
     def check_partial(self, rc, stderr, name, code):
         self.assertEqual(rc, code, stderr)

@@ -14,10 +14,11 @@ Environment:
 
 import json
 import os
-import signal
-import subprocess
 import sys
-import time
+
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__)))),
+                                "experiments", "tests"))
+from process_testing import hang  # noqa: E402
 
 WORLD = {"cmd_timeout_s": 0.5, "v_max_mps": 0.5, "a_max_mps2": 1.5, "w_max_radps": 1.0, "alpha_max_radps2": 3.0,
          "pose_hz": 120}
@@ -32,20 +33,6 @@ def profile():
             "edges": [{"from": "world.image", "to": "fault.image", "packets": 10, "drops": {}},
                       {"from": "fault.image_out", "to": "roi.image", "packets": 10, "drops": {}}],
             "nodes": []}
-
-
-def hang(state):
-    for s in (signal.SIGINT, signal.SIGTERM):
-        signal.signal(s, lambda sig, _: os._exit(128 + sig))
-
-    def ignore_stop_signals():
-        for s in (signal.SIGINT, signal.SIGTERM):
-            signal.signal(s, signal.SIG_IGN)
-    child = subprocess.Popen(["sleep", "60"], preexec_fn=ignore_stop_signals, stdin=subprocess.DEVNULL,
-                             stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
-    with open(os.path.join(state, f"hanging.{os.getpid()}"), "w") as f:
-        f.write(f"{os.getpid()} {child.pid}\n")
-    time.sleep(60)
 
 
 def main(argv):

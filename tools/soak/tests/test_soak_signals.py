@@ -20,32 +20,8 @@ SOAK = os.path.join(os.path.dirname(HERE), "soak.py")
 DOUBLE = os.path.join(HERE, "pushflow_test_double.py")
 sys.path.insert(0, os.path.dirname(HERE))
 import soak  # noqa: E402
-
-
-def read(path):
-    with open(path) as f:
-        return f.read()
-
-
-def alive(pid):
-    """Whether the process runs (a zombie, dead but not yet reaped, does not)."""
-    try:
-        return read(f"/proc/{pid}/stat").rsplit(")", 1)[1].split()[0] != "Z"
-    except FileNotFoundError:
-        return False
-
-
-def wait_for(predicate, timeout_s=20.0):
-    end = time.monotonic() + timeout_s
-    while time.monotonic() < end:
-        if predicate():
-            return True
-        time.sleep(0.05)
-    return False
-
-
-def ignore_sigint():
-    signal.signal(signal.SIGINT, signal.SIG_IGN)
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.dirname(HERE)), "experiments", "tests"))
+from process_testing import alive, ignore_sigint, read, signal_when, wait_for  # noqa: E402
 
 
 class SoakStopTest(unittest.TestCase):
@@ -74,16 +50,9 @@ class SoakStopTest(unittest.TestCase):
         return len([n for n in os.listdir(self.state) if n.startswith("hanging.")]) == 2
 
     def stop(self, sig, preexec_fn=None):
-        proc = subprocess.Popen([sys.executable, SOAK] + self.args, env=self.env, stdout=subprocess.PIPE,
-                                stderr=subprocess.PIPE, text=True, preexec_fn=preexec_fn)
-        try:
-            self.assertTrue(wait_for(self.both_hang), "the hanging trials never started")
-            proc.send_signal(sig)
-            _, stderr = proc.communicate(timeout=30)
-        finally:
-            proc.kill()
-            proc.communicate()
-        return proc.returncode, stderr
+        rc, stderr = signal_when([sys.executable, SOAK] + self.args, self.env, self.both_hang, sig, preexec_fn)
+        self.assertIsNotNone(rc, "the hanging trials never started")
+        return rc, stderr
 
     def check_stopped(self, rc, stderr, name, code):
         self.assertEqual(rc, code, stderr)
