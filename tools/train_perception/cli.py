@@ -1,4 +1,5 @@
-"""What the command lines of make_training_data.py and evaluate.py share: the exit codes of tools/train_perception
+"""What the command lines of tools/train_perception share (make_training_data.py, evaluate.py, the trainers,
+reproduce.py): the exit codes of tools/train_perception
 (README) and an argparse parser whose errors exit 1, bad arguments, as every tool of the repository's does (argparse's
 own 2 means a step failed here)."""
 import argparse

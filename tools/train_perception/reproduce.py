@@ -15,6 +15,8 @@ import os
 import subprocess
 import sys
 
+import cli
+
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 HERE = os.path.dirname(os.path.abspath(__file__))
 
@@ -29,7 +31,7 @@ MODELS = {
 
 
 def main(argv):
-    p = argparse.ArgumentParser(prog="pushflow-reproduce-model", description=__doc__,
+    p = cli.Parser(prog="pushflow-reproduce-model", description=__doc__,
                                 formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("model", choices=sorted(MODELS))
     default_data = os.path.join(ROOT, "data", "perception")

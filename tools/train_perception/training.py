@@ -11,6 +11,7 @@ import time
 import numpy as np
 import torch
 
+import cli
 import onnx_export
 
 # Exit codes of the trainers.
@@ -18,7 +19,7 @@ EXIT_OK, EXIT_BAD_INPUT, EXIT_OUT_OF_TIME, EXIT_INTERRUPTED = 0, 1, 3, 130
 
 
 def make_parser(prog, doc, default_name, default_widths, default_iterations, default_batch):
-    p = argparse.ArgumentParser(prog=prog, description=doc, formatter_class=argparse.RawDescriptionHelpFormatter)
+    p = cli.Parser(prog=prog, description=doc, formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("--dataset", required=True, help="BOP dataset folder (graphs/make_dataset.pbtxt)")
     p.add_argument("--name", default=default_name, help="model name: <out-dir>/<name>.onnx, .model.pbtxt, .sha256")
     p.add_argument("--widths", default=default_widths, help="U-Net channel widths w0,w1,w2,w3")

@@ -148,5 +148,21 @@ class EvaluateTest(ToolTest):
         self.assertEqual(read(path).count('"setting"'), 2)
 
 
+class TrainerArgumentsTest(unittest.TestCase):
+    """The trainers and reproduce.py exit 1 on bad arguments too, before anything is read or trained."""
+
+    def test_bad_arguments_exit_1(self):
+        for command in (["train_zebrapose.py", "--dataset", "d", "--iterations", "many"],
+                        ["train_detector.py", "--no-such-option"],
+                        ["reproduce.py", "no_such_model"]):
+            with self.subTest(command=command):
+                r = subprocess.run([sys.executable, os.path.join(SCRIPTS, command[0]), *command[1:]],
+                                   stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, timeout=120)
+                self.assertEqual(r.returncode, 1, r.stderr)
+                self.assertIn("error:", r.stderr)
+                self.assertNotIn("Traceback", r.stderr)
+
+
+
 if __name__ == "__main__":
     unittest.main()
