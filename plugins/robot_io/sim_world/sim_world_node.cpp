@@ -15,6 +15,19 @@ namespace {
 constexpr double kDegToRad = M_PI / 180.0;
 constexpr double kLightConeMaxRad = 80 * kDegToRad;  // the renderer's largest cone
 
+// A transform parameter x, y, z, qw, qx, qy, qz; empty leaves `T` as it is (identity).
+Status rigid_transform_param(const char* name, const std::vector<double>& v, Eigen::Isometry3d* T) {
+  if (v.empty()) return Status::Ok();
+  PF_CHECK(v.size() == 7) << "parameter '" << name << "' needs 7 numbers (x, y, z, qw, qx, qy, qz), it has "
+                          << v.size();
+  const Eigen::Quaterniond q(v[3], v[4], v[5], v[6]);
+  PF_CHECK(std::abs(q.norm() - 1.0) < 1e-3)
+      << "parameter '" << name << "' has a quaternion of norm " << q.norm() << ", not a rotation";
+  T->linear() = q.normalized().toRotationMatrix();
+  T->translation() = Eigen::Vector3d(v[0], v[1], v[2]);
+  return Status::Ok();
+}
+
 }  // namespace
 
 SimWorldNode::SimWorldNode() {
@@ -30,6 +43,9 @@ SimWorldNode::SimWorldNode() {
   robot_state_ = declare_output<msg::RobotState>("robot_state", "planar robot state in W; pose_hz");
   object_pose_gt_ = declare_output<msg::Pose>("object_pose_gt", "T_W_O, ground truth (motion capture); pose_hz");
   object_state_gt_ = declare_output<msg::ObjectState>("object_state_gt", "planar box state in W, velocities in W");
+  object_marker_pose_ = declare_output<msg::Pose>(
+      "object_marker_pose", "T_W_M = T_W_O T_O_M: the box's marker frame, as motion capture reports a box whose "
+                            "markers are not its model frame (T_O_M); pose_hz");
   camera_info_ = declare_output<msg::CameraInfo>("camera_info", "K and T_R_C, once at start");
   goal_ = declare_output<msg::Pose>("goal", "the trial's goal of the box centre in W (x, y; identity rotation), "
                                              "at the start of each trial: wire it to the controller's goal_pose");
@@ -75,6 +91,11 @@ SimWorldNode::SimWorldNode() {
              {0, M_PI / 3});
   bind_param("lateral_offset_max_ratio", &z.lateral_offset_max_ratio,
              "robot offset along the pushed face drawn in +- ratio * face/2", {0, 1});
+  bind_param("start_gap_max_m", &z.start_gap_max_m,
+             "the robot starts backed off from the box up to this far along its heading, drawn per trial (views of "
+             "the box from afar, e.g. for a calibration; a trial without contact ends after contact_lost_s); "
+             "0 = in contact, m",
+             {0, 5});
   bind_choice("pushed_face", &w.episode.pushed_face,
               {{"long", sim::PushedFace::kLongFace}, {"short", sim::PushedFace::kShortFace}},
               "face the robot starts behind: the one along x_O (long: 0.49 m on the shipped box) or y_O (short)");
@@ -143,6 +164,13 @@ SimWorldNode::SimWorldNode() {
              {0, 1});
   bind_param("gyro_bias_sigma_radps", &d.gyro_bias_sigma_radps, "gyro bias drawn per trial (sigma), rad/s", {0, 1});
   bind_param("gyro_noise_radps", &d.gyro_noise_radps, "white gyro noise per reading (sigma), rad/s", {0, 1});
+  bind_param("camera_mount_error", &o.camera_mount_error,
+             "a rigid error of the camera mount in the camera frame, x, y, z (m), qw, qx, qy, qz: the camera sits "
+             "at the nominal T_R_C times it, as a real mount sits off its drawing; the frames carry the true T_R_C; "
+             "empty = none");
+  bind_param("T_O_M", &o.T_O_M,
+             "the box's motion-capture marker frame in its model frame, x, y, z (m), qw, qx, qy, qz (for "
+             "object_marker_pose); empty = identity");
   bind_param("assets_dir", &w.assets_dir,
              "folder with box_texture.png and obj_000001.ply for the simulated box only; empty = the shared assets "
              "($PUSHFLOW_ASSETS_DIR first), which the estimators read too");
@@ -171,7 +199,10 @@ Status SimWorldNode::build_image_config(sim::ImageDegradationConfig* image,
 }
 
 Status SimWorldNode::open(Context& ctx) {
-  const sim::PushWorldConfig& config = options_.world;
+  sim::PushWorldConfig config = options_.world;
+  PF_RETURN_IF_ERROR(rigid_transform_param("camera_mount_error", options_.camera_mount_error,
+                                           &config.camera.mount_error));
+  PF_RETURN_IF_ERROR(rigid_transform_param("T_O_M", options_.T_O_M, &T_O_M_));
   PF_RETURN_IF_ERROR(config.validate());
   sim::ImageDegradationConfig image;
   sim::RenderRandomizationConfig render;
@@ -309,6 +340,7 @@ void SimWorldNode::publish_poses(ProcessContext& ctx) {
   ctx.emit(robot_pose_, pose_to_msg(T_W_R, now, frames::kWorld, frames::kRobot));
   ctx.emit(robot_state_, to_robot_state_msg(robot, now));
   ctx.emit(object_pose_gt_, pose_to_msg(T_W_O, now, frames::kWorld, frames::kObject));
+  ctx.emit(object_marker_pose_, pose_to_msg(T_W_O * T_O_M_, now, frames::kWorld, "M"));
   ctx.emit(object_state_gt_, to_object_state_msg(object, now));
 }
 

@@ -62,6 +62,8 @@ struct SimWorldOptions {
   bool stop_on_episode_end = true;    // after the last trial, ask the graph to stop
   std::vector<double> image_noise_sigma{image.noise_sigma_min};  // grey levels: one sigma or [min, max]
   double light_cone_rad = 0.0;  // sun direction within this angle of straight down, rad (render has degrees)
+  std::vector<double> camera_mount_error;  // x, y, z, qw, qx, qy, qz (world.camera.mount_error); empty = none
+  std::vector<double> T_O_M;               // the box's motion-capture marker in its model frame; empty = identity
 };
 
 class SimWorldNode : public Node {
@@ -85,7 +87,7 @@ class SimWorldNode : public Node {
   // Ports.
   InputPort<msg::Control> cmd_vel_;
   OutputPort<ImageFrame> image_, depth_, mask_;
-  OutputPort<msg::Pose> robot_pose_, object_pose_gt_, goal_, goal_odom_;
+  OutputPort<msg::Pose> robot_pose_, object_pose_gt_, object_marker_pose_, goal_, goal_odom_;
   OutputPort<msg::Odometry> odometry_;
   OutputPort<msg::Imu> imu_;
   OutputPort<msg::RobotState> robot_state_;
@@ -95,6 +97,7 @@ class SimWorldNode : public Node {
 
   // Run state (from open()).
   std::unique_ptr<sim::PushWorld> world_;
+  Eigen::Isometry3d T_O_M_ = Eigen::Isometry3d::Identity();
   std::unique_ptr<sim::CameraRenderer> renderer_;
   std::optional<sim::ImageDegrader> image_degrader_;
   std::optional<sim::RenderRandomizer> render_randomizer_;

@@ -55,7 +55,7 @@ TEST(SimWorldNode, ContractIsASourceWithTheSharedPorts) {
       {"object_state_gt", "pushflow.msg.ObjectState"}, {"camera_info", "pushflow.msg.CameraInfo"},
       {"episode", "pushflow.msg.EpisodeEvent"},     {"goal", "pushflow.msg.Pose"},
       {"goal_odom", "pushflow.msg.Pose"},           {"odometry", "pushflow.msg.Odometry"},
-      {"imu", "pushflow.msg.Imu"}};
+      {"imu", "pushflow.msg.Imu"},                {"object_marker_pose", "pushflow.msg.Pose"}};
   for (const auto& [name, type] : outputs) {
     ASSERT_NE(c.find_output(name), nullptr) << name;
     EXPECT_EQ(c.find_output(name)->type.name, type) << name;
@@ -214,6 +214,50 @@ TEST(SimWorldNode, FramesCarryTheCameraPoseAndTheGoalGoesOutAtTheStart) {
   EXPECT_DOUBLE_EQ(goals[0].second->position().x(), 4.0);
   EXPECT_DOUBLE_EQ(goals[0].second->position().y(), 2.0);
   EXPECT_EQ(goals[0].second->header().frame_id(), "W");
+}
+
+// A mount error moves the camera the frames carry (T_R_C = nominal * error); the marker pose is the box's T_W_O T_O_M
+// at every pose tick.
+TEST(SimWorldNode, AMountErrorAndAMarkerOffsetAreWhatTheFramesAndTheMarkerPoseCarry) {
+  const std::vector<double> error = {0.01, -0.012, 0.0125, 0.9998477, 0.01007615, 0.01007615, 0.01007615};
+  const std::vector<double> T_O_M = {0.02, 0.02, -0.01, 0.99904822, 0.0087462, -0.0131193, 0.0406696};
+  Eigen::Isometry3d nominal, mounted;
+  for (bool with_error : {false, true}) {
+    SimWorldNode node;
+    FakeProcessContext ctx(node);
+    if (with_error) {
+      ctx.set_param("camera_mount_error", error);
+      ctx.set_param("T_O_M", T_O_M);
+    }
+    ASSERT_TRUE(node.open(ctx).ok());
+    ASSERT_TRUE(ctx.run_source(node, kSecond / 10).ok());
+    const auto images = ctx.outputs<ImageFrame>("image");
+    ASSERT_FALSE(images.empty());
+    ASSERT_TRUE(pose_from_msg(images[0].second->camera.t_r_c(), "T_R_C", with_error ? &mounted : &nominal).ok());
+    const auto truth = ctx.outputs<msg::Pose>("object_pose_gt");
+    const auto markers = ctx.outputs<msg::Pose>("object_marker_pose");
+    ASSERT_EQ(markers.size(), truth.size());
+    Eigen::Isometry3d offset = Eigen::Isometry3d::Identity();
+    if (with_error) {
+      offset = Eigen::Translation3d(T_O_M[0], T_O_M[1], T_O_M[2]) *
+               Eigen::Quaterniond(T_O_M[3], T_O_M[4], T_O_M[5], T_O_M[6]).normalized();
+    }
+    for (size_t k = 0; k < markers.size(); ++k) {
+      EXPECT_EQ(markers[k].first, truth[k].first);
+      EXPECT_TRUE(pose_from_msg(*markers[k].second).isApprox(pose_from_msg(*truth[k].second) * offset, 1e-9)) << k;
+    }
+  }
+  const Eigen::Isometry3d expected =
+      nominal * (Eigen::Translation3d(error[0], error[1], error[2]) *
+                 Eigen::Quaterniond(error[3], error[4], error[5], error[6]).normalized());
+  EXPECT_TRUE(mounted.isApprox(expected, 1e-6));
+  SimWorldNode bad;
+  FakeProcessContext ctx(bad);
+  ctx.set_param("T_O_M", std::vector<double>{0, 0, 0, 2, 0, 0, 0});
+  const Status refused = bad.open(ctx);
+  ASSERT_FALSE(refused.ok());
+  EXPECT_NE(refused.message().find("parameter 'T_O_M' has a quaternion of norm 2"), std::string::npos)
+      << refused.message();
 }
 
 // The node's world, fed the same commands, is the library's world at graph time: same seed mixing, same clock.

@@ -36,7 +36,8 @@ void write_robot(std::ostringstream& x, const PushWorldConfig& c) {
   const double chassis_front = half_l - kBumperDepthM;
   // Inertia of a uniform block of the footprint: stable servo gains follow from it.
   const double izz = r.mass_kg * (r.length_m * r.length_m + r.width_m * r.width_m) / 12.0;
-  const Eigen::Vector3d cam = c.camera.position_R_m;
+  const Eigen::Isometry3d T_R_C = camera_mount_R_C(c.camera);
+  const Eigen::Vector3d cam = T_R_C.translation();
 
   x << "  <body name=\"" << mjcf_names::kRobotBody << "\" pos=\"0 0 0\">\n"
     << "   <joint name=\"" << mjcf_names::kRobotX << "\" type=\"slide\" axis=\"1 0 0\"/>\n"
@@ -74,7 +75,7 @@ void write_robot(std::ostringstream& x, const PushWorldConfig& c) {
     << num(cam.y()) << " " << num(cam.z()) << "\" size=\"0.015 0.0875 0.015\"/>\n";
 
   // MuJoCo cameras look along -z with y up; xyaxes lists the camera's x and y axes in the body frame.
-  const Eigen::Matrix3d R_R_C = camera_rotation_R_C(c.camera);
+  const Eigen::Matrix3d R_R_C = T_R_C.linear();
   const Eigen::Vector3d mj_x = R_R_C.col(0), mj_y = -R_R_C.col(1);
   x << "   <camera name=\"" << mjcf_names::kCamera << "\" pos=\"" << vec(cam) << "\" xyaxes=\"" << vec(mj_x) << " "
     << vec(mj_y) << "\" fovy=\"" << num(c.camera.fovy_rad * 180.0 / M_PI) << "\"/>\n"
@@ -113,13 +114,16 @@ void write_box_mesh_asset(std::ostringstream& x, const BoxMesh& mesh) {
 
 }  // namespace
 
-Eigen::Matrix3d camera_rotation_R_C(const CameraConfig& camera) {
+Eigen::Isometry3d camera_mount_R_C(const CameraConfig& camera) {
   const double s = std::sin(camera.pitch_down_rad), c = std::cos(camera.pitch_down_rad);
   Eigen::Matrix3d R;
   R.col(0) = Eigen::Vector3d(0, -1, 0);  // image right = robot's right
   R.col(2) = Eigen::Vector3d(c, 0, -s);  // optical axis: forward, pitched down
   R.col(1) = R.col(2).cross(R.col(0));   // image down
-  return R;
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  T.linear() = R;
+  T.translation() = camera.position_R_m;
+  return T * camera.mount_error;
 }
 
 std::string build_mjcf(const PushWorldConfig& c, const BoxMesh& box_mesh, const std::string& texture_path) {

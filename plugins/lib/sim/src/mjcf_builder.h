@@ -30,7 +30,7 @@ inline constexpr const char* kBoxVisual = "box_visual";
 // `box_mesh` is drawn with `texture_path` (a PNG); the collision shape is a box of config.box.size_m.
 std::string build_mjcf(const PushWorldConfig& config, const BoxMesh& box_mesh, const std::string& texture_path);
 
-// The camera's orientation in the robot frame, OpenCV axes (x right, y down, z forward) as columns.
-Eigen::Matrix3d camera_rotation_R_C(const CameraConfig& camera);
+// The camera in the robot frame, T_R_C (OpenCV axes: x right, y down, z forward), its mount_error included.
+Eigen::Isometry3d camera_mount_R_C(const CameraConfig& camera);
 
 }  // namespace pushflow::sim

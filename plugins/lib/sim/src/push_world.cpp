@@ -178,6 +178,7 @@ TrialParameters PushWorld::draw_trial(uint64_t seed, const Eigen::Vector2d& goal
   t.box_yaw_offset_rad = random.uniform(-z.box_yaw_max_rad, z.box_yaw_max_rad);
   const double half_face = pushed_face_width_m(config_.box, config_.episode.pushed_face) / 2;
   t.lateral_offset_m = random.uniform(-1.0, 1.0) * z.lateral_offset_max_ratio * half_face;
+  if (z.start_gap_max_m > 0) t.start_gap_m = random.uniform(0.0, z.start_gap_max_m);  // last: earlier draws stay
   return t;
 }
 
@@ -211,8 +212,10 @@ void PushWorld::apply_trial_physics() {
 }
 
 void PushWorld::place_for_trial() {
-  const PlanarPlacement p = place_in_contact(config_, trial_.robot_yaw_rad, trial_.box_yaw_offset_rad,
-                                             trial_.lateral_offset_m, kStartGapM);
+  PlanarPlacement p = place_in_contact(config_, trial_.robot_yaw_rad, trial_.box_yaw_offset_rad,
+                                       trial_.lateral_offset_m, kStartGapM);
+  // A start gap backs the robot off along its own heading, so the box stays ahead of its camera.
+  p.robot_xy -= trial_.start_gap_m * Eigen::Vector2d(std::cos(p.robot_yaw), std::sin(p.robot_yaw));
   mj_resetData(model_, data_);
   RobotPlanarState robot;
   robot.x = p.robot_xy.x();
@@ -399,12 +402,7 @@ ObjectPlanarState PushWorld::object_state() const {
 Eigen::Isometry3d PushWorld::T_W_R() const { return body_pose(data_, robot_body_); }
 Eigen::Isometry3d PushWorld::T_W_O() const { return body_pose(data_, box_body_); }
 
-Eigen::Isometry3d PushWorld::T_R_C() const {
-  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
-  T.linear() = camera_rotation_R_C(config_.camera);
-  T.translation() = config_.camera.position_R_m;
-  return T;
-}
+Eigen::Isometry3d PushWorld::T_R_C() const { return camera_mount_R_C(config_.camera); }
 
 camera::PinholeCamera PushWorld::intrinsics() const {
   camera::PinholeCamera k;

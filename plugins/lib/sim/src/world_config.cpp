@@ -44,6 +44,7 @@ Status PushWorldConfig::validate() const {
   PF_CHECK(non_negative(z.box_yaw_max_rad) && z.box_yaw_max_rad <= M_PI / 3) << "box_yaw_max_rad must be in [0, pi/3]";
   PF_CHECK(non_negative(z.lateral_offset_max_ratio) && z.lateral_offset_max_ratio <= 1.0)
       << "lateral_offset_max_ratio must be in [0, 1]";
+  PF_CHECK(non_negative(z.start_gap_max_m) && z.start_gap_max_m <= 5.0) << "start_gap_max_m must be in [0, 5]";
   const CameraConfig& c = camera;
   PF_CHECK(c.width_px >= 16 && c.width_px <= 4096 && c.height_px >= 16 && c.height_px <= 4096)
       << "camera size must be in [16, 4096] px, got " << c.width_px << "x" << c.height_px;
@@ -60,6 +61,9 @@ Status PushWorldConfig::validate() const {
   PF_CHECK(fx / fy >= 0.25 && fx / fy <= 4 && c.render_height_px() <= 4096 && c.render_height_px() >= 16)
       << "camera fx/fy = " << fx / fy << " is outside [0.25, 4] or draws the image outside 16..4096 rows";
   PF_CHECK(c.position_R_m.allFinite()) << "camera position_R_m must be finite";
+  PF_CHECK(c.mount_error.matrix().allFinite() &&
+           (c.mount_error.linear() * c.mount_error.linear().transpose() - Eigen::Matrix3d::Identity()).norm() < 1e-6)
+      << "camera mount_error must be a rigid transform";
   PF_CHECK(std::isfinite(c.pitch_down_rad) && std::abs(c.pitch_down_rad) < M_PI / 2)
       << "camera pitch_down_rad must be in (-pi/2, pi/2)";
   const EpisodeConfig& e = episode;

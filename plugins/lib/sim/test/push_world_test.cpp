@@ -534,5 +534,49 @@ TEST(PushWorldConfig, ValidationNamesTheBadField) {
   EXPECT_TRUE(PushWorldConfig().validate().ok());
 }
 
+TEST(PushWorldFrames, AMountErrorMovesTheRenderedCamera) {
+  PushWorldConfig config;
+  const Eigen::Isometry3d nominal = make_world(config)->T_R_C();
+  config.camera.mount_error.translation() = Eigen::Vector3d(0.01, -0.012, 0.0125);
+  config.camera.mount_error.linear() = Eigen::AngleAxisd(2 * M_PI / 180, Eigen::Vector3d::UnitX()).toRotationMatrix();
+  auto world = make_world(config);
+  world->reset(5);
+  const Eigen::Isometry3d T_R_C = world->T_R_C();
+  EXPECT_TRUE(T_R_C.isApprox(nominal * config.camera.mount_error, 1e-12));
+  // MuJoCo renders from there.
+  const Eigen::Isometry3d T_W_C = world->T_W_R() * T_R_C;
+  mjData* d = world->mujoco_data();
+  const int cam = world->camera_id();
+  EXPECT_TRUE(T_W_C.translation().isApprox(
+      Eigen::Vector3d(d->cam_xpos[3 * cam], d->cam_xpos[3 * cam + 1], d->cam_xpos[3 * cam + 2]), 1e-9));
+  EXPECT_NEAR(T_W_C.linear()(2, 2), -d->cam_xmat[9 * cam + 8], 1e-9);
+  config.camera.mount_error.linear()(0, 0) = 2;  // no rotation
+  EXPECT_FALSE(config.validate().ok());
+}
+
+TEST(PushWorldTrials, AStartGapBacksTheRobotOffAlongItsHeadingAndLeavesOtherDrawsAlone) {
+  PushWorldConfig config;
+  auto in_contact = make_world(config);
+  config.randomization.start_gap_max_m = 1.0;
+  auto backed_off = make_world(config);
+  for (uint64_t seed = 0; seed < 20; ++seed) {
+    in_contact->reset(seed);
+    backed_off->reset(seed);
+    const TrialParameters &a = in_contact->trial(), &b = backed_off->trial();
+    EXPECT_EQ(a.start_gap_m, 0.0);
+    EXPECT_GE(b.start_gap_m, 0.0);
+    EXPECT_LE(b.start_gap_m, 1.0);
+    // The draws before it are those of the same seed without a gap.
+    EXPECT_EQ(a.box_yaw_offset_rad, b.box_yaw_offset_rad);
+    EXPECT_EQ(a.lateral_offset_m, b.lateral_offset_m);
+    const RobotPlanarState ra = in_contact->robot_state(), rb = backed_off->robot_state();
+    EXPECT_NEAR(ra.x - rb.x, b.start_gap_m * std::cos(ra.theta), 1e-9);
+    EXPECT_NEAR(ra.y - rb.y, b.start_gap_m * std::sin(ra.theta), 1e-9);
+    EXPECT_NEAR(backed_off->object_state().x, in_contact->object_state().x, 1e-12);
+  }
+  config.randomization.start_gap_max_m = 6;
+  EXPECT_FALSE(config.validate().ok());
+}
+
 }  // namespace
 }  // namespace pushflow::sim

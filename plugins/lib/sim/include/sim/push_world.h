@@ -67,6 +67,7 @@ struct TrialParameters {
   double robot_yaw_rad = 0;         // initial robot heading in W
   double box_yaw_offset_rad = 0;    // initial box yaw relative to the pushed face squarely facing the robot
   double lateral_offset_m = 0;      // robot centre offset along the pushed face (positive: to the robot's left)
+  double start_gap_m = 0;           // how far the robot starts backed off from contact, along its heading
 };
 
 // kStopped: the robot stopped (the push is over) with the box outside the success radius.

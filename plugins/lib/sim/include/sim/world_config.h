@@ -50,6 +50,8 @@ struct RandomizationConfig {
   double robot_yaw_max_rad = 5.0 * (M_PI / 180.0);   // initial robot heading in [-max, max]
   double box_yaw_max_rad = 30.0 * (M_PI / 180.0);    // initial box yaw relative to the pushed face, [-max, max]
   double lateral_offset_max_ratio = 1.0;  // robot centre offset along the face, as a fraction of half the face
+  double start_gap_max_m = 0.0;  // the robot starts backed off this far at most along its heading, the box ahead
+                                 // of it (views from afar, e.g. a calibration's); 0 = in contact
 };
 
 // The on-board camera: an ideal pinhole. Its intrinsics are fovy_rad with a centred principal point, or a full K
@@ -72,6 +74,9 @@ struct CameraConfig {
   // Mounting in the robot frame R: optical centre position and downward pitch of the optical axis.
   Eigen::Vector3d position_R_m{0.20, 0.0, 0.75};
   double pitch_down_rad = 30.0 * M_PI / 180.0;
+  // A rigid error of that mount, in the camera frame: the camera sits at T_R_C = (position, pitch) * mount_error,
+  // as a real mount sits a few millimetres and a degree off its drawing (what a calibration must find).
+  Eigen::Isometry3d mount_error = Eigen::Isometry3d::Identity();
 };
 
 // When an episode ends, and how it is judged (thesis section 4.3). The push is over when the controller says so
