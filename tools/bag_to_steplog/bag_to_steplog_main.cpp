@@ -5,21 +5,15 @@
 
 #include <pnn/step_log.h>
 #include <pushflow/pose_conversions.h>
-#include <ros_messages/ros_messages.h>
+#include <pose_text.h>
+#include <ros_messages/bag_reader.h>
 #include <tool_cli.h>
-
-#include <geometry_msgs/PoseStamped.h>
-#include <geometry_msgs/Twist.h>
-#include <nav_msgs/Odometry.h>
-#include <rosbag/bag.h>
-#include <rosbag/view.h>
 
 #include <Eigen/Geometry>
 
 #include <cstdio>
 #include <filesystem>
-#include <map>
-#include <sstream>
+#include <functional>
 
 namespace pushflow::bag_to_steplog {
 namespace {
@@ -27,115 +21,22 @@ namespace {
 constexpr int kBadBag = 2;  // a bag that cannot be read, lacks a topic or holds a bad message
 constexpr const char* kTool = "pushflow-bag-to-steplog";
 
-struct Topic {
-  const char* flag;
-  std::string name;
-  std::vector<std::string> types;  // accepted datatypes
-};
-
-// "x,y,z,qw,qx,qy,qz" as T_M_O; false with `error` set when it is not seven numbers with a rotation.
-bool parse_pose(const std::string& text, Eigen::Isometry3d* T, std::string* error) {
-  std::vector<double> v;
-  std::stringstream in(text);
-  for (std::string item; std::getline(in, item, ',');) {
-    char* end = nullptr;
-    const double x = std::strtod(item.c_str(), &end);
-    if (item.empty() || end != item.c_str() + item.size() || !std::isfinite(x)) {
-      *error = "needs seven numbers x,y,z,qw,qx,qy,qz, got '" + text + "'";
-      return false;
-    }
-    v.push_back(x);
-  }
-  if (v.size() != 7) {
-    *error = "needs seven numbers x,y,z,qw,qx,qy,qz, got " + std::to_string(v.size()) + " in '" + text + "'";
-    return false;
-  }
-  const Eigen::Quaterniond q(v[3], v[4], v[5], v[6]);
-  if (std::abs(q.norm() - 1.0) > 1e-3) {
-    *error = "has a quaternion of norm " + std::to_string(q.norm()) + ", not a rotation (norm 1): '" + text + "'";
-    return false;
-  }
-  *T = Eigen::Isometry3d::Identity();
-  T->linear() = q.normalized().toRotationMatrix();
-  T->translation() = Eigen::Vector3d(v[0], v[1], v[2]);
-  return true;
-}
-
 PlanarStamped planar(const Eigen::Isometry3d& T, int64_t t_ns) {
   return {t_ns, T.translation().x(), T.translation().y(), yaw_of(Eigen::Matrix3d(T.linear()))};
 }
 
-class BagReader {
- public:
-  explicit BagReader(std::string path) : path_(std::move(path)) {}
-
-  Status open() {
-    std::error_code ec;
-    PF_CHECK(std::filesystem::is_regular_file(path_, ec)) << describe() << " does not exist (or is not a file)";
-    try {
-      bag_.open(path_, rosbag::bagmode::Read);
-      types_ = ros_messages::bag_topic_types(bag_);
-    } catch (const std::exception& e) {
-      return StatusBuilder() << describe() << " cannot be read, it is not a ROS 1 bag or it is cut short: " << e.what();
-    }
-    return Status::Ok();
+// Every pose of a topic as planar poses of T_W_child * T_child_frame.
+Status planar_poses(ros_messages::BagReader& bag, const std::string& topic, const Eigen::Isometry3d& T_child_frame,
+                    std::vector<PlanarStamped>* out) {
+  std::vector<msg::Pose> poses;
+  PF_RETURN_IF_ERROR(bag.poses(topic, &poses));
+  for (const msg::Pose& pose : poses) {
+    Eigen::Isometry3d T;
+    PF_RETURN_IF_ERROR(pose_from_msg(pose, bag.describe() + ", topic '" + topic + "'", &T));
+    out->push_back(planar(T * T_child_frame, pose.header().stamp_ns()));
   }
-
-  Status check(const Topic& topic) const {
-    return ros_messages::check_bag_topic(types_, describe(), topic.name, topic.flag, topic.types);
-  }
-
-  // Every pose of a PoseStamped or Odometry topic, at its header stamp, as T_W_child * T_child_frame.
-  Status poses(const Topic& topic, const Eigen::Isometry3d& T_child_frame, std::vector<PlanarStamped>* out) {
-    return each(topic, [&](const rosbag::MessageInstance& m, const std::string& what) -> Status {
-      msg::Pose pose;
-      if (m.getDataType() == "nav_msgs/Odometry") {
-        const auto odometry = m.instantiate<nav_msgs::Odometry>();
-        PF_RETURN_IF_ERROR(ros_messages::from_ros_odometry(*odometry, what, &pose));
-      } else {
-        const auto stamped = m.instantiate<geometry_msgs::PoseStamped>();
-        PF_RETURN_IF_ERROR(ros_messages::from_ros_pose(*stamped, "child", what, &pose));
-      }
-      Eigen::Isometry3d T;
-      PF_RETURN_IF_ERROR(pose_from_msg(pose, what, &T));
-      out->push_back(planar(T * T_child_frame, pose.header().stamp_ns()));
-      return Status::Ok();
-    });
-  }
-
-  // Every command of a Twist topic, at its bag time (a Twist has no stamp).
-  Status commands(const Topic& topic, std::vector<CommandStamped>* out) {
-    return each(topic, [&](const rosbag::MessageInstance& m, const std::string& what) -> Status {
-      const int64_t t_ns = ros_messages::from_ros_time(m.getTime());
-      msg::Control control;
-      PF_RETURN_IF_ERROR(ros_messages::from_ros_twist(*m.instantiate<geometry_msgs::Twist>(), t_ns, what, &control));
-      out->push_back({t_ns, control.v(), control.w()});
-      return Status::Ok();
-    });
-  }
-
-  std::string describe() const { return "bag '" + path_ + "'"; }
-
- private:
-  template <typename F>
-  Status each(const Topic& topic, F&& read) {
-    try {
-      rosbag::View view(bag_, rosbag::TopicQuery(topic.name));
-      size_t index = 0;
-      for (const rosbag::MessageInstance& m : view) {
-        const std::string what = describe() + ", topic '" + topic.name + "', message " + std::to_string(index++);
-        PF_RETURN_IF_ERROR(read(m, what));
-      }
-    } catch (const std::exception& e) {
-      return StatusBuilder() << describe() << ", topic '" << topic.name << "' cannot be read: " << e.what();
-    }
-    return Status::Ok();
-  }
-
-  std::string path_;
-  rosbag::Bag bag_;
-  std::map<std::string, std::string> types_;
-};
+  return Status::Ok();
+}
 
 int fail(const Status& status, int code) {
   std::fprintf(stderr, "%s: %s\n", kTool, status.message().c_str());
@@ -154,18 +55,16 @@ int run(int argc, char** argv) {
                       "exit status: 0 done, 1 bad command line, 2 a bag that cannot be read, lacks a topic or\n"
                       "holds a bad message (named), 3 the step log cannot be written or would be empty");
   std::string bag_path, out_path, t_m_o_text;
-  Topic robot{"--robot-pose-topic", "", {"geometry_msgs/PoseStamped", "nav_msgs/Odometry"}};
-  Topic object{"--object-pose-topic", "", {"geometry_msgs/PoseStamped", "nav_msgs/Odometry"}};
-  Topic cmd_vel{"--cmd-vel-topic", "", {"geometry_msgs/Twist"}};
+  std::string robot, object, cmd_vel;
   PushesOptions options;
   bool overwrite = false;
   app.add_option("--bag", bag_path, "the ROS 1 bag")->option_text("B")->required();
   app.add_option("--out", out_path, "the step-log CSV to write")->option_text("FILE.csv")->required();
-  app.add_option("--robot-pose-topic", robot.name, "T_W_R: geometry_msgs/PoseStamped or nav_msgs/Odometry")
+  app.add_option("--robot-pose-topic", robot, "T_W_R: geometry_msgs/PoseStamped or nav_msgs/Odometry")
       ->option_text("T")->required();
-  app.add_option("--object-pose-topic", object.name, "the box (its marker) in W: PoseStamped or Odometry")
+  app.add_option("--object-pose-topic", object, "the box (its marker) in W: PoseStamped or Odometry")
       ->option_text("T")->required();
-  app.add_option("--cmd-vel-topic", cmd_vel.name, "the commands: geometry_msgs/Twist, at their bag time")
+  app.add_option("--cmd-vel-topic", cmd_vel, "the commands: geometry_msgs/Twist, at their bag time")
       ->option_text("T")->required();
   app.add_option("--T-M-O", t_m_o_text,
                  "the box model frame in its marker frame, x,y,z (m),qw,qx,qy,qz (default: identity, the marker is "
@@ -184,7 +83,7 @@ int run(int argc, char** argv) {
   if (const int rc = tool_cli::parse(&app, kTool, argc, argv); rc >= 0) return rc;
 
   Eigen::Isometry3d T_M_O = Eigen::Isometry3d::Identity();
-  if (std::string error; !t_m_o_text.empty() && !parse_pose(t_m_o_text, &T_M_O, &error)) {
+  if (std::string error; !t_m_o_text.empty() && !tool_cli::parse_pose_text(t_m_o_text, &T_M_O, &error)) {
     std::fprintf(stderr, "%s: --T-M-O %s\nsee %s --help\n", kTool, error.c_str(), kTool);
     return tool_cli::kUsageError;
   }
@@ -195,14 +94,23 @@ int run(int argc, char** argv) {
     return tool_cli::kUsageError;
   }
 
-  BagReader bag(bag_path);
+  ros_messages::BagReader bag(bag_path);
   std::vector<PlanarStamped> robot_poses, object_poses;
   std::vector<CommandStamped> commands;
-  for (const Status& s : {bag.open(), bag.check(robot), bag.check(object), bag.check(cmd_vel)})
-    if (!s.ok()) return fail(s, kBadBag);
-  for (const Status& s : {bag.poses(robot, Eigen::Isometry3d::Identity(), &robot_poses),
-                          bag.poses(object, T_M_O, &object_poses), bag.commands(cmd_vel, &commands)})
-    if (!s.ok()) return fail(s, kBadBag);
+  std::vector<msg::Control> twists;
+  const std::vector<std::string>& pose_types = ros_messages::BagReader::kPoseTypes;
+  // One step at a time: each needs the one before it to have worked.
+  const std::function<Status()> steps[] = {
+      [&] { return bag.open(); },
+      [&] { return bag.check(robot, "--robot-pose-topic", pose_types); },
+      [&] { return bag.check(object, "--object-pose-topic", pose_types); },
+      [&] { return bag.check(cmd_vel, "--cmd-vel-topic", {"geometry_msgs/Twist"}); },
+      [&] { return planar_poses(bag, robot, Eigen::Isometry3d::Identity(), &robot_poses); },
+      [&] { return planar_poses(bag, object, T_M_O, &object_poses); },
+      [&] { return bag.twists(cmd_vel, &twists); }};
+  for (const auto& step : steps)
+    if (Status s = step(); !s.ok()) return fail(s, kBadBag);
+  for (const msg::Control& c : twists) commands.push_back({c.header().stamp_ns(), c.v(), c.w()});
   std::fprintf(stderr, "%s: %zu robot poses, %zu object poses, %zu commands\n", bag.describe().c_str(),
                robot_poses.size(), object_poses.size(), commands.size());
 
