@@ -87,3 +87,40 @@ class BopViews:
 
     def __len__(self):
         return len(self.rgb)
+
+    def sample(self, rng, n):
+        """n view indices, uniformly."""
+        return rng.integers(0, len(self), n)
+
+
+class MixedViews:
+    """The views of several datasets as one; `sample` draws a dataset by its weight, then a view of it uniformly.
+    The datasets must share the image size (the networks' input is made from it)."""
+
+    def __init__(self, parts):
+        """parts: [(BopViews, weight)]."""
+        sizes = {views.size for views, _ in parts}
+        if len(sizes) > 1:
+            raise SystemExit("datasets of different image sizes cannot be mixed: " +
+                             ", ".join(f"'{v.dataset_dir}' {v.size[0]}x{v.size[1]}" for v, _ in parts))
+        self.size = parts[0][0].size
+        self.rgb, self.labels, self.boxes, self.poses, p = [], [], [], [], []
+        for views, weight in parts:
+            self.rgb += views.rgb
+            self.labels += views.labels
+            self.boxes += views.boxes
+            self.poses += views.poses
+            p += [weight / len(views)] * len(views)
+        self.p = np.array(p) / sum(p)
+
+    def __len__(self):
+        return len(self.rgb)
+
+    def sample(self, rng, n):
+        return rng.choice(len(self), size=n, p=self.p)
+
+
+def training_views(datasets, max_views=0, need_labels=True):
+    """The train splits of [(folder, weight)]: one dataset's BopViews, or a MixedViews of several (max_views each)."""
+    parts = [(BopViews(folder, "train", max_views, need_labels), weight) for folder, weight in datasets]
+    return parts[0][0] if len(parts) == 1 else MixedViews(parts)

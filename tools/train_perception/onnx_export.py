@@ -3,6 +3,7 @@ nodes torch 1.13 puts on initializers (OpenCV's importer rejects a graph whose c
 import hashlib
 
 import onnx
+import onnx.numpy_helper
 import torch
 
 
@@ -48,3 +49,49 @@ def export(model, path, input_height, input_width, opset=11):
 
 def identity_count(path):
     return sum(1 for n in onnx.load(path).graph.node if n.op_type == "Identity")
+
+
+def load_into(model, path):
+    """Sets `model`'s weights from an ONNX file that `export` wrote from a model of the same shape: the start of a
+    fine-tuning. The export folds each BatchNorm into the convolution before it, so the convolutions are matched in
+    the order they run (shapes must agree) and each folded BatchNorm becomes the identity plus the folded bias (its
+    running statistics restart from there). Raises ValueError naming the first mismatch."""
+    convs = []
+    hooks = [m.register_forward_hook(lambda m, i, o: convs.append(m))
+             for m in model.modules() if isinstance(m, torch.nn.Conv2d)]
+    proto = onnx.load(path)
+    shape = next(i for i in proto.graph.input if i.name == "image").type.tensor_type.shape.dim
+    was_training = model.training
+    model.eval()
+    with torch.no_grad():
+        model(torch.zeros(1, 3, shape[2].dim_value, shape[3].dim_value))
+    for h in hooks:
+        h.remove()
+    folded = {}  # conv -> the BatchNorm right after it
+    for seq in model.modules():
+        children = list(seq.children())
+        for a, b in zip(children, children[1:]):
+            if isinstance(a, torch.nn.Conv2d) and isinstance(b, torch.nn.BatchNorm2d):
+                folded[a] = b
+    weights = {i.name: onnx.numpy_helper.to_array(i) for i in proto.graph.initializer}
+    nodes = [n for n in proto.graph.node if n.op_type == "Conv"]
+    if len(nodes) != len(convs):
+        raise ValueError(f"'{path}' has {len(nodes)} convolutions, the network {len(convs)}: not the same shape")
+    with torch.no_grad():
+        for k, (node, conv) in enumerate(zip(nodes, convs)):
+            w = torch.from_numpy(weights[node.input[1]].copy())
+            if tuple(w.shape) != tuple(conv.weight.shape):
+                raise ValueError(f"'{path}': convolution {k} is {tuple(w.shape)}, the network's "
+                                 f"{tuple(conv.weight.shape)}: not the same shape (--widths?)")
+            b = torch.from_numpy(weights[node.input[2]].copy()) if len(node.input) > 2 else torch.zeros(w.shape[0])
+            conv.weight.copy_(w)
+            bn = folded.get(conv)
+            if bn is not None:
+                bn.weight.fill_(1.0)
+                bn.bias.copy_(b)
+                bn.running_mean.zero_()
+                bn.running_var.fill_(1.0 - bn.eps)  # (x - 0) / sqrt(var + eps) = x
+            elif conv.bias is not None:
+                conv.bias.copy_(b)
+    model.train(was_training)
+    return len(convs)

@@ -22,7 +22,7 @@ import torch
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import augment  # noqa: E402
 import training  # noqa: E402
-from bop_data import BopViews  # noqa: E402
+from bop_data import BopViews, training_views  # noqa: E402
 from unet import UNet, count_macs  # noqa: E402
 
 STRIDE = 4
@@ -154,9 +154,10 @@ def evaluate(model, views, input_size):
 def main(argv):
     args = parse_args(argv)
     input_size = (args.input_width, args.input_height)
-    train = BopViews(args.dataset, "train", args.max_views, need_labels=False)
+    train = training_views(args.datasets, args.max_views, need_labels=False)
     val = BopViews(args.dataset, "test", args.val_views, need_labels=False)
     model = UNet(args.widths, 5)
+    training.init_model(args, model)
     macs = count_macs(model, args.input_height, args.input_width)
     trainer = training.Trainer(args, model)
     if args.resume:
@@ -165,7 +166,7 @@ def main(argv):
           f"{len(train)} training views, {args.iterations} iterations of {args.batch}", file=sys.stderr)
 
     def step(rng):
-        x, heat, regressions, cells = make_batch(train, rng.integers(0, len(train), args.batch), rng, input_size,
+        x, heat, regressions, cells = make_batch(train, train.sample(rng, args.batch), rng, input_size,
                                                  not args.no_augment)
         return detector_loss(model(x), heat, regressions, cells), ""
 

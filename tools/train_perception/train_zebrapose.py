@@ -24,7 +24,7 @@ import torch
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import augment  # noqa: E402
 import training  # noqa: E402
-from bop_data import BopViews  # noqa: E402
+from bop_data import BopViews, training_views  # noqa: E402
 from roi_sampling import code_targets, crop, square_roi  # noqa: E402
 from unet import UNet, count_macs  # noqa: E402
 
@@ -134,9 +134,10 @@ def card_codes_file(codes, out_dir):
 
 def main(argv):
     args = parse_args(argv)
-    train = BopViews(args.dataset, "train", args.max_views)
+    train = training_views(args.datasets, args.max_views)
     val = BopViews(args.dataset, "test", args.val_views)
     model = UNet(args.widths, 1 + args.code_bits)
+    training.init_model(args, model)
     macs = count_macs(model, INPUT_SIZE, INPUT_SIZE)
     trainer = training.Trainer(args, model)
     bit_weights = BitWeights(trainer.extra_state, args.code_bits)
@@ -146,7 +147,7 @@ def main(argv):
           f"views, {args.iterations} iterations of {args.batch}", file=sys.stderr)
 
     def step(rng):
-        x, m, b = make_batch(train, rng.integers(0, len(train), args.batch), rng, args.code_bits,
+        x, m, b = make_batch(train, train.sample(rng, args.batch), rng, args.code_bits,
                              not args.no_augment)
         loss, error = zebrapose_loss(model(x), m, b, bit_weights.weights())
         bit_weights.update(error)

@@ -20,7 +20,13 @@ EXIT_OK, EXIT_BAD_INPUT, EXIT_OUT_OF_TIME, EXIT_INTERRUPTED = 0, 1, 3, 130
 
 def make_parser(prog, doc, default_name, default_widths, default_iterations, default_batch):
     p = cli.Parser(prog=prog, description=doc, formatter_class=argparse.RawDescriptionHelpFormatter)
-    p.add_argument("--dataset", required=True, help="BOP dataset folder (graphs/make_dataset.pbtxt)")
+    p.add_argument("--dataset", required=True, action="append", metavar="DIR[:WEIGHT]",
+                   help="BOP dataset folder (graphs/make_dataset.pbtxt); repeat it to train on a mix, each drawn "
+                        "with its weight (default 1), e.g. --dataset data/sim:3 --dataset data/robot; the progress "
+                        "validation uses the first one's test split")
+    p.add_argument("--init", default="", metavar="MODEL",
+                   help="start from a trained model's weights (its .onnx or .model.pbtxt, e.g. the shipped one) "
+                        "instead of random ones: fine-tuning; --widths must be the model's")
     p.add_argument("--name", default=default_name, help="model name: <out-dir>/<name>.onnx, .model.pbtxt, .sha256")
     p.add_argument("--widths", default=default_widths, help="U-Net channel widths w0,w1,w2,w3")
     p.add_argument("--iterations", type=int, default=default_iterations)
@@ -49,14 +55,53 @@ def check_args(parser, args, argv):
         parser.error("--widths must be four positive integers, e.g. 16,24,48,96")
     if args.iterations < 1 or args.batch < 1:
         parser.error("--iterations and --batch must be positive")
-    if not os.path.isdir(args.dataset):
-        parser.error(f"--dataset '{args.dataset}' is not a folder")
+    args.datasets = []
+    for text in args.dataset:
+        folder, weight = text, 1.0
+        if ":" in text and not os.path.isdir(text):
+            folder, _, weight_text = text.rpartition(":")
+            try:
+                weight = float(weight_text)
+                assert math.isfinite(weight) and weight > 0
+            except (ValueError, AssertionError):
+                parser.error(f"--dataset '{text}': the weight after ':' must be a positive number")
+        if not os.path.isdir(folder):
+            parser.error(f"--dataset '{folder}' is not a folder")
+        args.datasets.append((folder, weight))
+    args.dataset = args.datasets[0][0]
+    if args.init:
+        args.init = init_onnx(parser, args.init)
     if not args.checkpoint:
         args.checkpoint = os.path.join(os.path.dirname(os.path.abspath(args.out_dir)), "checkpoints",
                                        args.name + ".pt")
     args.command = " ".join([parser.prog] + [shlex.quote(a) for a in argv if a not in ("--resume", "--export-only")])
     if args.export_only:
         args.resume = True
+
+
+def init_onnx(parser, path):
+    """The ONNX file of --init: the path itself, or the onnx_file its model card names (relative to the card)."""
+    if not os.path.isfile(path):
+        parser.error(f"--init '{path}' is not a file")
+    if not path.endswith(".pbtxt"):
+        return path
+    with open(path) as f:
+        for line in f:
+            key, _, value = line.partition(":")
+            if key.strip() == "onnx_file":
+                return os.path.join(os.path.dirname(os.path.abspath(path)), value.strip().strip('"'))
+    parser.error(f"--init '{path}' is a model card without an onnx_file")
+
+
+def init_model(args, model):
+    """Loads --init into `model` (onnx_export.load_into), exiting with its message when the shapes differ."""
+    if not args.init:
+        return
+    try:
+        convolutions = onnx_export.load_into(model, args.init)
+    except (ValueError, OSError) as e:
+        raise SystemExit(f"{os.path.basename(sys.argv[0])}: --init: {e}")
+    print(f"started from '{args.init}' ({convolutions} convolutions)", file=sys.stderr)
 
 
 def to_input_tensor(images):

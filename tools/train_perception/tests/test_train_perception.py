@@ -11,6 +11,8 @@ import torch
 
 sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 import augment  # noqa: E402
+import bop_data  # noqa: E402
+import training  # noqa: E402
 import onnx_export  # noqa: E402
 import train_detector  # noqa: E402
 import train_zebrapose  # noqa: E402
@@ -49,6 +51,86 @@ class OnnxExportTest(unittest.TestCase):
         self.assertEqual(onnx_export.remove_identity_nodes(model), 1)
         self.assertEqual([n.op_type for n in model.graph.node], ["Mul"])
         self.assertEqual(list(model.graph.node[0].input), ["x", "w"])
+
+
+class InitFromOnnxTest(unittest.TestCase):
+    """--init: a model exported to ONNX (BatchNorms folded into the convolutions) loads back into a fresh network."""
+
+    def test_a_fresh_network_started_from_an_export_computes_the_same(self):
+        torch.manual_seed(3)
+        trained = UNet((4, 4, 8, 8), 13)
+        for m in trained.modules():  # statistics and affine parameters a training would have left
+            if isinstance(m, torch.nn.BatchNorm2d):
+                m.running_mean.uniform_(-0.5, 0.5)
+                m.running_var.uniform_(0.5, 2.0)
+                m.weight.data.uniform_(0.5, 1.5)
+                m.bias.data.uniform_(-0.2, 0.2)
+        with tempfile.TemporaryDirectory() as d:
+            path = os.path.join(d, "trained.onnx")
+            onnx_export.export(trained, path, 64, 64)
+            fresh = UNet((4, 4, 8, 8), 13)
+            self.assertEqual(onnx_export.load_into(fresh, path), 18)
+            self.assertTrue(fresh.training)  # left as it was
+            x = torch.rand(2, 3, 64, 64)
+            with torch.no_grad():
+                trained.eval()
+                fresh.eval()
+                self.assertLess((trained(x) - fresh(x)).abs().max().item(), 1e-5)
+            with self.assertRaisesRegex(ValueError, r"convolution 7 is \(8, 8, 3, 3\), the network's \(16, 8, 3, 3\)"):
+                onnx_export.load_into(UNet((4, 4, 8, 16), 13), path)
+
+
+class ViewsForTest:
+    """A test double of bop_data.BopViews: n views of one image size, each image filled with its dataset's mark."""
+
+    def __init__(self, name, n, size=(64, 48), mark=0):
+        self.dataset_dir, self.size = name, size
+        self.rgb = [np.full((size[1], size[0], 3), mark, np.uint8) for _ in range(n)]
+        self.labels, self.boxes, self.poses = [None] * n, [(0, 0, 1, 1)] * n, [None] * n
+
+    def __len__(self):
+        return len(self.rgb)
+
+
+class DatasetMixTest(unittest.TestCase):
+    def test_each_dataset_is_drawn_by_its_weight_whatever_its_size(self):
+        mix = bop_data.MixedViews([(ViewsForTest("sim", 300, mark=1), 3.0), (ViewsForTest("robot", 20, mark=2), 1.0)])
+        self.assertEqual(len(mix), 320)
+        drawn = mix.sample(np.random.default_rng(1), 8000)
+        robot_share = np.mean([mix.rgb[i][0, 0, 0] == 2 for i in drawn])
+        self.assertAlmostEqual(robot_share, 0.25, delta=0.02)
+
+    def test_datasets_of_other_image_sizes_are_refused_by_name(self):
+        with self.assertRaisesRegex(SystemExit, "different image sizes.*'robot' 32x32"):
+            bop_data.MixedViews([(ViewsForTest("sim", 3), 1.0), (ViewsForTest("robot", 3, size=(32, 32)), 1.0)])
+
+    def test_dataset_weights_and_init_on_the_command_line(self):
+        parser = training.make_parser("t", "", "m", "4,4,8,8", 10, 2)
+        parser.add_argument("--out-dir", default="out")
+        with tempfile.TemporaryDirectory() as d:
+            a, b = os.path.join(d, "a"), os.path.join(d, "b")
+            os.makedirs(a)
+            os.makedirs(b)
+            card = os.path.join(d, "m.model.pbtxt")
+            with open(card, "w") as f:
+                f.write('name: "m"\nonnx_file: "m.onnx"\n')
+            argv = ["--dataset", a + ":3", "--dataset", b, "--init", card]
+            args = parser.parse_args(argv)
+            training.check_args(parser, args, argv)
+            self.assertEqual(args.datasets, [(a, 3.0), (b, 1.0)])
+            self.assertEqual(args.dataset, a)
+            self.assertEqual(args.init, os.path.join(d, "m.onnx"))
+            for bad in (["--dataset", a + ":0"], ["--dataset", a + ":x"], ["--dataset", os.path.join(d, "c")],
+                        ["--dataset", a, "--init", os.path.join(d, "none.onnx")]):
+                with self.subTest(bad=bad), self.assertRaises(SystemExit) as e:
+                    with open(os.devnull, "w") as devnull:
+                        saved, sys.stderr = sys.stderr, devnull
+                        try:
+                            args = parser.parse_args(bad)
+                            training.check_args(parser, args, bad)
+                        finally:
+                            sys.stderr = saved
+                self.assertEqual(e.exception.code, 1)
 
 
 class RoiSamplingTest(unittest.TestCase):
