@@ -51,11 +51,14 @@ def identity_count(path):
     return sum(1 for n in onnx.load(path).graph.node if n.op_type == "Identity")
 
 
-def load_into(model, path):
+def load_into(model, path, images=None):
     """Sets `model`'s weights from an ONNX file that `export` wrote from a model of the same shape: the start of a
     fine-tuning. The export folds each BatchNorm into the convolution before it, so the convolutions are matched in
-    the order they run (shapes must agree) and each folded BatchNorm becomes the identity plus the folded bias (its
-    running statistics restart from there). Raises ValueError naming the first mismatch."""
+    the order they run (shapes must agree) and each folded BatchNorm becomes the identity plus the folded bias. With
+    `images` (a batch of the training inputs) each such BatchNorm then takes the mean and spread of its convolution's
+    output over them as its running statistics and, as its scale and shift, what undoes them: the network computes
+    the same in eval mode, and in training mode its batch statistics start where the data puts them. Returns the
+    number of convolutions; raises ValueError naming the first mismatch."""
     convs = []
     hooks = [m.register_forward_hook(lambda m, i, o: convs.append(m))
              for m in model.modules() if isinstance(m, torch.nn.Conv2d)]
@@ -93,5 +96,26 @@ def load_into(model, path):
                 bn.running_var.fill_(1.0 - bn.eps)  # (x - 0) / sqrt(var + eps) = x
             elif conv.bias is not None:
                 conv.bias.copy_(b)
+        if images is not None:
+            calibrate_folded_batchnorms(model, folded, images)
     model.train(was_training)
     return len(convs)
+
+
+def calibrate_folded_batchnorms(model, folded, images):
+    """Each folded BatchNorm (identity plus bias b after load_into) becomes (z - mean) / std * std + mean + b, with
+    the mean and variance of its convolution's output z over `images`: the same function in eval mode."""
+    stats = {}
+    hooks = [conv.register_forward_hook(
+        lambda m, i, z: stats.__setitem__(m, (z.mean(dim=(0, 2, 3)), z.var(dim=(0, 2, 3), unbiased=False))))
+        for conv in folded]
+    model.eval()
+    model(images)
+    for h in hooks:
+        h.remove()
+    for conv, bn in folded.items():
+        mean, var = stats[conv]
+        bn.running_mean.copy_(mean)
+        bn.running_var.copy_(var)
+        bn.bias.add_(mean)
+        bn.weight.copy_(torch.sqrt(var + bn.eps))

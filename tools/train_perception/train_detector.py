@@ -157,7 +157,7 @@ def main(argv):
     train = training_views(args.datasets, args.max_views, need_labels=False)
     val = BopViews(args.dataset, "test", args.val_views, need_labels=False)
     model = UNet(args.widths, 5)
-    training.init_model(args, model)
+    training.init_model(args, model, make_batch(train, range(min(len(train), 32)), None, input_size, False)[0])
     macs = count_macs(model, args.input_height, args.input_width)
     trainer = training.Trainer(args, model)
     if args.resume:

@@ -137,7 +137,7 @@ def main(argv):
     train = training_views(args.datasets, args.max_views)
     val = BopViews(args.dataset, "test", args.val_views)
     model = UNet(args.widths, 1 + args.code_bits)
-    training.init_model(args, model)
+    training.init_model(args, model, make_batch(train, range(min(len(train), 64)), None, args.code_bits, False)[0])
     macs = count_macs(model, INPUT_SIZE, INPUT_SIZE)
     trainer = training.Trainer(args, model)
     bit_weights = BitWeights(trainer.extra_state, args.code_bits)

@@ -93,12 +93,13 @@ def init_onnx(parser, path):
     parser.error(f"--init '{path}' is a model card without an onnx_file")
 
 
-def init_model(args, model):
-    """Loads --init into `model` (onnx_export.load_into), exiting with its message when the shapes differ."""
+def init_model(args, model, images):
+    """Loads --init into `model` (onnx_export.load_into, its BatchNorms set from `images`, a batch of training
+    inputs), exiting with its message when the shapes differ."""
     if not args.init:
         return
     try:
-        convolutions = onnx_export.load_into(model, args.init)
+        convolutions = onnx_export.load_into(model, args.init, images)
     except (ValueError, OSError) as e:
         raise SystemExit(f"{os.path.basename(sys.argv[0])}: --init: {e}")
     print(f"started from '{args.init}' ({convolutions} convolutions)", file=sys.stderr)

@@ -62,6 +62,16 @@ class MakeTrainingDataTest(ToolTest):
         self.assertEqual(r.returncode, 0, r.stderr)
         self.assertTrue(any("bop.test_every=5" in c for c in self.calls()), self.calls())
 
+    def test_settings_reach_the_dataset_graph(self):
+        out = os.path.join(self.tmp, "data")
+        r = self.make("--out", out, "--images", "13", "--split-block", "1", "--set", "world.light_diffuse=0.1,0.3",
+                      "--set", "executor.seed=7")
+        self.assertEqual(r.returncode, 0, r.stderr)
+        graph_runs = [c for c in self.calls() if "make_dataset.pbtxt" in c]
+        self.assertEqual(len(graph_runs), 1, self.calls())
+        self.assertIn("world.light_diffuse=0.1,0.3", graph_runs[0])
+        self.assertIn("executor.seed=7", graph_runs[0])
+
     def test_bad_arguments_exit_1(self):
         out = os.path.join(self.tmp, "data")
         for args in (["--out", out, "--images", "many"], ["--out", out, "--split-block", "0"], ["--images", "200"],

@@ -68,14 +68,20 @@ class InitFromOnnxTest(unittest.TestCase):
         with tempfile.TemporaryDirectory() as d:
             path = os.path.join(d, "trained.onnx")
             onnx_export.export(trained, path, 64, 64)
-            fresh = UNet((4, 4, 8, 8), 13)
-            self.assertEqual(onnx_export.load_into(fresh, path), 18)
-            self.assertTrue(fresh.training)  # left as it was
-            x = torch.rand(2, 3, 64, 64)
+            x = torch.rand(4, 3, 64, 64)
             with torch.no_grad():
                 trained.eval()
-                fresh.eval()
-                self.assertLess((trained(x) - fresh(x)).abs().max().item(), 1e-5)
+                expected = trained(x)
+            for images in (None, x):  # BatchNorms as identities, and set from a batch
+                fresh = UNet((4, 4, 8, 8), 13)
+                self.assertEqual(onnx_export.load_into(fresh, path, images), 18)
+                self.assertTrue(fresh.training)  # left as it was
+                with torch.no_grad():
+                    fresh.eval()
+                    self.assertLess((fresh(x) - expected).abs().max().item(), 1e-5)
+                    if images is not None:  # in training mode on that batch too
+                        fresh.train()
+                        self.assertLess((fresh(x) - expected).abs().max().item(), 1e-4)
             with self.assertRaisesRegex(ValueError, r"convolution 7 is \(8, 8, 3, 3\), the network's \(16, 8, 3, 3\)"):
                 onnx_export.load_into(UNet((4, 4, 8, 16), 13), path)
 
