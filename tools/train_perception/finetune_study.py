@@ -6,8 +6,8 @@ there, against training the same network from scratch on them.
     /usr/bin/python3 tools/train_perception/finetune_study.py --out /tmp/finetune --sizes 25,100,400 --iterations 300
 
 1. Renders the unseen scene with make_training_data.py: the same pushes with a look outside the training ranges of
-   graphs/make_dataset.pbtxt (saturated, darker floors, a dim sun and little ambient light, overexposure, more sensor
-   noise; UNSEEN below) and other scenes (executor.seed 77).
+   graphs/make_dataset.pbtxt (UNSEEN below: saturated dark floors with small checks, a dim sun, little ambient
+   light, overexposure, twice the noise and blur) and other scenes (executor.seed 77).
 2. For each N of --sizes: fine-tunes zebrapose_small (--init, its widths) on N of the scene's training views, and
    trains the same network from random weights on the same views, both for --iterations.
 3. Scores the shipped model and every trained one with evaluate.py on the scene's test split (RoI from the
@@ -28,9 +28,11 @@ ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__)
 HERE = os.path.dirname(os.path.abspath(__file__))
 SHIPPED = os.path.join(ROOT, "plugins", "loop", "zebrapose", "assets", "zebrapose_small.model.pbtxt")
 WIDTHS = "12,16,32,64"  # zebrapose_small's
-UNSEEN = ["world.floor_tint_saturation=0.7,1.0", "world.floor_tint_brightness=0.3,0.5", "world.light_diffuse=0.1,0.3",
-          "world.ambient_light=0.05,0.15", "world.exposure_gain=1.4,1.8", "world.image_noise_sigma=6,10",
-          "executor.seed=77"]
+# Outside every training range of graphs/make_dataset.pbtxt: saturated dark floors with small checks, a dim sun,
+# little ambient light, overexposure, twice the noise and blur.
+UNSEEN = ["world.floor_tint_saturation=0.7,1.0", "world.floor_tint_brightness=0.3,0.5",
+          "world.floor_texrepeat_scale=3,4", "world.light_diffuse=0.1,0.3", "world.ambient_light=0.05,0.15", "world.exposure_gain=1.4,1.8",
+          "world.image_noise_sigma=10,14", "world.image_blur_sigma_px=2,3", "executor.seed=77"]
 
 
 class StepFailed(Exception):
