@@ -5,4 +5,10 @@ if(PUSHFLOW_BUILD_TESTS)
   add_test(NAME train_perception_end_to_end
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tests/end_to_end.sh ${PROJECT_BINARY_DIR})
   set_tests_properties(train_perception_end_to_end PROPERTIES TIMEOUT 600)
+  # finetune_study.py at a tiny size (130 images, 2 iterations a run): that the study's steps still fit together.
+  set(study ${CMAKE_CURRENT_BINARY_DIR}/finetune_tiny)
+  add_test(NAME finetune_study_tiny
+           COMMAND bash -c "rm -rf '${study}' && /usr/bin/python3 '${CMAKE_CURRENT_SOURCE_DIR}/finetune_study.py' \
+                   --out '${study}' --sizes 5 --iterations 2 --images 130 --threads 1 --build-dir '${PROJECT_BINARY_DIR}'")
+  set_tests_properties(finetune_study_tiny PROPERTIES TIMEOUT 600 PASS_REGULAR_EXPRESSION "\\| fine-tuned \\| 5 \\| [0-9]+/[0-9]+ \\|")
 endif()

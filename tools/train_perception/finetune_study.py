@@ -117,13 +117,12 @@ def main(argv):
 
     lines = [f"zebrapose_small on a scene it was not trained on ({data}, test split: {shipped['targets']} views), "
              f"{args.iterations} iterations of 16 per training run; `{' '.join(['finetune_study.py'] + argv)}`", "",
-             "| model | training images | ADD mean (mm) | ADD median (mm) | AUC ADD | recall at 0.1 d |",
-             "|---|---|---|---|---|---|",
-             f"| shipped, not tuned | - | {shipped['add_mean_mm']:.1f} | {shipped['add_median_mm']:.1f} | "
-             f"{shipped['auc_add']:.3f} | {shipped['recall_01d']:.3f} |"]
-    for r in rows:
-        lines.append(f"| {r['kind']} | {r['images']} | {r['add_mean_mm']:.1f} | {r['add_median_mm']:.1f} | "
-                     f"{r['auc_add']:.3f} | {r['recall_01d']:.3f} |")
+             "| model | training images | estimated | ADD mean (mm) | ADD median (mm) | AUC ADD | recall at 0.1 d |",
+             "|---|---|---|---|---|---|---|"]
+    # ADD is over the views a model estimated: a model that estimated none shows 0 mm there and recall 0.
+    for r in [dict(shipped, kind="shipped, not tuned", images="-")] + rows:
+        lines.append(f"| {r['kind']} | {r['images']} | {r['estimated']}/{r['targets']} | {r['add_mean_mm']:.1f} | "
+                     f"{r['add_median_mm']:.1f} | {r['auc_add']:.3f} | {r['recall_01d']:.3f} |")
     table = "\n".join(lines) + "\n"
     with open(os.path.join(out, "table.md"), "w") as f:
         f.write(table)
