@@ -13,12 +13,11 @@
 #include <pushflow/assets.h>
 #include <pushflow/pose_conversions.h>
 #include <ros_messages/ros_messages.h>
+#include <graph_run.h>
 #include <pose_text.h>
+#include <recording_flags.h>
 #include <ros_messages/bag_reader.h>
 #include <tool_cli.h>
-
-#include <sensor_msgs/CameraInfo.h>
-#include <tf2_msgs/TFMessage.h>
 
 #include <unistd.h>
 
@@ -90,30 +89,6 @@ Status stamped_poses(ros_messages::BagReader& bag, const std::string& topic, std
   return Status::Ok();
 }
 
-// The camera's frame id (the first CameraInfo's) and T_R_C from a TF topic, as rosbag_source reads them.
-Status camera_mount(ros_messages::BagReader& bag, const std::string& info_topic, const std::string& tf_topic,
-                    Eigen::Isometry3d* T_R_C) {
-  std::string camera_frame;
-  PF_RETURN_IF_ERROR(bag.each(info_topic, [&](const rosbag::MessageInstance& m, const std::string&) -> Status {
-    if (camera_frame.empty()) camera_frame = m.instantiate<sensor_msgs::CameraInfo>()->header.frame_id;
-    return Status::Ok();
-  }));
-  PF_CHECK(!camera_frame.empty()) << bag.describe() << ": topic '" << info_topic << "' has no message";
-  PF_RETURN_IF_ERROR(bag.check(tf_topic, "the camera mount, without --T-R-C", {"tf2_msgs/TFMessage"}));
-  bool found = false;
-  PF_RETURN_IF_ERROR(bag.each(tf_topic, [&](const rosbag::MessageInstance& m, const std::string& what) -> Status {
-    if (found) return Status::Ok();
-    msg::Pose pose;
-    PF_RETURN_IF_ERROR(
-        ros_messages::from_ros_tf(*m.instantiate<tf2_msgs::TFMessage>(), camera_frame, "", what, &pose, &found));
-    if (found) PF_RETURN_IF_ERROR(pose_from_msg(pose, what, T_R_C));
-    return Status::Ok();
-  }));
-  PF_CHECK(found) << bag.describe() << ": topic '" << tf_topic << "' has no transform of the camera frame '"
-                  << camera_frame << "'; give the mount as drawn with --T-R-C";
-  return Status::Ok();
-}
-
 // The graph time rosbag_source gives the bag's first stamp (its time_origin "auto"), over the topics it plays.
 int64_t graph_origin_ns(ros_messages::BagReader& bag, const std::vector<std::string>& topics) {
   rosbag::View view(bag.bag(), rosbag::TopicQuery(topics));
@@ -122,8 +97,8 @@ int64_t graph_origin_ns(ros_messages::BagReader& bag, const std::vector<std::str
 }
 
 struct Options {
-  std::string bag, image_topic, camera_info_topic, robot_pose_topic, object_pose_topic, tf_topic = "/tf_static";
-  std::string T_R_C_text, json, model = "obj_000001.ply", pushflow, work, estimates;
+  tool_cli::RecordingFlags r;
+  std::string json, model = "obj_000001.ply", pushflow, work, estimates;
   double metres_per_unit = 0.001, floor_z_m = 0;
 };
 
@@ -133,11 +108,11 @@ std::string perception_graph(const Options& o, const Eigen::Isometry3d& T_R_C, c
   g << "# Written by pushflow-calibrate: the estimator's perception over a bag, its poses recorded.\n"
     << "executor { clock: SIM threads: 2 seed: 1 }\n"
     << "node {\n  name: \"bag\" plugin: \"rosbag_source\"\n"
-    << "  param { key: \"bag_path\" value: \"" << fs::absolute(o.bag).string() << "\" }\n"
-    << "  param { key: \"image_topic\" value: \"" << o.image_topic << "\" }\n"
-    << "  param { key: \"camera_info_topic\" value: \"" << o.camera_info_topic << "\" }\n"
-    << "  param { key: \"robot_pose_topic\" value: \"" << o.robot_pose_topic << "\" }\n"
-    << "  param { key: \"object_pose_topic\" value: \"" << o.object_pose_topic << "\" }\n"
+    << "  param { key: \"bag_path\" value: \"" << fs::absolute(o.r.bag).string() << "\" }\n"
+    << "  param { key: \"image_topic\" value: \"" << o.r.image_topic << "\" }\n"
+    << "  param { key: \"camera_info_topic\" value: \"" << o.r.camera_info_topic << "\" }\n"
+    << "  param { key: \"robot_pose_topic\" value: \"" << o.r.robot_pose_topic << "\" }\n"
+    << "  param { key: \"object_pose_topic\" value: \"" << o.r.object_pose_topic << "\" }\n"
     << "  param { key: \"T_R_C\" value: \"" << joined(tool_cli::pose_values(T_R_C)) << "\" }\n}\n"
     << "node {\n  name: \"camera\" plugin: \"camera_pose\"\n"
     << "  input { port: \"image\" from: \"bag.image\" }\n  input { port: \"robot_pose\" from: \"bag.robot_pose\" }\n}\n"
@@ -152,20 +127,6 @@ std::string perception_graph(const Options& o, const Eigen::Isometry3d& T_R_C, c
     << "  param { key: \"overwrite\" value: \"true\" }\n"
     << "  input { port: \"estimate\" from: \"pnp.object_pose_camera\" }\n}\n";
   return g.str();
-}
-
-// The pushflow CLI beside this tool, unless --pushflow names one.
-std::string pushflow_binary(const Options& o) {
-  if (!o.pushflow.empty()) return o.pushflow;
-  std::error_code ec;
-  const fs::path self = fs::read_symlink("/proc/self/exe", ec);
-  return ec ? std::string("pushflow") : (self.parent_path() / "pushflow").string();
-}
-
-std::string shell_quoted(const std::string& s) {
-  std::string q = "'";
-  for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  return q + "'";
 }
 
 struct Stats {
@@ -214,18 +175,8 @@ int run(int argc, char** argv) {
       "exit status: 0 done, 1 bad command line, 2 a bag that cannot be read, lacks a topic or holds a bad message\n"
       "(named), 3 the perception run failed or gave too few frames with a pose");
   Options o;
-  app.add_option("--bag", o.bag, "the ROS 1 bag")->option_text("B")->required();
-  app.add_option("--image-topic", o.image_topic, "sensor_msgs/Image")->option_text("T")->required();
-  app.add_option("--camera-info-topic", o.camera_info_topic, "sensor_msgs/CameraInfo (K)")->option_text("T")->required();
-  app.add_option("--robot-pose-topic", o.robot_pose_topic, "T_W_R: geometry_msgs/PoseStamped or nav_msgs/Odometry")
-      ->option_text("T")->required();
-  app.add_option("--object-pose-topic", o.object_pose_topic, "the box's markers, T_W_M: PoseStamped or Odometry")
-      ->option_text("T")->required();
-  app.add_option("--T-R-C", o.T_R_C_text,
-                 "the mount as drawn, the fit's start: x,y,z (m),qw,qx,qy,qz (default: the bag's TF, --tf-topic)")
-      ->option_text("POSE");
-  app.add_option("--tf-topic", o.tf_topic, "tf2_msgs/TFMessage with T_R_C when --T-R-C is not given (default "
-                 "/tf_static)")->option_text("T");
+  tool_cli::add_recording_flags(
+      &app, &o.r, "the mount as drawn, the fit's start: x,y,z (m),qw,qx,qy,qz (default: the bag's TF, --tf-topic)");
   app.add_option("--json", o.json, "the result: T_R_C, T_M_O and the residuals; OUT.frames.csv beside it has each "
                  "frame's errors")->option_text("OUT.json")->required();
   app.add_option("--model", o.model, "the box's PLY model (a path or a shared asset; default obj_000001.ply): the "
@@ -243,7 +194,7 @@ int run(int argc, char** argv) {
   if (const int rc = tool_cli::parse(&app, kTool, argc, argv); rc >= 0) return rc;
 
   Eigen::Isometry3d T_R_C_guess = Eigen::Isometry3d::Identity();
-  if (std::string error; !o.T_R_C_text.empty() && !tool_cli::parse_pose_text(o.T_R_C_text, &T_R_C_guess, &error)) {
+  if (std::string error; !o.r.T_R_C_text.empty() && !tool_cli::parse_pose_text(o.r.T_R_C_text, &T_R_C_guess, &error)) {
     std::fprintf(stderr, "%s: --T-R-C %s\nsee %s --help\n", kTool, error.c_str(), kTool);
     return tool_cli::kUsageError;
   }
@@ -260,25 +211,16 @@ int run(int argc, char** argv) {
     return tool_cli::kUsageError;
   }
 
-  ros_messages::BagReader bag(o.bag);
-  const std::vector<std::string>& pose_types = ros_messages::BagReader::kPoseTypes;
+  ros_messages::BagReader bag(o.r.bag);
   std::vector<Stamped> robot, markers;
   // One step at a time: each needs the one before it to have worked.
-  const std::function<Status()> steps[] = {
-      [&] { return bag.open(); },
-      [&] { return bag.check(o.image_topic, "--image-topic", {"sensor_msgs/Image"}); },
-      [&] { return bag.check(o.camera_info_topic, "--camera-info-topic", {"sensor_msgs/CameraInfo"}); },
-      [&] { return bag.check(o.robot_pose_topic, "--robot-pose-topic", pose_types); },
-      [&] { return bag.check(o.object_pose_topic, "--object-pose-topic", pose_types); },
-      [&] {
-        return o.T_R_C_text.empty() ? camera_mount(bag, o.camera_info_topic, o.tf_topic, &T_R_C_guess) : Status::Ok();
-      },
-      [&] { return stamped_poses(bag, o.robot_pose_topic, &robot); },
-      [&] { return stamped_poses(bag, o.object_pose_topic, &markers); }};
+  const std::function<Status()> steps[] = {[&] { return tool_cli::open_recording(bag, o.r, &T_R_C_guess); },
+                                           [&] { return stamped_poses(bag, o.r.robot_pose_topic, &robot); },
+                                           [&] { return stamped_poses(bag, o.r.object_pose_topic, &markers); }};
   for (const auto& step : steps)
     if (Status s = step(); !s.ok()) return fail(s, kBadBag);
   const int64_t origin_ns =
-      graph_origin_ns(bag, {o.image_topic, o.camera_info_topic, o.robot_pose_topic, o.object_pose_topic});
+      graph_origin_ns(bag, {o.r.image_topic, o.r.camera_info_topic, o.r.robot_pose_topic, o.r.object_pose_topic});
 
   // 1. Perception over the bag (or an earlier run's estimates).
   std::string estimates = o.estimates;
@@ -294,14 +236,9 @@ int run(int argc, char** argv) {
     std::ofstream(graph) << perception_graph(o, T_R_C_guess, estimates);
     std::fprintf(stderr, "%s: %zu robot poses, %zu box poses; running the perception over the images (%s)...\n",
                  bag.describe().c_str(), robot.size(), markers.size(), graph.c_str());
-    const std::string command = shell_quoted(pushflow_binary(o)) + " run " + shell_quoted(graph) + " --quiet > " +
-                                shell_quoted((work / "perception.log").string()) + " 2>&1";
-    if (std::system(command.c_str()) != 0) {
-      std::ifstream log(work / "perception.log");
-      std::string line, tail;
-      while (std::getline(log, line)) tail = line;
-      return fail(Status::Error("the perception run failed (" + command + "): " + tail), kFailed);
-    }
+    if (std::string error; !graph_run::run(graph_run::pushflow_binary(o.pushflow), graph,
+                                           (work / "perception.log").string(), "the perception run", &error))
+      return fail(Status::Error(error), kFailed);
   }
   ros_messages::BagReader estimates_bag(estimates);
   std::vector<Stamped> T_C_O;

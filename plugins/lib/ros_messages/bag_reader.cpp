@@ -2,6 +2,9 @@
 
 #include <ros_messages/ros_messages.h>
 
+#include <sensor_msgs/CameraInfo.h>
+#include <tf2_msgs/TFMessage.h>
+
 #include <filesystem>
 
 namespace pushflow::ros_messages {
@@ -60,6 +63,25 @@ Status BagReader::twists(const std::string& topic, std::vector<msg::Control>* ou
     out->push_back(std::move(control));
     return Status::Ok();
   });
+}
+
+Status BagReader::camera_mount(const std::string& info_topic, const std::string& tf_topic, const std::string& flag,
+                               msg::Pose* T_R_C) {
+  std::string camera_frame;
+  PF_RETURN_IF_ERROR(each(info_topic, [&](const rosbag::MessageInstance& m, const std::string&) -> Status {
+    if (camera_frame.empty()) camera_frame = m.instantiate<sensor_msgs::CameraInfo>()->header.frame_id;
+    return Status::Ok();
+  }));
+  PF_CHECK(!camera_frame.empty()) << describe() << ": topic '" << info_topic << "' has no message";
+  PF_RETURN_IF_ERROR(check(tf_topic, "the camera mount, without " + flag, {"tf2_msgs/TFMessage"}));
+  bool found = false;
+  PF_RETURN_IF_ERROR(each(tf_topic, [&](const rosbag::MessageInstance& m, const std::string& what) -> Status {
+    if (!found) PF_RETURN_IF_ERROR(from_ros_tf(*m.instantiate<tf2_msgs::TFMessage>(), camera_frame, "", what, T_R_C, &found));
+    return Status::Ok();
+  }));
+  PF_CHECK(found) << describe() << ": topic '" << tf_topic << "' has no transform of the camera frame '" << camera_frame
+                  << "'; give the mount with " << flag;
+  return Status::Ok();
 }
 
 }  // namespace pushflow::ros_messages

@@ -1,5 +1,6 @@
 #include "rosbag_source_node.h"
 
+#include <pushflow/pose_conversions.h>
 #include <ros_messages/ros_messages.h>
 
 #include <filesystem>
@@ -55,6 +56,9 @@ RosbagSourceNode::RosbagSourceNode() {
   bind_param("tf_topic", &options_.tf_topic,
              "tf2_msgs/TFMessage topic with T_R_C (child frame: the camera_info's frame), read when T_R_C is empty");
   bind_param("T_R_C", &options_.T_R_C, "camera in the robot frame: x, y, z (m), qw, qx, qy, qz; empty = from tf_topic");
+  bind_param("T_M_O", &options_.T_M_O,
+             "the box model frame in the frame object_pose_topic's poses name (its motion-capture markers): "
+             "object_pose is that pose times T_M_O; x, y, z (m), qw, qx, qy, qz; empty = identity");
   bind_param("robot_frame", &options_.robot_frame, "child frame of robot_pose read from a PoseStamped");
   bind_param("object_frame", &options_.object_frame, "child frame of object_pose, estimate and prediction from a PoseStamped");
   bind_choice("time_origin", &options_.time_origin, {"auto", "recorded", "bag_start"},
@@ -77,6 +81,12 @@ Status RosbagSourceNode::open(Context& ctx) {
   camera_.reset();
   next_.reset();
   view_.reset();
+  T_M_O_.reset();
+  if (!options_.T_M_O.empty()) {
+    msg::Pose T_M_O;
+    PF_RETURN_IF_ERROR(pose_param("T_M_O", options_.T_M_O, "M", options_.object_frame, &T_M_O));
+    T_M_O_ = pose_from_msg(T_M_O);
+  }
   const std::string& path = options_.bag_path;
   std::error_code ec;
   PF_CHECK(std::filesystem::is_regular_file(path, ec)) << describe() << " does not exist (or is not a file)";
@@ -150,6 +160,24 @@ Status RosbagSourceNode::check_topics() {
   return Status::Ok();
 }
 
+Status RosbagSourceNode::pose_param(const char* name, const std::vector<double>& v, const std::string& frame,
+                                    const std::string& child, msg::Pose* pose) {
+  PF_CHECK(v.size() == 7) << "parameter " << name << " needs 7 numbers (x, y, z, qw, qx, qy, qz), it has " << v.size();
+  msg::Pose p;
+  p.mutable_header()->set_frame_id(frame);
+  p.set_child_frame_id(child);
+  p.mutable_position()->set_x(v[0]);
+  p.mutable_position()->set_y(v[1]);
+  p.mutable_position()->set_z(v[2]);
+  p.mutable_orientation()->set_w(v[3]);
+  p.mutable_orientation()->set_x(v[4]);
+  p.mutable_orientation()->set_y(v[5]);
+  p.mutable_orientation()->set_z(v[6]);
+  PF_RETURN_IF_ERROR(check_pose(p, std::string("parameter ") + name));
+  *pose = p;
+  return Status::Ok();
+}
+
 // K of the images before the first camera_info is reached (the first one), and T_R_C, which CameraInfo lacks.
 Status RosbagSourceNode::load_camera_pose() {
   const std::string& info_topic = options_.camera_info_topic;
@@ -165,23 +193,8 @@ Status RosbagSourceNode::load_camera_pose() {
     }
     PF_CHECK(camera_) << describe() << ": topic '" << info_topic << "' has no messages";
     const std::string camera_frame = camera_->header().frame_id();
-    if (!options_.T_R_C.empty()) {
-      const auto& v = options_.T_R_C;
-      PF_CHECK(v.size() == 7) << "parameter T_R_C needs 7 numbers (x, y, z, qw, qx, qy, qz), it has " << v.size();
-      msg::Pose p;
-      p.mutable_header()->set_frame_id(options_.robot_frame);
-      p.set_child_frame_id(camera_frame);
-      p.mutable_position()->set_x(v[0]);
-      p.mutable_position()->set_y(v[1]);
-      p.mutable_position()->set_z(v[2]);
-      p.mutable_orientation()->set_w(v[3]);
-      p.mutable_orientation()->set_x(v[4]);
-      p.mutable_orientation()->set_y(v[5]);
-      p.mutable_orientation()->set_z(v[6]);
-      PF_RETURN_IF_ERROR(check_pose(p, "parameter T_R_C"));
-      T_R_C_ = p;
-      return Status::Ok();
-    }
+    if (!options_.T_R_C.empty())
+      return pose_param("T_R_C", options_.T_R_C, options_.robot_frame, camera_frame, &T_R_C_);
     const std::string& tf_topic = options_.tf_topic;
     rosbag::View all(*bag_);
     std::string tf_type;
@@ -303,6 +316,11 @@ Status RosbagSourceNode::emit_message(ProcessContext& ctx, const rosbag::Message
       }
       const auto stamp = admit(pose.header().stamp_ns());
       if (!stamp) return Status::Ok();
+      if (s.output == 1 && T_M_O_) {  // object_pose: the markers' pose, moved to the box model's frame
+        const msg::Pose markers = pose;
+        pose = pose_to_msg(pose_from_msg(markers) * *T_M_O_, markers.header().stamp_ns(), markers.header().frame_id(),
+                           markers.child_frame_id());
+      }
       ctx.emit(pose_outputs_[static_cast<size_t>(s.output)], std::move(pose), *stamp);
       return Status::Ok();
     }

@@ -26,6 +26,8 @@
 #include <pushflow/image.h>
 #include <pushflow/pushflow.h>
 
+#include <Eigen/Geometry>
+
 #include <rosbag/bag.h>
 #include <rosbag/view.h>
 
@@ -50,6 +52,7 @@ struct RosbagSourceOptions {
   std::string cmd_vel_topic;      // geometry_msgs/Twist -> cmd_vel
   std::string tf_topic = "/tf_static";  // tf2_msgs/TFMessage holding T_R_C (child: the camera's frame)
   std::vector<double> T_R_C;            // x, y, z, qw, qx, qy, qz; empty = from tf_topic
+  std::vector<double> T_M_O;            // the box model in its markers' frame: object_pose = topic pose * T_M_O
   std::string robot_frame = "R";        // child frame of robot_pose from a PoseStamped
   std::string object_frame = "O";       // child frame of object_pose, estimate and prediction from a PoseStamped
   std::string time_origin = "auto";     // auto, recorded or bag_start
@@ -77,6 +80,9 @@ class RosbagSourceNode : public Node {
 
   Status check_topics();
   Status load_camera_pose();
+  // A rigid-transform parameter (x, y, z, qw, qx, qy, qz) as a pose from `frame` to `child`.
+  static Status pose_param(const char* name, const std::vector<double>& v, const std::string& frame,
+                           const std::string& child, msg::Pose* pose);
   Status emit_message(ProcessContext& ctx, const rosbag::MessageInstance& m, Stream& stream);
   Stream* stream_of(const std::string& topic);
   std::string describe() const;  // "bag 'path'"
@@ -94,6 +100,7 @@ class RosbagSourceNode : public Node {
   std::optional<rosbag::View::iterator> next_;
   int64_t origin_ns_ = 0;
   msg::Pose T_R_C_;
+  std::optional<Eigen::Isometry3d> T_M_O_;  // applied to object_pose; none = identity
   std::optional<msg::CameraInfo> camera_;  // the latest camera_info (the first one before it is reached)
 };
 

@@ -141,6 +141,45 @@ TEST(RosbagSource, PlaysTopicsAtTheirBagTimesWithTheirStamps) {
   std::filesystem::remove(path);
 }
 
+TEST(RosbagSource, T_M_OMovesTheMarkersPoseToTheBoxModelsFrame) {
+  const std::string path = write_bag("source_marker_offset");
+  // The topic's poses as they are, then with T_M_O (90 degrees about z and an offset).
+  std::vector<std::vector<double>> offsets = {{}, {0.1, 0.2, -0.3, std::cos(M_PI / 4), 0, 0, std::sin(M_PI / 4)}};
+  std::vector<std::vector<std::pair<int64_t, Eigen::Isometry3d>>> played;
+  for (const auto& offset : offsets) {
+    RosbagSourceNode node;
+    FakeProcessContext ctx(node);
+    ctx.set_param("bag_path", path);
+    ctx.set_param("object_pose_topic", std::string("/mocap/robot"));
+    ctx.set_param("T_M_O", offset);
+    const Status opened = node.open(ctx);
+    ASSERT_TRUE(opened.ok()) << opened.message();
+    ASSERT_TRUE(ctx.run_source(node, 2'000'000'000).ok());
+    played.emplace_back();
+    for (const auto& [stamp, pose] : ctx.outputs<msg::Pose>("object_pose"))
+      played.back().emplace_back(stamp, pose_from_msg(*pose));
+    ASSERT_TRUE(node.close(ctx).ok());
+  }
+  ASSERT_EQ(played[0].size(), 10u);
+  ASSERT_EQ(played[1].size(), 10u);
+  Eigen::Isometry3d T_M_O = Eigen::Isometry3d::Identity();
+  T_M_O.translation() = Eigen::Vector3d(0.1, 0.2, -0.3);
+  T_M_O.linear() = Eigen::AngleAxisd(M_PI / 2, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  for (size_t i = 0; i < played[0].size(); ++i) {
+    EXPECT_EQ(played[1][i].first, played[0][i].first);
+    EXPECT_TRUE(played[1][i].second.isApprox(played[0][i].second * T_M_O, 1e-12)) << i;
+  }
+
+  RosbagSourceNode node;
+  FakeProcessContext ctx(node);
+  ctx.set_param("bag_path", path);
+  ctx.set_param("T_M_O", std::vector<double>{0.1, 0.2, -0.3});
+  const Status s = node.open(ctx);
+  ASSERT_FALSE(s.ok());
+  EXPECT_NE(s.message().find("parameter T_M_O needs 7 numbers (x, y, z, qw, qx, qy, qz), it has 3"), std::string::npos)
+      << s.message();
+}
+
 TEST(RosbagSource, ARobotsBagStartsTheGraphClockAtItsFirstMessage) {
   const int64_t epoch = int64_t{1'700'000'000} * 1'000'000'000;
   const std::string path = write_bag("source_epoch", epoch);

@@ -25,7 +25,6 @@ struct CameraRenderer::Impl {
   mjrContext context;
   bool scene_made = false, context_made = false;
   cv::Mat read_rgb, read_depth;  // bottom-up, as OpenGL returns them
-  double znear_m = 0, zfar_m = 0;
 
   ~Impl() {
     if (gl) make_current();
@@ -161,8 +160,6 @@ Status CameraRenderer::create(const PushWorld& world, std::unique_ptr<CameraRend
   for (int f : {mjRND_SHADOW, mjRND_REFLECTION, mjRND_SKYBOX, mjRND_FOG, mjRND_WIREFRAME}) impl->scene.flags[f] = 0;
   impl->read_rgb.create(impl->render_height, impl->width, CV_8UC3);
   impl->read_depth.create(impl->render_height, impl->width, CV_32FC1);
-  impl->znear_m = impl->model->vis.map.znear * impl->model->stat.extent;
-  impl->zfar_m = impl->model->vis.map.zfar * impl->model->stat.extent;
   renderer->reset(new CameraRenderer(std::move(impl)));
   return Status::Ok();
 }
@@ -200,8 +197,9 @@ Status CameraRenderer::render(PushWorld& world, const RenderRequest& request, Re
       r.draw(world.mujoco_data(), /*segmentation=*/true);
       r.read(/*want_rgb=*/false, /*want_depth=*/true);
     }
-    // OpenGL depth is non-linear in [0, 1]; invert the perspective mapping to metres along z_C.
-    const double zn = r.znear_m, zf = r.zfar_m;
+    // OpenGL depth is non-linear in [0, 1]; invert the perspective mapping to metres along z_C. The planes are the
+    // model's as it is now: mj_setConst (a trial's new mass) recomputes its extent, and the drawing follows it.
+    const double zn = r.model->vis.map.znear * r.model->stat.extent, zf = r.model->vis.map.zfar * r.model->stat.extent;
     frame->depth.create(r.render_height, r.width, CV_32FC1);
     for (int row = 0; row < r.render_height; ++row) {
       const float* src = r.read_depth.ptr<float>(r.render_height - 1 - row);

@@ -131,7 +131,8 @@ std::string build_mjcf(const PushWorldConfig& c, const BoxMesh& box_mesh, const 
   x << "<mujoco model=\"pushflow_push_world\">\n"
     << " <compiler angle=\"radian\" inertiafromgeom=\"false\"/>\n"
     << " <option timestep=\"" << num(1.0 / c.physics_hz) << "\" integrator=\"Euler\" cone=\"elliptic\"/>\n"
-    // A fixed extent makes the depth planes (znear, zfar are multiples of it) independent of the scene.
+    // The depth planes (znear, zfar) are multiples of the extent. mj_setConst (each trial's physics) recomputes
+    // it from the bodies, so the renderer reads the planes at each render.
     << " <statistic extent=\"1\" center=\"0 0 0.3\"/>\n"
     << " <visual>\n"
     << "  <global offwidth=\"" << c.camera.width_px << "\" offheight=\"" << c.camera.render_height_px() << "\"/>\n"

@@ -229,17 +229,26 @@ void PushWorld::place_for_trial() {
 }
 
 void PushWorld::teleport(const RobotPlanarState& robot, const ObjectPlanarState& object) {
+  // The box upright on the floor; its quaternion written as it always was, so trials stay bit for bit the same.
+  const Eigen::Quaterniond yaw(std::cos(object.theta / 2), 0, 0, std::sin(object.theta / 2));
+  place(robot, Eigen::Vector3d(object.x, object.y, config_.box.size_m.z() / 2), yaw);
+}
+
+void PushWorld::teleport(const RobotPlanarState& robot, const Eigen::Isometry3d& T_W_O) {
+  place(robot, T_W_O.translation(), Eigen::Quaterniond(T_W_O.linear()));
+}
+
+void PushWorld::place(const RobotPlanarState& robot, const Eigen::Vector3d& box_position,
+                      const Eigen::Quaterniond& box_rotation) {
   mjtNum* q = data_->qpos;
   q[robot_qpos_ + 0] = robot.x;
   q[robot_qpos_ + 1] = robot.y;
   q[robot_qpos_ + 2] = robot.theta;
-  q[box_qpos_ + 0] = object.x;
-  q[box_qpos_ + 1] = object.y;
-  q[box_qpos_ + 2] = config_.box.size_m.z() / 2;
-  q[box_qpos_ + 3] = std::cos(object.theta / 2);
-  q[box_qpos_ + 4] = 0;
-  q[box_qpos_ + 5] = 0;
-  q[box_qpos_ + 6] = std::sin(object.theta / 2);
+  for (int i = 0; i < 3; ++i) q[box_qpos_ + i] = box_position[i];
+  q[box_qpos_ + 3] = box_rotation.w();
+  q[box_qpos_ + 4] = box_rotation.x();
+  q[box_qpos_ + 5] = box_rotation.y();
+  q[box_qpos_ + 6] = box_rotation.z();
   for (int i = 0; i < model_->nv; ++i) data_->qvel[i] = 0;
   for (int i = 0; i < model_->nv; ++i) data_->qacc_warmstart[i] = 0;
   setpoint_v_ = setpoint_w_ = 0;

@@ -1,5 +1,7 @@
 #include <sim/world_config.h>
 
+#include "mjcf_builder.h"
+
 #include <pushflow/assets.h>
 
 #include <cmath>
@@ -77,6 +79,11 @@ Status PushWorldConfig::validate() const {
   PF_CHECK(positive(e.timeout_s)) << "episode timeout_s must be positive";
   PF_CHECK(e.box_start_xy_m.allFinite()) << "episode box_start_xy_m must be finite";
   return Status::Ok();
+}
+
+void CameraConfig::set_mount(const Eigen::Isometry3d& T_R_C) {
+  mount_error = Eigen::Isometry3d::Identity();
+  mount_error = camera_mount_R_C(*this).inverse() * T_R_C;
 }
 
 Eigen::Vector4d CameraConfig::intrinsics_px() const {

@@ -231,30 +231,41 @@ TEST_F(CameraRendererTest, DepthIsMetricAlongTheOpticalAxis) { expect_depth_metr
 TEST_F(NonSquarePixelCameraRendererTest, DepthIsMetricThroughFullK) { expect_depth_metric_through_K(); }
 
 void CameraRendererTest::expect_depth_metric_through_K() {
+  // A renderer made before the world's first trial, as sim_world makes it: the trial's physics (mj_setConst) moves
+  // the model's depth planes after that.
+  renderer_.reset();
+  ASSERT_TRUE(PushWorld::create(config(), &world_).ok());
+  ASSERT_TRUE(CameraRenderer::create(*world_, &renderer_).ok());
+  world_->reset(1);
   RobotPlanarState robot;
   ObjectPlanarState far_box;
   far_box.x = -30;  // behind the robot: the view shows only floor and bumper
   world_->teleport(robot, far_box);
-  RenderedFrame frame;
-  ASSERT_TRUE(renderer_->render(*world_, {false, true, false}, &frame).ok());
-  ASSERT_EQ(frame.depth.type(), CV_32FC1);
-  const camera::PinholeCamera k = world_->intrinsics();
-  const Eigen::Isometry3d T_W_C = world_->T_W_R() * world_->T_R_C();
-  int checked = 0;
-  for (int row = 100; row < 240; row += 20) {
-    for (int col = 20; col < k.width - 20; col += 60) {
-      // The floor point seen through this pixel's centre: its z_C is the expected depth.
-      const Eigen::Vector3d ray_C((col - k.cx) / k.fx, (row - k.cy) / k.fy, 1.0);
-      const Eigen::Vector3d ray_W = T_W_C.linear() * ray_C;
-      ASSERT_LT(ray_W.z(), 0);
-      const double expected = -T_W_C.translation().z() / ray_W.z();
-      EXPECT_NEAR(frame.depth.at<float>(row, col), expected, 0.005 * expected) << "pixel " << col << "," << row;
-      ++checked;
+  // Depth alone, and with the RGB image and the mask of the same render (the passes it may be read from).
+  for (const RenderRequest& request : {RenderRequest{false, true, false}, RenderRequest{true, true, false},
+                                       RenderRequest{true, true, true}, RenderRequest{false, true, true}}) {
+    SCOPED_TRACE("rgb " + std::to_string(request.rgb) + ", mask " + std::to_string(request.mask));
+    RenderedFrame frame;
+    ASSERT_TRUE(renderer_->render(*world_, request, &frame).ok());
+    ASSERT_EQ(frame.depth.type(), CV_32FC1);
+    const camera::PinholeCamera k = world_->intrinsics();
+    const Eigen::Isometry3d T_W_C = world_->T_W_R() * world_->T_R_C();
+    int checked = 0;
+    for (int row = 100; row < 240; row += 20) {
+      for (int col = 20; col < k.width - 20; col += 60) {
+        // The floor point seen through this pixel's centre: its z_C is the expected depth.
+        const Eigen::Vector3d ray_C((col - k.cx) / k.fx, (row - k.cy) / k.fy, 1.0);
+        const Eigen::Vector3d ray_W = T_W_C.linear() * ray_C;
+        ASSERT_LT(ray_W.z(), 0);
+        const double expected = -T_W_C.translation().z() / ray_W.z();
+        EXPECT_NEAR(frame.depth.at<float>(row, col), expected, 0.005 * expected) << "pixel " << col << "," << row;
+        ++checked;
+      }
     }
+    EXPECT_GT(checked, 50);
+    // Above the horizon nothing is hit (the floor plane ends at 40 m).
+    EXPECT_EQ(frame.depth.at<float>(0, k.width / 2), 0.0f);
   }
-  EXPECT_GT(checked, 50);
-  // Above the horizon nothing is hit (the floor plane ends at 40 m).
-  EXPECT_EQ(frame.depth.at<float>(0, k.width / 2), 0.0f);
 }
 
 TEST_F(CameraRendererTest, RgbIsInRgbOrderAndRepeatable) {

@@ -42,6 +42,10 @@ class BagReader {
   // Calls read(message, what) for every message of a topic; `what` names the bag, the topic and the index.
   Status each(const std::string& topic,
               const std::function<Status(const rosbag::MessageInstance&, const std::string&)>& read);
+  // The camera mount T_R_C as rosbag_source reads it without its T_R_C parameter: the transform to the first
+  // CameraInfo's frame on a tf2_msgs/TFMessage topic. `flag` is the tool's option that gives the mount instead.
+  Status camera_mount(const std::string& info_topic, const std::string& tf_topic, const std::string& flag,
+                      msg::Pose* T_R_C);
   std::string describe() const { return "bag '" + path_ + "'"; }
   rosbag::Bag& bag() { return bag_; }
 

@@ -121,6 +121,8 @@ class PushWorld {
 
   // Places robot and box directly (zero velocity), e.g. to render chosen views. Does not change the episode.
   void teleport(const RobotPlanarState& robot, const ObjectPlanarState& object);
+  // The same with the box at any pose T_W_O (tipped, lifted), e.g. to render a recorded view of it.
+  void teleport(const RobotPlanarState& robot, const Eigen::Isometry3d& T_W_O);
 
   int64_t time_ns() const;
   int64_t step_count() const { return step_count_; }
@@ -153,6 +155,8 @@ class PushWorld {
 
  private:
   PushWorld() = default;
+  void place(const RobotPlanarState& robot, const Eigen::Vector3d& box_position,
+             const Eigen::Quaterniond& box_rotation);
   void apply_trial_physics();
   void place_for_trial();
   void update_setpoint(double dt_s);

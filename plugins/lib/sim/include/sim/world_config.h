@@ -77,6 +77,8 @@ struct CameraConfig {
   // A rigid error of that mount, in the camera frame: the camera sits at T_R_C = (position, pitch) * mount_error,
   // as a real mount sits a few millimetres and a degree off its drawing (what a calibration must find).
   Eigen::Isometry3d mount_error = Eigen::Isometry3d::Identity();
+  // Sets mount_error so that the camera sits at T_R_C (e.g. a real robot's calibrated mount).
+  void set_mount(const Eigen::Isometry3d& T_R_C);
 };
 
 // When an episode ends, and how it is judged (thesis section 4.3). The push is over when the controller says so
