@@ -8,6 +8,7 @@ every image (pushflow-code-labels).
     /usr/bin/python3 tools/train_perception/make_training_data.py --out data/perception --full   # 20000 images
     /usr/bin/python3 tools/train_perception/make_training_data.py --out data/dark --images 500 \
         --set world.light_diffuse=0.1,0.3 --set executor.seed=7                                 # a look of its own
+    /usr/bin/python3 tools/train_perception/make_training_data.py --out data/clutter --clutter train  # with clutter
 
 Train/test split: bop_writer's, 80/20 within each manoeuvre (left turn, straight, right turn) in blocks of
 --split-block consecutive frames, so the test frames are not the immediate neighbours of training frames. A manoeuvre
@@ -83,6 +84,10 @@ def main(argv):
                    help="consecutive images of a manoeuvre that share a split (default 10)")
     p.add_argument("--build-dir", default=os.path.join(ROOT, "build", "release"))
     p.add_argument("--overwrite", action="store_true", help="replace an existing dataset in --out")
+    p.add_argument("--clutter", choices=("none", "train", "unseen"), default="none",
+                   help="scene clutter (sim_world's presets: other boxes, a box like the pushed one, cylinders, walls, "
+                        "something passing over the box, shadows): train for training data; unseen, with other "
+                        "objects and textures, for test sets only (default none)")
     p.add_argument("--set", action="append", default=[], metavar="NODE.PARAM=VALUE",
                    help="a setting of the dataset graph, e.g. world.light_diffuse=0.1,0.3 for a look of its own or "
                         "executor.seed=2 for other scenes (repeatable)")
@@ -106,7 +111,8 @@ def main(argv):
         [os.path.join(bin_dir, "pushflow"), "run", os.path.join(ROOT, "graphs", "make_dataset.pbtxt"),
          "--set", f"bop.output_dir={staging}", "--set", f"bop.num_images={images}",
          "--set", f"bop.test_every={TEST_EVERY}", "--set", f"bop.split_block={args.split_block}",
-         "--set", f"driver.step_log={staging}/step_log.csv", *[a for kv in args.set for a in ("--set", kv)]],
+         "--set", f"driver.step_log={staging}/step_log.csv", "--set", f"world.clutter={args.clutter}",
+         *[a for kv in args.set for a in ("--set", kv)]],
         [os.path.join(bin_dir, "pushflow-code-labels"), "--dataset", staging, "--codes",
          os.path.join(ROOT, "plugins", "assets", "obj_000001.pfcodes"), "--overwrite"],
     ]

@@ -8,6 +8,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <tuple>
 
 namespace pushflow::sim_world {
 namespace {
@@ -171,6 +172,19 @@ SimWorldNode::SimWorldNode() {
   bind_param("T_O_M", &o.T_O_M,
              "the box's motion-capture marker frame in its model frame, x, y, z (m), qw, qx, qy, qz (for "
              "object_marker_pose); empty = identity");
+  bind_choice("clutter", &o.clutter, {"none", "train", "unseen"},
+              "scene clutter, drawn per trial, seen but not touched: none; train (4 boxes, 1 box like the pushed "
+              "one, 3 cylinders, 2 walls, 1 occluder passing before the camera, shadows; make_training_data.py's); "
+              "unseen (5, 2, 4, 3, 2, shadows, other textures: for evaluation only)");
+  for (auto [name, field, what] : {std::tuple{"clutter_boxes", &o.clutter_boxes, "boxes of other sizes and looks"},
+                                   std::tuple{"clutter_lookalikes", &o.clutter_lookalikes,
+                                              "boxes with the pushed box's model and texture"},
+                                   std::tuple{"clutter_cylinders", &o.clutter_cylinders, "cylinders (bins, poles)"},
+                                   std::tuple{"clutter_occluders", &o.clutter_occluders,
+                                              "thin things passing between the camera and the box"}})
+    bind_param(name, field, std::string(what) + " in the scene; -1 = the clutter preset's", {-1, 50});
+  bind_param("clutter_walls", &o.clutter_walls, "textured walls around the scene (0 to 4); -1 = the clutter preset's",
+             {-1, 4});
   bind_param("assets_dir", &w.assets_dir,
              "folder with box_texture.png and obj_000001.ply for the simulated box only; empty = the shared assets "
              "($PUSHFLOW_ASSETS_DIR first), which the estimators read too");
@@ -203,6 +217,13 @@ Status SimWorldNode::open(Context& ctx) {
   PF_RETURN_IF_ERROR(rigid_transform_param("camera_mount_error", options_.camera_mount_error,
                                            &config.camera.mount_error));
   PF_RETURN_IF_ERROR(rigid_transform_param("T_O_M", options_.T_O_M, &T_O_M_));
+  PUSHFLOW_DEMAND(sim::clutter_preset(options_.clutter, &config.clutter));  // the parameter's choices
+  for (auto [count, field] : {std::pair{options_.clutter_boxes, &config.clutter.boxes},
+                              std::pair{options_.clutter_lookalikes, &config.clutter.lookalikes},
+                              std::pair{options_.clutter_cylinders, &config.clutter.cylinders},
+                              std::pair{options_.clutter_walls, &config.clutter.walls},
+                              std::pair{options_.clutter_occluders, &config.clutter.occluders}})
+    if (count >= 0) *field = static_cast<int>(count);
   PF_RETURN_IF_ERROR(config.validate());
   sim::ImageDegradationConfig image;
   sim::RenderRandomizationConfig render;

@@ -64,6 +64,10 @@ struct SimWorldOptions {
   double light_cone_rad = 0.0;  // sun direction within this angle of straight down, rad (render has degrees)
   std::vector<double> camera_mount_error;  // x, y, z, qw, qx, qy, qz (world.camera.mount_error); empty = none
   std::vector<double> T_O_M;               // the box's motion-capture marker in its model frame; empty = identity
+  // Scene clutter: a preset (world.clutter from sim::clutter_preset), each count overriding it unless -1.
+  std::string clutter = "none";
+  int64_t clutter_boxes = -1, clutter_lookalikes = -1, clutter_cylinders = -1, clutter_walls = -1,
+          clutter_occluders = -1;
 };
 
 class SimWorldNode : public Node {

@@ -71,6 +71,14 @@ class MakeTrainingDataTest(ToolTest):
         self.assertEqual(len(graph_runs), 1, self.calls())
         self.assertIn("world.light_diffuse=0.1,0.3", graph_runs[0])
         self.assertIn("executor.seed=7", graph_runs[0])
+        self.assertIn("world.clutter=none", graph_runs[0])  # the default: the plain scene
+
+    def test_the_clutter_preset_reaches_the_world(self):
+        out = os.path.join(self.tmp, "data")
+        self.assertRefused(self.make("--out", out, "--clutter", "lab"), "--clutter")
+        r = self.make("--out", out, "--images", "13", "--split-block", "1", "--clutter", "train")
+        self.assertEqual(r.returncode, 0, r.stderr)
+        self.assertIn("world.clutter=train", [c for c in self.calls() if "make_dataset.pbtxt" in c][0])
 
     def test_bad_arguments_exit_1(self):
         out = os.path.join(self.tmp, "data")

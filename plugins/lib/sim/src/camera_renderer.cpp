@@ -158,6 +158,7 @@ Status CameraRenderer::create(const PushWorld& world, std::unique_ptr<CameraRend
   impl->camera.type = mjCAMERA_FIXED;
   impl->camera.fixedcamid = world.camera_id();
   for (int f : {mjRND_SHADOW, mjRND_REFLECTION, mjRND_SKYBOX, mjRND_FOG, mjRND_WIREFRAME}) impl->scene.flags[f] = 0;
+  impl->scene.flags[mjRND_SHADOW] = world.config().clutter.shadows;  // off for speed, unless the scene asks
   impl->read_rgb.create(impl->render_height, impl->width, CV_8UC3);
   impl->read_depth.create(impl->render_height, impl->width, CV_32FC1);
   renderer->reset(new CameraRenderer(std::move(impl)));

@@ -112,7 +112,68 @@ void write_box_mesh_asset(std::ostringstream& x, const BoxMesh& mesh) {
   x << "\"/>\n";
 }
 
+// The clutter's looks: six cube-mapped textures per set. "unseen" shares no colour or pattern with "train".
+struct ClutterLook {
+  const char* builtin;
+  const char* rgb1;
+  const char* rgb2;
+  const char* mark;  // "none" or "random"
+  const char* random;
+};
+constexpr ClutterLook kTrainLooks[] = {
+    {"checker", "0.70 0.20 0.20", "0.90 0.90 0.90", "none", "0"},
+    {"gradient", "0.20 0.40 0.80", "0.10 0.10 0.30", "none", "0"},
+    {"flat", "0.30 0.60 0.30", "0.10 0.20 0.10", "random", "0.3"},
+    {"checker", "0.10 0.10 0.10", "0.80 0.70 0.20", "none", "0"},
+    {"flat", "0.85 0.85 0.80", "0.40 0.40 0.40", "random", "0.05"},
+    {"gradient", "0.60 0.40 0.20", "0.30 0.20 0.10", "none", "0"},  // cardboard-brown
+};
+constexpr ClutterLook kUnseenLooks[] = {
+    {"checker", "0.45 0.10 0.55", "0.10 0.55 0.50", "none", "0"},
+    {"gradient", "0.95 0.55 0.10", "0.95 0.95 0.95", "none", "0"},
+    {"flat", "0.50 0.05 0.05", "0.95 0.80 0.80", "random", "0.2"},
+    {"checker", "0.05 0.35 0.05", "0.02 0.02 0.02", "none", "0"},
+    {"flat", "0.20 0.75 0.85", "0.05 0.15 0.20", "random", "0.1"},
+    {"gradient", "0.80 0.75 0.30", "0.45 0.45 0.50", "none", "0"},
+};
+
+void write_clutter_assets(std::ostringstream& x, const ClutterConfig& k) {
+  const auto& looks = k.textures == "unseen" ? kUnseenLooks : kTrainLooks;
+  for (int i = 0; i < kClutterLooks; ++i) {
+    const ClutterLook& l = looks[i];
+    x << "  <texture name=\"" << mjcf_names::clutter_material(i) << "\" type=\"cube\" builtin=\"" << l.builtin
+      << "\" rgb1=\"" << l.rgb1 << "\" rgb2=\"" << l.rgb2 << "\" mark=\"" << l.mark << "\" random=\"" << l.random
+      << "\" markrgb=\"" << l.rgb2 << "\" width=\"128\" height=\"128\"/>\n"
+      << "  <material name=\"" << mjcf_names::clutter_material(i) << "\" texture=\"" << mjcf_names::clutter_material(i)
+      << "\" specular=\"0.1\" reflectance=\"0\"/>\n";
+  }
+}
+
+// Mocap bodies (placed by PushWorld at each trial, occluders at each step), visual only: no contact, no mass.
+void write_clutter_bodies(std::ostringstream& x, const ClutterConfig& k) {
+  const auto body = [&x](ClutterKind kind, int i, const std::string& geom) {
+    x << "  <body name=\"" << mjcf_names::clutter_body(kind, i) << "\" mocap=\"true\" pos=\"0 0 0.5\">\n"
+      << "   <geom " << geom << " contype=\"0\" conaffinity=\"0\" mass=\"0\"/>\n  </body>\n";
+  };
+  for (int i = 0; i < k.boxes; ++i) body(ClutterKind::kBox, i, "type=\"box\" size=\"0.2 0.2 0.2\" material=\"clutter_0\"");
+  for (int i = 0; i < k.lookalikes; ++i)
+    body(ClutterKind::kLookalike, i, "type=\"mesh\" mesh=\"box_mesh\" material=\"cardboard\"");
+  for (int i = 0; i < k.cylinders; ++i)
+    body(ClutterKind::kCylinder, i, "type=\"cylinder\" size=\"0.15 0.3\" material=\"clutter_0\"");
+  for (int i = 0; i < k.walls; ++i) body(ClutterKind::kWall, i, "type=\"box\" size=\"0.05 4 1.25\" material=\"clutter_0\"");
+  for (int i = 0; i < k.occluders; ++i)
+    body(ClutterKind::kOccluder, i, "type=\"box\" size=\"0.03 0.02 0.3\" material=\"clutter_0\"");
+}
+
 }  // namespace
+
+namespace mjcf_names {
+std::string clutter_body(ClutterKind kind, int i) {
+  static const char* const kinds[] = {"box", "lookalike", "cylinder", "wall", "occluder"};
+  return std::string("clutter_") + kinds[static_cast<int>(kind)] + "_" + std::to_string(i);
+}
+std::string clutter_material(int k) { return "clutter_" + std::to_string(k); }
+}  // namespace mjcf_names
 
 Eigen::Isometry3d camera_mount_R_C(const CameraConfig& camera) {
   const double s = std::sin(camera.pitch_down_rad), c = std::cos(camera.pitch_down_rad);
@@ -137,7 +198,7 @@ std::string build_mjcf(const PushWorldConfig& c, const BoxMesh& box_mesh, const 
     << " <visual>\n"
     << "  <global offwidth=\"" << c.camera.width_px << "\" offheight=\"" << c.camera.render_height_px() << "\"/>\n"
     // Speed: no shadow map, no multisampling, no reflections (materials have reflectance 0).
-    << "  <quality shadowsize=\"0\" offsamples=\"0\"/>\n"
+    << "  <quality shadowsize=\"" << (c.clutter.shadows ? 2048 : 0) << "\" offsamples=\"0\"/>\n"
     << "  <map znear=\"0.05\" zfar=\"50\"/>\n"
     << "  <headlight ambient=\"0.35 0.35 0.35\" diffuse=\"0.35 0.35 0.35\" specular=\"0 0 0\"/>\n"
     << " </visual>\n"
@@ -155,14 +216,18 @@ std::string build_mjcf(const PushWorldConfig& c, const BoxMesh& box_mesh, const 
     << "  <material name=\"mast\" rgba=\"0.6 0.6 0.62 1\"/>\n"
     << "  <material name=\"camera_housing\" rgba=\"0.2 0.2 0.22 1\"/>\n";
   write_box_mesh_asset(x, box_mesh);
+  if (c.clutter.enabled()) write_clutter_assets(x, c.clutter);
   x << " </asset>\n"
     << " <worldbody>\n"
-    << "  <light name=\"sun\" directional=\"true\" castshadow=\"false\" pos=\"0 0 6\" dir=\"0.3 0.2 -1\""
+    << "  <light name=\"sun\" directional=\"true\" castshadow=\"" << (c.clutter.shadows ? "true" : "false")
+    // With shadows the sun stands lower and ahead, so that shadows fall towards the camera, where it sees them.
+    << "\" pos=\"0 0 6\" dir=\"" << (c.clutter.shadows ? "-0.6 0.5 -1" : "0.3 0.2 -1") << "\""
     << " diffuse=\"0.45 0.45 0.45\" specular=\"0.1 0.1 0.1\"/>\n"
     << "  <geom name=\"" << mjcf_names::kFloor << "\" type=\"plane\" size=\"40 40 2\" material=\"floor\" contype=\""
     << kFloorBits << "\" conaffinity=\"" << kFloorBits << "\" friction=\"0.4 0 0\"/>\n";
   write_robot(x, c);
   write_box(x, c);
+  write_clutter_bodies(x, c.clutter);
   const RobotConfig& r = c.robot;
   const double izz = r.mass_kg * (r.length_m * r.length_m + r.width_m * r.width_m) / 12.0;
   const double kv_linear = r.mass_kg / r.velocity_time_constant_s, kv_yaw = izz / r.velocity_time_constant_s;

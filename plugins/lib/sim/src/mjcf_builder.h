@@ -8,6 +8,10 @@
 
 namespace pushflow::sim {
 
+// The kinds of clutter object, in the order the model holds them.
+enum class ClutterKind { kBox, kLookalike, kCylinder, kWall, kOccluder };
+inline constexpr int kClutterLooks = 6;  // textures per set
+
 // Names of the model elements PushWorld looks up.
 namespace mjcf_names {
 inline constexpr const char* kFloor = "floor";
@@ -25,6 +29,9 @@ inline constexpr const char* kBoxBody = "box";
 inline constexpr const char* kBoxJoint = "box_free";
 inline constexpr const char* kBoxCollision = "box_collision";
 inline constexpr const char* kBoxVisual = "box_visual";
+// Clutter (ClutterConfig): body "clutter_<kind>_<i>" (one geom each), materials "clutter_<k>" (k < kClutterLooks).
+std::string clutter_body(ClutterKind kind, int i);
+std::string clutter_material(int k);
 }  // namespace mjcf_names
 
 // `box_mesh` is drawn with `texture_path` (a PNG); the collision shape is a box of config.box.size_m.

@@ -11,6 +11,7 @@
 #include <opencv2/imgcodecs.hpp>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
@@ -149,6 +150,17 @@ Status PushWorld::create(const PushWorldConfig& config, std::unique_ptr<PushWorl
   // The generated model always has these; a miss is a bug in the MJCF builder.
   PUSHFLOW_DEMAND(w->robot_body_ >= 0 && w->box_body_ >= 0 && w->floor_geom_ >= 0 && w->box_visual_geom_ >= 0);
   PUSHFLOW_DEMAND(w->camera_id_ >= 0 && w->act_x_ >= 0 && w->act_y_ >= 0 && w->act_yaw_ >= 0);
+  const ClutterConfig& k = sized.clutter;
+  const std::pair<ClutterKind, int> kinds[] = {{ClutterKind::kBox, k.boxes},         {ClutterKind::kLookalike, k.lookalikes},
+                                               {ClutterKind::kCylinder, k.cylinders}, {ClutterKind::kWall, k.walls},
+                                               {ClutterKind::kOccluder, k.occluders}};
+  for (const auto& [kind, count] : kinds) {
+    for (int i = 0; i < count; ++i) {
+      const int body = id(mjOBJ_BODY, mjcf_names::clutter_body(kind, i).c_str());
+      PUSHFLOW_DEMAND(body >= 0 && m->body_mocapid[body] >= 0 && m->body_geomnum[body] == 1);
+      w->clutter_.push_back({static_cast<int>(kind), m->body_mocapid[body], m->body_geomadr[body]});
+    }
+  }
   mj_forward(w->model_, w->data_);
   *world = std::move(w);
   return Status::Ok();
@@ -186,6 +198,7 @@ void PushWorld::reset(const TrialParameters& trial) {
   trial_ = trial;
   apply_trial_physics();
   place_for_trial();
+  place_clutter();
   command_v_ = command_w_ = 0;
   setpoint_v_ = setpoint_w_ = 0;
   command_time_ns_ = time_ns();
@@ -297,6 +310,7 @@ void PushWorld::step() {
   update_setpoint(dt_s);
   write_actuator_controls();
   mj_step(model_, data_);
+  move_occluders();
   // mj_step leaves body and camera poses at the state before its integration; bring them to the new state so that
   // poses, renders and planar states all describe the same instant.
   mj_kinematics(model_, data_);
@@ -423,6 +437,127 @@ camera::PinholeCamera PushWorld::intrinsics() const {
   k.cx = f[2];
   k.cy = f[3];
   return k;
+}
+
+namespace {
+
+double distance_to_segment(const Eigen::Vector2d& p, const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
+  const Eigen::Vector2d ab = b - a;
+  const double t = ab.squaredNorm() > 0 ? std::clamp((p - a).dot(ab) / ab.squaredNorm(), 0.0, 1.0) : 0.0;
+  return (p - (a + t * ab)).norm();
+}
+
+}  // namespace
+
+void PushWorld::place_clutter() {
+  if (clutter_.empty()) return;
+  const ClutterConfig& k = config_.clutter;
+  SeededRandom random(mix_seed(trial_.seed, 0xC1077E5u));
+  const Eigen::Vector2d a = config_.episode.box_start_xy_m, b = trial_.goal_xy_m;
+  const double length = (b - a).norm();
+  const Eigen::Vector2d along = length > 1e-9 ? Eigen::Vector2d((b - a) / length) : Eigen::Vector2d::UnitX();
+  const Eigen::Vector2d across(-along.y(), along.x());
+  const Eigen::Vector2d robot_start(data_->qpos[robot_qpos_], data_->qpos[robot_qpos_ + 1]);
+  const double path_yaw = std::atan2(along.y(), along.x());
+  // Walls: ahead, left, right and behind the push, in an order drawn per trial.
+  std::array<int, 4> sides = {0, 1, 2, 3};
+  for (int i = 3; i > 0; --i) std::swap(sides[static_cast<size_t>(i)], sides[static_cast<size_t>(random.uniform(0, i + 0.999))]);
+  int wall = 0;
+  occluder_passes_.clear();
+  for (const ClutterObject& o : clutter_) {
+    mjtNum* size = model_->geom_size + 3 * o.geom;
+    double z = 0, yaw = random.uniform(0, 2 * M_PI);
+    Eigen::Vector2d xy;
+    if (o.kind != static_cast<int>(ClutterKind::kLookalike))
+      model_->geom_matid[o.geom] = mj_name2id(model_, mjOBJ_MATERIAL,
+                                              mjcf_names::clutter_material(static_cast<int>(random.uniform(0, kClutterLooks - 0.001))).c_str());
+    switch (static_cast<ClutterKind>(o.kind)) {
+      case ClutterKind::kWall: {
+        const int side = sides[static_cast<size_t>(wall++)];
+        const double beyond = k.region_m + random.uniform(0.5, 2.0);
+        const bool lengthwise = side == 1 || side == 2;  // left and right walls run along the push
+        xy = side == 0   ? Eigen::Vector2d(b + along * beyond)
+             : side == 3 ? Eigen::Vector2d(a - along * beyond)
+                         : Eigen::Vector2d(a + along * (length / 2) + across * (side == 1 ? beyond : -beyond));
+        yaw = path_yaw + (lengthwise ? M_PI / 2 : 0);  // the wall's long axis is its local y
+        size[0] = 0.05;
+        size[1] = lengthwise ? length / 2 + k.region_m + 1 : k.region_m + 1;
+        size[2] = random.uniform(0.8, 1.5);
+        z = size[2];
+        break;
+      }
+      case ClutterKind::kOccluder: {
+        // A flat thing passing over the box's near half, as a hand or a tool would: nearer the camera than the
+        // box, and beyond the renderer's near plane (0.4 m with the model's extent).
+        const OccluderPass pass{random.uniform(5, 9), 0, random.uniform(0.4, 1.0), random.uniform(0.56, 0.62),
+                                random.uniform(0.45, 0.48)};
+        occluder_passes_.push_back({pass.period_s, random.uniform(0, pass.period_s), pass.speed_mps, pass.x_m, pass.z_m});
+        size[0] = 0.05;                       // a flat thing, a hand's or a tool's size
+        size[1] = random.uniform(0.04, 0.1);  // half its width across the view
+        size[2] = 0.02;
+        continue;
+      }
+      default: {
+        if (o.kind == static_cast<int>(ClutterKind::kBox)) {
+          size[0] = random.uniform(0.1, 0.35);
+          size[1] = random.uniform(0.1, 0.35);
+          size[2] = random.uniform(0.1, 0.4);
+          z = size[2];
+        } else if (o.kind == static_cast<int>(ClutterKind::kCylinder)) {
+          size[0] = random.uniform(0.08, 0.3);
+          size[1] = random.uniform(0.15, 0.6);
+          z = size[1];
+        } else {
+          z = config_.box.size_m.z() / 2;
+        }
+        // A place off the push's line and away from the robot's start; hidden below the floor when none is found.
+        const double footprint = std::hypot(size[0], size[1]);
+        bool found = false;
+        for (int attempt = 0; attempt < 100 && !found; ++attempt) {
+          xy = a + along * random.uniform(-k.region_m, length + k.region_m) +
+               across * random.uniform(-k.region_m, k.region_m);
+          const double off_line = distance_to_segment(xy, a, b);
+          found = off_line > k.corridor_m + footprint && off_line <= k.region_m &&
+                  (xy - robot_start).norm() > 1.5 + footprint;
+        }
+        if (!found) z = -10;
+      }
+    }
+    mjtNum* pos = data_->mocap_pos + 3 * o.mocap;
+    pos[0] = xy.x();
+    pos[1] = xy.y();
+    pos[2] = z;
+    mjtNum* quat = data_->mocap_quat + 4 * o.mocap;
+    quat[0] = std::cos(yaw / 2);
+    quat[1] = quat[2] = 0;
+    quat[3] = std::sin(yaw / 2);
+  }
+  move_occluders();
+  mj_kinematics(model_, data_);
+}
+
+void PushWorld::move_occluders() {
+  if (occluder_passes_.empty()) return;
+  const Eigen::Isometry3d robot = T_W_R();
+  const double t = static_cast<double>(time_ns() - episode_.start_ns) * 1e-9;
+  size_t pass = 0;
+  for (const ClutterObject& o : clutter_) {
+    if (o.kind != static_cast<int>(ClutterKind::kOccluder)) continue;
+    const OccluderPass& p = occluder_passes_[pass++];
+    // Across the view (y_R from -0.8 to 0.8 m, one way then the other), then out of it until the next period.
+    const double u = std::fmod(t + p.phase_s, p.period_s), crossing_s = 1.6 / p.speed_mps;
+    const bool back = static_cast<int64_t>(std::floor((t + p.phase_s) / p.period_s)) % 2 == 1;
+    const double y = u < crossing_s ? (back ? 0.8 - p.speed_mps * u : -0.8 + p.speed_mps * u) : 5.0;
+    const Eigen::Vector3d p_W = robot * Eigen::Vector3d(p.x_m, y, u < crossing_s ? p.z_m : -5.0);
+    const Eigen::Quaterniond q(robot.linear());
+    mjtNum* pos = data_->mocap_pos + 3 * o.mocap;
+    mjtNum* quat = data_->mocap_quat + 4 * o.mocap;
+    for (int i = 0; i < 3; ++i) pos[i] = p_W[i];
+    quat[0] = q.w();
+    quat[1] = q.x();
+    quat[2] = q.y();
+    quat[3] = q.z();
+  }
 }
 
 }  // namespace pushflow::sim

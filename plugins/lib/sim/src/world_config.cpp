@@ -78,6 +78,16 @@ Status PushWorldConfig::validate() const {
       << "episode contact_distance_m must be in (0, 0.1]";
   PF_CHECK(positive(e.timeout_s)) << "episode timeout_s must be positive";
   PF_CHECK(e.box_start_xy_m.allFinite()) << "episode box_start_xy_m must be finite";
+  const ClutterConfig& k = clutter;
+  for (const int n : {k.boxes, k.lookalikes, k.cylinders, k.occluders})
+    PF_CHECK(n >= 0 && n <= 50) << "clutter object counts must be in [0, 50], got " << n;
+  PF_CHECK(k.walls >= 0 && k.walls <= 4) << "clutter walls must be in [0, 4], got " << k.walls;
+  PF_CHECK(k.textures == "train" || k.textures == "unseen")
+      << "clutter textures must be \"train\" or \"unseen\", got \"" << k.textures << "\"";
+  PF_CHECK(std::isfinite(k.corridor_m) && k.corridor_m >= 0.5 && k.corridor_m <= 10)
+      << "clutter corridor_m must be in [0.5, 10] (the robot's half width and more), got " << k.corridor_m;
+  PF_CHECK(std::isfinite(k.region_m) && k.region_m > k.corridor_m + 0.5 && k.region_m <= 30)
+      << "clutter region_m must be in (corridor_m + 0.5, 30], got " << k.region_m;
   return Status::Ok();
 }
 
@@ -101,6 +111,31 @@ Status PushWorldConfig::find_asset(const std::string& name, std::string* path) c
   if (assets_dir.empty()) return pushflow::find_asset(name, path);
   *path = assets_dir + "/" + name;
   return Status::Ok();
+}
+
+bool clutter_preset(const std::string& name, ClutterConfig* clutter) {
+  ClutterConfig c;
+  if (name == "train") {
+    c.boxes = 4;
+    c.lookalikes = 1;
+    c.cylinders = 3;
+    c.walls = 2;
+    c.occluders = 1;
+    c.shadows = true;
+    c.textures = "train";
+  } else if (name == "unseen") {
+    c.boxes = 5;
+    c.lookalikes = 2;
+    c.cylinders = 4;
+    c.walls = 3;
+    c.occluders = 2;
+    c.shadows = true;
+    c.textures = "unseen";
+  } else if (name != "none") {
+    return false;
+  }
+  *clutter = c;
+  return true;
 }
 
 }  // namespace pushflow::sim

@@ -7,6 +7,7 @@
 #include <sim/push_world.h>
 #include <sim/render_randomization.h>
 #include <sim/seeded_random.h>
+#include <mujoco/mujoco.h>
 
 #include <gtest/gtest.h>
 #include <opencv2/core.hpp>
@@ -519,6 +520,95 @@ TEST(PoseNoise, IsSeededWithTheConfiguredSpread) {
     sum_sq += sa.x * sa.x;
   }
   EXPECT_NEAR(std::sqrt(sum_sq / 2000), 0.01, 0.001);
+}
+
+}  // namespace
+}  // namespace pushflow::sim
+
+namespace pushflow::sim {
+namespace {
+
+// A world of a clutter preset (or none), its trial `seed` started, and a renderer for it.
+struct ClutteredWorld {
+  std::unique_ptr<PushWorld> world;
+  std::unique_ptr<CameraRenderer> renderer;
+
+  ClutteredWorld(const ClutterConfig& clutter, uint64_t seed) {
+    PushWorldConfig config;
+    config.clutter = clutter;
+    config.episode.goal_xy_m = {4, 2};
+    EXPECT_TRUE(PushWorld::create(config, &world).ok());
+    world->reset(seed);
+    EXPECT_TRUE(CameraRenderer::create(*world, &renderer).ok());
+  }
+  RenderedFrame render(bool mask = false) {
+    RenderedFrame frame;
+    EXPECT_TRUE(renderer->render(*world, {true, false, mask}, &frame).ok());
+    return frame;
+  }
+};
+
+ClutterConfig preset(const std::string& name) {
+  ClutterConfig c;
+  EXPECT_TRUE(clutter_preset(name, &c));
+  return c;
+}
+
+TEST(Clutter, PresetsRenderTheSameSceneForTheSameSeedAndAnotherForAnother) {
+  for (const std::string name : {"train", "unseen"}) {
+    SCOPED_TRACE(name);
+    const cv::Mat a = ClutteredWorld(preset(name), 7).render().rgb;
+    const cv::Mat again = ClutteredWorld(preset(name), 7).render().rgb;
+    const cv::Mat other = ClutteredWorld(preset(name), 8).render().rgb;
+    const cv::Mat plain = ClutteredWorld(ClutterConfig(), 7).render().rgb;
+    EXPECT_EQ(cv::norm(a, again, cv::NORM_INF), 0.0);
+    EXPECT_GT(cv::norm(a, other, cv::NORM_L1), 0.0);
+    // The clutter shows: a good part of the image differs from the plain scene of the same trial.
+    cv::Mat diff;
+    cv::absdiff(a, plain, diff);
+    cv::cvtColor(diff, diff, cv::COLOR_RGB2GRAY);
+    EXPECT_GT(cv::countNonZero(diff > 30), a.total() / 50);
+  }
+  EXPECT_FALSE(clutter_preset("lab", nullptr));
+}
+
+TEST(Clutter, TheTwoPresetsDifferAndUnseenHasMore) {
+  const ClutterConfig train = preset("train"), unseen = preset("unseen");
+  EXPECT_NE(train.textures, unseen.textures);
+  EXPECT_GT(unseen.boxes + unseen.lookalikes + unseen.cylinders + unseen.walls + unseen.occluders,
+            train.boxes + train.lookalikes + train.cylinders + train.walls + train.occluders);
+  EXPECT_FALSE(preset("none").enabled());
+}
+
+TEST(Clutter, ShadowsDarkenTheFloor) {
+  ClutterConfig shadows;
+  shadows.shadows = true;
+  const cv::Mat with = ClutteredWorld(shadows, 3).render().rgb, without = ClutteredWorld(ClutterConfig(), 3).render().rgb;
+  cv::Mat grey_with, grey_without;
+  cv::cvtColor(with, grey_with, cv::COLOR_RGB2GRAY);
+  cv::cvtColor(without, grey_without, cv::COLOR_RGB2GRAY);
+  cv::Mat darker = (grey_without - grey_with) > 20;
+  EXPECT_GT(cv::countNonZero(darker), 500) << "the box should cast a shadow onto the floor in view";
+}
+
+TEST(Clutter, OccludersPassBetweenTheCameraAndTheBox) {
+  ClutterConfig occluder;
+  occluder.occluders = 1;
+  ClutteredWorld plain(ClutterConfig(), 5), occluded(occluder, 5);
+  // Over two periods of the occluder's pass (at most 9 s), the robot standing: the box's visible mask shrinks in
+  // some frames and is whole in others.
+  int hidden_frames = 0, whole_frames = 0;
+  const int full = cv::countNonZero(plain.render(/*mask=*/true).mask);
+  ASSERT_GT(full, 1000);
+  for (int frame = 0; frame < 18 * 15; ++frame) {
+    occluded.world->set_command(0, 0);
+    occluded.world->advance_by(1.0 / 15);
+    const int visible = cv::countNonZero(occluded.render(/*mask=*/true).mask);
+    hidden_frames += visible < 0.97 * full;
+    whole_frames += visible > 0.99 * full;
+  }
+  EXPECT_GT(hidden_frames, 3);
+  EXPECT_GT(whole_frames, 100);
 }
 
 }  // namespace

@@ -580,3 +580,54 @@ TEST(PushWorldTrials, AStartGapBacksTheRobotOffAlongItsHeadingAndLeavesOtherDraw
 
 }  // namespace
 }  // namespace pushflow::sim
+
+namespace pushflow::sim {
+namespace {
+
+TEST(PushWorldClutter, ObjectsStayOffThePushLineAndAwayFromTheRobot) {
+  PushWorldConfig config;
+  ASSERT_TRUE(clutter_preset("unseen", &config.clutter));
+  config.episode.goal_xy_m = {4, 2};
+  std::unique_ptr<PushWorld> world;
+  ASSERT_TRUE(PushWorld::create(config, &world).ok());
+  const mjModel* m = world->mujoco_model();
+  const Eigen::Vector2d a = config.episode.box_start_xy_m, b = config.episode.goal_xy_m;
+  int placed = 0;
+  for (uint64_t seed = 0; seed < 20; ++seed) {
+    world->reset(seed);
+    const mjData* d = world->mujoco_data();
+    const Eigen::Vector2d robot(world->robot_state().x, world->robot_state().y);
+    for (int body = 0; body < m->nbody; ++body) {
+      const std::string name = mj_id2name(m, mjOBJ_BODY, body);
+      if (name.rfind("clutter_", 0) != 0 || name.rfind("clutter_occluder", 0) == 0) continue;
+      const Eigen::Vector2d p(d->xpos[3 * body], d->xpos[3 * body + 1]);
+      if (d->xpos[3 * body + 2] < -1) continue;  // no place found this trial: hidden
+      ++placed;
+      const double t = std::clamp((p - a).dot(b - a) / (b - a).squaredNorm(), 0.0, 1.0);
+      const double off_line = (p - (a + t * (b - a))).norm();
+      if (name.rfind("clutter_wall", 0) == 0) {
+        EXPECT_GT(off_line, config.clutter.region_m) << name << " seed " << seed;
+      } else {
+        EXPECT_GT(off_line, config.clutter.corridor_m) << name << " seed " << seed;
+        EXPECT_LT(off_line, config.clutter.region_m + 0.01) << name << " seed " << seed;
+        EXPECT_GT((p - robot).norm(), 1.5) << name << " seed " << seed;
+      }
+      // Seen, not felt: no clutter geom takes part in contacts.
+      const int geom = m->body_geomadr[body];
+      EXPECT_EQ(m->geom_contype[geom] | m->geom_conaffinity[geom], 0) << name;
+    }
+  }
+  EXPECT_GT(placed, 20 * 10);  // nearly all of the 14 objects a trial find a place
+}
+
+TEST(PushWorldClutter, ABadClutterConfigIsRefusedNamingTheField) {
+  PushWorldConfig config;
+  config.clutter.walls = 5;
+  EXPECT_NE(config.validate().message().find("clutter walls must be in [0, 4]"), std::string::npos);
+  config.clutter.walls = 0;
+  config.clutter.textures = "lab";
+  EXPECT_NE(config.validate().message().find("clutter textures must be \"train\" or \"unseen\""), std::string::npos);
+}
+
+}  // namespace
+}  // namespace pushflow::sim

@@ -33,6 +33,7 @@
 #include <cstdint>
 #include <memory>
 #include <string>
+#include <vector>
 
 struct mjModel_;
 struct mjData_;
@@ -162,6 +163,9 @@ class PushWorld {
   void update_setpoint(double dt_s);
   void write_actuator_controls();
   void update_episode();
+  // Clutter (config.clutter): each trial's layout from its seed; the occluders follow the robot at each step.
+  void place_clutter();
+  void move_occluders();
 
   PushWorldConfig config_;
   mjModel_* model_ = nullptr;
@@ -171,6 +175,16 @@ class PushWorld {
   int robot_qpos_ = -1, robot_qvel_ = -1, box_qpos_ = -1, box_qvel_ = -1;
   int act_x_ = -1, act_y_ = -1, act_yaw_ = -1;
   int floor_geom_ = -1;
+  struct ClutterObject {
+    int kind;   // ClutterKind
+    int mocap;  // index into data->mocap_pos
+    int geom;
+  };
+  std::vector<ClutterObject> clutter_;
+  struct OccluderPass {
+    double period_s, phase_s, speed_mps, x_m, z_m;  // in the robot frame
+  };
+  std::vector<OccluderPass> occluder_passes_;  // one per occluder, drawn per trial
 
   int64_t step_count_ = 0;
   TrialParameters trial_;

@@ -97,6 +97,28 @@ struct EpisodeConfig {
   PushedFace pushed_face = PushedFace::kLongFace;
 };
 
+// Scene content around the push, for perception in a scene more like a lab's: other boxes, bins and poles, walls,
+// things that pass between the camera and the box, shadows. Every part is off by default (a world without it is the
+// reference scene, bit for bit), and each trial draws its own layout from its seed. Nothing of it touches the robot
+// or the box: the objects are seen, not felt, and keep corridor_m away from the push's line.
+struct ClutterConfig {
+  int boxes = 0;        // boxes of other sizes and textures
+  int lookalikes = 0;   // boxes with the pushed box's own model and texture: what could fool a detector
+  int cylinders = 0;    // bins, buckets, poles
+  int walls = 0;        // textured backdrops around the scene: ahead, left, right, behind (0 to 4)
+  int occluders = 0;    // thin things (a cable, an arm) that pass between the camera and the box now and then
+  bool shadows = false;           // the sun casts shadows
+  std::string textures = "train";  // the texture set the objects' looks are drawn from: "train" or "unseen"
+  double corridor_m = 0.9;  // objects keep this far from the line from the box's start to the goal
+  double region_m = 3.0;    // ... and lie within this far of it
+
+  bool enabled() const { return boxes + lookalikes + cylinders + walls + occluders > 0 || shadows; }
+};
+
+// The presets: "none" (the default scene), "train" (what make_training_data.py renders) and "unseen" (more objects,
+// other textures: for evaluation only, never for training). False for another name.
+bool clutter_preset(const std::string& name, ClutterConfig* clutter);
+
 struct PushWorldConfig {
   double physics_hz = 600.0;  // steps per simulated second; 600 divides 120 Hz poses and 15 Hz images
   RobotConfig robot;
@@ -104,6 +126,7 @@ struct PushWorldConfig {
   RandomizationConfig randomization;
   CameraConfig camera;
   EpisodeConfig episode;
+  ClutterConfig clutter;
   // Folder holding box_texture.png and obj_000001.ply; empty means the project's shared assets
   // (pushflow::find_asset, pushflow/assets.h).
   std::string assets_dir;
