@@ -6,6 +6,7 @@
 #include <pose_metrics/ply_model.h>
 #include <pushflow/assets.h>
 
+#include <algorithm>
 #include <cmath>
 
 namespace pushflow {
@@ -100,6 +101,10 @@ Status PoseAccuracy::close(Context& ctx) {
     double iou_sum = 0;
     for (double v : ious_) iou_sum += v;
     ctx.record_metric("roi_miou", iou_sum / static_cast<double>(ious_.size()));
+    // A RoI that misses the box (another object, or nothing): a detector's false positive.
+    ctx.record_metric("rois_off_target",
+                      static_cast<double>(std::count_if(ious_.begin(), ious_.end(), [](double v) { return v < 0.1; })));
+    ctx.record_metric("rois_valid", static_cast<double>(ious_.size()));
   }
   return Status::Ok();
 }

@@ -90,8 +90,14 @@ TEST(PoseAccuracy, AValidRoiIsScoredAgainstTheTrueOne) {
   roi.set_y0(0.5 * (v_min + v_max) - side / 2 + scale / 2);
   set_frame(ctx, 0.0, 100, &roi);
   ASSERT_TRUE(node.process(ctx).ok()) << ctx.log_text();
+  // A second frame whose RoI lies beside the box (on another object): off target.
+  roi.set_x0(roi.x0() + 2 * side);
+  set_frame(ctx, 0.0, 200, &roi);
+  ASSERT_TRUE(node.process(ctx).ok()) << ctx.log_text();
   ASSERT_TRUE(node.close(ctx).ok());
-  EXPECT_NEAR(ctx.metrics().at("roi_miou"), 1.0, 1e-9);
+  EXPECT_NEAR(ctx.metrics().at("roi_miou"), 0.5, 1e-9);
+  EXPECT_EQ(ctx.metrics().at("rois_valid"), 2);
+  EXPECT_EQ(ctx.metrics().at("rois_off_target"), 1);
   EXPECT_NEAR(ctx.metrics().at("add_mm"), 0.0, 1e-9);  // the truth moved into the camera by the frame's T_W_C
 }
 

@@ -12,6 +12,7 @@
 namespace pushflow::sim {
 
 struct CameraRenderer::Impl {
+  bool shadows = false;  // the colour pass draws shadows
   OSMesaContext gl = nullptr;
   std::vector<unsigned char> gl_buffer;  // OSMesa's window-system buffer; MuJoCo draws into its own offscreen FBO
   int width = 0, height = 0;  // the image delivered
@@ -45,6 +46,7 @@ struct CameraRenderer::Impl {
   void draw(mjData* data, bool segmentation, const SceneAppearance* appearance = nullptr) {
     scene.flags[mjRND_SEGMENT] = segmentation;
     scene.flags[mjRND_IDCOLOR] = segmentation;
+    scene.flags[mjRND_SHADOW] = shadows && !segmentation;  // a shadow would darken the id colours
     mjv_updateScene(model, data, &option, nullptr, &camera, mjCAT_ALL, &scene);
     set_frustum_from_K();
     if (appearance) apply(*appearance);
@@ -158,7 +160,7 @@ Status CameraRenderer::create(const PushWorld& world, std::unique_ptr<CameraRend
   impl->camera.type = mjCAMERA_FIXED;
   impl->camera.fixedcamid = world.camera_id();
   for (int f : {mjRND_SHADOW, mjRND_REFLECTION, mjRND_SKYBOX, mjRND_FOG, mjRND_WIREFRAME}) impl->scene.flags[f] = 0;
-  impl->scene.flags[mjRND_SHADOW] = world.config().clutter.shadows;  // off for speed, unless the scene asks
+  impl->shadows = world.config().clutter.shadows;  // off for speed, unless the scene asks
   impl->read_rgb.create(impl->render_height, impl->width, CV_8UC3);
   impl->read_depth.create(impl->render_height, impl->width, CV_32FC1);
   renderer->reset(new CameraRenderer(std::move(impl)));

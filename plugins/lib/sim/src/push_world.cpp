@@ -130,6 +130,22 @@ Status PushWorld::create(const PushWorldConfig& config, std::unique_ptr<PushWorl
   std::unique_ptr<PushWorld> w(new PushWorld());
   w->config_ = sized;
   PF_RETURN_IF_ERROR(load_model(build_mjcf(sized, mesh, texture_path), &w->model_));
+  if (sized.clutter.enabled()) {
+    // mj_setConst sizes the model's extent, and with it the renderer's depth planes, from where the bodies are: the
+    // clutter, far out, would push the near plane past the bumper and the box. A cluttered world keeps the plain
+    // world's extent.
+    PushWorldConfig plain = sized;
+    plain.clutter = ClutterConfig();
+    mjModel* plain_model = nullptr;
+    PF_RETURN_IF_ERROR(load_model(build_mjcf(plain, mesh, texture_path), &plain_model));
+    mjData* plain_data = mj_makeData(plain_model);
+    PF_CHECK(plain_data != nullptr) << "MuJoCo could not allocate the world's data";
+    mj_forward(plain_model, plain_data);
+    mj_setConst(plain_model, plain_data);
+    w->plain_extent_ = plain_model->stat.extent;
+    mj_deleteData(plain_data);
+    mj_deleteModel(plain_model);
+  }
   w->data_ = mj_makeData(w->model_);
   PF_CHECK(w->data_ != nullptr) << "MuJoCo could not allocate the world's data";
 
@@ -222,6 +238,7 @@ void PushWorld::apply_trial_physics() {
   m->body_inertia[3 * box_body_ + 2] = mass * (s.x() * s.x() + s.y() * s.y()) / 12;
   for (int k = 0; k < 3; ++k) m->body_ipos[3 * box_body_ + k] = trial_.box_com_offset_m[k];
   mj_setConst(m, data_);
+  if (!clutter_.empty()) m->stat.extent = plain_extent_;
 }
 
 void PushWorld::place_for_trial() {

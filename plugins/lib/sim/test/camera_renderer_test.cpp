@@ -572,6 +572,17 @@ TEST(Clutter, PresetsRenderTheSameSceneForTheSameSeedAndAnotherForAnother) {
   EXPECT_FALSE(clutter_preset("lab", nullptr));
 }
 
+TEST(Clutter, KeepsThePlainWorldsDepthPlanesTrialAfterTrial) {
+  // Clutter laid out far out must not move the near plane past the bumper and the box (mj_setConst's extent).
+  ClutteredWorld plain(ClutterConfig(), 1), cluttered(preset("unseen"), 1);
+  for (uint64_t seed = 2; seed < 6; ++seed) {
+    plain.world->reset(seed);
+    cluttered.world->reset(seed);
+    EXPECT_EQ(cluttered.world->mujoco_model()->stat.extent, plain.world->mujoco_model()->stat.extent) << seed;
+    EXPECT_GT(cv::countNonZero(cluttered.render(/*mask=*/true).mask), 1000) << "seed " << seed << ": the box in view";
+  }
+}
+
 TEST(Clutter, TheTwoPresetsDifferAndUnseenHasMore) {
   const ClutterConfig train = preset("train"), unseen = preset("unseen");
   EXPECT_NE(train.textures, unseen.textures);
@@ -580,10 +591,19 @@ TEST(Clutter, TheTwoPresetsDifferAndUnseenHasMore) {
   EXPECT_FALSE(preset("none").enabled());
 }
 
-TEST(Clutter, ShadowsDarkenTheFloor) {
+TEST(Clutter, ShadowsDarkenTheFloorButNotTheMask) {
   ClutterConfig shadows;
   shadows.shadows = true;
-  const cv::Mat with = ClutteredWorld(shadows, 3).render().rgb, without = ClutteredWorld(ClutterConfig(), 3).render().rgb;
+  const RenderedFrame shadowed = ClutteredWorld(shadows, 3).render(/*mask=*/true);
+  const RenderedFrame plain = ClutteredWorld(ClutterConfig(), 3).render(/*mask=*/true);
+  // The mask is drawn without shadows: a shadow would darken the segmentation's id colours.
+  for (uint64_t seed = 0; seed < 6; ++seed) {
+    ClutterConfig no_shadows = preset("train");
+    no_shadows.shadows = false;
+    EXPECT_EQ(cv::norm(ClutteredWorld(preset("train"), seed).render(true).mask,
+                       ClutteredWorld(no_shadows, seed).render(true).mask, cv::NORM_INF), 0.0) << "seed " << seed;
+  }
+  const cv::Mat with = shadowed.rgb, without = plain.rgb;
   cv::Mat grey_with, grey_without;
   cv::cvtColor(with, grey_with, cv::COLOR_RGB2GRAY);
   cv::cvtColor(without, grey_without, cv::COLOR_RGB2GRAY);

@@ -185,6 +185,7 @@ class PushWorld {
     double period_s, phase_s, speed_mps, x_m, z_m;  // in the robot frame
   };
   std::vector<OccluderPass> occluder_passes_;  // one per occluder, drawn per trial
+  double plain_extent_ = 0;  // with clutter: the model's extent as the plain world's mj_setConst makes it
 
   int64_t step_count_ = 0;
   TrialParameters trial_;
