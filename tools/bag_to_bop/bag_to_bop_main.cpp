@@ -207,7 +207,8 @@ int run(int argc, char** argv) {
   if (!converted) return fail(error, kFailed);
 
   const int64_t train = images_in(out / "train"), test = images_in(out / "test");
-  if (train + test == 0) return fail(bag.describe() + ": no frame had the box in view with motion capture around it", kFailed);
+  if (train + test == 0)
+    return fail(bag.describe() + ": no frame had the box in view with motion capture around it", kFailed);
   std::printf("wrote %lld images (train %lld, test %lld) to %s\n", static_cast<long long>(train + test),
               static_cast<long long>(train), static_cast<long long>(test), out.string().c_str());
   return 0;

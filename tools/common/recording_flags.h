@@ -30,7 +30,9 @@ struct RecordingFlags {
 inline void add_recording_flags(CLI::App* app, RecordingFlags* r, const std::string& T_R_C_doc) {
   app->add_option("--bag", r->bag, "the ROS 1 bag")->option_text("B")->required();
   app->add_option("--image-topic", r->image_topic, "sensor_msgs/Image")->option_text("T")->required();
-  app->add_option("--camera-info-topic", r->camera_info_topic, "sensor_msgs/CameraInfo (K)")->option_text("T")->required();
+  app->add_option("--camera-info-topic", r->camera_info_topic, "sensor_msgs/CameraInfo (K)")
+      ->option_text("T")
+      ->required();
   app->add_option("--robot-pose-topic", r->robot_pose_topic, "T_W_R: geometry_msgs/PoseStamped or nav_msgs/Odometry")
       ->option_text("T")->required();
   app->add_option("--object-pose-topic", r->object_pose_topic, "the box's markers, T_W_M: PoseStamped or Odometry")

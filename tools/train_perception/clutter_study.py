@@ -94,8 +94,8 @@ def main(argv):
             r = scores[name][index]
             lines.append(f"| {model} | {name} | {r['estimated']}/{r['targets']} | {r['add_mean_mm']:.1f} | "
                          f"{r['add_median_mm']:.1f} | {r['auc_add']:.3f} | {r['recall_01d']:.3f} |")
-    lines += ["", "| detector (cnn_detector, shipped) | scene | frames with a RoI | RoIs off the box | per 1000 frames |",
-              "|---|---|---|---|---|"]
+    lines += ["", "| detector (cnn_detector, shipped) | scene | frames with a RoI | RoIs off the box | "
+              "per 1000 frames |", "|---|---|---|---|---|"]
     for name in ("plain", "unseen"):
         valid, off = detector[name]
         lines.append(f"| full frame | {name} | {valid} | {off} | {1000.0 * off / max(valid, 1):.1f} |")

@@ -40,7 +40,9 @@ class StepFailed(Exception):
 
 
 def run(command, what):
-    print(f"finetune-study: {what}", file=sys.stderr, flush=True)
+    """Runs a step of a study, saying what it does on stderr (as the script that runs: finetune-study, ...)."""
+    study = os.path.splitext(os.path.basename(sys.argv[0]))[0].replace("_", "-")
+    print(f"{study}: {what}", file=sys.stderr, flush=True)
     done = subprocess.run(command, cwd=ROOT, capture_output=True, text=True)
     if done.returncode != 0:
         tail = "\n".join((done.stdout + done.stderr).strip().splitlines()[-12:])

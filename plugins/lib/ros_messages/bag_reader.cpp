@@ -76,7 +76,8 @@ Status BagReader::camera_mount(const std::string& info_topic, const std::string&
   PF_RETURN_IF_ERROR(check(tf_topic, "the camera mount, without " + flag, {"tf2_msgs/TFMessage"}));
   bool found = false;
   PF_RETURN_IF_ERROR(each(tf_topic, [&](const rosbag::MessageInstance& m, const std::string& what) -> Status {
-    if (!found) PF_RETURN_IF_ERROR(from_ros_tf(*m.instantiate<tf2_msgs::TFMessage>(), camera_frame, "", what, T_R_C, &found));
+    if (!found)
+      PF_RETURN_IF_ERROR(from_ros_tf(*m.instantiate<tf2_msgs::TFMessage>(), camera_frame, "", what, T_R_C, &found));
     return Status::Ok();
   }));
   PF_CHECK(found) << describe() << ": topic '" << tf_topic << "' has no transform of the camera frame '" << camera_frame

@@ -20,7 +20,8 @@ RenderGtNode::RenderGtNode() {
   bind_param("assets_dir", &options_.assets_dir,
              "folder with the box model obj_000001.ply and its box_texture.png; empty = the shared assets");
   bind_param("robot_length_m", &options_.robot_length_m, "the robot's body along x_R, bumper included, m", {0.21, 10});
-  bind_param("robot_width_m", &options_.robot_width_m, "the robot's body along y_R (the bumper's width), m", {0.31, 10});
+  bind_param("robot_width_m", &options_.robot_width_m, "the robot's body along y_R (the bumper's width), m",
+             {0.31, 10});
   bind_param("occluder_mask", &options_.occluder_mask,
              "PNG of the image's size whose nonzero pixels hide the box (parts of the robot its model lacks); "
              "empty = none");
@@ -61,7 +62,8 @@ Status RenderGtNode::prepare(const msg::CameraInfo& camera, Context& ctx) {
   config.camera.cx_px = camera.cx();
   config.camera.cy_px = camera.cy();
   config.camera.set_mount(T_R_C);
-  PF_RETURN_IF_ERROR(config.validate().prepend("the scene for the frames (its camera is the frames', its robot the parameters): "));
+  PF_RETURN_IF_ERROR(
+      config.validate().prepend("the scene for the frames (its camera is the frames', its robot the parameters): "));
   if (world_) ctx.log().warn("the frames' camera changed: rebuilding the scene");
   renderer_.reset();
   PF_RETURN_IF_ERROR(sim::PushWorld::create(config, &world_));

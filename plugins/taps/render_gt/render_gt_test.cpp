@@ -75,8 +75,9 @@ double iou(const cv::Mat& a, const cv::Mat& b) {
 Eigen::Isometry3d box_ahead(double tilt_rad) {
   Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
   T.translation() = Eigen::Vector3d(0.95, 0.12, 0.19);
-  T.linear() = (Eigen::AngleAxisd(0.4, Eigen::Vector3d::UnitZ()) * Eigen::AngleAxisd(tilt_rad, Eigen::Vector3d::UnitX()))
-                   .toRotationMatrix();
+  T.linear() =
+      (Eigen::AngleAxisd(0.4, Eigen::Vector3d::UnitZ()) * Eigen::AngleAxisd(tilt_rad, Eigen::Vector3d::UnitX()))
+          .toRotationMatrix();
   return T;
 }
 

@@ -5,7 +5,8 @@ record_dataset.pbtxt (ctest bag_to_bop.record) wrote, in WORK, bop_writer's data
 odometry. The tool converts the bag; the two datasets must hold the same frames in the same splits, the same
 images, the same poses (to 1e-6 mm and rad: the bag stores float64) and, rendered anew from the poses, the same
 masks (IoU >= 0.99 on 95% of frames, >= 0.97 on all) and depth (within 1 mm on 99% of pixels), and the same
-scene_gt_info (visib_fract within 0.01, pixel counts within 2.5%, boxes within 2 px). pushflow-code-labels then reads the converted dataset.
+scene_gt_info (visib_fract within 0.01, pixel counts within 2.5%, boxes within 2 px). pushflow-code-labels then
+reads the converted dataset.
 
 Environment: TOOL (pushflow-bag-to-bop), WORK (the recording's folder), CODE_LABELS (pushflow-code-labels).
 """

@@ -155,12 +155,14 @@ void write_clutter_bodies(std::ostringstream& x, const ClutterConfig& k) {
     x << "  <body name=\"" << mjcf_names::clutter_body(kind, i) << "\" mocap=\"true\" pos=\"0 0 0.5\">\n"
       << "   <geom " << geom << " contype=\"0\" conaffinity=\"0\" mass=\"0\"/>\n  </body>\n";
   };
-  for (int i = 0; i < k.boxes; ++i) body(ClutterKind::kBox, i, "type=\"box\" size=\"0.2 0.2 0.2\" material=\"clutter_0\"");
+  for (int i = 0; i < k.boxes; ++i)
+    body(ClutterKind::kBox, i, "type=\"box\" size=\"0.2 0.2 0.2\" material=\"clutter_0\"");
   for (int i = 0; i < k.lookalikes; ++i)
     body(ClutterKind::kLookalike, i, "type=\"mesh\" mesh=\"box_mesh\" material=\"cardboard\"");
   for (int i = 0; i < k.cylinders; ++i)
     body(ClutterKind::kCylinder, i, "type=\"cylinder\" size=\"0.15 0.3\" material=\"clutter_0\"");
-  for (int i = 0; i < k.walls; ++i) body(ClutterKind::kWall, i, "type=\"box\" size=\"0.05 4 1.25\" material=\"clutter_0\"");
+  for (int i = 0; i < k.walls; ++i)
+    body(ClutterKind::kWall, i, "type=\"box\" size=\"0.05 4 1.25\" material=\"clutter_0\"");
   for (int i = 0; i < k.occluders; ++i)
     body(ClutterKind::kOccluder, i, "type=\"box\" size=\"0.03 0.02 0.3\" material=\"clutter_0\"");
 }

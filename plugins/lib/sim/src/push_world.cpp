@@ -167,8 +167,10 @@ Status PushWorld::create(const PushWorldConfig& config, std::unique_ptr<PushWorl
   PUSHFLOW_DEMAND(w->robot_body_ >= 0 && w->box_body_ >= 0 && w->floor_geom_ >= 0 && w->box_visual_geom_ >= 0);
   PUSHFLOW_DEMAND(w->camera_id_ >= 0 && w->act_x_ >= 0 && w->act_y_ >= 0 && w->act_yaw_ >= 0);
   const ClutterConfig& k = sized.clutter;
-  const std::pair<ClutterKind, int> kinds[] = {{ClutterKind::kBox, k.boxes},         {ClutterKind::kLookalike, k.lookalikes},
-                                               {ClutterKind::kCylinder, k.cylinders}, {ClutterKind::kWall, k.walls},
+  const std::pair<ClutterKind, int> kinds[] = {{ClutterKind::kBox, k.boxes},
+                                               {ClutterKind::kLookalike, k.lookalikes},
+                                               {ClutterKind::kCylinder, k.cylinders},
+                                               {ClutterKind::kWall, k.walls},
                                                {ClutterKind::kOccluder, k.occluders}};
   for (const auto& [kind, count] : kinds) {
     for (int i = 0; i < count; ++i) {
@@ -478,7 +480,8 @@ void PushWorld::place_clutter() {
   const double path_yaw = std::atan2(along.y(), along.x());
   // Walls: ahead, left, right and behind the push, in an order drawn per trial.
   std::array<int, 4> sides = {0, 1, 2, 3};
-  for (int i = 3; i > 0; --i) std::swap(sides[static_cast<size_t>(i)], sides[static_cast<size_t>(random.uniform(0, i + 0.999))]);
+  const auto pick = [&random](int n) { return static_cast<int>(random.uniform(0, n - 0.001)); };  // 0 .. n-1
+  for (int i = 3; i > 0; --i) std::swap(sides[static_cast<size_t>(i)], sides[static_cast<size_t>(pick(i + 1))]);
   int wall = 0;
   occluder_passes_.clear();
   for (const ClutterObject& o : clutter_) {
@@ -486,8 +489,8 @@ void PushWorld::place_clutter() {
     double z = 0, yaw = random.uniform(0, 2 * M_PI);
     Eigen::Vector2d xy;
     if (o.kind != static_cast<int>(ClutterKind::kLookalike))
-      model_->geom_matid[o.geom] = mj_name2id(model_, mjOBJ_MATERIAL,
-                                              mjcf_names::clutter_material(static_cast<int>(random.uniform(0, kClutterLooks - 0.001))).c_str());
+      model_->geom_matid[o.geom] =
+          mj_name2id(model_, mjOBJ_MATERIAL, mjcf_names::clutter_material(pick(kClutterLooks)).c_str());
     switch (static_cast<ClutterKind>(o.kind)) {
       case ClutterKind::kWall: {
         const int side = sides[static_cast<size_t>(wall++)];
@@ -508,7 +511,8 @@ void PushWorld::place_clutter() {
         // box, and beyond the renderer's near plane (0.4 m with the model's extent).
         const OccluderPass pass{random.uniform(5, 9), 0, random.uniform(0.4, 1.0), random.uniform(0.56, 0.62),
                                 random.uniform(0.45, 0.48)};
-        occluder_passes_.push_back({pass.period_s, random.uniform(0, pass.period_s), pass.speed_mps, pass.x_m, pass.z_m});
+        occluder_passes_.push_back(
+            {pass.period_s, random.uniform(0, pass.period_s), pass.speed_mps, pass.x_m, pass.z_m});
         size[0] = 0.05;                       // a flat thing, a hand's or a tool's size
         size[1] = random.uniform(0.04, 0.1);  // half its width across the view
         size[2] = 0.02;

@@ -114,27 +114,11 @@ Status PushWorldConfig::find_asset(const std::string& name, std::string* path) c
 }
 
 bool clutter_preset(const std::string& name, ClutterConfig* clutter) {
-  ClutterConfig c;
-  if (name == "train") {
-    c.boxes = 4;
-    c.lookalikes = 1;
-    c.cylinders = 3;
-    c.walls = 2;
-    c.occluders = 1;
-    c.shadows = true;
-    c.textures = "train";
-  } else if (name == "unseen") {
-    c.boxes = 5;
-    c.lookalikes = 2;
-    c.cylinders = 4;
-    c.walls = 3;
-    c.occluders = 2;
-    c.shadows = true;
-    c.textures = "unseen";
-  } else if (name != "none") {
-    return false;
-  }
-  *clutter = c;
+  // boxes, look-alikes, cylinders, walls, occluders, shadows, textures
+  if (name == "none") *clutter = ClutterConfig();
+  else if (name == "train") *clutter = ClutterConfig{4, 1, 3, 2, 1, true, "train"};
+  else if (name == "unseen") *clutter = ClutterConfig{5, 2, 4, 3, 2, true, "unseen"};
+  else return false;
   return true;
 }
 
