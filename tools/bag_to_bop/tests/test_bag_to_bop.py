@@ -6,7 +6,7 @@ odometry. The tool converts the bag; the two datasets must hold the same frames 
 images, the same poses (to 1e-6 mm and rad: the bag stores float64) and, rendered anew from the poses, the same
 masks (IoU >= 0.99 on 95% of frames, >= 0.97 on all) and depth (within 1 mm on 99% of pixels), and the same
 scene_gt_info (visib_fract within 0.01, pixel counts within 2.5%, boxes within 2 px). pushflow-code-labels then
-reads the converted dataset.
+labels the converted dataset, and both trainers train on it for a few iterations.
 
 Environment: TOOL (pushflow-bag-to-bop), WORK (the recording's folder), CODE_LABELS (pushflow-code-labels).
 """
@@ -24,6 +24,8 @@ import numpy as np
 TOOL = os.environ["TOOL"]
 WORK = os.environ["WORK"]
 CODE_LABELS = os.environ.get("CODE_LABELS", "")
+ROOT = os.path.abspath(os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", ".."))
+TRAINERS = os.path.join(ROOT, "tools", "train_perception")
 BAG = os.path.join(WORK, "dataset.bag")
 SIM = os.path.join(WORK, "dataset_sim")
 TOPICS = ["--image-topic", "/camera/image", "--camera-info-topic", "/camera/camera_info",
@@ -137,7 +139,7 @@ class ConvertedDataset(unittest.TestCase):
                     np.testing.assert_allclose(a[key], b[key], atol=2, err_msg=f"{key} {where}")
 
     @unittest.skipUnless(CODE_LABELS, "CODE_LABELS not set")
-    def test_the_code_labels_read_it(self):
+    def test_the_code_labels_and_the_trainers_read_it(self):
         labels = os.path.join(WORK, "dataset_bag_labels")
         shutil.rmtree(labels, ignore_errors=True)
         shutil.copytree(self.out, labels)
@@ -147,6 +149,16 @@ class ConvertedDataset(unittest.TestCase):
         code = cv2.imread(os.path.join(labels, first[0], first[1], "code", f"{first[2]}_000000.png"))
         self.assertIsNotNone(code)
         self.assertGreater((code[:, :, 0] > 0).sum(), 1000)  # B: the visible box
+        # Both trainers take it as they take a simulated dataset: a few iterations each, exported to ONNX.
+        models = os.path.join(WORK, "dataset_bag_models")
+        shutil.rmtree(models, ignore_errors=True)
+        tiny = ["--dataset", labels, "--out-dir", models, "--widths", "4,4,8,8", "--batch", "2", "--val-views", "4",
+                "--val-every", "2", "--iterations", "2", "--threads", "1"]
+        for trainer, name in (("train_zebrapose.py", "zp"), ("train_detector.py", "det")):
+            r = subprocess.run(["/usr/bin/python3", os.path.join(TRAINERS, trainer), *tiny, "--name", name],
+                               capture_output=True, text=True, timeout=600, cwd=ROOT)  # the assets' paths
+            self.assertEqual(r.returncode, 0, r.stderr[-2000:])
+            self.assertTrue(os.path.isfile(os.path.join(models, f"{name}.onnx")), trainer)
 
 
 class BadInput(unittest.TestCase):
