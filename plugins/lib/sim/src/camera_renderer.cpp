@@ -46,7 +46,7 @@ struct CameraRenderer::Impl {
   void draw(mjData* data, bool segmentation, const SceneAppearance* appearance = nullptr) {
     scene.flags[mjRND_SEGMENT] = segmentation;
     scene.flags[mjRND_IDCOLOR] = segmentation;
-    scene.flags[mjRND_SHADOW] = shadows && !segmentation;  // a shadow would darken the id colours
+    scene.flags[mjRND_SHADOW] = shadows && !segmentation;  // the unlit id colours need no shadow map
     mjv_updateScene(model, data, &option, nullptr, &camera, mjCAT_ALL, &scene);
     set_frustum_from_K();
     if (appearance) apply(*appearance);

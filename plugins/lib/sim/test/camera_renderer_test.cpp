@@ -596,7 +596,7 @@ TEST(Clutter, ShadowsDarkenTheFloorButNotTheMask) {
   shadows.shadows = true;
   const RenderedFrame shadowed = ClutteredWorld(shadows, 3).render(/*mask=*/true);
   const RenderedFrame plain = ClutteredWorld(ClutterConfig(), 3).render(/*mask=*/true);
-  // The mask is drawn without shadows: a shadow would darken the segmentation's id colours.
+  // Shadows leave the mask as it is (the segmentation pass is unlit, and draws no shadow map).
   for (uint64_t seed = 0; seed < 6; ++seed) {
     ClutterConfig no_shadows = preset("train");
     no_shadows.shadows = false;
