@@ -7,6 +7,7 @@
 #include "camera/pinhole_camera.h"
 #include "surface_codes/nearest_point_index.h"
 #include "roi/roi_geometry.h"
+#include "object_model/mesh_ray_caster.h"
 #include "object_model/triangle_mesh.h"
 
 #include <Eigen/Geometry>
@@ -36,11 +37,7 @@ class CodeMapRenderer {
   int class_of(const Eigen::Vector3f& p_O) const { return index_.size() ? index_.nearest(p_O) : -1; }
 
  private:
-  // Distance along the ray to the first triangle hit, or a negative value when the ray misses.
-  double first_hit(const Eigen::Vector3d& origin, const Eigen::Vector3d& direction) const;
-
-  TriangleMesh mesh_;
-  Eigen::Vector3d box_min_, box_max_;
+  object_model::MeshRayCaster rays_;
   NearestPointIndex index_;
 };
 
