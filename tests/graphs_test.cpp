@@ -118,6 +118,27 @@ TEST(Graphs, TheOtherVisionLoopsRunTheCnnToo) {
   }
 }
 
+// The region tracker's loop is push_vision with the tracker in place of codes + pnp: the nodes that read pnp's poses
+// read the tracker's, and everything else (the RoI kept for scoring, the estimator, MPPI, the world) is push_vision's.
+TEST(Graphs, TheRegionTrackerLoopSwapsTheCnnAndPnpForTheTracker) {
+  const GraphFile vision = load("push_vision.pbtxt");
+  const GraphFile tracker = load("push_vision_region_tracker.pbtxt");
+  const auto nodes = nodes_by_name(tracker);
+  EXPECT_EQ(nodes.at("tracker").plugin(), "region_tracker");
+  EXPECT_EQ(nodes.count("codes") + nodes.count("pnp"), 0u);
+  EXPECT_EQ(differing_nodes(vision, tracker),
+            (std::set<std::string>{"codes", "pnp", "tracker", "switch", "vision_error", "accuracy"}));
+  for (const char* name : {"switch", "vision_error", "accuracy"}) {
+    graph::Node a = nodes_by_name(vision).at(name), b = nodes.at(name);
+    for (graph::Node* n : {&a, &b})
+      for (auto& input : *n->mutable_input())
+        if (input.from().rfind("pnp.", 0) == 0 || input.from().rfind("tracker.", 0) == 0) input.set_from("pose");
+    EXPECT_TRUE(google::protobuf::util::MessageDifferencer::Equals(a, b)) << name << " differs beyond its pose source";
+  }
+  EXPECT_EQ(nodes.at("tracker").input(1).from(), "predictor.object_pose");
+  EXPECT_TRUE(google::protobuf::util::MessageDifferencer::Equals(vision.graph.executor(), tracker.graph.executor()));
+}
+
 // Where an input of a node comes from ("node.port"), or empty when it is not wired.
 std::string input_from(const graph::Node& node, const std::string& port) {
   for (const auto& input : node.input())

@@ -52,6 +52,9 @@ Status RegionTrackerOptions::validate() const {
   for (double rate : {learning_rate_foreground, learning_rate_background}) {
     if (!(rate >= 0 && rate <= 1)) return Status::Error("learning rates must be 0 to 1");
   }
+  if (!(min_learning_confidence >= 0 && min_learning_confidence <= 1)) {
+    return Status::Error("min_learning_confidence must be 0 to 1");
+  }
   if (!(step_amplitude > 0 && step_amplitude < 0.5)) return Status::Error("step_amplitude must be in (0, 0.5)");
   if (!(step_slope > 0) || !std::isfinite(step_slope)) return Status::Error("step_slope must be positive");
   if (!(min_variance_segments > 0) || !std::isfinite(min_variance_segments)) {
@@ -238,7 +241,9 @@ Status RegionTracker::track(const cv::Mat& rgb, const camera::PinholeCamera& cam
   result->T_C_O = T;
   result->lines = static_cast<int>(lines_.size());
   result->confidence = separation(rgb);
-  learn(rgb, options_.learning_rate_foreground, options_.learning_rate_background);
+  if (result->confidence >= options_.min_learning_confidence) {
+    learn(rgb, options_.learning_rate_foreground, options_.learning_rate_background);
+  }
   return Status::Ok();
 }
 

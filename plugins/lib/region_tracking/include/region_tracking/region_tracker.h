@@ -11,7 +11,8 @@
 // measurement of how far the contour must move along the line. A Gauss-Newton step with Tikhonov regularisation
 // moves the pose (a twist in the camera frame) to match every line at once, weighted by the inverse variances; the
 // scale goes coarse to fine (5, 3, 2, 1 pixels per segment by default), two steps each. After the last step the
-// histograms learn from the frame at the new pose (learning rates, as SRT3D's online update).
+// histograms learn from the frame at the new pose (learning rates, as SRT3D's online update), unless its
+// confidence is below min_learning_confidence.
 //
 // The confidence in [0, 1] is how well the histograms known before this frame separate object from surroundings
 // along the final lines: the mean, over lines, of the object probability inside the contour times the background
@@ -40,6 +41,8 @@ struct RegionTrackerOptions {
   int histogram_bits = 4;                  // bits per colour channel: 2^(3 bits) bins per histogram
   double learning_rate_foreground = 0.2;   // share of a frame's colours in the histograms after it
   double learning_rate_background = 0.2;
+  double min_learning_confidence = 0.5;    // a frame teaches the histograms only at this confidence or more: one
+                                           // off the object would teach them its surroundings
   double step_amplitude = 0.43;            // smoothed step h_f(x) = 1/2 - amplitude * tanh(x / (2 slope)),
   double step_slope = 0.5;                 //   x in segments outward from the contour
   double min_variance_segments = 0.25;     // floor of a line's variance, segments^2
