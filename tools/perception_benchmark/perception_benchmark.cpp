@@ -6,6 +6,8 @@
 //   pose_to_bbox   frame chain, projection, square, pad, crop and resize to the RoI (the prediction-based RoI)
 //   zebrapose      the code network's forward pass on that RoI and the decoding into 2D-3D pairs
 //   pnp            RANSAC (P3P + LM) on zebrapose's pairs, 150 and 25 hypotheses
+//   region_tracker the region tracker on the whole frame, seeded 5 mm and 1 degree off the truth (in place of
+//                  zebrapose + pnp)
 //   cnn_detector   the full-frame detector: letterbox, forward, decode, square, pad, crop (the RoI it replaces)
 //
 // and the ratio cnn_detector / pose_to_bbox. Usage (--help prints it):
@@ -46,8 +48,8 @@ constexpr char kUsage[] =
     "\n"
     "Per-call medians of each perception plugin's process(), one thread, one simulated 640 x 360 frame (a push's\n"
     "start, RoI from the true pose): pose_to_bbox (projection + crop), zebrapose (forward + decode on the RoI), pnp\n"
-    "(RANSAC 150 and 25 hypotheses on zebrapose's pairs), cnn_detector (full-frame forward + decode + crop), and\n"
-    "cnn_detector / pose_to_bbox.\n"
+    "(RANSAC 150 and 25 hypotheses on zebrapose's pairs), region_tracker (the whole frame, seeded 5 mm off the\n"
+    "truth), cnn_detector (full-frame forward + decode + crop), and cnn_detector / pose_to_bbox.\n"
     "\n"
     "  --zebrapose CARD   code network card (default: the node's, plugins/loop/zebrapose/assets/zebrapose_small.model.pbtxt)\n"
     "  --detector CARD    detector card (default: the node's, plugins/loop/cnn_detector/assets/cnn_detector.model.pbtxt)\n"
@@ -221,6 +223,27 @@ int main(int argc, char** argv) {
     run.result = result;
   }
 
+  // The region tracker on the whole frame, seeded as in the loop by a prediction a little off the truth (5 mm,
+  // 1 degree); every call is seeded anew, so each one runs the whole coarse-to-fine schedule.
+  Stage tracker;
+  if (fail(tracker.open(loader, "region_tracker", {}), "open")) return 1;
+  Eigen::Isometry3d seed = world->T_W_O();
+  seed.translation() += Eigen::Vector3d(0.003, -0.004, 0.0);
+  seed.linear() = seed.linear() * Eigen::AngleAxisd(M_PI / 180, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  tracker.ctx->set_stamp_ns(kStamp);
+  tracker.ctx->set_input("image", frame, kStamp);
+  tracker.ctx->set_input("seed", pose_to_msg(seed, kStamp, frames::kWorld, frames::kObject), kStamp);
+  testing::Timing tracking;
+  if (!tracker.time(std::max(200, 10 * iterations), &tracking)) return 1;
+  std::string tracked = "no pose";
+  if (const msg::Pose* pose = tracker.ctx->last_output<msg::Pose>("object_pose_camera")) {
+    const Eigen::Vector3d dt = pose_from_msg(*pose).translation() - T_C_O.translation();
+    char text[96];
+    std::snprintf(text, sizeof text, "seed 5.0 mm off -> %.1f mm, confidence %.2f", 1000 * dt.norm(),
+                  tracker.ctx->last_output<msg::Scalar>("confidence")->value());
+    tracked = text;
+  }
+
   detector.ctx->set_stamp_ns(kStamp);
   detector.ctx->set_input("image", frame, kStamp);
   testing::Timing detecting;
@@ -245,6 +268,7 @@ int main(int argc, char** argv) {
   for (const PnpRun& run : pnp_runs) {
     row("pnp (RANSAC " + std::to_string(run.hypotheses) + " hypotheses + LM)", run.timing, run.result);
   }
+  row("region_tracker (contour lines, 4 scales x 2 steps, full frame)", tracking, tracked);
   char detected[96];
   std::snprintf(detected, sizeof detected, "score %.2f", score);
   row("cnn_detector (full-frame forward + decode + crop)", detecting, detected);

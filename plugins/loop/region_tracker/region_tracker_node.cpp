@@ -16,6 +16,13 @@ RegionTrackerNode::RegionTrackerNode() {
       "seed", "the pose to start from: predicted T_W_O (frame_id \"W\") or T_C_O (\"C\"); a new packet seeds the "
               "frame, else the node's last pose does",
       InputWiring::latest_before().optional());
+  reseed_ = declare_input<msg::Pose>(
+      "reseed", "an absolute pose from another estimator (CNN + PnP) that, when new, seeds the frame instead: T_C_O "
+                "(\"C\") or T_W_O (\"W\")",
+      InputWiring::latest_before().optional());
+  sequence_ = declare_input<msg::Scalar>(
+      "sequence", "a sequence id (BOP's scene_id): when its value changes, colours and last pose are forgotten",
+      InputWiring::latest_before().optional());
   object_pose_camera_ = declare_output<msg::Pose>("object_pose_camera", "T_C_O");
   object_pose_ = declare_output<msg::Pose>("object_pose", "T_W_O = T_W_C T_C_O; only for frames that carry T_W_C");
   confidence_ = declare_output<msg::Scalar>(
@@ -41,7 +48,9 @@ RegionTrackerNode::RegionTrackerNode() {
 }
 
 Status RegionTrackerNode::open(Context& ctx) {
-  frames_ = poses_ = without_seed_ = low_confidence_ = no_pose_ = by_prediction_ = by_last_pose_ = 0;
+  frames_ = poses_ = without_seed_ = low_confidence_ = no_pose_ = by_prediction_ = by_reseed_ = by_last_pose_ = 0;
+  sequences_ = 0;
+  sequence_id_ = std::nan("");
   confidence_sum_ = 0;
   have_last_ = false;
   std::string model_path, mesh_path, mesh_sha256;
@@ -64,25 +73,35 @@ Status RegionTrackerNode::open(Context& ctx) {
   return Status::Ok();
 }
 
+bool RegionTrackerNode::new_pose(ProcessContext& ctx, InputPort<msg::Pose> port, const char* name,
+                                 const Eigen::Isometry3d* T_W_C, Eigen::Isometry3d* T_C_O) {
+  const msg::Pose* pose = ctx.input(port);
+  if (!pose || !ctx.is_new(port)) return false;
+  Eigen::Isometry3d T;
+  const std::string& frame = pose->header().frame_id();
+  if (const Status s = pose_from_msg(*pose, name, &T); !s.ok()) {
+    ctx.log().warn("{} at t={} ns ignored: {}", name, pose->header().stamp_ns(), s.message());
+  } else if (frame == frames::kCamera) {
+    *T_C_O = T;
+    return true;
+  } else if (frame == frames::kWorld && T_W_C) {
+    *T_C_O = T_W_C->inverse() * T;
+    return true;
+  } else {
+    ctx.log().warn("{} at t={} ns ignored: frame_id '{}' {}", name, pose->header().stamp_ns(), frame,
+                   frame == frames::kWorld ? "needs the frame's T_W_C, which it lacks" : "is neither \"W\" nor \"C\"");
+  }
+  return false;
+}
+
 bool RegionTrackerNode::seed_for(ProcessContext& ctx, const Eigen::Isometry3d* T_W_C, Eigen::Isometry3d* T_C_O) {
-  if (const msg::Pose* seed = ctx.input(seed_); seed && ctx.is_new(seed_)) {
-    Eigen::Isometry3d T;
-    if (const Status s = pose_from_msg(*seed, "seed", &T); !s.ok()) {
-      ctx.log().warn("seed at t={} ns ignored: {}", seed->header().stamp_ns(), s.message());
-    } else if (seed->header().frame_id() == frames::kCamera) {
-      *T_C_O = T;
-      ++by_prediction_;
-      return true;
-    } else if (seed->header().frame_id() == frames::kWorld && T_W_C) {
-      *T_C_O = T_W_C->inverse() * T;
-      ++by_prediction_;
-      return true;
-    } else {
-      ctx.log().warn("seed at t={} ns ignored: frame_id '{}' {}", seed->header().stamp_ns(),
-                     seed->header().frame_id(),
-                     seed->header().frame_id() == frames::kWorld ? "needs the frame's T_W_C, which it lacks"
-                                                                  : "is neither \"W\" nor \"C\"");
-    }
+  if (new_pose(ctx, reseed_, "reseed", T_W_C, T_C_O)) {
+    ++by_reseed_;
+    return true;
+  }
+  if (new_pose(ctx, seed_, "seed", T_W_C, T_C_O)) {
+    ++by_prediction_;
+    return true;
   }
   if (!have_last_) return false;
   *T_C_O = (last_in_world_ && T_W_C) ? T_W_C->inverse() * last_T_W_O_ : last_T_C_O_;
@@ -93,6 +112,12 @@ bool RegionTrackerNode::seed_for(ProcessContext& ctx, const Eigen::Isometry3d* T
 Status RegionTrackerNode::process(ProcessContext& ctx) {
   const ImageFrame& frame = *ctx.input(image_);
   ++frames_;
+  if (const msg::Scalar* sequence = ctx.input(sequence_); sequence && sequence->value() != sequence_id_) {
+    sequence_id_ = sequence->value();
+    ++sequences_;
+    tracker_->reset();
+    have_last_ = false;
+  }
   camera::PinholeCamera k;
   PF_RETURN_IF_ERROR(camera::camera_from_msg(frame.camera, &k).prepend(
       "frame at t=" + std::to_string(ctx.stamp_ns()) + " ns carries no usable camera: "));
@@ -121,20 +146,19 @@ Status RegionTrackerNode::process(ProcessContext& ctx) {
   msg::Scalar confidence;
   confidence.set_value(result.confidence);
   ctx.emit(confidence_, std::move(confidence));
-  if (result.confidence < options_.min_confidence) {
-    ++low_confidence_;
-    have_last_ = false;
-    return Status::Ok();
-  }
-  ++poses_;
+  // The result seeds the next frame even when it is not confident enough to go out: a box the histograms describe
+  // badly for a few frames (the bumper across its contour, a shadow) is tracked on and comes back by itself.
   have_last_ = true;
   last_T_C_O_ = result.T_C_O;
   last_in_world_ = have_world;
-  ctx.emit(object_pose_camera_, pose_to_msg(result.T_C_O, ctx.stamp_ns(), frames::kCamera, frames::kObject));
-  if (have_world) {
-    last_T_W_O_ = T_W_C * result.T_C_O;
-    ctx.emit(object_pose_, pose_to_msg(last_T_W_O_, ctx.stamp_ns(), frames::kWorld, frames::kObject));
+  if (have_world) last_T_W_O_ = T_W_C * result.T_C_O;
+  if (result.confidence < options_.min_confidence) {
+    ++low_confidence_;
+    return Status::Ok();
   }
+  ++poses_;
+  ctx.emit(object_pose_camera_, pose_to_msg(result.T_C_O, ctx.stamp_ns(), frames::kCamera, frames::kObject));
+  if (have_world) ctx.emit(object_pose_, pose_to_msg(last_T_W_O_, ctx.stamp_ns(), frames::kWorld, frames::kObject));
   return Status::Ok();
 }
 
@@ -145,7 +169,9 @@ Status RegionTrackerNode::close(Context& ctx) {
   ctx.record_metric("low_confidence", static_cast<double>(low_confidence_));
   ctx.record_metric("no_pose", static_cast<double>(no_pose_));
   ctx.record_metric("seeded_by_prediction", static_cast<double>(by_prediction_));
+  ctx.record_metric("seeded_by_reseed", static_cast<double>(by_reseed_));
   ctx.record_metric("seeded_by_last_pose", static_cast<double>(by_last_pose_));
+  ctx.record_metric("sequences", static_cast<double>(sequences_));
   const int64_t tracked = poses_ + low_confidence_;
   if (tracked > 0) ctx.record_metric("confidence_mean", confidence_sum_ / static_cast<double>(tracked));
   return Status::Ok();

@@ -86,6 +86,34 @@ TEST(RegionTrackerNode, TracksFromThePredictionThenFromItsLastPose) {
   EXPECT_EQ(ctx.metrics().at("poses"), 3);
 }
 
+TEST(RegionTrackerNode, AReseedWinsAndANewSequenceStartsAfresh) {
+  RegionTrackerNode node;
+  FakeProcessContext ctx(node, "tracker");
+  ASSERT_TRUE(node.open(ctx).ok());
+  ctx.set_stamp_ns(kStamp);
+  ctx.set_input("image", frame().image, kStamp);
+  msg::Scalar scene;
+  scene.set_value(1);
+  ctx.set_input("sequence", scene, kStamp);
+  Eigen::Isometry3d off = frame().T_W_O;
+  off.translation().y() += 0.3;  // a prediction off the box: the reseed must win over it
+  ctx.set_input("seed", pose_to_msg(off, kStamp, frames::kWorld, frames::kObject), kStamp);
+  ctx.set_input("reseed", pose_to_msg(frame().T_C_O, kStamp, frames::kCamera, frames::kObject), kStamp);
+  ASSERT_TRUE(ctx.fire(node).ok());
+  ASSERT_NE(ctx.last_output<msg::Pose>("object_pose_camera"), nullptr);
+  EXPECT_LT(distance_m(*ctx.last_output<msg::Pose>("object_pose_camera"), frame().T_C_O), 0.005);
+  ASSERT_TRUE(ctx.fire(node).ok());  // the same scene: seeded by the last pose
+  scene.set_value(2);
+  ctx.set_input("sequence", scene, kStamp);
+  ASSERT_TRUE(ctx.fire(node).ok());  // a new scene: nothing to start from
+  ASSERT_TRUE(node.close(ctx).ok());
+  EXPECT_EQ(ctx.metrics().at("seeded_by_reseed"), 1);
+  EXPECT_EQ(ctx.metrics().at("seeded_by_prediction"), 0);
+  EXPECT_EQ(ctx.metrics().at("seeded_by_last_pose"), 1);
+  EXPECT_EQ(ctx.metrics().at("sequences"), 2);
+  EXPECT_EQ(ctx.metrics().at("frames_without_seed"), 1);
+}
+
 TEST(RegionTrackerNode, GivesNoPoseWithoutASeedOrForABadOne) {
   RegionTrackerNode node;
   FakeProcessContext ctx(node, "tracker");

@@ -1,0 +1,1 @@
+pushflow_add_plugin(NAME pose_perturb NODE_SOURCES pose_perturb_node.cpp TEST pose_perturb_test.cpp)
