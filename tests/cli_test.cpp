@@ -380,6 +380,38 @@ TEST(Integration, ShippedZebraposeModelMeetsItsAccuracyFloor) {
   EXPECT_GT(metric(m, "accuracy.auc_add_thesis"), kZebraposeFloorAuc);
 }
 
+// The region tracker in place of the CNN and PnP, and beside them (the CNN at 5 Hz re-seeding it): both push the
+// box to the goal with poses of every frame, within a few millimetres.
+TEST(Integration, VisionLoopsWithTheRegionTrackerReachTheGoal) {
+  for (const char* graph : {"push_vision_region_tracker.pbtxt", "push_vision_hybrid.pbtxt"}) {
+    auto m = run_and_read_metrics(graph);
+    EXPECT_EQ(metric(m, "world.success"), 1.0) << graph;
+    EXPECT_GT(metric(m, "tracker.poses"), 100.0) << graph;
+    EXPECT_LT(metric(m, "accuracy.add_mm"), 10.0) << graph;
+    EXPECT_GT(metric(m, "tracker.confidence_mean"), 0.7) << graph;
+  }
+  auto hybrid = run_and_read_metrics("push_vision_hybrid.pbtxt");
+  EXPECT_GT(metric(hybrid, "tracker.seeded_by_reseed"), 10.0);
+  EXPECT_LT(metric(hybrid, "pnp.frames"), 0.5 * metric(hybrid, "tracker.frames"));  // the CNN on a third of them
+}
+
+// The tracker's offline runner on a small test set: one pose per image from a perturbed ground truth, each image a
+// sequence of its own.
+TEST(Integration, RegionTrackerRunnerScoresEveryImage) {
+  const std::string dataset = temp_path("tracker_dataset");
+  std::filesystem::remove_all(dataset);
+  const Result made = pushflow("run " + std::string(PUSHFLOW_SOURCE_DIR) + "/graphs/make_dataset.pbtxt --quiet "
+                               "--set executor.seed=9002 --set bop.num_images=60 --set bop.output_dir=" + dataset +
+                               " --set driver.step_log=" + dataset + "/step_log.csv");
+  ASSERT_EQ(made.exit_code, 0) << made.output;
+  auto m = run_and_read_metrics("eval_bop_region_tracker.pbtxt --set player.dataset_dir=" + dataset +
+                                " --set accuracy.results_csv=" + dataset + "/results.csv");
+  EXPECT_EQ(metric(m, "tracker.sequences"), metric(m, "tracker.frames"));
+  EXPECT_GE(metric(m, "accuracy.estimates"), 0.9 * metric(m, "tracker.frames"));
+  EXPECT_LT(metric(m, "accuracy.add_mm"), 10.0);
+  EXPECT_GT(metric(m, "seed.translation_error_mean_m"), 0.003);  // the seeds were perturbed
+}
+
 TEST(Integration, VisionLoopWithRenderCodesReachesTheGoal) {
   auto m = run_and_read_metrics("push_vision_ablation_gt_codes.pbtxt");
   EXPECT_EQ(metric(m, "world.success"), 1.0);

@@ -1,12 +1,13 @@
 #!/usr/bin/env python3
 """Tables the pushing trials of `pushflow run GRAPH --trials N --trials-json FILE` runs, one row per goal.
 
-    tools/eval/summarize_trials.py FILE.json [FILE.json ...] [--failures]
+    tools/eval/summarize_trials.py FILE.json [FILE.json ...] [--failures] [--pool]
 
 A row gives the graph, the goal, the seeds, the success rate with its 95% Wilson interval (so two rows can be told
 apart or not), how the failures ended (contact lost, timeout, other) and how many contacts were lost inside the
 success radius, read from each trial's end text, then the mean final box-to-goal distance. --failures lists every
-failed trial: its seed, the box's final distance and how it ended. A goal without trials (an interrupted run) gets
+failed trial: its seed, the box's final distance and how it ended. --pool makes one row of the files of one graph
+and goal (a run split into halves on two cores: seeds 4242.. and 4342..). A goal without trials (an interrupted run) gets
 a row of dashes. Exit code 1 when a file cannot be read or is not a --trials-json file (no 'combinations' list, a
 trial without a seed, a world.success or final distance that is not a number), naming the file and the trial.
 """
@@ -75,10 +76,22 @@ def read_combinations(path):
     return run.get("graph", path), run["combinations"]
 
 
+def pooled(runs):
+    """The runs of one graph as one: the trials of each sweep combination together, in the files' order."""
+    by_graph = {}
+    for graph, combinations in runs:
+        sweeps = by_graph.setdefault(graph, {})
+        for combo in combinations:
+            sweeps.setdefault(str(combo.get("sweep", "")), []).extend(combo["trials"])
+    return [(graph, [{"sweep": sweep, "trials": trials} for sweep, trials in sweeps.items()])
+            for graph, sweeps in by_graph.items()]
+
+
 def main():
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("files", nargs="+", help="--trials-json files of pushflow run")
     parser.add_argument("--failures", action="store_true", help="list every failed trial")
+    parser.add_argument("--pool", action="store_true", help="one row per graph and goal over all the files")
     args = parser.parse_args()
     runs = []
     for path in args.files:
@@ -87,6 +100,8 @@ def main():
         except (OSError, ValueError) as e:  # BadTrials and json's errors are ValueErrors
             print(f"summarize_trials: {path}: {e}", file=sys.stderr)
             return 1
+    if args.pool:
+        runs = pooled(runs)
     print("| graph | goal | seeds | trials | success | 95% interval | contact lost | timeout | other "
           "| lost inside the radius | mean final distance |")
     print("|---|---|---|---|---|---|---|---|---|---|---|")

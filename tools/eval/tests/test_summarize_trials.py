@@ -38,6 +38,24 @@ class SummarizeTrials(unittest.TestCase):
         self.assertIn("| `push_vision.pbtxt` | (5, 0) | 1..3 | 3 | 66.7% |", out)
         self.assertIn("(5, 0) seed 3: 1.500 m", out)
 
+    def test_pool_makes_one_row_of_the_halves_of_a_run(self):
+        paths = []
+        for combos in ([("world.goal=5,0", [trial(1, 1), trial(2, 0, 1.4)])],
+                       [("world.goal=5,0", [trial(3, 1), trial(4, 1)])]):
+            with tempfile.NamedTemporaryFile("w", suffix=".json", delete=False) as f:
+                json.dump(trials_file(*combos), f)
+            paths.append(f.name)
+        try:
+            p = subprocess.run([sys.executable, SCRIPT, *paths, "--pool"], capture_output=True, text=True, timeout=60)
+            self.assertEqual(p.returncode, 0, p.stderr)
+            self.assertIn("| `push_vision.pbtxt` | (5, 0) | 1..4 | 4 | 75.0% |", p.stdout)
+            self.assertEqual(p.stdout.count("| (5, 0) |"), 1)
+            unpooled = subprocess.run([sys.executable, SCRIPT, *paths], capture_output=True, text=True, timeout=60)
+            self.assertEqual(unpooled.stdout.count("| (5, 0) |"), 2)
+        finally:
+            for path in paths:
+                os.unlink(path)
+
     def test_a_goal_without_trials_is_a_row_of_dashes(self):
         rc, out, err = run_file(trials_file(("world.goal=5,0", [trial(1, 1)]), ("world.goal=4,2", [])))
         self.assertEqual(rc, 0, err)
