@@ -364,15 +364,24 @@ TEST(Integration, VisionLoopWithTheCnnReachesTheGoal) {
   EXPECT_GT(metric(m, "accuracy.roi_miou"), 0.5);
 }
 
+// A small BOP dataset of `images` simulated frames (graphs/make_dataset.pbtxt, seed `seed`) in a fresh temporary
+// folder `name`; false (with the run's output as a failure) when the run fails.
+bool make_dataset(const std::string& name, int seed, int images, std::string* dataset) {
+  *dataset = temp_path(name);
+  std::filesystem::remove_all(*dataset);
+  const Result made = pushflow("run " + std::string(PUSHFLOW_SOURCE_DIR) + "/graphs/make_dataset.pbtxt --quiet " +
+                               "--set executor.seed=" + std::to_string(seed) + " --set bop.num_images=" +
+                               std::to_string(images) + " --set bop.output_dir=" + *dataset +
+                               " --set driver.step_log=" + *dataset + "/step_log.csv");
+  EXPECT_EQ(made.exit_code, 0) << made.output;
+  return made.exit_code == 0;
+}
+
 // The shipped model on a small test set it never saw (another seed than the training data's): the accuracy floor
 // stated in plugins/loop/zebrapose/README.md, RoI from the ground-truth box, 150 PnP iterations.
 TEST(Integration, ShippedZebraposeModelMeetsItsAccuracyFloor) {
-  const std::string dataset = temp_path("floor_dataset");
-  std::filesystem::remove_all(dataset);
-  const Result made = pushflow("run " + std::string(PUSHFLOW_SOURCE_DIR) + "/graphs/make_dataset.pbtxt --quiet "
-                               "--set executor.seed=9001 --set bop.num_images=100 --set bop.output_dir=" + dataset +
-                               " --set driver.step_log=" + dataset + "/step_log.csv");
-  ASSERT_EQ(made.exit_code, 0) << made.output;
+  std::string dataset;
+  ASSERT_TRUE(make_dataset("floor_dataset", 9001, 100, &dataset));
   auto m = run_and_read_metrics("eval_bop_zebrapose.pbtxt --set player.dataset_dir=" + dataset +
                                 " --set accuracy.results_csv=" + dataset + "/results.csv");
   EXPECT_GE(metric(m, "accuracy.estimates"), 15.0);
@@ -398,12 +407,8 @@ TEST(Integration, VisionLoopsWithTheRegionTrackerReachTheGoal) {
 // The tracker's offline runner on a small test set: one pose per image from a perturbed ground truth, each image a
 // sequence of its own.
 TEST(Integration, RegionTrackerRunnerScoresEveryImage) {
-  const std::string dataset = temp_path("tracker_dataset");
-  std::filesystem::remove_all(dataset);
-  const Result made = pushflow("run " + std::string(PUSHFLOW_SOURCE_DIR) + "/graphs/make_dataset.pbtxt --quiet "
-                               "--set executor.seed=9002 --set bop.num_images=60 --set bop.output_dir=" + dataset +
-                               " --set driver.step_log=" + dataset + "/step_log.csv");
-  ASSERT_EQ(made.exit_code, 0) << made.output;
+  std::string dataset;
+  ASSERT_TRUE(make_dataset("tracker_dataset", 9002, 60, &dataset));
   auto m = run_and_read_metrics("eval_bop_region_tracker.pbtxt --set player.dataset_dir=" + dataset +
                                 " --set accuracy.results_csv=" + dataset + "/results.csv");
   EXPECT_EQ(metric(m, "tracker.sequences"), metric(m, "tracker.frames"));

@@ -146,16 +146,16 @@ Status RegionTrackerNode::process(ProcessContext& ctx) {
   msg::Scalar confidence;
   confidence.set_value(result.confidence);
   ctx.emit(confidence_, std::move(confidence));
-  // The result seeds the next frame even when it is not confident enough to go out: a box the histograms describe
-  // badly for a few frames (the bumper across its contour, a shadow) is tracked on and comes back by itself.
-  have_last_ = true;
-  last_T_C_O_ = result.T_C_O;
-  last_in_world_ = have_world;
-  if (have_world) last_T_W_O_ = T_W_C * result.T_C_O;
+  // A frame below the bound gives no pose and leaves the last confident pose as the fallback seed: after a black
+  // or smeared frame, whose result is anywhere, the next frame starts where the box was last seen.
   if (result.confidence < options_.min_confidence) {
     ++low_confidence_;
     return Status::Ok();
   }
+  have_last_ = true;
+  last_T_C_O_ = result.T_C_O;
+  last_in_world_ = have_world;
+  if (have_world) last_T_W_O_ = T_W_C * result.T_C_O;
   ++poses_;
   ctx.emit(object_pose_camera_, pose_to_msg(result.T_C_O, ctx.stamp_ns(), frames::kCamera, frames::kObject));
   if (have_world) ctx.emit(object_pose_, pose_to_msg(last_T_W_O_, ctx.stamp_ns(), frames::kWorld, frames::kObject));

@@ -13,8 +13,8 @@
 // node's last pose (T_W_O moved into the frame's camera when the frames carry T_W_C; in a push the box rides on the
 // bumper, so it barely moves in the camera). Without any, the frame is skipped. A change of `sequence`'s value (a
 // BOP scene id) starts afresh: colours and last pose forgotten. A frame whose confidence is below min_confidence
-// gives no pose, but its result still seeds the next frame
-// (unless a new seed comes). A frame the tracker cannot track (the contour off the
+// gives no pose, and the last confident pose stays the
+// fallback seed (a black frame's result is anywhere). A frame the tracker cannot track (the contour off the
 // image, a seed behind the camera) gives no pose either; that is data, logged and counted, not a node error. A frame
 // without usable intrinsics is an error.
 //

@@ -114,6 +114,29 @@ TEST(RegionTrackerNode, AReseedWinsAndANewSequenceStartsAfresh) {
   EXPECT_EQ(ctx.metrics().at("frames_without_seed"), 1);
 }
 
+// A frame whose seed is off the box gives no pose, and the frame after it starts from the last confident pose, not
+// from wherever that frame's tracking ended.
+TEST(RegionTrackerNode, AfterALowConfidenceFrameTheLastConfidentPoseSeeds) {
+  RegionTrackerNode node;
+  FakeProcessContext ctx(node, "tracker");
+  ASSERT_TRUE(node.open(ctx).ok());
+  ctx.set_stamp_ns(kStamp);
+  ctx.set_input("image", frame().image, kStamp);
+  ctx.set_input("seed", pose_to_msg(frame().T_C_O, kStamp, frames::kCamera, frames::kObject), kStamp);
+  ASSERT_TRUE(ctx.fire(node).ok());
+  Eigen::Isometry3d aside = frame().T_C_O;
+  aside.translation().x() += 0.4;  // on the bare floor, out of the lines' reach
+  ctx.set_input("seed", pose_to_msg(aside, kStamp + 1, frames::kCamera, frames::kObject), kStamp + 1);
+  ASSERT_TRUE(ctx.fire(node).ok());
+  ASSERT_TRUE(ctx.fire(node).ok());  // no new seed
+  const auto poses = ctx.outputs<msg::Pose>("object_pose_camera");
+  ASSERT_EQ(poses.size(), 2u);
+  EXPECT_LT(distance_m(*poses.back().second, frame().T_C_O), 0.005);
+  ASSERT_TRUE(node.close(ctx).ok());
+  EXPECT_EQ(ctx.metrics().at("low_confidence"), 1);
+  EXPECT_EQ(ctx.metrics().at("seeded_by_last_pose"), 1);
+}
+
 TEST(RegionTrackerNode, GivesNoPoseWithoutASeedOrForABadOne) {
   RegionTrackerNode node;
   FakeProcessContext ctx(node, "tracker");
