@@ -278,6 +278,11 @@ Status ContourModel::load(const std::string& path, ContourModel* model) {
       for (int a = 0; a < 3 && ok; ++a) ok = get(in, &p.n_O[a]);
     }
     if (!ok) return Status::Error(path + ": view " + std::to_string(v) + ": truncated");
+    for (const ContourPoint& p : view.points) {
+      if (!p.p_O.allFinite() || !p.n_O.allFinite()) {
+        return Status::Error(path + ": view " + std::to_string(v) + ": a point or normal is not finite");
+      }
+    }
     if (!view.direction_O.allFinite() || std::abs(view.direction_O.norm() - 1.0f) > 1e-3f) {
       return Status::Error(path + ": view " + std::to_string(v) + ": its direction is not a unit vector");
     }

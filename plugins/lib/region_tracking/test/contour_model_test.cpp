@@ -138,7 +138,19 @@ TEST(ContourModel, RoundTripsThroughItsFile) {
     EXPECT_EQ(loaded.views()[v].points.back().n_O, model.views()[v].points.back().n_O);
   }
 
-  // A truncated file and one of another kind are refused, naming the file.
+  // A point that is not a number, a truncated file and one of another kind are refused, naming the file.
+  {
+    std::fstream f(path, std::ios::in | std::ios::out | std::ios::binary);
+    // The first point of view 0: after the header (magic 8, options 20, centre 24, SHA 64, view count 4 bytes) and
+    // the view's direction (12) and point count (4).
+    f.seekp(8 + 20 + 24 + 64 + 4 + 12 + 4);
+    const float nan = std::nanf("");
+    f.write(reinterpret_cast<const char*>(&nan), sizeof nan);
+  }
+  Status not_finite = ContourModel::load(path, &loaded);
+  EXPECT_NE(not_finite.message().find("view 0: a point or normal is not finite"), std::string::npos)
+      << not_finite.message();
+  ASSERT_TRUE(model.save(path).ok());
   const auto size = std::filesystem::file_size(path);
   std::filesystem::resize_file(path, size - 10);
   Status status = ContourModel::load(path, &loaded);
