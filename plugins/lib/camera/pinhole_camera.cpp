@@ -1,5 +1,7 @@
 #include "camera/pinhole_camera.h"
 
+#include <pushflow/pose_conversions.h>
+
 #include <cmath>
 
 namespace pushflow::camera {
@@ -14,6 +16,26 @@ Status camera_from_msg(const msg::CameraInfo& info, PinholeCamera* camera) {
   camera->cy = info.cy();
   camera->width = static_cast<int>(info.width());
   camera->height = static_cast<int>(info.height());
+  return Status::Ok();
+}
+
+}  // namespace pushflow::camera
+
+namespace pushflow::camera {
+
+Status object_pose_in_camera(const msg::Pose& pose, const std::string& what, const Eigen::Isometry3d* T_W_C,
+                             Eigen::Isometry3d* T_C_O) {
+  Eigen::Isometry3d T;
+  PF_RETURN_IF_ERROR(pose_from_msg(pose, what, &T));
+  const std::string& frame = pose.header().frame_id();
+  if (frame == frames::kCamera) {
+    *T_C_O = T;
+    return Status::Ok();
+  }
+  PF_CHECK(frame == frames::kWorld) << "its frame_id is '" << frame << "': " << what << " is T_C_O (\""
+                                    << frames::kCamera << "\") or T_W_O (\"" << frames::kWorld << "\")";
+  PF_CHECK(T_W_C) << what << " is in the world frame but the frame has no camera pose T_W_C to move it to the camera";
+  *T_C_O = T_W_C->inverse() * T;
   return Status::Ok();
 }
 

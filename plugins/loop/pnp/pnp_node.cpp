@@ -53,31 +53,6 @@ Status PnpNode::open(Context& ctx) {
   return Status::Ok();
 }
 
-bool PnpNode::initial_guess_in_camera(const msg::Pose& guess, const Eigen::Isometry3d* T_W_C,
-                                      Eigen::Isometry3d* T_C_O, std::string* error) const {
-  Eigen::Isometry3d T;
-  if (const Status status = pose_from_msg(guess, "initial_guess", &T); !status.ok()) {
-    *error = status.message();
-    return false;
-  }
-  const std::string& frame = guess.header().frame_id();
-  if (frame == frames::kCamera) {
-    *T_C_O = T;
-    return true;
-  }
-  if (frame != frames::kWorld) {
-    *error = "its frame_id is '" + frame + "': an initial guess is T_C_O (\"" + frames::kCamera + "\") or T_W_O (\"" +
-             frames::kWorld + "\")";
-    return false;
-  }
-  if (!T_W_C) {
-    *error = "the initial guess is in the world frame but the frame has no camera pose T_W_C to move it to the camera";
-    return false;
-  }
-  *T_C_O = T_W_C->inverse() * T;
-  return true;
-}
-
 void PnpNode::emit_status(ProcessContext& ctx, int inliers) {
   msg::Scalar s;
   s.set_value(inliers);
@@ -107,7 +82,6 @@ Status PnpNode::process(ProcessContext& ctx) {
   }
 
   // The camera in the world at the frame time (eq. 8), when the frame carried it.
-  std::string error;
   Eigen::Isometry3d T_W_C;
   bool have_world = false;
   if (pairs.camera().has_t_w_c()) {
@@ -122,8 +96,9 @@ Status PnpNode::process(ProcessContext& ctx) {
   bool have_guess = false;
   if (options_.use_initial_guess) {
     if (const msg::Pose* g = ctx.input(initial_guess_)) {
-      have_guess = initial_guess_in_camera(*g, have_world ? &T_W_C : nullptr, &guess, &error);
-      if (!have_guess) ctx.log().warn("initial guess ignored: {}", error);
+      const Status usable = camera::object_pose_in_camera(*g, "initial_guess", have_world ? &T_W_C : nullptr, &guess);
+      have_guess = usable.ok();
+      if (!have_guess) ctx.log().warn("initial guess ignored: {}", usable.message());
     }
   }
 

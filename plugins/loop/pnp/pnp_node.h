@@ -62,9 +62,6 @@ class PnpNode : public Node {
   InputPort<msg::Pose> initial_guess_port() const { return initial_guess_; }
 
  private:
-  // Moves the guess into the camera frame; false (with *error) when it cannot be used.
-  bool initial_guess_in_camera(const msg::Pose& guess, const Eigen::Isometry3d* T_W_C, Eigen::Isometry3d* T_C_O,
-                               std::string* error) const;
   void emit_status(ProcessContext& ctx, int inliers);
   // threshold_px, or threshold_cells cells of the pairs' code map when both are known.
   double inlier_threshold_px(ProcessContext& ctx, const msg::Correspondences& pairs);

@@ -77,21 +77,9 @@ bool RegionTrackerNode::new_pose(ProcessContext& ctx, InputPort<msg::Pose> port,
                                  const Eigen::Isometry3d* T_W_C, Eigen::Isometry3d* T_C_O) {
   const msg::Pose* pose = ctx.input(port);
   if (!pose || !ctx.is_new(port)) return false;
-  Eigen::Isometry3d T;
-  const std::string& frame = pose->header().frame_id();
-  if (const Status s = pose_from_msg(*pose, name, &T); !s.ok()) {
-    ctx.log().warn("{} at t={} ns ignored: {}", name, pose->header().stamp_ns(), s.message());
-  } else if (frame == frames::kCamera) {
-    *T_C_O = T;
-    return true;
-  } else if (frame == frames::kWorld && T_W_C) {
-    *T_C_O = T_W_C->inverse() * T;
-    return true;
-  } else {
-    ctx.log().warn("{} at t={} ns ignored: frame_id '{}' {}", name, pose->header().stamp_ns(), frame,
-                   frame == frames::kWorld ? "needs the frame's T_W_C, which it lacks" : "is neither \"W\" nor \"C\"");
-  }
-  return false;
+  const Status usable = camera::object_pose_in_camera(*pose, name, T_W_C, T_C_O);
+  if (!usable.ok()) ctx.log().warn("{} at t={} ns ignored: {}", name, pose->header().stamp_ns(), usable.message());
+  return usable.ok();
 }
 
 bool RegionTrackerNode::seed_for(ProcessContext& ctx, const Eigen::Isometry3d* T_W_C, Eigen::Isometry3d* T_C_O) {

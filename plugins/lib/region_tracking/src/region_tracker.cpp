@@ -104,9 +104,11 @@ void RegionTracker::lay_lines(const camera::PinholeCamera& camera, const Eigen::
     line.X_C = T_C_O * point.p_O.cast<double>();
     if (line.X_C.z() < 1e-3) continue;
     line.centre = camera.project(line.X_C);
-    const Eigen::Vector2d n = projection_jacobian(camera, line.X_C) * (T_C_O.linear() * point.n_O.cast<double>());
+    const Eigen::Matrix<double, 2, 3> J = projection_jacobian(camera, line.X_C);
+    const Eigen::Vector2d n = J * (T_C_O.linear() * point.n_O.cast<double>());
     if (n.norm() < 1e-9) continue;
     line.normal = n.normalized();
+    line.along = line.normal.transpose() * J;
     const Eigen::Vector2d a = line.centre - reach_px * line.normal, b = line.centre + reach_px * line.normal;
     if (std::min(a.x(), b.x()) < 0 || std::min(a.y(), b.y()) < 0 || std::max(a.x(), b.x()) > max_u ||
         std::max(a.y(), b.y()) > max_v) {
@@ -156,11 +158,10 @@ bool RegionTracker::update(const cv::Mat& rgb, const camera::PinholeCamera& came
     for (int d = -(K - 1); d <= K - 1; ++d) variance += (d - mean) * (d - mean) * likelihood[d + K - 1];
     variance = std::max(variance / total, options_.min_variance_segments);
     const double mean_px = mean * scale, weight = 1.0 / (variance * scale * scale);
-    // d (contour displacement along the normal) / d twist: a = n^T dpi/dX, dX = w x X + v.
-    const Eigen::RowVector3d a = line.normal.transpose() * projection_jacobian(camera, line.X_C);
+    // d (contour displacement along the normal) / d twist: a = n^T dpi/dX (line.along), dX = w x X + v.
     Eigen::Matrix<double, 6, 1> J;
-    J.head<3>() = line.X_C.cross(a.transpose());
-    J.tail<3>() = a.transpose();
+    J.head<3>() = line.X_C.cross(line.along.transpose());
+    J.tail<3>() = line.along.transpose();
     H.noalias() += weight * J * J.transpose();
     g.noalias() += weight * mean_px * J;
     ++measured;

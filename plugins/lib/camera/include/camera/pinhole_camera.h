@@ -10,6 +10,9 @@
 #include <pushflow/status.h>
 
 #include <Eigen/Core>
+#include <Eigen/Geometry>
+
+#include <string>
 
 namespace pushflow::camera {
 
@@ -34,5 +37,11 @@ struct PinholeCamera {
 // Reads K and the image size of a frame's camera: an error when the focal lengths are not finite and positive or the
 // principal point is not finite.
 pushflow::Status camera_from_msg(const pushflow::msg::CameraInfo& info, PinholeCamera* camera);
+
+// An object pose given in the camera frame (header.frame_id "C": T_C_O) or in the world ("W": T_W_O, moved into the
+// camera with the frame's T_W_C, null when the frame has none), as T_C_O. Errors: the pose is malformed (the message
+// names it by `what`), another frame_id, or a world pose without T_W_C.
+pushflow::Status object_pose_in_camera(const pushflow::msg::Pose& pose, const std::string& what,
+                                       const Eigen::Isometry3d* T_W_C, Eigen::Isometry3d* T_C_O);
 
 }  // namespace pushflow::camera

@@ -77,6 +77,7 @@ class RegionTracker {
     Eigen::Vector3d X_C;      // the contour point in the camera frame
     Eigen::Vector2d centre;   // its projection, px
     Eigen::Vector2d normal;   // the contour's outward image normal, unit
+    Eigen::RowVector3d along; // d (displacement along the normal, px) / d X_C
   };
 
   // Projects the nearest view's points at T_C_O; lines whose `reach_px` either side leaves the image are dropped.
