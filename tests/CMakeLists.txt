@@ -1,5 +1,8 @@
 # Framework tests. Plugin tests live beside their plugins.
 add_subdirectory(plugins)
+if(TARGET pushflow)
+  add_subdirectory(js)
+endif()
 set(FRAMEWORK_TEST_LIBS pushflow::runtime)
 pushflow_add_test(NAME validator_test SOURCES validator_test.cpp LIBS ${FRAMEWORK_TEST_LIBS})
 pushflow_add_test(NAME executor_test SOURCES executor_test.cpp LIBS ${FRAMEWORK_TEST_LIBS})
