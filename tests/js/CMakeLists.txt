@@ -16,3 +16,4 @@ function(pushflow_add_js_test name script)
 endfunction()
 
 # Registered below as each script lands: pushflow_add_js_test(<ctest name> <script>.mjs [more arguments]).
+pushflow_add_js_test(mcap.reference_reader mcap_reader_test.mjs)
