@@ -11,9 +11,10 @@ PACKAGES := build-essential cmake ninja-build pkg-config \
   libgtest-dev libgmock-dev libbenchmark-dev libmujoco-dev libosmesa6-dev libqhull-dev libcli11-dev \
   ros-core libroscpp-dev librosbag-dev libsensor-msgs-dev libgeometry-msgs-dev libnav-msgs-dev libtf2-msgs-dev libtopic-tools-dev python3-rosbag \
   python3-torch python3-onnx python3-opencv python3-numpy python3-matplotlib \
-  clang libclang-rt-14-dev
+  clang libclang-rt-14-dev \
+  libzstd-dev liblz4-dev libwebsocketpp-dev libasio-dev nlohmann-json3-dev
 
-.PHONY: deps configure build test demo bench clean sanitize sanitize-asan sanitize-tsan sanitize-framework fuzz
+.PHONY: deps js-deps configure build test demo bench clean sanitize sanitize-asan sanitize-tsan sanitize-framework fuzz
 
 deps:
 	@missing=$$(for p in $(PACKAGES); do dpkg-query -W -f='$${Status}\n' $$p 2>/dev/null | grep -q 'install ok installed' || echo $$p; done); \
@@ -23,7 +24,17 @@ deps:
 	  $$SUDO apt-get update -qq && DEBIAN_FRONTEND=noninteractive $$SUDO apt-get install -y -qq --no-install-recommends $$missing; \
 	else echo "pushflow: all Debian packages present"; fi
 
-configure: deps
+# The reference clients the Foxglove and MCAP tests run against (tests/js/package-lock.json), with the machine's
+# Node.js and npm, or Debian's where they are missing.
+js-deps: deps
+	@command -v node >/dev/null && command -v npm >/dev/null || { \
+	  SUDO=$$( [ "$$(id -u)" -eq 0 ] || echo sudo ); \
+	  $$SUDO apt-get update -qq && DEBIAN_FRONTEND=noninteractive $$SUDO apt-get install -y -qq --no-install-recommends nodejs npm; }
+	@if [ ! -f tests/js/node_modules/.package-lock.json ] || [ tests/js/package-lock.json -nt tests/js/node_modules/.package-lock.json ]; then \
+	  echo "pushflow: npm ci (tests/js)"; npm ci --prefix tests/js --no-audit --no-fund --loglevel=error; \
+	else echo "pushflow: npm packages present"; fi
+
+configure: deps js-deps
 	cmake -S . -B $(BUILD_DIR) -G Ninja -DCMAKE_BUILD_TYPE=Release -DPUSHFLOW_WERROR=$(WERROR)
 
 build: configure

@@ -139,6 +139,22 @@ TEST(Graphs, TheRegionTrackerLoopSwapsTheCnnAndPnpForTheTracker) {
   EXPECT_TRUE(google::protobuf::util::MessageDifferencer::Equals(vision.graph.executor(), tracker.graph.executor()));
 }
 
+// Recording leaves the loop alone: record_mcap is push_vision with one node more, the recorder, and the replay's
+// perception chain is push_vision's own (the same RoI, CNN and PnP settings) on the recording's streams.
+TEST(Graphs, TheMcapRecordingAddsOneNodeAndItsReplayKeepsTheLoopsPerception) {
+  const GraphFile vision = load("push_vision.pbtxt");
+  const GraphFile record = load("record_mcap.pbtxt");
+  EXPECT_EQ(differing_nodes(vision, record), (std::set<std::string>{"record"}));
+  EXPECT_EQ(nodes_by_name(record).at("record").plugin(), "mcap_recorder");
+  const auto loop = nodes_by_name(vision), replay = nodes_by_name(load("replay_mcap.pbtxt"));
+  for (const char* name : {"codes", "pnp"}) {
+    graph::Node a = loop.at(name), b = replay.at(name);
+    a.clear_input();
+    b.clear_input();
+    EXPECT_TRUE(google::protobuf::util::MessageDifferencer::Equals(a, b)) << name << " differs beyond its inputs";
+  }
+}
+
 // Where an input of a node comes from ("node.port"), or empty when it is not wired.
 std::string input_from(const graph::Node& node, const std::string& port) {
   for (const auto& input : node.input())
