@@ -1,6 +1,6 @@
 # libFuzzer harnesses (-DPUSHFLOW_FUZZ=ON with clang; `make fuzz` configures build/fuzz and runs them through
 # run.sh). One <name>_fuzz.cpp each, linked against the project's own reader code; corpus/<name>/ holds its seeds.
-set(PUSHFLOW_FUZZ_HARNESSES graph_file set_override image_codec ply_mesh pnn_model code_book bop_json bop_csv)
+set(PUSHFLOW_FUZZ_HARNESSES graph_file set_override image_codec ply_mesh pnn_model code_book bop_json bop_csv mcap_file)
 
 # The validator harnesses check graphs against the test doubles too (tests/ adds them when the tests are built).
 if(NOT PUSHFLOW_BUILD_TESTS)
@@ -28,9 +28,11 @@ target_link_libraries(code_book_fuzz PRIVATE pushflow::surface_codes)
 target_link_libraries(pnn_model_fuzz PRIVATE pushflow::pnn)
 target_link_libraries(bop_json_fuzz PRIVATE pushflow::pose_metrics)
 target_link_libraries(bop_csv_fuzz PRIVATE pushflow::pose_metrics)
+target_link_libraries(mcap_file_fuzz PRIVATE pushflow::mcap)
 
 # Writes the binary seeds of corpus/ (a tiny PNN model, code books, images) from the project's own writers:
 # `build/fuzz/bin/fuzz_make_seeds tests/fuzz/corpus`.
 add_executable(fuzz_make_seeds make_seeds.cpp)
-target_link_libraries(fuzz_make_seeds PRIVATE pushflow_warnings pushflow::pnn pushflow::surface_codes pushflow::sdk)
+target_link_libraries(fuzz_make_seeds PRIVATE pushflow_warnings pushflow::pnn pushflow::surface_codes pushflow::sdk
+  pushflow::mcap)
 add_dependencies(pushflow_fuzz fuzz_make_seeds)

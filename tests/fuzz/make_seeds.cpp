@@ -1,7 +1,9 @@
 // Writes the binary seeds of the fuzz corpus with the project's own writers, so that each seed is a real file of
 // its format, small enough for the fuzzer to mutate: a PNN model with one member and one hidden layer of width 2,
-// code books of 1 and 3 levels, and msg::Image frames of a few types and sizes.
+// code books of 1 and 3 levels, msg::Image frames of a few types and sizes, and MCAP files of three chunks in each
+// compression, one of them cut short.
 //   fuzz_make_seeds <corpus folder>   (tests/fuzz/corpus)
+#include <mcap/writer.h>
 #include <pnn/ensemble.h>
 #include <pnn/model_file.h>
 #include <pushflow/image.h>
@@ -29,6 +31,27 @@ bool write_image(const std::string& path, int rows, int cols, int type) {
   frame.camera.set_cy(rows / 2.0);
   std::string bytes;
   return pushflow::PortTraits<pushflow::ImageFrame>::encode(frame, &bytes) && write_bytes(path, bytes);
+}
+
+// Two channels, six small messages, chunks of 40 bytes (three of them); `cut` drops the summary and half a chunk.
+bool write_mcap(const std::string& path, pushflow::mcap::Compression compression, bool cut) {
+  pushflow::mcap::WriterOptions options;
+  options.compression = compression;
+  options.chunk_size = 40;
+  std::unique_ptr<pushflow::mcap::Writer> w;
+  if (!pushflow::mcap::Writer::open(path, options, &w).ok()) return false;
+  const uint16_t schema = w->add_schema("pushflow.msg.Scalar", "protobuf", "");
+  const uint16_t a = w->add_channel(schema, "/a", "protobuf", {{"port", "confidence"}});
+  const uint16_t b = w->add_channel(schema, "/b", "protobuf");
+  bool ok = true;
+  for (uint64_t i = 0; i < 6; ++i) ok &= w->write(i % 2 ? a : b, 1000 * i, std::string(8 + i, 'x')).ok();
+  ok &= w->close().ok();
+  if (cut) {
+    std::ifstream in(path, std::ios::binary);
+    const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    ok &= write_bytes(path, bytes.substr(0, bytes.size() / 2));
+  }
+  return ok;
 }
 
 }  // namespace
@@ -63,6 +86,10 @@ int main(int argc, char** argv) {
   ok &= write_image(corpus + "/image_codec/gray16_2x2.pb", 2, 2, CV_16UC1);
   ok &= write_image(corpus + "/image_codec/float_1x5.pb", 1, 5, CV_32FC1);
   ok &= write_image(corpus + "/image_codec/empty.pb", 0, 0, CV_8UC3);
+  ok &= write_mcap(corpus + "/mcap_file/zstd.mcap", pushflow::mcap::Compression::kZstd, false);
+  ok &= write_mcap(corpus + "/mcap_file/lz4.mcap", pushflow::mcap::Compression::kLz4, false);
+  ok &= write_mcap(corpus + "/mcap_file/none.mcap", pushflow::mcap::Compression::kNone, false);
+  ok &= write_mcap(corpus + "/mcap_file/cut.mcap", pushflow::mcap::Compression::kNone, true);
   if (!ok) std::fprintf(stderr, "fuzz_make_seeds: a seed could not be written under %s\n", corpus.c_str());
   return ok ? 0 : 1;
 }

@@ -94,6 +94,8 @@ class Fields {
   bool failed_ = false;
 };
 
+inline constexpr uint64_t kMaxChunkBytes = uint64_t{1} << 30;  // what a reader allocates for one chunk, at most
+
 uint32_t crc32(uint32_t crc, std::string_view bytes);  // zlib's CRC-32, continued from `crc` (0 to start)
 
 Status compress(Compression c, int zstd_level, const std::string& in, std::string* out);

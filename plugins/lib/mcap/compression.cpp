@@ -42,9 +42,31 @@ Status compress(Compression c, int zstd_level, const std::string& in, std::strin
 }
 
 Status decompress(const std::string& name, std::string_view in, uint64_t size, std::string* out) {
+  if (!name.empty() && name != "zstd" && name != "lz4")
+    return Status::Error("unsupported chunk compression '" + name + "' (zstd, lz4 or none)");
+  // The size comes from the file: it is checked against the frame's own before anything is allocated.
+  if (size > kMaxChunkBytes)
+    return Status::Error("a chunk of " + std::to_string(size) + " bytes uncompressed (more than 1 GiB)");
+  if (name.empty() && in.size() != size) return Status::Error("an uncompressed chunk's size does not match its header");
+  if (name == "zstd") {
+    const unsigned long long frame = ZSTD_getFrameContentSize(in.data(), in.size());
+    if (frame == ZSTD_CONTENTSIZE_ERROR) return Status::Error("zstd: the chunk is not a zstd frame");
+    if (frame != ZSTD_CONTENTSIZE_UNKNOWN && frame != size)
+      return Status::Error("zstd: the chunk's frame holds another size than its header says");
+  }
+  if (name == "lz4") {
+    LZ4F_dctx* ctx = nullptr;
+    if (LZ4F_isError(LZ4F_createDecompressionContext(&ctx, LZ4F_VERSION))) return Status::Error("lz4: no context");
+    LZ4F_frameInfo_t info{};
+    size_t header = in.size();
+    const size_t r = LZ4F_getFrameInfo(ctx, &info, in.data(), &header);
+    LZ4F_freeDecompressionContext(ctx);
+    if (LZ4F_isError(r)) return Status::Error(std::string("lz4: ") + LZ4F_getErrorName(r));
+    if (info.contentSize != 0 && info.contentSize != size)
+      return Status::Error("lz4: the chunk's frame holds another size than its header says");
+  }
   out->resize(size);
   if (name.empty()) {
-    if (in.size() != size) return Status::Error("an uncompressed chunk's size does not match its header");
     out->assign(in);
     return Status::Ok();
   }
@@ -73,7 +95,7 @@ Status decompress(const std::string& name, std::string_view in, uint64_t size, s
     if (at_out != size) return Status::Error("lz4: the chunk decompresses to another size than its header says");
     return Status::Ok();
   }
-  return Status::Error("unsupported chunk compression '" + name + "' (zstd, lz4 or none)");
+  return Status::Error("unsupported chunk compression '" + name + "'");
 }
 
 }  // namespace pushflow::mcap
