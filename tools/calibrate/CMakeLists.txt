@@ -14,7 +14,8 @@ target_link_libraries(pushflow-calibrate PRIVATE pushflow_mount_calibration push
 
 # End to end: tests/record_calibration.pbtxt records a calibration bag from the simulated world with a mount 2 cm and
 # 2 degrees off and markers 3 cm and 5 degrees off the box's frame (about 300 frames, 200 MB); the tool calibrates
-# from it through the CNN and PnP; tests/check_calibration.py holds the result to the bounds README.md reports.
+# from it through the CNN, PnP and the region tracker; tests/check_calibration.py holds the result to 3 mm and
+# 0.3 degrees.
 if(PUSHFLOW_BUILD_TESTS AND (NOT PUSHFLOW_ONLY OR "pushflow" IN_LIST PUSHFLOW_ONLY))
   set(work ${CMAKE_CURRENT_BINARY_DIR}/e2e)
   file(MAKE_DIRECTORY ${work})
@@ -30,7 +31,7 @@ if(PUSHFLOW_BUILD_TESTS AND (NOT PUSHFLOW_ONLY OR "pushflow" IN_LIST PUSHFLOW_ON
   set_tests_properties(calibrate.run PROPERTIES FIXTURES_REQUIRED calibration_bag FIXTURES_SETUP calibration_result)
   add_test(NAME calibrate.recovers_the_mount
            COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/tests/check_calibration.py ${work}/result.json
-                   --max-mount-mm 18 --max-mount-deg 1 --max-marker-mm 10 --max-marker-deg 2.5)
+                   --max-mount-mm 3 --max-mount-deg 0.3 --max-marker-mm 3 --max-marker-deg 0.3)
   set_tests_properties(calibrate.recovers_the_mount PROPERTIES FIXTURES_REQUIRED calibration_result)
   add_test(NAME calibrate.cli
            COMMAND ${CMAKE_COMMAND} -E env TOOL=$<TARGET_FILE:pushflow-calibrate> WORK=${work}

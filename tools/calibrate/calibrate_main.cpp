@@ -1,8 +1,9 @@
 // pushflow-calibrate: the camera mount T_R_C and the box marker's offset T_M_O from a robot's bag. See README.md.
 //
 // 1. The bag plays through the estimator's own perception (graph: rosbag_source -> camera_pose -> pose_to_bbox, the
-//    RoI from the box's motion-capture pose through the mount as drawn -> zebrapose -> pnp), run by `pushflow run`,
-//    which records each frame's T_C_O into a bag of estimates.
+//    RoI from the box's motion-capture pose through the mount as drawn -> zebrapose -> pnp -> region_tracker, which
+//    refines each PnP pose on the frame's own contour; --refine none leaves PnP's), run by `pushflow run`, which
+//    records each frame's T_C_O into a bag of estimates.
 // 2. Each estimate meets the motion-capture poses of the robot and the box's markers at its stamp (interpolated).
 // 3. mount_calibration.h fits T_R_C and T_M_O to all frames; the result, its residuals before and after, and each
 //    frame's errors are written out.
@@ -98,11 +99,12 @@ int64_t graph_origin_ns(ros_messages::BagReader& bag, const std::vector<std::str
 
 struct Options {
   tool_cli::RecordingFlags r;
-  std::string json, model = "obj_000001.ply", pushflow, work, estimates;
+  std::string json, model = "obj_000001.ply", pushflow, work, estimates, refine = "tracker";
   double metres_per_unit = 0.001, floor_z_m = 0;
 };
 
-// The perception graph over the bag: each frame's T_C_O (pnp) recorded into estimates_bag.
+// The perception graph over the bag: each frame's T_C_O (pnp, or the region tracker started from it) recorded into
+// estimates_bag.
 std::string perception_graph(const Options& o, const Eigen::Isometry3d& T_R_C, const std::string& estimates_bag) {
   std::ostringstream g;
   g << "# Written by pushflow-calibrate: the estimator's perception over a bag, its poses recorded.\n"
@@ -121,11 +123,19 @@ std::string perception_graph(const Options& o, const Eigen::Isometry3d& T_R_C, c
     << "node { name: \"codes\" plugin: \"zebrapose\" input { port: \"roi\" from: \"roi.roi\" } }\n"
     << "node {\n  name: \"pnp\" plugin: \"pnp\"\n  param { key: \"threshold_px\" value: \"8\" }\n"
     << "  input { port: \"correspondences\" from: \"codes.correspondences\" }\n"
-    << "  input { port: \"initial_guess\" from: \"roi.prediction_camera\" }\n}\n"
-    << "node {\n  name: \"record\" plugin: \"rosbag_recorder\"\n"
+    << "  input { port: \"initial_guess\" from: \"roi.prediction_camera\" }\n}\n";
+  // The tracker fires on the frames PnP answered (its reseed wired EXACT), starts from PnP's pose and aligns the box's
+  // contour with the frame's colours; every such frame gives a pose (min_confidence 0): the fit's robust weights
+  // judge them, as they judge PnP's.
+  const bool tracker = o.refine == "tracker";
+  if (tracker)
+    g << "node {\n  name: \"tracker\" plugin: \"region_tracker\"\n  param { key: \"min_confidence\" value: \"0\" }\n"
+      << "  input { port: \"image\" from: \"camera.image\" }\n"
+      << "  input { port: \"reseed\" from: \"pnp.object_pose_camera\" policy: EXACT }\n}\n";
+  g << "node {\n  name: \"record\" plugin: \"rosbag_recorder\"\n"
     << "  param { key: \"bag_path\" value: \"" << estimates_bag << "\" }\n"
     << "  param { key: \"overwrite\" value: \"true\" }\n"
-    << "  input { port: \"estimate\" from: \"pnp.object_pose_camera\" }\n}\n";
+    << "  input { port: \"estimate\" from: \"" << (tracker ? "tracker" : "pnp") << ".object_pose_camera\" }\n}\n";
   return g.str();
 }
 
@@ -169,9 +179,10 @@ int run(int argc, char** argv) {
           "Estimates the camera mount T_R_C (the camera in the frame of the robot pose topic) and the box marker's\n"
           "offset T_M_O (the box model frame in the frame its motion-capture pose names) jointly, from a bag of\n"
           "camera images and the motion-capture poses of the robot and the box: the bag plays through the\n"
-          "estimator's own perception (CNN and PnP), and a robust least-squares fit makes each frame's box pose\n"
-          "through the camera, T_W_R T_R_C T_C_O, meet its pose from the markers, T_W_M T_M_O. The robot and the\n"
-          "box should move in front of each other: turns, distances and the box's yaw seen from several sides.",
+          "estimator's own perception (CNN and PnP, refined by the region tracker), and a robust least-squares\n"
+          "fit makes each frame's box pose through the camera, T_W_R T_R_C T_C_O, meet its pose from the markers,\n"
+          "T_W_M T_M_O. The robot and the box should move in front of each other: turns, distances and the box's\n"
+          "yaw seen from several sides.",
       "exit status: 0 done, 1 bad command line, 2 a bag that cannot be read, lacks a topic or holds a bad message\n"
       "(named), 3 the perception run failed or gave too few frames with a pose");
   Options o;
@@ -189,6 +200,9 @@ int run(int argc, char** argv) {
       ->option_text("PATH");
   app.add_option("--work", o.work, "folder for the perception graph and its bag of estimates (default: a "
                  "temporary folder, removed at the end)")->option_text("DIR");
+  app.add_option("--refine", o.refine, "tracker (default): the region tracker refines each PnP pose on the frame's "
+                 "contour; none: PnP's poses as they are")
+      ->option_text("tracker|none")->check(CLI::IsMember({"tracker", "none"}));
   app.add_option("--estimates", o.estimates, "fit the camera's poses of an earlier run (the estimates.bag its --work "
                  "folder kept) instead of running the perception again")->option_text("BAG");
   if (const int rc = tool_cli::parse(&app, kTool, argc, argv); rc >= 0) return rc;

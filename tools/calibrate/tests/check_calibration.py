@@ -3,7 +3,7 @@
 built in: the mount (0.2, 0, 0.75) m pitched 30 degrees down, times its camera_mount_error (2 cm, 2 degrees), and
 the marker offset T_M_O = T_O_M^-1 (3 cm, 5 degrees). Prints the errors; exit 1 when one is over its bound.
 
-    check_calibration.py RESULT.json [--max-mount-mm 25 --max-mount-deg 1 --max-marker-mm 25 --max-marker-deg 2.5]
+    check_calibration.py RESULT.json [--max-mount-mm 3 --max-mount-deg 0.3 --max-marker-mm 3 --max-marker-deg 0.3]
 """
 
 import argparse
@@ -47,10 +47,10 @@ def errors(truth, estimate):
 def main():
     p = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     p.add_argument("result")
-    p.add_argument("--max-mount-mm", type=float, default=25)
-    p.add_argument("--max-mount-deg", type=float, default=1)
-    p.add_argument("--max-marker-mm", type=float, default=25)
-    p.add_argument("--max-marker-deg", type=float, default=2.5)
+    p.add_argument("--max-mount-mm", type=float, default=3)
+    p.add_argument("--max-mount-deg", type=float, default=0.3)
+    p.add_argument("--max-marker-mm", type=float, default=3)
+    p.add_argument("--max-marker-deg", type=float, default=0.3)
     a = p.parse_args()
     with open(a.result) as f:
         r = json.load(f)

@@ -50,11 +50,25 @@ class CalibrateCli(unittest.TestCase):
                              (["--T-R-C=0,0,0,2,0,0,0", "--json", "x.json"], "--T-R-C has a quaternion of norm 2"),
                              ([MOUNT, "--json", WORK], "--json '%s' cannot be written" % WORK),
                              ([MOUNT, "--json", "x.json", "--model", "no_such_model.ply"], "--model"),
+                             ([MOUNT, "--json", "x.json", "--refine", "icp"], "--refine"),
                              ([MOUNT], "--json")):
             with self.subTest(bad=bad):
                 r = run("--bag", bag, *self.topics(), *bad)
                 self.assertEqual(r.returncode, 1, r.stderr)
                 self.assertIn(message, r.stderr)
+
+    def test_refine_none_fits_pnps_poses(self):
+        work = os.path.join(WORK, "refine_none")
+        out = os.path.join(work, "result.json")
+        os.makedirs(work, exist_ok=True)
+        r = run("--bag", os.path.join(WORK, "calibration.bag"), *self.topics(), MOUNT, "--json", out,
+                "--refine", "none", "--work", work)
+        self.assertEqual(r.returncode, 0, r.stderr)
+        with open(os.path.join(work, "perception.pbtxt")) as f:
+            graph = f.read()
+        self.assertNotIn("region_tracker", graph)
+        self.assertIn('from: "pnp.object_pose_camera"', graph)
+        self.assertTrue(os.path.exists(out))
 
 
 if __name__ == "__main__":
