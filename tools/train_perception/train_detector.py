@@ -131,18 +131,19 @@ def detector_loss(output, heat, regressions, cells):
     for k, cell in enumerate(cells):
         if cell is None:
             continue
-        reg_loss = reg_loss + (output[k, 1:, cell[0], cell[1]] - torch.from_numpy(regressions[k])).abs().sum()
+        target = torch.from_numpy(regressions[k]).to(output.device)
+        reg_loss = reg_loss + (output[k, 1:, cell[0], cell[1]] - target).abs().sum()
         n += 1
     return (pos_loss + neg_loss) / objects + reg_loss / max(n, 1)
 
 
-def evaluate(model, views, input_size):
+def evaluate(args, model, views, input_size):
     """Mean IoU of the detected box against the true one, and the share of frames with IoU >= 0.5."""
     ious = []
     for start in range(0, len(views), 32):
         idx = range(start, min(start + 32, len(views)))
         x, _, _, _ = make_batch(views, idx, None, input_size, False)
-        out = model(x).numpy()
+        out = model(x.to(args.device)).cpu().numpy()
         M = letterbox_map(views.size, input_size)
         for k, i in enumerate(idx):
             box, _ = decode(out[k], M)
@@ -166,19 +167,19 @@ def main(argv):
           f"{len(train)} training views, {args.iterations} iterations of {args.batch}", file=sys.stderr)
 
     def step(rng):
-        x, heat, regressions, cells = make_batch(train, train.sample(rng, args.batch), rng, input_size,
-                                                 not args.no_augment)
+        x, heat, regressions, cells = training.on_device(
+            args, make_batch(train, train.sample(rng, args.batch), rng, input_size, not args.no_augment))
         return detector_loss(model(x), heat, regressions, cells), ""
 
     def validate():
-        miou, hit = evaluate(model, val, input_size)
+        miou, hit = evaluate(args, model, val, input_size)
         return f"box mIoU {miou:.3f}, IoU >= 0.5 on {100 * hit:.1f}%"
 
     code = trainer.run(step, validate)
     if code != training.EXIT_OK:
         return code
     with torch.no_grad():
-        miou, hit = evaluate(model, val, input_size)
+        miou, hit = evaluate(args, model, val, input_size)
     print(f"validation on {len(val)} test views: box mIoU {miou:.3f}, IoU >= 0.5 on {100 * hit:.1f}%")
     training.export_model(
         args, model, args.input_height, args.input_width,

@@ -104,21 +104,22 @@ def zebrapose_loss(logits, mask, bits, bit_weights):
     code_loss = (per_bit * bit_weights).mean()
     with torch.no_grad():
         wrong = ((bit_logits > 0).float() != bits).float() * inside
-        error = (wrong.sum(dim=(0, 2, 3)) / cells).numpy()
+        error = (wrong.sum(dim=(0, 2, 3)) / cells).cpu().numpy()
     return 3.0 * code_loss + mask_loss, error
 
 
-def evaluate(model, views, code_bits):
+def evaluate(args, model, views, code_bits):
     """(mask IoU, per-bit error rate inside the true mask) on the plain ground-truth RoIs of `views`."""
     inter = union = cells = 0.0
     errors = np.zeros(code_bits)
     for start in range(0, len(views), 32):
-        x, m, b = make_batch(views, range(start, min(start + 32, len(views))), None, code_bits, False)
+        x, m, b = training.on_device(args, make_batch(views, range(start, min(start + 32, len(views))), None,
+                                                      code_bits, False))
         out = model(x)
         pred, gt = out[:, 0] > 0, m > 0.5
         inter += (pred & gt).sum().item()
         union += (pred | gt).sum().item()
-        errors += (((out[:, 1:] > 0).float() != b).float() * m.unsqueeze(1)).sum(dim=(0, 2, 3)).numpy()
+        errors += (((out[:, 1:] > 0).float() != b).float() * m.unsqueeze(1)).sum(dim=(0, 2, 3)).cpu().numpy()
         cells += m.sum().item()
     return inter / max(union, 1.0), errors / max(cells, 1.0)
 
@@ -147,22 +148,22 @@ def main(argv):
           f"views, {args.iterations} iterations of {args.batch}", file=sys.stderr)
 
     def step(rng):
-        x, m, b = make_batch(train, train.sample(rng, args.batch), rng, args.code_bits,
-                             not args.no_augment)
-        loss, error = zebrapose_loss(model(x), m, b, bit_weights.weights())
+        x, m, b = training.on_device(args, make_batch(train, train.sample(rng, args.batch), rng, args.code_bits,
+                                                      not args.no_augment))
+        loss, error = zebrapose_loss(model(x), m, b, bit_weights.weights().to(args.device))
         bit_weights.update(error)
         e = bit_weights.error
         return loss, f"bit error MSB {e[0]:.3f} mid {e[len(e) // 2]:.3f} LSB {e[-1]:.3f}"
 
     def validate():
-        iou, error = evaluate(model, val, args.code_bits)
+        iou, error = evaluate(args, model, val, args.code_bits)
         return f"mask IoU {iou:.3f}, bit error {np.array2string(error, precision=3)}"
 
     code = trainer.run(step, validate)
     if code != training.EXIT_OK:
         return code
     with torch.no_grad():
-        iou, error = evaluate(model, val, args.code_bits)
+        iou, error = evaluate(args, model, val, args.code_bits)
     print(f"validation on {len(val)} test views: mask IoU {iou:.3f}, bit error {np.array2string(error, precision=3)}")
     training.export_model(
         args, model, INPUT_SIZE, INPUT_SIZE,

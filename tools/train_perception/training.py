@@ -34,6 +34,9 @@ def make_parser(prog, doc, default_name, default_widths, default_iterations, def
     p.add_argument("--lr", type=float, default=1e-3, help="Adam learning rate (warm-up, cosine decay to 1%%)")
     p.add_argument("--seed", type=int, default=1)
     p.add_argument("--threads", type=int, default=2, help="torch CPU threads")
+    p.add_argument("--device", default="auto", choices=["auto", "cpu", "cuda"],
+                   help="where to train: auto (the default) is a CUDA GPU when torch sees one, else the CPU; the "
+                        "exported model runs on the CPU either way")
     p.add_argument("--max-views", type=int, default=0, help="use at most this many training views (0 = all)")
     p.add_argument("--val-views", type=int, default=200, help="test-split views for the progress validation")
     p.add_argument("--val-every", type=int, default=500, help="validate every this many iterations")
@@ -69,6 +72,10 @@ def check_args(parser, args, argv):
             parser.error(f"--dataset '{folder}' is not a folder")
         args.datasets.append((folder, weight))
     args.dataset = args.datasets[0][0]
+    if args.device == "cuda" and not torch.cuda.is_available():
+        parser.error("--device cuda: torch sees no CUDA GPU (torch.cuda.is_available() is false)")
+    args.device = torch.device("cuda" if args.device == "cuda" or (args.device == "auto" and torch.cuda.is_available())
+                               else "cpu")
     if args.init:
         args.init = init_onnx(parser, args.init)
     if not args.checkpoint:
@@ -110,6 +117,11 @@ def to_input_tensor(images):
     return torch.from_numpy(np.stack(images)).permute(0, 3, 1, 2).float().div_(255.0)
 
 
+def on_device(args, tensors):
+    """The batch's tensors on the training device (the same tensors on the CPU); other values as they are."""
+    return tuple(t.to(args.device) if isinstance(t, torch.Tensor) else t for t in tensors)
+
+
 def learning_rate(args, iteration):
     warmup = min(100, args.iterations // 10)
     if iteration < warmup:
@@ -125,7 +137,7 @@ class Trainer:
 
     def __init__(self, args, model, extra_state=None):
         self.args = args
-        self.model = model
+        self.model = model.to(args.device)
         self.optimizer = torch.optim.Adam(model.parameters(), lr=args.lr)
         self.rng = np.random.default_rng(args.seed)
         self.extra_state = extra_state if extra_state is not None else {}
@@ -133,12 +145,14 @@ class Trainer:
         self.seconds = 0.0
         torch.set_num_threads(args.threads)
         torch.manual_seed(args.seed)
+        print(f"training on {args.device}" + (f" ({torch.cuda.get_device_name(args.device)})"
+                                              if args.device.type == "cuda" else ""), file=sys.stderr)
 
     def resume(self):
         path = self.args.checkpoint
         if not os.path.exists(path):
             raise SystemExit(f"{os.path.basename(sys.argv[0])}: no checkpoint '{path}' to resume")
-        state = torch.load(path)
+        state = torch.load(path, map_location=self.args.device)
         if tuple(state["widths"]) != self.args.widths:
             raise SystemExit(f"'{path}' is a {state['widths']} network, not {self.args.widths}")
         try:
@@ -219,6 +233,7 @@ def export_model(args, model, input_height, input_width, card_fields, metrics, t
     """Writes <out-dir>/<name>.onnx, .sha256 and .model.pbtxt (proto/pushflow/model_card.proto). `card_fields`: the
     card's scalar fields beyond name, file, checksum and training record; `metrics`: (key, value, note) tuples."""
     os.makedirs(args.out_dir, exist_ok=True)
+    model.to("cpu")  # the product runs the model on the CPU
     onnx_path = os.path.join(args.out_dir, args.name + ".onnx")
     sha256 = onnx_export.export(model, onnx_path, input_height, input_width)
     with open(os.path.join(args.out_dir, args.name + ".sha256"), "w") as f:

@@ -1,4 +1,6 @@
 """Unit tests of the perception trainers' pieces (run by ctest: train_perception_unit)."""
+import contextlib
+import io
 import os
 import sys
 import tempfile
@@ -105,6 +107,30 @@ class DatasetMixTest(unittest.TestCase):
         drawn = mix.sample(np.random.default_rng(1), 8000)
         robot_share = np.mean([mix.rgb[i][0, 0, 0] == 2 for i in drawn])
         self.assertAlmostEqual(robot_share, 0.25, delta=0.02)
+
+    def test_the_device_is_a_gpu_when_torch_sees_one_and_cuda_is_refused_without(self):
+        parser = training.make_parser("t", "", "m", "4,4,8,8", 10, 2)
+        parser.add_argument("--out-dir", default="out")
+        with tempfile.TemporaryDirectory() as d:
+            argv = ["--dataset", d]
+            args = parser.parse_args(argv)
+            training.check_args(parser, args, argv)
+            self.assertEqual(args.device.type, "cuda" if torch.cuda.is_available() else "cpu")
+            argv = ["--dataset", d, "--device", "cpu"]
+            args = parser.parse_args(argv)
+            training.check_args(parser, args, argv)
+            self.assertEqual(args.device.type, "cpu")
+            batch = (torch.zeros(2, 3), np.zeros(4), None)
+            moved = training.on_device(args, batch)
+            self.assertIs(moved[0], batch[0])  # on the CPU the batch is not copied: CPU training is as it was
+            self.assertIs(moved[1], batch[1])
+            if not torch.cuda.is_available():
+                argv = ["--dataset", d, "--device", "cuda"]
+                err = io.StringIO()
+                with self.assertRaises(SystemExit) as e, contextlib.redirect_stderr(err):
+                    training.check_args(parser, parser.parse_args(argv), argv)
+                self.assertEqual(e.exception.code, 1)
+                self.assertIn("--device cuda: torch sees no CUDA GPU", err.getvalue())
 
     def test_datasets_of_other_image_sizes_are_refused_by_name(self):
         with self.assertRaisesRegex(SystemExit, "different image sizes.*'robot' 32x32"):
