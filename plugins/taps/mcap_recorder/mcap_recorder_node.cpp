@@ -32,7 +32,7 @@ McapRecorderNode::McapRecorderNode() {
   bind_choice("compression", &options_.compression, {"zstd", "lz4", "none"}, "chunk compression");
   bind_param("chunk_size", &options_.chunk_size,
              "uncompressed bytes of a chunk before it is written (what a killed run can lose at most)",
-             {1024, 1 << 30});
+             {1024, 1 << 28});
 }
 
 Status McapRecorderNode::open(Context& ctx) {
