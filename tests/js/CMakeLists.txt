@@ -17,3 +17,4 @@ endfunction()
 
 # Registered below as each script lands: pushflow_add_js_test(<ctest name> <script>.mjs [more arguments]).
 pushflow_add_js_test(mcap.reference_reader mcap_reader_test.mjs)
+pushflow_add_js_test(foxglove_bridge.reference_client foxglove_client_test.mjs)
