@@ -5,6 +5,8 @@
 //   2. graphs/demo_live.pbtxt with one client subscribed to every channel, reading
 //   3. graphs/demo_live.pbtxt with one client subscribed to every channel that stops reading (its socket paused)
 //      for STALL_S seconds once subscribed: the bridge must drop for it (counted) and the loop not notice
+//   4. graphs/demo_live.pbtxt with 8 clients that connect, subscribe to everything, stay 0.1-1.5 s and leave, again
+//      and again, at random (a seeded generator): the loop must not notice either
 // Not a ctest (it takes a minute and its figures are machine-dependent); it fails only when a run fails, the
 // stalled client causes no drop, or a run's loop produced no latency samples.
 //
@@ -33,7 +35,7 @@ function fail(message) {
 process.on("exit", () => {
   if (child && child.exitCode === null) child.kill("SIGKILL");
 });
-setTimeout(() => fail("no result within the hard timeout"), (runSeconds + 30) * 3 * 1000).unref();
+setTimeout(() => fail("no result within the hard timeout"), (runSeconds + 30) * 4 * 1000).unref();
 
 // Runs one graph; `onListening(port)` is called once the bridge logs its port. Resolves with the run's output.
 function run(graph, extraArgs, onListening) {
@@ -65,6 +67,29 @@ function readingClient(port) {
   client.on("advertise", (channels) => channels.forEach((c) => client.subscribe(c.id)));
   client.on("message", () => ++counts.messages);
   client.on("error", () => {});
+  return counts;
+}
+
+// 8 Foxglove clients that come and go at random until the run ends: each connects, subscribes to every channel,
+// stays 0.1-1.5 s, closes, waits 0-0.5 s and comes again. The generator is seeded (an LCG), so runs repeat.
+function churningClients(port) {
+  const counts = { messages: 0, connections: 0 };
+  let state = 12345;
+  const random = () => (state = (state * 1103515245 + 12345) % 2147483648) / 2147483648;
+  const visit = () => {
+    if (!child || child.exitCode !== null) return;
+    ++counts.connections;
+    const ws = new WebSocket(`ws://127.0.0.1:${port}`, [FoxgloveClient.SUPPORTED_SUBPROTOCOL]);
+    const client = new FoxgloveClient({ ws });
+    client.on("advertise", (channels) => channels.forEach((c) => client.subscribe(c.id)));
+    client.on("message", () => ++counts.messages);
+    client.on("error", () => {});
+    setTimeout(() => {
+      client.close();
+      setTimeout(visit, 500 * random());
+    }, 100 + 1400 * random());
+  };
+  for (let i = 0; i < 8; ++i) visit();
   return counts;
 }
 
@@ -134,27 +159,30 @@ function metric(log, name) {
 }
 
 const results = [];
-for (const [label, graph, stall] of [["no bridge", "demo.pbtxt", null], ["bridge, 1 client", "demo_live.pbtxt", false],
-  ["bridge, 1 stalled client", "demo_live.pbtxt", true]]) {
+const clientsOf = { reading: readingClient, stalled: stalledClient, churning: churningClients };
+for (const [label, graph, clients] of [["no bridge", "demo.pbtxt", null], ["bridge, 1 client", "demo_live.pbtxt", "reading"],
+  ["bridge, 1 stalled client", "demo_live.pbtxt", "stalled"],
+  ["bridge, 8 clients coming and going", "demo_live.pbtxt", "churning"]]) {
   let counts = null;
-  const bridgeArgs = stall === null ? [] : ["--set", "live.port=0"];
+  const bridgeArgs = clients === null ? [] : ["--set", "live.port=0"];
   const { code, log } = await run(graph, bridgeArgs, (port) => {
-    counts = stall ? stalledClient(port) : readingClient(port);
+    counts = clientsOf[clients](port);
   });
   if (code !== 0) fail(`${label}: pushflow exited with ${code}:\n${log}`);
   const rows = latencies(log);
   if (!Object.keys(rows).length) fail(`${label}: no latency rows in the output:\n${log}`);
-  results.push({ label, rows, received: counts?.messages ?? null, dropped: metric(log, "live_dropped_messages"),
-    clients: metric(log, "live_clients_max") });
+  results.push({ label, rows, received: counts?.messages ?? null, connections: counts?.connections ?? null,
+    dropped: metric(log, "live_dropped_messages"), clients: metric(log, "live_clients_max") });
 }
 
 const pairs = Object.keys(results[0].rows);
 console.log(`latency p50 / p99 in ms, WALL clock, camera 30 Hz, ${runSeconds} s per run, stall ${stallSeconds} s`);
-console.log(["run", ...pairs, "messages received", "bridge drops"].join(" | "));
+console.log(["run", ...pairs, "messages received", "connections", "bridge drops"].join(" | "));
 for (const r of results) {
   const cells = pairs.map((p) => (r.rows[p] ? `${r.rows[p].p50} / ${r.rows[p].p99} (n=${r.rows[p].n})` : "-"));
-  console.log([r.label, ...cells, r.received ?? "-", r.dropped ?? "-"].join(" | "));
+  console.log([r.label, ...cells, r.received ?? "-", r.connections ?? "-", r.dropped ?? "-"].join(" | "));
 }
 if (!(results[2].dropped > 0)) fail("the stalled client caused no counted drop");
+if (!(results[3].connections > 16 && results[3].received > 0)) fail("the churning clients did not come and go");
 fs.rmSync(outDir, { recursive: true, force: true });
 process.exit(0);
