@@ -191,9 +191,27 @@ for (const f of ["W->R", "R->C", "W->O"]) if (!frames.has(f)) fail(`no transform
 const metrics = received.get("/metrics");
 if (!metrics.length || !(metrics.at(-1).message.clients >= 1) || !(metrics.at(-1).message.rate_hz.image > 0))
   fail(`metrics missing or wrong: ${JSON.stringify(metrics.at(-1)?.message)}`);
-if (!received.get("/camera/annotations").length) fail("no image annotations");
+// On the image: the RoI (yellow), the true box (red, from the truth and the frame's T_W_C) and the estimated box
+// (green); the two boxes' outlines lie within a few pixels of each other where the estimate is good.
+const annotations = received.get("/camera/annotations");
+if (!annotations.length) fail("no image annotations");
+const colourOf = (a) => [a.outline_color.r, a.outline_color.g, a.outline_color.b].map((c) => c.toFixed(2)).join(",");
+const centre = (a) => [a.points.reduce((s, p) => s + p.x, 0) / a.points.length,
+  a.points.reduce((s, p) => s + p.y, 0) / a.points.length];
+let bothBoxes = 0, closeBoxes = 0;
+for (const { message } of annotations) {
+  const truth = message.points.find((a) => colourOf(a) === "0.90,0.20,0.20");
+  const estimate = message.points.find((a) => colourOf(a) === "0.10,0.80,0.20");
+  if (!truth || !estimate) continue;
+  ++bothBoxes;
+  const [tc, ec] = [centre(truth), centre(estimate)];
+  if (Math.hypot(tc[0] - ec[0], tc[1] - ec[1]) < 15) ++closeBoxes;
+}
+if (bothBoxes < 10 || closeBoxes < 0.8 * bothBoxes)
+  fail(`true and estimated box outlines: ${bothBoxes} frames with both, ${closeBoxes} within 15 px of each other`);
 
 console.log(`ok: ${images.length} images, ${robotPoses.length} robot poses (${matched} equal to the CSV's), ` +
-  `${estimates.length} estimates, ${scene.length} scene updates, ${metrics.length} metrics on port ${listening}`);
+  `${estimates.length} estimates, ${scene.length} scene updates, ${metrics.length} metrics, ` +
+  `${closeBoxes} of ${bothBoxes} annotated frames with the true and estimated box within 15 px, on port ${listening}`);
 fs.rmSync(outDir, { recursive: true, force: true });
 process.exit(0);

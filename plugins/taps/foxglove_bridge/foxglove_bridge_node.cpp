@@ -2,6 +2,8 @@
 
 #include "message_schema/message_schema.h"
 
+#include <pushflow/pose_conversions.h>
+
 #include <foxglove/ImageAnnotations.pb.h>
 #include <foxglove/SceneUpdate.pb.h>
 
@@ -14,6 +16,7 @@ namespace {
 constexpr Rgba kRoiColour{1.0, 0.85, 0.1, 1.0};
 constexpr Rgba kEstimateColour{0.1, 0.8, 0.2, 0.8};
 constexpr Rgba kTruthColour{0.9, 0.2, 0.2, 0.4};
+constexpr Rgba kTruthOutlineColour{0.9, 0.2, 0.2, 1.0};
 constexpr Rgba kPredictionColour{0.2, 0.45, 1.0, 0.5};
 constexpr Rgba kRobotColour{0.45, 0.45, 0.5, 0.9};
 constexpr Rgba kGoalColour{0.2, 0.65, 0.2, 0.9};
@@ -158,6 +161,14 @@ Status FoxgloveBridgeNode::process(ProcessContext& ctx) {
 Status FoxgloveBridgeNode::on_image(const ImageFrame& frame, int64_t stamp_ns) {
   camera::PinholeCamera camera;
   if (camera_from_msg(frame.camera, &camera).ok()) camera_ = camera;
+  // The true box on this frame: its last pose seen through the frame's camera pose (frames that carry T_W_C).
+  Eigen::Isometry3d T_W_C;
+  truth_outline_.reset();
+  if (camera_ && T_W_O_truth_ && camera_pose_from_msg(frame.camera, &T_W_C).ok()) {
+    truth_outline_ = box_outline(pose_to_msg(T_W_C.inverse() * *T_W_O_truth_, stamp_ns, "C", "O"), box_size_m_,
+                                 *camera_, stamp_ns, kTruthOutlineColour);
+    publish_annotations(stamp_ns);
+  }
   if (frame.camera.has_t_r_c()) publish(kTf, stamp_ns, frame_transform("R", "C", frame.camera.t_r_c(), stamp_ns));
   if (!server_->subscribed(kImage)) return Status::Ok();  // no client sees it: nothing to encode
   if (options_.image_format == "raw") {
@@ -174,6 +185,7 @@ Status FoxgloveBridgeNode::on_image(const ImageFrame& frame, int64_t stamp_ns) {
 
 void FoxgloveBridgeNode::on_pose(PoseStream& stream, const msg::Pose& pose, int64_t stamp_ns) {
   const size_t index = static_cast<size_t>(&stream - poses_.data());
+  if (stream.name == std::string("truth")) T_W_O_truth_ = pose_from_msg(pose);
   publish(kPoseChannels + static_cast<uint32_t>(index), stamp_ns, pose);
   const Eigen::Vector3d p(pose.position().x(), pose.position().y(), pose.position().z());
   if (p.allFinite() && (stream.path.empty() || (p - stream.path.back()).norm() >= kPathStepM)) {
@@ -203,7 +215,7 @@ void FoxgloveBridgeNode::on_pose(PoseStream& stream, const msg::Pose& pose, int6
 void FoxgloveBridgeNode::publish_annotations(int64_t stamp_ns) {
   if (!server_->subscribed(kAnnotations)) return;
   foxglove::ImageAnnotations annotations;
-  for (const auto& outline : {roi_outline_, box_outline_})
+  for (const auto& outline : {roi_outline_, truth_outline_, box_outline_})
     if (outline) *annotations.add_points() = *outline;
   publish(kAnnotations, stamp_ns, annotations);
 }

@@ -5,6 +5,7 @@
 //   image (ImageFrame)            --> /camera/image        foxglove.CompressedImage (JPEG) or RawImage; T_R_C on /tf
 //   roi (RoiFrame)                --> /camera/annotations  foxglove.ImageAnnotations: the RoI square
 //   estimate_camera (Pose T_C_O)  --> /camera/annotations  ... and the estimated box's outline (the last frame's K)
+//   truth (Pose T_W_O)            --> /camera/annotations  ... and the true box's outline (frames with T_W_C)
 //   estimate, truth, prediction (Pose T_W_O), robot_pose (Pose T_W_R)
 //                                 --> /scene   foxglove.SceneUpdate: a cube each and its path (and the goal)
 //                                 --> /tf      foxglove.FrameTransform W->O (estimate), W->R (robot_pose)
@@ -32,7 +33,7 @@
 #include <pushflow/image.h>
 #include <pushflow/pushflow.h>
 
-#include <Eigen/Core>
+#include <Eigen/Geometry>
 
 #include <cstdint>
 #include <deque>
@@ -104,7 +105,8 @@ class FoxgloveBridgeNode : public Node {
   std::unique_ptr<WsServer> server_;
   Eigen::Vector3d box_size_m_, robot_size_m_;
   std::optional<camera::PinholeCamera> camera_;  // the last frame's, for the box outline
-  std::optional<foxglove::PointsAnnotation> roi_outline_, box_outline_;
+  std::optional<foxglove::PointsAnnotation> roi_outline_, truth_outline_, box_outline_;
+  std::optional<Eigen::Isometry3d> T_W_O_truth_;  // the last true box pose, drawn on the frames
   std::vector<InputStats> stats_;  // [input index]
   std::optional<msg::Control> cmd_vel_value_;
   std::optional<double> scalar_value_;
