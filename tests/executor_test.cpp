@@ -291,6 +291,21 @@ TEST(Executor, EndOfStreamWhenEverySourceHasFinished) {
   EXPECT_EQ(parse_records(path).size(), 5u);
 }
 
+// A node reads the running graph's figures (Context::graph_figures): its own recorded means as they grow, another
+// node's firings and compute time, and the latency pairs.
+TEST(Executor, ANodeReadsTheGraphsFiguresWhileItRuns) {
+  const auto report = run_text("profiler { latency { from: \"src\" to: \"relay\" } }\n" + source("src", 100, 10) + R"(
+node { name: "relay" plugin: "scalar_relay" input { port: "in" from: "src.out" } }
+node { name: "fig" plugin: "test_figures" param { key: "watch" value: "relay" } input { port: "in" from: "relay.out" } }
+)");
+  EXPECT_EQ(report.metrics.at("fig.tick"), 1.0);
+  EXPECT_EQ(report.metrics.at("fig.seen_tick"), 1.0);  // its own figure, from its second firing on
+  EXPECT_EQ(report.metrics.at("fig.watched_invocations"), 10.0);
+  EXPECT_GT(report.metrics.at("fig.watched_compute_ms"), 0.0);
+  EXPECT_EQ(report.metrics.at("fig.latencies"), 1.0);
+  EXPECT_EQ(report.metrics.at("fig.latency_count"), 10.0);
+}
+
 TEST(Executor, NodeErrorsAndExceptionsAreCountedAndTheGraphGoesOn) {
   const std::string path = temp_path("errors");
   const auto report = run_text(source("src", 100, 10) + R"(

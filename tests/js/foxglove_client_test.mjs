@@ -43,7 +43,7 @@ setTimeout(() => fail(`no result within ${kHardTimeoutMs / 1000} s`), kHardTimeo
 // Starts the graph and resolves with the port the bridge logs.
 function startGraph() {
   pushflow = spawn(cli, [
-    "run", path.join(sourceDir, "graphs/demo_live.pbtxt"), "--duration", String(kRunSeconds), "--no-profile",
+    "run", path.join(sourceDir, "graphs/demo_live.pbtxt"), "--duration", String(kRunSeconds),
     "--set", "live.port=0", "--set", `plot.out_dir=${outDir}`, "--set", "plot.csv=true",
     "--set", `overlay.out_dir=${outDir}/overlays`,
   ], { stdio: ["ignore", "pipe", "pipe"] });
@@ -191,6 +191,11 @@ for (const f of ["W->R", "R->C", "W->O"]) if (!frames.has(f)) fail(`no transform
 const metrics = received.get("/metrics");
 if (!metrics.length || !(metrics.at(-1).message.clients >= 1) || !(metrics.at(-1).message.rate_hz.image > 0))
   fail(`metrics missing or wrong: ${JSON.stringify(metrics.at(-1)?.message)}`);
+// The graph's own figures: the CNN's compute time and the profiler's camera-to-pose latency (the nodes' recorded
+// figures come mostly at the end of a trial, so none is asked for here).
+const last = metrics.at(-1).message;
+if (!(last.compute_ms?.codes?.p50 > 0.5) || !(last.latency_ms?.["world -> pnp"]?.p99 > 0))
+  fail(`the graph's figures are missing from /metrics: ${JSON.stringify(last).slice(0, 1500)}`);
 // On the image: the RoI (yellow), the true box (red, from the truth and the frame's T_W_C) and the estimated box
 // (green); the two boxes' outlines lie within a few pixels of each other where the estimate is good.
 const annotations = received.get("/camera/annotations");
@@ -211,7 +216,8 @@ if (bothBoxes < 10 || closeBoxes < 0.8 * bothBoxes)
   fail(`true and estimated box outlines: ${bothBoxes} frames with both, ${closeBoxes} within 15 px of each other`);
 
 console.log(`ok: ${images.length} images, ${robotPoses.length} robot poses (${matched} equal to the CSV's), ` +
-  `${estimates.length} estimates, ${scene.length} scene updates, ${metrics.length} metrics, ` +
+  `${estimates.length} estimates, ${scene.length} scene updates, ${metrics.length} metrics ` +
+  `(codes ${last.compute_ms.codes.p50.toFixed(1)} ms, world -> pnp p99 ${last.latency_ms["world -> pnp"].p99.toFixed(1)} ms), ` +
   `${closeBoxes} of ${bothBoxes} annotated frames with the true and estimated box within 15 px, on port ${listening}`);
 fs.rmSync(outDir, { recursive: true, force: true });
 process.exit(0);

@@ -1,6 +1,6 @@
 # Test-only plugins (test doubles, named test_*). They go to build/tests/plugins, which only the tests search.
 set(TEST_PLUGIN_DIR ${CMAKE_BINARY_DIR}/tests/plugins)
-foreach(name test_recorder test_stamp_shift test_busy_relay test_sampler)
+foreach(name test_recorder test_stamp_shift test_busy_relay test_sampler test_figures)
   pushflow_add_plugin(NAME ${name} SOURCES ${name}.cpp OUTPUT_DIR ${TEST_PLUGIN_DIR})
 endforeach()
 # A plugin built against another ABI version, and a library that is no plugin at all.

@@ -73,6 +73,7 @@
 #include <functional>
 #include <initializer_list>
 #include <limits>
+#include <map>
 #include <memory>
 #include <optional>
 #include <string>
@@ -88,7 +89,7 @@ class logger;
 namespace pushflow {
 
 // Bumped whenever this header changes in a way that breaks compiled plugins.
-inline constexpr uint32_t kAbiVersion = 3;
+inline constexpr uint32_t kAbiVersion = 4;
 
 // ---------------------------------------------------------------------------------------------------------------
 // Contract: what a node declares.
@@ -215,6 +216,25 @@ struct Packet {
   std::shared_ptr<const void> data;
 };
 
+// The running graph's figures so far, as Context::graph_figures() gives them to a node that shows them while the
+// graph runs (a live viewer): every node's firings and compute time, the profiler's latency pairs (the graph's
+// `profiler { latency {...} }`), and the mean of each figure nodes have recorded.
+struct GraphFigures {
+  struct NodeFigures {
+    std::string name;
+    uint64_t invocations = 0, errors = 0;
+    double compute_p50_ms = 0, compute_p99_ms = 0;  // 0 while profiling is off
+  };
+  struct LatencyFigures {
+    std::string from, to;
+    uint64_t count = 0;
+    double p50_ms = 0, p99_ms = 0;
+  };
+  std::vector<NodeFigures> nodes;
+  std::vector<LatencyFigures> latencies;
+  std::map<std::string, double> metrics;  // "node.figure" -> the mean of what was recorded so far
+};
+
 class Context {
  public:
   virtual ~Context() = default;
@@ -232,6 +252,9 @@ class Context {
     (void)name;
     (void)value;
   }
+  // A snapshot of the graph's figures (GraphFigures); it takes the profiler's locks briefly, so a node asks for it a
+  // few times a second, not per packet. Empty outside the executor.
+  virtual GraphFigures graph_figures() const { return {}; }
 };
 
 class ProcessContext : public Context {

@@ -12,6 +12,21 @@ void GraphRun::record_metric(const std::string& node, const std::string& name, d
   ++m.second;
 }
 
+GraphFigures GraphRun::figures() const {
+  GraphFigures f;
+  for (const auto& n : nodes) {
+    const Profiler::Summary s = profiler->node_summary(n->index);
+    f.nodes.push_back({n->spec->name, s.count, s.errors, static_cast<double>(s.p50_ns) * 1e-6,
+                       static_cast<double>(s.p99_ns) * 1e-6});
+  }
+  for (const auto& [pair, s] : profiler->latency_summaries())
+    f.latencies.push_back({nodes[pair.first]->spec->name, nodes[pair.second]->spec->name, s.count,
+                           static_cast<double>(s.p50_ns) * 1e-6, static_cast<double>(s.p99_ns) * 1e-6});
+  std::lock_guard<std::mutex> lock(metrics_mu);
+  for (const auto& [name, sum_count] : metrics) f.metrics[name] = sum_count.first / sum_count.second;
+  return f;
+}
+
 FiringContext::FiringContext(GraphRun* ex, NodeRt* node, const Firing* firing, std::vector<Packet>* outputs,
                              std::vector<int>* ports)
     : NodeContext(ex, node), firing_(firing), outputs_(outputs), ports_(ports) {

@@ -17,6 +17,7 @@ class NodeContext : public Base {
   void record_metric(const std::string& name, double value) override {
     ex_->record_metric(node_->spec->name, name, value);
   }
+  GraphFigures graph_figures() const override { return ex_->figures(); }
 
  protected:
   GraphRun* ex_;

@@ -167,9 +167,10 @@ struct GraphRun {
   void deliver(NodeRt& producer, int port, const Packet& p, int64_t at_ns, int64_t wall, uint64_t firing, int order);
 
   // --- Invocation contexts (executor_contexts.cpp): figures nodes record, "node.name" -> (sum, count) -------------
-  std::mutex metrics_mu;
+  mutable std::mutex metrics_mu;
   std::map<std::string, std::pair<double, int>> metrics;
   void record_metric(const std::string& node, const std::string& name, double value);
+  GraphFigures figures() const;
 
   // --- One process() call (executor_invocation.cpp) ---------------------------------------------------------------
   std::optional<int64_t> fire(NodeRt& n, const Firing& f, uint64_t firing);

@@ -96,6 +96,21 @@ void Profiler::record_emission(int node, int64_t lineage_ns, int64_t t_ns) {
   }
 }
 
+Profiler::Summary Profiler::node_summary(int node) const {
+  const PerNode& n = nodes_[node];
+  std::lock_guard<std::mutex> lock(n.mu);
+  return {n.profile.invocations, n.profile.errors, n.profile.compute_ns.quantile(0.5), n.profile.compute_ns.quantile(0.99)};
+}
+
+std::vector<std::pair<std::pair<int, int>, Profiler::Summary>> Profiler::latency_summaries() const {
+  std::vector<std::pair<std::pair<int, int>, Summary>> out;
+  for (const auto& p : pairs_) {
+    std::lock_guard<std::mutex> lock(p->mu);
+    out.push_back({{p->from, p->to}, {p->latency_ns.count(), 0, p->latency_ns.quantile(0.5), p->latency_ns.quantile(0.99)}});
+  }
+  return out;
+}
+
 std::vector<Profiler::LatencyResult> Profiler::latencies() const {
   std::vector<LatencyResult> out;
   for (const auto& p : pairs_) out.push_back({p->from, p->to, p->latency_ns});

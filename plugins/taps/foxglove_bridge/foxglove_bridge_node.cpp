@@ -74,6 +74,9 @@ std::vector<Channel> FoxgloveBridgeNode::channels() const {
                                                                              : *foxglove::CompressedImage::descriptor();
   const nlohmann::json number = {{"type", "number"}};
   const nlohmann::json per_input = {{"type", "object"}, {"additionalProperties", number}};
+  const nlohmann::json percentiles = {
+      {"type", "object"},
+      {"additionalProperties", {{"type", "object"}, {"properties", {{"p50", number}, {"p99", number}}}}}};
   const nlohmann::json metrics_schema = {
       {"type", "object"},
       {"properties",
@@ -82,7 +85,10 @@ std::vector<Channel> FoxgloveBridgeNode::channels() const {
         {"clients", number},
         {"dropped_messages", number},
         {"cmd_vel", {{"type", "object"}, {"properties", {{"v", number}, {"w", number}}}}},
-        {"scalar", number}}}};
+        {"scalar", number},
+        {"compute_ms", percentiles},
+        {"latency_ms", percentiles},
+        {"figures", per_input}}}};
   std::vector<Channel> list = {
       protobuf_channel(kImage, "/camera/image", image),
       protobuf_channel(kAnnotations, "/camera/annotations", *foxglove::ImageAnnotations::descriptor()),
@@ -154,7 +160,7 @@ Status FoxgloveBridgeNode::process(ProcessContext& ctx) {
     server_->send_time(static_cast<uint64_t>(std::max<int64_t>(now, 0)));
   }
   if (last_metrics_ns_ == INT64_MIN) last_metrics_ns_ = now;
-  if (static_cast<double>(now - last_metrics_ns_) >= 1e9 / options_.metrics_hz) publish_metrics(now);
+  if (static_cast<double>(now - last_metrics_ns_) >= 1e9 / options_.metrics_hz) publish_metrics(ctx, now);
   return status;
 }
 
@@ -220,7 +226,7 @@ void FoxgloveBridgeNode::publish_annotations(int64_t stamp_ns) {
   publish(kAnnotations, stamp_ns, annotations);
 }
 
-void FoxgloveBridgeNode::publish_metrics(int64_t now_ns) {
+void FoxgloveBridgeNode::publish_metrics(const Context& ctx, int64_t now_ns) {
   const double period_s = static_cast<double>(now_ns - last_metrics_ns_) * 1e-9;
   last_metrics_ns_ = now_ns;
   for (InputStats& s : stats_) {
@@ -237,6 +243,13 @@ void FoxgloveBridgeNode::publish_metrics(int64_t now_ns) {
   }
   if (cmd_vel_value_) metrics["cmd_vel"] = {{"v", cmd_vel_value_->v()}, {"w", cmd_vel_value_->w()}};
   if (scalar_value_) metrics["scalar"] = *scalar_value_;
+  // The graph's own figures: each node's compute time, the profiler's latency pairs, what the nodes recorded.
+  const GraphFigures graph = ctx.graph_figures();
+  for (const GraphFigures::NodeFigures& n : graph.nodes)
+    if (n.compute_p99_ms > 0) metrics["compute_ms"][n.name] = {{"p50", n.compute_p50_ms}, {"p99", n.compute_p99_ms}};
+  for (const GraphFigures::LatencyFigures& l : graph.latencies)
+    if (l.count) metrics["latency_ms"][l.from + " -> " + l.to] = {{"p50", l.p50_ms}, {"p99", l.p99_ms}};
+  for (const auto& [name, value] : graph.metrics) metrics["figures"][name] = value;
   server_->publish(kMetrics, static_cast<uint64_t>(std::max<int64_t>(now_ns, 0)),
                    std::make_shared<const std::string>(metrics.dump()));
 }

@@ -10,7 +10,9 @@
 //                                 --> /scene   foxglove.SceneUpdate: a cube each and its path (and the goal)
 //                                 --> /tf      foxglove.FrameTransform W->O (estimate), W->R (robot_pose)
 //                                 --> /pushflow/<input>  the pose itself, pushflow.msg.Pose
-//   cmd_vel (Control), scalar (Scalar), and every input's age and rate  --> /metrics  JSON, for a Plot panel
+//   cmd_vel (Control), scalar (Scalar), every input's age and rate, and the graph's figures (each node's compute
+//   time, the profiler's latency pairs, what the nodes record: Context::graph_figures)  --> /metrics  JSON, for a Plot
+//   panel
 //
 // Every input is ANY and optional: each packet fires the node on its own, so streams of any rates share one node.
 // process() only converts, and only what a client subscribes to (no JPEG encoding without an image subscriber);
@@ -92,7 +94,7 @@ class FoxgloveBridgeNode : public Node {
   Status on_image(const ImageFrame& frame, int64_t stamp_ns);
   void on_pose(PoseStream& stream, const msg::Pose& pose, int64_t stamp_ns);
   void publish_annotations(int64_t stamp_ns);
-  void publish_metrics(int64_t now_ns);
+  void publish_metrics(const Context& ctx, int64_t now_ns);
 
   FoxgloveBridgeOptions options_;
   InputPort<ImageFrame> image_;

@@ -72,17 +72,25 @@ class Profiler {
     Histogram latency_ns;
   };
   std::vector<LatencyResult> latencies() const;
+  // While the graph runs (under the locks the recording takes): a node's counts and compute percentiles, and each
+  // latency pair's.
+  struct Summary {
+    uint64_t count = 0, errors = 0;
+    int64_t p50_ns = 0, p99_ns = 0;
+  };
+  Summary node_summary(int node) const;
+  std::vector<std::pair<std::pair<int, int>, Summary>> latency_summaries() const;
   const std::vector<TraceEvent>& trace() const { return trace_; }
   uint64_t trace_events_dropped() const { return trace_dropped_; }
 
  private:
   struct PerNode {
-    std::mutex mu;
+    mutable std::mutex mu;
     NodeProfile profile;
   };
   struct Pair {
     int from, to;
-    std::mutex mu;
+    mutable std::mutex mu;
     std::map<int64_t, int64_t> sent_at;  // lineage -> graph time it left `from` (bounded)
     Histogram latency_ns;
   };
