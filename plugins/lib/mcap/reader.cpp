@@ -29,6 +29,20 @@ Channel parse_channel(Fields f) {
   return c;
 }
 
+// A Schema or Channel record into `contents`; false for a record of another kind.
+bool add_definition(uint8_t op, std::string_view content, Contents* contents) {
+  if (op == kSchema) {
+    Schema s = parse_schema(Fields(content));
+    contents->schemas[s.id] = std::move(s);
+  } else if (op == kChannel) {
+    Channel c = parse_channel(Fields(content));
+    contents->channels[c.id] = std::move(c);
+  } else {
+    return false;
+  }
+  return true;
+}
+
 // Calls visit(opcode, content) for each record of `records`; false at a record cut short.
 template <class Visit>
 bool for_each_record(std::string_view records, Visit visit) {
@@ -93,14 +107,9 @@ Status Reader::read_summary(bool* found) {
   summary.resize(footer_at - summary_start);
   bool malformed = false;
   const bool whole = for_each_record(summary, [&](uint8_t op, std::string_view content) {
+    if (add_definition(op, content, &contents_)) return;
     Fields f(content);
-    if (op == kSchema) {
-      Schema s = parse_schema(f);
-      contents_.schemas[s.id] = std::move(s);
-    } else if (op == kChannel) {
-      Channel c = parse_channel(f);
-      contents_.channels[c.id] = std::move(c);
-    } else if (op == kChunkIndex) {
+    if (op == kChunkIndex) {
       ChunkInfo c;
       c.start_time = f.u64();
       c.end_time = f.u64();
@@ -145,26 +154,12 @@ Status Reader::scan() {
       return Status::Error("'" + path_ + "' holds messages outside chunks, which this reader does not read");
     if (op == kChunk || op == kSchema || op == kChannel) {
       PF_RETURN_IF_ERROR(read_at(at + kRecordPrefix, length, &content));
-      Fields f(content);
-      if (op == kSchema) {
-        Schema s = parse_schema(f);
-        contents_.schemas[s.id] = std::move(s);
-      } else if (op == kChannel) {
-        Channel c = parse_channel(f);
-        contents_.channels[c.id] = std::move(c);
-      } else {
+      if (!add_definition(op, content, &contents_)) {
+        Fields f(content);
         ChunkInfo chunk{at, kRecordPrefix + length, f.u64(), f.u64()};
         std::string records;
         if (!chunk_records(chunk, &records).ok()) break;  // a chunk written in part
-        for_each_record(records, [&](uint8_t inner, std::string_view r) {
-          if (inner == kSchema) {
-            Schema s = parse_schema(Fields(r));
-            contents_.schemas[s.id] = std::move(s);
-          } else if (inner == kChannel) {
-            Channel c = parse_channel(Fields(r));
-            contents_.channels[c.id] = std::move(c);
-          }
-        });
+        for_each_record(records, [&](uint8_t inner, std::string_view r) { add_definition(inner, r, &contents_); });
         contents_.chunks.push_back(chunk);
       }
     }
