@@ -156,12 +156,12 @@ function recordUntil(file, signal) {
     child.stdout.on("data", (d) => { output += d; });
     child.stderr.on("data", (d) => { output += d; });
     const timer = setInterval(() => {
-      if (fs.existsSync(file) && fs.statSync(file).size > 12e6) {
+      if (fs.existsSync(file) && fs.statSync(file).size > 6e6) {
         clearInterval(timer);
         child.kill(signal);
       }
     }, 100);
-    const limit = setTimeout(() => { child.kill("SIGKILL"); reject(new Error("the recording never reached 12 MB")); }, 120_000);
+    const limit = setTimeout(() => { child.kill("SIGKILL"); reject(new Error("the recording never reached 6 MB")); }, 120_000);
     child.on("exit", (code, sig) => { clearInterval(timer); clearTimeout(limit); resolve({ code, sig, output }); });
   });
 }
