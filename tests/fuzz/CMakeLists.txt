@@ -1,6 +1,7 @@
 # libFuzzer harnesses (-DPUSHFLOW_FUZZ=ON with clang; `make fuzz` configures build/fuzz and runs them through
 # run.sh). One <name>_fuzz.cpp each, linked against the project's own reader code; corpus/<name>/ holds its seeds.
-set(PUSHFLOW_FUZZ_HARNESSES graph_file set_override image_codec ply_mesh pnn_model code_book bop_json bop_csv mcap_file)
+set(PUSHFLOW_FUZZ_HARNESSES graph_file set_override image_codec ply_mesh pnn_model code_book bop_json bop_csv mcap_file
+  foxglove_client_op)
 
 # The validator harnesses check graphs against the test doubles too (tests/ adds them when the tests are built).
 if(NOT PUSHFLOW_BUILD_TESTS)
@@ -29,6 +30,9 @@ target_link_libraries(pnn_model_fuzz PRIVATE pushflow::pnn)
 target_link_libraries(bop_json_fuzz PRIVATE pushflow::pose_metrics)
 target_link_libraries(bop_csv_fuzz PRIVATE pushflow::pose_metrics)
 target_link_libraries(mcap_file_fuzz PRIVATE pushflow::mcap)
+# The live view's parser of what a WebSocket client sends (the plugin's own code, from its folder).
+target_include_directories(foxglove_client_op_fuzz PRIVATE ${PROJECT_SOURCE_DIR}/plugins/taps/foxglove_bridge)
+target_link_libraries(foxglove_client_op_fuzz PRIVATE pushflow_foxglove_bridge_core)
 
 # Writes the binary seeds of corpus/ (a tiny PNN model, code books, images) from the project's own writers:
 # `build/fuzz/bin/fuzz_make_seeds tests/fuzz/corpus`.

@@ -14,7 +14,7 @@ jobs=${3:-2}
 shift $(( $# < 3 ? $# : 3 ))
 harnesses=("$@")
 if [ ${#harnesses[@]} -eq 0 ]; then
-  harnesses=(graph_file set_override image_codec ply_mesh pnn_model code_book bop_json bop_csv mcap_file)
+  harnesses=(graph_file set_override image_codec ply_mesh pnn_model code_book bop_json bop_csv mcap_file foxglove_client_op)
 fi
 
 # Only what the harnesses link: the framework, the reader libraries and the plugins the validator harnesses load;
@@ -23,7 +23,7 @@ if [ "${FUZZ_BUILD:-1}" = 1 ]; then  # FUZZ_BUILD=0: run what is built
 cmake -S . -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_C_COMPILER=clang \
   -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -gline-tables-only" -DCMAKE_C_FLAGS_RELWITHDEBINFO="-O1 -gline-tables-only" \
   -DCMAKE_CXX_COMPILER=clang++ -DPUSHFLOW_FUZZ=ON -DPUSHFLOW_BUILD_TESTS=OFF -DPUSHFLOW_WERROR=OFF \
-  -DPUSHFLOW_ONLY="scalar_source;scalar_relay;pose_error;pose_switch;surface_codes;object_model;camera;roi;pnn;pose_metrics;mcap" > /dev/null
+  -DPUSHFLOW_ONLY="scalar_source;scalar_relay;pose_error;pose_switch;surface_codes;object_model;camera;roi;pnn;pose_metrics;mcap;message_schema;foxglove_bridge" > /dev/null
 nice -n 10 cmake --build "$build" -j"$jobs" --target pushflow_fuzz
 fi
 

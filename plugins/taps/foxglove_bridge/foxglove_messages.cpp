@@ -3,6 +3,8 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include <pushflow/pose_conversions.h>
+
 #include <Eigen/Geometry>
 
 #include <array>
@@ -31,16 +33,10 @@ void add_point(foxglove::PointsAnnotation* a, const Eigen::Vector2d& opencv_px) 
   p->set_y(opencv_px.y() + kPixelCentre);
 }
 
-// T_parent_child of a pose, or nullopt when a value is not finite or the quaternion has no length.
+// T_parent_child of a pose, or nullopt when it is no rigid transform (a value not finite, a quaternion off unit).
 std::optional<Eigen::Isometry3d> isometry_of(const msg::Pose& pose) {
-  const auto& p = pose.position();
-  const auto& q = pose.orientation();
-  const Eigen::Quaterniond rotation(q.w(), q.x(), q.y(), q.z());
-  const Eigen::Vector3d translation(p.x(), p.y(), p.z());
-  if (!translation.allFinite() || !rotation.coeffs().allFinite() || rotation.norm() < 1e-9) return std::nullopt;
-  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
-  T.linear() = rotation.normalized().toRotationMatrix();
-  T.translation() = translation;
+  Eigen::Isometry3d T;
+  if (!pose_from_msg(pose, "pose", &T).ok()) return std::nullopt;
   return T;
 }
 
