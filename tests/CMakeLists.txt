@@ -1,6 +1,7 @@
 # Framework tests. Plugin tests live beside their plugins.
 add_subdirectory(plugins)
-if(TARGET pushflow)
+# The tests with Foxglove's and MCAP's reference clients run shipped graphs: only in a build of every plugin.
+if(TARGET pushflow AND NOT PUSHFLOW_ONLY)
   add_subdirectory(js)
 endif()
 set(FRAMEWORK_TEST_LIBS pushflow::runtime)
