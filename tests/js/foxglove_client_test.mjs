@@ -215,6 +215,16 @@ for (const { message } of annotations) {
 if (bothBoxes < 10 || closeBoxes < 0.8 * bothBoxes)
   fail(`true and estimated box outlines: ${bothBoxes} frames with both, ${closeBoxes} within 15 px of each other`);
 
+// The shipped layout's panels read topics and /metrics paths the bridge serves.
+const layout = JSON.parse(fs.readFileSync(path.join(sourceDir, "plugins/taps/foxglove_bridge/assets/foxglove_layout.json"), "utf8"));
+const layoutText = JSON.stringify(layout.configById);
+for (const topic of layoutText.match(/"\/[a-z_/]+"/g).map((t) => JSON.parse(t)))
+  if (!expectedTopics.includes(topic)) fail(`the layout names topic ${topic}, which the bridge does not advertise`);
+for (const { value } of layout.configById["Plot!pfmetrics"].paths) {
+  const keys = value.replace(/^\/metrics\./, "").split(".");
+  if (keys.reduce((o, k) => o?.[k], last) === undefined) fail(`the layout plots ${value}, which /metrics does not hold`);
+}
+
 console.log(`ok: ${images.length} images, ${robotPoses.length} robot poses (${matched} equal to the CSV's), ` +
   `${estimates.length} estimates, ${scene.length} scene updates, ${metrics.length} metrics ` +
   `(codes ${last.compute_ms.codes.p50.toFixed(1)} ms, world -> pnp p99 ${last.latency_ms["world -> pnp"].p99.toFixed(1)} ms), ` +
