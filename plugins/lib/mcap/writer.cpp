@@ -6,6 +6,22 @@
 #include <cstring>
 
 namespace pushflow::mcap {
+namespace {
+
+// The content of a Schema or Channel record, as the chunk that introduces it and the summary both hold it.
+std::string schema_content(const Schema& x) {
+  Bytes b;
+  b.u16(x.id).string(x.name).string(x.encoding).string(x.data);
+  return b.str();
+}
+
+std::string channel_content(const Channel& x) {
+  Bytes b;
+  b.u16(x.id).u16(x.schema_id).string(x.topic).string(x.message_encoding).map(x.metadata);
+  return b.str();
+}
+
+}  // namespace
 
 Status Writer::open(const std::string& path, const WriterOptions& options, std::unique_ptr<Writer>* writer) {
   std::FILE* file = std::fopen(path.c_str(), "wb");
@@ -34,21 +50,15 @@ Status Writer::put(const std::string& bytes) {
 }
 
 uint16_t Writer::add_schema(const std::string& name, const std::string& encoding, const std::string& data) {
-  Schema schema{static_cast<uint16_t>(schemas_.size() + 1), name, encoding, data};
-  Bytes b;
-  b.u16(schema.id).string(name).string(encoding).string(data);
-  chunk_ += Bytes::record(kSchema, b.str());
-  schemas_.push_back(std::move(schema));
+  schemas_.push_back({static_cast<uint16_t>(schemas_.size() + 1), name, encoding, data});
+  chunk_ += Bytes::record(kSchema, schema_content(schemas_.back()));
   return schemas_.back().id;
 }
 
 uint16_t Writer::add_channel(uint16_t schema_id, const std::string& topic, const std::string& message_encoding,
                              const std::map<std::string, std::string>& metadata) {
-  Channel channel{static_cast<uint16_t>(channels_.size() + 1), schema_id, topic, message_encoding, metadata};
-  Bytes b;
-  b.u16(channel.id).u16(schema_id).string(topic).string(message_encoding).map(metadata);
-  chunk_ += Bytes::record(kChannel, b.str());
-  channels_.push_back(std::move(channel));
+  channels_.push_back({static_cast<uint16_t>(channels_.size() + 1), schema_id, topic, message_encoding, metadata});
+  chunk_ += Bytes::record(kChannel, channel_content(channels_.back()));
   return channels_.back().id;
 }
 
@@ -126,16 +136,8 @@ Status Writer::close() {
     groups.emplace_back(op, start, summary_start + summary.size() - start);
   };
   std::vector<std::string> schemas, channels, chunks;
-  for (const Schema& x : schemas_) {
-    Bytes b;
-    b.u16(x.id).string(x.name).string(x.encoding).string(x.data);
-    schemas.push_back(b.str());
-  }
-  for (const Channel& x : channels_) {
-    Bytes b;
-    b.u16(x.id).u16(x.schema_id).string(x.topic).string(x.message_encoding).map(x.metadata);
-    channels.push_back(b.str());
-  }
+  for (const Schema& x : schemas_) schemas.push_back(schema_content(x));
+  for (const Channel& x : channels_) channels.push_back(channel_content(x));
   for (const ChunkIndex& x : chunk_indexes_) {
     Bytes offsets;
     for (const auto& [channel, at] : x.message_index_offsets) offsets.u16(channel).u64(at);

@@ -30,7 +30,7 @@ target_link_libraries(pushflow_foxglove_schemas PUBLIC protobuf::libprotobuf)
 
 pushflow_add_plugin(NAME foxglove_bridge
   NODE_SOURCES foxglove_bridge_node.cpp foxglove_messages.cpp protocol.cpp ws_server.cpp
-  LIBS pushflow_foxglove_schemas pushflow::message_schema pushflow::camera websocketpp::websocketpp
+  LIBS pushflow_foxglove_schemas pushflow::message_schema pushflow::camera pushflow::object_model websocketpp::websocketpp
        nlohmann_json::nlohmann_json Threads::Threads opencv_imgcodecs
   TEST foxglove_bridge_test.cpp)
 target_include_directories(pushflow_foxglove_bridge_core SYSTEM PRIVATE ${PUSHFLOW_ASIO_INCLUDE_DIR})

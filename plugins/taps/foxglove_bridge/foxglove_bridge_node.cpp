@@ -2,6 +2,7 @@
 
 #include "message_schema/message_schema.h"
 
+#include <object_model/triangle_mesh.h>
 #include <pushflow/pose_conversions.h>
 
 #include <foxglove/ImageAnnotations.pb.h>
@@ -44,11 +45,12 @@ FoxgloveBridgeNode::FoxgloveBridgeNode() {
   estimate_camera_ = declare_input<msg::Pose>(
       "estimate_camera", "estimated T_C_O, drawn on the image as the box's outline (the last frame's K)", any);
   poses_ = {
-      {"estimate", declare_input<msg::Pose>("estimate", "estimated T_W_O", any), kEstimateColour, false, "O", {}},
-      {"truth", declare_input<msg::Pose>("truth", "true T_W_O", any), kTruthColour, false, nullptr, {}},
-      {"prediction", declare_input<msg::Pose>("prediction", "predicted T_W_O", any), kPredictionColour, false, nullptr,
-       {}},
-      {"robot_pose", declare_input<msg::Pose>("robot_pose", "T_W_R", any), kRobotColour, true, "R", {}}};
+      {"estimate", declare_input<msg::Pose>("estimate", "estimated T_W_O", any), kEstimateColour, false, false, "O", {}},
+      {"truth", declare_input<msg::Pose>("truth", "true T_W_O, also drawn on the frames that carry T_W_C", any),
+       kTruthColour, false, true, nullptr, {}},
+      {"prediction", declare_input<msg::Pose>("prediction", "predicted T_W_O", any), kPredictionColour, false, false,
+       nullptr, {}},
+      {"robot_pose", declare_input<msg::Pose>("robot_pose", "T_W_R", any), kRobotColour, true, false, "R", {}}};
   cmd_vel_ = declare_input<msg::Control>("cmd_vel", "commands, plotted on /metrics (cmd_vel.v, cmd_vel.w)", any);
   scalar_ = declare_input<msg::Scalar>("scalar", "any scalar stream (e.g. pnp.status), plotted on /metrics", any);
 
@@ -60,7 +62,9 @@ FoxgloveBridgeNode::FoxgloveBridgeNode() {
   bind_param("jpeg_quality", &options_.jpeg_quality, "JPEG quality", {1, 100});
   bind_param("client_queue_bytes", &options_.client_queue_bytes,
              "bytes queued for a client before its new messages are dropped", {1024, 1e10});
-  bind_param("box_size_m", &options_.box_size_m, "box size x,y,z (m): its cubes and outline");
+  bind_param("object_model", &options_.object_model,
+             "PLY model of the box (a path or a shared asset): its bounding box is the cubes and outlines drawn");
+  bind_param("object_metres_per_unit", &options_.object_metres_per_unit, "PLY units to metres", {1e-6, 1e3});
   bind_param("robot_size_m", &options_.robot_size_m, "robot size x,y,z (m): its cube, standing on R's origin");
   bind_param("goal", &options_.goal, "goal of the box x,y in W (m), drawn on /scene; unset: none", {-1000, 1000});
   bind_param("scene_hz", &options_.scene_hz, "/scene and /tf updates per pose input, at most, Hz", {0.1, 1000});
@@ -102,7 +106,12 @@ std::vector<Channel> FoxgloveBridgeNode::channels() const {
 }
 
 Status FoxgloveBridgeNode::open(Context& ctx) {
-  PF_RETURN_IF_ERROR(size_of(options_.box_size_m, "box_size_m", &box_size_m_));
+  object_model::TriangleMesh model;
+  PF_RETURN_IF_ERROR(object_model::read_object_model(options_.object_model, options_.object_metres_per_unit,
+                                                     "object_model", &model));
+  box_corners_O_ = model.bounding_box_corners_m();
+  box_centre_O_ = (model.min_corner_m() + model.max_corner_m()) / 2;
+  box_size_m_ = model.max_corner_m() - model.min_corner_m();
   PF_RETURN_IF_ERROR(size_of(options_.robot_size_m, "robot_size_m", &robot_size_m_));
   stats_.clear();
   for (const PortSpec& input : contract().inputs) stats_.push_back({input.name});
@@ -132,7 +141,7 @@ Status FoxgloveBridgeNode::process(ProcessContext& ctx) {
   } else if (const msg::Pose* T_C_O = ctx.input(estimate_camera_)) {
     fired = estimate_camera_.index();
     box_outline_.reset();
-    if (camera_) box_outline_ = box_outline(*T_C_O, box_size_m_, *camera_, stamp, kEstimateColour);
+    if (camera_) box_outline_ = box_outline(*T_C_O, box_corners_O_, *camera_, stamp, kEstimateColour);
     publish_annotations(stamp);
   } else if (const msg::Control* cmd = ctx.input(cmd_vel_)) {
     fired = cmd_vel_.index();
@@ -171,7 +180,7 @@ Status FoxgloveBridgeNode::on_image(const ImageFrame& frame, int64_t stamp_ns) {
   Eigen::Isometry3d T_W_C;
   truth_outline_.reset();
   if (camera_ && T_W_O_truth_ && camera_pose_from_msg(frame.camera, &T_W_C).ok()) {
-    truth_outline_ = box_outline(pose_to_msg(T_W_C.inverse() * *T_W_O_truth_, stamp_ns, "C", "O"), box_size_m_,
+    truth_outline_ = box_outline(pose_to_msg(T_W_C.inverse() * *T_W_O_truth_, stamp_ns, "C", "O"), box_corners_O_,
                                  *camera_, stamp_ns, kTruthOutlineColour);
     publish_annotations(stamp_ns);
   }
@@ -191,7 +200,7 @@ Status FoxgloveBridgeNode::on_image(const ImageFrame& frame, int64_t stamp_ns) {
 
 void FoxgloveBridgeNode::on_pose(PoseStream& stream, const msg::Pose& pose, int64_t stamp_ns) {
   const size_t index = static_cast<size_t>(&stream - poses_.data());
-  if (stream.name == std::string("truth")) T_W_O_truth_ = pose_from_msg(pose);
+  if (stream.is_truth) T_W_O_truth_ = pose_from_msg(pose);
   publish(kPoseChannels + static_cast<uint32_t>(index), stamp_ns, pose);
   const Eigen::Vector3d p(pose.position().x(), pose.position().y(), pose.position().z());
   if (p.allFinite() && (stream.path.empty() || (p - stream.path.back()).norm() >= kPathStepM)) {
@@ -206,14 +215,15 @@ void FoxgloveBridgeNode::on_pose(PoseStream& stream, const msg::Pose& pose, int6
   const std::string name = stream.name;
   foxglove::SceneUpdate update;
   const Eigen::Vector3d& size = stream.is_robot ? robot_size_m_ : box_size_m_;
-  *update.add_entities() = cube_entity(name, "W", pose, size, stream.is_robot ? size.z() / 2 : 0.0, stream.colour, stamp_ns);
+  const Eigen::Vector3d centre = stream.is_robot ? Eigen::Vector3d(0, 0, size.z() / 2) : box_centre_O_;
+  *update.add_entities() = cube_entity(name, "W", pose, size, centre, stream.colour, stamp_ns);
   *update.add_entities() = path_entity(name + "_path", "W", stream.path, stream.colour, stamp_ns);
   if (stream.is_robot && options_.goal) {
     msg::Pose goal;
     goal.mutable_position()->set_x(options_.goal->x());
     goal.mutable_position()->set_y(options_.goal->y());
     goal.mutable_orientation()->set_w(1);
-    *update.add_entities() = cube_entity("goal", "W", goal, {0.2, 0.2, 0.02}, 0.01, kGoalColour, stamp_ns);
+    *update.add_entities() = cube_entity("goal", "W", goal, {0.2, 0.2, 0.02}, {0, 0, 0.01}, kGoalColour, stamp_ns);
   }
   publish(kScene, stamp_ns, update);
 }

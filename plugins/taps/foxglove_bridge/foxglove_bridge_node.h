@@ -52,7 +52,8 @@ struct FoxgloveBridgeOptions {
   std::string image_format = "jpeg";   // jpeg (foxglove.CompressedImage) or raw (foxglove.RawImage)
   int jpeg_quality = 80;
   int64_t client_queue_bytes = 1 << 20;                      // per client, before its new messages are dropped
-  std::vector<double> box_size_m = {0.49, 0.33, 0.365};       // the box's cube and outline (plugins/assets)
+  std::string object_model = "obj_000001.ply";                // the box's model: its cubes and outlines
+  double object_metres_per_unit = 0.001;
   std::vector<double> robot_size_m = {0.99, 0.67, 0.39};      // the robot's cube
   std::optional<Eigen::Vector2d> goal;                        // drawn on /scene when set
   double scene_hz = 30;     // /scene and /tf updates per pose stream, at most
@@ -76,6 +77,7 @@ class FoxgloveBridgeNode : public Node {
     InputPort<msg::Pose> port;
     Rgba colour;
     bool is_robot;         // a robot's cube (robot_size_m, standing on the frame's origin) and the goal with it
+    bool is_truth;         // drawn on the camera frames too
     const char* tf_child;  // the frame published on /tf as W -> tf_child, or null
     std::deque<Eigen::Vector3d> path;
     int64_t last_scene_ns = INT64_MIN;
@@ -105,7 +107,8 @@ class FoxgloveBridgeNode : public Node {
   std::vector<PoseStream> poses_;
 
   std::unique_ptr<WsServer> server_;
-  Eigen::Vector3d box_size_m_, robot_size_m_;
+  std::array<Eigen::Vector3d, 8> box_corners_O_;  // the model's bounding box
+  Eigen::Vector3d box_centre_O_, box_size_m_, robot_size_m_;
   std::optional<camera::PinholeCamera> camera_;  // the last frame's, for the box outline
   std::optional<foxglove::PointsAnnotation> roi_outline_, truth_outline_, box_outline_;
   std::optional<Eigen::Isometry3d> T_W_O_truth_;  // the last true box pose, drawn on the frames

@@ -103,16 +103,15 @@ std::optional<foxglove::PointsAnnotation> roi_outline(const msg::Roi& roi, const
   return a;
 }
 
-std::optional<foxglove::PointsAnnotation> box_outline(const msg::Pose& T_C_O, const Eigen::Vector3d& size_m,
+std::optional<foxglove::PointsAnnotation> box_outline(const msg::Pose& T_C_O,
+                                                      const std::array<Eigen::Vector3d, 8>& corners_O,
                                                       const camera::PinholeCamera& camera, int64_t stamp_ns,
                                                       const Rgba& colour) {
   const std::optional<Eigen::Isometry3d> T = isometry_of(T_C_O);
   if (!T) return std::nullopt;
   std::array<Eigen::Vector2d, 8> px;
-  for (int k = 0; k < 8; ++k) {  // corner k: bit 0 x, bit 1 y, bit 2 z, each at -size/2 (0) or +size/2 (1)
-    const Eigen::Vector3d corner_O((k & 1 ? 0.5 : -0.5) * size_m.x(), (k & 2 ? 0.5 : -0.5) * size_m.y(),
-                                   (k & 4 ? 0.5 : -0.5) * size_m.z());
-    const Eigen::Vector3d corner_C = *T * corner_O;
+  for (int k = 0; k < 8; ++k) {
+    const Eigen::Vector3d corner_C = *T * corners_O[k];
     if (corner_C.z() < 0.01) return std::nullopt;
     px[k] = camera.project(corner_C);
   }
@@ -131,7 +130,8 @@ std::optional<foxglove::PointsAnnotation> box_outline(const msg::Pose& T_C_O, co
 }
 
 foxglove::SceneEntity cube_entity(const std::string& id, const std::string& frame_id, const msg::Pose& pose,
-                                  const Eigen::Vector3d& size_m, double lift_m, const Rgba& colour, int64_t stamp_ns) {
+                                  const Eigen::Vector3d& size_m, const Eigen::Vector3d& centre_X, const Rgba& colour,
+                                  int64_t stamp_ns) {
   foxglove::SceneEntity e;
   *e.mutable_timestamp() = timestamp_of(stamp_ns);
   e.set_frame_id(frame_id);
@@ -139,7 +139,7 @@ foxglove::SceneEntity cube_entity(const std::string& id, const std::string& fram
   foxglove::CubePrimitive* cube = e.add_cubes();
   *cube->mutable_pose() = pose_of(pose);
   if (const std::optional<Eigen::Isometry3d> T = isometry_of(pose)) {
-    const Eigen::Vector3d centre = *T * Eigen::Vector3d(0, 0, lift_m);
+    const Eigen::Vector3d centre = *T * centre_X;
     cube->mutable_pose()->mutable_position()->set_x(centre.x());
     cube->mutable_pose()->mutable_position()->set_y(centre.y());
     cube->mutable_pose()->mutable_position()->set_z(centre.z());

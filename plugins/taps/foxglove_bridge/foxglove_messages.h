@@ -4,6 +4,8 @@
 
 #include "camera/pinhole_camera.h"
 
+#include <array>
+
 #include <foxglove/CompressedImage.pb.h>
 #include <foxglove/FrameTransform.pb.h>
 #include <foxglove/PointsAnnotation.pb.h>
@@ -38,16 +40,19 @@ Status raw_image(const ImageFrame& frame, int64_t stamp_ns, foxglove::RawImage* 
 
 // The outline of a valid RoI in its frame (the square its size x size pixels cover), or nullopt for an invalid one.
 std::optional<foxglove::PointsAnnotation> roi_outline(const msg::Roi& roi, const Rgba& colour);
-// The 12 edges of a box of `size_m` (centred at O) seen by `camera` at T_C_O, as a line list; nullopt when a corner
-// lies behind the camera (z < 1 cm) or the pose is malformed.
-std::optional<foxglove::PointsAnnotation> box_outline(const msg::Pose& T_C_O, const Eigen::Vector3d& size_m,
+// The 12 edges of a box, its 8 corners in O (ordered as TriangleMesh::bounding_box_corners_m: corner k takes the
+// max in axis a where bit a of k is set), seen by `camera` at T_C_O, as a line list; nullopt when a corner lies
+// behind the camera (z < 1 cm) or the pose is malformed.
+std::optional<foxglove::PointsAnnotation> box_outline(const msg::Pose& T_C_O,
+                                                      const std::array<Eigen::Vector3d, 8>& corners_O,
                                                       const camera::PinholeCamera& camera, int64_t stamp_ns,
                                                       const Rgba& colour);
 
-// A cube of `size_m` at `pose` (T_frame_X) as entity `id` in `frame_id`, its centre `lift_m` above X's origin
-// along z_X (a robot frame on the floor) or at it (a box frame at the box's centre).
+// A cube of `size_m` at `pose` (T_frame_X) as entity `id` in `frame_id`, centred at `centre_X` in X (a robot
+// frame on the floor: half its height up; a box model: its bounding box's centre).
 foxglove::SceneEntity cube_entity(const std::string& id, const std::string& frame_id, const msg::Pose& pose,
-                                  const Eigen::Vector3d& size_m, double lift_m, const Rgba& colour, int64_t stamp_ns);
+                                  const Eigen::Vector3d& size_m, const Eigen::Vector3d& centre_X, const Rgba& colour,
+                                  int64_t stamp_ns);
 // A path in `frame_id` as a line strip.
 foxglove::SceneEntity path_entity(const std::string& id, const std::string& frame_id,
                                   const std::deque<Eigen::Vector3d>& points, const Rgba& colour, int64_t stamp_ns);
