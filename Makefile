@@ -5,12 +5,13 @@ BUILD_DIR ?= build/release
 JOBS ?= 2
 WERROR ?= $(if $(CI),ON,OFF)
 
-# Debian 12 packages the build, the tests and the demo need (PyTorch only for the trainers and their tests).
+# Debian 12 packages the build, the tests and the demo need (PyTorch only for the trainers and their tests, Dask
+# distributed for the tools' `--executor dask`).
 PACKAGES := build-essential cmake ninja-build pkg-config \
   libeigen3-dev libopencv-dev libtbb-dev libprotobuf-dev protobuf-compiler libspdlog-dev \
   libgtest-dev libgmock-dev libbenchmark-dev libmujoco-dev libosmesa6-dev libqhull-dev libcli11-dev \
   ros-core libroscpp-dev librosbag-dev libsensor-msgs-dev libgeometry-msgs-dev libnav-msgs-dev libtf2-msgs-dev libtopic-tools-dev python3-rosbag \
-  python3-torch python3-onnx python3-opencv python3-numpy python3-matplotlib \
+  python3-torch python3-onnx python3-opencv python3-numpy python3-matplotlib python3-distributed \
   clang libclang-rt-14-dev \
   libzstd-dev liblz4-dev libwebsocketpp-dev libasio-dev nlohmann-json3-dev
 

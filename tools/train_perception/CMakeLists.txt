@@ -1,7 +1,10 @@
 # The perception trainers (Python, PyTorch from Debian, CPU): no build step, only their tests.
 if(PUSHFLOW_BUILD_TESTS)
+  # The tests import pushflow_tools.perception (tools/pushflow_tools); the scripts they run find it through their
+  # folder's link.
   add_test(NAME train_perception_unit
            COMMAND /usr/bin/python3 -m unittest discover -s ${CMAKE_CURRENT_SOURCE_DIR}/tests -p "test_*.py" -v)
+  set_tests_properties(train_perception_unit PROPERTIES ENVIRONMENT PYTHONPATH=${PROJECT_SOURCE_DIR}/tools)
   add_test(NAME train_perception_end_to_end
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tests/end_to_end.sh ${PROJECT_BINARY_DIR})
   set_tests_properties(train_perception_end_to_end PROPERTIES TIMEOUT 600)

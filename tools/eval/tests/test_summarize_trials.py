@@ -1,6 +1,6 @@
 """summarize_trials.py on good and bad --trials-json files: the table's figures, a goal without trials (an
 interrupted run), and files that are not trial files, which must give exit 1 and a message naming the file and the
-trial, never a traceback or a silent miscount."""
+trial, never a traceback or a silent miscount; and tools/eval's scripts on --help and an unknown option."""
 import json
 import os
 import subprocess
@@ -9,6 +9,7 @@ import tempfile
 import unittest
 
 SCRIPT = os.path.join(os.path.dirname(__file__), "..", "summarize_trials.py")
+RECORDING_FORMATS = os.path.join(os.path.dirname(__file__), "..", "recording_formats.py")
 
 
 def trial(seed, success, distance=0.2, end="stopped by world: trial 0 success at t = 9 s"):
@@ -84,6 +85,22 @@ class SummarizeTrials(unittest.TestCase):
             self.assertEqual(rc, 1, content)
             self.assertIn(message, err, content)
             self.assertNotIn("Traceback", err, content)
+
+
+class EntryScripts(unittest.TestCase):
+    """tools/eval's scripts run their pushflow_tools.eval modules: --help exits 0, an unknown option 1."""
+
+    def test_help_exits_0_and_an_unknown_option_1(self):
+        for script, words in ((SCRIPT, "Tables the pushing trials"), (RECORDING_FORMATS, "The recorders")):
+            with self.subTest(script=os.path.basename(script)):
+                p = subprocess.run([sys.executable, script, "--help"], capture_output=True, text=True, timeout=60)
+                self.assertEqual(p.returncode, 0, p.stderr)
+                self.assertIn(words, p.stdout)
+                p = subprocess.run([sys.executable, script, "--no-such-option"], capture_output=True, text=True,
+                                   timeout=60)
+                self.assertEqual(p.returncode, 1, p.stderr)
+                self.assertIn("error:", p.stderr)
+                self.assertNotIn("Traceback", p.stderr)
 
 
 if __name__ == "__main__":

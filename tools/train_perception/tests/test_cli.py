@@ -181,6 +181,29 @@ class TrainerArgumentsTest(unittest.TestCase):
                 self.assertNotIn("Traceback", r.stderr)
 
 
+class EntryScriptsTest(unittest.TestCase):
+    """Each script of tools/train_perception runs its pushflow_tools.perception module: --help shows the module's
+    docstring and exits 0, an unknown option exits 1."""
+
+    SCRIPTS = {"make_training_data.py": "pushflow-make-training-data", "evaluate.py": "pushflow-evaluate-perception",
+               "train_zebrapose.py": "pushflow-train-zebrapose", "train_detector.py": "pushflow-train-detector",
+               "reproduce.py": "pushflow-reproduce-model", "finetune_study.py": "pushflow-finetune-study",
+               "clutter_study.py": "pushflow-clutter-study"}
+
+    def test_help_exits_0_and_an_unknown_option_1(self):
+        for script, prog in self.SCRIPTS.items():
+            with self.subTest(script=script):
+                r = subprocess.run([sys.executable, os.path.join(SCRIPTS, script), "--help"], stdout=subprocess.PIPE,
+                                   stderr=subprocess.PIPE, text=True, timeout=120)
+                self.assertEqual(r.returncode, 0, r.stderr)
+                self.assertIn(f"usage: {prog}", r.stdout)
+                self.assertIn(f"{prog}: ", r.stdout.split("\n\n")[1])  # the description: the module's docstring
+                r = subprocess.run([sys.executable, os.path.join(SCRIPTS, script), "--no-such-option"],
+                                   stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, timeout=120)
+                self.assertEqual(r.returncode, 1, r.stderr)
+                self.assertIn(f"{prog}: error:", r.stderr)
+                self.assertNotIn("Traceback", r.stderr)
+
 
 if __name__ == "__main__":
     unittest.main()

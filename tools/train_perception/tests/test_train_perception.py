@@ -1,4 +1,5 @@
-"""Unit tests of the perception trainers' pieces (run by ctest: train_perception_unit)."""
+"""Unit tests of the perception trainers' pieces, pushflow_tools.perception (run by ctest: train_perception_unit,
+with PYTHONPATH=tools)."""
 import contextlib
 import io
 import os
@@ -11,15 +12,9 @@ import numpy as np
 import onnx
 import torch
 
-sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
-import augment  # noqa: E402
-import bop_data  # noqa: E402
-import training  # noqa: E402
-import onnx_export  # noqa: E402
-import train_detector  # noqa: E402
-import train_zebrapose  # noqa: E402
-from roi_sampling import code_targets, crop, square_roi  # noqa: E402
-from unet import UNet, count_macs  # noqa: E402
+from pushflow_tools.perception import augment, bop_data, onnx_export, train_detector, train_zebrapose, training
+from pushflow_tools.perception.roi_sampling import code_targets, crop, square_roi
+from pushflow_tools.perception.unet import UNet, count_macs
 
 
 class OnnxExportTest(unittest.TestCase):

@@ -1,8 +1,13 @@
 """What the test fixture scripts of the ONNX plugins share (plugins/loop/zebrapose/test_assets/make_fixture.py,
 plugins/loop/cnn_detector/test_assets/make_fixture.py): random batch-norm statistics, the image-to-input conversion, the
-ONNX export (the trainer's own, tools/train_perception/onnx_export.py: opset 11, fixed shapes, input "image", output
-"output", no Identity nodes) and the float32 .bin files the C++ tests read (model_card/testing/model_card_test_util.h).
-Test-only."""
+ONNX export (the trainer's own, pushflow_tools.perception.onnx_export in tools/pushflow_tools: opset 11, fixed shapes,
+input "image", output "output", no Identity nodes) and the float32 .bin files the C++ tests read
+(model_card/testing/model_card_test_util.h). Test-only.
+
+The scripts run with the repository's tools/ on PYTHONPATH, where the package is:
+
+    PYTHONPATH=tools /usr/bin/python3 plugins/loop/zebrapose/test_assets/make_fixture.py
+"""
 import os
 import sys
 
@@ -11,10 +16,13 @@ import onnx
 import torch
 from torch import nn
 
-REPO = os.path.abspath(os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "..", ".."))
-sys.path.insert(0, os.path.join(REPO, "tools", "train_perception"))
-
-import onnx_export  # noqa: E402  (tools/train_perception, on the path above)
+try:
+    from pushflow_tools.perception import onnx_export
+except ModuleNotFoundError as e:
+    if e.name != "pushflow_tools":
+        raise
+    sys.exit(f"{os.path.basename(sys.argv[0])}: no module pushflow_tools: run it with PYTHONPATH=tools from the "
+             "repository root")
 
 
 def randomize_batch_norm(net):

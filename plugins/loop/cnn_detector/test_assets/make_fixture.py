@@ -1,13 +1,13 @@
 #!/usr/bin/env python3
 """Writes the cnn_detector unit test's fixture: a tiny random-weights detector with the plugin's I/O contract.
 
-    /usr/bin/python3 plugins/loop/cnn_detector/test_assets/make_fixture.py
+    PYTHONPATH=tools /usr/bin/python3 plugins/loop/cnn_detector/test_assets/make_fixture.py
 
 Deterministic (seed 1): the same torch version writes the same files.
 
   tiny_detector.onnx         1 x 3 x 192 x 320 float32 (RGB / 255) -> 1 x 5 x 48 x 80 float32 (heatmap logit, dx, dy,
                              log width, log height); opset 11, fixed shapes, no Identity nodes (the trainer's export,
-                             tools/train_perception/onnx_export.py)
+                             tools/pushflow_tools/perception/onnx_export.py)
   output_f32.bin             the torch output for the fixture input, 1 x 5 x 48 x 80 float32 little-endian, C order
   tiny_detector.model.pbtxt  the model card (input_width 320, input_height 192, no code book)
   stride1.onnx               a 1 x 1 convolution, 1 x 3 x 192 x 320 -> 1 x 5 x 192 x 320: a network whose output
@@ -16,9 +16,9 @@ Deterministic (seed 1): the same torch version writes the same files.
 The fixture input is not stored: it is a formula both sides compute, fixture_image() here and in
 cnn_detector_test.cpp (an RGB8 320 x 192 image, value (x, y, c) below).
 
-The network has the op kinds of tools/train_perception/unet.py: strided 3x3 convolutions with batch norm and ReLU,
-a residual addition, a nearest 2x upsampling, a skip concatenation and a 1 x 1 head. Its weights are random; the
-head is then scaled so that the output looks like a detector's on the fixture input: heatmap logits of unit spread
+The network has the op kinds of tools/pushflow_tools/perception/unet.py: strided 3x3 convolutions with batch norm
+and ReLU, a residual addition, a nearest 2x upsampling, a skip concatenation and a 1 x 1 head. Its weights are random;
+the head is then scaled so that the output looks like a detector's on the fixture input: heatmap logits of unit spread
 whose maximum is 1.0 (score 0.73) at one cell, offsets of spread 0.2 cells around 0, log sizes around log 64
 (width) and log 40 (height) with spread 0.1.
 """
@@ -31,7 +31,7 @@ import torch
 from torch import nn
 
 HERE = os.path.dirname(os.path.abspath(__file__))
-sys.path.insert(0, os.path.join(HERE, "..", "..", "lib", "model_card", "testing"))
+sys.path.insert(0, os.path.join(HERE, "..", "..", "..", "lib", "model_card", "testing"))
 
 import onnx_fixture  # noqa: E402  (plugins/lib/model_card/testing: the trainer's ONNX export and the .bin files)
 

@@ -1,12 +1,12 @@
 #!/usr/bin/env python3
 """Writes the zebrapose unit test's fixture: a tiny random-weights code network with the plugin's I/O contract.
 
-    /usr/bin/python3 plugins/loop/zebrapose/test_assets/make_fixture.py
+    PYTHONPATH=tools /usr/bin/python3 plugins/loop/zebrapose/test_assets/make_fixture.py
 
 Deterministic (seed 1): the same torch version writes the same files.
 
   tiny.onnx         1 x 3 x 256 x 256 float32 (RGB / 255) -> 1 x 5 x 64 x 64 float32 logits (mask + 4 code bits);
-                    opset 11, fixed shapes, no Identity nodes (tools/train_perception/onnx_export.py, the trainer's
+                    opset 11, fixed shapes, no Identity nodes (pushflow_tools.perception.onnx_export, the trainer's
                     export: input "image", output "output")
   input_rgb8.bin    a 256 x 256 RGB8 image, row-major H x W x 3 uint8
   output_f32.bin    the torch output for it, 1 x 5 x 64 x 64 float32 little-endian, C order
@@ -25,7 +25,7 @@ import torch
 from torch import nn
 
 HERE = os.path.dirname(os.path.abspath(__file__))
-sys.path.insert(0, os.path.join(HERE, "..", "..", "lib", "model_card", "testing"))
+sys.path.insert(0, os.path.join(HERE, "..", "..", "..", "lib", "model_card", "testing"))
 
 import onnx_fixture  # noqa: E402  (plugins/lib/model_card/testing: the trainer's ONNX export and the .bin files)
 
