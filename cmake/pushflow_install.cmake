@@ -57,7 +57,8 @@ endforeach()
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/graphs DESTINATION ${CMAKE_INSTALL_DATADIR}/pushflow)
 
 # The Python tools (tools/pushflow_tools): the package and the entry scripts beside it in <libdir>/pushflow/python,
-# where each script finds the package as it does in the source tree, and pushflow-<tool> links to them in <bindir>.
+# where each script finds the package as it does in the source tree, and links to them in <bindir>:
+# pushflow-experiment, pushflow-soak, pushflow-summarize-trials.
 # Run from there, they read graphs and assets from share/pushflow and run <bindir>/pushflow.
 set(PUSHFLOW_INSTALL_PYTHONDIR ${CMAKE_INSTALL_LIBDIR}/pushflow/python)
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/tools/pushflow_tools DESTINATION ${PUSHFLOW_INSTALL_PYTHONDIR}
@@ -66,7 +67,8 @@ foreach(script experiments/experiment.py soak/soak.py eval/summarize_trials.py)
   install(PROGRAMS ${PROJECT_SOURCE_DIR}/tools/${script} DESTINATION ${PUSHFLOW_INSTALL_PYTHONDIR})
   get_filename_component(name ${script} NAME_WE)
   file(RELATIVE_PATH link_target /${CMAKE_INSTALL_BINDIR} /${PUSHFLOW_INSTALL_PYTHONDIR}/${name}.py)
+  string(REPLACE "_" "-" link ${name})
   install(CODE "file(MAKE_DIRECTORY \"\$ENV{DESTDIR}\${CMAKE_INSTALL_PREFIX}/${CMAKE_INSTALL_BINDIR}\")
-    file(CREATE_LINK ${link_target} \"\$ENV{DESTDIR}\${CMAKE_INSTALL_PREFIX}/${CMAKE_INSTALL_BINDIR}/pushflow-${name}\"
+    file(CREATE_LINK ${link_target} \"\$ENV{DESTDIR}\${CMAKE_INSTALL_PREFIX}/${CMAKE_INSTALL_BINDIR}/pushflow-${link}\"
          SYMBOLIC)")
 endforeach()

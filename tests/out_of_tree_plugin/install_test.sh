@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # The install test (ctest label `install`): installs the build into a fresh prefix, builds this folder's plugin
-# against it with find_package(pushflow), and drives it with the installed CLI.
+# against it with find_package(pushflow), and drives it with the installed CLI; the installed Python tools run a
+# short soak with it.
 # usage: install_test.sh BUILD_DIR [CMAKE [GENERATOR [CXX_COMPILER]]]
 set -euo pipefail
 build_dir=$1
@@ -48,6 +49,13 @@ grep -q "moving_average: 10 values, last mean 7.50" <<< "$out"
 step "installed into the prefix, the plugin is found without --plugin-path"
 "$cmake" --install "$tmp/build" --prefix "$prefix" > /dev/null
 "$prefix/bin/pushflow" inspect moving_average | grep -q "file: $prefix/lib.*/pushflow/plugins/libpushflow_moving_average.so"
+
+step "the Python tools, installed beside their package, run the installed CLI on the installed graphs"
+for tool in experiment soak summarize-trials; do "$prefix/bin/pushflow-$tool" --help > /dev/null; done
+(cd "$tmp" && "$prefix/bin/pushflow-soak" --trials 2 --duration 2 --timeout-s 60 --out "$tmp/soak") \
+  > "$tmp/soak.log" 2>&1 || { cat "$tmp/soak.log"; exit 1; }
+grep -q "2 of 2 trials passed every check" "$tmp/soak/table.md"
+grep -q "^| 0 | soak_vision.pbtxt" "$tmp/soak/runs.md"
 
 step "pkg-config"
 pc=$(find "$prefix" -name pushflow.pc)

@@ -144,11 +144,12 @@ def stopped_text(signal_name, finished, planned):
 
 
 def git_commit():
+    """The source tree's commit; "-" where the tools run installed."""
     try:
         return subprocess.run(["git", "rev-parse", "--short", "HEAD"], cwd=ROOT, stdout=subprocess.PIPE,
-                              stderr=subprocess.DEVNULL, text=True).stdout.strip()
+                              stderr=subprocess.DEVNULL, text=True).stdout.strip() or "-"
     except OSError:
-        return ""
+        return "-"
 
 
 def matplotlib_pyplot():
