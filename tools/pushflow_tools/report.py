@@ -126,7 +126,7 @@ def header(size, runner, extra=None):
     """The common part of an experiment's results.json."""
     info = {
         "experiment": runner.name, "size": size, "pushflow": relative_to_root(runner.pushflow),
-        "git_commit": git_commit(), "host_cpus": os.cpu_count(),
+        "git_commit": runner.commit, "host_cpus": os.cpu_count(),
         "started": time.strftime("%Y-%m-%d %H:%M:%S", time.localtime(runner.started_wall)),
         "runtime_s": round(time.monotonic() - runner.started, 1),
         "ran_on": runner.executor.description, "sweep": runner.record(),

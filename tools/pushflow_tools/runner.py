@@ -16,7 +16,7 @@ import time
 
 from . import runs
 from .paths import relative_to_root
-from .report import fmt_duration, markdown_table
+from .report import fmt_duration, git_commit, markdown_table
 
 TABLE_EVERY_S = 30  # the run table is rewritten this often while a sweep runs (and at its start and end)
 
@@ -36,6 +36,7 @@ class Runner:
         self.nice = nice
         self.started = time.monotonic()
         self.started_wall = time.time()
+        self.commit = git_commit()  # what ran is the tree at the start
         self.planned = []      # every trial of every run() call
         self.failed = []       # the failed trials (an error exit, a hang, a run that could not be run)
         self.resumed = 0       # runs whose result an earlier sweep left

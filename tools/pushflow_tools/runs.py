@@ -82,7 +82,7 @@ class Trial:
         args = ["build/release/bin/pushflow", "run", self.graph, "--set", f"executor.seed={self.seed}"]
         for s in self.goal_sets() + (list(self.sets) if own_sets else []) + list(extra_sets):
             args += ["--set", s]
-        return shlex.join(args)
+        return shlex.join(args + list(self.extra_args))
 
     @property
     def done(self):

@@ -43,7 +43,7 @@ class TrialTest(unittest.TestCase):
         t.keep_stdout = True
         self.assertNotIn("--quiet", t.args())
         self.assertEqual(t.replay_command(), "build/release/bin/pushflow run graphs/g.pbtxt --set executor.seed=7 "
-                                             "--set world.goal=4,2 --set x.y=1")
+                                             "--set world.goal=4,2 --set x.y=1 --duration 6")
 
 
 class ExecuteTest(unittest.TestCase):
