@@ -166,7 +166,8 @@ def execute(spec, stop=lambda: 0, grace_s=10.0, poll_s=0.2):
         return {"stopped": stop()}
     fd, profile_path = tempfile.mkstemp(prefix="pushflow-run-", suffix=".profile.json")
     os.close(fd)
-    env = dict(os.environ, **spec.get("env", {}))
+    env = {k: v for k, v in os.environ.items() if k not in spec.get("unset_env", ())}
+    env.update(spec.get("env", {}))
 
     def preexec():
         _die_with_parent()
@@ -238,9 +239,15 @@ DASK_START_TOPIC = "pushflow-run-start"  # a Dask worker's event at every start 
 def execute_on_dask_worker(spec):
     """execute() as a Dask task. A run a cancelled sweep leaves on a worker runs to its end (or dies with the worker);
     its result is dropped."""
+    import dask
     from distributed import get_worker
     worker = get_worker()
     worker.log_event(DASK_START_TOPIC, {"key": worker.get_current_task()})
+    # Not the tuning Dask's nanny gives its worker processes (MALLOC_TRIM_THRESHOLD_=65536 slows a pushflow run by
+    # a tenth, OMP_NUM_THREADS=1 ...): a run gets the machine's environment, as on the local executor.
+    nanny = {**dask.config.get("distributed.nanny.pre-spawn-environ", {}),
+             **dask.config.get("distributed.nanny.environ", {})}
+    spec = dict(spec, unset_env=[k for k, v in nanny.items() if os.environ.get(k) == str(v)])
     result = execute(spec)
     result["worker"] = f"{result['worker']} {worker.address}"
     return result

@@ -324,7 +324,8 @@ def notes_of(results, trials):
     notes = [f"`{results['command']}`: {planned} trials over {', '.join(results['graphs'])}, seeds {first}.."
              f"{first + planned - 1} (trial i on seed {first} + i), "
              + (f"duration cut to {results['duration_s']} s, " if results["duration_s"] else "")
-             + f"on {results.get('ran_on', str(results.get('jobs')) + ' at a time')}, wall-time bound {results['timeout_s']:.0f} s per trial.",
+             + f"on {results.get('ran_on', str(results.get('jobs')) + ' at a time')}, "
+             f"wall-time bound {results['timeout_s']:.0f} s per trial.",
              f"Blind-motion bound {results['blind_bound_s']:.3f} s = cmd_timeout_s {w['cmd_timeout_s']} + braking "
              f"{max(w['v_max_mps'] / w['a_max_mps2'], w['w_max_radps'] / w['alpha_max_radps2']):.3f}"
              f" + 5 x 0.02 s servo lag + 2 pose periods (1/{w['pose_hz']:.0f} s), from `pushflow inspect sim_world`.",

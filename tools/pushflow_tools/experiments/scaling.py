@@ -6,8 +6,9 @@ a fresh folder, and a table of the wall times against `local --jobs 1` measured 
 
 Executors: local --jobs 1, dask --workers 1, local --jobs 2, dask --workers 2. The Dask overhead of a run is the
 difference of the wall time to local's with as many runs at once, per run and against a run's mean wall time: of the
-whole command (the Dask LocalCluster's start, a second or so, is in it) and of running the runs alone. The per-trial results (end reason and metrics)
-of every executor are compared with local --jobs 1's: the table says whether they are bit-identical.
+whole command (the Dask LocalCluster's start, a second or so, is in it) and of running the runs alone. The per-trial
+results (end reason and metrics) of every executor are compared with local --jobs 1's: the table says whether they
+are identical.
 
 exit codes: 0 ok, 1 bad command line, 3 a sweep failed, 4 the executors' results differ
 """
