@@ -123,7 +123,6 @@ class DaskExecutor:
             self.client = Client(self.cluster)
             self.description = f"dask, a LocalCluster of {workers} worker{'s' if workers > 1 else ''}"
         n = len(self.client.scheduler_info()["workers"])
-        self.workers = n
         self.record = {"executor": "dask", "workers": n, "scheduler": self.client.scheduler.address,
                        "local_cluster": self.cluster is not None}
         print(f"dask: {n} worker(s) at {self.client.scheduler.address}", file=log, flush=True)

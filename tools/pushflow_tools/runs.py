@@ -186,11 +186,11 @@ def execute(spec, stop=lambda: 0, grace_s=10.0, poll_s=0.2):
             break
         except subprocess.TimeoutExpired:
             pass
-        now = time.monotonic()
-        if not stopped_by and stop():
-            stopped_by, killed_at = stop(), now + grace_s
+        now, asked = time.monotonic(), stop()
+        if not stopped_by and asked:
+            stopped_by, killed_at = asked, now + grace_s
             _signal_group(proc.pid, stopped_by)
-        elif stopped_by and (now > killed_at or stop() == signal.SIGKILL):
+        elif stopped_by and (now > killed_at or asked == signal.SIGKILL):
             _signal_group(proc.pid, signal.SIGKILL)
         if not hang and now - start > timeout_s:
             hang = True

@@ -343,7 +343,7 @@ def main(argv=None):
     p = Parser(prog="soak.py", description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("--trials", type=number(int, 1), default=1000,
                    help="trials in all, over both graphs (default 1000)")
-    p.add_argument("--out", metavar="DIR", default=os.path.join(REPO, "experiments_output", "soak"),
+    p.add_argument("--out", metavar="DIR", default=os.path.join(paths.OUTPUT_DIR, "soak"),
                    help="output folder (default experiments_output/soak)")
     p.add_argument("--graphs", nargs="+", default=list(DEFAULT_GRAPHS), metavar="GRAPH",
                    help="soak graphs, relative to the repository root (default: both)")

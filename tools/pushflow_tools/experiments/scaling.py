@@ -33,10 +33,9 @@ EXECUTORS = (("local --jobs 1", ["--executor", "local", "--jobs", "1"], 1),
 EXPERIMENT = os.path.join(os.path.dirname(os.path.abspath(__file__)), "main.py")
 
 
-def per_trial(results_path):
-    with open(results_path) as f:
-        trials = json.load(f)["trials"]
-    return [(t["label"], t["seed"], t["end_reason"], t["metrics"]) for t in trials]
+def per_trial(results):
+    """What must not depend on the executor: each trial's end and metrics."""
+    return [(t["label"], t["seed"], t["end_reason"], t["metrics"]) for t in results["trials"]]
 
 
 def main(argv=None):
@@ -63,9 +62,9 @@ def main(argv=None):
         if r.returncode != 0:
             print(f"scaling.py: {name} failed (exit {r.returncode}): {' '.join(cmd)}", file=sys.stderr)
             return EXIT_RUN_FAILED
-        trials = per_trial(os.path.join(sweep_dir, "results.json"))
         with open(os.path.join(sweep_dir, "results.json")) as f:
             results = json.load(f)
+        trials = per_trial(results)
         run_wall = [t["wall_s"] for t in results["trials"]]
         runs_s = results["runtime_s"]  # from the first run's start: without Python's and the cluster's start
         if reference is None:
