@@ -215,25 +215,28 @@ TEST(Graphs, TheOdometryVisionLoopIsTheColdStartOnTheRobotsOwnSensors) {
 }
 
 // The MoCap-free loop is the odometry loop with the start region gone and the track and its detector in its place:
-// the detector's RoI reaches the RoI node, the track's poses and track numbers reach the estimator, and still
-// nothing of the loop reads the world's truth (only the drift scores with it). Its soak is it with the fault on the
-// camera edge and blind_motion beside it.
+// the detector's RoI reaches the RoI node, the track's poses and track numbers reach the estimator, the RoI carries
+// the prediction on the robot's motion, the push ends 0.9 m from the goal (the odometry's drift), and still nothing
+// of the loop reads the world's truth (only the drift scores with it). Its soak is it with the fault on the camera
+// edge and blind_motion beside it.
 TEST(Graphs, TheMocapFreeLoopIsTheOdometryLoopWithATrackInPlaceOfTheStartRegion) {
   const GraphFile odometry = load("push_vision_odometry.pbtxt");
   const GraphFile mocap_free = load("push_vision_mocap_free.pbtxt");
   EXPECT_EQ(differing_nodes(odometry, mocap_free),
-            (std::set<std::string>{"start", "detector", "roi", "pnp", "track", "estimator"}));
+            (std::set<std::string>{"start", "detector", "roi", "pnp", "track", "estimator", "mppi"}));
   const auto nodes = nodes_by_name(mocap_free);
   EXPECT_EQ(nodes.count("start"), 0u);
   EXPECT_EQ(nodes.at("detector").plugin(), "cnn_detector");
   EXPECT_EQ(input_from(nodes.at("detector"), "enable"), "track.detect");
   EXPECT_EQ(input_from(nodes.at("roi"), "detection"), "detector.roi");
   EXPECT_EQ(input_from(nodes.at("roi"), "prediction"), "predictor.object_pose");
+  EXPECT_EQ(param_of(nodes.at("roi"), "carry_prediction"), "true");
+  EXPECT_EQ(param_of(nodes.at("mppi"), "finish_radius_m"), "0.9");
   EXPECT_EQ(nodes.at("track").plugin(), "track");
   EXPECT_EQ(input_from(nodes.at("estimator"), "object_pose"), "track.object_pose");
   EXPECT_EQ(input_from(nodes.at("estimator"), "track"), "track.track");
   expect_no_truth_in_the_loop(nodes);
-  for (const char* name : {"codes", "predictor", "mppi", "localization", "camera_pose"})
+  for (const char* name : {"codes", "predictor", "localization", "camera_pose"})
     EXPECT_TRUE(google::protobuf::util::MessageDifferencer::Equals(nodes.at(name), nodes_by_name(odometry).at(name)))
         << name;
 

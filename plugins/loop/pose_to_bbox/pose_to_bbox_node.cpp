@@ -33,6 +33,9 @@ PoseToBboxNode::PoseToBboxNode() {
   bind_param("pad_ratio", &options_.roi.pad_ratio, "side of the RoI over the larger side of the 2D box", {1.0, 10.0});
   bind_param("size", &options_.roi.size, "RoI image side, pixels (the pose network's input size)", {8, 4096});
   bind_param("pad_value", &options_.roi.pad_value, "value of RoI pixels outside the image", {0.0, 65535.0});
+  bind_param("carry_prediction", &options_.carry_prediction,
+             "carry the prediction from its stamp to the frame's time on the robot's motion (the box riding on the "
+             "bumper), from the frames' own cameras");
   bind_param("near_plane_m", &options_.near_plane_m, "box parts nearer to the camera than this are cut",
              {1e-4, 10.0});
 }
@@ -56,6 +59,7 @@ void PoseToBboxNode::emit_invalid(ProcessContext& ctx, const ImageFrame& image, 
 Status PoseToBboxNode::process(ProcessContext& ctx) {
   ++frames_;
   const ImageFrame& image = *ctx.input(image_);
+  robot_motion_.add_frame(ctx.stamp_ns(), image.camera);
   if (const RoiFrame* detection = ctx.input(detection_); detection && detection->geometry.valid()) {
     ++from_detection_;
     ctx.emit(roi_, *detection);
@@ -86,6 +90,9 @@ Status PoseToBboxNode::process(ProcessContext& ctx) {
 
   // The RoI goes out before prediction_camera, so that a consumer of the prediction that samples the RoI (e.g.
   // pose_accuracy scoring the prediction) finds the frame's RoI there.
+  // The prediction is for its own stamp, at or before the frame: carried on the robot's motion since (the box rides
+  // on the bumper; roi/robot_motion.h).
+  if (options_.carry_prediction) T_W_O = robot_motion_.carry(T_W_O, *ctx.input_stamp_ns(prediction_), ctx.stamp_ns());
   const Eigen::Isometry3d T_C_O = T_W_C.inverse() * T_W_O;  // eq. 3
   emit_roi(ctx, image, camera, T_C_O);
   ctx.emit(prediction_camera_, pose_to_msg(T_C_O, ctx.stamp_ns(), frames::kCamera, frames::kObject));

@@ -14,7 +14,8 @@
 //            prediction_camera  msg::Pose            T_C_O predicted, at the frame time (for a PnP initial guess)
 // Every output is stamped with the frame's timestamp.
 //
-// Per frame: T_C_O = T_W_C^-1 T_W_O (eq. 3, T_W_C = T_W_R T_R_C stamped into the frame at capture); the 8 corners
+// Per frame (with carry_prediction, the prediction first carried from its stamp to the frame's time on the robot's
+// motion, roi/robot_motion.h): T_C_O = T_W_C^-1 T_W_O (eq. 3, T_W_C = T_W_R T_R_C stamped into the frame at capture); the 8 corners
 // of the model's bounding box go to the camera frame (eqs. 4-5) and through K (eqs. 6-7); their 2D box is squared,
 // padded by pad_ratio, cropped and resized bilinearly (roi/roi_frame.h). Parts outside the image take pad_value. A
 // box partly behind the camera is cut at near_plane_m; a box wholly behind it, or wholly outside the image, or a
@@ -35,6 +36,7 @@
 //   }
 
 #include "camera/pinhole_camera.h"
+#include "roi/robot_motion.h"
 #include "roi/roi_frame.h"
 
 #include <pushflow/image.h>
@@ -56,6 +58,7 @@ class PoseToBboxNode : public Node {
     double model_metres_per_unit = 0.001;  // metres per model unit (BOP models are in millimetres)
     roi::RoiOptions roi;                   // pad_ratio, size, pad_value
     double near_plane_m = 0.05;            // box parts nearer to the camera than this are cut, m
+    bool carry_prediction = false;         // carry the prediction to the frame's time on the robot's motion
   };
 
   PoseToBboxNode();
@@ -90,6 +93,7 @@ class PoseToBboxNode : public Node {
   Options options_;
 
   std::array<Eigen::Vector3d, 8> corners_O_;  // the model's bounding box, object frame, metres
+  roi::RobotMotion robot_motion_;              // the robot's poses from the frames' cameras
   int64_t frames_ = 0;
   int64_t clipped_ = 0;  // valid RoIs of boxes partly behind the near plane
   int64_t from_detection_ = 0;

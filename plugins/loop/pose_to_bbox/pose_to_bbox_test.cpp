@@ -169,6 +169,37 @@ TEST_F(PoseToBboxNodeTest, RoiMatchesAnIndependentProjectionThroughTheFrameChain
   EXPECT_EQ(image->camera.t_w_c().position().x(), frame_.camera.t_w_c().position().x());
 }
 
+// A prediction made for 0.4 s before the frame, the robot 0.2 m further along since: carried, the box is where it
+// was on the bumper; as it is, the box is 0.2 m nearer to the camera.
+TEST_F(PoseToBboxNodeTest, CarryPredictionMovesAnOlderPredictionWithTheRobot) {
+  const Eigen::Isometry3d T_C_O(Eigen::Translation3d(0.0, 0.1, 1.2));
+  const Eigen::Isometry3d T_W_R_then = T_W_R_;
+  const int64_t then = kStamp - 400'000'000;
+  const msg::Pose prediction = pose_to_msg(T_W_R_then * T_R_C_ * T_C_O, then, "W", "O");
+  for (const bool carry : {true, false}) {
+    SCOPED_TRACE(carry ? "carried" : "as it is");
+    PoseToBboxNode node;
+    FakeProcessContext ctx{node, "roi"};
+    ctx.set_param("model", std::string(model_path_));
+    ctx.set_param("carry_prediction", carry);
+    ASSERT_TRUE(node.open(ctx).ok()) << ctx.log_text();
+    ImageFrame frame = frame_;
+    ASSERT_TRUE(stamp_camera_pose(T_W_R_then, then, &frame.camera).ok());
+    ctx.set_stamp_ns(then);
+    ctx.set_input("image", frame, then);
+    ctx.set_input("prediction", prediction, then);
+    ASSERT_TRUE(node.process(ctx).ok());
+    ASSERT_TRUE(stamp_camera_pose(T_W_R_then * Eigen::Translation3d(0.2, 0.0, 0.0), kStamp, &frame.camera).ok());
+    ctx.set_stamp_ns(kStamp);
+    ctx.set_input("image", frame, kStamp);
+    ASSERT_TRUE(node.process(ctx).ok());
+    const msg::Pose* predicted = ctx.last_output<msg::Pose>("prediction_camera");
+    ASSERT_NE(predicted, nullptr);
+    EXPECT_NEAR(predicted->position().y(), 0.1, 1e-9);
+    EXPECT_NEAR(predicted->position().z(), carry ? 1.2 : 1.0, 1e-9);
+  }
+}
+
 TEST_F(PoseToBboxNodeTest, PadRatioAndSizeParametersApply) {
   ctx_.set_param("pad_ratio", 2.0);
   ctx_.set_param("size", int64_t{128});

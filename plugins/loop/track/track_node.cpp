@@ -16,10 +16,13 @@ namespace {
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
 // The planar (x, y, yaw) of a T_W_O; NaN where the pose is malformed.
+Eigen::Vector3d planar(const Eigen::Isometry3d& T_W_O) {
+  return Eigen::Vector3d(T_W_O.translation().x(), T_W_O.translation().y(),
+                         yaw_of(Eigen::Quaterniond(T_W_O.linear())));
+}
 Eigen::Vector3d planar(const msg::Pose& pose) {
-  const auto& q = pose.orientation();
-  const double yaw = is_rotation(q) ? yaw_of(Eigen::Quaterniond(q.w(), q.x(), q.y(), q.z())) : NAN;
-  return Eigen::Vector3d(pose.position().x(), pose.position().y(), yaw);
+  Eigen::Isometry3d T_W_O;
+  return pose_from_msg(pose, "pose", &T_W_O).ok() ? planar(T_W_O) : Eigen::Vector3d::Constant(NAN);
 }
 
 msg::Scalar scalar(double value) {
@@ -67,7 +70,8 @@ TrackNode::TrackNode() {
              {1e-6, kInf});
   bind_param("acquire_frames", &t.acquire_frames,
              "confident frames in a row, each consistent with the one before, that start a track", {1, 1000});
-  bind_param("lose_after_s", &t.lose_after_s, "a track with no confident frame for this long is lost, s",
+  bind_param("lose_after_s", &t.lose_after_s,
+             "a track with no confident frame for this long is lost at its next frame that is not confident, s",
              {0.0, 1e6});
   bind_param("search_after_s", &t.search_after_s,
              "a lost track not re-acquired for this long goes back to searching (the prediction forgotten), s",
@@ -84,6 +88,7 @@ Status TrackNode::open(Context& ctx) {
       object_model::read_object_model(options_.model, options_.model_metres_per_unit, "model", &mesh, &path));
   corners_O_ = mesh.bounding_box_corners_m();
   machine_.emplace(options_.track);
+  robot_motion_.clear();
   track_start_ns_.reset();
   tracks_ = 0;
   ctx.log().info("silhouettes from the bounding box of {}", path);
@@ -132,6 +137,7 @@ Status TrackNode::process(ProcessContext& ctx) {
   }
 
   const msg::Correspondences& pairs = *ctx.input(correspondences_);
+  robot_motion_.add_frame(t, pairs.camera());
   FrameEvidence frame;
   frame.inliers = static_cast<int>(std::lround(ctx.input(status_)->value()));
   frame.correspondences = pairs.pair_size();
@@ -146,12 +152,19 @@ Status TrackNode::process(ProcessContext& ctx) {
   const msg::Pose* prediction = ctx.input(prediction_);
   const auto prediction_ns = ctx.input_stamp_ns(prediction_);
   const auto own_prediction = [&] { return prediction && track_start_ns_ && *prediction_ns > *track_start_ns_; };
-  if (own_prediction()) frame.prediction = planar(*prediction);
+  Eigen::Isometry3d T_W_O_predicted;
+  if (own_prediction() && pose_from_msg(*prediction, "prediction", &T_W_O_predicted).ok()) {
+    frame.prediction = planar(robot_motion_.carry(T_W_O_predicted, *prediction_ns, t));
+  }
 
   const TrackState before = machine_->state();
   const TrackStep step = machine_->update(t, frame);
-  ctx.log().debug("frame at {} ns: {} inliers of {} pairs, mask IoU {:.2f}, confidence {:.2f}, {}", t, frame.inliers,
-                  frame.correspondences, frame.mask_iou, step.confidence, to_string(step.state));
+  if (ctx.log().should_log(spdlog::level::debug)) {
+    const Eigen::Vector2d d = frame.prediction ? innovation(frame.pose, *frame.prediction) : Eigen::Vector2d(NAN, NAN);
+    ctx.log().debug("frame at {} ns: {} inliers of {} pairs, mask IoU {:.2f}, innovation {:.3f} m {:.3f} rad, "
+                    "confidence {:.2f}, {}", t, frame.inliers, frame.correspondences, frame.mask_iou, d(0), d(1),
+                    step.confidence, to_string(step.state));
+  }
   if (step.state != before) {
     ctx.log().info("{} at t={:.3f} s (confidence {:.2f})", to_string(step.state), 1e-9 * t, step.confidence);
   }
@@ -178,6 +191,7 @@ Status TrackNode::close(Context& ctx) {
   }
   ctx.record_metric("acquisitions", static_cast<double>(s.acquisitions));
   ctx.record_metric("losses", static_cast<double>(s.losses));
+  ctx.record_metric("gaps_bridged", static_cast<double>(s.gaps_bridged));
   ctx.record_metric("reacquisitions", static_cast<double>(s.reacquisition_s.size()));
   if (s.first_acquisition_s) ctx.record_metric("first_acquisition_s", *s.first_acquisition_s);
   if (!s.reacquisition_s.empty()) {
@@ -187,8 +201,9 @@ Status TrackNode::close(Context& ctx) {
     ctx.record_metric("reacquisition_s_max", *std::max_element(s.reacquisition_s.begin(), s.reacquisition_s.end()));
   }
   if (frames > 0) ctx.record_metric("confidence_mean", s.confidence_sum / static_cast<double>(frames));
-  ctx.log().info("{} frames: {} searching, {} tracking, {} lost; {} tracks, {} losses, {} re-acquired", frames,
-                 s.frames[0], s.frames[1], s.frames[2], s.acquisitions, s.losses, s.reacquisition_s.size());
+  ctx.log().info("{} frames: {} searching, {} tracking, {} lost; {} tracks, {} losses, {} re-acquired, {} gaps bridged",
+                 frames, s.frames[0], s.frames[1], s.frames[2], s.acquisitions, s.losses, s.reacquisition_s.size(),
+                 s.gaps_bridged);
   return Status::Ok();
 }
 

@@ -22,8 +22,9 @@
 // The evidence of a frame: PnP's inliers and their ratio to the pairs; the IoU of the CNN's object mask (the cells
 // that gave pairs, each cell_px wide) with the pose's silhouette (the convex hull of the model's bounding-box corners
 // projected through the frame's camera, clipped to the image); the innovation of the pose against the prediction,
-// used once the prediction is newer than the track's start. Metrics at close: frames and seconds per state,
-// acquisitions, losses, time to the first track, re-acquisition times (mean, max) and the mean confidence.
+// used once the prediction is newer than the track's start, and carried to the frame's time on the robot's motion
+// as the RoI's is (roi/robot_motion.h). Metrics at close: frames and seconds per state, acquisitions, losses, gaps
+// bridged, time to the first track, re-acquisition times (mean, max) and the mean confidence.
 //
 // Example config:
 //   node { name: "track" plugin: "track"
@@ -34,6 +35,7 @@
 //          input { port: "prediction" from: "predictor.object_pose" back_edge: true } }
 //   node { name: "detector" plugin: "cnn_detector" input { port: "enable" from: "track.detect" back_edge: true } ... }
 
+#include "roi/robot_motion.h"
 #include "track_state_machine.h"
 
 #include <pushflow/pushflow.h>
@@ -74,6 +76,7 @@ class TrackNode : public Node {
 
   std::array<Eigen::Vector3d, 8> corners_O_;
   std::optional<TrackStateMachine> machine_;
+  roi::RobotMotion robot_motion_;  // the robot's poses from the frames' cameras
   std::optional<int64_t> track_start_ns_;
   int64_t tracks_ = 0;
 };

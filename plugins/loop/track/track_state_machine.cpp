@@ -65,21 +65,32 @@ TrackStep TrackStateMachine::update(int64_t stamp_ns, const FrameEvidence& frame
   previous_frame_ns_ = stamp_ns;
   if (!first_frame_ns_) first_frame_ns_ = stamp_ns;
 
-  // The time rules, before this frame's evidence.
+  // While tracking, the pose is checked against the prediction (or the track's last pose); while searching or
+  // lost, against nothing: a box found anywhere may start a track.
+  const auto checked_confidence = [&] {
+    FrameEvidence checked = frame;
+    checked.prediction.reset();
+    if (state_ != TrackState::kTracking) return confidence(checked, options_);
+    checked.prediction = frame.prediction ? frame.prediction : last_passed_;
+    return confidence(checked, options_);
+  };
+  TrackStep step;
+  step.confidence = checked_confidence();
+
+  // The time rules. A track is lost at a frame that is not confident when its last confident frame is more than
+  // lose_after_s old. A frame after a camera gap that is confident, where the track has the box, keeps it: missing
+  // frames are no evidence that the box is gone.
   if (state_ == TrackState::kTracking && seconds_between(*last_confident_ns_, stamp_ns) > options_.lose_after_s) {
-    enter(TrackState::kLost, stamp_ns);
+    if (step.confidence < 1.0) {
+      enter(TrackState::kLost, stamp_ns);
+      step.confidence = checked_confidence();
+    } else {
+      ++stats_.gaps_bridged;
+    }
   }
   if (state_ == TrackState::kLost && seconds_between(*lost_since_ns_, stamp_ns) > options_.search_after_s) {
     enter(TrackState::kSearching, stamp_ns);
   }
-
-  // While tracking, the pose is checked against the prediction (or the track's last pose); while searching or
-  // lost, against nothing: a box found anywhere may start a track.
-  FrameEvidence checked = frame;
-  checked.prediction.reset();
-  if (state_ == TrackState::kTracking) checked.prediction = frame.prediction ? frame.prediction : last_passed_;
-  TrackStep step;
-  step.confidence = confidence(checked, options_);
   const bool confident = step.confidence >= 1.0;
 
   if (state_ == TrackState::kTracking) {

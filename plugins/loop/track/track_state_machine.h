@@ -2,7 +2,7 @@
 // The track state machine of a camera loop that can lose its box and find it again:
 //
 //   SEARCHING --acquire_frames confident, consistent frames--> TRACKING
-//   TRACKING  --no confident frame for lose_after_s---------> LOST
+//   TRACKING  --a frame not confident, none for lose_after_s-> LOST
 //   LOST      --acquire_frames confident, consistent frames--> TRACKING (a new track: the filter starts again)
 //   LOST      --not re-acquired within search_after_s-------> SEARCHING (the old prediction is forgotten)
 //
@@ -13,8 +13,10 @@
 // in a row whose poses agree with each other (within the innovation bounds), so one lucky frame starts none.
 //
 // Time rules are applied at each frame, so a camera that goes dark leaves the track TRACKING until the first frame
-// after the gap, which then finds it LOST. The machine keeps its own statistics: time and frames per state, losses,
-// acquisitions and re-acquisition times (LOST declared -> TRACKING again).
+// after the gap. That frame keeps the track when it is confident where the track has the box (missing frames are no
+// evidence that the box is gone: the gap is bridged), and else finds it LOST. The machine keeps its own statistics:
+// time and frames per state, losses, bridged gaps, acquisitions and re-acquisition times (LOST declared -> TRACKING
+// again).
 
 #include <cstdint>
 #include <optional>
@@ -35,7 +37,7 @@ struct TrackOptions {
   double max_innovation_m = 0.15;   // ... and a position this near the prediction (plane), m
   double max_innovation_rad = 0.35; // ... and a yaw this near it, rad
   int acquire_frames = 2;           // confident, mutually consistent frames in a row that start a track
-  double lose_after_s = 0.3;        // a track with no confident frame for this long is lost, s
+  double lose_after_s = 0.3;        // no confident frame for this long: lost at the next frame that is not confident, s
   double search_after_s = 1.0;      // a lost track not re-acquired for this long goes back to searching, s
 };
 
@@ -69,6 +71,7 @@ struct TrackStats {
   double seconds[kNumTrackStates] = {};  // frame-to-frame time, counted in the state it was spent in
   int64_t acquisitions = 0;              // tracks started (the first one included)
   int64_t losses = 0;
+  int64_t gaps_bridged = 0;  // confident frames that kept the track after more than lose_after_s without one
   std::optional<double> first_acquisition_s;  // from the first frame
   std::vector<double> reacquisition_s;        // LOST declared -> TRACKING, one per re-acquisition
   double confidence_sum = 0.0;

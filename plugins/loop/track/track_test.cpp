@@ -126,15 +126,36 @@ TEST(TrackStateMachine, IsLostAfterLoseAfterSecondsWithoutAConfidentFrameAndReac
   EXPECT_EQ(m.stats().acquisitions, 2);
 }
 
-TEST(TrackStateMachine, ACameraGapIsALossAtTheFirstFrameAfterIt) {
+TEST(TrackStateMachine, AConfidentFrameWhereTheTrackHasTheBoxBridgesACameraGap) {
   TrackStateMachine m{TrackOptions{}};
   m.update(0, good_frame());
   m.update(kFrameNs, good_frame());
-  // One second without frames (a blackout): the next frame, confident or not, finds the track lost first.
-  const TrackStep s = m.update(kFrameNs + 1'000'000'000, good_frame());
+  // One second without frames (a blackout), then the box where the prediction has it: the track goes on.
+  int64_t t = kFrameNs + 1'000'000'000;
+  FrameEvidence f = good_frame(1.05);
+  f.prediction = Eigen::Vector3d(1.0, 0.0, 0.0);
+  TrackStep s = m.update(t, f);
+  EXPECT_EQ(s.state, TrackState::kTracking);
+  EXPECT_TRUE(s.pass_pose);
+  EXPECT_FALSE(s.new_track);
+  EXPECT_EQ(m.stats().gaps_bridged, 1);
+  EXPECT_EQ(m.stats().losses, 0);
+  // The next gap ends on the box 0.5 m from the prediction: lost at that frame, which starts the new track's
+  // acquisition (it is confident against nothing).
+  t += 1'000'000'000;
+  f = good_frame(1.6);
+  f.prediction = Eigen::Vector3d(1.1, 0.0, 0.0);
+  s = m.update(t, f);
   EXPECT_EQ(s.state, TrackState::kLost);
   EXPECT_FALSE(s.pass_pose);
-  EXPECT_EQ(m.update(2 * kFrameNs + 1'000'000'000, good_frame()).state, TrackState::kTracking);
+  EXPECT_DOUBLE_EQ(s.confidence, 1.0);
+  EXPECT_EQ(m.stats().losses, 1);
+  s = m.update(t += kFrameNs, good_frame(1.61));
+  EXPECT_EQ(s.state, TrackState::kTracking);
+  EXPECT_TRUE(s.new_track);
+  // A gap that ends on a frame without a pose: lost.
+  EXPECT_EQ(m.update(t += 1'000'000'000, no_pose()).state, TrackState::kLost);
+  EXPECT_EQ(m.stats().gaps_bridged, 1);
 }
 
 TEST(TrackStateMachine, ALostTrackGoesBackToSearchingAfterSearchAfterSeconds) {
