@@ -46,6 +46,7 @@ Status PoseToBboxNode::open(Context& ctx) {
   PF_RETURN_IF_ERROR(
       object_model::read_object_model(options_.model, options_.model_metres_per_unit, "model", &mesh, &path));
   corners_O_ = mesh.bounding_box_corners_m();
+  robot_motion_.clear();
   const Eigen::Vector3d extent = mesh.max_corner_m() - mesh.min_corner_m();
   ctx.log().info("object bounding box {:.3f} x {:.3f} x {:.3f} m from {}", extent.x(), extent.y(), extent.z(), path);
   return Status::Ok();
@@ -88,11 +89,13 @@ Status PoseToBboxNode::process(ProcessContext& ctx) {
     return status;
   }
 
-  // The RoI goes out before prediction_camera, so that a consumer of the prediction that samples the RoI (e.g.
-  // pose_accuracy scoring the prediction) finds the frame's RoI there.
   // The prediction is for its own stamp, at or before the frame: carried on the robot's motion since (the box rides
   // on the bumper; roi/robot_motion.h).
-  if (options_.carry_prediction) T_W_O = robot_motion_.carry(T_W_O, *ctx.input_stamp_ns(prediction_), ctx.stamp_ns());
+  if (options_.carry_prediction) {
+    T_W_O = robot_motion_.carry(T_W_O, *ctx.input_stamp_ns(prediction_), ctx.stamp_ns());
+  }
+  // The RoI goes out before prediction_camera, so that a consumer of the prediction that samples the RoI (e.g.
+  // pose_accuracy scoring the prediction) finds the frame's RoI there.
   const Eigen::Isometry3d T_C_O = T_W_C.inverse() * T_W_O;  // eq. 3
   emit_roi(ctx, image, camera, T_C_O);
   ctx.emit(prediction_camera_, pose_to_msg(T_C_O, ctx.stamp_ns(), frames::kCamera, frames::kObject));

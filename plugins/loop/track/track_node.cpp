@@ -15,11 +15,12 @@ namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
-// The planar (x, y, yaw) of a T_W_O; NaN where the pose is malformed.
+// The planar (x, y, yaw) of a T_W_O.
 Eigen::Vector3d planar(const Eigen::Isometry3d& T_W_O) {
   return Eigen::Vector3d(T_W_O.translation().x(), T_W_O.translation().y(),
                          yaw_of(Eigen::Quaterniond(T_W_O.linear())));
 }
+// ... of a pose message; NaN where it is malformed.
 Eigen::Vector3d planar(const msg::Pose& pose) {
   Eigen::Isometry3d T_W_O;
   return pose_from_msg(pose, "pose", &T_W_O).ok() ? planar(T_W_O) : Eigen::Vector3d::Constant(NAN);
@@ -79,6 +80,10 @@ TrackNode::TrackNode() {
   bind_param("model", &options_.model,
              "object model PLY whose bounding box is the silhouette: a path or a shared asset name (pushflow/assets.h)");
   bind_param("model_metres_per_unit", &options_.model_metres_per_unit, "metres per model unit", {1e-6, 1e3});
+  bind_param("no_track_warn_s", &options_.no_track_warn_s,
+             "while no track has the box, a warning every this many seconds of frames with the best frame's "
+             "evidence against the bounds (0: none), s",
+             {0.0, 1e6});
 }
 
 Status TrackNode::open(Context& ctx) {
@@ -91,6 +96,7 @@ Status TrackNode::open(Context& ctx) {
   robot_motion_.clear();
   track_start_ns_.reset();
   tracks_ = 0;
+  untracked_since_ns_.reset();
   ctx.log().info("silhouettes from the bounding box of {}", path);
   return Status::Ok();
 }
@@ -134,6 +140,7 @@ Status TrackNode::process(ProcessContext& ctx) {
   if (episode && ctx.is_new(episode_) && episode->kind() == msg::EpisodeEvent::START) {
     machine_->reset();
     track_start_ns_.reset();
+    untracked_since_ns_.reset();
   }
 
   const msg::Correspondences& pairs = *ctx.input(correspondences_);
@@ -173,10 +180,48 @@ Status TrackNode::process(ProcessContext& ctx) {
     ctx.emit(track_, scalar(static_cast<double>(++tracks_)));
   }
   if (step.pass_pose) ctx.emit(out_, *pose);
+  warn_while_untracked(ctx, frame, step);
   ctx.emit(state_, scalar(static_cast<int>(step.state)));
   ctx.emit(detect_, scalar(step.state != TrackState::kTracking || !own_prediction()));
   ctx.emit(confidence_, scalar(step.confidence));
   return Status::Ok();
+}
+
+void TrackNode::warn_while_untracked(ProcessContext& ctx, const FrameEvidence& frame, const TrackStep& step) {
+  const int64_t t = ctx.stamp_ns();
+  if (step.state == TrackState::kTracking || options_.no_track_warn_s <= 0.0) {
+    untracked_since_ns_.reset();
+    return;
+  }
+  const auto period_ns = static_cast<int64_t>(1e9 * options_.no_track_warn_s);
+  if (!untracked_since_ns_) {
+    untracked_since_ns_ = t;
+    warn_at_ns_ = t + period_ns;
+    best_confidence_ = -1.0;
+  }
+  if (step.confidence > best_confidence_) {
+    best_ = frame;
+    best_confidence_ = step.confidence;
+  }
+  if (t < *warn_at_ns_) return;
+  const double untracked_s = 1e-9 * static_cast<double>(t - *untracked_since_ns_);
+  const TrackOptions& o = options_.track;
+  const std::string what =
+      fmt::format("{} for {:.1f} s at t={:.3f} s: ", to_string(step.state), untracked_s, 1e-9 * t);
+  if (!best_.has_pose) {
+    ctx.log().warn("{}no frame of the last {:.1f} s had a pose from PnP", what, options_.no_track_warn_s);
+  } else if (best_confidence_ >= 1.0) {
+    ctx.log().warn("{}confident frames, but not {} in a row within the innovation bounds of each other", what,
+                   o.acquire_frames);
+  } else {
+    ctx.log().warn("{}the best frame of the last {:.1f} s had {} inliers (min {}) of {} pairs, ratio {:.3f} (min "
+                   "{:.3f}), mask IoU {:.2f} (min {:.2f}): confidence {:.2f}",
+                   what, options_.no_track_warn_s, best_.inliers, o.min_inliers, best_.correspondences,
+                   static_cast<double>(best_.inliers) / std::max(best_.correspondences, 1), o.min_inlier_ratio,
+                   best_.mask_iou, o.min_mask_iou, best_confidence_);
+  }
+  warn_at_ns_ = t + period_ns;
+  best_confidence_ = -1.0;
 }
 
 Status TrackNode::close(Context& ctx) {

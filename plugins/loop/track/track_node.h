@@ -55,6 +55,7 @@ class TrackNode : public Node {
     TrackOptions track;
     std::string model = "obj_000001.ply";  // object model PLY: its bounding box is the silhouette
     double model_metres_per_unit = 0.001;  // metres per model unit
+    double no_track_warn_s = 2.0;           // a warning every this many seconds without a track (0: none)
   };
 
   TrackNode();
@@ -65,6 +66,9 @@ class TrackNode : public Node {
  private:
   // The IoU of the pairs' cells with the silhouette of T_C_O in their frame; 0 when it cannot be computed.
   double mask_iou(const msg::Correspondences& pairs, const msg::Pose& T_C_O) const;
+  // While no track has the box: every no_track_warn_s of frames, a warning with the best frame's evidence against
+  // the bounds, so that a loop that stands still says why.
+  void warn_while_untracked(ProcessContext& ctx, const FrameEvidence& frame, const TrackStep& step);
 
   Options options_;
   InputPort<msg::Scalar> status_;
@@ -79,6 +83,9 @@ class TrackNode : public Node {
   roi::RobotMotion robot_motion_;  // the robot's poses from the frames' cameras
   std::optional<int64_t> track_start_ns_;
   int64_t tracks_ = 0;
+  std::optional<int64_t> untracked_since_ns_, warn_at_ns_;  // since when no track has the box; the next warning
+  FrameEvidence best_;                                      // the most confident frame since the last warning
+  double best_confidence_ = -1.0;
 };
 
 }  // namespace pushflow::track

@@ -70,8 +70,7 @@ TrackStep TrackStateMachine::update(int64_t stamp_ns, const FrameEvidence& frame
   const auto checked_confidence = [&] {
     FrameEvidence checked = frame;
     checked.prediction.reset();
-    if (state_ != TrackState::kTracking) return confidence(checked, options_);
-    checked.prediction = frame.prediction ? frame.prediction : last_passed_;
+    if (state_ == TrackState::kTracking) checked.prediction = frame.prediction ? frame.prediction : last_passed_;
     return confidence(checked, options_);
   };
   TrackStep step;

@@ -327,6 +327,28 @@ TEST_F(TrackNodeTest, APoseOfAnotherFrameIsNotTheFramesOwn) {
   EXPECT_DOUBLE_EQ(last("state"), 0.0);
 }
 
+// A box in view that never starts a track (here: too few of the pairs are inliers) is not a silent stand-still:
+// every no_track_warn_s of frames the node warns with the best frame's evidence against the bounds.
+TEST_F(TrackNodeTest, WithoutATrackItWarnsEveryFewSecondsWithTheBestFramesEvidence) {
+  const Eigen::Isometry3d T = box_in_camera(0.0);
+  const msg::Correspondences pairs = silhouette_pairs(T);
+  const int inliers = pairs.pair_size() / 20;  // a ratio of 0.05, under the bound of 0.1
+  for (int k = 0; k <= 45; ++k) frame(k * kFrameNs, pairs, &T, inliers);  // 3 s at 15 Hz
+  const std::string log = ctx_.log_text();
+  size_t warnings = 0;
+  for (size_t at = log.find("warning "); at != std::string::npos; at = log.find("warning ", at + 1)) ++warnings;
+  EXPECT_EQ(warnings, 1u) << log;
+  EXPECT_NE(log.find("searching for 2.0 s"), std::string::npos) << log;
+  EXPECT_NE(log.find("ratio 0.050 (min 0.100)"), std::string::npos) << log;
+  EXPECT_DOUBLE_EQ(last("state"), 0.0);
+
+  frame(46 * kFrameNs, pairs, &T, pairs.pair_size());  // a track starts: no warning while it has the box
+  frame(47 * kFrameNs, pairs, &T, pairs.pair_size());
+  ASSERT_DOUBLE_EQ(last("state"), 1.0);
+  for (int k = 48; k <= 80; ++k) frame(k * kFrameNs, pairs, &T, pairs.pair_size());
+  EXPECT_EQ(ctx_.log_text().find("warning ", log.size()), std::string::npos) << ctx_.log_text();
+}
+
 TEST_F(TrackNodeTest, AnEpisodeStartGoesBackToSearchingAndCountsTheNextTrack) {
   const Eigen::Isometry3d T = box_in_camera(0.0);
   const msg::Correspondences pairs = silhouette_pairs(T);
