@@ -15,12 +15,12 @@
 // Every output is stamped with the frame's timestamp.
 //
 // Per frame (with carry_prediction, the prediction first carried from its stamp to the frame's time on the robot's
-// motion, roi/robot_motion.h): T_C_O = T_W_C^-1 T_W_O (eq. 3, T_W_C = T_W_R T_R_C stamped into the frame at capture); the 8 corners
-// of the model's bounding box go to the camera frame (eqs. 4-5) and through K (eqs. 6-7); their 2D box is squared,
-// padded by pad_ratio, cropped and resized bilinearly (roi/roi_frame.h). Parts outside the image take pad_value. A
-// box partly behind the camera is cut at near_plane_m; a box wholly behind it, or wholly outside the image, or a
-// frame without T_W_C, gives an invalid RoI; the reasons are counted and reported at close. Before the first
-// prediction, frames get an invalid RoI ("no prediction").
+// motion, roi/robot_motion.h): T_C_O = T_W_C^-1 T_W_O (eq. 3, T_W_C = T_W_R T_R_C stamped into the frame at capture);
+// the 8 corners of the model's bounding box go to the camera frame (eqs. 4-5) and through K (eqs. 6-7); their 2D box is
+// squared, padded by pad_ratio, cropped and resized bilinearly (roi/roi_frame.h). Parts outside the image take
+// pad_value. A box partly behind the camera is cut at near_plane_m; a box wholly behind it, or wholly outside the
+// image, or a frame without T_W_C, gives an invalid RoI; the reasons are counted and reported at close. Before the
+// first prediction, frames get an invalid RoI ("no prediction").
 //
 // With `detection` wired (graphs/push_vision_mocap_free.pbtxt: the detector runs while the track is searching or
 // lost), a valid detection of the frame is the frame's RoI and no prediction_camera goes out for it (PnP solves
