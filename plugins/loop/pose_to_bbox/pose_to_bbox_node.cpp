@@ -60,7 +60,7 @@ void PoseToBboxNode::emit_invalid(ProcessContext& ctx, const ImageFrame& image, 
 Status PoseToBboxNode::process(ProcessContext& ctx) {
   ++frames_;
   const ImageFrame& image = *ctx.input(image_);
-  robot_motion_.add_frame(ctx.stamp_ns(), image.camera);
+  if (options_.carry_prediction) robot_motion_.add_frame(ctx.stamp_ns(), image.camera);
   if (const RoiFrame* detection = ctx.input(detection_); detection && detection->geometry.valid()) {
     ++from_detection_;
     ctx.emit(roi_, *detection);

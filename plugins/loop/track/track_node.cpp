@@ -203,7 +203,7 @@ void TrackNode::warn_while_untracked(ProcessContext& ctx, const FrameEvidence& f
     best_ = frame;
     best_confidence_ = step.confidence;
   }
-  if (t < *warn_at_ns_) return;
+  if (t < warn_at_ns_) return;
   const double untracked_s = 1e-9 * static_cast<double>(t - *untracked_since_ns_);
   const TrackOptions& o = options_.track;
   const std::string what =

@@ -83,8 +83,9 @@ class TrackNode : public Node {
   roi::RobotMotion robot_motion_;  // the robot's poses from the frames' cameras
   std::optional<int64_t> track_start_ns_;
   int64_t tracks_ = 0;
-  std::optional<int64_t> untracked_since_ns_, warn_at_ns_;  // since when no track has the box; the next warning
-  FrameEvidence best_;                                      // the most confident frame since the last warning
+  std::optional<int64_t> untracked_since_ns_;  // since when no track has the box
+  int64_t warn_at_ns_ = 0;                     // ... and when the next warning is due
+  FrameEvidence best_;                         // the most confident frame since the last warning
   double best_confidence_ = -1.0;
 };
 
